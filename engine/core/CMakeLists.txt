@@ -1,0 +1,5 @@
+hpe_engine_library(hpe_core SOURCES
+  blob.cpp
+  crc32.cpp
+  self_test.cpp
+  status.cpp)

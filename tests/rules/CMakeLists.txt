@@ -1,0 +1,46 @@
+# Tests of the engine-rules check itself: it must pass on engine/ and refuse
+# libraries that use floating point, the heap or the OS, and sources that
+# mention them.
+get_property(_engine_libs GLOBAL PROPERTY HPE_ENGINE_LIBS)
+set(_check_env HPE_NM=${CMAKE_NM} HPE_OBJDUMP=${CMAKE_OBJDUMP} HPE_SANITIZE=$<BOOL:${HPE_SANITIZE}>)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  list(APPEND _check_env HPE_ARCH=aarch64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
+  list(APPEND _check_env HPE_ARCH=armhf)
+else()
+  list(APPEND _check_env HPE_ARCH=x86_64)
+endif()
+set(_script ${PROJECT_SOURCE_DIR}/toolchains/check-engine-binaries.sh)
+
+set(_libs "")
+foreach(l IN LISTS _engine_libs)
+  list(APPEND _libs $<TARGET_FILE:${l}>)
+endforeach()
+add_test(NAME engine_rules.engine_is_clean
+         COMMAND ${CMAKE_COMMAND} -E env ${_check_env} bash ${_script} ${PROJECT_SOURCE_DIR}/engine ${_libs})
+set_tests_properties(engine_rules.engine_is_clean PROPERTIES PASS_REGULAR_EXPRESSION "engine rules: ok")
+
+foreach(v float heap os)
+  add_library(rules_${v} STATIC ${v}_violation.cpp)
+  target_compile_options(rules_${v} PRIVATE -O2 -fno-exceptions -fno-rtti)
+endforeach()
+set(_empty ${CMAKE_CURRENT_SOURCE_DIR}/empty)
+add_test(NAME engine_rules.refuses_float_instructions
+         COMMAND ${CMAKE_COMMAND} -E env ${_check_env} bash ${_script} ${_empty} $<TARGET_FILE:rules_float>)
+set_tests_properties(engine_rules.refuses_float_instructions PROPERTIES
+  PASS_REGULAR_EXPRESSION "floating-point instruction in librules_float")
+add_test(NAME engine_rules.refuses_heap
+         COMMAND ${CMAKE_COMMAND} -E env ${_check_env} bash ${_script} ${_empty} $<TARGET_FILE:rules_heap>)
+set_tests_properties(engine_rules.refuses_heap PROPERTIES
+  PASS_REGULAR_EXPRESSION "forbidden external symbol 'operator new\\(unsigned (long|int)\\)'.*forbidden external symbol 'malloc'|forbidden external symbol 'malloc'.*forbidden external symbol 'operator new")
+add_test(NAME engine_rules.refuses_os_calls
+         COMMAND ${CMAKE_COMMAND} -E env ${_check_env} bash ${_script} ${_empty} $<TARGET_FILE:rules_os>)
+set_tests_properties(engine_rules.refuses_os_calls PROPERTIES
+  PASS_REGULAR_EXPRESSION "forbidden external symbol 'puts'")
+add_test(NAME engine_rules.refuses_float_and_new_in_sources
+         COMMAND ${CMAKE_COMMAND} -E env ${_check_env} bash ${_script} ${CMAKE_CURRENT_SOURCE_DIR}/lint_violations
+                 $<TARGET_FILE:hpe_core>)
+set_tests_properties(engine_rules.refuses_float_and_new_in_sources PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad.cpp:3: forbidden header.*bad.cpp:4: floating-point type.*bad.cpp:5: floating-point literal.*bad.cpp:6: heap allocation")
+set_tests_properties(engine_rules.engine_is_clean engine_rules.refuses_float_instructions engine_rules.refuses_heap
+  engine_rules.refuses_os_calls engine_rules.refuses_float_and_new_in_sources PROPERTIES LABELS rules)

@@ -1,0 +1,38 @@
+// Counts heap allocations made through the global allocation functions while a
+// HeapGuard is alive on this thread. Tests wrap engine calls in one and expect
+// zero: the run-time counterpart of the build's symbol check.
+//
+//   hpe::test::HeapGuard guard;
+//   ASSERT_EQ(stage.Process(...), Status::kOk);
+//   EXPECT_EQ(guard.allocations(), 0) << "engine allocated on the heap";
+//
+// operator new/delete (every form) are replaced in every build; malloc,
+// calloc and realloc are interposed too except under the sanitizers (which own
+// them; the symbol check still catches malloc in engine/).
+#pragma once
+
+#include <cstdint>
+
+namespace hpe::test {
+
+class HeapGuard {
+ public:
+  HeapGuard();
+  ~HeapGuard();
+  HeapGuard(const HeapGuard&) = delete;
+  HeapGuard& operator=(const HeapGuard&) = delete;
+
+  int64_t allocations() const;
+
+  static bool MallocIsCounted();
+};
+
+// Runs `fn` under a guard and returns how many allocations it made.
+template <typename Fn>
+int64_t CountAllocations(Fn&& fn) {
+  HeapGuard g;
+  fn();
+  return g.allocations();
+}
+
+}  // namespace hpe::test

@@ -1,0 +1,35 @@
+# Host programs (float, heap, exceptions and Eigen allowed). One folder per
+# subcommand of `hpe`; tools/common is shared.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                OUTPUT_VARIABLE HPE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HPE_GIT_DESCRIBE)
+  set(HPE_GIT_DESCRIBE "unknown")
+endif()
+
+add_library(hpe_tools_common STATIC
+  common/cli.cpp
+  blob/blob_file.cpp
+  info/memory_table.cpp)
+target_link_libraries(hpe_tools_common PUBLIC hpe_core)
+target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hpe_tools_common PUBLIC
+  HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
+hpe_host_target(hpe_tools_common)
+
+set(HPE_HOST_TOOLS_ON 0)
+if(HPE_HOST_TOOLS)
+  set(HPE_HOST_TOOLS_ON 1)
+endif()
+
+add_executable(hpe
+  hpe/main.cpp
+  info/info.cpp
+  blob/blob.cpp
+  run/run.cpp)
+target_link_libraries(hpe PRIVATE hpe_tools_common hpe_hal_board hpe_hal_clock)
+target_compile_definitions(hpe PRIVATE
+  HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
+  HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
+hpe_host_target(hpe)

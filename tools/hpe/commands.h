@@ -1,0 +1,11 @@
+// Every `hpe` subcommand: one folder under tools/ each, one entry point each.
+// argv[0] is the subcommand's name; the entry returns the process exit code.
+#pragma once
+
+namespace hpe::tools {
+
+int RunInfo(int argc, char** argv);
+int RunBlob(int argc, char** argv);
+int RunRun(int argc, char** argv);
+
+}  // namespace hpe::tools

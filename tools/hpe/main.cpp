@@ -1,0 +1,56 @@
+// hpe: one program, one subcommand per tools/ folder (DESIGN.md section 7).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tools/hpe/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
+
+constexpr Command kCommands[] = {
+    {"run", "the main job: head pose per frame from a stereo source (default: the built-in demo)",
+     hpe::tools::RunRun},
+    {"info", "build profile, SIMD path, static memory per stage, blob format, self-test hash",
+     hpe::tools::RunInfo},
+    {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
+     hpe::tools::RunBlob},
+};
+
+void PrintUsage(FILE* out) {
+  std::fprintf(out,
+               "usage: hpe COMMAND [options]    (hpe COMMAND --help for each)\n\n"
+               "Head orientation from a stereo camera: integer engine, board HAL, host tools.\n\n"
+               "commands:\n");
+  for (const Command& c : kCommands) std::fprintf(out, "  %-8s %s\n", c.name, c.summary);
+  std::fprintf(out, "\nexit codes: 0 success, 1 failure, 2 bad usage\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  if (cmd == "--version") {
+    std::printf("hpe %s\n", HPE_VERSION);
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (cmd == c.name) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "hpe: unknown command '%s'\n\n", cmd.c_str());
+  PrintUsage(stderr);
+  return 2;
+}

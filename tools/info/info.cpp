@@ -1,0 +1,44 @@
+// hpe info: what this build is.
+#include <cstdio>
+
+#include "engine/core/blob.h"
+#include "engine/core/build_info.h"
+#include "engine/core/self_test.h"
+#include "hal/board/board_info.h"
+#include "tools/common/cli.h"
+#include "tools/hpe/commands.h"
+#include "tools/info/memory_table.h"
+
+namespace hpe::tools {
+
+int RunInfo(int argc, char** argv) {
+  cli::Args args("hpe info", "[options]",
+                 "Prints the build profile (architecture, SIMD path, board capacity profile), the\n"
+                 "static memory each engine stage reserves, the blob format version, the device\n"
+                 "libraries found at run time and the engine's arithmetic self-test hash (equal\n"
+                 "on every architecture for the same source).");
+  if (auto rc = args.Parse(argc, argv)) return *rc;
+
+  std::printf("hpe %s\n", HPE_VERSION);
+  std::printf("build type:         %s (%s)\n", HPE_BUILD_TYPE, HPE_COMPILER);
+  std::printf("architecture:       %s\n", kArchName);
+  std::printf("simd:               %s\n", kSimdPath);
+  std::printf("board profile:      %s (max %dx%d)\n", HPE_BOARD_PROFILE_NAME, kProfileMaxWidth,
+              kProfileMaxHeight);
+  std::printf("blob container:     version %u, header %zu bytes, payload <= %u bytes\n",
+              kBlobContainerVersion, kBlobHeaderBytes, kBlobMaxPayloadBytes);
+  std::printf("engine static memory (bytes):\n");
+  size_t total = 0;
+  for (const StageMemory& s : EngineMemoryTable()) {
+    std::printf("  %-10s %10zu  %s\n", s.stage, s.bytes, s.what);
+    total += s.bytes;
+  }
+  std::printf("  %-10s %10zu\n", "total", total);
+  const hal::DeviceLibraries libs = hal::QueryDeviceLibraries();
+  std::printf("device libraries:   libusb %s, libgpiod %s\n", libs.libusb, libs.libgpiod);
+  std::printf("host tools:         %s\n", HPE_HOST_TOOLS_ON ? "yes" : "no (board build)");
+  std::printf("self-test hash:     0x%08x (core arithmetic, 4096 rounds)\n", CoreSelfTestHash(4096));
+  return cli::kExitOk;
+}
+
+}  // namespace hpe::tools
