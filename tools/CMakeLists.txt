@@ -8,6 +8,7 @@ endif()
 
 add_library(hpe_tools_common STATIC
   common/cli.cpp
+  common/image_io.cpp
   blob/blob_file.cpp
   info/memory_table.cpp)
 target_link_libraries(hpe_tools_common PUBLIC hpe_core)

@@ -21,3 +21,4 @@ function(hpe_fuzz_target name)
 endfunction()
 
 hpe_fuzz_target(fuzz_blob SOURCES fuzz_blob.cpp fuzz_blob_seeds.cpp LIBS hpe_core hpe_tools_common SMOKE_RUNS 200000)
+hpe_fuzz_target(fuzz_image_io SOURCES fuzz_image_io.cpp LIBS hpe_tools_common SMOKE_RUNS 100000)

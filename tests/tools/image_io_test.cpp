@@ -1,0 +1,119 @@
+#include "tools/common/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "tools/common/cli.h"
+
+namespace hpe::io {
+namespace {
+
+std::vector<uint8_t> Bytes(const std::string& s) { return {s.begin(), s.end()}; }
+
+TEST(Pnm, GrayAndColourRoundTrip) {
+  Image g{3, 2, 1, {1, 2, 3, 4, 5, 255}};
+  const std::string p = ::testing::TempDir() + "/io_test.pgm";
+  std::string err;
+  ASSERT_TRUE(WritePnm(p, g, &err)) << err;
+  Image back;
+  ASSERT_TRUE(ReadPnm(p, &back, &err)) << err;
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.height, 2);
+  EXPECT_EQ(back.pixels, g.pixels);
+  Image c{2, 1, 3, {255, 0, 0, 0, 0, 255}};
+  ASSERT_TRUE(WritePnm(p, c, &err)) << err;
+  ASSERT_TRUE(ReadPnm(p, &back, &err, 1)) << err;  // as gray: (77*255+128)>>8 = 77, (29*255+128)>>8 = 29
+  EXPECT_EQ(back.pixels, (std::vector<uint8_t>{77, 29}));
+  std::remove(p.c_str());
+}
+
+TEST(Pnm, CommentsAndMaxvalInHeader) {
+  Image img;
+  std::string err;
+  ASSERT_TRUE(DecodePnm(Bytes("P5\n# made by a test\n2 1\n255\n\x07\x08"), &img, &err)) << err;
+  EXPECT_EQ(img.pixels, (std::vector<uint8_t>{7, 8}));
+}
+
+TEST(Pnm, RefusesMalformedFiles) {
+  Image img;
+  std::string err;
+  EXPECT_FALSE(DecodePnm(Bytes(""), &img, &err));
+  EXPECT_FALSE(DecodePnm(Bytes("P2\n2 1\n255\n1 2"), &img, &err));  // ASCII PGM
+  EXPECT_NE(err.find("P5 or P6"), std::string::npos);
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 1\n255\n\x07"), &img, &err));  // one pixel short
+  EXPECT_NE(err.find("truncated"), std::string::npos);
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n0 1\n255\n"), &img, &err));
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n99999999 99999999\n255\n"), &img, &err));
+  EXPECT_NE(err.find("size"), std::string::npos);
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 1\n65536\n"), &img, &err));
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 1\n255"), &img, &err));  // no byte after maxval
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 -1\n255\n"), &img, &err));
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 1\n1000\n\0\0\0\0"), &img, &err));  // 16-bit where 8 expected
+  EXPECT_FALSE(DecodePnm(Bytes("P5\n2 1\n255\n\x07\x08"), &img, &err, 3));  // gray where colour wanted
+}
+
+TEST(Pfm, RoundTripWithInfAndRowOrder) {
+  FloatImage f;
+  f.width = 2;
+  f.height = 2;
+  f.data = {1.5f, -2.0f, std::numeric_limits<float>::infinity(), 64.0625f};
+  const std::string p = ::testing::TempDir() + "/io_test.pfm";
+  std::string err;
+  ASSERT_TRUE(WritePfm(p, f, &err)) << err;
+  std::vector<uint8_t> raw;
+  ASSERT_TRUE(cli::ReadFile(p, &raw, &err));
+  ASSERT_EQ(raw.size(), 10u + 16u);  // "Pf\n2 2\n-1\n" + 4 floats
+  // First stored row is the bottom row: inf then 64.0625 (0x42802000 little-endian).
+  EXPECT_EQ(raw[10 + 4], 0x00);
+  EXPECT_EQ(raw[10 + 7], 0x42);
+  FloatImage back;
+  ASSERT_TRUE(ReadPfm(p, &back, &err)) << err;
+  EXPECT_EQ(back.at(0, 0), 1.5f);
+  EXPECT_EQ(back.at(1, 0), -2.0f);
+  EXPECT_TRUE(std::isinf(back.at(0, 1)));
+  EXPECT_EQ(back.at(1, 1), 64.0625f);
+  std::remove(p.c_str());
+}
+
+TEST(Pfm, RefusesMalformedFiles) {
+  FloatImage f;
+  std::string err;
+  EXPECT_FALSE(DecodePfm(Bytes("PF\n1 1\n-1\n123456789012"), &f, &err));
+  EXPECT_FALSE(DecodePfm(Bytes("Pf\n1 1\n0\n1234"), &f, &err));
+  EXPECT_FALSE(DecodePfm(Bytes("Pf\n1 1\nabc\n1234"), &f, &err));
+  EXPECT_FALSE(DecodePfm(Bytes("Pf\n2 1\n-1\n1234"), &f, &err));
+  EXPECT_NE(err.find("truncated"), std::string::npos);
+}
+
+TEST(Png, WritesAValidSignatureAndChunks) {
+  Image img{300, 300, 3, std::vector<uint8_t>(300 * 300 * 3, 0x80)};  // > one stored block
+  const std::string p = ::testing::TempDir() + "/io_test.png";
+  std::string err;
+  ASSERT_TRUE(WritePng(p, img, &err)) << err;
+  std::vector<uint8_t> raw;
+  ASSERT_TRUE(cli::ReadFile(p, &raw, &err));
+  const uint8_t sig[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  ASSERT_GT(raw.size(), 300u * 300 * 3);
+  EXPECT_TRUE(std::equal(sig, sig + 8, raw.begin()));
+  EXPECT_EQ(std::string(raw.end() - 8, raw.end() - 4), "IEND");
+  std::remove(p.c_str());
+}
+
+TEST(ColorizeDisparity, InvalidIsBlackNearIsRed) {
+  FloatImage d;
+  d.width = 3;
+  d.height = 1;
+  d.data = {std::numeric_limits<float>::infinity(), 0.0f, 10.0f};
+  const Image c = ColorizeDisparity(d, 10.0f);
+  EXPECT_EQ(c.pixels[0] + c.pixels[1] + c.pixels[2], 0);
+  EXPECT_GT(c.pixels[5], 100);  // far: blue
+  EXPECT_GT(c.pixels[6], 100);  // near: red
+  EXPECT_LT(c.pixels[8], 10);
+}
+
+}  // namespace
+}  // namespace hpe::io
