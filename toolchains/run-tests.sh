@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # Configures, builds and runs the whole test suite for every target the board
 # engine must agree on: host (release), host-asan (ASan + UBSan), aarch64 and
-# armhf (cross-built, run under qemu-user). Stops at the first failure.
+# armhf (cross-built, run under qemu-user), then the libFuzzer targets (fuzz:
+# clang, ASan + UBSan, HPE_FUZZ_RUNS executions each, default 10^6, from the
+# seeds in tests/fuzz/corpus/). Stops at the first failure.
 #
-#   bash toolchains/run-tests.sh                 # all four
+#   bash toolchains/run-tests.sh                 # all five
 #   bash toolchains/run-tests.sh host armhf      # a subset
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(host host-asan aarch64 armhf)
+[ ${#presets[@]} -gt 0 ] || presets=(host host-asan aarch64 armhf fuzz)
 jobs=${HPE_JOBS:-$(nproc)}
 
 summary=()
@@ -18,6 +20,25 @@ for p in "${presets[@]}"; do
   echo "==== [$p] configure"
   cmake --preset "$p" >"build-$p.configure.log" 2>&1 || { cat "build-$p.configure.log"; exit 1; }
   rm -f "build-$p.configure.log"
+  if [ "$p" = fuzz ]; then
+    targets=$(sed -n 's/^hpe_fuzz_target(\([a-z0-9_]*\).*/\1/p' tests/fuzz/CMakeLists.txt)
+    echo "==== [$p] build: $(echo $targets)"
+    # shellcheck disable=SC2086
+    cmake --build --preset fuzz -j "$jobs" --target $targets
+    for t in $targets; do
+      echo "==== [$p] $t: ${HPE_FUZZ_RUNS:-1000000} runs"
+      work=$(mktemp -d)
+      [ -d "tests/fuzz/corpus/$t" ] && cp -r "tests/fuzz/corpus/$t/." "$work/"
+      rc=0
+      "build/fuzz/tests/$t" -runs="${HPE_FUZZ_RUNS:-1000000}" -max_len=4096 -print_final_stats=1 \
+        -artifact_prefix="build/fuzz/$t-" "$work" >"build/fuzz/$t.log" 2>&1 || rc=$?
+      grep -E "^(Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" "build/fuzz/$t.log" || true
+      rm -rf "$work"
+      [ "$rc" -eq 0 ] || { tail -40 "build/fuzz/$t.log"; echo "fuzz target $t failed (artifact under build/fuzz/)"; exit 1; }
+    done
+    summary+=("$p: $(echo $targets | wc -w) targets x ${HPE_FUZZ_RUNS:-1000000} runs clean in $(( $(date +%s) - start )) s")
+    continue
+  fi
   echo "==== [$p] build"
   cmake --build --preset "$p" -j "$jobs"
   echo "==== [$p] test"
