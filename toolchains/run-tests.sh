@@ -15,6 +15,9 @@ presets=("$@")
 jobs=${HPE_JOBS:-$(nproc)}
 
 summary=()
+all_passed=0
+all_failed=0
+all_skipped=0
 for p in "${presets[@]}"; do
   start=$(date +%s)
   echo "==== [$p] configure"
@@ -42,8 +45,16 @@ for p in "${presets[@]}"; do
   echo "==== [$p] build"
   cmake --build --preset "$p" -j "$jobs"
   echo "==== [$p] test"
-  ctest --preset "$p" -j "$jobs"
+  ctest --preset "$p" -j "$jobs" 2>&1 | tee "build/$p/ctest.log"
+  line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "build/$p/ctest.log" | tail -1)
+  total=$(sed -E 's/.*out of ([0-9]+).*/\1/' <<<"$line")
+  failed=$(sed -E 's/.* ([0-9]+) tests failed.*/\1/' <<<"$line")
+  skipped=$(grep -c "\*\*\*Skipped" "build/$p/ctest.log" || true)
+  all_passed=$((all_passed + total - failed - skipped))
+  all_failed=$((all_failed + failed))
+  all_skipped=$((all_skipped + skipped))
   summary+=("$p: passed in $(( $(date +%s) - start )) s")
 done
 echo "==== summary"
 printf '  %s\n' "${summary[@]}"
+echo "total: $all_passed passed, $all_failed failed, $all_skipped skipped"

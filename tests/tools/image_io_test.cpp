@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -113,6 +114,31 @@ TEST(ColorizeDisparity, InvalidIsBlackNearIsRed) {
   EXPECT_GT(c.pixels[5], 100);  // far: blue
   EXPECT_GT(c.pixels[6], 100);  // near: red
   EXPECT_LT(c.pixels[8], 10);
+}
+
+}  // namespace
+}  // namespace hpe::io
+
+#include "tests/support/shared_data.h"
+
+namespace hpe::io {
+namespace {
+
+// A real Middlebury pair through the readers (skips without ../shared/data).
+TEST(Pnm, ReadsTheRealTsukubaPair) {
+  HPE_REQUIRE_SHARED_DATA("stereo/tsukuba/left.pgm");
+  Image left, colour;
+  std::string err;
+  ASSERT_TRUE(ReadPnm(test::SharedData("stereo/tsukuba/left.pgm"), &left, &err)) << err;
+  EXPECT_EQ(left.width, 384);
+  EXPECT_EQ(left.height, 288);
+  EXPECT_EQ(left.channels, 1);
+  ASSERT_TRUE(ReadPnm(test::SharedData("stereo/tsukuba/left.ppm"), &colour, &err, 1)) << err;
+  EXPECT_EQ(colour.width, 384);
+  long diff = 0;
+  for (size_t i = 0; i < left.pixels.size(); ++i) diff += std::abs(left.pixels[i] - colour.pixels[i]);
+  EXPECT_LT(static_cast<double>(diff) / static_cast<double>(left.pixels.size()), 3.0)
+      << "the gray file and our luma of the colour file should agree";
 }
 
 }  // namespace
