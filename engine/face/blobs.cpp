@@ -1,0 +1,213 @@
+#include "engine/face/blobs.h"
+
+#include "engine/core/rounding.h"
+
+namespace hpe::face {
+
+Status BlobParams::Validate() const {
+  constexpr int32_t kMax = kMaxImageWidth * kMaxImageHeight;
+  if (min_area < 1 || min_area > kMax || min_disparity_pixels < 1 || min_disparity_pixels > kMax) {
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
+}
+
+uint32_t BlobExtractor::Find(uint32_t a) {
+  while (parent_[a] != a) {
+    parent_[a] = parent_[parent_[a]];  // path halving
+    a = parent_[a];
+  }
+  return a;
+}
+
+Status BlobExtractor::Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  if (out == nullptr || !mask.IsValid()) return Status::kInvalidArgument;
+  if (mask.width() > kMaxImageWidth || mask.height() > kMaxImageHeight) return Status::kCapacityExceeded;
+  width_ = mask.width();
+  height_ = mask.height();
+  const size_t w = static_cast<size_t>(width_);
+  out->Clear();
+  last_.Clear();
+  dropped_ = 0;
+
+  // Pass 1: provisional labels, unions through the 4 already-visited
+  // neighbours (W, NW, N, NE). Label 0 = background.
+  uint32_t next = 1;
+  parent_[0] = 0;
+  for (int32_t y = 0; y < height_; ++y) {
+    const uint8_t* m = mask.Row(y);
+    uint32_t* row = labels_ + static_cast<size_t>(y) * w;
+    const uint32_t* up = y > 0 ? row - w : nullptr;
+    for (int32_t x = 0; x < width_; ++x) {
+      if (m[x] == 0) {
+        row[x] = 0;
+        continue;
+      }
+      uint32_t nb[4];
+      int n = 0;
+      if (x > 0 && row[x - 1]) nb[n++] = row[x - 1];
+      if (up) {
+        if (x > 0 && up[x - 1]) nb[n++] = up[x - 1];
+        if (up[x]) nb[n++] = up[x];
+        if (x + 1 < width_ && up[x + 1]) nb[n++] = up[x + 1];
+      }
+      if (n == 0) {
+        if (next >= kMaxProvisional) return Status::kCapacityExceeded;  // cannot happen within capacity
+        parent_[next] = next;
+        row[x] = next++;
+        continue;
+      }
+      uint32_t root = Find(nb[0]);
+      for (int k = 1; k < n; ++k) {
+        const uint32_t r = Find(nb[k]);
+        if (r != root) {
+          // Union by smaller index keeps roots stable and the result deterministic.
+          if (r < root) {
+            parent_[root] = r;
+            root = r;
+          } else {
+            parent_[r] = root;
+          }
+        }
+      }
+      row[x] = root;
+    }
+  }
+
+  // Area per root.
+  for (uint32_t i = 0; i < next; ++i) area_[i] = 0;
+  const size_t npix = w * static_cast<size_t>(height_);
+  for (size_t i = 0; i < npix; ++i) {
+    if (labels_[i]) {
+      labels_[i] = Find(labels_[i]);
+      ++area_[labels_[i]];
+    }
+  }
+
+  // Keep the kMaxBlobs largest roots of at least min_area (ties: smaller root
+  // first, i.e. earlier in raster order).
+  StaticVector<uint32_t, kMaxBlobs> roots;
+  for (uint32_t r = 1; r < next; ++r) {
+    if (parent_[r] != r || area_[r] < static_cast<uint32_t>(params.min_area)) continue;
+    if (roots.full()) {
+      // Replace the smallest kept root if this one is larger.
+      size_t smallest = 0;
+      for (size_t k = 1; k < roots.size(); ++k) {
+        if (area_[roots[k]] < area_[roots[smallest]] ||
+            (area_[roots[k]] == area_[roots[smallest]] && roots[k] > roots[smallest])) {
+          smallest = k;
+        }
+      }
+      ++dropped_;
+      if (area_[r] > area_[roots[smallest]]) roots[smallest] = r;
+      continue;
+    }
+    (void)roots.PushBack(r);
+  }
+  // Sort by area descending, root ascending (insertion sort: <= 64 items).
+  for (size_t i = 1; i < roots.size(); ++i) {
+    const uint32_t v = roots[i];
+    size_t j = i;
+    while (j > 0 && (area_[roots[j - 1]] < area_[v] || (area_[roots[j - 1]] == area_[v] && roots[j - 1] > v))) {
+      roots[j] = roots[j - 1];
+      --j;
+    }
+    roots[j] = v;
+  }
+
+  // Per-blob statistics; area_ now maps root -> blob index + 1.
+  int64_t sx[kMaxBlobs] = {}, sy[kMaxBlobs] = {};
+  int32_t x0[kMaxBlobs], y0[kMaxBlobs], x1[kMaxBlobs], y1[kMaxBlobs];
+  for (size_t k = 0; k < roots.size(); ++k) {
+    Blob b;
+    b.area = static_cast<int32_t>(area_[roots[k]]);
+    b.median_disparity_q4 = kNoDisparity;
+    (void)last_.PushBack(b);
+    x0[k] = width_;
+    y0[k] = height_;
+    x1[k] = -1;
+    y1[k] = -1;
+  }
+  for (uint32_t i = 0; i < next; ++i) area_[i] = 0;
+  for (size_t k = 0; k < roots.size(); ++k) area_[roots[k]] = static_cast<uint32_t>(k + 1);
+  for (int32_t y = 0; y < height_; ++y) {
+    uint32_t* row = labels_ + static_cast<size_t>(y) * w;
+    for (int32_t x = 0; x < width_; ++x) {
+      if (row[x] == 0) continue;
+      const uint32_t id = area_[row[x]];
+      row[x] = id;
+      if (id == 0) continue;
+      const size_t k = id - 1;
+      sx[k] += x;
+      sy[k] += y;
+      if (x < x0[k]) x0[k] = x;
+      if (x > x1[k]) x1[k] = x;
+      if (y < y0[k]) y0[k] = y;
+      if (y > y1[k]) y1[k] = y;
+    }
+  }
+  for (size_t k = 0; k < last_.size(); ++k) {
+    Blob& b = last_[k];
+    b.x = x0[k];
+    b.y = y0[k];
+    b.w = x1[k] - x0[k] + 1;
+    b.h = y1[k] - y0[k] + 1;
+    b.cx_q4 = static_cast<int32_t>(RoundedDiv(sx[k] * 16, b.area));
+    b.cy_q4 = static_cast<int32_t>(RoundedDiv(sy[k] * 16, b.area));
+    (void)out->PushBack(b);
+  }
+  return Status::kOk;
+}
+
+Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
+                                      int32_t index, Blob* blob) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  if (blob == nullptr || index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
+  if (!disparity.IsValid() || disparity.width() != width_ || disparity.height() != height_) {
+    return Status::kInvalidArgument;
+  }
+  const Blob& b = last_[static_cast<size_t>(index)];
+  for (uint32_t& h : hist_) h = 0;
+  const uint32_t id = static_cast<uint32_t>(index) + 1;
+  int32_t count = 0;
+  for (int32_t y = b.y; y < b.y + b.h; ++y) {
+    const int16_t* d = disparity.Row(y);
+    for (int32_t x = b.x; x < b.x + b.w; ++x) {
+      if (LabelAt(x, y) != id) continue;
+      const int16_t v = d[x];
+      if (v == invalid || v < 0) continue;
+      ++hist_[v > kMaxDisparityQ4 ? kMaxDisparityQ4 : v];
+      ++count;
+    }
+  }
+  blob->valid_disparity_pixels = count;
+  if (count < params.min_disparity_pixels) {
+    blob->median_disparity_q4 = kNoDisparity;
+    return Status::kOk;
+  }
+  // Lower median: the smallest value with more than half... at least (count+1)/2 at or below it.
+  const int32_t half = (count + 1) / 2;
+  int32_t acc = 0;
+  for (int32_t v = 0; v <= kMaxDisparityQ4; ++v) {
+    acc += static_cast<int32_t>(hist_[v]);
+    if (acc >= half) {
+      blob->median_disparity_q4 = static_cast<int16_t>(v);
+      break;
+    }
+  }
+  return Status::kOk;
+}
+
+Status BlobExtractor::BlobMask(int32_t index, GrayView out) const {
+  if (index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
+  if (!out.IsValid() || out.width() != width_ || out.height() != height_) return Status::kInvalidArgument;
+  const uint32_t id = static_cast<uint32_t>(index) + 1;
+  for (int32_t y = 0; y < height_; ++y) {
+    uint8_t* o = out.Row(y);
+    for (int32_t x = 0; x < width_; ++x) o[x] = LabelAt(x, y) == id ? 255 : 0;
+  }
+  return Status::kOk;
+}
+
+}  // namespace hpe::face

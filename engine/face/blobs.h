@@ -1,0 +1,82 @@
+// Connected skin blobs (thesis 2.3.4): 8-connected component labelling of a
+// binary mask with a bounded blob table, per-blob box, area, centroid, median
+// disparity and mask.
+//
+// Memory: a BlobExtractor owns its label image and union-find tables for the
+// build's capacity profile (kStaticBytes, ~2.4 MB at 640x480); keep it in
+// static storage (the pipeline does). Labels after Extract(): blob i of the
+// output table has label i + 1; pixels of dropped blobs and background are 0.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/core/image_view.h"
+#include "engine/core/static_vector.h"
+#include "engine/core/status.h"
+
+namespace hpe::face {
+
+inline constexpr int32_t kMaxBlobs = 64;
+
+struct Blob {
+  int32_t x = 0, y = 0, w = 0, h = 0;  // bounding box, pixels
+  int32_t area = 0;                    // pixels
+  int32_t cx_q4 = 0, cy_q4 = 0;        // centroid, 1/16 px
+  // Median of the valid disparities inside the blob, 1/16 px (kNoDisparity if
+  // fewer than Params::min_disparity_pixels are valid). Set by MedianDisparity().
+  int16_t median_disparity_q4 = 0;
+  int32_t valid_disparity_pixels = 0;
+};
+
+inline constexpr int16_t kNoDisparity = -1;
+
+struct BlobParams {
+  int32_t min_area = 64;               // pixels; smaller blobs are dropped. 1..(640*480)
+  int32_t min_disparity_pixels = 16;   // for a median. 1..(640*480)
+  Status Validate() const;
+};
+
+class BlobExtractor {
+ public:
+  static constexpr size_t kPixels = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
+  // 8-connectivity: at most one provisional label per 2x2 cell... plus one.
+  static constexpr size_t kMaxProvisional = kPixels / 2 + 2;
+  static constexpr int32_t kMaxDisparityQ4 = 128 * 16;
+
+  // Labels `mask` (non-zero = foreground) and fills `out` with the blobs of
+  // at least min_area pixels, largest first, at most kMaxBlobs (the rest are
+  // dropped and reported by dropped_blobs()).
+  Status Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out);
+
+  // Median of `disparity` (int16, 1/16 px; values < 0 or == invalid are
+  // invalid) over the pixels of blob `index` (0-based, from the last
+  // Extract()). Sets blob->median_disparity_q4 and valid_disparity_pixels.
+  Status MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
+                         int32_t index, Blob* blob);
+
+  // 255 on the pixels of blob `index`, 0 elsewhere (out: the mask's size).
+  Status BlobMask(int32_t index, GrayView out) const;
+
+  // Label of pixel (x, y) after Extract(): blob index + 1, or 0.
+  uint32_t LabelAt(int32_t x, int32_t y) const {
+    return labels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+  }
+  int32_t dropped_blobs() const { return dropped_; }
+
+  static constexpr size_t kStaticBytes = sizeof(uint32_t) * (kPixels + 2 * kMaxProvisional) +
+                                         sizeof(uint32_t) * (kMaxDisparityQ4 + 1);
+
+ private:
+  uint32_t Find(uint32_t a);
+
+  uint32_t labels_[kPixels] = {};
+  uint32_t parent_[kMaxProvisional] = {};
+  uint32_t area_[kMaxProvisional] = {};  // area per root, then blob index + 1 per root
+  uint32_t hist_[kMaxDisparityQ4 + 1] = {};
+  StaticVector<Blob, kMaxBlobs> last_;
+  int32_t width_ = 0, height_ = 0;
+  int32_t dropped_ = 0;
+};
+
+}  // namespace hpe::face

@@ -1,0 +1,110 @@
+// Head selection by the Gaussian body model (thesis 2.3.4, figure 2.16) and
+// the depth check of a face detection (thesis 2.3.2).
+//
+// Geometry: rectified pinhole stereo, focal length and principal point in
+// 1/16 px, baseline in micrometres; disparity d in 1/16 px gives
+//   Z [mm] = f * B / d,   size [mm] = size [px] * Z / f   (eq. 2.10).
+// Camera frame: x right, y down, z forward, millimetres.
+//
+// Score: for each measure m (width, height, area, height/width ratio) with
+// mean mu and deviation sigma, z = (m - mu) / sigma; the thesis' product of
+// Gaussians (eq. 2.11) is, up to a constant common to all blobs,
+//   log S = -sum z^2 / 2,
+// so the engine ranks blobs by cost = sum z^2 / 2 in Q16 (lower is better)
+// and reports confidence = 255 * exp(-cost) (Q0.8).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "engine/core/image_view.h"
+#include "engine/core/status.h"
+#include "engine/face/blobs.h"
+
+namespace hpe::face {
+
+struct StereoGeometry {
+  int32_t focal_q4 = 0;     // focal length, 1/16 px; 16*100 .. 16*4000
+  int32_t baseline_um = 0;  // baseline, micrometres; 10'000 .. 1'000'000
+  int32_t cx_q4 = 0;        // principal point, 1/16 px
+  int32_t cy_q4 = 0;
+  Status Validate() const;
+};
+
+// One Gaussian of the body model: mean and standard deviation.
+struct Gaussian {
+  int32_t mean = 0;
+  int32_t sigma = 1;  // > 0
+};
+
+// Thesis figure 2.16 (width, height in mm; area in mm^2; ratio in Q8).
+struct BodyModel {
+  Gaussian width_mm{200, 40};
+  Gaussian height_mm{275, 40};
+  Gaussian area_mm2{30000, 13000};
+  Gaussian ratio_q8{361, 90};  // 1.41 +- 0.35
+};
+
+struct HeadParams {
+  BodyModel model;
+  // The head's centre must be above this camera-frame height (y down): faces
+  // do not occur close to the ground. -5000..5000 mm.
+  int32_t max_center_y_mm = 800;
+  // Blobs with a larger cost are not heads (8.0 = all four measures at 2 sigma).
+  int32_t max_cost_q16 = 8 << 16;
+  Status Validate() const;
+};
+
+struct HeadCandidate {
+  int32_t blob_index = -1;
+  int32_t width_mm = 0, height_mm = 0;
+  int32_t area_mm2 = 0;
+  int32_t ratio_q8 = 0;
+  int32_t distance_mm = 0;                      // Z of the median disparity
+  int32_t center_x_mm = 0, center_y_mm = 0;     // of the blob centroid at Z
+  int32_t cost_q16 = 0;
+  uint8_t confidence = 0;                       // 255 * exp(-cost)
+};
+
+// Depth from a disparity (1/16 px, > 0): millimetres, rounded; 0 if d <= 0.
+int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4);
+// Real-world size of `pixels` at depth z_mm: millimetres.
+int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm);
+
+// Scores one blob (its median disparity must be set). kNoData if the blob has
+// no valid disparity.
+Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, const HeadParams& p,
+                 HeadCandidate* out);
+
+// The blob with the lowest cost that passes max_cost and max_center_y.
+// kNoData when none does.
+Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p,
+                  HeadCandidate* best);
+
+struct FaceBox {
+  int32_t x = 0, y = 0, w = 0, h = 0;
+};
+
+struct FaceCheckParams {
+  int32_t min_face_width_mm = 100, max_face_width_mm = 320;
+  // The body below the face: a box 2 face widths wide and 2 face heights high
+  // under the face must hold at least this share (Q8) of valid pixels within
+  // +-max_body_depth_mm of the face's depth.
+  int32_t max_body_depth_mm = 400;
+  int32_t min_body_share_q8 = 96;  // 37.5 %
+  int32_t min_valid_share_q8 = 64;  // of the face box, 25 %
+  // Above the face (half a face height) at most this share (Q8) may lie at the
+  // face's depth: the face must be the top of a silhouette.
+  int32_t max_above_share_q8 = 128;  // 50 %
+  Status Validate() const;
+};
+
+// Thesis 2.3.2: keeps a Viola-Jones detection only if its width in metres
+// fits a face, it sits on top of a person-sized depth region (the body
+// below it at about its depth) and it is the top of that silhouette (not at
+// the depth of what is above it). Sets
+// *distance_mm to the face's depth. kNoData if it fails the check.
+Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity, int16_t invalid,
+                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm);
+
+}  // namespace hpe::face

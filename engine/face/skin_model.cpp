@@ -1,0 +1,121 @@
+#include "engine/face/skin_model.h"
+
+#include "engine/core/rounding.h"
+
+namespace hpe::face {
+namespace {
+
+// kRecip[s] = ceil(2^23 / s) for s = R + G + B in 1..765. Then
+// (32 c kRecip[s]) >> 23 == floor(32 c / s) exactly for every c <= 255: the
+// excess 32 c e / 2^23 (0 <= e < 1) stays below 1/s, the smallest distance of
+// 32 c / s to the next integer, because 32 * 255 * 765 < 2^23.
+struct RecipTable {
+  uint32_t v[766];
+  constexpr RecipTable() : v{} {
+    v[0] = 0;
+    for (uint32_t s = 1; s < 766; ++s) v[s] = ((1u << 23) + s - 1) / s;
+  }
+};
+static_assert(static_cast<uint32_t>(kSkinBins) * 255u * 765u < (1u << 23));
+constexpr RecipTable kRecip{};
+
+}  // namespace
+
+Status SkinModelParams::Validate() const {
+  if (prior_scale_q8 < 16 || prior_scale_q8 > 4096) return Status::kInvalidArgument;
+  if (smoothing < 0 || smoothing > 1000) return Status::kInvalidArgument;
+  if (min_skin_pixels < 16 || min_skin_pixels > kMaxImageWidth * kMaxImageHeight) return Status::kInvalidArgument;
+  if (exclude_margin_q8 < 0 || exclude_margin_q8 > 1024) return Status::kInvalidArgument;
+  return Status::kOk;
+}
+
+int32_t SkinBin(uint8_t r, uint8_t g, uint8_t b) {
+  const uint32_t s = static_cast<uint32_t>(r) + g + b;
+  // bin = floor(kSkinBins * c / s), c <= s, clamped to kSkinBins - 1 (c == s).
+  const uint64_t rs = static_cast<uint64_t>(kRecip.v[s]) * kSkinBins;
+  const uint32_t rb = static_cast<uint32_t>((rs * r) >> 23);
+  const uint32_t gb = static_cast<uint32_t>((rs * g) >> 23);
+  const uint32_t rc = rb < kSkinBins ? rb : kSkinBins - 1;
+  const uint32_t gc = gb < kSkinBins ? gb : kSkinBins - 1;
+  return static_cast<int32_t>(gc * kSkinBins + rc);
+}
+
+Status SkinModel::Build(ConstRgbView image, ConstGrayView skin_mask, const SkinModelParams& params) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  if (!image.IsValid() || !skin_mask.IsValid() || !SameSize(image, skin_mask)) return Status::kInvalidArgument;
+  h_plus_.fill(0);
+  h_minus_.fill(0);
+  for (int32_t y = 0; y < image.height(); ++y) {
+    const Rgb888* px = image.Row(y);
+    const uint8_t* m = skin_mask.Row(y);
+    for (int32_t x = 0; x < image.width(); ++x) {
+      const size_t bin = static_cast<size_t>(SkinBin(px[x].r, px[x].g, px[x].b));
+      if (m[x] != 0) {
+        ++h_plus_[bin];
+      } else {
+        ++h_minus_[bin];
+      }
+    }
+  }
+  return BuildFromHistograms(params);
+}
+
+Status SkinModel::BuildFromBox(ConstRgbView image, int32_t x0, int32_t y0, int32_t w, int32_t h,
+                               const SkinModelParams& params) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  if (!image.IsValid()) return Status::kInvalidArgument;
+  if (x0 < 0 || y0 < 0 || w <= 0 || h <= 0 || x0 > image.width() - w || y0 > image.height() - h) {
+    return Status::kOutOfRange;
+  }
+  h_plus_.fill(0);
+  h_minus_.fill(0);
+  const int32_t mx = (w * params.exclude_margin_q8) >> 8, my = (h * params.exclude_margin_q8) >> 8;
+  for (int32_t y = 0; y < image.height(); ++y) {
+    const Rgb888* px = image.Row(y);
+    const bool row_in = y >= y0 && y < y0 + h;
+    const bool row_near = y >= y0 - my && y < y0 + h + my;
+    for (int32_t x = 0; x < image.width(); ++x) {
+      const size_t bin = static_cast<size_t>(SkinBin(px[x].r, px[x].g, px[x].b));
+      if (row_in && x >= x0 && x < x0 + w) {
+        ++h_plus_[bin];
+      } else if (!(row_near && x >= x0 - mx && x < x0 + w + mx)) {
+        ++h_minus_[bin];
+      }
+    }
+  }
+  return BuildFromHistograms(params);
+}
+
+Status SkinModel::BuildFromHistograms(const SkinModelParams& params) {
+  uint64_t n_plus = 0;
+  for (uint32_t c : h_plus_) n_plus += c;
+  if (n_plus < static_cast<uint64_t>(params.min_skin_pixels)) return Status::kNoData;
+  for (size_t i = 0; i < lut_.size(); ++i) {
+    // Scaled H+ in Q8, H- in Q8; both smoothed.
+    const uint64_t hp = (static_cast<uint64_t>(h_plus_[i]) + static_cast<uint64_t>(params.smoothing)) *
+                        static_cast<uint64_t>(params.prior_scale_q8);
+    const uint64_t hm = (static_cast<uint64_t>(h_minus_[i]) + static_cast<uint64_t>(params.smoothing)) * 256u;
+    if (hp <= hm || h_plus_[i] == 0) {
+      lut_[i] = 0;  // ratio test fails (eq. 2.9), or never seen on the skin region
+      continue;
+    }
+    // p = hp / (hp + hm) in Q0.8, rounded; > 127 here since hp > hm.
+    const int64_t p = RoundedDiv(static_cast<int64_t>(hp) * 255, static_cast<int64_t>(hp + hm));
+    lut_[i] = static_cast<uint8_t>(p);
+  }
+  valid_ = true;
+  return Status::kOk;
+}
+
+Status SkinModel::ProbabilityMap(ConstRgbView image, GrayView out) const {
+  if (!valid_) return Status::kNotInitialised;
+  if (!image.IsValid() || !out.IsValid() || !SameSize(image, out)) return Status::kInvalidArgument;
+  for (int32_t y = 0; y < image.height(); ++y) {
+    const Rgb888* px = image.Row(y);
+    uint8_t* o = out.Row(y);
+    for (int32_t x = 0; x < image.width(); ++x) o[x] = lut_[static_cast<size_t>(SkinBin(px[x].r, px[x].g, px[x].b))];
+  }
+  return Status::kOk;
+}
+
+}  // namespace hpe::face

@@ -1,0 +1,347 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "engine/core/prng.h"
+#include "engine/face/blobs.h"
+#include "engine/face/head_model.h"
+#include "engine/face/morphology.h"
+#include "engine/face/skin_model.h"
+#include "tests/face/scene.h"
+#include "tests/support/heap_guard.h"
+
+namespace hpe::face {
+namespace {
+
+TEST(SkinBin, IsTheExactFloorOfTheChromaticity) {
+  Pcg32 rng(17);
+  for (int i = 0; i < 200000; ++i) {
+    const uint32_t r = rng.NextBelow(256), g = rng.NextBelow(256), b = rng.NextBelow(256);
+    const uint32_t s = r + g + b;
+    const uint32_t rb = s ? std::min<uint32_t>(kSkinBins * r / s, kSkinBins - 1) : 0;
+    const uint32_t gb = s ? std::min<uint32_t>(kSkinBins * g / s, kSkinBins - 1) : 0;
+    ASSERT_EQ(SkinBin(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b)),
+              static_cast<int32_t>(gb * kSkinBins + rb))
+        << r << "," << g << "," << b;
+  }
+  EXPECT_EQ(SkinBin(0, 0, 0), 0);
+  EXPECT_EQ(SkinBin(255, 0, 0), kSkinBins - 1);                    // r = 1
+  EXPECT_EQ(SkinBin(0, 255, 0), (kSkinBins - 1) * kSkinBins);      // g = 1
+  EXPECT_EQ(SkinBin(100, 100, 100), 10 * kSkinBins + 10);          // 1/3 -> 10.67
+  EXPECT_EQ(SkinBin(200, 100, 100), 8 * kSkinBins + 16);           // r = 1/2, g = 1/4
+}
+
+TEST(SkinModel, BayesRatioFromTheFaceRegion) {
+  // Left half skin-coloured, right half blue; the "face" is the left half.
+  std::vector<Rgb888> px(64 * 32);
+  std::vector<uint8_t> mask(64 * 32, 0);
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      px[static_cast<size_t>(y) * 64 + x] = x < 32 ? Rgb888{200, 140, 110} : Rgb888{60, 80, 160};
+      mask[static_cast<size_t>(y) * 64 + x] = x < 32 ? 1 : 0;
+    }
+  }
+  // A few skin-coloured pixels outside the face: H+ = 1024, H- = 16 there.
+  for (int i = 0; i < 16; ++i) px[static_cast<size_t>(i) * 64 + 40] = Rgb888{200, 140, 110};
+  SkinModel m;
+  SkinModelParams p;
+  p.smoothing = 0;
+  ASSERT_EQ(m.Build(ConstRgbView(px.data(), 64, 32), ConstGrayView(mask.data(), 64, 32), p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 251);  // 255 * 1024 / 1040 = 251.08
+  EXPECT_EQ(m.Probability(60, 80, 160), 0);      // never on skin: ratio test fails
+  EXPECT_EQ(m.Probability(0, 255, 0), 0);
+  std::vector<uint8_t> map(64 * 32);
+  ASSERT_EQ(m.ProbabilityMap(ConstRgbView(px.data(), 64, 32), GrayView(map.data(), 64, 32)), Status::kOk);
+  EXPECT_EQ(map[0], 251);
+  EXPECT_EQ(map[63], 0);
+}
+
+TEST(SkinModel, PriorScaleAndRefusals) {
+  std::vector<Rgb888> px(16 * 16, Rgb888{200, 140, 110});
+  SkinModel m;
+  SkinModelParams p;
+  p.smoothing = 0;
+  p.exclude_margin_q8 = 0;
+  // Box of 64 skin pixels, 192 of the same colour outside: ratio 1/3 fails...
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 0);
+  // ...unless H+ is weighted by 4 (then 256 > 192): p = 255 * 256 / 448 = 145.7.
+  p.prior_scale_q8 = 1024;
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 146);
+  p.min_skin_pixels = 100;
+  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kNoData);
+  EXPECT_TRUE(m.valid());  // the previous model stays
+  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 10, 10, 8, 8, p), Status::kOutOfRange);
+  // With a margin of a quarter box (2 px) around it: 8x8 in H+, the frame
+  // (12x12 - 8x8 = 80 pixels) in neither, 112 in H-. The ratio 64/112 fails
+  // at prior 1 and passes at prior 4: 255 * 64*4 / (64*4 + 112) = 177.4.
+  p.min_skin_pixels = 16;
+  p.exclude_margin_q8 = 64;
+  p.prior_scale_q8 = 256;
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8, p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 0);
+  p.prior_scale_q8 = 1024;
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8, p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 177);
+  p.prior_scale_q8 = 1;
+  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kInvalidArgument);
+  SkinModel empty;
+  std::vector<uint8_t> map(16 * 16);
+  EXPECT_EQ(empty.ProbabilityMap(ConstRgbView(px.data(), 16, 16), GrayView(map.data(), 16, 16)),
+            Status::kNotInitialised);
+}
+
+std::vector<uint8_t> Mask(const char* rows[], int h) {
+  std::vector<uint8_t> m;
+  for (int y = 0; y < h; ++y) {
+    for (const char* c = rows[y]; *c; ++c) m.push_back(*c == '#' ? 255 : 0);
+  }
+  return m;
+}
+
+std::string Render(const std::vector<uint8_t>& m, int w) {
+  std::string s;
+  for (size_t i = 0; i < m.size(); ++i) {
+    s += m[i] ? '#' : '.';
+    if ((i + 1) % static_cast<size_t>(w) == 0) s += '\n';
+  }
+  return s;
+}
+
+TEST(Morphology, ClosingFillsOnePixelHolesAndGaps) {
+  const char* in[] = {"........",
+                      ".###.##.",
+                      ".#.#.##.",
+                      ".###.##.",
+                      "........"};
+  const std::vector<uint8_t> m = Mask(in, 5);
+  std::vector<uint8_t> tmp(40), scratch(40), out(40);
+  ASSERT_EQ(Close3x3(ConstGrayView(m.data(), 8, 5), GrayView(tmp.data(), 8, 5), GrayView(scratch.data(), 8, 5),
+                     GrayView(out.data(), 8, 5)),
+            Status::kOk);
+  EXPECT_EQ(Render(out, 8),
+            "........\n"
+            ".######.\n"
+            ".######.\n"
+            ".######.\n"
+            "........\n");
+}
+
+TEST(Morphology, DilateErodeAndBorders) {
+  const char* in[] = {"#...",
+                      "....",
+                      "...#"};
+  const std::vector<uint8_t> m = Mask(in, 3);
+  std::vector<uint8_t> scratch(12), out(12);
+  ASSERT_EQ(Dilate3x3(ConstGrayView(m.data(), 4, 3), GrayView(scratch.data(), 4, 3), GrayView(out.data(), 4, 3)),
+            Status::kOk);
+  EXPECT_EQ(Render(out, 4), "##..\n####\n..##\n");
+  const std::vector<uint8_t> full(12, 255);
+  ASSERT_EQ(Erode3x3(ConstGrayView(full.data(), 4, 3), GrayView(scratch.data(), 4, 3), GrayView(out.data(), 4, 3)),
+            Status::kOk);
+  EXPECT_EQ(Render(out, 4), "####\n####\n####\n");  // outside counts as foreground for erosion
+  std::vector<uint8_t> small(4);
+  EXPECT_EQ(Erode3x3(ConstGrayView(full.data(), 4, 3), GrayView(scratch.data(), 4, 3), GrayView(small.data(), 2, 2)),
+            Status::kInvalidArgument);
+}
+
+BlobExtractor g_blobs;  // 2.4 MB: static storage, as on the board
+
+TEST(Blobs, EightConnectedComponentsWithStatistics) {
+  const char* in[] = {"##......#.",
+                      "##.......#",
+                      "..........",
+                      "....###...",
+                      "....###...",
+                      "....###...",
+                      "#........."};
+  const std::vector<uint8_t> m = Mask(in, 7);
+  BlobParams p;
+  p.min_area = 1;
+  StaticVector<Blob, kMaxBlobs> blobs;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), p, &blobs), Status::kOk);
+  ASSERT_EQ(blobs.size(), 4u);
+  // Largest first: the 3x3 square, the 2x2 square, the diagonal pair, the single pixel.
+  EXPECT_EQ(blobs[0].area, 9);
+  EXPECT_EQ(blobs[0].x, 4);
+  EXPECT_EQ(blobs[0].y, 3);
+  EXPECT_EQ(blobs[0].w, 3);
+  EXPECT_EQ(blobs[0].h, 3);
+  EXPECT_EQ(blobs[0].cx_q4, 5 * 16);
+  EXPECT_EQ(blobs[0].cy_q4, 4 * 16);
+  EXPECT_EQ(blobs[1].area, 4);
+  EXPECT_EQ(blobs[1].cx_q4, 8);  // 0.5 px
+  EXPECT_EQ(blobs[2].area, 2);   // (8,0)-(9,1) joined diagonally
+  EXPECT_EQ(blobs[2].w, 2);
+  EXPECT_EQ(blobs[3].area, 1);
+  EXPECT_EQ(g_blobs.LabelAt(9, 1), 3u);
+  EXPECT_EQ(g_blobs.LabelAt(3, 3), 0u);
+  p.min_area = 3;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), p, &blobs), Status::kOk);
+  EXPECT_EQ(blobs.size(), 2u);
+  EXPECT_EQ(g_blobs.LabelAt(9, 1), 0u);
+}
+
+TEST(Blobs, UShapesMergeAndTheTableIsBounded) {
+  // A comb: teeth start as separate labels and merge through the bottom bar.
+  std::vector<uint8_t> comb(20 * 6, 0);
+  for (int x = 0; x < 20; x += 2) {
+    for (int y = 0; y < 5; ++y) comb[static_cast<size_t>(y) * 20 + x] = 255;
+  }
+  for (int x = 0; x < 20; ++x) comb[5 * 20 + x] = 255;
+  BlobParams p;
+  p.min_area = 1;
+  StaticVector<Blob, kMaxBlobs> blobs;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(comb.data(), 20, 6), p, &blobs), Status::kOk);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].area, 70);
+  // 100 isolated pixels: the 64 first kept, 36 dropped and reported.
+  std::vector<uint8_t> dots(40 * 10, 0);
+  for (int i = 0; i < 100; ++i) dots[static_cast<size_t>(i / 20) * 2 * 40 + (i % 20) * 2] = 255;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(dots.data(), 40, 10), p, &blobs), Status::kOk);
+  EXPECT_EQ(blobs.size(), static_cast<size_t>(kMaxBlobs));
+  EXPECT_EQ(g_blobs.dropped_blobs(), 36);
+}
+
+TEST(Blobs, MedianDisparityAndMask) {
+  std::vector<uint8_t> m(8 * 4, 0);
+  std::vector<int16_t> d(8 * 4, -1);
+  const int16_t vals[] = {100, 300, 200, -1, 250, 120};
+  for (int i = 0; i < 6; ++i) {
+    m[8 + 1 + i] = 255;
+    d[8 + 1 + i] = vals[i];
+  }
+  BlobParams p;
+  p.min_area = 1;
+  p.min_disparity_pixels = 3;
+  StaticVector<Blob, kMaxBlobs> blobs;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 8, 4), p, &blobs), Status::kOk);
+  ASSERT_EQ(blobs.size(), 1u);
+  ASSERT_EQ(g_blobs.MedianDisparity(ImageView<const int16_t>(d.data(), 8, 4), -1, p, 0, &blobs[0]), Status::kOk);
+  EXPECT_EQ(blobs[0].valid_disparity_pixels, 5);
+  EXPECT_EQ(blobs[0].median_disparity_q4, 200);  // of 100 120 200 250 300
+  std::vector<uint8_t> mask(8 * 4);
+  ASSERT_EQ(g_blobs.BlobMask(0, GrayView(mask.data(), 8, 4)), Status::kOk);
+  EXPECT_EQ(mask, m);
+  EXPECT_EQ(g_blobs.BlobMask(1, GrayView(mask.data(), 8, 4)), Status::kOutOfRange);
+}
+
+TEST(HeadModel, DepthAndSizeFromDisparity) {
+  const StereoGeometry g = test::Scene::Geometry();
+  EXPECT_EQ(DepthMm(g, 384), 1500);    // 400 px * 90 mm / 24 px
+  EXPECT_EQ(DepthMm(g, 0), 0);
+  EXPECT_EQ(DepthMm(g, 1), 576000);
+  EXPECT_EQ(SizeMm(g, 53, 1500), 199);  // 198.75
+  Blob b;
+  b.w = 53;
+  b.h = 73;
+  b.area = 53 * 73 * 785 / 1000;  // ellipse
+  b.cx_q4 = 160 * 16;
+  b.cy_q4 = 80 * 16;
+  b.median_disparity_q4 = 384;
+  HeadCandidate c;
+  ASSERT_EQ(ScoreBlob(b, 0, g, HeadParams{}, &c), Status::kOk);
+  EXPECT_EQ(c.distance_mm, 1500);
+  EXPECT_EQ(c.width_mm, 199);
+  EXPECT_EQ(c.height_mm, 274);
+  EXPECT_EQ(c.center_x_mm, 0);
+  EXPECT_EQ(c.center_y_mm, -150);  // 40 px above the centre at 1.5 m
+  EXPECT_LT(c.cost_q16, 1 << 15);  // all four measures within 1 sigma
+  EXPECT_GT(c.confidence, 150);
+  b.median_disparity_q4 = kNoDisparity;
+  EXPECT_EQ(ScoreBlob(b, 0, g, HeadParams{}, &c), Status::kNoData);
+}
+
+// The whole colour-and-depth head finder on synthetic scenes: skin model from
+// the face box, probability map, closing, blobs, median disparity, body model.
+struct HeadFinder {
+  std::vector<uint8_t> map, bin, tmp, scratch, closed;
+  StaticVector<Blob, kMaxBlobs> blobs;
+  SkinModel model;
+  HeadFinder()
+      : map(test::Scene::kW * test::Scene::kH), bin(map.size()), tmp(map.size()), scratch(map.size()),
+        closed(map.size()) {}
+  GrayView V(std::vector<uint8_t>& v) { return GrayView(v.data(), test::Scene::kW, test::Scene::kH); }
+
+  Status Find(test::Scene& s, HeadCandidate* head) {
+    HPE_RETURN_IF_ERROR(model.ProbabilityMap(s.rgb_view(), V(map)));
+    HPE_RETURN_IF_ERROR(Threshold(V(map), 128, V(bin)));
+    HPE_RETURN_IF_ERROR(Close3x3(V(bin), V(tmp), V(scratch), V(closed)));
+    BlobParams bp;
+    HPE_RETURN_IF_ERROR(g_blobs.Extract(V(closed), bp, &blobs));
+    for (size_t i = 0; i < blobs.size(); ++i) {
+      HPE_RETURN_IF_ERROR(g_blobs.MedianDisparity(s.disp_view(), -1, bp, static_cast<int32_t>(i), &blobs[i]));
+    }
+    return SelectHead(blobs.span(), test::Scene::Geometry(), HeadParams{}, head);
+  }
+};
+
+TEST(HeadFinder, ChoosesTheHeadNotTheHandOrTheWoodenPanel) {
+  test::SceneOptions o;
+  o.hand = true;
+  o.panel = true;
+  for (int z : {1000, 1500, 2500}) {
+    o.z_mm = z;
+    test::Scene s = MakeScene(o);
+    HeadFinder f;
+    const FaceBox& t = s.head;
+    ASSERT_EQ(f.model.BuildFromBox(s.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
+              Status::kOk);
+    HeadCandidate head;
+    int64_t allocs = 0;
+    Status st;
+    {
+      test::HeapGuard guard;
+      st = f.Find(s, &head);
+      allocs = guard.allocations();
+    }
+    ASSERT_EQ(st, Status::kOk) << "z=" << z;
+    EXPECT_EQ(allocs, 0);
+    const Blob& b = f.blobs[static_cast<size_t>(head.blob_index)];
+    // The chosen blob is the head: its centroid inside the true head box, its depth right.
+    EXPECT_GE(b.cx_q4 / 16, t.x);
+    EXPECT_LE(b.cx_q4 / 16, t.x + t.w);
+    EXPECT_GE(b.cy_q4 / 16, t.y);
+    EXPECT_LE(b.cy_q4 / 16, t.y + t.h);
+    EXPECT_NEAR(head.distance_mm, z, z / 50) << "z=" << z;
+    EXPECT_NEAR(head.center_x_mm, 0, 30);
+    EXPECT_NEAR(head.width_mm, 200, 20);
+    EXPECT_LT(head.cost_q16, 3 << 16);
+  }
+}
+
+TEST(HeadFinder, NoPersonNoHead) {
+  // Model built on a person, then the person leaves: hand and panel remain.
+  test::SceneOptions o;
+  o.hand = true;
+  o.panel = true;
+  test::Scene with = MakeScene(o);
+  HeadFinder f;
+  const FaceBox& t = with.head;
+  ASSERT_EQ(f.model.BuildFromBox(with.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
+            Status::kOk);
+  o.person = false;
+  test::Scene without = MakeScene(o);
+  HeadCandidate head;
+  EXPECT_EQ(f.Find(without, &head), Status::kNoData);
+}
+
+TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
+  test::Scene s = MakeScene(test::SceneOptions{});
+  const StereoGeometry g = test::Scene::Geometry();
+  int32_t z = 0;
+  EXPECT_EQ(VerifyFaceByDepth(s.head, s.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kOk);
+  EXPECT_NEAR(z, 1500, 40);
+  // The same box on the bare wall (a face on a poster): no body in front.
+  test::SceneOptions none;
+  none.person = false;
+  test::Scene wall = MakeScene(none);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kNoData);
+  // A detection 3x too small for a face at that depth (a face in a picture frame).
+  const FaceBox tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
+  EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kNoData);
+}
+
+}  // namespace
+}  // namespace hpe::face
