@@ -4,4 +4,5 @@ hpe_engine_library(hpe_face_skin SOURCES
   morphology.cpp
   blobs.cpp
   head_model.cpp
+  face_tracker.cpp
   DEPS hpe_core)

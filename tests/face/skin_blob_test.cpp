@@ -4,6 +4,7 @@
 
 #include "engine/core/prng.h"
 #include "engine/face/blobs.h"
+#include "engine/face/face_tracker.h"
 #include "engine/face/head_model.h"
 #include "engine/face/morphology.h"
 #include "engine/face/skin_model.h"
@@ -259,10 +260,8 @@ struct HeadFinder {
   std::vector<uint8_t> map, bin, tmp, scratch, closed;
   StaticVector<Blob, kMaxBlobs> blobs;
   SkinModel model;
-  HeadFinder()
-      : map(test::Scene::kW * test::Scene::kH), bin(map.size()), tmp(map.size()), scratch(map.size()),
-        closed(map.size()) {}
-  GrayView V(std::vector<uint8_t>& v) { return GrayView(v.data(), test::Scene::kW, test::Scene::kH); }
+  HeadFinder() : map(320 * 240), bin(map.size()), tmp(map.size()), scratch(map.size()), closed(map.size()) {}
+  GrayView V(std::vector<uint8_t>& v) { return GrayView(v.data(), 320, 240); }
 
   Status Find(test::Scene& s, HeadCandidate* head) {
     HPE_RETURN_IF_ERROR(model.ProbabilityMap(s.rgb_view(), V(map)));
@@ -341,6 +340,75 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   // A detection 3x too small for a face at that depth (a face in a picture frame).
   const FaceBox tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
   EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kNoData);
+}
+
+}  // namespace
+}  // namespace hpe::face
+
+namespace hpe::face {
+namespace {
+
+FaceTracker g_tracker;  // ~4 MB at 640x480: static storage
+
+TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
+  FaceTrackerParams p;
+  p.rebuild_after_frames = 3;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  o.hand = true;
+  test::Scene s = MakeScene(o);
+  FaceResult r;
+  // No detection yet: searching.
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  EXPECT_EQ(r.state, FaceState::kSearching);
+  EXPECT_TRUE(g_tracker.NeedsDetections());
+  // A detection on the hand (no body under it, wrong size) does not seed the model.
+  const FaceBox hand{250, 130, 36, 40};
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&hand, 1), &r), Status::kOk);
+  EXPECT_FALSE(r.model_built);
+  // The real face seeds it and the head is found in the same frame.
+  const FaceBox dets[] = {hand, s.head};
+  int64_t allocs = 0;
+  {
+    test::HeapGuard g;
+    ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, dets, &r), Status::kOk);
+    allocs = g.allocations();
+  }
+  EXPECT_EQ(allocs, 0);
+  EXPECT_TRUE(r.model_built);
+  EXPECT_EQ(r.state, FaceState::kTracking);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_NEAR(r.head.distance_mm, 1500, 30);
+  const ConstGrayView mask = g_tracker.head_mask();
+  EXPECT_EQ(mask.At(s.head.x + s.head.w / 2, s.head.y + s.head.h / 2), 255);
+  EXPECT_EQ(mask.At(260, 140), 0);  // the hand is not in the head mask
+  // The person walks to 2 m: tracked without detections.
+  o.z_mm = 2000;
+  test::Scene s2 = MakeScene(o);
+  ASSERT_EQ(g_tracker.Process(s2.rgb_view(), s2.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_NEAR(r.head.distance_mm, 2000, 40);
+  // The person leaves: 3 frames without a head drop the model.
+  o.person = false;
+  test::Scene empty = MakeScene(o);
+  for (int i = 1; i <= 3; ++i) {
+    ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disp_view(), -1, {}, &r), Status::kOk);
+    EXPECT_FALSE(r.head_found);
+    EXPECT_EQ(r.frames_without_head, i);
+  }
+  EXPECT_EQ(r.state, FaceState::kSearching);
+  EXPECT_TRUE(g_tracker.NeedsDetections());
+}
+
+TEST(FaceTracker, RefusesBadParamsAndUninitialisedUse) {
+  FaceTrackerParams p;
+  p.rebuild_after_frames = 0;
+  EXPECT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kInvalidArgument);
+  EXPECT_EQ(g_tracker.Init(FaceTrackerParams{}, StereoGeometry{}), Status::kInvalidArgument);
+  static FaceTracker fresh;
+  test::Scene s = MakeScene(test::SceneOptions{});
+  FaceResult r;
+  EXPECT_EQ(fresh.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kNotInitialised);
 }
 
 }  // namespace

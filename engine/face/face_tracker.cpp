@@ -1,0 +1,108 @@
+#include "engine/face/face_tracker.h"
+
+namespace hpe::face {
+
+Status FaceTrackerParams::Validate() const {
+  HPE_RETURN_IF_ERROR(skin.Validate());
+  HPE_RETURN_IF_ERROR(blobs.Validate());
+  HPE_RETURN_IF_ERROR(head.Validate());
+  HPE_RETURN_IF_ERROR(face_check.Validate());
+  if (skin_threshold == 0 || rebuild_after_frames < 1 || rebuild_after_frames > 10000 ||
+      seed_box_share_q8 < 64 || seed_box_share_q8 > 256) {
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
+}
+
+Status FaceTracker::Init(const FaceTrackerParams& params, const StereoGeometry& geometry) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  HPE_RETURN_IF_ERROR(geometry.Validate());
+  params_ = params;
+  geometry_ = geometry;
+  initialised_ = true;
+  Reset();
+  return Status::kOk;
+}
+
+void FaceTracker::Reset() {
+  model_.Reset();
+  frames_without_head_ = 0;
+  width_ = height_ = 0;
+}
+
+Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+                              std::span<const FaceBox> detections, bool* built) {
+  *built = false;
+  // The largest detection that passes the depth check seeds the model.
+  int32_t best = -1, best_area = 0;
+  for (size_t i = 0; i < detections.size(); ++i) {
+    const FaceBox& b = detections[i];
+    if (b.w <= 0 || b.h <= 0 || b.x < 0 || b.y < 0 || b.x > width_ - b.w || b.y > height_ - b.h) continue;
+    int32_t z = 0;
+    if (VerifyFaceByDepth(b, disparity, invalid, geometry_, params_.face_check, &z) != Status::kOk) continue;
+    if (b.w * b.h > best_area) {
+      best_area = b.w * b.h;
+      best = static_cast<int32_t>(i);
+    }
+  }
+  if (best < 0) return Status::kOk;
+  const FaceBox& b = detections[static_cast<size_t>(best)];
+  const int32_t sw = (b.w * params_.seed_box_share_q8) >> 8, sh = (b.h * params_.seed_box_share_q8) >> 8;
+  const Status s = model_.BuildFromBox(rgb, b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, sw > 0 ? sw : 1,
+                                       sh > 0 ? sh : 1, params_.skin);
+  if (s == Status::kNoData) return Status::kOk;  // too small a face to learn from: keep searching
+  HPE_RETURN_IF_ERROR(s);
+  *built = true;
+  return Status::kOk;
+}
+
+Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+                            std::span<const FaceBox> detections, FaceResult* out) {
+  if (!initialised_) return Status::kNotInitialised;
+  if (out == nullptr || !rgb.IsValid() || !disparity.IsValid() || !SameSize(rgb, disparity)) {
+    return Status::kInvalidArgument;
+  }
+  if (rgb.width() > kMaxImageWidth || rgb.height() > kMaxImageHeight) return Status::kCapacityExceeded;
+  if (rgb.width() != width_ || rgb.height() != height_) {
+    width_ = rgb.width();
+    height_ = rgb.height();
+    model_.Reset();  // a new image size is a new scene
+  }
+  FaceResult r;
+  if (!model_.valid()) {
+    HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity, invalid, detections, &r.model_built));
+    if (!model_.valid()) {
+      r.state = FaceState::kSearching;
+      *out = r;
+      return Status::kOk;
+    }
+    frames_without_head_ = 0;
+  }
+
+  HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(map_)));
+  HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(closed_)));
+  HPE_RETURN_IF_ERROR(Close3x3(View(closed_), View(tmp_), View(scratch_), View(mask_)));
+  HPE_RETURN_IF_ERROR(blobs_.Extract(View(mask_), params_.blobs, &table_));
+  for (size_t i = 0; i < table_.size(); ++i) {
+    HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
+  }
+  HeadCandidate head;
+  const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head);
+  if (sel == Status::kOk) {
+    r.head_found = true;
+    r.head = head;
+    r.blob = table_[static_cast<size_t>(head.blob_index)];
+    frames_without_head_ = 0;
+    HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, View(mask_)));
+  } else if (sel == Status::kNoData) {
+    if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+  } else {
+    return sel;
+  }
+  r.frames_without_head = frames_without_head_;
+  r.state = model_.valid() ? FaceState::kTracking : FaceState::kSearching;
+  *out = r;
+  return Status::kOk;
+}
+
+}  // namespace hpe::face

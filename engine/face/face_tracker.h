@@ -1,0 +1,92 @@
+// The face stage of the thesis (2.3): a verified face detection seeds a skin
+// colour model adapted to the current light; from then on colour and depth
+// find the head in every frame; after `rebuild_after_frames` frames without a
+// head the model is dropped and the stage asks for detections again.
+//
+//   searching --(detection verified by depth: model built)--> tracking
+//   tracking  --(no head for N frames: model dropped)------> searching
+//
+// Memory: all images and tables live inside the object (kStaticBytes at the
+// build's capacity profile); keep it in static storage.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "engine/core/image_view.h"
+#include "engine/core/status.h"
+#include "engine/face/blobs.h"
+#include "engine/face/head_model.h"
+#include "engine/face/morphology.h"
+#include "engine/face/skin_model.h"
+
+namespace hpe::face {
+
+struct FaceTrackerParams {
+  SkinModelParams skin;
+  BlobParams blobs;
+  HeadParams head;
+  FaceCheckParams face_check;
+  uint8_t skin_threshold = 128;       // p(skin|x) in Q0.8; 128 = the thesis' ratio > 1. 1..255
+  int32_t rebuild_after_frames = 15;  // 1..10000
+  // The skin box is the centre of the detection: this share (Q8) of its width
+  // and height (the box's corners are background and hair). 64..256.
+  int32_t seed_box_share_q8 = 160;
+  Status Validate() const;
+};
+
+enum class FaceState : uint8_t { kSearching = 0, kTracking = 1 };
+
+struct FaceResult {
+  FaceState state = FaceState::kSearching;
+  bool head_found = false;
+  bool model_built = false;   // this frame built a new skin model
+  HeadCandidate head;         // valid when head_found
+  Blob blob;                  // the head's blob (box, area, centroid, median disparity)
+  int32_t frames_without_head = 0;
+};
+
+class FaceTracker {
+ public:
+  Status Init(const FaceTrackerParams& params, const StereoGeometry& geometry);
+
+  // One frame: `rgb` the left colour image, `disparity` its left-view
+  // disparity (int16, 1/16 px, `invalid` marks no match), `detections` the
+  // face detector's boxes for this frame (may be empty; only used while
+  // searching: see NeedsDetections()).
+  Status Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+                 std::span<const FaceBox> detections, FaceResult* out);
+
+  // True while there is no skin model: run the face detector on this frame.
+  bool NeedsDetections() const { return !model_.valid(); }
+  // 255 on the head's pixels of the last frame with a head (its size).
+  ConstGrayView head_mask() const { return ConstGrayView(mask_, width_, height_); }
+  // The skin probability map of the last frame (Q0.8 per pixel).
+  ConstGrayView probability_map() const { return ConstGrayView(map_, width_, height_); }
+  const SkinModel& skin_model() const { return model_; }
+  void Reset();
+
+  static constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
+  static constexpr size_t kStaticBytes = 5 * kImageBytes + sizeof(SkinModel) + sizeof(BlobExtractor);
+
+ private:
+  GrayView View(uint8_t* p) const { return GrayView(p, width_, height_); }
+  Status SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+                   std::span<const FaceBox> detections, bool* built);
+
+  FaceTrackerParams params_;
+  StereoGeometry geometry_;
+  bool initialised_ = false;
+  int32_t width_ = 0, height_ = 0;
+  int32_t frames_without_head_ = 0;
+  SkinModel model_;
+  BlobExtractor blobs_;
+  StaticVector<Blob, kMaxBlobs> table_;
+  uint8_t map_[kImageBytes] = {};
+  uint8_t tmp_[kImageBytes] = {};
+  uint8_t scratch_[kImageBytes] = {};
+  uint8_t closed_[kImageBytes] = {};
+  uint8_t mask_[kImageBytes] = {};
+};
+
+}  // namespace hpe::face
