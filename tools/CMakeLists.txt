@@ -33,3 +33,4 @@ target_compile_definitions(hpe PRIVATE
   HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
   HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
+include(calib/calib.cmake)

@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
      hpe::tools::RunInfo},
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
+    {"calib", "SVS .ini -> calibration blob (rectification tables + geometry); --check a blob", hpe::tools::RunCalib},
 };
 
 void PrintUsage(FILE* out) {

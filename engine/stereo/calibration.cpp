@@ -1,0 +1,105 @@
+#include "engine/stereo/calibration.h"
+
+#include "engine/core/byte_io.h"
+
+namespace hpe::stereo {
+namespace {
+
+bool InRangeQ16(int32_t v_q16, int32_t size) {
+  const int64_t v = v_q16;
+  const int64_t s = static_cast<int64_t>(size) << 16;
+  return v >= -s && v <= 2 * s;
+}
+
+Status CopyGray(ConstGrayView src, GrayView dst) {
+  for (int32_t y = 0; y < src.height(); ++y) {
+    const uint8_t* s = src.Row(y);
+    uint8_t* d = dst.Row(y);
+    for (int32_t x = 0; x < src.width(); ++x) d[x] = s[x];
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
+Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* out) {
+  if (out == nullptr) return Status::kInvalidArgument;
+  if (payload.size() < kCalibrationHeaderBytes) return Status::kBlobTruncated;
+  ByteReader r(payload);
+  const uint16_t width = r.U16();
+  const uint16_t height = r.U16();
+  const uint8_t flags = r.U8();
+  const uint8_t frac_bits = r.U8();
+  const uint16_t reserved = r.U16();
+  const int32_t focal_q16 = r.I32();
+  const int32_t baseline_um = r.I32();
+  const int32_t cx_left_q16 = r.I32();
+  const int32_t cy_q16 = r.I32();
+  const int32_t cx_right_q16 = r.I32();
+  const uint32_t table_bytes = r.U32();
+  if (!r.ok()) return Status::kBlobTruncated;
+
+  if (width == 0 || height == 0) return Status::kMalformed;
+  if (width > kMaxImageWidth || height > kMaxImageHeight) return Status::kCapacityExceeded;
+  if ((flags & ~kCalibKnownFlags) != 0 || frac_bits != kRemapFracBits || reserved != 0) {
+    return Status::kMalformed;
+  }
+  if (focal_q16 <= 0 || focal_q16 >= kCalibMaxFocalQ16) return Status::kMalformed;
+  if (baseline_um <= 0 || baseline_um > kCalibMaxBaselineUm) return Status::kMalformed;
+  if (!InRangeQ16(cx_left_q16, width) || !InRangeQ16(cx_right_q16, width) || !InRangeQ16(cy_q16, height)) {
+    return Status::kMalformed;
+  }
+  const bool rectified = (flags & kCalibFlagRectifiedInput) != 0;
+  // width, height <= capacity, so this cannot overflow.
+  const size_t want_table = rectified ? 0 : kRemapEntryBytes * static_cast<size_t>(width) * height;
+  if (table_bytes != want_table) return Status::kMalformed;
+  const size_t need = kCalibrationHeaderBytes + 2 * want_table;
+  if (payload.size() < need) return Status::kBlobTruncated;
+  if (payload.size() > need) return Status::kMalformed;
+
+  Calibration c;
+  c.width = width;
+  c.height = height;
+  c.rectified_input = rectified;
+  c.swap_inputs = (flags & kCalibFlagSwapInputs) != 0;
+  c.focal_q16 = focal_q16;
+  c.baseline_um = baseline_um;
+  c.cx_left_q16 = cx_left_q16;
+  c.cy_q16 = cy_q16;
+  c.cx_right_q16 = cx_right_q16;
+  if (!rectified) {
+    c.left = RemapTable{r.Bytes(want_table), width, height};
+    c.right = RemapTable{r.Bytes(want_table), width, height};
+    if (!r.ok() || !c.left.IsValid() || !c.right.IsValid()) return Status::kBlobTruncated;
+  }
+  *out = c;
+  return Status::kOk;
+}
+
+Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out) {
+  if (out == nullptr) return Status::kInvalidArgument;
+  BlobView view;
+  HPE_RETURN_IF_ERROR(ParseBlob(blob, BlobKind::kCalibration, kCalibrationPayloadVersion, &view));
+  return ParseCalibrationPayload(view.payload, out);
+}
+
+Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGrayView in_second,
+                     GrayView out_left, GrayView out_right) {
+  if (!in_first.IsValid() || !in_second.IsValid() || !out_left.IsValid() || !out_right.IsValid()) {
+    return Status::kInvalidArgument;
+  }
+  const ConstGrayView in_left = calib.swap_inputs ? in_second : in_first;
+  const ConstGrayView in_right = calib.swap_inputs ? in_first : in_second;
+  const ConstGrayView views[4] = {in_left, in_right, out_left, out_right};
+  for (const ConstGrayView& v : views) {
+    if (v.width() != calib.width || v.height() != calib.height) return Status::kInvalidArgument;
+  }
+  if (calib.rectified_input) {
+    HPE_RETURN_IF_ERROR(CopyGray(in_left, out_left));
+    return CopyGray(in_right, out_right);
+  }
+  HPE_RETURN_IF_ERROR(RemapBilinear(in_left, calib.left, out_left));
+  return RemapBilinear(in_right, calib.right, out_right);
+}
+
+}  // namespace hpe::stereo

@@ -1,0 +1,72 @@
+#include "engine/stereo/rectify.h"
+
+namespace hpe::stereo {
+namespace {
+
+inline int16_t LoadI16(const uint8_t* p) {
+  return static_cast<int16_t>(static_cast<uint16_t>(p[0] | (p[1] << 8)));
+}
+
+}  // namespace
+
+bool RemapTable::IsValid() const {
+  if (width <= 0 || height <= 0 || width > kMaxImageWidth || height > kMaxImageHeight) return false;
+  return bytes.data() != nullptr &&
+         bytes.size() == kRemapEntryBytes * static_cast<size_t>(width) * static_cast<size_t>(height);
+}
+
+int16_t RemapTable::SourceX(int32_t x, int32_t y) const {
+  return LoadI16(bytes.data() + kRemapEntryBytes * (static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                                    static_cast<size_t>(x)));
+}
+
+int16_t RemapTable::SourceY(int32_t x, int32_t y) const {
+  return LoadI16(bytes.data() + kRemapEntryBytes * (static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                                    static_cast<size_t>(x)) +
+                 2);
+}
+
+Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
+  if (!src.IsValid() || !dst.IsValid()) return Status::kInvalidArgument;
+  if (src.width() > kMaxImageWidth || src.height() > kMaxImageHeight || dst.width() > kMaxImageWidth ||
+      dst.height() > kMaxImageHeight) {
+    return Status::kCapacityExceeded;
+  }
+  if (!table.IsValid() || table.width != dst.width() || table.height != dst.height()) {
+    return Status::kInvalidArgument;
+  }
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  // Inside <=> 0 <= s <= max (as unsigned: negative values wrap above max).
+  const uint32_t max_sx = static_cast<uint32_t>(w - 1) << kRemapFracBits;
+  const uint32_t max_sy = static_cast<uint32_t>(h - 1) << kRemapFracBits;
+  constexpr int32_t kFracMask = kRemapOne - 1;
+  constexpr int32_t kShift = 2 * kRemapFracBits;
+  constexpr int32_t kHalf = 1 << (kShift - 1);
+  const uint8_t* entry = table.bytes.data();
+  for (int32_t y = 0; y < dst.height(); ++y) {
+    uint8_t* out = dst.Row(y);
+    for (int32_t x = 0; x < dst.width(); ++x, entry += kRemapEntryBytes) {
+      const int32_t sx = LoadI16(entry);
+      const int32_t sy = LoadI16(entry + 2);
+      if (static_cast<uint32_t>(sx) > max_sx || static_cast<uint32_t>(sy) > max_sy) {
+        out[x] = 0;
+        continue;
+      }
+      const int32_t x0 = sx >> kRemapFracBits;
+      const int32_t y0 = sy >> kRemapFracBits;
+      const int32_t fx = sx & kFracMask;
+      const int32_t fy = sy & kFracMask;
+      const int32_t x1 = x0 + (x0 < w - 1 ? 1 : 0);
+      const uint8_t* r0 = src.Row(y0);
+      const uint8_t* r1 = src.Row(y0 < h - 1 ? y0 + 1 : y0);
+      const int32_t top = r0[x0] * (kRemapOne - fx) + r0[x1] * fx;     // Q.5, <= 255 * 32
+      const int32_t bottom = r1[x0] * (kRemapOne - fx) + r1[x1] * fx;  // Q.5
+      const int32_t v = top * (kRemapOne - fy) + bottom * fy;            // Q.10, <= 255 * 1024
+      out[x] = static_cast<uint8_t>((v + kHalf) >> kShift);
+    }
+  }
+  return Status::kOk;
+}
+
+}  // namespace hpe::stereo

@@ -1,0 +1,1 @@
+include(rectify.cmake)

@@ -1,0 +1,170 @@
+// hpe calib: SVS .ini -> calibration blob (geometry + Q11.5 remap tables).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/core/blob.h"
+#include "engine/core/crc32.h"
+#include "engine/stereo/calibration.h"
+#include "tools/blob/blob_file.h"
+#include "tools/calib/remap.h"
+#include "tools/calib/svs_ini.h"
+#include "tools/common/cli.h"
+#include "tools/hpe/commands.h"
+
+namespace hpe::tools {
+namespace {
+
+struct TableStats {
+  double outside_percent = 0;  // entries with no in-image source pixel
+  double max_shift_px = 0;     // largest |source - destination| over inside entries
+};
+
+TableStats Stats(const stereo::RemapTable& t) {
+  TableStats s;
+  if (!t.IsValid()) return s;
+  int64_t outside = 0;
+  const int32_t max_x = (t.width - 1) * stereo::kRemapOne, max_y = (t.height - 1) * stereo::kRemapOne;
+  for (int32_t y = 0; y < t.height; ++y) {
+    for (int32_t x = 0; x < t.width; ++x) {
+      const int32_t sx = t.SourceX(x, y), sy = t.SourceY(x, y);
+      if (sx < 0 || sy < 0 || sx > max_x || sy > max_y) {
+        ++outside;
+        continue;
+      }
+      const double dx = sx / 32.0 - x, dy = sy / 32.0 - y;
+      s.max_shift_px = std::max(s.max_shift_px, std::sqrt(dx * dx + dy * dy));
+    }
+  }
+  s.outside_percent = 100.0 * static_cast<double>(outside) / (static_cast<double>(t.width) * t.height);
+  return s;
+}
+
+void PrintGeometry(const stereo::Calibration& c) {
+  auto q16 = [](int32_t v) { return v / 65536.0; };
+  std::printf("image:            %dx%d\n", c.width, c.height);
+  std::printf("input:            %s%s\n", c.rectified_input ? "rectified by the camera (no tables)" : "raw (remap tables)",
+              c.swap_inputs ? ", left/right streams swapped" : "");
+  std::printf("focal length:     %.4f px\n", q16(c.focal_q16));
+  std::printf("baseline:         %.3f mm\n", c.baseline_um / 1000.0);
+  std::printf("principal point:  left (%.3f, %.3f) px, right x %.3f px\n", q16(c.cx_left_q16), q16(c.cy_q16),
+              q16(c.cx_right_q16));
+  const double doffs = q16(c.cx_left_q16) - q16(c.cx_right_q16);
+  std::printf("depth at d=64 px: %.1f mm (Z = f*B/(d - %.3f))\n",
+              q16(c.focal_q16) * c.baseline_um / 1000.0 / (64.0 - doffs), doffs);
+  if (!c.rectified_input) {
+    const TableStats l = Stats(c.left), r = Stats(c.right);
+    std::printf("left table:       %.2f%% outside, max shift %.2f px\n", l.outside_percent, l.max_shift_px);
+    std::printf("right table:      %.2f%% outside, max shift %.2f px\n", r.outside_percent, r.max_shift_px);
+  }
+}
+
+int Check(const std::string& path) {
+  std::vector<uint8_t> bytes;
+  std::string err;
+  if (!cli::ReadFile(path, &bytes, &err)) {
+    std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  stereo::Calibration c;
+  const Status st = stereo::ParseCalibrationBlob(bytes, &c);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe calib: %s is not a valid calibration blob for this engine (%dx%d): %s\n",
+                 path.c_str(), kMaxImageWidth, kMaxImageHeight, StatusName(st));
+    return cli::kExitFailure;
+  }
+  std::printf("file:             %s (%zu bytes, calibration payload v%u, crc verified)\n", path.c_str(),
+              bytes.size(), stereo::kCalibrationPayloadVersion);
+  PrintGeometry(c);
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int RunCalib(int argc, char** argv) {
+  std::string input, output, cpp, symbol = "hpe_calibration_blob", example;
+  bool swap = false, check = false;
+  cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] | --check BLOB",
+                 "Reads an SVS calibration file (.ini) and writes the engine's calibration blob:\n"
+                 "rectified geometry (focal length, baseline, principal point) in integers and\n"
+                 "one Q11.5 remap table per camera for integer bilinear rectification (none when\n"
+                 "the file says 'rectified 1'). With --check, parses a blob as the engine does\n"
+                 "and prints its geometry.");
+  args.Positional("INPUT", "the SVS .ini (or the blob, with --check)", &input, false);
+  args.Option("--output", "FILE", "the calibration blob to write", &output);
+  args.Alias("-o", "--output");
+  args.Flag("--left-right-swap",
+            "the camera sends the left imager on the stream its driver calls right: "
+            "the engine exchanges the inputs before rectifying",
+            &swap);
+  args.Option("--cpp", "FILE", "also write the blob as C++ source to link into the firmware", &cpp);
+  args.Option("--symbol", "NAME", "C++ symbol for --cpp (default hpe_calibration_blob)", &symbol);
+  args.Flag("--check", "parse INPUT as a calibration blob and print its geometry", &check);
+  args.Option("--write-example", "FILE",
+              "write a realistic 640x480 SVS .ini (f 515 px, baseline 89 mm) to FILE and exit", &example);
+  args.Epilog("exit codes: 0 success, 1 bad input file or write failure, 2 bad usage");
+  if (auto rc = args.Parse(argc, argv)) return *rc;
+
+  if (!example.empty()) {
+    const std::string text = calib::WriteSvsIni(calib::ExampleSvsIni());
+    std::string err;
+    if (!cli::WriteFileAtomic(example, text.data(), text.size(), &err)) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (input.empty()) return cli::kExitOk;
+  }
+  if (input.empty()) return args.UsageError("missing argument INPUT");
+  if (check) {
+    if (!output.empty() || !cpp.empty() || swap) {
+      return args.UsageError("--check takes only the blob to check");
+    }
+    return Check(input);
+  }
+  if (output.empty()) return args.UsageError("needs -o OUT.blob");
+
+  calib::SvsIni ini;
+  std::string err;
+  std::vector<std::string> warnings;
+  if (!calib::ReadSvsIni(input, &ini, &err, &warnings)) {
+    std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  for (const std::string& w : warnings) std::fprintf(stderr, "hpe calib: warning: %s: %s\n", input.c_str(), w.c_str());
+  calib::CalibrationPayload payload;
+  if (!calib::BuildCalibration(ini, swap, kMaxImageWidth, kMaxImageHeight, &payload, &err)) {
+    std::fprintf(stderr, "hpe calib: %s: %s\n", input.c_str(), err.c_str());
+    return cli::kExitFailure;
+  }
+  const std::vector<uint8_t> bytes = calib::EncodeCalibrationPayload(payload);
+  if (bytes.empty()) {
+    std::fprintf(stderr, "hpe calib: %s: a geometry value does not fit the blob's integer fields\n", input.c_str());
+    return cli::kExitFailure;
+  }
+  const std::vector<uint8_t> blob = MakeBlob(BlobKind::kCalibration, stereo::kCalibrationPayloadVersion, bytes);
+  stereo::Calibration parsed;
+  const Status st = stereo::ParseCalibrationBlob(blob, &parsed);
+  if (st != Status::kOk) {  // cannot happen: the encoder and the parser disagree
+    std::fprintf(stderr, "hpe calib: internal error: the engine refuses the blob: %s\n", StatusName(st));
+    return cli::kExitFailure;
+  }
+  if (!cli::WriteFileAtomic(output, blob.data(), blob.size(), &err)) {
+    std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  if (!cpp.empty()) {
+    const std::string src = BlobToCpp(blob, symbol, input);
+    if (!cli::WriteFileAtomic(cpp, src.data(), src.size(), &err)) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+  }
+  std::printf("wrote:            %s (%zu bytes, crc32 0x%08x)\n", output.c_str(), blob.size(),
+              Crc32(std::span<const uint8_t>(bytes)));
+  PrintGeometry(parsed);
+  return cli::kExitOk;
+}
+
+}  // namespace hpe::tools
