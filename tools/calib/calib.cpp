@@ -100,7 +100,7 @@ int RunCalib(int argc, char** argv) {
             "the engine exchanges the inputs before rectifying",
             &swap);
   args.Option("--cpp", "FILE", "also write the blob as C++ source to link into the firmware", &cpp);
-  args.Option("--symbol", "NAME", "C++ symbol for --cpp (default hpe_calibration_blob)", &symbol);
+  args.Option("--symbol", "NAME", "C++ symbol for --cpp", &symbol);
   args.Flag("--check", "parse INPUT as a calibration blob and print its geometry", &check);
   args.Option("--write-example", "FILE",
               "write a realistic 640x480 SVS .ini (f 515 px, baseline 89 mm) to FILE and exit", &example);
