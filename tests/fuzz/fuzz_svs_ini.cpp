@@ -40,8 +40,7 @@ std::vector<std::vector<uint8_t>> FuzzSeeds() {
   ini.rectified = true;
   texts.push_back(hpe::calib::WriteSvsIni(ini));
   ini = hpe::calib::ExampleSvsIni();
-  ini.width = 32;  // small enough for the map generation above
-  ini.height = 24;
+  hpe::calib::ScaleSvsIni(&ini, 32, 24);  // small enough for the map generation above
   texts.push_back(hpe::calib::WriteSvsIni(ini));
   std::string crlf;
   for (char c : texts[0]) {

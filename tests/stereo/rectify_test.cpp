@@ -168,6 +168,34 @@ TEST(CalibRectify, HostMapMatchesClosedFormAtThePrincipalPoint) {
   EXPECT_GT(sy, 0);
 }
 
+TEST(CalibRectify, ScaledCalibrationIsTheSameCamerasAtHalfSize) {
+  const calib::SvsIni full = calib::ExampleSvsIni();
+  calib::SvsIni half = full;
+  ASSERT_TRUE(calib::ScaleSvsIni(&half, 320, 240));
+  const calib::CameraModel a = calib::CameraFromSvs(full.right), b = calib::CameraFromSvs(half.right);
+  for (double v = 0; v < 240; v += 17.5) {
+    for (double u = 0; u < 320; u += 13.25) {
+      double sx = 0, sy = 0, fx = 0, fy = 0;
+      ASSERT_TRUE(calib::RectifiedToSource(b, u, v, &sx, &sy));
+      ASSERT_TRUE(calib::RectifiedToSource(a, 2 * u + 0.5, 2 * v + 0.5, &fx, &fy));
+      EXPECT_NEAR(sx, 0.5 * (fx + 0.5) - 0.5, 1e-9);
+      EXPECT_NEAR(sy, 0.5 * (fy + 0.5) - 0.5, 1e-9);
+    }
+  }
+  // The baseline does not change; the focal length halves.
+  EXPECT_NEAR(-half.right.proj[0][3] / half.right.proj[0][0], -full.right.proj[0][3] / full.right.proj[0][0], 1e-9);
+  EXPECT_NEAR(half.left.proj[0][0], full.left.proj[0][0] / 2, 1e-9);
+  calib::CalibrationPayload p;
+  std::string err;
+  EXPECT_TRUE(calib::BuildCalibration(half, false, 320, 240, &p, &err)) << err;
+  // Changing only [image] width/height leaves the principal point far outside.
+  calib::SvsIni wrong = full;
+  wrong.width = 16;
+  wrong.height = 12;
+  EXPECT_FALSE(calib::BuildCalibration(wrong, false, 640, 480, &p, &err));
+  EXPECT_NE(err.find("far outside the 16x12 image"), std::string::npos) << err;
+}
+
 #if defined(HPE_HAVE_OPENCV)
 TEST(CalibRectify, HostMapAgreesWithOpenCvInitUndistortRectifyMap) {
   const calib::SvsIni ini = calib::ExampleSvsIni();

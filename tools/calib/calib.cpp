@@ -84,7 +84,7 @@ int Check(const std::string& path) {
 }  // namespace
 
 int RunCalib(int argc, char** argv) {
-  std::string input, output, cpp, symbol = "hpe_calibration_blob", example;
+  std::string input, output, cpp, symbol = "hpe_calibration_blob", example, scale_to;
   bool swap = false, check = false;
   cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] | --check BLOB",
                  "Reads an SVS calibration file (.ini) and writes the engine's calibration blob:\n"
@@ -101,14 +101,24 @@ int RunCalib(int argc, char** argv) {
             &swap);
   args.Option("--cpp", "FILE", "also write the blob as C++ source to link into the firmware", &cpp);
   args.Option("--symbol", "NAME", "C++ symbol for --cpp", &symbol);
+  args.Option("--scale-to", "WxH",
+              "rescale the calibration to another image size first (e.g. 320x240 from a 640x480 file)", &scale_to);
   args.Flag("--check", "parse INPUT as a calibration blob and print its geometry", &check);
   args.Option("--write-example", "FILE",
               "write a realistic 640x480 SVS .ini (f 515 px, baseline 89 mm) to FILE and exit", &example);
   args.Epilog("exit codes: 0 success, 1 bad input file or write failure, 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
+  int scale_w = 0, scale_h = 0;
+  if (!scale_to.empty() && !cli::ParseSize(scale_to, &scale_w, &scale_h)) {
+    return args.UsageError("--scale-to needs WxH, not '" + scale_to + "'");
+  }
   if (!example.empty()) {
-    const std::string text = calib::WriteSvsIni(calib::ExampleSvsIni());
+    calib::SvsIni ex = calib::ExampleSvsIni();
+    if (scale_w > 0 && !calib::ScaleSvsIni(&ex, scale_w, scale_h)) {
+      return args.UsageError("--scale-to must be 1..16384 on each side");
+    }
+    const std::string text = calib::WriteSvsIni(ex);
     std::string err;
     if (!cli::WriteFileAtomic(example, text.data(), text.size(), &err)) {
       std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
@@ -118,7 +128,7 @@ int RunCalib(int argc, char** argv) {
   }
   if (input.empty()) return args.UsageError("missing argument INPUT");
   if (check) {
-    if (!output.empty() || !cpp.empty() || swap) {
+    if (!output.empty() || !cpp.empty() || swap || !scale_to.empty()) {
       return args.UsageError("--check takes only the blob to check");
     }
     return Check(input);
@@ -133,6 +143,9 @@ int RunCalib(int argc, char** argv) {
     return cli::kExitFailure;
   }
   for (const std::string& w : warnings) std::fprintf(stderr, "hpe calib: warning: %s: %s\n", input.c_str(), w.c_str());
+  if (scale_w > 0 && !calib::ScaleSvsIni(&ini, scale_w, scale_h)) {
+    return args.UsageError("--scale-to must be 1..16384 on each side");
+  }
   calib::CalibrationPayload payload;
   if (!calib::BuildCalibration(ini, swap, kMaxImageWidth, kMaxImageHeight, &payload, &err)) {
     std::fprintf(stderr, "hpe calib: %s: %s\n", input.c_str(), err.c_str());

@@ -205,6 +205,16 @@ bool BuildCalibration(const SvsIni& ini, bool swap_inputs, int max_width, int ma
                 " vs " + std::to_string(pr[0][0]) + ", Cy " + std::to_string(pl[1][2]) + " vs " +
                 std::to_string(pr[1][2]) + ")");
   }
+  const auto in_range = [](double c, int size) { return c >= -size && c <= 2.0 * size; };
+  if (!in_range(p.cx_left, p.width) || !in_range(p.cx_right, p.width) || !in_range(p.cy, p.height)) {
+    return fail("the rectified principal point (" + std::to_string(p.cx_left) + ", " + std::to_string(p.cy) +
+                ") is far outside the " + std::to_string(p.width) + "x" + std::to_string(p.height) +
+                " image: do [image] width and height match the calibration?");
+  }
+  if (!(p.focal_px > 0 && p.focal_px < 16384) || !(p.baseline_mm <= 10000)) {
+    return fail("focal length " + std::to_string(p.focal_px) + " px or baseline " +
+                std::to_string(p.baseline_mm) + " mm outside the blob's range (0..16384 px, 0..10000 mm)");
+  }
   if (!p.rectified_input) {
     p.left_table = QuantizeMap(MakeFloatMap(CameraFromSvs(ini.left), p.width, p.height));
     p.right_table = QuantizeMap(MakeFloatMap(CameraFromSvs(ini.right), p.width, p.height));
@@ -273,6 +283,30 @@ void RectifyFromExtrinsics(SvsIni* ini) {
   ini->left.proj = Mat34{{{fc, 0, cx, 0}, {0, fc, cy, 0}, {0, 0, 1, 0}}};
   ini->right.proj = Mat34{{{fc, 0, cx, 0}, {0, fc, cy, 0}, {0, 0, 1, 0}}};
   ini->right.proj[idx][3] = t2[idx] * fc;
+}
+
+bool ScaleSvsIni(SvsIni* ini, int width, int height) {
+  if (width < 1 || height < 1 || width > kSvsMaxImageSide || height > kSvsMaxImageSide) return false;
+  const double sx = static_cast<double>(width) / ini->width, sy = static_cast<double>(height) / ini->height;
+  const auto centre = [](double c, double s) { return s * (c + 0.5) - 0.5; };
+  for (SvsCamera* c : {&ini->left, &ini->right}) {
+    const double fy = c->FocalY();
+    c->f *= sx;
+    c->fy = fy * sy;
+    c->Cx = centre(c->Cx, sx);
+    c->Cy = centre(c->Cy, sy);
+    if (c->pwidth != 0) c->pwidth = std::max(1.0, std::round(c->pwidth * sx));
+    if (c->pheight != 0) c->pheight = std::max(1.0, std::round(c->pheight * sy));
+    // Every pixel coordinate maps by u' = s u + (s - 1) / 2: P' = S P with
+    // S = [sx 0 (sx-1)/2; 0 sy (sy-1)/2; 0 0 1].
+    for (int k = 0; k < 4; ++k) {
+      c->proj[0][k] = sx * c->proj[0][k] + (sx - 1) * 0.5 * c->proj[2][k];
+      c->proj[1][k] = sy * c->proj[1][k] + (sy - 1) * 0.5 * c->proj[2][k];
+    }
+  }
+  ini->width = width;
+  ini->height = height;
+  return true;
 }
 
 SvsIni ExampleSvsIni() {

@@ -81,6 +81,13 @@ std::vector<uint8_t> EncodeCalibrationPayload(const CalibrationPayload& p);
 // Cx, Cy; the new f is the smaller of the cameras' fy).
 void RectifyFromExtrinsics(SvsIni* ini);
 
+// The same cameras at another image size (the board runs at 320x240 with a
+// 640x480 calibration, say): f, fy, Cx, Cy, pwidth, pheight and the first two
+// rows of proj scale by new/old size per axis, with pixel centres kept
+// (c' = s (c + 0.5) - 0.5, exact for binning); distortion is normalised and
+// does not change. False if the size is not 1..16384.
+bool ScaleSvsIni(SvsIni* ini, int width, int height);
+
 // A plausible 640x480 Videre head (HAL-NOTES section 2 typical values): f
 // about 515 px, baseline 89 mm, kappa1 -0.16, kappa2 0.15, a small relative
 // rotation, rect and proj from RectifyFromExtrinsics. For tests, fuzz seeds
