@@ -11,13 +11,27 @@ bool InRangeQ16(int32_t v_q16, int32_t size) {
   return v >= -s && v <= 2 * s;
 }
 
-Status CopyGray(ConstGrayView src, GrayView dst) {
+void CopyGray(const ConstGrayView& src, const GrayView& dst) {
   for (int32_t y = 0; y < src.height(); ++y) {
     const uint8_t* s = src.Row(y);
     uint8_t* d = dst.Row(y);
     for (int32_t x = 0; x < src.width(); ++x) d[x] = s[x];
   }
-  return Status::kOk;
+}
+
+bool HasCalibSize(const Calibration& c, const ConstGrayView& v) {
+  return v.IsValid() && v.width() == c.width && v.height() == c.height;
+}
+
+// Kept out of line: inlined twice into RectifyStereo, GCC for armhf spills
+// integers into VFP registers, which the engine rules (rightly) refuse.
+[[gnu::noinline]] Status RectifyOne(const Calibration& c, const RemapTable& table, const ConstGrayView& in,
+                                    const GrayView& out) {
+  if (c.rectified_input) {
+    CopyGray(in, out);
+    return Status::kOk;
+  }
+  return RemapBilinear(in, table, out);
 }
 
 }  // namespace
@@ -85,21 +99,14 @@ Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out) {
 
 Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGrayView in_second,
                      GrayView out_left, GrayView out_right) {
-  if (!in_first.IsValid() || !in_second.IsValid() || !out_left.IsValid() || !out_right.IsValid()) {
+  const ConstGrayView& in_left = calib.swap_inputs ? in_second : in_first;
+  const ConstGrayView& in_right = calib.swap_inputs ? in_first : in_second;
+  if (!HasCalibSize(calib, in_left) || !HasCalibSize(calib, in_right) || !HasCalibSize(calib, out_left) ||
+      !HasCalibSize(calib, out_right)) {
     return Status::kInvalidArgument;
   }
-  const ConstGrayView in_left = calib.swap_inputs ? in_second : in_first;
-  const ConstGrayView in_right = calib.swap_inputs ? in_first : in_second;
-  const ConstGrayView views[4] = {in_left, in_right, out_left, out_right};
-  for (const ConstGrayView& v : views) {
-    if (v.width() != calib.width || v.height() != calib.height) return Status::kInvalidArgument;
-  }
-  if (calib.rectified_input) {
-    HPE_RETURN_IF_ERROR(CopyGray(in_left, out_left));
-    return CopyGray(in_right, out_right);
-  }
-  HPE_RETURN_IF_ERROR(RemapBilinear(in_left, calib.left, out_left));
-  return RemapBilinear(in_right, calib.right, out_right);
+  HPE_RETURN_IF_ERROR(RectifyOne(calib, calib.left, in_left, out_left));
+  return RectifyOne(calib, calib.right, in_right, out_right);
 }
 
 }  // namespace hpe::stereo

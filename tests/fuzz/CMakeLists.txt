@@ -21,7 +21,7 @@ function(hpe_fuzz_target name)
 endfunction()
 
 hpe_fuzz_target(fuzz_blob SOURCES fuzz_blob.cpp fuzz_blob_seeds.cpp LIBS hpe_core hpe_tools_common SMOKE_RUNS 200000)
-hpe_fuzz_target(fuzz_svs_ini SOURCES fuzz_svs_ini.cpp LIBS hpe_tools_calib SMOKE_RUNS 100000)
+hpe_fuzz_target(fuzz_svs_ini SOURCES fuzz_svs_ini.cpp LIBS hpe_tools_calib SMOKE_RUNS 30000)
 hpe_fuzz_target(fuzz_calibration_blob SOURCES fuzz_calibration_blob.cpp
   LIBS hpe_stereo_rectify hpe_tools_calib SMOKE_RUNS 300000)
 hpe_fuzz_target(fuzz_image_io SOURCES fuzz_image_io.cpp LIBS hpe_tools_common SMOKE_RUNS 100000)

@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "engine/core/blob.h"
+#include "engine/core/crc32.h"
 #include "engine/core/prng.h"
 #include "engine/stereo/calibration.h"
+#include "tests/support/golden.h"
 #include "tests/support/heap_guard.h"
 #include "tools/blob/blob_file.h"
 #include "tools/calib/remap.h"
@@ -76,6 +78,33 @@ TEST(CalibRectify, IdentityTableReproducesTheInputExactly) {
               Status::kOk);
     EXPECT_EQ(dst, src) << w << "x" << h;
   }
+}
+
+TEST(CalibRectify, IntegerRemapMatchesGoldenVectorBitForBit) {
+  // Table and image from the integer PRNG only (no float on the way), so the
+  // golden values are the same on x86-64, aarch64 and armhf.
+  const int w = 160, h = 120;
+  Pcg32 rng(2026);
+  std::vector<uint8_t> table(4 * w * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (rng.NextBelow(50) == 0) {
+        PutEntry(&table, i, kRemapOutside, kRemapOutside);
+        continue;
+      }
+      const int32_t dx = rng.NextInRange(-80, 80);  // sequenced: argument order is unspecified
+      const int32_t dy = rng.NextInRange(-80, 80);
+      PutEntry(&table, i, static_cast<int16_t>(x * 32 + dx), static_cast<int16_t>(y * 32 + dy));
+    }
+  }
+  std::vector<uint8_t> src(static_cast<size_t>(w) * h), dst(src.size());
+  for (uint8_t& p : src) p = static_cast<uint8_t>(rng.NextU32());
+  ASSERT_EQ(RemapBilinear(ConstGrayView(src.data(), w, h), RemapTable{table, w, h}, GrayView(dst.data(), w, h)),
+            Status::kOk);
+  std::vector<int64_t> values = {static_cast<int64_t>(Crc32(dst))};
+  for (size_t i = 0; i < dst.size(); i += 97) values.push_back(dst[i]);
+  EXPECT_TRUE(test::MatchesGolden("stereo/rectify_remap", values, "tests/stereo/rectify_test.cpp"));
 }
 
 TEST(CalibRectify, IdentityCalibrationFromAnIniReproducesTheInput) {
