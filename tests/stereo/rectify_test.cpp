@@ -22,6 +22,7 @@
 #include "tools/calib/remap.h"
 #include "tools/calib/svs_ini.h"
 #include "tools/common/cli.h"
+#include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 
 #if defined(HPE_HAVE_OPENCV)
@@ -562,6 +563,41 @@ TEST(CalibCli, ExampleIniToBlobAndCheck) {
   ASSERT_TRUE(cli::ReadFile(blob, &bytes, &err)) << err;
   ASSERT_EQ(ParseCalibrationBlob(bytes, &c), Status::kOk);
   EXPECT_TRUE(c.swap_inputs);
+}
+
+TEST(CalibCli, ApplyRectifiesAPairLikeTheEngine) {
+  const std::string dir = ::testing::TempDir();
+  const std::string ini = dir + "/calib_apply.ini", blob = dir + "/calib_apply.blob";
+  ASSERT_EQ(Calib({"--write-example", ini, "--scale-to", "320x240"}), 0);
+  ASSERT_EQ(Calib({ini, "-o", blob, "--left-right-swap"}), 0);
+  io::Image a, b;
+  a.width = b.width = 320;
+  a.height = b.height = 240;
+  a.pixels = SmoothImage(320, 240);
+  b.pixels = RandomImage(320, 240, 4);
+  std::string err;
+  ASSERT_TRUE(io::WritePnm(dir + "/calib_apply_a.pgm", a, &err)) << err;
+  ASSERT_TRUE(io::WritePnm(dir + "/calib_apply_b.pgm", b, &err)) << err;
+  ASSERT_EQ(Calib({"--apply", blob, dir + "/calib_apply_a.pgm", dir + "/calib_apply_b.pgm", "-o", dir + "/calib_apply"}),
+            0);
+  io::Image l, r;
+  ASSERT_TRUE(io::ReadPnm(dir + "/calib_apply-left.pgm", &l, &err)) << err;
+  ASSERT_TRUE(io::ReadPnm(dir + "/calib_apply-right.pgm", &r, &err)) << err;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(cli::ReadFile(blob, &bytes, &err)) << err;
+  Calibration c;
+  ASSERT_EQ(ParseCalibrationBlob(bytes, &c), Status::kOk);
+  std::vector<uint8_t> want(320 * 240);
+  // Swapped: the second stream (b) is the left camera.
+  ASSERT_EQ(RemapBilinear(ConstGrayView(b.pixels.data(), 320, 240), c.left, GrayView(want.data(), 320, 240)),
+            Status::kOk);
+  EXPECT_EQ(l.pixels, want);
+  ASSERT_EQ(RemapBilinear(ConstGrayView(a.pixels.data(), 320, 240), c.right, GrayView(want.data(), 320, 240)),
+            Status::kOk);
+  EXPECT_EQ(r.pixels, want);
+  EXPECT_EQ(Calib({"--apply", blob, dir + "/calib_apply_a.pgm", "-o", dir + "/x"}), 2);
+  EXPECT_EQ(Calib({"--apply", blob, dir + "/calib_apply_a.pgm", dir + "/calib_apply_b.pgm"}), 2);
+  EXPECT_EQ(Calib({"--apply", blob, dir + "/nope.pgm", dir + "/calib_apply_b.pgm", "-o", dir + "/x"}), 1);
 }
 
 TEST(CalibCli, ExitCodes) {

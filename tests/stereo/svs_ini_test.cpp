@@ -306,6 +306,7 @@ std::vector<BadCase> BadCases() {
        "[right camera] proj is not a projection"},
       {"unclosed_section", Replace(t, "[stereo]", "[stereo"), "line 31: section header '[stereo' has no closing ']'"},
       {"empty_section", Replace(t, "[stereo]", "[ ]"), "line 31: empty section name"},
+      {"too_large", t + std::string(300 * 1024, '#'), "an SVS calibration file has at most 262144"},
   };
 }
 

@@ -12,6 +12,7 @@
 #include "tools/calib/remap.h"
 #include "tools/calib/svs_ini.h"
 #include "tools/common/cli.h"
+#include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
@@ -81,17 +82,68 @@ int Check(const std::string& path) {
   return cli::kExitOk;
 }
 
+int Apply(const std::string& blob_path, const std::string& left_path, const std::string& right_path,
+          const std::string& prefix) {
+  std::vector<uint8_t> bytes;
+  std::string err;
+  if (!cli::ReadFile(blob_path, &bytes, &err)) {
+    std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  stereo::Calibration c;
+  const Status st = stereo::ParseCalibrationBlob(bytes, &c);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe calib: %s is not a valid calibration blob: %s\n", blob_path.c_str(), StatusName(st));
+    return cli::kExitFailure;
+  }
+  io::Image in[2], out[2];
+  const std::string paths[2] = {left_path, right_path};
+  for (int k = 0; k < 2; ++k) {
+    if (!io::ReadPnm(paths[k], &in[k], &err, 1)) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (in[k].width != c.width || in[k].height != c.height) {
+      std::fprintf(stderr, "hpe calib: %s is %dx%d, the calibration is for %dx%d\n", paths[k].c_str(), in[k].width,
+                   in[k].height, c.width, c.height);
+      return cli::kExitFailure;
+    }
+    out[k] = in[k];
+  }
+  const Status rs = stereo::RectifyStereo(c, ConstGrayView(in[0].pixels.data(), c.width, c.height),
+                                          ConstGrayView(in[1].pixels.data(), c.width, c.height),
+                                          GrayView(out[0].pixels.data(), c.width, c.height),
+                                          GrayView(out[1].pixels.data(), c.width, c.height));
+  if (rs != Status::kOk) {
+    std::fprintf(stderr, "hpe calib: rectification failed: %s\n", StatusName(rs));
+    return cli::kExitFailure;
+  }
+  const char* names[2] = {"-left.pgm", "-right.pgm"};
+  for (int k = 0; k < 2; ++k) {
+    if (!io::WritePnm(prefix + names[k], out[k], &err)) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    std::printf("wrote %s%s\n", prefix.c_str(), names[k]);
+  }
+  return cli::kExitOk;
+}
+
 }  // namespace
 
 int RunCalib(int argc, char** argv) {
   std::string input, output, cpp, symbol = "hpe_calibration_blob", example, scale_to;
-  bool swap = false, check = false;
-  cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] | --check BLOB",
+  bool swap = false, check = false, apply = false;
+  std::vector<std::string> rest;
+  cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] [--scale-to WxH]\n"
+                 "       hpe calib --check BLOB\n"
+                 "       hpe calib --apply BLOB LEFT.pgm RIGHT.pgm -o PREFIX",
                  "Reads an SVS calibration file (.ini) and writes the engine's calibration blob:\n"
                  "rectified geometry (focal length, baseline, principal point) in integers and\n"
                  "one Q11.5 remap table per camera for integer bilinear rectification (none when\n"
                  "the file says 'rectified 1'). With --check, parses a blob as the engine does\n"
-                 "and prints its geometry.");
+                 "and prints its geometry. With --apply, rectifies a stereo pair through a blob\n"
+                 "with the engine (PREFIX-left.pgm, PREFIX-right.pgm).");
   args.Positional("INPUT", "the SVS .ini (or the blob, with --check)", &input, false);
   args.Option("--output", "FILE", "the calibration blob to write", &output);
   args.Alias("-o", "--output");
@@ -104,6 +156,8 @@ int RunCalib(int argc, char** argv) {
   args.Option("--scale-to", "WxH",
               "rescale the calibration to another image size first (e.g. 320x240 from a 640x480 file)", &scale_to);
   args.Flag("--check", "parse INPUT as a calibration blob and print its geometry", &check);
+  args.Flag("--apply", "rectify LEFT.pgm RIGHT.pgm (the camera's streams) through the blob INPUT", &apply);
+  args.Rest(&rest);
   args.Option("--write-example", "FILE",
               "write a realistic 640x480 SVS .ini (f 515 px, baseline 89 mm) to FILE and exit", &example);
   args.Epilog("exit codes: 0 success, 1 bad input file or write failure, 2 bad usage");
@@ -127,6 +181,13 @@ int RunCalib(int argc, char** argv) {
     if (input.empty()) return cli::kExitOk;
   }
   if (input.empty()) return args.UsageError("missing argument INPUT");
+  if (apply) {
+    if (rest.size() != 2 || output.empty() || check || swap || !cpp.empty() || !scale_to.empty()) {
+      return args.UsageError("--apply takes BLOB LEFT.pgm RIGHT.pgm -o PREFIX");
+    }
+    return Apply(input, rest[0], rest[1], output);
+  }
+  if (!rest.empty()) return args.UsageError("unexpected argument '" + rest[0] + "'");
   if (check) {
     if (!output.empty() || !cpp.empty() || swap || !scale_to.empty()) {
       return args.UsageError("--check takes only the blob to check");

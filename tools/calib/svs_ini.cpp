@@ -89,6 +89,7 @@ struct Section {
   std::string name;  // lower case
   int line = 0;
   std::vector<Entry> entries;
+  std::map<std::string, int> key_lines;  // lower-case key -> line, for duplicates
 };
 
 const char* const kKnownSections[] = {"image", "stereo", "external", "left camera", "right camera", "global"};
@@ -115,6 +116,10 @@ void ParseHeader(const std::string& line0, std::string* version) {
 }
 
 std::vector<Section> Tokenize(const std::string& text, std::string* version) {
+  if (text.size() > kSvsMaxFileBytes) {
+    Fail(0, "file of " + std::to_string(text.size()) + " bytes: an SVS calibration file has at most " +
+                std::to_string(kSvsMaxFileBytes) + " (cameras keep 4 KB)");
+  }
   std::vector<std::string> lines;
   {
     size_t start = 0;
@@ -147,7 +152,7 @@ std::vector<Section> Tokenize(const std::string& text, std::string* version) {
           Fail(ln, "duplicate section [" + name + "] (first at line " + std::to_string(s.line) + ")");
         }
       }
-      sections.push_back(Section{name, ln, {}});
+      sections.push_back(Section{name, ln, {}, {}});
       continue;
     }
     size_t k = 0;
@@ -159,10 +164,9 @@ std::vector<Section> Tokenize(const std::string& text, std::string* version) {
     if (sections.empty()) Fail(ln, "entry " + Quote(e.key) + " before any [section]");
     Section& sec = sections.back();
     const std::string lkey = Lower(e.key);
-    for (const Entry& o : sec.entries) {
-      if (Lower(o.key) == lkey) {
-        Fail(ln, "[" + sec.name + "] " + e.key + " given twice (first at line " + std::to_string(o.line) + ")");
-      }
+    const auto [where, fresh] = sec.key_lines.emplace(lkey, ln);
+    if (!fresh) {
+      Fail(ln, "[" + sec.name + "] " + e.key + " given twice (first at line " + std::to_string(where->second) + ")");
     }
     if (IsCamera(sec.name) && (lkey == "proj" || lkey == "rect")) {
       const size_t cols = lkey == "proj" ? 4 : 3;

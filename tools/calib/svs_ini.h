@@ -26,6 +26,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -36,6 +37,8 @@ using Mat34 = std::array<std::array<double, 4>, 3>;
 using Mat33 = std::array<std::array<double, 3>, 3>;
 
 inline constexpr int kSvsMaxImageSide = 16384;
+// Larger texts are refused before parsing (the camera keeps 4 KB).
+inline constexpr size_t kSvsMaxFileBytes = 256 * 1024;
 
 struct SvsCamera {
   double pwidth = 0, pheight = 0;  // sensor size in pixels (0: not given)
