@@ -1,0 +1,9 @@
+# Stereo matching (block_match_*, stereo_matcher, reproject). Rectification
+# (rectify*) is added by its own owner.
+set(HPE_STEREO_SOURCES
+  block_match_scalar.cpp
+  block_match_sse2.cpp
+  block_match_neon.cpp
+  stereo_matcher.cpp
+  reproject.cpp)
+hpe_engine_library(hpe_stereo SOURCES ${HPE_STEREO_SOURCES} DEPS hpe_core)

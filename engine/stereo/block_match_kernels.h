@@ -1,0 +1,104 @@
+// Hot kernels of the block matcher, as a scalar reference and SIMD twins with
+// the same names and signatures (namespaces scalar, sse2, neon). The matcher
+// calls them through a KernelSet; ScalarKernels() and SimdKernels() are both
+// available in every build so tests can compare them bit for bit.
+//
+// Cost volume layout (see stereo_matcher.h for the algorithm):
+//   colsum[x * num_disp + k]  int16, the window column sum of the pixel cost
+//                             of left pixel x at disparity index k.
+//   "reversed" right rows     rrev[j] = R[clamp(W - 1 - min_disparity - j)],
+//                             so the right pixel matching left pixel x at
+//                             disparity index k is rrev[W - 1 - x + k]: for a
+//                             fixed x the candidates are contiguous, ascending
+//                             in k.
+// Value ranges (why int16 never overflows): a pixel cost is at most 62 (SAD of
+// prefiltered values 0..2*31, or the Hamming distance of 62-bit census codes);
+// a column sum at most 21 * 62 = 1302; a window sum at most 441 * 62 = 27342.
+// num_disp is a multiple of 16 in [16, 128].
+#pragma once
+
+#include <cstdint>
+
+namespace hpe::stereo::kernels {
+
+// colsum[x*D + k] += |l_add[x] - rrev_add[W-1-x+k]| - |l_sub[x] - rrev_sub[W-1-x+k]|
+// for x in [x_begin, x_end), k in [0, D).
+using ColumnUpdateSadFn = void (*)(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                                   const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end,
+                                   int32_t width, int32_t num_disp, int16_t* colsum);
+// As above with popcount(l[x] ^ rrev[W-1-x+k]) of 64-bit census codes.
+using ColumnUpdateCensusFn = void (*)(const uint64_t* l_add, const uint64_t* rrev_add,
+                                      const uint64_t* l_sub, const uint64_t* rrev_sub,
+                                      int32_t x_begin, int32_t x_end, int32_t width,
+                                      int32_t num_disp, int16_t* colsum);
+// sums[k] += add[k] - sub[k], k in [0, n).
+using AggregateStepFn = void (*)(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
+// Index of the first minimum of v[0..n), and its value in *min_value.
+using ArgMinFn = int32_t (*)(const int16_t* v, int32_t n, int16_t* min_value);
+// For k in [0, n): if sums[k] < rb_cost[k] then rb_cost[k] = sums[k], rb_k[k] = k
+// (strict: on ties the earlier writer keeps the pixel).
+using RightBestUpdateFn = void (*)(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+
+struct KernelSet {
+  const char* name;
+  ColumnUpdateSadFn column_update_sad;
+  ColumnUpdateCensusFn column_update_census;
+  AggregateStepFn aggregate_step;
+  ArgMinFn arg_min;
+  RightBestUpdateFn right_best_update;
+};
+
+namespace scalar {
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum);
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+// Population count of a 64-bit word (SWAR, no library call).
+constexpr int32_t Popcount64(uint64_t v) {
+  v = v - ((v >> 1) & 0x5555555555555555ull);
+  v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
+  v = (v + (v >> 4)) & 0x0f0f0f0f0f0f0f0full;
+  return static_cast<int32_t>((v * 0x0101010101010101ull) >> 56);
+}
+}  // namespace scalar
+
+#if defined(__SSE2__)
+namespace sse2 {
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum);
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+}  // namespace sse2
+#endif
+
+#if defined(__ARM_NEON) && !defined(__SSE2__)
+namespace neon {
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum);
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+}  // namespace neon
+#endif
+
+// The scalar reference.
+const KernelSet& ScalarKernels();
+// The build's SIMD path (sse2 on x86-64, neon on aarch64/armhf), or the scalar
+// reference when the target has neither.
+const KernelSet& SimdKernels();
+
+}  // namespace hpe::stereo::kernels

@@ -1,0 +1,118 @@
+// NEON twins of the block-matching kernels (block_match_kernels.h), for
+// aarch64 and armv7 with NEON. Same results as the scalar reference, bit for bit.
+#include "engine/stereo/block_match_kernels.h"
+
+#if defined(__ARM_NEON) && !defined(__SSE2__)
+#include <arm_neon.h>
+
+namespace hpe::stereo::kernels {
+namespace neon {
+
+namespace {
+
+// Hamming distances of c against r[0..8), as eight int16 lanes.
+inline int16x8_t Hamming8(uint64x2_t c, const uint64_t* r) {
+  uint32x2_t part[4];
+  for (int i = 0; i < 4; ++i) {
+    const uint8x16_t x = vreinterpretq_u8_u64(veorq_u64(c, vld1q_u64(r + 2 * i)));
+    part[i] = vmovn_u64(vpaddlq_u32(vpaddlq_u16(vpaddlq_u8(vcntq_u8(x)))));
+  }
+  const uint16x4_t lo = vmovn_u32(vcombine_u32(part[0], part[1]));
+  const uint16x4_t hi = vmovn_u32(vcombine_u32(part[2], part[3]));
+  return vreinterpretq_s16_u16(vcombine_u16(lo, hi));
+}
+
+inline int16_t HMin(int16x8_t v) {
+  int16x4_t m = vmin_s16(vget_low_s16(v), vget_high_s16(v));
+  m = vpmin_s16(m, m);
+  m = vpmin_s16(m, m);
+  return vget_lane_s16(m, 0);
+}
+
+constexpr int16_t kLanes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+
+}  // namespace
+
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint8x16_t la = vdupq_n_u8(l_add[x]);
+    const uint8x16_t ls = vdupq_n_u8(l_sub[x]);
+    const uint8_t* ra = rrev_add + (width - 1 - x);
+    const uint8_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 16) {
+      const uint8x16_t da = vabdq_u8(la, vld1q_u8(ra + k));
+      const uint8x16_t ds = vabdq_u8(ls, vld1q_u8(rs + k));
+      const int16x8_t d0 = vreinterpretq_s16_u16(vsubl_u8(vget_low_u8(da), vget_low_u8(ds)));
+      const int16x8_t d1 = vreinterpretq_s16_u16(vsubl_u8(vget_high_u8(da), vget_high_u8(ds)));
+      vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), d0));
+      vst1q_s16(c + k + 8, vaddq_s16(vld1q_s16(c + k + 8), d1));
+    }
+  }
+}
+
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint64x2_t la = vdupq_n_u64(l_add[x]);
+    const uint64x2_t ls = vdupq_n_u64(l_sub[x]);
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 8) {
+      const int16x8_t d = vsubq_s16(Hamming8(la, ra + k), Hamming8(ls, rs + k));
+      vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), d));
+    }
+  }
+}
+
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
+  for (int32_t k = 0; k < n; k += 8) {
+    vst1q_s16(sums + k, vaddq_s16(vld1q_s16(sums + k), vsubq_s16(vld1q_s16(add + k), vld1q_s16(sub + k))));
+  }
+}
+
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+  int16x8_t vmin = vdupq_n_s16(INT16_MAX);
+  int16x8_t vidx = vdupq_n_s16(0);
+  int16x8_t cur = vld1q_s16(kLanes);
+  const int16x8_t step = vdupq_n_s16(8);
+  for (int32_t k = 0; k < n; k += 8) {
+    const int16x8_t x = vld1q_s16(v + k);
+    const uint16x8_t lt = vcltq_s16(x, vmin);
+    vmin = vminq_s16(x, vmin);
+    vidx = vbslq_s16(lt, cur, vidx);
+    cur = vaddq_s16(cur, step);
+  }
+  const int16_t m = HMin(vmin);
+  const uint16x8_t is_min = vceqq_s16(vmin, vdupq_n_s16(m));
+  *min_value = m;
+  return HMin(vbslq_s16(is_min, vidx, vdupq_n_s16(INT16_MAX)));
+}
+
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+  int16x8_t cur = vld1q_s16(kLanes);
+  const int16x8_t step = vdupq_n_s16(8);
+  for (int32_t k = 0; k < n; k += 8) {
+    const int16x8_t s = vld1q_s16(sums + k);
+    const int16x8_t c = vld1q_s16(rb_cost + k);
+    const uint16x8_t lt = vcltq_s16(s, c);
+    vst1q_s16(rb_cost + k, vminq_s16(s, c));
+    vst1q_s16(rb_k + k, vbslq_s16(lt, cur, vld1q_s16(rb_k + k)));
+    cur = vaddq_s16(cur, step);
+  }
+}
+
+}  // namespace neon
+
+const KernelSet& SimdKernels() {
+  static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
+                                     neon::AggregateStep, neon::ArgMin, neon::RightBestUpdate};
+  return kSet;
+}
+
+}  // namespace hpe::stereo::kernels
+#endif  // __ARM_NEON

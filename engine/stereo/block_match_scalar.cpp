@@ -1,0 +1,79 @@
+// Scalar reference of the block-matching kernels (block_match_kernels.h).
+#include "engine/stereo/block_match_kernels.h"
+
+namespace hpe::stereo::kernels {
+namespace scalar {
+
+namespace {
+inline int32_t AbsDiff(uint8_t a, uint8_t b) { return a > b ? a - b : b - a; }
+}  // namespace
+
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint8_t la = l_add[x];
+    const uint8_t ls = l_sub[x];
+    const uint8_t* ra = rrev_add + (width - 1 - x);
+    const uint8_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; ++k) {
+      c[k] = static_cast<int16_t>(c[k] + AbsDiff(la, ra[k]) - AbsDiff(ls, rs[k]));
+    }
+  }
+}
+
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint64_t la = l_add[x];
+    const uint64_t ls = l_sub[x];
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; ++k) {
+      c[k] = static_cast<int16_t>(c[k] + Popcount64(la ^ ra[k]) - Popcount64(ls ^ rs[k]));
+    }
+  }
+}
+
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
+  for (int32_t k = 0; k < n; ++k) sums[k] = static_cast<int16_t>(sums[k] + add[k] - sub[k]);
+}
+
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+  int32_t best = 0;
+  int16_t m = v[0];
+  for (int32_t k = 1; k < n; ++k) {
+    if (v[k] < m) {
+      m = v[k];
+      best = k;
+    }
+  }
+  *min_value = m;
+  return best;
+}
+
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+  for (int32_t k = 0; k < n; ++k) {
+    if (sums[k] < rb_cost[k]) {
+      rb_cost[k] = sums[k];
+      rb_k[k] = static_cast<int16_t>(k);
+    }
+  }
+}
+
+}  // namespace scalar
+
+const KernelSet& ScalarKernels() {
+  static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
+                                     scalar::AggregateStep, scalar::ArgMin, scalar::RightBestUpdate};
+  return kSet;
+}
+
+#if !defined(__SSE2__) && !defined(__ARM_NEON)
+const KernelSet& SimdKernels() { return ScalarKernels(); }
+#endif
+
+}  // namespace hpe::stereo::kernels

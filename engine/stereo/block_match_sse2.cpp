@@ -1,0 +1,138 @@
+// SSE2 twins of the block-matching kernels (block_match_kernels.h). Same
+// results as the scalar reference, bit for bit (tests/stereo/kernels_test.cpp).
+#include "engine/stereo/block_match_kernels.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+namespace hpe::stereo::kernels {
+namespace sse2 {
+
+namespace {
+
+inline __m128i AbsDiffU8(__m128i a, __m128i b) { return _mm_or_si128(_mm_subs_epu8(a, b), _mm_subs_epu8(b, a)); }
+
+// Per 64-bit lane popcount, result in the low 16 bits of each 64-bit lane.
+inline __m128i Popcount64x2(__m128i v) {
+  const __m128i m55 = _mm_set1_epi8(0x55);
+  const __m128i m33 = _mm_set1_epi8(0x33);
+  const __m128i m0f = _mm_set1_epi8(0x0f);
+  v = _mm_sub_epi8(v, _mm_and_si128(_mm_srli_epi16(v, 1), m55));
+  v = _mm_add_epi8(_mm_and_si128(v, m33), _mm_and_si128(_mm_srli_epi16(v, 2), m33));
+  v = _mm_and_si128(_mm_add_epi8(v, _mm_srli_epi16(v, 4)), m0f);
+  return _mm_sad_epu8(v, _mm_setzero_si128());
+}
+
+// Hamming distances of c against r[0..8), as eight int16 lanes.
+inline __m128i Hamming8(__m128i c, const uint64_t* r) {
+  const __m128i h0 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r))));
+  const __m128i h1 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 2))));
+  const __m128i h2 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 4))));
+  const __m128i h3 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 6))));
+  return _mm_packs_epi32(_mm_packs_epi32(h0, h1), _mm_packs_epi32(h2, h3));
+}
+
+inline int16_t HMin(__m128i v) {
+  v = _mm_min_epi16(v, _mm_srli_si128(v, 8));
+  v = _mm_min_epi16(v, _mm_srli_si128(v, 4));
+  v = _mm_min_epi16(v, _mm_srli_si128(v, 2));
+  return static_cast<int16_t>(_mm_extract_epi16(v, 0));
+}
+
+}  // namespace
+
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum) {
+  const __m128i zero = _mm_setzero_si128();
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m128i la = _mm_set1_epi8(static_cast<char>(l_add[x]));
+    const __m128i ls = _mm_set1_epi8(static_cast<char>(l_sub[x]));
+    const uint8_t* ra = rrev_add + (width - 1 - x);
+    const uint8_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 16) {
+      const __m128i da = AbsDiffU8(la, _mm_loadu_si128(reinterpret_cast<const __m128i*>(ra + k)));
+      const __m128i ds = AbsDiffU8(ls, _mm_loadu_si128(reinterpret_cast<const __m128i*>(rs + k)));
+      __m128i* cp = reinterpret_cast<__m128i*>(c + k);
+      const __m128i c0 = _mm_loadu_si128(cp);
+      const __m128i c1 = _mm_loadu_si128(cp + 1);
+      const __m128i d0 = _mm_sub_epi16(_mm_unpacklo_epi8(da, zero), _mm_unpacklo_epi8(ds, zero));
+      const __m128i d1 = _mm_sub_epi16(_mm_unpackhi_epi8(da, zero), _mm_unpackhi_epi8(ds, zero));
+      _mm_storeu_si128(cp, _mm_add_epi16(c0, d0));
+      _mm_storeu_si128(cp + 1, _mm_add_epi16(c1, d1));
+    }
+  }
+}
+
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m128i la = _mm_set1_epi64x(static_cast<long long>(l_add[x]));
+    const __m128i ls = _mm_set1_epi64x(static_cast<long long>(l_sub[x]));
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 8) {
+      __m128i* cp = reinterpret_cast<__m128i*>(c + k);
+      const __m128i d = _mm_sub_epi16(Hamming8(la, ra + k), Hamming8(ls, rs + k));
+      _mm_storeu_si128(cp, _mm_add_epi16(_mm_loadu_si128(cp), d));
+    }
+  }
+}
+
+void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
+  for (int32_t k = 0; k < n; k += 8) {
+    __m128i* s = reinterpret_cast<__m128i*>(sums + k);
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(add + k));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sub + k));
+    _mm_storeu_si128(s, _mm_add_epi16(_mm_loadu_si128(s), _mm_sub_epi16(a, b)));
+  }
+}
+
+int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+  __m128i vmin = _mm_set1_epi16(INT16_MAX);
+  __m128i vidx = _mm_setzero_si128();
+  __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m128i step = _mm_set1_epi16(8);
+  for (int32_t k = 0; k < n; k += 8) {
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + k));
+    const __m128i lt = _mm_cmplt_epi16(x, vmin);
+    vmin = _mm_min_epi16(x, vmin);
+    vidx = _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, vidx));
+    cur = _mm_add_epi16(cur, step);
+  }
+  const int16_t m = HMin(vmin);
+  // Lanes holding the minimum keep their index; others get INT16_MAX.
+  const __m128i is_min = _mm_cmpeq_epi16(vmin, _mm_set1_epi16(m));
+  const __m128i idx = _mm_or_si128(_mm_and_si128(is_min, vidx), _mm_andnot_si128(is_min, _mm_set1_epi16(INT16_MAX)));
+  *min_value = m;
+  return HMin(idx);
+}
+
+void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+  __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m128i step = _mm_set1_epi16(8);
+  for (int32_t k = 0; k < n; k += 8) {
+    const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + k));
+    __m128i* pc = reinterpret_cast<__m128i*>(rb_cost + k);
+    __m128i* pk = reinterpret_cast<__m128i*>(rb_k + k);
+    const __m128i c = _mm_loadu_si128(pc);
+    const __m128i lt = _mm_cmplt_epi16(s, c);
+    _mm_storeu_si128(pc, _mm_min_epi16(s, c));
+    _mm_storeu_si128(pk, _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, _mm_loadu_si128(pk))));
+    cur = _mm_add_epi16(cur, step);
+  }
+}
+
+}  // namespace sse2
+
+const KernelSet& SimdKernels() {
+  static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
+                                     sse2::AggregateStep, sse2::ArgMin, sse2::RightBestUpdate};
+  return kSet;
+}
+
+}  // namespace hpe::stereo::kernels
+#endif  // __SSE2__

@@ -1,0 +1,382 @@
+#include "engine/stereo/stereo_matcher.h"
+
+#include <cstring>
+
+#include "engine/core/rounding.h"
+
+namespace hpe::stereo {
+
+namespace {
+
+constexpr int32_t Clamp(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
+constexpr int32_t Max(int32_t a, int32_t b) { return a > b ? a : b; }
+constexpr int32_t Min(int32_t a, int32_t b) { return a < b ? a : b; }
+
+// Zero rows for the "add only" column updates.
+constexpr uint8_t kZeroU8[StereoMatcher::kRevLen] = {};
+constexpr uint64_t kZeroU64[StereoMatcher::kRevLen] = {};
+constexpr int16_t kZeroI16[kMaxDisparities] = {};
+
+// Laplacian of the 5x5 binomial Gaussian (weights sum 256), negated so that a
+// bright spot on a dark ground is positive: a 7x7 integer kernel, sum 0.
+struct LogKernel {
+  int32_t k[7][7] = {};
+};
+constexpr LogKernel MakeLogKernel() {
+  constexpr int32_t b[5] = {1, 4, 6, 4, 1};
+  int32_t g[7][7] = {};
+  for (int32_t y = 0; y < 5; ++y) {
+    for (int32_t x = 0; x < 5; ++x) g[y + 1][x + 1] = b[y] * b[x];
+  }
+  LogKernel out;
+  for (int32_t y = 0; y < 7; ++y) {
+    for (int32_t x = 0; x < 7; ++x) {
+      int32_t v = 4 * g[y][x];
+      if (y > 0) v -= g[y - 1][x];
+      if (y < 6) v -= g[y + 1][x];
+      if (x > 0) v -= g[y][x - 1];
+      if (x < 6) v -= g[y][x + 1];
+      out.k[y][x] = v;
+    }
+  }
+  return out;
+}
+constexpr LogKernel kLog = MakeLogKernel();
+
+}  // namespace
+
+Status ValidateParams(const MatcherParams& p) {
+  if (p.num_disparities < 16 || p.num_disparities > kMaxDisparities || p.num_disparities % 16 != 0) {
+    return Status::kInvalidArgument;
+  }
+  if (p.min_disparity < kMinDisparityLowest || p.min_disparity > kMinDisparityHighest) {
+    return Status::kInvalidArgument;
+  }
+  if (p.block_size < 5 || p.block_size > kMaxBlockSize || p.block_size % 2 == 0) {
+    return Status::kInvalidArgument;
+  }
+  if (p.cost != CostKind::kSad && p.cost != CostKind::kCensus) return Status::kInvalidArgument;
+  if (p.prefilter != PrefilterKind::kSobelX && p.prefilter != PrefilterKind::kLoG) {
+    return Status::kInvalidArgument;
+  }
+  if (p.prefilter_cap < 1 || p.prefilter_cap > kMaxPrefilterCap) return Status::kInvalidArgument;
+  if (p.texture_threshold < 0 || p.texture_threshold > kMaxWindowCost) return Status::kInvalidArgument;
+  if (p.uniqueness_ratio < 0 || p.uniqueness_ratio > 100) return Status::kInvalidArgument;
+  if (p.lr_max_diff < 0 || p.lr_max_diff > 16) return Status::kInvalidArgument;
+  if (p.speckle_window < 0 || p.speckle_window > 65536) return Status::kInvalidArgument;
+  if (p.speckle_range < 0 || p.speckle_range > 2048) return Status::kInvalidArgument;
+  return Status::kOk;
+}
+
+Status StereoMatcher::Init(const MatcherParams& params) {
+  initialised_ = false;
+  HPE_RETURN_IF_ERROR(ValidateParams(params));
+  params_ = params;
+  kernels_ = params.reference_kernels ? &kernels::ScalarKernels() : &kernels::SimdKernels();
+  initialised_ = true;
+  return Status::kOk;
+}
+
+void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uint8_t* dst) const {
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  const int32_t cap = params_.prefilter_cap;
+  if (params_.prefilter == PrefilterKind::kSobelX) {
+    for (int32_t y = y0; y < y1; ++y) {
+      const uint8_t* a = src.Row(Max(y - 1, 0));
+      const uint8_t* b = src.Row(y);
+      const uint8_t* c = src.Row(Min(y + 1, h - 1));
+      uint8_t* out = dst + static_cast<ptrdiff_t>(y) * w;
+      for (int32_t x = 0; x < w; ++x) {
+        const int32_t xl = x > 0 ? x - 1 : 0;
+        const int32_t xr = x < w - 1 ? x + 1 : w - 1;
+        const int32_t v = (a[xr] - a[xl]) + 2 * (b[xr] - b[xl]) + (c[xr] - c[xl]);
+        out[x] = static_cast<uint8_t>(Clamp(v, -cap, cap) + cap);
+      }
+    }
+    return;
+  }
+  // LoG: 7x7 kernel, replicated borders; 4 x LoG of the normalised Gaussian.
+  for (int32_t y = y0; y < y1; ++y) {
+    const uint8_t* rows[7];
+    for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
+    uint8_t* out = dst + static_cast<ptrdiff_t>(y) * w;
+    for (int32_t x = 0; x < w; ++x) {
+      int32_t acc = 0;
+      if (x >= 3 && x < w - 3) {
+        for (int32_t i = 0; i < 7; ++i) {
+          const uint8_t* r = rows[i] + x - 3;
+          for (int32_t j = 0; j < 7; ++j) acc += kLog.k[i][j] * r[j];
+        }
+      } else {
+        for (int32_t i = 0; i < 7; ++i) {
+          for (int32_t j = 0; j < 7; ++j) acc += kLog.k[i][j] * rows[i][Clamp(x + j - 3, 0, w - 1)];
+        }
+      }
+      const int32_t v = RoundingShiftRight32(acc, 6);
+      out[x] = static_cast<uint8_t>(Clamp(v, -cap, cap) + cap);
+    }
+  }
+}
+
+// 9x7 census (9 wide, 7 high) without the centre: bit i is set when the i-th
+// neighbour (row-major order) is darker than the centre. Replicated borders.
+void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint64_t* dst) const {
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  const uint8_t* rows[7];
+  for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
+  for (int32_t x = x0; x < x1; ++x) {
+    const uint8_t c = rows[3][x];
+    uint64_t code = 0;
+    if (x >= 4 && x < w - 4) {
+      for (int32_t i = 0; i < 7; ++i) {
+        const uint8_t* r = rows[i] + x - 4;
+        for (int32_t j = 0; j < 9; ++j) {
+          if (i == 3 && j == 4) continue;
+          code = (code << 1) | (r[j] < c ? 1u : 0u);
+        }
+      }
+    } else {
+      for (int32_t i = 0; i < 7; ++i) {
+        for (int32_t j = 0; j < 9; ++j) {
+          if (i == 3 && j == 4) continue;
+          code = (code << 1) | (rows[i][Clamp(x + j - 4, 0, w - 1)] < c ? 1u : 0u);
+        }
+      }
+    }
+    dst[x] = code;
+  }
+}
+
+Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
+                              GrayView confidence, const Rect* roi) {
+  if (!initialised_) return Status::kNotInitialised;
+  if (!left.IsValid() || !right.IsValid() || !disparity.IsValid()) return Status::kInvalidArgument;
+  if (!SameSize(left, right) || !SameSize(left, disparity)) return Status::kInvalidArgument;
+  const bool want_conf = !confidence.empty();
+  if (want_conf && (!confidence.IsValid() || !SameSize(left, confidence))) return Status::kInvalidArgument;
+  const int32_t w = left.width();
+  const int32_t h = left.height();
+  if (w > kMaxW || h > kMaxH) return Status::kCapacityExceeded;
+
+  Rect o{0, 0, w, h};
+  if (roi != nullptr) {
+    if (roi->x < 0 || roi->y < 0 || roi->w <= 0 || roi->h <= 0 || roi->x > w - roi->w ||
+        roi->y > h - roi->h) {
+      return Status::kOutOfRange;
+    }
+    o = *roi;
+  }
+  const int32_t ox1 = o.x + o.w - 1;
+  const int32_t oy1 = o.y + o.h - 1;
+
+  // Everything in the output rectangle starts invalid.
+  for (int32_t y = o.y; y <= oy1; ++y) {
+    int16_t* d = disparity.Row(y);
+    for (int32_t x = o.x; x <= ox1; ++x) d[x] = kInvalidDisparity;
+    if (want_conf) std::memset(confidence.Row(y) + o.x, 0, static_cast<size_t>(o.w));
+  }
+
+  const int32_t r = params_.block_size / 2;
+  const int32_t nd = params_.num_disparities;
+  const int32_t min_d = params_.min_disparity;
+  const int32_t vy0 = r, vy1 = h - 1 - r;
+  const int32_t vx0 = r + Max(0, min_d + nd - 1);
+  const int32_t vx1 = w - 1 - r + Min(0, min_d);
+  const int32_t cy0 = Max(vy0, o.y), cy1 = Min(vy1, oy1);
+  const bool lr = params_.lr_check;
+  const int32_t margin = lr ? nd - 1 : 0;
+  const int32_t cx0 = Max(r, Max(o.x, vx0) - margin);
+  const int32_t cx1 = Min(w - 1 - r, Min(ox1, vx1) + margin);
+  const int32_t px0 = Max(o.x, vx0), px1 = Min(ox1, vx1);  // pixels that get a disparity
+  if (cy0 > cy1 || px0 > px1 || cx0 > cx1) return Status::kOk;
+
+  const kernels::KernelSet& kn = *kernels_;
+  const bool sad = params_.cost == CostKind::kSad;
+  const int32_t cap = params_.prefilter_cap;
+  const int32_t tex_thr = params_.texture_threshold;
+  const bool use_tex = tex_thr > 0;
+  // Columns of the column sums, and the right-image columns they read.
+  const int32_t sx0 = cx0 - r, sx1 = cx1 + r;  // inclusive, inside [0, w-1]
+  const int32_t rx0 = Clamp(sx0 - min_d - nd + 1, 0, w - 1);
+  const int32_t rx1 = Clamp(sx1 - min_d, 0, w - 1);
+  const int32_t j_lo = w - 1 - sx1, j_hi = w - 1 - sx0 + nd - 1;  // reversed-row index range
+
+  if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, pre_l_);
+  if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, pre_r_);
+
+  auto build_rev_u8 = [&](int32_t y, uint8_t* rev) {
+    const uint8_t* src = pre_r_ + static_cast<ptrdiff_t>(y) * w;
+    for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
+  };
+  auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
+    const uint64_t* src = census_r_[y & (kCensusRing - 1)];
+    for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
+  };
+  auto census_rows = [&](int32_t y) {
+    CensusRow(left, y, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
+    CensusRow(right, y, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
+  };
+  // Adds image row ya to the column sums and removes row ys (ys < 0: nothing).
+  auto column_update = [&](int32_t ya, int32_t ys) {
+    if (sad) {
+      build_rev_u8(ya, rev_add_);
+      const uint8_t* la = pre_l_ + static_cast<ptrdiff_t>(ya) * w;
+      const uint8_t* ls = kZeroU8;
+      const uint8_t* rs = kZeroU8;
+      if (ys >= 0) {
+        build_rev_u8(ys, rev_sub_);
+        ls = pre_l_ + static_cast<ptrdiff_t>(ys) * w;
+        rs = rev_sub_;
+      }
+      kn.column_update_sad(la, rev_add_, ls, rs, sx0, sx1 + 1, w, nd, colsum_);
+    } else {
+      census_rows(ya);
+      build_rev_u64(ya, rev64_add_);
+      const uint64_t* ls = kZeroU64;
+      const uint64_t* rs = kZeroU64;
+      if (ys >= 0) {
+        build_rev_u64(ys, rev64_sub_);
+        ls = census_l_[ys & (kCensusRing - 1)];
+        rs = rev64_sub_;
+      }
+      kn.column_update_census(census_l_[ya & (kCensusRing - 1)], rev64_add_, ls, rs, sx0, sx1 + 1, w,
+                              nd, colsum_);
+    }
+    if (use_tex) {
+      const uint8_t* la = pre_l_ + static_cast<ptrdiff_t>(ya) * w;
+      const uint8_t* ls = ys >= 0 ? pre_l_ + static_cast<ptrdiff_t>(ys) * w : nullptr;
+      for (int32_t x = sx0; x <= sx1; ++x) {
+        int32_t v = tex_col_[x] + (la[x] > cap ? la[x] - cap : cap - la[x]);
+        if (ls != nullptr) v -= ls[x] > cap ? ls[x] - cap : cap - ls[x];
+        tex_col_[x] = v;
+      }
+    }
+  };
+
+  std::memset(colsum_ + static_cast<ptrdiff_t>(sx0) * nd, 0,
+              sizeof(int16_t) * static_cast<size_t>(sx1 - sx0 + 1) * static_cast<size_t>(nd));
+  std::memset(tex_col_ + sx0, 0, sizeof(int32_t) * static_cast<size_t>(sx1 - sx0 + 1));
+  for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
+
+  const int32_t ratio = params_.uniqueness_ratio;
+  for (int32_t y = cy0; y <= cy1; ++y) {
+    if (y > cy0) column_update(y + r, y - r - 1);
+    if (lr) {
+      for (int32_t j = w - 1 - cx1; j <= w - 1 - cx0 + nd - 1; ++j) {
+        rb_cost_[j] = INT16_MAX;
+        rb_k_[j] = 0;
+      }
+    }
+    std::memset(sums_, 0, sizeof(sums_));
+    int32_t tex = 0;
+    for (int32_t x = cx0 - r; x <= cx0 + r; ++x) {
+      kn.aggregate_step(sums_, colsum_ + static_cast<ptrdiff_t>(x) * nd, kZeroI16, nd);
+      tex += tex_col_[x];
+    }
+    for (int32_t x = cx0; x <= cx1; ++x) {
+      if (x > cx0) {
+        kn.aggregate_step(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd,
+                          colsum_ + static_cast<ptrdiff_t>(x - r - 1) * nd, nd);
+        tex += tex_col_[x + r] - tex_col_[x - r - 1];
+      }
+      int16_t c1 = 0;
+      const int32_t best = kn.arg_min(sums_, nd, &c1);
+      if (lr) kn.right_best_update(sums_, nd, rb_cost_ + (w - 1 - x), rb_k_ + (w - 1 - x));
+      if (x < px0 || x > px1) continue;
+      best_k_[x] = static_cast<int16_t>(best);
+      row_disp_[x] = kInvalidDisparity;
+      row_conf_[x] = 0;
+      if (use_tex && tex < tex_thr) continue;
+      // Best cost more than one disparity away from the winner.
+      const int32_t lo = Max(best - 1, 0), hi = Min(best + 1, nd - 1);
+      int16_t saved[3];
+      for (int32_t k = lo; k <= hi; ++k) {
+        saved[k - lo] = sums_[k];
+        sums_[k] = INT16_MAX;
+      }
+      int16_t c2 = 0;
+      (void)kn.arg_min(sums_, nd, &c2);
+      for (int32_t k = lo; k <= hi; ++k) sums_[k] = saved[k - lo];
+      if (ratio > 0 && static_cast<int32_t>(c2) * 100 <= static_cast<int32_t>(c1) * (100 + ratio)) continue;
+      int32_t conf = c2 > 0 ? static_cast<int32_t>(RoundedDiv(255 * (c2 - c1), c2)) : 0;
+      conf = Clamp(conf, 1, 255);
+      int32_t d16 = (min_d + best) * kDisparityOne;
+      if (params_.subpixel && best > 0 && best < nd - 1) {
+        const int32_t cm = sums_[best - 1], cp = sums_[best + 1];
+        const int32_t denom = cm + cp - 2 * c1;
+        if (denom > 0) d16 += Clamp(static_cast<int32_t>(RoundedDiv(8 * (cm - cp), denom)), -8, 8);
+      }
+      row_disp_[x] = static_cast<int16_t>(d16);
+      row_conf_[x] = static_cast<uint8_t>(conf);
+    }
+    int16_t* drow = disparity.Row(y);
+    uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
+    for (int32_t x = px0; x <= px1; ++x) {
+      int16_t d = row_disp_[x];
+      if (lr && d != kInvalidDisparity) {
+        const int32_t k = best_k_[x];
+        const int32_t kr = rb_k_[w - 1 - x + k];
+        if (k - kr > params_.lr_max_diff || kr - k > params_.lr_max_diff) d = kInvalidDisparity;
+      }
+      drow[x] = d;
+      if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : row_conf_[x];
+    }
+  }
+
+  if (params_.speckle_window > 0) SpeckleFilter(disparity, confidence, o);
+  return Status::kOk;
+}
+
+void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const Rect& rc) {
+  const int32_t w = disp.width();
+  const int32_t x1 = rc.x + rc.w - 1, y1 = rc.y + rc.h - 1;
+  const int32_t range = params_.speckle_range;
+  const int32_t min_size = params_.speckle_window;
+  auto idx = [w](int32_t x, int32_t y) { return static_cast<uint32_t>(y) * static_cast<uint32_t>(w) + static_cast<uint32_t>(x); };
+  auto seen = [this](uint32_t i) { return (speckle_seen_[i >> 5] >> (i & 31u)) & 1u; };
+  auto mark = [this](uint32_t i) { speckle_seen_[i >> 5] |= 1u << (i & 31u); };
+  for (int32_t y = rc.y; y <= y1; ++y) {
+    for (int32_t x = rc.x; x <= x1; ++x) {
+      const uint32_t i = idx(x, y);
+      speckle_seen_[i >> 5] &= ~(1u << (i & 31u));
+    }
+  }
+  for (int32_t y = rc.y; y <= y1; ++y) {
+    for (int32_t x = rc.x; x <= x1; ++x) {
+      const uint32_t seed = idx(x, y);
+      if (disp.At(x, y) == kInvalidDisparity || seen(seed)) continue;
+      mark(seed);
+      uint32_t n = 0;
+      speckle_queue_[n++] = seed;
+      for (uint32_t head = 0; head < n; ++head) {
+        const uint32_t p = speckle_queue_[head];
+        const int32_t px = static_cast<int32_t>(p % static_cast<uint32_t>(w));
+        const int32_t py = static_cast<int32_t>(p / static_cast<uint32_t>(w));
+        const int32_t dp = disp.At(px, py);
+        const int32_t nx[4] = {px - 1, px + 1, px, px};
+        const int32_t ny[4] = {py, py, py - 1, py + 1};
+        for (int32_t t = 0; t < 4; ++t) {
+          if (nx[t] < rc.x || nx[t] > x1 || ny[t] < rc.y || ny[t] > y1) continue;
+          const uint32_t q = idx(nx[t], ny[t]);
+          if (seen(q)) continue;
+          const int32_t dq = disp.At(nx[t], ny[t]);
+          if (dq == kInvalidDisparity || dq - dp > range || dp - dq > range) continue;
+          mark(q);
+          speckle_queue_[n++] = q;
+        }
+      }
+      if (n < static_cast<uint32_t>(min_size)) {
+        for (uint32_t t = 0; t < n; ++t) {
+          const int32_t px = static_cast<int32_t>(speckle_queue_[t] % static_cast<uint32_t>(w));
+          const int32_t py = static_cast<int32_t>(speckle_queue_[t] / static_cast<uint32_t>(w));
+          disp.At(px, py) = kInvalidDisparity;
+          if (!conf.empty()) conf.At(px, py) = 0;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace hpe::stereo

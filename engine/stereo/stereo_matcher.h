@@ -1,0 +1,167 @@
+// Stereo block matching on rectified 8-bit gray pairs (thesis 2.2, SVS-style):
+// prefilter -> SAD or census/Hamming cost over a square window -> winner-take-
+// all over num_disparities candidates starting at min_disparity (the horopter
+// offset) -> texture test, uniqueness test, left-right check -> 1/16 px
+// subpixel -> optional speckle filter -> disparity + confidence.
+//
+// Units and formats
+//   input        8-bit gray, left and right the same size, at most
+//                kMaxImageWidth x kMaxImageHeight; any row stride.
+//   disparity    int16 in 1/16 px (kDisparityFracBits = 4): d16 = 16 * d where
+//                x_right = x_left - d. Invalid pixels hold kInvalidDisparity
+//                (INT16_MIN); every valid value lies in
+//                [16 * min_disparity - 8, 16 * (min_disparity + num_disparities - 1) + 8].
+//   confidence   uint8: 0 for an invalid pixel; otherwise the uniqueness margin
+//                255 * (c2 - c1) / c2 rounded (c1 best window cost, c2 best cost
+//                more than one disparity away), at least 1. So texture, left-right
+//                and uniqueness results are all folded in.
+//
+// Algorithm (O(1) per pixel and disparity): the per-pixel cost of every
+// candidate is summed down each column over block_size rows (updated by one row
+// added and one removed per output row), then along the row over block_size
+// columns (one column added and one removed per pixel). Pixels whose window or
+// whose candidate windows leave the image are invalid: rows y < r or
+// y >= H - r, columns x < r + max(0, min_disparity + num_disparities - 1) or
+// x >= W - r + min(0, min_disparity) (r = block_size / 2). Ties pick the
+// smallest disparity.
+//
+// Left-right check: the right view's winner for right pixel q is the
+// disparity of least window cost over the left pixels q + d (ties: smallest d);
+// a left pixel is kept when its disparity and that winner differ by at most
+// lr_max_diff pixels.
+//
+// ROI mode: Compute(..., &roi) writes only the pixels inside roi, and the
+// disparity and confidence there are bit-identical to a full-frame run when the
+// speckle filter is off (the speckle filter then works inside the ROI only).
+// The cost is that of the ROI plus a margin of r rows, and of r columns (or
+// num_disparities - 1 columns with the left-right check) on each side.
+//
+// Memory: every buffer is inside the StereoMatcher object (kWorkspaceBytes at
+// the build's capacity); put it in static storage. Compute() never allocates.
+// Not thread-safe: one Compute() at a time per object.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/core/image_view.h"
+#include "engine/core/status.h"
+#include "engine/stereo/block_match_kernels.h"
+
+namespace hpe::stereo {
+
+inline constexpr int32_t kMaxDisparities = 128;
+inline constexpr int32_t kMinDisparityLowest = -128;
+inline constexpr int32_t kMinDisparityHighest = 256;
+inline constexpr int kDisparityFracBits = 4;
+inline constexpr int16_t kDisparityOne = 1 << kDisparityFracBits;
+inline constexpr int16_t kInvalidDisparity = INT16_MIN;
+inline constexpr int32_t kMaxBlockSize = 21;
+inline constexpr int32_t kMaxPrefilterCap = 31;
+// Largest window cost: 441 pixels * 62.
+inline constexpr int32_t kMaxWindowCost = kMaxBlockSize * kMaxBlockSize * 2 * kMaxPrefilterCap;
+
+enum class CostKind : uint8_t {
+  kSad = 0,     // SAD of prefiltered intensities
+  kCensus = 1,  // Hamming distance of 9x7 census codes (62 bits) of the raw images
+};
+
+enum class PrefilterKind : uint8_t {
+  kSobelX = 0,  // horizontal Sobel [-1 0 1; -2 0 2; -1 0 1], clamped to +-cap
+  kLoG = 1,     // Laplacian of a 5x5 binomial Gaussian (SVS-like), /16, clamped to +-cap
+};
+
+struct Rect {
+  int32_t x = 0, y = 0, w = 0, h = 0;
+};
+
+struct MatcherParams {
+  int32_t num_disparities = 64;  // [16, 128], multiple of 16
+  int32_t min_disparity = 0;     // [-128, 256] pixels: the horopter offset
+  int32_t block_size = 9;        // odd, [5, 21]: SAD / Hamming aggregation window side
+  CostKind cost = CostKind::kSad;
+  PrefilterKind prefilter = PrefilterKind::kSobelX;
+  int32_t prefilter_cap = 31;      // [1, 31]: prefiltered values are clamped to +-cap
+  int32_t texture_threshold = 0;   // [0, kMaxWindowCost]: window sum of |prefiltered| below it -> invalid
+  int32_t uniqueness_ratio = 10;   // [0, 100] percent; 0 = off. Invalid when some cost more
+                                   // than one disparity from the best is <= best * (100 + ratio) / 100
+  bool lr_check = true;            // left-right consistency check
+  int32_t lr_max_diff = 1;         // [0, 16] pixels
+  bool subpixel = true;            // parabola fit to 1/16 px; off: whole pixels
+  int32_t speckle_window = 0;      // [0, 65536] pixels; 0 = off. Connected regions (4-neighbours
+                                   // within speckle_range) smaller than this become invalid
+  int32_t speckle_range = 16;      // [0, 2048] 1/16 px
+  bool reference_kernels = false;  // true: scalar reference kernels instead of the SIMD path
+};
+
+// Checks every field against its documented range.
+Status ValidateParams(const MatcherParams& p);
+
+class StereoMatcher {
+ public:
+  static constexpr int32_t kMaxW = kMaxImageWidth;
+  static constexpr int32_t kMaxH = kMaxImageHeight;
+  static constexpr int32_t kCensusRing = 32;  // >= kMaxBlockSize + 1 rows, power of two
+  static constexpr int32_t kRevLen = kMaxW + kMaxDisparities;
+
+  Status Init(const MatcherParams& params);
+  const MatcherParams& params() const { return params_; }
+  const char* kernel_name() const { return kernels_ ? kernels_->name : "none"; }
+
+  // left, right: rectified gray images of equal size (any stride; borrowed for
+  // the call). disparity: caller-owned int16 view of the same size. confidence:
+  // caller-owned view of the same size, or an empty view to skip it. roi: null
+  // for the full frame, otherwise a rectangle inside the image; only its pixels
+  // are written.
+  Status Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
+                 GrayView confidence, const Rect* roi = nullptr);
+
+ private:
+  void PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uint8_t* dst) const;
+  void CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint64_t* dst) const;
+  void SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const Rect& r);
+
+  MatcherParams params_{};
+  bool initialised_ = false;
+  const kernels::KernelSet* kernels_ = nullptr;
+
+  // Workspace (static capacity).
+  uint8_t pre_l_[static_cast<size_t>(kMaxW) * kMaxH];
+  uint8_t pre_r_[static_cast<size_t>(kMaxW) * kMaxH];
+  uint64_t census_l_[kCensusRing][kMaxW];
+  uint64_t census_r_[kCensusRing][kMaxW];
+  uint8_t rev_add_[kRevLen];
+  uint8_t rev_sub_[kRevLen];
+  uint64_t rev64_add_[kRevLen];
+  uint64_t rev64_sub_[kRevLen];
+  int16_t colsum_[static_cast<size_t>(kMaxW) * kMaxDisparities];
+  int16_t sums_[kMaxDisparities];
+  int32_t tex_col_[kMaxW];
+  int16_t rb_cost_[kRevLen];
+  int16_t rb_k_[kRevLen];
+  int16_t best_k_[kMaxW];
+  int16_t row_disp_[kMaxW];
+  uint8_t row_conf_[kMaxW];
+  uint32_t speckle_queue_[static_cast<size_t>(kMaxW) * kMaxH];
+  uint32_t speckle_seen_[(static_cast<size_t>(kMaxW) * kMaxH + 31) / 32];
+
+ public:
+  // Static storage of one matcher at the build's capacity.
+  static constexpr size_t kWorkspaceBytes =
+      2 * sizeof(uint8_t) * kMaxW * kMaxH + 2 * sizeof(uint64_t) * kCensusRing * kMaxW +
+      2 * kRevLen + 2 * sizeof(uint64_t) * kRevLen + sizeof(int16_t) * kMaxW * kMaxDisparities +
+      sizeof(int16_t) * kMaxDisparities + sizeof(int32_t) * kMaxW + 2 * sizeof(int16_t) * kRevLen +
+      2 * sizeof(int16_t) * kMaxW + kMaxW + sizeof(uint32_t) * kMaxW * kMaxH +
+      sizeof(uint32_t) * ((kMaxW * kMaxH + 31) / 32);
+};
+
+// Workspace of a matcher for a given capacity, for memory reports (hpe info).
+constexpr size_t MatcherWorkspaceBytes(size_t w, size_t h) {
+  constexpr size_t ring = StereoMatcher::kCensusRing;
+  const size_t rev = w + kMaxDisparities;
+  return 2 * w * h + 2 * 8 * ring * w + 2 * rev + 2 * 8 * rev + 2 * w * kMaxDisparities +
+         2 * kMaxDisparities + 4 * w + 2 * 2 * rev + 2 * 2 * w + w + 4 * w * h + 4 * ((w * h + 31) / 32);
+}
+static_assert(MatcherWorkspaceBytes(kMaxImageWidth, kMaxImageHeight) == StereoMatcher::kWorkspaceBytes);
+
+}  // namespace hpe::stereo
