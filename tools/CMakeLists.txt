@@ -16,6 +16,7 @@ target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC
   HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
 hpe_host_target(hpe_tools_common)
+add_subdirectory(stereo)
 
 set(HPE_HOST_TOOLS_ON 0)
 if(HPE_HOST_TOOLS)
@@ -26,8 +27,9 @@ add_executable(hpe
   hpe/main.cpp
   info/info.cpp
   blob/blob.cpp
-  run/run.cpp)
-target_link_libraries(hpe PRIVATE hpe_tools_common hpe_hal_board hpe_hal_clock)
+  run/run.cpp
+  stereo/stereo.cpp)
+target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock)
 target_compile_definitions(hpe PRIVATE
   HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

@@ -31,21 +31,22 @@ using ColumnUpdateCensusFn = void (*)(const uint64_t* l_add, const uint64_t* rre
                                       const uint64_t* l_sub, const uint64_t* rrev_sub,
                                       int32_t x_begin, int32_t x_end, int32_t width,
                                       int32_t num_disp, int16_t* colsum);
-// sums[k] += add[k] - sub[k], k in [0, n).
-using AggregateStepFn = void (*)(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
-// Index of the first minimum of v[0..n), and its value in *min_value.
-using ArgMinFn = int32_t (*)(const int16_t* v, int32_t n, int16_t* min_value);
-// For k in [0, n): if sums[k] < rb_cost[k] then rb_cost[k] = sums[k], rb_k[k] = k
-// (strict: on ties the earlier writer keeps the pixel).
-using RightBestUpdateFn = void (*)(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+// One pixel step of the window sums, fused: sums[k] += add[k] - sub[k] for k
+// in [0, n); then, when rb_cost is not null, for every k: if sums[k] <
+// rb_cost[k] then rb_cost[k] = sums[k], rb_k[k] = k (strict: on ties the
+// earlier writer keeps the right pixel). Returns the index of the first
+// minimum of the new sums and its value in *min_value.
+using AggregateArgMinFn = int32_t (*)(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n,
+                                      int16_t* rb_cost, int16_t* rb_k, int16_t* min_value);
+// Minimum of v[k] over k in [0, n) outside [lo, hi] (INT16_MAX if none).
+using MinOutsideFn = int16_t (*)(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
 
 struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;
   ColumnUpdateCensusFn column_update_census;
-  AggregateStepFn aggregate_step;
-  ArgMinFn arg_min;
-  RightBestUpdateFn right_best_update;
+  AggregateArgMinFn aggregate_arg_min;
+  MinOutsideFn min_outside;
 };
 
 namespace scalar {
@@ -55,9 +56,9 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value);
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
 // Population count of a 64-bit word (SWAR, no library call).
 constexpr int32_t Popcount64(uint64_t v) {
   v = v - ((v >> 1) & 0x5555555555555555ull);
@@ -75,9 +76,9 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value);
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
 }  // namespace sse2
 #endif
 
@@ -89,9 +90,9 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n);
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value);
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k);
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value);
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
 }  // namespace neon
 #endif
 

@@ -69,22 +69,24 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
-  for (int32_t k = 0; k < n; k += 8) {
-    vst1q_s16(sums + k, vaddq_s16(vld1q_s16(sums + k), vsubq_s16(vld1q_s16(add + k), vld1q_s16(sub + k))));
-  }
-}
-
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value) {
   int16x8_t vmin = vdupq_n_s16(INT16_MAX);
   int16x8_t vidx = vdupq_n_s16(0);
   int16x8_t cur = vld1q_s16(kLanes);
   const int16x8_t step = vdupq_n_s16(8);
   for (int32_t k = 0; k < n; k += 8) {
-    const int16x8_t x = vld1q_s16(v + k);
-    const uint16x8_t lt = vcltq_s16(x, vmin);
-    vmin = vminq_s16(x, vmin);
+    const int16x8_t v = vaddq_s16(vld1q_s16(sums + k), vsubq_s16(vld1q_s16(add + k), vld1q_s16(sub + k)));
+    vst1q_s16(sums + k, v);
+    const uint16x8_t lt = vcltq_s16(v, vmin);
+    vmin = vminq_s16(v, vmin);
     vidx = vbslq_s16(lt, cur, vidx);
+    if (rb_cost != nullptr) {
+      const int16x8_t c = vld1q_s16(rb_cost + k);
+      const uint16x8_t rl = vcltq_s16(v, c);
+      vst1q_s16(rb_cost + k, vminq_s16(v, c));
+      vst1q_s16(rb_k + k, vbslq_s16(rl, cur, vld1q_s16(rb_k + k)));
+    }
     cur = vaddq_s16(cur, step);
   }
   const int16_t m = HMin(vmin);
@@ -93,24 +95,26 @@ int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
   return HMin(vbslq_s16(is_min, vidx, vdupq_n_s16(INT16_MAX)));
 }
 
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
+  int16x8_t vmin = vdupq_n_s16(INT16_MAX);
   int16x8_t cur = vld1q_s16(kLanes);
   const int16x8_t step = vdupq_n_s16(8);
+  const int16x8_t vlo = vdupq_n_s16(static_cast<int16_t>(lo));
+  const int16x8_t vhi = vdupq_n_s16(static_cast<int16_t>(hi));
+  const int16x8_t vmax = vdupq_n_s16(INT16_MAX);
   for (int32_t k = 0; k < n; k += 8) {
-    const int16x8_t s = vld1q_s16(sums + k);
-    const int16x8_t c = vld1q_s16(rb_cost + k);
-    const uint16x8_t lt = vcltq_s16(s, c);
-    vst1q_s16(rb_cost + k, vminq_s16(s, c));
-    vst1q_s16(rb_k + k, vbslq_s16(lt, cur, vld1q_s16(rb_k + k)));
+    const uint16x8_t inside = vandq_u16(vcgeq_s16(cur, vlo), vcleq_s16(cur, vhi));
+    vmin = vminq_s16(vmin, vbslq_s16(inside, vmax, vld1q_s16(v + k)));
     cur = vaddq_s16(cur, step);
   }
+  return HMin(vmin);
 }
 
 }  // namespace neon
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
-                                     neon::AggregateStep, neon::ArgMin, neon::RightBestUpdate};
+                                     neon::AggregateArgMin, neon::MinOutside};
   return kSet;
 }
 

@@ -38,37 +38,39 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
-  for (int32_t k = 0; k < n; ++k) sums[k] = static_cast<int16_t>(sums[k] + add[k] - sub[k]);
-}
-
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value) {
   int32_t best = 0;
-  int16_t m = v[0];
-  for (int32_t k = 1; k < n; ++k) {
-    if (v[k] < m) {
-      m = v[k];
+  int16_t m = INT16_MAX;
+  for (int32_t k = 0; k < n; ++k) {
+    const int16_t v = static_cast<int16_t>(sums[k] + add[k] - sub[k]);
+    sums[k] = v;
+    if (v < m) {
+      m = v;
       best = k;
+    }
+    if (rb_cost != nullptr && v < rb_cost[k]) {
+      rb_cost[k] = v;
+      rb_k[k] = static_cast<int16_t>(k);
     }
   }
   *min_value = m;
   return best;
 }
 
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
+  int16_t m = INT16_MAX;
   for (int32_t k = 0; k < n; ++k) {
-    if (sums[k] < rb_cost[k]) {
-      rb_cost[k] = sums[k];
-      rb_k[k] = static_cast<int16_t>(k);
-    }
+    if ((k < lo || k > hi) && v[k] < m) m = v[k];
   }
+  return m;
 }
 
 }  // namespace scalar
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
-                                     scalar::AggregateStep, scalar::ArgMin, scalar::RightBestUpdate};
+                                     scalar::AggregateArgMin, scalar::MinOutside};
   return kSet;
 }
 

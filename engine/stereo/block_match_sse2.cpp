@@ -82,25 +82,29 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
-void AggregateStep(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n) {
-  for (int32_t k = 0; k < n; k += 8) {
-    __m128i* s = reinterpret_cast<__m128i*>(sums + k);
-    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(add + k));
-    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sub + k));
-    _mm_storeu_si128(s, _mm_add_epi16(_mm_loadu_si128(s), _mm_sub_epi16(a, b)));
-  }
-}
-
-int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value) {
   __m128i vmin = _mm_set1_epi16(INT16_MAX);
   __m128i vidx = _mm_setzero_si128();
   __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i step = _mm_set1_epi16(8);
   for (int32_t k = 0; k < n; k += 8) {
-    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + k));
-    const __m128i lt = _mm_cmplt_epi16(x, vmin);
-    vmin = _mm_min_epi16(x, vmin);
+    __m128i* ps = reinterpret_cast<__m128i*>(sums + k);
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(add + k));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sub + k));
+    const __m128i v = _mm_add_epi16(_mm_loadu_si128(ps), _mm_sub_epi16(a, b));
+    _mm_storeu_si128(ps, v);
+    const __m128i lt = _mm_cmplt_epi16(v, vmin);
+    vmin = _mm_min_epi16(v, vmin);
     vidx = _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, vidx));
+    if (rb_cost != nullptr) {
+      __m128i* pc = reinterpret_cast<__m128i*>(rb_cost + k);
+      __m128i* pk = reinterpret_cast<__m128i*>(rb_k + k);
+      const __m128i c = _mm_loadu_si128(pc);
+      const __m128i rl = _mm_cmplt_epi16(v, c);
+      _mm_storeu_si128(pc, _mm_min_epi16(v, c));
+      _mm_storeu_si128(pk, _mm_or_si128(_mm_and_si128(rl, cur), _mm_andnot_si128(rl, _mm_loadu_si128(pk))));
+    }
     cur = _mm_add_epi16(cur, step);
   }
   const int16_t m = HMin(vmin);
@@ -111,26 +115,28 @@ int32_t ArgMin(const int16_t* v, int32_t n, int16_t* min_value) {
   return HMin(idx);
 }
 
-void RightBestUpdate(const int16_t* sums, int32_t n, int16_t* rb_cost, int16_t* rb_k) {
+int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
+  __m128i vmin = _mm_set1_epi16(INT16_MAX);
   __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i step = _mm_set1_epi16(8);
+  const __m128i vlo = _mm_set1_epi16(static_cast<int16_t>(lo - 1));
+  const __m128i vhi = _mm_set1_epi16(static_cast<int16_t>(hi + 1));
+  const __m128i vmax = _mm_set1_epi16(INT16_MAX);
   for (int32_t k = 0; k < n; k += 8) {
-    const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + k));
-    __m128i* pc = reinterpret_cast<__m128i*>(rb_cost + k);
-    __m128i* pk = reinterpret_cast<__m128i*>(rb_k + k);
-    const __m128i c = _mm_loadu_si128(pc);
-    const __m128i lt = _mm_cmplt_epi16(s, c);
-    _mm_storeu_si128(pc, _mm_min_epi16(s, c));
-    _mm_storeu_si128(pk, _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, _mm_loadu_si128(pk))));
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + k));
+    // inside: lo - 1 < k < hi + 1
+    const __m128i inside = _mm_and_si128(_mm_cmpgt_epi16(cur, vlo), _mm_cmplt_epi16(cur, vhi));
+    vmin = _mm_min_epi16(vmin, _mm_or_si128(_mm_andnot_si128(inside, x), _mm_and_si128(inside, vmax)));
     cur = _mm_add_epi16(cur, step);
   }
+  return HMin(vmin);
 }
 
 }  // namespace sse2
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
-                                     sse2::AggregateStep, sse2::ArgMin, sse2::RightBestUpdate};
+                                     sse2::AggregateArgMin, sse2::MinOutside};
   return kSet;
 }
 

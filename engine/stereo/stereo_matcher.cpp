@@ -271,34 +271,27 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     }
     std::memset(sums_, 0, sizeof(sums_));
     int32_t tex = 0;
-    for (int32_t x = cx0 - r; x <= cx0 + r; ++x) {
-      kn.aggregate_step(sums_, colsum_ + static_cast<ptrdiff_t>(x) * nd, kZeroI16, nd);
+    for (int32_t x = cx0 - r; x < cx0 + r; ++x) {
+      int16_t unused = 0;
+      (void)kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x) * nd, kZeroI16, nd, nullptr, nullptr,
+                                 &unused);
       tex += tex_col_[x];
     }
     for (int32_t x = cx0; x <= cx1; ++x) {
-      if (x > cx0) {
-        kn.aggregate_step(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd,
-                          colsum_ + static_cast<ptrdiff_t>(x - r - 1) * nd, nd);
-        tex += tex_col_[x + r] - tex_col_[x - r - 1];
-      }
+      // Slide the window: add column x + r, drop x - r - 1 (nothing at the first pixel).
+      const int16_t* drop = x > cx0 ? colsum_ + static_cast<ptrdiff_t>(x - r - 1) * nd : kZeroI16;
+      tex += tex_col_[x + r] - (x > cx0 ? tex_col_[x - r - 1] : 0);
       int16_t c1 = 0;
-      const int32_t best = kn.arg_min(sums_, nd, &c1);
-      if (lr) kn.right_best_update(sums_, nd, rb_cost_ + (w - 1 - x), rb_k_ + (w - 1 - x));
+      const int32_t best =
+          kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd, drop, nd,
+                               lr ? rb_cost_ + (w - 1 - x) : nullptr, lr ? rb_k_ + (w - 1 - x) : nullptr, &c1);
       if (x < px0 || x > px1) continue;
       best_k_[x] = static_cast<int16_t>(best);
       row_disp_[x] = kInvalidDisparity;
       row_conf_[x] = 0;
       if (use_tex && tex < tex_thr) continue;
       // Best cost more than one disparity away from the winner.
-      const int32_t lo = Max(best - 1, 0), hi = Min(best + 1, nd - 1);
-      int16_t saved[3];
-      for (int32_t k = lo; k <= hi; ++k) {
-        saved[k - lo] = sums_[k];
-        sums_[k] = INT16_MAX;
-      }
-      int16_t c2 = 0;
-      (void)kn.arg_min(sums_, nd, &c2);
-      for (int32_t k = lo; k <= hi; ++k) sums_[k] = saved[k - lo];
+      const int16_t c2 = kn.min_outside(sums_, nd, best - 1, best + 1);
       if (ratio > 0 && static_cast<int32_t>(c2) * 100 <= static_cast<int32_t>(c1) * (100 + ratio)) continue;
       int32_t conf = c2 > 0 ? static_cast<int32_t>(RoundedDiv(255 * (c2 - c1), c2)) : 0;
       conf = Clamp(conf, 1, 255);

@@ -7,5 +7,6 @@ namespace hpe::tools {
 int RunInfo(int argc, char** argv);
 int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
+int RunStereo(int argc, char** argv);
 
 }  // namespace hpe::tools

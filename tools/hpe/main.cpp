@@ -16,6 +16,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"run", "the main job: head pose per frame from a stereo source (default: the built-in demo)",
      hpe::tools::RunRun},
+    {"stereo", "disparity of a rectified pair (SAD or census block matching) -> PFM", hpe::tools::RunStereo},
     {"info", "build profile, SIMD path, static memory per stage, blob format, self-test hash",
      hpe::tools::RunInfo},
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",

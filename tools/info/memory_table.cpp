@@ -1,10 +1,18 @@
 #include "tools/info/memory_table.h"
 
+#include "engine/stereo/reproject.h"
+#include "engine/stereo/stereo_matcher.h"
+
 namespace hpe::tools {
 
 std::span<const StageMemory> EngineMemoryTable() {
   static const StageMemory kTable[] = {
       {"core", 0, "no static storage: views, containers and helpers live in their owners"},
+      {"stereo matcher", stereo::StereoMatcher::kWorkspaceBytes,
+       "StereoMatcher workspace at this build's capacity (prefiltered pair, census ring, column sums, speckle)"},
+      {"stereo matcher @640x480", stereo::MatcherWorkspaceBytes(640, 480), "same, vga profile"},
+      {"stereo matcher @320x240", stereo::MatcherWorkspaceBytes(320, 240), "same, qvga profile"},
+      {"stereo depth table", stereo::DepthTable::kBytes, "Z(mm) per 1/16 px disparity"},
   };
   return kTable;
 }

@@ -1,0 +1,6 @@
+hpe_test(stereo_test SOURCES
+  stereo_matcher_test.cpp
+  block_match_kernels_test.cpp
+  stereo_quality_test.cpp
+  reproject_test.cpp
+  LIBS hpe_stereo hpe_stereo_tools)

@@ -1,0 +1,98 @@
+// Every SIMD kernel against its scalar twin, bit for bit, on random input; the
+// whole matcher on real pairs is compared in stereo_quality_test.cpp.
+#include "engine/stereo/block_match_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "engine/core/prng.h"
+
+namespace hpe::stereo::kernels {
+namespace {
+
+const KernelSet& S() { return ScalarKernels(); }
+const KernelSet& V() { return SimdKernels(); }
+
+TEST(StereoKernels, SimdPathIsNamed) {
+  EXPECT_STREQ(S().name, "scalar");
+#if defined(__SSE2__)
+  EXPECT_STREQ(V().name, "sse2");
+#elif defined(__ARM_NEON)
+  EXPECT_STREQ(V().name, "neon");
+#endif
+}
+
+TEST(StereoKernels, PopcountMatchesBitLoop) {
+  Pcg32 rng(9);
+  for (int i = 0; i < 1000; ++i) {
+    const uint64_t v = (static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32();
+    int n = 0;
+    for (int b = 0; b < 64; ++b) n += static_cast<int>((v >> b) & 1u);
+    ASSERT_EQ(scalar::Popcount64(v), n);
+  }
+  EXPECT_EQ(scalar::Popcount64(~0ull), 64);
+}
+
+class KernelTwins : public ::testing::TestWithParam<int> {};
+
+TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
+  const int nd = GetParam();
+  const int w = 97;
+  Pcg32 rng(static_cast<uint64_t>(nd));
+  std::vector<uint8_t> la(w), ls(w), ra(w + nd), rs(w + nd);
+  std::vector<uint64_t> la64(w), ls64(w), ra64(w + nd), rs64(w + nd);
+  for (auto* v : {&la, &ls, &ra, &rs}) for (auto& x : *v) x = static_cast<uint8_t>(rng.NextBelow(63));
+  for (auto* v : {&la64, &ls64, &ra64, &rs64}) {
+    for (auto& x : *v) x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
+  }
+  std::vector<int16_t> a(static_cast<size_t>(w) * nd), b;
+  for (auto& x : a) x = static_cast<int16_t>(rng.NextBelow(1200) + 64);
+  b = a;
+  S().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 3, w - 2, w, nd, a.data());
+  V().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 3, w - 2, w, nd, b.data());
+  ASSERT_EQ(a, b);
+  S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
+  V().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
+  ASSERT_EQ(a, b);
+}
+
+TEST_P(KernelTwins, AggregateArgMinAndMinOutside) {
+  const int nd = GetParam();
+  Pcg32 rng(100u + static_cast<uint64_t>(nd));
+  for (int round = 0; round < 400; ++round) {
+    std::vector<int16_t> sums(nd), add(nd), sub(nd);
+    // Few distinct values in some rounds so that ties are common.
+    const uint32_t spread = round % 3 == 0 ? 4 : 20000;
+    for (int k = 0; k < nd; ++k) {
+      sums[k] = static_cast<int16_t>(rng.NextBelow(spread) + 1300);
+      add[k] = static_cast<int16_t>(round % 3 == 0 ? 0 : rng.NextBelow(1300));
+      sub[k] = static_cast<int16_t>(round % 3 == 0 ? 0 : rng.NextBelow(1300));
+    }
+    std::vector<int16_t> c1(nd), k1(nd);
+    for (int k = 0; k < nd; ++k) {
+      c1[k] = static_cast<int16_t>(rng.NextBelow(spread) + 1300);
+      k1[k] = static_cast<int16_t>(rng.NextBelow(128));
+    }
+    std::vector<int16_t> s1 = sums, s2 = sums, c2 = c1, k2 = k1;
+    const bool with_rb = round % 2 == 0;
+    int16_t m1 = 0, m2 = 0;
+    const int32_t b1 = S().aggregate_arg_min(s1.data(), add.data(), sub.data(), nd, with_rb ? c1.data() : nullptr,
+                                             with_rb ? k1.data() : nullptr, &m1);
+    const int32_t b2 = V().aggregate_arg_min(s2.data(), add.data(), sub.data(), nd, with_rb ? c2.data() : nullptr,
+                                             with_rb ? k2.data() : nullptr, &m2);
+    ASSERT_EQ(b1, b2);
+    ASSERT_EQ(m1, m2);
+    ASSERT_EQ(s1, s2);
+    ASSERT_EQ(c1, c2);
+    ASSERT_EQ(k1, k2);
+    for (int lo : {-1, 0, b1 - 1, nd - 2, nd - 1}) {
+      ASSERT_EQ(S().min_outside(s1.data(), nd, lo, lo + 2), V().min_outside(s1.data(), nd, lo, lo + 2)) << lo;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 64, 128));
+
+}  // namespace
+}  // namespace hpe::stereo::kernels

@@ -1,0 +1,310 @@
+#include "engine/stereo/stereo_matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "tests/stereo/stereo_test_util.h"
+#include "tests/support/heap_guard.h"
+
+namespace hpe::stereo {
+namespace {
+
+using test::Pair;
+
+StereoMatcher g_m;  // 2.5 MB: static storage, as the engine wants
+StereoMatcher g_m2;
+
+struct Out {
+  std::vector<int16_t> d;
+  std::vector<uint8_t> c;
+};
+
+Out Match(StereoMatcher& m, const Pair& p, const Rect* roi = nullptr) {
+  Out o;
+  o.d.assign(static_cast<size_t>(p.w) * p.h, 12345);
+  o.c.assign(static_cast<size_t>(p.w) * p.h, 77);
+  EXPECT_EQ(m.Compute(p.lv(), p.rv(), ImageView<int16_t>(o.d.data(), p.w, p.h), GrayView(o.c.data(), p.w, p.h), roi),
+            Status::kOk);
+  return o;
+}
+
+MatcherParams Base(CostKind cost) {
+  MatcherParams p;
+  p.num_disparities = 16;
+  p.block_size = 7;
+  p.cost = cost;
+  return p;
+}
+
+class CostTest : public ::testing::TestWithParam<CostKind> {};
+
+TEST_P(CostTest, ShiftedTextureGivesExactDisparity) {
+  const int d = 7;
+  const Pair p = test::ShiftedPair(80, 40, d, 1);
+  MatcherParams mp = Base(GetParam());
+  mp.subpixel = false;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  const int r = mp.block_size / 2;
+  const int x_first = r + mp.num_disparities - 1;
+  int checked = 0;
+  for (int y = 0; y < p.h; ++y) {
+    for (int x = 0; x < p.w; ++x) {
+      const int16_t v = o.d[static_cast<size_t>(y) * p.w + x];
+      const bool inside = y >= r && y < p.h - r && x >= x_first && x < p.w - r;
+      if (!inside) {
+        EXPECT_EQ(v, kInvalidDisparity) << x << "," << y;
+        EXPECT_EQ(o.c[static_cast<size_t>(y) * p.w + x], 0);
+        continue;
+      }
+      EXPECT_EQ(v, d * 16) << x << "," << y;
+      EXPECT_GT(o.c[static_cast<size_t>(y) * p.w + x], 0);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, (p.h - 2 * r) * (p.w - r - x_first));
+}
+
+TEST_P(CostTest, HoropterOffsetShiftsTheRange) {
+  const int d = 21;
+  const Pair p = test::ShiftedPair(96, 32, d, 2);
+  MatcherParams mp = Base(GetParam());
+  mp.subpixel = false;
+  mp.min_disparity = 16;  // searches 16..31
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  const int r = mp.block_size / 2;
+  for (int y = r; y < p.h - r; ++y) {
+    for (int x = r + 31; x < p.w - r; ++x) EXPECT_EQ(o.d[static_cast<size_t>(y) * p.w + x], d * 16) << x << "," << y;
+  }
+}
+
+TEST_P(CostTest, SubpixelStaysWithinHalfPixelOnIntegerShift) {
+  const Pair p = test::ShiftedPair(80, 40, 9, 3);
+  MatcherParams mp = Base(GetParam());
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  for (int y = 3; y < p.h - 3; ++y) {
+    for (int x = 3 + 15; x < p.w - 3; ++x) {
+      const int16_t v = o.d[static_cast<size_t>(y) * p.w + x];
+      ASSERT_NE(v, kInvalidDisparity);
+      EXPECT_LE(v - 9 * 16, 8);
+      EXPECT_GE(v - 9 * 16, -8);
+    }
+  }
+}
+
+TEST_P(CostTest, LeftRightCheckInvalidatesOcclusions) {
+  // Square at disparity 12 on a background at 4: an 8-px occluded strip.
+  const Pair p = test::OcclusionPair(96, 64, 4, 12, 40, 79, 16, 47);
+  MatcherParams mp = Base(GetParam());
+  mp.uniqueness_ratio = 0;
+  int valid_with = 0, valid_without = 0, total = 0;
+  for (bool lr : {true, false}) {
+    mp.lr_check = lr;
+    ASSERT_EQ(g_m.Init(mp), Status::kOk);
+    const Out o = Match(g_m, p);
+    for (int y = 20; y <= 43; ++y) {
+      for (int x = 32; x <= 39; ++x) {
+        const bool valid = o.d[static_cast<size_t>(y) * p.w + x] != kInvalidDisparity;
+        (lr ? valid_with : valid_without) += valid ? 1 : 0;
+        if (lr) ++total;
+      }
+    }
+    if (lr) {
+      // Away from the strip, the two planes are found exactly (to +-0.5 px).
+      for (int y = 20; y <= 43; ++y) {
+        for (int x = 50; x <= 70; ++x) EXPECT_NEAR(o.d[static_cast<size_t>(y) * p.w + x], 12 * 16, 8);
+        for (int x = 20; x <= 28; ++x) EXPECT_NEAR(o.d[static_cast<size_t>(y) * p.w + x], 4 * 16, 8);
+      }
+    }
+  }
+  EXPECT_EQ(valid_without, total);           // without the check every occluded pixel gets some match
+  EXPECT_LE(valid_with * 4, total);          // with it, at least 3/4 of them are refused
+}
+
+TEST_P(CostTest, RoiEqualsFullFrameInsideRoi) {
+  const Pair p = test::OcclusionPair(128, 80, 5, 13, 50, 95, 20, 60);
+  for (bool lr : {true, false}) {
+    MatcherParams mp = Base(GetParam());
+    mp.num_disparities = 32;
+    mp.texture_threshold = GetParam() == CostKind::kSad ? 30 : 0;
+    mp.lr_check = lr;
+    ASSERT_EQ(g_m.Init(mp), Status::kOk);
+    const Out full = Match(g_m, p);
+    for (const Rect roi : {Rect{40, 10, 50, 40}, Rect{0, 0, 30, 20}, Rect{100, 60, 28, 20}, Rect{0, 0, 128, 80}}) {
+      Out part;
+      part.d.assign(full.d.size(), 999);
+      part.c.assign(full.c.size(), 99);
+      ASSERT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(part.d.data(), p.w, p.h),
+                            GrayView(part.c.data(), p.w, p.h), &roi),
+                Status::kOk);
+      for (int y = 0; y < p.h; ++y) {
+        for (int x = 0; x < p.w; ++x) {
+          const size_t i = static_cast<size_t>(y) * p.w + x;
+          const bool in = x >= roi.x && x < roi.x + roi.w && y >= roi.y && y < roi.y + roi.h;
+          if (in) {
+            ASSERT_EQ(part.d[i], full.d[i]) << x << "," << y << " lr " << lr;
+            ASSERT_EQ(part.c[i], full.c[i]) << x << "," << y;
+          } else {
+            ASSERT_EQ(part.d[i], 999) << "written outside the ROI at " << x << "," << y;
+            ASSERT_EQ(part.c[i], 99);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_P(CostTest, ReferenceAndSimdMatchersAgree) {
+  const Pair p = test::OcclusionPair(120, 72, 3, 17, 30, 90, 10, 50);
+  MatcherParams mp = Base(GetParam());
+  mp.num_disparities = 48;
+  mp.block_size = 9;
+  mp.speckle_window = 20;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  mp.reference_kernels = true;
+  ASSERT_EQ(g_m2.Init(mp), Status::kOk);
+  EXPECT_STREQ(g_m2.kernel_name(), "scalar");
+  const Out a = Match(g_m, p), b = Match(g_m2, p);
+  EXPECT_EQ(a.d, b.d);
+  EXPECT_EQ(a.c, b.c);
+}
+
+TEST_P(CostTest, NoHeapDuringCompute) {
+  const Pair p = test::ShiftedPair(64, 32, 5, 4);
+  MatcherParams mp = Base(GetParam());
+  mp.speckle_window = 10;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  std::vector<int16_t> d(static_cast<size_t>(p.w) * p.h);
+  std::vector<uint8_t> c(d.size());
+  const Rect roi{10, 5, 30, 20};
+  hpe::test::HeapGuard guard;
+  ASSERT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(d.data(), p.w, p.h), GrayView(c.data(), p.w, p.h)),
+            Status::kOk);
+  ASSERT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(d.data(), p.w, p.h), GrayView(), &roi), Status::kOk);
+  EXPECT_EQ(guard.allocations(), 0) << "StereoMatcher::Compute allocated on the heap";
+}
+
+INSTANTIATE_TEST_SUITE_P(Stereo, CostTest, ::testing::Values(CostKind::kSad, CostKind::kCensus),
+                         [](const auto& pinfo) { return pinfo.param == CostKind::kSad ? "Sad" : "Census"; });
+
+TEST(StereoMatcher, LogPrefilterFindsTheShift) {
+  const Pair p = test::ShiftedPair(80, 40, 6, 5);
+  MatcherParams mp = Base(CostKind::kSad);
+  mp.prefilter = PrefilterKind::kLoG;
+  mp.subpixel = false;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  for (int y = 3; y < p.h - 3; ++y) {
+    for (int x = 18; x < p.w - 3; ++x) EXPECT_EQ(o.d[static_cast<size_t>(y) * p.w + x], 6 * 16);
+  }
+}
+
+TEST(StereoMatcher, TextureThresholdRefusesFlatAreas) {
+  Pair p = test::ShiftedPair(64, 32, 4, 6);
+  for (int y = 0; y < p.h; ++y) {
+    for (int x = 30; x < 64; ++x) {
+      p.left[static_cast<size_t>(y) * p.w + x] = 128;
+      p.right[static_cast<size_t>(y) * p.w + x] = 128;
+    }
+  }
+  MatcherParams mp = Base(CostKind::kSad);
+  mp.texture_threshold = 50;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  for (int y = 3; y < p.h - 3; ++y) {
+    for (int x = 40; x < 61; ++x) EXPECT_EQ(o.d[static_cast<size_t>(y) * p.w + x], kInvalidDisparity) << x;
+    EXPECT_NEAR(o.d[static_cast<size_t>(y) * p.w + 22], 64, 8);
+  }
+}
+
+TEST(StereoMatcher, SpeckleFilterRemovesSmallIslands) {
+  // Background plane at 4 px with a 3x3 patch at 12 px: the patch is a speckle.
+  const Pair p = test::OcclusionPair(80, 48, 4, 12, 40, 48, 20, 28);
+  MatcherParams mp = Base(CostKind::kSad);
+  mp.block_size = 5;
+  mp.lr_check = false;
+  mp.uniqueness_ratio = 0;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out before = Match(g_m, p);
+  int fg_before = 0;
+  for (int16_t v : before.d) fg_before += (v != kInvalidDisparity && v > 10 * 16) ? 1 : 0;
+  mp.speckle_window = 200;
+  mp.speckle_range = 32;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out after = Match(g_m, p);
+  int fg_after = 0, bg_after = 0;
+  for (int16_t v : after.d) {
+    fg_after += (v != kInvalidDisparity && v > 10 * 16) ? 1 : 0;
+    bg_after += (v != kInvalidDisparity && v < 6 * 16) ? 1 : 0;
+  }
+  EXPECT_GT(fg_before, 40);
+  EXPECT_EQ(fg_after, 0);
+  EXPECT_GT(bg_after, 1500);
+}
+
+TEST(StereoMatcher, BadParamsAreRefused) {
+  const MatcherParams ok;
+  EXPECT_EQ(ValidateParams(ok), Status::kOk);
+  auto refused = [](auto mutate) {
+    MatcherParams p;
+    mutate(p);
+    StereoMatcher* m = &g_m;
+    return m->Init(p) == Status::kInvalidArgument;
+  };
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.num_disparities = 8; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.num_disparities = 144; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.num_disparities = 40; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.min_disparity = -129; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.min_disparity = 257; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.block_size = 3; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.block_size = 8; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.block_size = 23; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.prefilter_cap = 0; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.prefilter_cap = 32; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.texture_threshold = -1; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.uniqueness_ratio = 101; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.lr_max_diff = 17; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.speckle_window = -1; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.speckle_range = 5000; }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.cost = static_cast<CostKind>(7); }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.prefilter = static_cast<PrefilterKind>(7); }));
+}
+
+TEST(StereoMatcher, BadInputsAreRefused) {
+  static StereoMatcher fresh;
+  const Pair p = test::ShiftedPair(64, 32, 4, 7);
+  std::vector<int16_t> d(static_cast<size_t>(p.w) * p.h);
+  std::vector<uint8_t> c(d.size());
+  const ImageView<int16_t> dv(d.data(), p.w, p.h);
+  EXPECT_EQ(fresh.Compute(p.lv(), p.rv(), dv, GrayView()), Status::kNotInitialised);
+  ASSERT_EQ(g_m.Init(MatcherParams{}), Status::kOk);
+  EXPECT_EQ(g_m.Compute(p.lv(), ConstGrayView(p.right.data(), p.w - 1, p.h), dv, GrayView()),
+            Status::kInvalidArgument);
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(d.data(), p.w, p.h - 1), GrayView()),
+            Status::kInvalidArgument);
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), dv, GrayView(c.data(), p.w, p.h - 2)), Status::kInvalidArgument);
+  EXPECT_EQ(g_m.Compute(ConstGrayView(), p.rv(), dv, GrayView()), Status::kInvalidArgument);
+  const Rect outside{50, 0, 20, 10};
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), dv, GrayView(), &outside), Status::kOutOfRange);
+  const Rect empty{0, 0, 0, 10};
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), dv, GrayView(), &empty), Status::kOutOfRange);
+  // Wider than the capacity (the view is never read).
+  const ConstGrayView huge(p.left.data(), kMaxImageWidth + 1, 1, kMaxImageWidth + 1);
+  EXPECT_EQ(g_m.Compute(huge, huge, ImageView<int16_t>(d.data(), kMaxImageWidth + 1, 1), GrayView()),
+            Status::kCapacityExceeded);
+}
+
+TEST(StereoMatcher, TooNarrowImageIsAllInvalid) {
+  const Pair p = test::ShiftedPair(60, 20, 4, 8);
+  MatcherParams mp;  // 64 disparities: no pixel has its whole range inside 60 columns
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out o = Match(g_m, p);
+  for (int16_t v : o.d) EXPECT_EQ(v, kInvalidDisparity);
+  for (uint8_t v : o.c) EXPECT_EQ(v, 0);
+}
+
+}  // namespace
+}  // namespace hpe::stereo

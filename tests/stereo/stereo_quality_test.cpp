@@ -1,0 +1,96 @@
+// Quality regression on real Middlebury pairs (../shared/data/stereo), and the
+// SIMD path against the scalar reference on the same real input. Thresholds
+// are measured values plus a small margin (see the table below); the figures
+// are printed so a change in quality shows in the log.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/stereo/stereo_matcher.h"
+#include "tests/support/shared_data.h"
+#include "tools/stereo/stereo_eval.h"
+
+namespace hpe::stereo {
+namespace {
+
+using tools::stereo::StereoSet;
+
+StereoMatcher g_m;
+
+struct Case {
+  const char* set;
+  int num_disparities;
+  CostKind cost;
+  double max_bad1_nonocc;  // measured + margin
+};
+
+// Measured 2026-12-13 (block 9, uniqueness 10, LR check on, speckle 0, no texture threshold;
+// invalid pixels count as bad). See tools/stereo/README.md for the StereoBM figures.
+constexpr Case kCases[] = {
+    {"tsukuba", 16, CostKind::kSad, 0.145},     {"tsukuba", 16, CostKind::kCensus, 0.22},
+    {"venus", 32, CostKind::kSad, 0.17},       {"venus", 32, CostKind::kCensus, 0.12},
+    {"teddy", 64, CostKind::kSad, 0.285},       {"teddy", 64, CostKind::kCensus, 0.245},
+};
+
+MatcherParams QualityParams(const Case& c) {
+  MatcherParams p;
+  p.num_disparities = c.num_disparities;
+  p.block_size = 9;
+  p.cost = c.cost;
+  return p;
+}
+
+std::vector<int16_t> RunSet(const StereoSet& s, const MatcherParams& p) {
+  EXPECT_EQ(g_m.Init(p), Status::kOk);
+  std::vector<int16_t> d(static_cast<size_t>(s.left.width) * s.left.height);
+  const ConstGrayView lv(s.left.pixels.data(), s.left.width, s.left.height);
+  const ConstGrayView rv(s.right.pixels.data(), s.right.width, s.right.height);
+  EXPECT_EQ(g_m.Compute(lv, rv, ImageView<int16_t>(d.data(), s.left.width, s.left.height), GrayView()),
+            Status::kOk);
+  return d;
+}
+
+class Quality : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Quality, BadPixelRateNonocc) {
+  const Case& c = GetParam();
+  const std::string rel = std::string("stereo/") + c.set + "/left.pgm";
+  HPE_REQUIRE_SHARED_DATA(rel);
+  StereoSet s;
+  std::string err;
+  ASSERT_TRUE(tools::stereo::LoadStereoSet(hpe::test::SharedData(std::string("stereo/") + c.set), c.set, &s, &err))
+      << err;
+  const std::vector<int16_t> d = RunSet(s, QualityParams(c));
+  const auto b1 = tools::stereo::EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 1.0);
+  const auto b2 = tools::stereo::EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 2.0);
+  std::printf("[quality] %s %s D=%d: bad1.0 nonocc %.4f, bad2.0 nonocc %.4f, density %.3f\n", c.set,
+              c.cost == CostKind::kSad ? "sad" : "census", c.num_disparities, b1.rate(), b2.rate(), b1.density());
+  EXPECT_LE(b1.rate(), c.max_bad1_nonocc);
+}
+
+INSTANTIATE_TEST_SUITE_P(Stereo, Quality, ::testing::ValuesIn(kCases), [](const auto& pinfo) {
+  return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census");
+});
+
+TEST(StereoRealPair, SimdEqualsScalarReference) {
+  HPE_REQUIRE_SHARED_DATA("stereo/tsukuba/left.pgm");
+  StereoSet s;
+  std::string err;
+  ASSERT_TRUE(tools::stereo::LoadStereoSet(hpe::test::SharedData("stereo/tsukuba"), "tsukuba", &s, &err)) << err;
+  for (CostKind cost : {CostKind::kSad, CostKind::kCensus}) {
+    MatcherParams p;
+    p.num_disparities = 32;
+    p.cost = cost;
+    p.texture_threshold = 20;
+    p.speckle_window = 50;
+    const std::vector<int16_t> simd = RunSet(s, p);
+    p.reference_kernels = true;
+    const std::vector<int16_t> ref = RunSet(s, p);
+    EXPECT_EQ(simd, ref);
+  }
+}
+
+}  // namespace
+}  // namespace hpe::stereo

@@ -1,0 +1,198 @@
+// hpe-stereo-bench: the engine's block matcher against OpenCV's StereoBM
+// (single thread, same images, same block size, range and checks).
+//
+//   hpe-stereo-bench [--data DIR] [--repeat N]
+//
+// 1. Quality on the Middlebury pairs with masks (tsukuba, venus, teddy):
+//    bad-1.0 and bad-2.0 rates on nonocc and all pixels (invalid counts as bad)
+//    and density, for engine SAD, engine census and StereoBM.
+// 2. Speed at 640x480 (a crop of reindeer_half), 64 disparities, block 9,
+//    left-right check on: median ms of N runs each, and the ratio engine / StereoBM;
+//    also the ROI mode with a 160x200 window.
+// A program, never a test: nothing here asserts on time.
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/stereo/stereo_matcher.h"
+#include "tools/common/cli.h"
+#include "tools/stereo/stereo_eval.h"
+
+namespace {
+
+using hpe::stereo::CostKind;
+using hpe::stereo::kInvalidDisparity;
+using hpe::stereo::MatcherParams;
+using hpe::stereo::StereoMatcher;
+using hpe::tools::stereo::StereoSet;
+
+StereoMatcher g_matcher;
+
+MatcherParams EngineParams(int nd, CostKind cost) {
+  MatcherParams p;
+  p.num_disparities = nd;
+  p.block_size = 9;
+  p.cost = cost;
+  p.prefilter_cap = 31;
+  p.uniqueness_ratio = 10;
+  p.lr_check = true;
+  p.lr_max_diff = 1;
+  return p;
+}
+
+cv::Ptr<cv::StereoBM> MakeBm(int nd) {
+  cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(nd, 9);
+  bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
+  bm->setPreFilterCap(31);
+  bm->setTextureThreshold(0);
+  bm->setUniquenessRatio(10);
+  bm->setDisp12MaxDiff(1);
+  bm->setSpeckleWindowSize(0);
+  bm->setMinDisparity(0);
+  return bm;
+}
+
+std::vector<int16_t> RunEngine(const hpe::io::Image& l, const hpe::io::Image& r, const MatcherParams& p,
+                               const hpe::stereo::Rect* roi = nullptr) {
+  if (!hpe::Ok(g_matcher.Init(p))) std::abort();
+  std::vector<int16_t> d(static_cast<size_t>(l.width) * l.height, kInvalidDisparity);
+  const hpe::Status s = g_matcher.Compute(hpe::ConstGrayView(l.pixels.data(), l.width, l.height),
+                                          hpe::ConstGrayView(r.pixels.data(), r.width, r.height),
+                                          hpe::ImageView<int16_t>(d.data(), l.width, l.height), hpe::GrayView(), roi);
+  if (!hpe::Ok(s)) std::abort();
+  return d;
+}
+
+std::vector<int16_t> RunBm(cv::StereoBM& bm, const hpe::io::Image& l, const hpe::io::Image& r) {
+  const cv::Mat lm(l.height, l.width, CV_8UC1, const_cast<uint8_t*>(l.pixels.data()));
+  const cv::Mat rm(r.height, r.width, CV_8UC1, const_cast<uint8_t*>(r.pixels.data()));
+  cv::Mat out;
+  bm.compute(lm, rm, out);
+  std::vector<int16_t> d(static_cast<size_t>(l.width) * l.height);
+  const int16_t bm_invalid = static_cast<int16_t>((bm.getMinDisparity() - 1) * 16);
+  for (int y = 0; y < l.height; ++y) {
+    for (int x = 0; x < l.width; ++x) {
+      const int16_t v = out.at<int16_t>(y, x);
+      d[static_cast<size_t>(y) * l.width + x] = v <= bm_invalid ? kInvalidDisparity : v;
+    }
+  }
+  return d;
+}
+
+template <typename Fn>
+double MedianMs(int n, Fn&& fn) {
+  std::vector<double> t;
+  for (int i = 0; i < n; ++i) {
+    const int64_t a = hpe::cli::MonotonicMicros();
+    fn();
+    t.push_back(static_cast<double>(hpe::cli::MonotonicMicros() - a) / 1000.0);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+hpe::io::Image Crop(const hpe::io::Image& src, int w, int h) {
+  hpe::io::Image out;
+  out.width = w;
+  out.height = h;
+  out.channels = 1;
+  out.pixels.resize(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) std::memcpy(out.row(y), src.row(y), static_cast<size_t>(w));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = std::string(HPE_SOURCE_DIR_FOR_BENCH) + "/../shared/data/stereo";
+  int repeat = 15;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
+      data = argv[++i];
+    } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: hpe-stereo-bench [--data DIR] [--repeat N]\n");
+      return std::strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  cv::setNumThreads(1);
+  std::printf("engine kernels: %s; OpenCV %s, threads %d\n\n", hpe::stereo::kernels::SimdKernels().name,
+              CV_VERSION, cv::getNumThreads());
+
+  struct SetCase {
+    const char* name;
+    int nd;
+  };
+  const SetCase sets[] = {{"tsukuba", 16}, {"venus", 32}, {"teddy", 64}};
+  std::printf("Quality: block 9, uniqueness 10, LR check (max diff 1), no texture threshold, no speckle filter;\n"
+              "invalid pixels count as bad.\n");
+  std::printf("%-8s %3s %-14s %10s %10s %10s %10s %8s\n", "set", "D", "method", "bad1 noocc", "bad2 noocc",
+              "bad1 all", "bad2 all", "density");
+  for (const SetCase& sc : sets) {
+    StereoSet s;
+    std::string err;
+    if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sc.name, sc.name, &s, &err)) {
+      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      return 1;
+    }
+    auto report = [&](const char* method, const std::vector<int16_t>& d) {
+      using hpe::tools::stereo::EvaluateBad;
+      const auto n1 = EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 1.0);
+      const auto n2 = EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 2.0);
+      const auto a1 = EvaluateBad(d, kInvalidDisparity, s, s.mask_all, 1.0);
+      const auto a2 = EvaluateBad(d, kInvalidDisparity, s, s.mask_all, 2.0);
+      std::printf("%-8s %3d %-14s %10.4f %10.4f %10.4f %10.4f %8.3f\n", sc.name, sc.nd, method, n1.rate(), n2.rate(),
+                  a1.rate(), a2.rate(), n1.density());
+    };
+    report("engine sad", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kSad)));
+    report("engine census", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kCensus)));
+    cv::Ptr<cv::StereoBM> bm = MakeBm(sc.nd);
+    report("opencv bm", RunBm(*bm, s.left, s.right));
+  }
+
+  // Speed.
+  hpe::io::Image big_l, big_r;
+  std::string err;
+  if (!hpe::io::ReadPnm(data + "/reindeer_half/left.pgm", &big_l, &err, 1) ||
+      !hpe::io::ReadPnm(data + "/reindeer_half/right.pgm", &big_r, &err, 1)) {
+    std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+    return 1;
+  }
+  const hpe::io::Image l = Crop(big_l, 640, 480), r = Crop(big_r, 640, 480);
+  cv::Ptr<cv::StereoBM> bm = MakeBm(64);
+  const double bm_ms = MedianMs(repeat, [&] { (void)RunBm(*bm, l, r); });
+  const MatcherParams sad = EngineParams(64, CostKind::kSad);
+  const MatcherParams census = EngineParams(64, CostKind::kCensus);
+  MatcherParams sad_ref = sad;
+  sad_ref.reference_kernels = true;
+  if (!hpe::Ok(g_matcher.Init(sad))) return 1;
+  std::vector<int16_t> d(640 * 480);
+  const hpe::ConstGrayView lv(l.pixels.data(), 640, 480), rv(r.pixels.data(), 640, 480);
+  const hpe::ImageView<int16_t> dv(d.data(), 640, 480);
+  auto time_engine = [&](const MatcherParams& p, const hpe::stereo::Rect* roi) {
+    if (!hpe::Ok(g_matcher.Init(p))) std::abort();
+    return MedianMs(repeat, [&] { (void)g_matcher.Compute(lv, rv, dv, hpe::GrayView(), roi); });
+  };
+  const double sad_ms = time_engine(sad, nullptr);
+  const double census_ms = time_engine(census, nullptr);
+  const double ref_ms = time_engine(sad_ref, nullptr);
+  const hpe::stereo::Rect roi{240, 140, 160, 200};
+  const double roi_ms = time_engine(sad, &roi);
+  std::printf("\nSpeed: 640x480 (reindeer_half crop), 64 disparities, block 9, LR check, single thread, median of %d\n",
+              repeat);
+  std::printf("opencv StereoBM        %8.2f ms\n", bm_ms);
+  std::printf("engine sad (%s)      %8.2f ms   ratio engine/bm %.2f\n", hpe::stereo::kernels::SimdKernels().name,
+              sad_ms, sad_ms / bm_ms);
+  std::printf("engine census (%s)   %8.2f ms   ratio engine/bm %.2f\n", hpe::stereo::kernels::SimdKernels().name,
+              census_ms, census_ms / bm_ms);
+  std::printf("engine sad (scalar)    %8.2f ms   ratio engine/bm %.2f\n", ref_ms, ref_ms / bm_ms);
+  std::printf("engine sad ROI 160x200 %8.2f ms   fraction of full frame %.2f\n", roi_ms, roi_ms / sad_ms);
+  return 0;
+}

@@ -1,0 +1,165 @@
+// hpe stereo LEFT RIGHT -o DISP.pfm: disparity of a rectified pair by the
+// engine's block matcher (engine/stereo/stereo_matcher.h).
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/stereo/stereo_matcher.h"
+#include "tools/common/cli.h"
+#include "tools/common/image_io.h"
+#include "tools/hpe/commands.h"
+#include "tools/stereo/stereo_eval.h"
+
+namespace hpe::tools {
+
+namespace {
+// 2.5 MB of workspace: static storage, as on the board.
+hpe::stereo::StereoMatcher g_matcher;
+}  // namespace
+
+int RunStereo(int argc, char** argv) {
+  std::string left_path, right_path, output, png, cost = "sad", roi_text, prefilter = "sobel";
+  int64_t disparities = 64, block = 9, min_disp = 0, repeat = 0, texture = 0, uniqueness = 10;
+  int64_t speckle = 0, speckle_range = 16, cap = 31;
+  bool no_lr = false, no_subpixel = false, reference = false;
+  cli::Args args("hpe stereo", "LEFT RIGHT -o DISP.pfm [options]",
+                 "Disparity of a rectified stereo pair (8-bit PGM/PPM; colour is converted to gray)\n"
+                 "with the engine's integer block matcher. Writes the left-view disparity in pixels\n"
+                 "as PFM (Middlebury's format, +inf where invalid).");
+  args.Positional("LEFT", "left image (PGM/PPM)", &left_path);
+  args.Positional("RIGHT", "right image, same size", &right_path);
+  args.Option("--output", "DISP.pfm", "disparity output (required)", &output);
+  args.Alias("-o", "--output");
+  args.Option("--disparities", "N", "number of disparities, multiple of 16 (default 64)", &disparities, 16, 128);
+  args.Option("--min-disparity", "N", "horopter offset: smallest disparity searched (default 0)", &min_disp,
+              -128, 256);
+  args.Option("--block", "N", "window side, odd (default 9)", &block, 5, 21);
+  args.Option("--cost", "sad|census", "matching cost (default sad)", &cost);
+  args.Option("--prefilter", "sobel|log", "prefilter for SAD and texture (default sobel)", &prefilter);
+  args.Option("--prefilter-cap", "N", "prefilter clamp (default 31)", &cap, 1, 31);
+  args.Option("--texture", "N", "texture threshold, window sum (default 0 = off)", &texture, 0,
+              hpe::stereo::kMaxWindowCost);
+  args.Option("--uniqueness", "PCT", "uniqueness ratio in percent (default 10, 0 = off)", &uniqueness, 0, 100);
+  args.Option("--speckle", "N", "speckle filter: smallest region kept in pixels (default 0 = off)", &speckle, 0,
+              65536);
+  args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px (default 16)",
+              &speckle_range, 0, 2048);
+  args.Flag("--no-lr", "switch the left-right check off", &no_lr);
+  args.Flag("--no-subpixel", "whole-pixel disparities", &no_subpixel);
+  args.Flag("--reference", "use the scalar reference kernels instead of the SIMD path", &reference);
+  args.Option("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_text);
+  args.Option("--png", "FILE", "also write a colour-mapped picture (near warm, far cool, invalid black)", &png);
+  args.Option("--repeat", "N", "compute N times, print the median time as stereo_ms=VALUE on stderr", &repeat,
+              0, 100000);
+  args.Epilog("exit codes: 0 success, 1 failure (files, sizes), 2 bad usage");
+  if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (output.empty()) return args.UsageError("-o DISP.pfm is required");
+
+  hpe::stereo::MatcherParams p;
+  p.num_disparities = static_cast<int32_t>(disparities);
+  p.min_disparity = static_cast<int32_t>(min_disp);
+  p.block_size = static_cast<int32_t>(block);
+  p.prefilter_cap = static_cast<int32_t>(cap);
+  p.texture_threshold = static_cast<int32_t>(texture);
+  p.uniqueness_ratio = static_cast<int32_t>(uniqueness);
+  p.lr_check = !no_lr;
+  p.subpixel = !no_subpixel;
+  p.speckle_window = static_cast<int32_t>(speckle);
+  p.speckle_range = static_cast<int32_t>(speckle_range);
+  p.reference_kernels = reference;
+  if (cost == "sad") {
+    p.cost = hpe::stereo::CostKind::kSad;
+  } else if (cost == "census") {
+    p.cost = hpe::stereo::CostKind::kCensus;
+  } else {
+    return args.UsageError("--cost must be sad or census, not '" + cost + "'");
+  }
+  if (prefilter == "sobel") {
+    p.prefilter = hpe::stereo::PrefilterKind::kSobelX;
+  } else if (prefilter == "log") {
+    p.prefilter = hpe::stereo::PrefilterKind::kLoG;
+  } else {
+    return args.UsageError("--prefilter must be sobel or log, not '" + prefilter + "'");
+  }
+  if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (block % 2 == 0) return args.UsageError("--block must be odd");
+
+  io::Image left, right;
+  std::string error;
+  if (!io::ReadPnm(left_path, &left, &error, 1)) {
+    std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+    return cli::kExitFailure;
+  }
+  if (!io::ReadPnm(right_path, &right, &error, 1)) {
+    std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+    return cli::kExitFailure;
+  }
+  if (left.width != right.width || left.height != right.height) {
+    std::fprintf(stderr, "hpe stereo: %s is %dx%d but %s is %dx%d: the pair must be the same size\n",
+                 left_path.c_str(), left.width, left.height, right_path.c_str(), right.width, right.height);
+    return cli::kExitFailure;
+  }
+  if (left.width > kMaxImageWidth || left.height > kMaxImageHeight) {
+    std::fprintf(stderr, "hpe stereo: %dx%d is larger than this build's capacity %dx%d\n", left.width,
+                 left.height, kMaxImageWidth, kMaxImageHeight);
+    return cli::kExitFailure;
+  }
+  hpe::stereo::Rect roi;
+  const bool use_roi = !roi_text.empty();
+  if (use_roi) {
+    std::vector<int64_t> v;
+    if (!cli::ParseIntList(roi_text, &v) || v.size() != 4) return args.UsageError("--roi wants x,y,w,h");
+    roi = {static_cast<int32_t>(v[0]), static_cast<int32_t>(v[1]), static_cast<int32_t>(v[2]),
+           static_cast<int32_t>(v[3])};
+    if (roi.x < 0 || roi.y < 0 || roi.w <= 0 || roi.h <= 0 || roi.x + roi.w > left.width ||
+        roi.y + roi.h > left.height) {
+      std::fprintf(stderr, "hpe stereo: --roi %s is not inside the %dx%d image\n", roi_text.c_str(), left.width,
+                   left.height);
+      return cli::kExitFailure;
+    }
+  }
+  const hpe::Status init = g_matcher.Init(p);
+  if (!hpe::Ok(init)) {
+    std::fprintf(stderr, "hpe stereo: parameters refused: %s\n", hpe::StatusName(init));
+    return cli::kExitUsage;
+  }
+  const int w = left.width, h = left.height;
+  std::vector<int16_t> disp(static_cast<size_t>(w) * h, hpe::stereo::kInvalidDisparity);
+  std::vector<uint8_t> conf(static_cast<size_t>(w) * h, 0);
+  const ConstGrayView lv(left.pixels.data(), w, h), rv(right.pixels.data(), w, h);
+  const ImageView<int16_t> dv(disp.data(), w, h);
+  const GrayView cv(conf.data(), w, h);
+  const int runs = repeat > 0 ? static_cast<int>(repeat) : 1;
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    const int64_t t0 = cli::MonotonicMicros();
+    const hpe::Status s = g_matcher.Compute(lv, rv, dv, cv, use_roi ? &roi : nullptr);
+    const int64_t t1 = cli::MonotonicMicros();
+    if (!hpe::Ok(s)) {
+      std::fprintf(stderr, "hpe stereo: compute failed: %s\n", hpe::StatusName(s));
+      return cli::kExitFailure;
+    }
+    ms.push_back(static_cast<double>(t1 - t0) / 1000.0);
+  }
+  if (repeat > 0) {
+    std::sort(ms.begin(), ms.end());
+    const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+    std::fprintf(stderr, "stereo_ms=%.3f\n", median);
+  }
+  const io::FloatImage f = stereo::DisparityToFloat(disp, w, h, hpe::stereo::kInvalidDisparity);
+  if (!io::WritePfm(output, f, &error)) {
+    std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+    return cli::kExitFailure;
+  }
+  if (!png.empty()) {
+    const float max_d = static_cast<float>(p.min_disparity + p.num_disparities);
+    if (!io::WritePng(png, io::ColorizeDisparity(f, max_d), &error)) {
+      std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+      return cli::kExitFailure;
+    }
+  }
+  return cli::kExitOk;
+}
+
+}  // namespace hpe::tools
