@@ -35,18 +35,17 @@ using ColumnUpdateCensusFn = void (*)(const uint64_t* l_add, const uint64_t* rre
 // in [0, n); then, when rb_cost is not null, for every k: if sums[k] <
 // rb_cost[k] then rb_cost[k] = sums[k], rb_k[k] = k (strict: on ties the
 // earlier writer keeps the right pixel). Returns the index of the first
-// minimum of the new sums and its value in *min_value.
+// minimum of the new sums, its value in *min_value, and in *second_value the
+// least new sum more than one index away from it (k outside [best-1, best+1]).
 using AggregateArgMinFn = int32_t (*)(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n,
-                                      int16_t* rb_cost, int16_t* rb_k, int16_t* min_value);
-// Minimum of v[k] over k in [0, n) outside [lo, hi] (INT16_MAX if none).
-using MinOutsideFn = int16_t (*)(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
+                                      int16_t* rb_cost, int16_t* rb_k, int16_t* min_value,
+                                      int16_t* second_value);
 
 struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;
   ColumnUpdateCensusFn column_update_census;
   AggregateArgMinFn aggregate_arg_min;
-  MinOutsideFn min_outside;
 };
 
 namespace scalar {
@@ -57,8 +56,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value);
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 // Population count of a 64-bit word (SWAR, no library call).
 constexpr int32_t Popcount64(uint64_t v) {
   v = v - ((v >> 1) & 0x5555555555555555ull);
@@ -77,8 +75,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value);
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 }  // namespace sse2
 #endif
 
@@ -91,8 +88,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value);
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi);
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 }  // namespace neon
 #endif
 

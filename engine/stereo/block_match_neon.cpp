@@ -69,9 +69,13 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
+// Per lane (k mod 8) the least and the second least value (duplicates
+// counted) and the index of the least; see block_match_sse2.cpp.
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value) {
-  int16x8_t vmin = vdupq_n_s16(INT16_MAX);
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+  const int16x8_t vmax = vdupq_n_s16(INT16_MAX);
+  int16x8_t vmin = vmax;
+  int16x8_t vmin2 = vmax;
   int16x8_t vidx = vdupq_n_s16(0);
   int16x8_t cur = vld1q_s16(kLanes);
   const int16x8_t step = vdupq_n_s16(8);
@@ -79,6 +83,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
     const int16x8_t v = vaddq_s16(vld1q_s16(sums + k), vsubq_s16(vld1q_s16(add + k), vld1q_s16(sub + k)));
     vst1q_s16(sums + k, v);
     const uint16x8_t lt = vcltq_s16(v, vmin);
+    vmin2 = vminq_s16(vmin2, vmaxq_s16(v, vmin));
     vmin = vminq_s16(v, vmin);
     vidx = vbslq_s16(lt, cur, vidx);
     if (rb_cost != nullptr) {
@@ -91,30 +96,19 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   }
   const int16_t m = HMin(vmin);
   const uint16x8_t is_min = vceqq_s16(vmin, vdupq_n_s16(m));
+  const int16_t best = HMin(vbslq_s16(is_min, vidx, vmax));
+  const uint16x8_t excl = vandq_u16(vcgeq_s16(vidx, vdupq_n_s16(static_cast<int16_t>(best - 1))),
+                                    vcleq_s16(vidx, vdupq_n_s16(static_cast<int16_t>(best + 1))));
+  *second_value = HMin(vbslq_s16(excl, vmin2, vmin));
   *min_value = m;
-  return HMin(vbslq_s16(is_min, vidx, vdupq_n_s16(INT16_MAX)));
-}
-
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
-  int16x8_t vmin = vdupq_n_s16(INT16_MAX);
-  int16x8_t cur = vld1q_s16(kLanes);
-  const int16x8_t step = vdupq_n_s16(8);
-  const int16x8_t vlo = vdupq_n_s16(static_cast<int16_t>(lo));
-  const int16x8_t vhi = vdupq_n_s16(static_cast<int16_t>(hi));
-  const int16x8_t vmax = vdupq_n_s16(INT16_MAX);
-  for (int32_t k = 0; k < n; k += 8) {
-    const uint16x8_t inside = vandq_u16(vcgeq_s16(cur, vlo), vcleq_s16(cur, vhi));
-    vmin = vminq_s16(vmin, vbslq_s16(inside, vmax, vld1q_s16(v + k)));
-    cur = vaddq_s16(cur, step);
-  }
-  return HMin(vmin);
+  return best;
 }
 
 }  // namespace neon
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
-                                     neon::AggregateArgMin, neon::MinOutside};
+                                     neon::AggregateArgMin};
   return kSet;
 }
 

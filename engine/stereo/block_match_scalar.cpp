@@ -39,7 +39,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 }
 
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value) {
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
   int32_t best = 0;
   int16_t m = INT16_MAX;
   for (int32_t k = 0; k < n; ++k) {
@@ -54,23 +54,20 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
       rb_k[k] = static_cast<int16_t>(k);
     }
   }
-  *min_value = m;
-  return best;
-}
-
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
-  int16_t m = INT16_MAX;
+  int16_t m2 = INT16_MAX;
   for (int32_t k = 0; k < n; ++k) {
-    if ((k < lo || k > hi) && v[k] < m) m = v[k];
+    if ((k < best - 1 || k > best + 1) && sums[k] < m2) m2 = sums[k];
   }
-  return m;
+  *min_value = m;
+  *second_value = m2;
+  return best;
 }
 
 }  // namespace scalar
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
-                                     scalar::AggregateArgMin, scalar::MinOutside};
+                                     scalar::AggregateArgMin};
   return kSet;
 }
 

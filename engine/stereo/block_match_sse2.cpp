@@ -82,9 +82,15 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
+// Per lane (k mod 8) the least and the second least value (duplicates
+// counted) and the index of the least. Three consecutive indices fall in three
+// different lanes, so the least value outside [best-1, best+1] is, per lane,
+// its least value unless that sits at an excluded index, then its second.
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value) {
-  __m128i vmin = _mm_set1_epi16(INT16_MAX);
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+  const __m128i vmax = _mm_set1_epi16(INT16_MAX);
+  __m128i vmin = vmax;
+  __m128i vmin2 = vmax;
   __m128i vidx = _mm_setzero_si128();
   __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i step = _mm_set1_epi16(8);
@@ -95,6 +101,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
     const __m128i v = _mm_add_epi16(_mm_loadu_si128(ps), _mm_sub_epi16(a, b));
     _mm_storeu_si128(ps, v);
     const __m128i lt = _mm_cmplt_epi16(v, vmin);
+    vmin2 = _mm_min_epi16(vmin2, _mm_max_epi16(v, vmin));
     vmin = _mm_min_epi16(v, vmin);
     vidx = _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, vidx));
     if (rb_cost != nullptr) {
@@ -110,33 +117,20 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   const int16_t m = HMin(vmin);
   // Lanes holding the minimum keep their index; others get INT16_MAX.
   const __m128i is_min = _mm_cmpeq_epi16(vmin, _mm_set1_epi16(m));
-  const __m128i idx = _mm_or_si128(_mm_and_si128(is_min, vidx), _mm_andnot_si128(is_min, _mm_set1_epi16(INT16_MAX)));
+  const int16_t best = HMin(_mm_or_si128(_mm_and_si128(is_min, vidx), _mm_andnot_si128(is_min, vmax)));
+  // Lanes whose least value sits in [best-1, best+1] use their second least.
+  const __m128i excl = _mm_and_si128(_mm_cmpgt_epi16(vidx, _mm_set1_epi16(static_cast<int16_t>(best - 2))),
+                                     _mm_cmplt_epi16(vidx, _mm_set1_epi16(static_cast<int16_t>(best + 2))));
+  *second_value = HMin(_mm_or_si128(_mm_and_si128(excl, vmin2), _mm_andnot_si128(excl, vmin)));
   *min_value = m;
-  return HMin(idx);
-}
-
-int16_t MinOutside(const int16_t* v, int32_t n, int32_t lo, int32_t hi) {
-  __m128i vmin = _mm_set1_epi16(INT16_MAX);
-  __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m128i step = _mm_set1_epi16(8);
-  const __m128i vlo = _mm_set1_epi16(static_cast<int16_t>(lo - 1));
-  const __m128i vhi = _mm_set1_epi16(static_cast<int16_t>(hi + 1));
-  const __m128i vmax = _mm_set1_epi16(INT16_MAX);
-  for (int32_t k = 0; k < n; k += 8) {
-    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + k));
-    // inside: lo - 1 < k < hi + 1
-    const __m128i inside = _mm_and_si128(_mm_cmpgt_epi16(cur, vlo), _mm_cmplt_epi16(cur, vhi));
-    vmin = _mm_min_epi16(vmin, _mm_or_si128(_mm_andnot_si128(inside, x), _mm_and_si128(inside, vmax)));
-    cur = _mm_add_epi16(cur, step);
-  }
-  return HMin(vmin);
+  return best;
 }
 
 }  // namespace sse2
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
-                                     sse2::AggregateArgMin, sse2::MinOutside};
+                                     sse2::AggregateArgMin};
   return kSet;
 }
 

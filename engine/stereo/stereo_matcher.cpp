@@ -12,6 +12,18 @@ constexpr int32_t Clamp(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo 
 constexpr int32_t Max(int32_t a, int32_t b) { return a > b ? a : b; }
 constexpr int32_t Min(int32_t a, int32_t b) { return a < b ? a : b; }
 
+// round(num / den), ties away from zero: the core rule (RoundedDiv in
+// core/rounding.h) in 32 bits, for den > 0 and |num| < 2^29.
+constexpr int32_t RoundedDivPos(int32_t num, int32_t den) {
+  const int32_t a = num < 0 ? -num : num;
+  const int32_t q = (2 * a + den) / (2 * den);
+  return num < 0 ? -q : q;
+}
+static_assert(RoundedDivPos(5, 2) == RoundedDiv(5, 2) && RoundedDivPos(-5, 2) == RoundedDiv(-5, 2));
+static_assert(RoundedDivPos(-7, 3) == RoundedDiv(-7, 3) && RoundedDivPos(7, 3) == RoundedDiv(7, 3));
+static_assert(RoundedDivPos(-8, 3) == RoundedDiv(-8, 3) && RoundedDivPos(0, 9) == 0);
+static_assert(RoundedDivPos(255 * 9, 18) == RoundedDiv(255 * 9, 18) && RoundedDivPos(-1, 2) == RoundedDiv(-1, 2));
+
 // Zero rows for the "add only" column updates.
 constexpr uint8_t kZeroU8[StereoMatcher::kRevLen] = {};
 constexpr uint64_t kZeroU64[StereoMatcher::kRevLen] = {};
@@ -274,32 +286,30 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     for (int32_t x = cx0 - r; x < cx0 + r; ++x) {
       int16_t unused = 0;
       (void)kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x) * nd, kZeroI16, nd, nullptr, nullptr,
-                                 &unused);
+                                 &unused, &unused);
       tex += tex_col_[x];
     }
     for (int32_t x = cx0; x <= cx1; ++x) {
       // Slide the window: add column x + r, drop x - r - 1 (nothing at the first pixel).
       const int16_t* drop = x > cx0 ? colsum_ + static_cast<ptrdiff_t>(x - r - 1) * nd : kZeroI16;
       tex += tex_col_[x + r] - (x > cx0 ? tex_col_[x - r - 1] : 0);
-      int16_t c1 = 0;
+      int16_t c1 = 0, c2 = 0;
       const int32_t best =
           kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd, drop, nd,
-                               lr ? rb_cost_ + (w - 1 - x) : nullptr, lr ? rb_k_ + (w - 1 - x) : nullptr, &c1);
+                               lr ? rb_cost_ + (w - 1 - x) : nullptr, lr ? rb_k_ + (w - 1 - x) : nullptr, &c1, &c2);
       if (x < px0 || x > px1) continue;
       best_k_[x] = static_cast<int16_t>(best);
       row_disp_[x] = kInvalidDisparity;
       row_conf_[x] = 0;
       if (use_tex && tex < tex_thr) continue;
       // Best cost more than one disparity away from the winner.
-      const int16_t c2 = kn.min_outside(sums_, nd, best - 1, best + 1);
       if (ratio > 0 && static_cast<int32_t>(c2) * 100 <= static_cast<int32_t>(c1) * (100 + ratio)) continue;
-      int32_t conf = c2 > 0 ? static_cast<int32_t>(RoundedDiv(255 * (c2 - c1), c2)) : 0;
-      conf = Clamp(conf, 1, 255);
+      const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
       if (params_.subpixel && best > 0 && best < nd - 1) {
         const int32_t cm = sums_[best - 1], cp = sums_[best + 1];
         const int32_t denom = cm + cp - 2 * c1;
-        if (denom > 0) d16 += Clamp(static_cast<int32_t>(RoundedDiv(8 * (cm - cp), denom)), -8, 8);
+        if (denom > 0) d16 += Clamp(RoundedDivPos(8 * (cm - cp), denom), -8, 8);
       }
       row_disp_[x] = static_cast<int16_t>(d16);
       row_conf_[x] = static_cast<uint8_t>(conf);

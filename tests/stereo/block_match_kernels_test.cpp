@@ -57,7 +57,7 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   ASSERT_EQ(a, b);
 }
 
-TEST_P(KernelTwins, AggregateArgMinAndMinOutside) {
+TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
   const int nd = GetParam();
   Pcg32 rng(100u + static_cast<uint64_t>(nd));
   for (int round = 0; round < 400; ++round) {
@@ -76,19 +76,24 @@ TEST_P(KernelTwins, AggregateArgMinAndMinOutside) {
     }
     std::vector<int16_t> s1 = sums, s2 = sums, c2 = c1, k2 = k1;
     const bool with_rb = round % 2 == 0;
-    int16_t m1 = 0, m2 = 0;
+    int16_t m1 = 0, m2 = 0, u1 = 0, u2 = 0;
     const int32_t b1 = S().aggregate_arg_min(s1.data(), add.data(), sub.data(), nd, with_rb ? c1.data() : nullptr,
-                                             with_rb ? k1.data() : nullptr, &m1);
+                                             with_rb ? k1.data() : nullptr, &m1, &u1);
     const int32_t b2 = V().aggregate_arg_min(s2.data(), add.data(), sub.data(), nd, with_rb ? c2.data() : nullptr,
-                                             with_rb ? k2.data() : nullptr, &m2);
+                                             with_rb ? k2.data() : nullptr, &m2, &u2);
+    ASSERT_EQ(u1, u2);
     ASSERT_EQ(b1, b2);
     ASSERT_EQ(m1, m2);
     ASSERT_EQ(s1, s2);
     ASSERT_EQ(c1, c2);
     ASSERT_EQ(k1, k2);
-    for (int lo : {-1, 0, b1 - 1, nd - 2, nd - 1}) {
-      ASSERT_EQ(S().min_outside(s1.data(), nd, lo, lo + 2), V().min_outside(s1.data(), nd, lo, lo + 2)) << lo;
-    }
+    // The reference itself, by brute force.
+    int32_t bb = 0;
+    for (int k = 1; k < nd; ++k) bb = s1[k] < s1[bb] ? k : bb;
+    int16_t second = INT16_MAX;
+    for (int k = 0; k < nd; ++k) second = (k < bb - 1 || k > bb + 1) && s1[k] < second ? s1[k] : second;
+    ASSERT_EQ(b1, bb);
+    ASSERT_EQ(u1, second);
   }
 }
 

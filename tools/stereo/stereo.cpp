@@ -31,19 +31,19 @@ int RunStereo(int argc, char** argv) {
   args.Positional("RIGHT", "right image, same size", &right_path);
   args.Option("--output", "DISP.pfm", "disparity output (required)", &output);
   args.Alias("-o", "--output");
-  args.Option("--disparities", "N", "number of disparities, multiple of 16 (default 64)", &disparities, 16, 128);
-  args.Option("--min-disparity", "N", "horopter offset: smallest disparity searched (default 0)", &min_disp,
+  args.Option("--disparities", "N", "number of disparities, multiple of 16", &disparities, 16, 128);
+  args.Option("--min-disparity", "N", "horopter offset: smallest disparity searched", &min_disp,
               -128, 256);
-  args.Option("--block", "N", "window side, odd (default 9)", &block, 5, 21);
-  args.Option("--cost", "sad|census", "matching cost (default sad)", &cost);
-  args.Option("--prefilter", "sobel|log", "prefilter for SAD and texture (default sobel)", &prefilter);
-  args.Option("--prefilter-cap", "N", "prefilter clamp (default 31)", &cap, 1, 31);
-  args.Option("--texture", "N", "texture threshold, window sum (default 0 = off)", &texture, 0,
+  args.Option("--block", "N", "window side, odd", &block, 5, 21);
+  args.Option("--cost", "sad|census", "matching cost", &cost);
+  args.Option("--prefilter", "sobel|log", "prefilter for SAD and texture", &prefilter);
+  args.Option("--prefilter-cap", "N", "prefilter clamp", &cap, 1, 31);
+  args.Option("--texture", "N", "texture threshold, window sum", &texture, 0,
               hpe::stereo::kMaxWindowCost);
-  args.Option("--uniqueness", "PCT", "uniqueness ratio in percent (default 10, 0 = off)", &uniqueness, 0, 100);
-  args.Option("--speckle", "N", "speckle filter: smallest region kept in pixels (default 0 = off)", &speckle, 0,
+  args.Option("--uniqueness", "PCT", "uniqueness ratio in percent", &uniqueness, 0, 100);
+  args.Option("--speckle", "N", "speckle filter: smallest region kept in pixels", &speckle, 0,
               65536);
-  args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px (default 16)",
+  args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px",
               &speckle_range, 0, 2048);
   args.Flag("--no-lr", "switch the left-right check off", &no_lr);
   args.Flag("--no-subpixel", "whole-pixel disparities", &no_subpixel);
