@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "engine/core/rounding.h"
+#include "engine/stereo/subpixel.h"
 
 namespace hpe::stereo {
 
@@ -75,6 +76,7 @@ Status ValidateParams(const MatcherParams& p) {
   if (p.texture_threshold < 0 || p.texture_threshold > kMaxWindowCost) return Status::kInvalidArgument;
   if (p.uniqueness_ratio < 0 || p.uniqueness_ratio > 100) return Status::kInvalidArgument;
   if (p.lr_max_diff < 0 || p.lr_max_diff > 16) return Status::kInvalidArgument;
+  if (p.lr_mode != LrMode::kFull && p.lr_mode != LrMode::kWinners) return Status::kInvalidArgument;
   if (p.speckle_window < 0 || p.speckle_window > 65536) return Status::kInvalidArgument;
   if (p.speckle_range < 0 || p.speckle_range > 2048) return Status::kInvalidArgument;
   return Status::kOk;
@@ -99,12 +101,18 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uin
       const uint8_t* b = src.Row(y);
       const uint8_t* c = src.Row(Min(y + 1, h - 1));
       uint8_t* out = dst + static_cast<ptrdiff_t>(y) * w;
-      for (int32_t x = 0; x < w; ++x) {
-        const int32_t xl = x > 0 ? x - 1 : 0;
-        const int32_t xr = x < w - 1 ? x + 1 : w - 1;
+      auto at = [&](int32_t xl, int32_t xr) {
         const int32_t v = (a[xr] - a[xl]) + 2 * (b[xr] - b[xl]) + (c[xr] - c[xl]);
-        out[x] = static_cast<uint8_t>(Clamp(v, -cap, cap) + cap);
+        return static_cast<uint8_t>(Clamp(v, -cap, cap) + cap);
+      };
+      out[0] = at(0, w > 1 ? 1 : 0);
+      // Interior without border tests (the compiler vectorises this loop).
+      for (int32_t x = 1; x < w - 1; ++x) {
+        const int32_t v = (a[x + 1] - a[x - 1]) + 2 * (b[x + 1] - b[x - 1]) + (c[x + 1] - c[x - 1]);
+        const int32_t cl = v < -cap ? -cap : (v > cap ? cap : v);
+        out[x] = static_cast<uint8_t>(cl + cap);
       }
+      if (w > 1) out[w - 1] = at(w - 2, w - 1);
     }
     return;
   }
@@ -218,9 +226,15 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, pre_l_);
   if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, pre_r_);
 
+  // rev[j] = src[clamp(w - 1 - min_d - j)]: the part inside the row is a
+  // reversed copy, the ends replicate the border pixels.
+  const int32_t j_in_lo = Max(j_lo, -min_d), j_in_hi = Min(j_hi, w - 1 - min_d);
   auto build_rev_u8 = [&](int32_t y, uint8_t* rev) {
     const uint8_t* src = pre_r_ + static_cast<ptrdiff_t>(y) * w;
-    for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
+    for (int32_t j = j_lo; j < Min(j_in_lo, j_hi + 1); ++j) rev[j] = src[w - 1];
+    const uint8_t* s = src + (w - 1 - min_d);
+    for (int32_t j = j_in_lo; j <= j_in_hi; ++j) rev[j] = s[-j];
+    for (int32_t j = Max(j_in_hi + 1, j_lo); j <= j_hi; ++j) rev[j] = src[0];
   };
   auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
     const uint64_t* src = census_r_[y & (kCensusRing - 1)];
@@ -273,6 +287,8 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
 
   const int32_t ratio = params_.uniqueness_ratio;
+  const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
+  const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
   for (int32_t y = cy0; y <= cy1; ++y) {
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
@@ -296,20 +312,27 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       int16_t c1 = 0, c2 = 0;
       const int32_t best =
           kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd, drop, nd,
-                               lr ? rb_cost_ + (w - 1 - x) : nullptr, lr ? rb_k_ + (w - 1 - x) : nullptr, &c1, &c2);
-      if (x < px0 || x > px1) continue;
+                               lr_full ? rb_cost_ + (w - 1 - x) : nullptr, lr_full ? rb_k_ + (w - 1 - x) : nullptr,
+                               &c1, &c2);
+      // Pixels outside the output only matter as claimants of right pixels (kWinners).
+      if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
       best_k_[x] = static_cast<int16_t>(best);
       row_disp_[x] = kInvalidDisparity;
       row_conf_[x] = 0;
       if (use_tex && tex < tex_thr) continue;
       // Best cost more than one disparity away from the winner.
-      if (ratio > 0 && static_cast<int32_t>(c2) * 100 <= static_cast<int32_t>(c1) * (100 + ratio)) continue;
+      if (ratio > 0 && c2 <= c1 + c1 * ratio / 100) continue;  // c1 >= 0: the division floors
+      if (lr_winners) {
+        const int32_t j = w - 1 - x + best;
+        if (c1 < rb_cost_[j]) {
+          rb_cost_[j] = c1;
+          rb_k_[j] = static_cast<int16_t>(best);
+        }
+      }
       const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
       if (params_.subpixel && best > 0 && best < nd - 1) {
-        const int32_t cm = sums_[best - 1], cp = sums_[best + 1];
-        const int32_t denom = cm + cp - 2 * c1;
-        if (denom > 0) d16 += Clamp(RoundedDivPos(8 * (cm - cp), denom), -8, 8);
+        d16 += SubpixelOffset16(sums_[best - 1], c1, sums_[best + 1], params_.subpixel_equiangular);
       }
       row_disp_[x] = static_cast<int16_t>(d16);
       row_conf_[x] = static_cast<uint8_t>(conf);

@@ -26,9 +26,11 @@
 // smallest disparity.
 //
 // Left-right check: the right view's winner for right pixel q is the
-// disparity of least window cost over the left pixels q + d (ties: smallest d);
-// a left pixel is kept when its disparity and that winner differ by at most
-// lr_max_diff pixels.
+// disparity of least window cost over the left pixels q + d (ties: smallest d)
+// with LrMode::kFull; with LrMode::kWinners only the left pixels whose own
+// winner is q and that passed the texture and uniqueness tests compete (ties:
+// leftmost). A left pixel is kept when its disparity
+// and that winner differ by at most lr_max_diff pixels.
 //
 // ROI mode: Compute(..., &roi) writes only the pixels inside roi, and the
 // disparity and confidence there are bit-identical to a full-frame run when the
@@ -71,6 +73,12 @@ enum class PrefilterKind : uint8_t {
   kLoG = 1,     // Laplacian of a 5x5 binomial Gaussian (SVS-like), /16, clamped to +-cap
 };
 
+enum class LrMode : uint8_t {
+  kFull = 0,     // right view by its own winner-take-all over every candidate (SVS-style)
+  kWinners = 1,  // right view from the left winners only: the least-cost left pixel whose
+                 // winner lands on a right pixel claims it (cheaper; OpenCV StereoBM's kind)
+};
+
 struct Rect {
   int32_t x = 0, y = 0, w = 0, h = 0;
 };
@@ -83,11 +91,13 @@ struct MatcherParams {
   PrefilterKind prefilter = PrefilterKind::kSobelX;
   int32_t prefilter_cap = 31;      // [1, 31]: prefiltered values are clamped to +-cap
   int32_t texture_threshold = 0;   // [0, kMaxWindowCost]: window sum of |prefiltered| below it -> invalid
-  int32_t uniqueness_ratio = 10;   // [0, 100] percent; 0 = off. Invalid when some cost more
-                                   // than one disparity from the best is <= best * (100 + ratio) / 100
+  int32_t uniqueness_ratio = 10;   // [0, 100] percent; 0 = off. Invalid when some cost c more
+                                   // than one disparity from the best c1 has c <= c1 + floor(c1 * ratio / 100)
   bool lr_check = true;            // left-right consistency check
   int32_t lr_max_diff = 1;         // [0, 16] pixels
-  bool subpixel = true;            // parabola fit to 1/16 px; off: whole pixels
+  LrMode lr_mode = LrMode::kFull;
+  bool subpixel = true;            // fit to 1/16 px (subpixel.h); off: whole pixels
+  bool subpixel_equiangular = false;  // true: equiangular (V) fit; false: parabola
   int32_t speckle_window = 0;      // [0, 65536] pixels; 0 = off. Connected regions (4-neighbours
                                    // within speckle_range) smaller than this become invalid
   int32_t speckle_range = 16;      // [0, 2048] 1/16 px

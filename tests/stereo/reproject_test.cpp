@@ -32,3 +32,45 @@ TEST(StereoReproject, BadParamsRefused) {
 
 }  // namespace
 }  // namespace hpe::stereo
+
+#include "engine/core/rounding.h"
+#include "engine/stereo/subpixel.h"
+
+namespace hpe::stereo {
+namespace {
+
+TEST(StereoSubpixel, EqualsRoundedDivisionExhaustively) {
+  for (int c0 = 0; c0 < 40; c0 += 3) {
+    for (int cm = c0; cm < c0 + 300; ++cm) {
+      for (int cp = c0; cp < c0 + 300; ++cp) {
+        const int den = cm + cp - 2 * c0;
+        const int want = den > 0 ? static_cast<int>(RoundedDiv(8 * (cm - cp), den)) : 0;
+        ASSERT_EQ(SubpixelOffset16(cm, c0, cp), want) << cm << " " << c0 << " " << cp;
+      }
+    }
+  }
+  EXPECT_EQ(SubpixelOffset16(27342, 0, 0), 8);
+  EXPECT_EQ(SubpixelOffset16(0, 0, 27342), -8);
+  EXPECT_EQ(SubpixelOffset16(5, 5, 5), 0);
+}
+
+}  // namespace
+}  // namespace hpe::stereo
+
+namespace hpe::stereo {
+namespace {
+
+TEST(StereoSubpixel, EquiangularEqualsRoundedDivision) {
+  for (int c0 = 0; c0 < 40; c0 += 7) {
+    for (int cm = c0; cm < c0 + 300; ++cm) {
+      for (int cp = c0; cp < c0 + 300; ++cp) {
+        const int den = (cm > cp ? cm : cp) - c0;
+        const int want = den > 0 ? static_cast<int>(RoundedDiv(8 * (cm - cp), den)) : 0;
+        ASSERT_EQ(SubpixelOffset16(cm, c0, cp, true), want) << cm << " " << c0 << " " << cp;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hpe::stereo

@@ -100,6 +100,7 @@ TEST_P(CostTest, LeftRightCheckInvalidatesOcclusions) {
   const Pair p = test::OcclusionPair(96, 64, 4, 12, 40, 79, 16, 47);
   MatcherParams mp = Base(GetParam());
   mp.uniqueness_ratio = 0;
+  mp.lr_mode = GetParam() == CostKind::kSad ? LrMode::kFull : LrMode::kWinners;
   int valid_with = 0, valid_without = 0, total = 0;
   for (bool lr : {true, false}) {
     mp.lr_check = lr;
@@ -126,11 +127,13 @@ TEST_P(CostTest, LeftRightCheckInvalidatesOcclusions) {
 
 TEST_P(CostTest, RoiEqualsFullFrameInsideRoi) {
   const Pair p = test::OcclusionPair(128, 80, 5, 13, 50, 95, 20, 60);
-  for (bool lr : {true, false}) {
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool lr = mode > 0;
     MatcherParams mp = Base(GetParam());
     mp.num_disparities = 32;
     mp.texture_threshold = GetParam() == CostKind::kSad ? 30 : 0;
     mp.lr_check = lr;
+    mp.lr_mode = mode == 2 ? LrMode::kWinners : LrMode::kFull;
     ASSERT_EQ(g_m.Init(mp), Status::kOk);
     const Out full = Match(g_m, p);
     for (const Rect roi : {Rect{40, 10, 50, 40}, Rect{0, 0, 30, 20}, Rect{100, 60, 28, 20}, Rect{0, 0, 128, 80}}) {
@@ -163,6 +166,7 @@ TEST_P(CostTest, ReferenceAndSimdMatchersAgree) {
   mp.num_disparities = 48;
   mp.block_size = 9;
   mp.speckle_window = 20;
+  mp.subpixel_equiangular = GetParam() == CostKind::kCensus;
   ASSERT_EQ(g_m.Init(mp), Status::kOk);
   mp.reference_kernels = true;
   ASSERT_EQ(g_m2.Init(mp), Status::kOk);
@@ -271,6 +275,7 @@ TEST(StereoMatcher, BadParamsAreRefused) {
   EXPECT_TRUE(refused([](MatcherParams& p) { p.speckle_range = 5000; }));
   EXPECT_TRUE(refused([](MatcherParams& p) { p.cost = static_cast<CostKind>(7); }));
   EXPECT_TRUE(refused([](MatcherParams& p) { p.prefilter = static_cast<PrefilterKind>(7); }));
+  EXPECT_TRUE(refused([](MatcherParams& p) { p.lr_mode = static_cast<LrMode>(2); }));
 }
 
 TEST(StereoMatcher, BadInputsAreRefused) {

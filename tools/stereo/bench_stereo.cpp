@@ -34,7 +34,7 @@ using hpe::tools::stereo::StereoSet;
 
 StereoMatcher g_matcher;
 
-MatcherParams EngineParams(int nd, CostKind cost) {
+MatcherParams EngineParams(int nd, CostKind cost, hpe::stereo::LrMode lr = hpe::stereo::LrMode::kFull) {
   MatcherParams p;
   p.num_disparities = nd;
   p.block_size = 9;
@@ -43,6 +43,7 @@ MatcherParams EngineParams(int nd, CostKind cost) {
   p.uniqueness_ratio = 10;
   p.lr_check = true;
   p.lr_max_diff = 1;
+  p.lr_mode = lr;
   return p;
 }
 
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
   const SetCase sets[] = {{"tsukuba", 16}, {"venus", 32}, {"teddy", 64}};
   std::printf("Quality: block 9, uniqueness 10, LR check (max diff 1), no texture threshold, no speckle filter;\n"
               "invalid pixels count as bad.\n");
+  std::printf("(engine sad/census: LR check LrMode::kFull; eng */win: LrMode::kWinners)\n");
   std::printf("%-8s %3s %-14s %10s %10s %10s %10s %8s\n", "set", "D", "method", "bad1 noocc", "bad2 noocc",
               "bad1 all", "bad2 all", "density");
   for (const SetCase& sc : sets) {
@@ -151,8 +153,11 @@ int main(int argc, char** argv) {
       std::printf("%-8s %3d %-14s %10.4f %10.4f %10.4f %10.4f %8.3f\n", sc.name, sc.nd, method, n1.rate(), n2.rate(),
                   a1.rate(), a2.rate(), n1.density());
     };
+    using hpe::stereo::LrMode;
     report("engine sad", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kSad)));
     report("engine census", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kCensus)));
+    report("eng sad/win", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kSad, LrMode::kWinners)));
+    report("eng census/win", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kCensus, LrMode::kWinners)));
     cv::Ptr<cv::StereoBM> bm = MakeBm(sc.nd);
     report("opencv bm", RunBm(*bm, s.left, s.right));
   }
@@ -185,6 +190,11 @@ int main(int argc, char** argv) {
   const double ref_ms = time_engine(sad_ref, nullptr);
   const hpe::stereo::Rect roi{240, 140, 160, 200};
   const double roi_ms = time_engine(sad, &roi);
+  const MatcherParams sad_win = EngineParams(64, CostKind::kSad, hpe::stereo::LrMode::kWinners);
+  const MatcherParams census_win = EngineParams(64, CostKind::kCensus, hpe::stereo::LrMode::kWinners);
+  const double sad_win_ms = time_engine(sad_win, nullptr);
+  const double census_win_ms = time_engine(census_win, nullptr);
+  const double roi_win_ms = time_engine(sad_win, &roi);
   std::printf("\nSpeed: 640x480 (reindeer_half crop), 64 disparities, block 9, LR check, single thread, median of %d\n",
               repeat);
   std::printf("opencv StereoBM        %8.2f ms\n", bm_ms);
@@ -194,5 +204,9 @@ int main(int argc, char** argv) {
               census_ms, census_ms / bm_ms);
   std::printf("engine sad (scalar)    %8.2f ms   ratio engine/bm %.2f\n", ref_ms, ref_ms / bm_ms);
   std::printf("engine sad ROI 160x200 %8.2f ms   fraction of full frame %.2f\n", roi_ms, roi_ms / sad_ms);
+  std::printf("LR check = left winners only (LrMode::kWinners, StereoBM's kind):\n");
+  std::printf("engine sad/win         %8.2f ms   ratio engine/bm %.2f\n", sad_win_ms, sad_win_ms / bm_ms);
+  std::printf("engine census/win      %8.2f ms   ratio engine/bm %.2f\n", census_win_ms, census_win_ms / bm_ms);
+  std::printf("engine sad/win ROI     %8.2f ms   fraction of full frame %.2f\n", roi_win_ms, roi_win_ms / sad_win_ms);
   return 0;
 }

@@ -19,10 +19,11 @@ hpe::stereo::StereoMatcher g_matcher;
 }  // namespace
 
 int RunStereo(int argc, char** argv) {
+  std::string lr_mode = "full";
   std::string left_path, right_path, output, png, cost = "sad", roi_text, prefilter = "sobel";
   int64_t disparities = 64, block = 9, min_disp = 0, repeat = 0, texture = 0, uniqueness = 10;
   int64_t speckle = 0, speckle_range = 16, cap = 31;
-  bool no_lr = false, no_subpixel = false, reference = false;
+  bool parabola = false, no_lr = false, no_subpixel = false, reference = false;
   cli::Args args("hpe stereo", "LEFT RIGHT -o DISP.pfm [options]",
                  "Disparity of a rectified stereo pair (8-bit PGM/PPM; colour is converted to gray)\n"
                  "with the engine's integer block matcher. Writes the left-view disparity in pixels\n"
@@ -46,7 +47,10 @@ int RunStereo(int argc, char** argv) {
   args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px",
               &speckle_range, 0, 2048);
   args.Flag("--no-lr", "switch the left-right check off", &no_lr);
+  args.Option("--lr", "full|winners", "left-right check: full right-view search or left winners only (default full)",
+              &lr_mode);
   args.Flag("--no-subpixel", "whole-pixel disparities", &no_subpixel);
+  args.Flag("--parabola", "parabola subpixel fit instead of the equiangular one", &parabola);
   args.Flag("--reference", "use the scalar reference kernels instead of the SIMD path", &reference);
   args.Option("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_text);
   args.Option("--png", "FILE", "also write a colour-mapped picture (near warm, far cool, invalid black)", &png);
@@ -65,6 +69,7 @@ int RunStereo(int argc, char** argv) {
   p.uniqueness_ratio = static_cast<int32_t>(uniqueness);
   p.lr_check = !no_lr;
   p.subpixel = !no_subpixel;
+  p.subpixel_equiangular = !parabola;
   p.speckle_window = static_cast<int32_t>(speckle);
   p.speckle_range = static_cast<int32_t>(speckle_range);
   p.reference_kernels = reference;
@@ -74,6 +79,13 @@ int RunStereo(int argc, char** argv) {
     p.cost = hpe::stereo::CostKind::kCensus;
   } else {
     return args.UsageError("--cost must be sad or census, not '" + cost + "'");
+  }
+  if (lr_mode == "full") {
+    p.lr_mode = hpe::stereo::LrMode::kFull;
+  } else if (lr_mode == "winners") {
+    p.lr_mode = hpe::stereo::LrMode::kWinners;
+  } else {
+    return args.UsageError("--lr must be full or winners, not '" + lr_mode + "'");
   }
   if (prefilter == "sobel") {
     p.prefilter = hpe::stereo::PrefilterKind::kSobelX;
