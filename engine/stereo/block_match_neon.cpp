@@ -71,22 +71,24 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 
 // Per lane (k mod 8) the least and the second least value (duplicates
 // counted) and the index of the least; see block_match_sse2.cpp.
-int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+template <int32_t N, bool kRightBest>
+inline int32_t AggregateArgMinImpl(int16_t* sums, const int16_t* add, const int16_t* sub, int16_t* rb_cost,
+                                   int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
   const int16x8_t vmax = vdupq_n_s16(INT16_MAX);
   int16x8_t vmin = vmax;
   int16x8_t vmin2 = vmax;
   int16x8_t vidx = vdupq_n_s16(0);
   int16x8_t cur = vld1q_s16(kLanes);
   const int16x8_t step = vdupq_n_s16(8);
-  for (int32_t k = 0; k < n; k += 8) {
+  #pragma GCC unroll 16
+  for (int32_t k = 0; k < N; k += 8) {
     const int16x8_t v = vaddq_s16(vld1q_s16(sums + k), vsubq_s16(vld1q_s16(add + k), vld1q_s16(sub + k)));
     vst1q_s16(sums + k, v);
     const uint16x8_t lt = vcltq_s16(v, vmin);
     vmin2 = vminq_s16(vmin2, vmaxq_s16(v, vmin));
     vmin = vminq_s16(v, vmin);
     vidx = vbslq_s16(lt, cur, vidx);
-    if (rb_cost != nullptr) {
+    if constexpr (kRightBest) {
       const int16x8_t c = vld1q_s16(rb_cost + k);
       const uint16x8_t rl = vcltq_s16(v, c);
       vst1q_s16(rb_cost + k, vminq_s16(v, c));
@@ -102,6 +104,30 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   *second_value = HMin(vbslq_s16(excl, vmin2, vmin));
   *min_value = m;
   return best;
+}
+
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+  // Fully unrolled per disparity count (n is a multiple of 16 in [16, 128]).
+#define HPE_AAM_CASE(N)                                                                              \
+  case N:                                                                                            \
+    return rb_cost != nullptr                                                                        \
+               ? AggregateArgMinImpl<N, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value) \
+               : AggregateArgMinImpl<N, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
+  switch (n) {
+    HPE_AAM_CASE(16)
+    HPE_AAM_CASE(32)
+    HPE_AAM_CASE(48)
+    HPE_AAM_CASE(64)
+    HPE_AAM_CASE(80)
+    HPE_AAM_CASE(96)
+    HPE_AAM_CASE(112)
+    default:
+      break;
+  }
+#undef HPE_AAM_CASE
+  return rb_cost != nullptr ? AggregateArgMinImpl<128, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value)
+                            : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
 }
 
 }  // namespace neon

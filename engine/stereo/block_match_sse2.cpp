@@ -86,15 +86,17 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 // counted) and the index of the least. Three consecutive indices fall in three
 // different lanes, so the least value outside [best-1, best+1] is, per lane,
 // its least value unless that sits at an excluded index, then its second.
-int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
-                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+template <int32_t N, bool kRightBest>
+inline int32_t AggregateArgMinImpl(int16_t* sums, const int16_t* add, const int16_t* sub, int16_t* rb_cost,
+                                   int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
   const __m128i vmax = _mm_set1_epi16(INT16_MAX);
   __m128i vmin = vmax;
   __m128i vmin2 = vmax;
   __m128i vidx = _mm_setzero_si128();
   __m128i cur = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i step = _mm_set1_epi16(8);
-  for (int32_t k = 0; k < n; k += 8) {
+  #pragma GCC unroll 16
+  for (int32_t k = 0; k < N; k += 8) {
     __m128i* ps = reinterpret_cast<__m128i*>(sums + k);
     const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(add + k));
     const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sub + k));
@@ -104,7 +106,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
     vmin2 = _mm_min_epi16(vmin2, _mm_max_epi16(v, vmin));
     vmin = _mm_min_epi16(v, vmin);
     vidx = _mm_or_si128(_mm_and_si128(lt, cur), _mm_andnot_si128(lt, vidx));
-    if (rb_cost != nullptr) {
+    if constexpr (kRightBest) {
       __m128i* pc = reinterpret_cast<__m128i*>(rb_cost + k);
       __m128i* pk = reinterpret_cast<__m128i*>(rb_k + k);
       const __m128i c = _mm_loadu_si128(pc);
@@ -124,6 +126,30 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   *second_value = HMin(_mm_or_si128(_mm_and_si128(excl, vmin2), _mm_andnot_si128(excl, vmin)));
   *min_value = m;
   return best;
+}
+
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+  // Fully unrolled per disparity count (n is a multiple of 16 in [16, 128]).
+#define HPE_AAM_CASE(N)                                                                              \
+  case N:                                                                                            \
+    return rb_cost != nullptr                                                                        \
+               ? AggregateArgMinImpl<N, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value) \
+               : AggregateArgMinImpl<N, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
+  switch (n) {
+    HPE_AAM_CASE(16)
+    HPE_AAM_CASE(32)
+    HPE_AAM_CASE(48)
+    HPE_AAM_CASE(64)
+    HPE_AAM_CASE(80)
+    HPE_AAM_CASE(96)
+    HPE_AAM_CASE(112)
+    default:
+      break;
+  }
+#undef HPE_AAM_CASE
+  return rb_cost != nullptr ? AggregateArgMinImpl<128, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value)
+                            : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
 }
 
 }  // namespace sse2
