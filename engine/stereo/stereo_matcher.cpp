@@ -25,6 +25,13 @@ static_assert(RoundedDivPos(-7, 3) == RoundedDiv(-7, 3) && RoundedDivPos(7, 3) =
 static_assert(RoundedDivPos(-8, 3) == RoundedDiv(-8, 3) && RoundedDivPos(0, 9) == 0);
 static_assert(RoundedDivPos(255 * 9, 18) == RoundedDiv(255 * 9, 18) && RoundedDivPos(-1, 2) == RoundedDiv(-1, 2));
 
+// Row y of an int16 view whose stride is a whole number of elements (checked
+// in Compute). Pointer arithmetic on int16_t* instead of ImageView::Row's
+// byte-pointer cast, which -Wcast-align refuses on armhf.
+inline int16_t* Row16(const ImageView<int16_t>& v, int32_t y) {
+  return v.data() + static_cast<ptrdiff_t>(y) * (v.stride_bytes() / static_cast<int32_t>(sizeof(int16_t)));
+}
+
 // Zero rows for the "add only" column updates.
 constexpr uint8_t kZeroU8[StereoMatcher::kRevLen] = {};
 constexpr uint64_t kZeroU64[StereoMatcher::kRevLen] = {};
@@ -174,6 +181,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   if (!initialised_) return Status::kNotInitialised;
   if (!left.IsValid() || !right.IsValid() || !disparity.IsValid()) return Status::kInvalidArgument;
   if (!SameSize(left, right) || !SameSize(left, disparity)) return Status::kInvalidArgument;
+  if (disparity.stride_bytes() % static_cast<int32_t>(sizeof(int16_t)) != 0) return Status::kInvalidArgument;
   const bool want_conf = !confidence.empty();
   if (want_conf && (!confidence.IsValid() || !SameSize(left, confidence))) return Status::kInvalidArgument;
   const int32_t w = left.width();
@@ -193,7 +201,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
 
   // Everything in the output rectangle starts invalid.
   for (int32_t y = o.y; y <= oy1; ++y) {
-    int16_t* d = disparity.Row(y);
+    int16_t* d = Row16(disparity, y);
     for (int32_t x = o.x; x <= ox1; ++x) d[x] = kInvalidDisparity;
     if (want_conf) std::memset(confidence.Row(y) + o.x, 0, static_cast<size_t>(o.w));
   }
@@ -337,7 +345,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       row_disp_[x] = static_cast<int16_t>(d16);
       row_conf_[x] = static_cast<uint8_t>(conf);
     }
-    int16_t* drow = disparity.Row(y);
+    int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
     for (int32_t x = px0; x <= px1; ++x) {
       int16_t d = row_disp_[x];
@@ -372,7 +380,7 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
   for (int32_t y = rc.y; y <= y1; ++y) {
     for (int32_t x = rc.x; x <= x1; ++x) {
       const uint32_t seed = idx(x, y);
-      if (disp.At(x, y) == kInvalidDisparity || seen(seed)) continue;
+      if (Row16(disp, y)[x] == kInvalidDisparity || seen(seed)) continue;
       mark(seed);
       uint32_t n = 0;
       speckle_queue_[n++] = seed;
@@ -380,14 +388,14 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
         const uint32_t p = speckle_queue_[head];
         const int32_t px = static_cast<int32_t>(p % static_cast<uint32_t>(w));
         const int32_t py = static_cast<int32_t>(p / static_cast<uint32_t>(w));
-        const int32_t dp = disp.At(px, py);
+        const int32_t dp = Row16(disp, py)[px];
         const int32_t nx[4] = {px - 1, px + 1, px, px};
         const int32_t ny[4] = {py, py, py - 1, py + 1};
         for (int32_t t = 0; t < 4; ++t) {
           if (nx[t] < rc.x || nx[t] > x1 || ny[t] < rc.y || ny[t] > y1) continue;
           const uint32_t q = idx(nx[t], ny[t]);
           if (seen(q)) continue;
-          const int32_t dq = disp.At(nx[t], ny[t]);
+          const int32_t dq = Row16(disp, ny[t])[nx[t]];
           if (dq == kInvalidDisparity || dq - dp > range || dp - dq > range) continue;
           mark(q);
           speckle_queue_[n++] = q;
@@ -397,7 +405,7 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
         for (uint32_t t = 0; t < n; ++t) {
           const int32_t px = static_cast<int32_t>(speckle_queue_[t] % static_cast<uint32_t>(w));
           const int32_t py = static_cast<int32_t>(speckle_queue_[t] / static_cast<uint32_t>(w));
-          disp.At(px, py) = kInvalidDisparity;
+          Row16(disp, py)[px] = kInvalidDisparity;
           if (!conf.empty()) conf.At(px, py) = 0;
         }
       }

@@ -119,7 +119,8 @@ class StereoMatcher {
   const char* kernel_name() const { return kernels_ ? kernels_->name : "none"; }
 
   // left, right: rectified gray images of equal size (any stride; borrowed for
-  // the call). disparity: caller-owned int16 view of the same size. confidence:
+  // the call). disparity: caller-owned int16 view of the same size (stride a
+  // multiple of 2 bytes). confidence:
   // caller-owned view of the same size, or an empty view to skip it. roi: null
   // for the full frame, otherwise a rectangle inside the image; only its pixels
   // are written.

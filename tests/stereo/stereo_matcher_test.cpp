@@ -292,6 +292,13 @@ TEST(StereoMatcher, BadInputsAreRefused) {
             Status::kInvalidArgument);
   EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), dv, GrayView(c.data(), p.w, p.h - 2)), Status::kInvalidArgument);
   EXPECT_EQ(g_m.Compute(ConstGrayView(), p.rv(), dv, GrayView()), Status::kInvalidArgument);
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(d.data(), p.w, p.h - 1, 2 * p.w - 1 + 2), GrayView()),
+            Status::kInvalidArgument);  // odd byte stride; also the wrong height
+  std::vector<int16_t> padded(static_cast<size_t>(p.w + 3) * p.h);
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(padded.data(), p.w, p.h, 2 * p.w + 5), GrayView()),
+            Status::kInvalidArgument);  // odd byte stride
+  EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(padded.data(), p.w, p.h, 2 * p.w + 6), GrayView()),
+            Status::kOk);  // padded rows are fine
   const Rect outside{50, 0, 20, 10};
   EXPECT_EQ(g_m.Compute(p.lv(), p.rv(), dv, GrayView(), &outside), Status::kOutOfRange);
   const Rect empty{0, 0, 0, 10};
