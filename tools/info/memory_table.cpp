@@ -1,6 +1,8 @@
 #include "tools/info/memory_table.h"
 
 #include "engine/face/face_tracker.h"
+#include "engine/stereo/reproject.h"
+#include "engine/stereo/stereo_matcher.h"
 
 namespace hpe::tools {
 
@@ -9,6 +11,11 @@ std::span<const StageMemory> EngineMemoryTable() {
       {"core", 0, "no static storage: views, containers and helpers live in their owners"},
       {"face.track", sizeof(face::FaceTracker),
        "skin model (H+/H-, LUT), probability map, masks, blob labels and tables"},
+      {"stereo matcher", stereo::StereoMatcher::kWorkspaceBytes,
+       "StereoMatcher workspace at this build's capacity (prefiltered pair, census ring, column sums, speckle)"},
+      {"stereo matcher @640x480", stereo::MatcherWorkspaceBytes(640, 480), "same, vga profile"},
+      {"stereo matcher @320x240", stereo::MatcherWorkspaceBytes(320, 240), "same, qvga profile"},
+      {"stereo depth table", stereo::DepthTable::kBytes, "Z(mm) per 1/16 px disparity"},
   };
   return kTable;
 }
