@@ -15,8 +15,10 @@
 #     by another engine library or be on a short allowlist (mem*, the ARM EABI
 #     integer-division and memory helpers, the stack protector);
 #  3. instructions: the disassembly must contain no floating-point
-#     instruction of the target (x87/SSE/AVX float ops, ARM VFP .f32/.f64 and
-#     s-registers, AArch64 scalar and vector float ops).
+#     arithmetic, comparison or conversion instruction of the target
+#     (x87/SSE/AVX float ops, ARM VFP/NEON .f32/.f64 ops and vcvt, AArch64
+#     scalar and vector float ops). Register moves are not checked: compilers
+#     use float registers for integer data too.
 set -u
 nm_tool=${HPE_NM:-nm}
 objdump_tool=${HPE_OBJDUMP:-objdump}
@@ -107,7 +109,8 @@ if [ -n "$pat" ]; then
         m = w[i]
         ops = substr(line, index(line, m) + length(m))
         bad = (m ~ pat)
-        if (arm == "armhf" && m ~ /^v(mov|ldr|str|ldm|stm|push|pop)/ && ops ~ /(^|[^a-z0-9_])s([0-9]|[12][0-9]|3[01])([^0-9]|$)/) bad = 1
+        # (s-registers alone prove nothing: GCC parks integers in them under
+        # register pressure and stores NEON integer lanes through them.)
         if (bad) printf "%s %s: %s\n", obj, fn, line
       }' | head -n 20)
     if [ -n "$hits" ]; then

@@ -30,6 +30,7 @@ inline constexpr int32_t kMaxImageHeight = kProfileMaxHeight;
 template <typename T>
 class ImageView {
   using Byte = std::conditional_t<std::is_const_v<T>, const uint8_t, uint8_t>;
+  using Void = std::conditional_t<std::is_const_v<T>, const void, void>;
 
  public:
   constexpr ImageView() = default;
@@ -50,15 +51,18 @@ class ImageView {
   constexpr int32_t stride_bytes() const { return stride_; }
   constexpr bool empty() const { return data_ == nullptr || width_ <= 0 || height_ <= 0; }
 
-  // Dimensions positive, stride large enough, no negative strides.
+  // Dimensions positive, stride large enough and a multiple of the pixel's
+  // alignment (so every row is aligned), no negative strides.
   constexpr bool IsValid() const {
     return data_ != nullptr && width_ > 0 && height_ > 0 &&
-           stride_ >= width_ * static_cast<int32_t>(sizeof(T));
+           stride_ >= width_ * static_cast<int32_t>(sizeof(T)) && stride_ % static_cast<int32_t>(alignof(T)) == 0;
   }
 
-  // Unchecked: 0 <= y < height is the caller's invariant.
+  // Unchecked: 0 <= y < height is the caller's invariant. Rows are aligned for
+  // T because IsValid() requires the stride to be a multiple of alignof(T).
   T* Row(int32_t y) const {
-    return reinterpret_cast<T*>(reinterpret_cast<Byte*>(data_) + static_cast<ptrdiff_t>(y) * stride_);
+    Byte* row = reinterpret_cast<Byte*>(data_) + static_cast<ptrdiff_t>(y) * stride_;
+    return static_cast<T*>(static_cast<Void*>(row));
   }
   T& At(int32_t x, int32_t y) const { return Row(y)[x]; }
 

@@ -106,3 +106,15 @@ TEST(StaticImage, CapacityIsEnforced) {
 
 }  // namespace
 }  // namespace hpe
+
+namespace hpe {
+namespace {
+
+TEST(ImageView, StrideMustKeepRowsAligned) {
+  int16_t buf[4 * 8] = {};
+  EXPECT_TRUE(ImageView<int16_t>(buf, 4, 4, 16).IsValid());
+  EXPECT_FALSE(ImageView<int16_t>(buf, 4, 4, 9).IsValid());  // odd byte stride for int16 rows
+}
+
+}  // namespace
+}  // namespace hpe
