@@ -37,6 +37,7 @@ function(hpe_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(face)
 add_subdirectory(fuzz)
 add_subdirectory(rules)
 add_subdirectory(tools)

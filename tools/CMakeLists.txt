@@ -34,3 +34,6 @@ target_compile_definitions(hpe PRIVATE
   HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
   HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
+add_subdirectory(cascade)
+add_subdirectory(detect)
+add_subdirectory(bench_detect)

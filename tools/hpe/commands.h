@@ -7,5 +7,7 @@ namespace hpe::tools {
 int RunInfo(int argc, char** argv);
 int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
+int RunCascade(int argc, char** argv);
+int RunDetect(int argc, char** argv);
 
 }  // namespace hpe::tools

@@ -20,6 +20,9 @@ constexpr Command kCommands[] = {
      hpe::tools::RunInfo},
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
+    {"cascade", "convert an OpenCV Haar cascade XML into the engine's integer cascade blob", hpe::tools::RunCascade},
+    {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
+     hpe::tools::RunDetect},
 };
 
 void PrintUsage(FILE* out) {

@@ -1,0 +1,305 @@
+#include "engine/face/detect.h"
+
+#include "engine/core/int_math.h"
+#include "engine/core/rounding.h"
+#include "engine/face/detect_resize.h"
+
+namespace hpe::face {
+namespace {
+
+constexpr uint64_t kOneQ32 = uint64_t{1} << 32;
+
+int32_t RoundQ32(uint64_t v_q32) {
+  return static_cast<int32_t>(RoundingShiftRight(static_cast<int64_t>(v_q32), 32));
+}
+
+// round(num / den), ties to even (OpenCV's cvRound of the float average).
+int32_t DivRoundEven(int32_t num, int32_t den) {
+  int32_t q = num / den;
+  int32_t r = num % den;
+  if (r < 0) {
+    r += den;
+    --q;
+  }
+  if (2 * r > den || (2 * r == den && (q & 1) != 0)) ++q;
+  return q;
+}
+
+int32_t AbsDiff(int32_t a, int32_t b) { return a > b ? a - b : b - a; }
+
+bool Similar(const FaceRect& a, const FaceRect& b) {
+  // OpenCV SimilarRects: |edge difference| <= eps * (min w + min h) / 2, eps 0.2.
+  const int32_t s = (a.w < b.w ? a.w : b.w) + (a.h < b.h ? a.h : b.h);
+  return 10 * AbsDiff(a.x, b.x) <= s && 10 * AbsDiff(a.y, b.y) <= s &&
+         10 * AbsDiff(a.x + a.w, b.x + b.w) <= s && 10 * AbsDiff(a.y + a.h, b.y + b.h) <= s;
+}
+
+int32_t Find(int32_t* parent, int32_t i) {
+  int32_t r = i;
+  while (parent[r] != r) r = parent[r];
+  while (parent[i] != r) {
+    const int32_t next = parent[i];
+    parent[i] = r;
+    i = next;
+  }
+  return r;
+}
+
+}  // namespace
+
+Status ValidateDetectParams(const DetectParams& p) {
+  if (p.scale_factor_q24 < kMinScaleFactorQ24 || p.scale_factor_q24 > kMaxScaleFactorQ24) {
+    return Status::kInvalidArgument;
+  }
+  if (p.min_neighbors < 0 || p.min_neighbors > 1000) return Status::kInvalidArgument;
+  if (p.min_width < 0 || p.min_height < 0 || p.min_width > kMaxImageWidth || p.min_height > kMaxImageHeight) {
+    return Status::kInvalidArgument;
+  }
+  if (p.max_width < 0 || p.max_height < 0 || p.max_width > kMaxImageWidth || p.max_height > kMaxImageHeight) {
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
+}
+
+Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, GroupScratch* g,
+                      FaceDetections* out) {
+  if (out == nullptr || g == nullptr || n < 0 || n > kMaxFaceCandidates || (n > 0 && rects == nullptr) ||
+      min_neighbors < 0) {
+    return Status::kInvalidArgument;
+  }
+  out->count = 0;
+  out->candidates = n;
+  out->truncated = false;
+  if (min_neighbors == 0) {
+    for (int32_t i = 0; i < n; ++i) {
+      if (out->count == kMaxFaces) {
+        out->truncated = true;
+        break;
+      }
+      out->faces[out->count] = rects[i];
+      out->neighbors[out->count] = 1;
+      ++out->count;
+    }
+    return Status::kOk;
+  }
+  for (int32_t i = 0; i < n; ++i) g->parent[i] = i;
+  for (int32_t i = 0; i < n; ++i) {
+    for (int32_t j = i + 1; j < n; ++j) {
+      if (!Similar(rects[i], rects[j])) continue;
+      const int32_t ri = Find(g->parent, i);
+      const int32_t rj = Find(g->parent, j);
+      if (ri != rj) g->parent[rj > ri ? rj : ri] = rj > ri ? ri : rj;
+    }
+  }
+  // Classes numbered by first appearance.
+  int32_t classes = 0;
+  for (int32_t i = 0; i < n; ++i) g->label[i] = -1;
+  for (int32_t i = 0; i < n; ++i) {
+    const int32_t r = Find(g->parent, i);
+    if (g->label[r] < 0) {
+      g->label[r] = classes;
+      g->sum[classes][0] = g->sum[classes][1] = g->sum[classes][2] = g->sum[classes][3] = 0;
+      g->count[classes] = 0;
+      ++classes;
+    }
+    const int32_t c = g->label[r];
+    g->sum[c][0] += rects[i].x;
+    g->sum[c][1] += rects[i].y;
+    g->sum[c][2] += rects[i].w;
+    g->sum[c][3] += rects[i].h;
+    ++g->count[c];
+  }
+  // Averages in place of the sums.
+  for (int32_t c = 0; c < classes; ++c) {
+    for (int32_t k = 0; k < 4; ++k) g->sum[c][k] = DivRoundEven(g->sum[c][k], g->count[c]);
+  }
+  for (int32_t i = 0; i < classes; ++i) {
+    const int32_t n1 = g->count[i];
+    if (n1 <= min_neighbors) continue;
+    const FaceRect r1{g->sum[i][0], g->sum[i][1], g->sum[i][2], g->sum[i][3]};
+    bool inside = false;
+    for (int32_t j = 0; j < classes && !inside; ++j) {
+      const int32_t n2 = g->count[j];
+      if (j == i || n2 <= min_neighbors) continue;
+      const FaceRect r2{g->sum[j][0], g->sum[j][1], g->sum[j][2], g->sum[j][3]};
+      const int32_t dx = (2 * r2.w + 5) / 10;  // round(0.2 * w)
+      const int32_t dy = (2 * r2.h + 5) / 10;
+      const int32_t big = n1 > 3 ? n1 : 3;
+      inside = r1.x >= r2.x - dx && r1.y >= r2.y - dy && r1.x + r1.w <= r2.x + r2.w + dx &&
+               r1.y + r1.h <= r2.y + r2.h + dy && (n2 > big || n1 < 3);
+    }
+    if (inside) continue;
+    if (out->count == kMaxFaces) {
+      out->truncated = true;
+      break;
+    }
+    out->faces[out->count] = r1;
+    out->neighbors[out->count] = n1;
+    ++out->count;
+  }
+  return Status::kOk;
+}
+
+Status FaceDetector::Init(const Cascade* cascade, const DetectParams& params) {
+  ready_ = false;
+  if (cascade == nullptr) return Status::kInvalidArgument;
+  HPE_RETURN_IF_ERROR(ValidateDetectParams(params));
+  const Cascade& c = *cascade;
+  if (c.window_width < 3 || c.window_height < 3 || c.window_width > kMaxCascadeWindow ||
+      c.window_height > kMaxCascadeWindow || c.node_count < 1 || c.node_count > kMaxCascadeNodes) {
+    return Status::kInvalidArgument;
+  }
+  const int32_t st = kIntegralStride;
+  for (int32_t i = 0; i < c.node_count; ++i) {
+    const CascadeNode& n = c.nodes[i];
+    const HaarFeature& f = c.features[n.feature];
+    CompiledNode& o = nodes_[i];
+    o.rect_count = f.rect_count;
+    for (int32_t k = 0; k < kMaxCascadeRects; ++k) {
+      const HaarRect& r = f.rects[k];
+      const int32_t o0 = r.y * st + r.x;
+      o.ofs[k][0] = o0;
+      o.ofs[k][1] = o0 + r.w;
+      o.ofs[k][2] = o0 + r.h * st;
+      o.ofs[k][3] = o0 + r.h * st + r.w;
+      o.weight[k] = k < f.rect_count ? r.weight : 0;
+    }
+    o.threshold = n.threshold;
+    o.left = n.left;
+    o.right = n.right;
+    o.leaf_left = 0;
+    o.leaf_right = 0;
+  }
+  if (c.stumps_only) {
+    for (int32_t t = 0; t < c.tree_count; ++t) {
+      const CascadeTree& tr = c.trees[t];
+      CompiledNode& o = nodes_[tr.first_node];
+      o.leaf_left = c.leaves[tr.first_leaf - o.left];
+      o.leaf_right = c.leaves[tr.first_leaf - o.right];
+    }
+  }
+  const int32_t w = c.window_width, h = c.window_height;
+  norm_ofs_[0] = st + 1;
+  norm_ofs_[1] = st + 1 + (w - 2);
+  norm_ofs_[2] = (h - 1) * st + 1;
+  norm_ofs_[3] = (h - 1) * st + 1 + (w - 2);
+  norm_area_ = static_cast<uint64_t>(w - 2) * static_cast<uint64_t>(h - 2);
+  shift_ = c.node_frac_bits + kNfFracBits;
+  cascade_ = cascade;
+  params_ = params;
+  ready_ = true;
+  return Status::kOk;
+}
+
+inline int32_t FaceDetector::NodeGoesLeft(const CompiledNode& n, const uint32_t* ps, int64_t nfq) const {
+  int32_t f = n.weight[0] * static_cast<int32_t>(ps[n.ofs[0][0]] - ps[n.ofs[0][1]] - ps[n.ofs[0][2]] +
+                                                  ps[n.ofs[0][3]]);
+  f += n.weight[1] * static_cast<int32_t>(ps[n.ofs[1][0]] - ps[n.ofs[1][1]] - ps[n.ofs[1][2]] + ps[n.ofs[1][3]]);
+  if (n.rect_count > 2) {
+    f += n.weight[2] *
+         static_cast<int32_t>(ps[n.ofs[2][0]] - ps[n.ofs[2][1]] - ps[n.ofs[2][2]] + ps[n.ofs[2][3]]);
+  }
+  return static_cast<int64_t>(f) * (int64_t{1} << shift_) < static_cast<int64_t>(n.threshold) * nfq;
+}
+
+int32_t FaceDetector::EvalAt(const uint32_t* ps, const uint64_t* pq) const {
+  const uint32_t s = ps[norm_ofs_[0]] - ps[norm_ofs_[1]] - ps[norm_ofs_[2]] + ps[norm_ofs_[3]];
+  const uint64_t q = pq[norm_ofs_[0]] - pq[norm_ofs_[1]] - pq[norm_ofs_[2]] + pq[norm_ofs_[3]];
+  const uint64_t a = norm_area_;
+  const uint64_t nf2 = a * q - static_cast<uint64_t>(s) * s;  // >= 0 (Cauchy-Schwarz)
+  if (nf2 <= 100 * a * a) return -1;                           // nf <= 10 A: flat window
+  const int64_t nfq = Isqrt64(nf2 << (2 * kNfFracBits));
+  const Cascade& c = *cascade_;
+  if (c.stumps_only) {
+    const CompiledNode* node = nodes_;
+    for (int32_t si = 0; si < c.stage_count; ++si) {
+      const CascadeStage& stage = c.stages[si];
+      int32_t sum = 0;
+      for (int32_t t = 0; t < stage.tree_count; ++t, ++node) {
+        sum += NodeGoesLeft(*node, ps, nfq) ? node->leaf_left : node->leaf_right;
+      }
+      if (sum < stage.threshold) return -si;
+    }
+    return 1;
+  }
+  for (int32_t si = 0; si < c.stage_count; ++si) {
+    const CascadeStage& stage = c.stages[si];
+    int32_t sum = 0;
+    for (int32_t t = stage.first_tree; t < stage.first_tree + stage.tree_count; ++t) {
+      const CascadeTree& tree = c.trees[t];
+      int32_t idx = 0;
+      do {
+        const CompiledNode& node = nodes_[tree.first_node + idx];
+        idx = NodeGoesLeft(node, ps, nfq) ? node.left : node.right;
+      } while (idx > 0);
+      sum += c.leaves[tree.first_leaf - idx];
+    }
+    if (sum < stage.threshold) return -si;
+  }
+  return 1;
+}
+
+Status FaceDetector::BuildIntegral(ConstGrayView image) {
+  if (!ready_) return Status::kNotInitialised;
+  return ComputeIntegral(image, &integral_);
+}
+
+int32_t FaceDetector::EvaluateWindow(int32_t x, int32_t y) const {
+  if (!ready_ || integral_.width == 0) return -1;
+  const Cascade& c = *cascade_;
+  if (x < 0 || y < 0 || x > integral_.width - c.window_width || y > integral_.height - c.window_height) return -1;
+  const size_t o = static_cast<size_t>(y) * kIntegralStride + static_cast<size_t>(x);
+  return EvalAt(integral_.sum + o, integral_.sqsum + o);
+}
+
+Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
+  if (!ready_) return Status::kNotInitialised;
+  if (out == nullptr || !image.IsValid()) return Status::kInvalidArgument;
+  if (image.width() > kMaxImageWidth || image.height() > kMaxImageHeight) return Status::kCapacityExceeded;
+  const Cascade& c = *cascade_;
+  const int32_t img_w = image.width(), img_h = image.height();
+  const int32_t max_w = params_.max_width > 0 ? params_.max_width : img_w;
+  const int32_t max_h = params_.max_height > 0 ? params_.max_height : img_h;
+  int32_t n = 0;
+  bool truncated = false;
+  uint64_t f = kOneQ32;
+  for (;;) {
+    const int32_t win_w = RoundQ32(static_cast<uint64_t>(c.window_width) * f);
+    const int32_t win_h = RoundQ32(static_cast<uint64_t>(c.window_height) * f);
+    if (win_w > max_w || win_h > max_h || win_w > img_w || win_h > img_h) break;
+    const uint64_t f_now = f;
+    f = static_cast<uint64_t>(MulShiftRound64(static_cast<int64_t>(f), params_.scale_factor_q24, 24));
+    if (win_w < params_.min_width || win_h < params_.min_height) continue;
+    const int32_t sw = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_w) << 32, static_cast<int64_t>(f_now)));
+    const int32_t sh = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_h) << 32, static_cast<int64_t>(f_now)));
+    if (sw < c.window_width || sh < c.window_height) continue;
+    GrayView scaled(pyramid_, sw, sh);
+    HPE_RETURN_IF_ERROR(ResizeBilinearU8(image, scaled));
+    HPE_RETURN_IF_ERROR(ComputeIntegral(ConstGrayView(scaled), &integral_));
+    const int32_t step = f_now >= 2 * kOneQ32 ? 1 : 2;
+    const int32_t nx = sw + 1 - c.window_width;
+    const int32_t ny = sh + 1 - c.window_height;
+    for (int32_t y = 0; y < ny; y += step) {
+      const size_t row = static_cast<size_t>(y) * kIntegralStride;
+      for (int32_t x = 0; x < nx; x += step) {
+        const int32_t r = EvalAt(integral_.sum + row + x, integral_.sqsum + row + x);
+        if (r > 0) {
+          if (n < kMaxFaceCandidates) {
+            candidates_[n] = FaceRect{RoundQ32(static_cast<uint64_t>(x) * f_now),
+                                      RoundQ32(static_cast<uint64_t>(y) * f_now), win_w, win_h};
+            ++n;
+          } else {
+            truncated = true;
+          }
+        } else if (r == 0) {
+          x += step;
+        }
+      }
+    }
+  }
+  HPE_RETURN_IF_ERROR(GroupFaceRects(candidates_, n, params_.min_neighbors, &group_, out));
+  out->truncated = out->truncated || truncated;
+  return Status::kOk;
+}
+
+}  // namespace hpe::face

@@ -1,0 +1,128 @@
+// Multi-scale Viola-Jones face detection in integers, mirroring OpenCV 4's
+// CascadeClassifier::detectMultiScale (HAAR, BOOST) step by step:
+//  1. scales: factor f_k = scale_factor^k (k = 0, 1, ...); window size
+//     round(W * f) x round(H * f); stop when the window is larger than the
+//     image or than max size; skip windows smaller than min size;
+//  2. per scale the image is resized to round(img_w / f) x round(img_h / f)
+//     (detect_resize.h), integral images are built (integral_image.h) and the
+//     classifier window (fixed W x H) is scanned with step 2 pixels
+//     (f < 2) or 1 pixel (f >= 2) in x and y; after a window rejected by the
+//     first stage the next x step is skipped, as OpenCV does;
+//  3. each accepted window gives the candidate (round(x * f), round(y * f),
+//     round(W * f), round(H * f)) in input-image pixels;
+//  4. grouping (OpenCV groupRectangles, eps 0.2): candidates are joined into
+//     classes by "similar" (every edge within (min w + min h) / 10), each class
+//     becomes the rounded average rectangle with its member count; classes
+//     with count <= min_neighbors are dropped, as are classes inside a larger
+//     one (by 20 % of its size) that has more members. min_neighbors 0 returns
+//     the raw candidates.
+//
+// Fixed point: scale_factor is Q8.24, factors are kept in Q32 (uint64).
+// Storage: the detector owns its pyramid image, integral images, compiled
+// cascade and candidate table (about 5 MB at 640x480): keep it in static
+// storage. The Cascade passed to Init must outlive the detector. Detect makes
+// no heap allocation and is deterministic on every architecture.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/core/image_view.h"
+#include "engine/core/status.h"
+#include "engine/face/cascade.h"
+#include "engine/face/integral_image.h"
+
+namespace hpe::face {
+
+inline constexpr int32_t kMaxFaceCandidates = 8192;
+inline constexpr int32_t kMaxFaces = 1024;
+// 1.1 in Q8.24 (OpenCV's default scale factor), rounded.
+inline constexpr uint32_t kDefaultScaleFactorQ24 = 18454938u;
+inline constexpr uint32_t kMinScaleFactorQ24 = (1u << 24) + 1u;  // > 1.0
+inline constexpr uint32_t kMaxScaleFactorQ24 = 4u << 24;         // <= 4.0
+
+struct FaceRect {
+  int32_t x = 0, y = 0, w = 0, h = 0;  // input-image pixels
+  friend constexpr bool operator==(const FaceRect&, const FaceRect&) = default;
+};
+
+struct DetectParams {
+  uint32_t scale_factor_q24 = kDefaultScaleFactorQ24;  // (1.0, 4.0] in Q8.24
+  int32_t min_neighbors = 3;                            // 0..1000; 0 = no grouping
+  int32_t min_width = 0, min_height = 0;                // pixels, 0..kMaxImageWidth/Height; 0 = none
+  int32_t max_width = 0, max_height = 0;                // pixels; 0 = the image size
+};
+
+struct FaceDetections {
+  int32_t count = 0;
+  FaceRect faces[kMaxFaces];
+  int32_t neighbors[kMaxFaces] = {};  // members of each face's class (1 without grouping)
+  int32_t candidates = 0;             // accepted windows before grouping
+  bool truncated = false;             // more than kMaxFaceCandidates / kMaxFaces: extra dropped
+};
+
+// Range checks of DetectParams (kInvalidArgument when out of range).
+Status ValidateDetectParams(const DetectParams& p);
+
+// Working memory of GroupFaceRects (about 230 KB: static storage).
+struct GroupScratch {
+  int32_t parent[kMaxFaceCandidates];
+  int32_t label[kMaxFaceCandidates];
+  int32_t sum[kMaxFaceCandidates][4];
+  int32_t count[kMaxFaceCandidates];
+};
+
+// Groups raw candidates into *out (OpenCV groupRectangles rules, see the
+// header comment); 0 <= n <= kMaxFaceCandidates, min_neighbors >= 0. Faces
+// come in the order of their classes' first member.
+Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, GroupScratch* scratch,
+                      FaceDetections* out);
+
+class FaceDetector {
+ public:
+  // Compiles the cascade's rects into integral-image offsets once; validates
+  // params. The cascade must stay alive and unchanged while the detector runs.
+  Status Init(const Cascade* cascade, const DetectParams& params);
+
+  // Detects faces in an 8-bit gray image of at most kMaxImageWidth x
+  // kMaxImageHeight. kNotInitialised before a successful Init.
+  Status Detect(ConstGrayView image, FaceDetections* out);
+
+  // Evaluates the classifier on the window whose top-left corner is (x, y) in
+  // the integral images last built by Detect or by BuildIntegral: > 0
+  // accepted, 0 rejected by stage 0, -s rejected by stage s, -1 also for a
+  // window refused by the variance gate or lying outside.
+  int32_t EvaluateWindow(int32_t x, int32_t y) const;
+  Status BuildIntegral(ConstGrayView image);
+
+  const DetectParams& params() const { return params_; }
+
+  static constexpr size_t kStaticBytes();
+
+ private:
+  struct CompiledNode {
+    int32_t ofs[kMaxCascadeRects][4];  // corner offsets in integral cells
+    int32_t weight[kMaxCascadeRects];
+    int32_t threshold;
+    int32_t leaf_left, leaf_right;  // stumps: the two leaf values
+    int16_t left, right;
+    int32_t rect_count;
+  };
+  int32_t EvalAt(const uint32_t* ps, const uint64_t* pq) const;
+  int32_t NodeGoesLeft(const CompiledNode& n, const uint32_t* ps, int64_t nfq) const;
+  const Cascade* cascade_ = nullptr;
+  DetectParams params_;
+  bool ready_ = false;
+  int32_t norm_ofs_[4] = {};
+  uint64_t norm_area_ = 0;
+  int32_t shift_ = 0;
+  CompiledNode nodes_[kMaxCascadeNodes];
+  uint8_t pyramid_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight];
+  IntegralImage integral_;
+  FaceRect candidates_[kMaxFaceCandidates];
+  GroupScratch group_;
+};
+
+constexpr size_t FaceDetector::kStaticBytes() { return sizeof(FaceDetector); }
+
+}  // namespace hpe::face

@@ -1,0 +1,191 @@
+// The fixed-point detector (engine/face/detect.h): variance normalisation and
+// node comparisons as literals, grouping rules, parameters, no heap.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/face/cascade.h"
+#include "engine/face/detect.h"
+#include "tests/face/synthetic_cascade.h"
+#include "tests/support/heap_guard.h"
+#include "tools/cascade/haar_cascade.h"
+
+namespace hpe::face {
+namespace {
+
+Cascade g_cascade;
+FaceDetector g_detector;
+FaceDetections g_faces;
+GroupScratch g_scratch;
+
+void LoadSynthetic(const std::string& stump_threshold) {
+  std::vector<uint8_t> blob;
+  std::string err;
+  ASSERT_TRUE(tools::CascadeXmlToBlob(test::SyntheticCascadeNewXml(stump_threshold), &blob, &err)) << err;
+  ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
+  ASSERT_EQ(g_detector.Init(&g_cascade, DetectParams{}), Status::kOk);
+}
+
+// 6x6: columns 0..2 = lo, 3..5 = hi.
+std::vector<uint8_t> HalfImage(uint8_t lo, uint8_t hi) {
+  std::vector<uint8_t> px(36);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 6; ++x) px[y * 6 + x] = x < 3 ? lo : hi;
+  return px;
+}
+
+int32_t Evaluate(const std::vector<uint8_t>& px) {
+  EXPECT_EQ(g_detector.BuildIntegral(ConstGrayView(px.data(), 6, 6)), Status::kOk);
+  return g_detector.EvaluateWindow(0, 0);
+}
+
+TEST(CascadeDetect, VarianceNormalisationLiterals) {
+  // Inner 4x4 of HalfImage(0, 100): s = 800, q = 80000, A = 16,
+  // nf2 = 16 * 80000 - 800^2 = 640000, nf = 800. Feature 0: F = -1800 + 2 * 1800
+  // = 1800, F / nf = 2.25 exactly.
+  const std::vector<uint8_t> img = HalfImage(0, 100);
+  // t = 2.25: F < t * nf is false -> right leaf (+1) passes stage 0; stage 1 rejects.
+  LoadSynthetic("2.25");
+  EXPECT_EQ(Evaluate(img), -1);
+  // t one float step above 2.25 (2.25 + 2^-22): left leaf (-1) -> stage 0 rejects.
+  LoadSynthetic("2.2500003");
+  EXPECT_EQ(g_cascade.nodes[0].threshold, (9 << 27) + 128);
+  EXPECT_EQ(Evaluate(img), 0);
+  LoadSynthetic("2.2499997");
+  EXPECT_EQ(Evaluate(img), -1);
+}
+
+TEST(CascadeDetect, StageTwoTreeWalk) {
+  LoadSynthetic("1.0");
+  // Stage 1 node 0: feature 1 (bottom vs whole) = 0 < 0.1 * 800 -> node 1:
+  // feature 2 = 1800 < 3 * 800 -> leaf -0.5 < 0.2: rejected at stage 1.
+  EXPECT_EQ(Evaluate(HalfImage(0, 100)), -1);
+  // Bottom rows bright: feature 1 large -> right leaf 0.5 >= 0.2: accepted.
+  std::vector<uint8_t> px(36);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 6; ++x) px[y * 6 + x] = static_cast<uint8_t>((y >= 3 ? 150 : 0) + (x >= 3 ? 100 : 0));
+  EXPECT_EQ(Evaluate(px), 1);
+}
+
+TEST(CascadeDetect, VarianceGateRejectsFlatWindows) {
+  LoadSynthetic("1.0");
+  EXPECT_EQ(Evaluate(std::vector<uint8_t>(36, 50)), -1);  // nf = 0
+  // Checkerboard 40/60: standard deviation exactly 10 -> nf2 = 100 A^2: refused.
+  std::vector<uint8_t> px(36);
+  for (int i = 0; i < 36; ++i) px[i] = ((i % 6 + i / 6) % 2) ? 60 : 40;
+  EXPECT_EQ(Evaluate(px), -1);
+  // 39/61: deviation 11, past the gate; rejected or accepted by the stages, not -1 from the gate:
+  // feature 0 = F ~ 0 < t nf -> left -> stage 0 rejects (0).
+  for (int i = 0; i < 36; ++i) px[i] = ((i % 6 + i / 6) % 2) ? 61 : 39;
+  EXPECT_EQ(Evaluate(px), 0);
+  EXPECT_EQ(g_detector.EvaluateWindow(1, 0), -1);  // outside
+}
+
+TEST(CascadeDetect, GroupingFollowsOpenCvRules) {
+  const FaceRect r[] = {{10, 10, 24, 24}, {11, 10, 24, 24}, {10, 12, 25, 25}, {100, 100, 24, 24}};
+  ASSERT_EQ(GroupFaceRects(r, 4, 2, &g_scratch, &g_faces), Status::kOk);
+  ASSERT_EQ(g_faces.count, 1);
+  EXPECT_EQ(g_faces.faces[0], (FaceRect{10, 11, 24, 24}));  // rounded means of 31/3, 32/3, 73/3, 73/3
+  EXPECT_EQ(g_faces.neighbors[0], 3);
+  ASSERT_EQ(GroupFaceRects(r, 4, 0, &g_scratch, &g_faces), Status::kOk);
+  EXPECT_EQ(g_faces.count, 4);
+  // Ties round to even: x = 10.5 -> 10, 11.5 -> 12.
+  const FaceRect t[] = {{10, 11, 30, 30}, {11, 12, 30, 30}, {200, 200, 30, 30}, {201, 200, 30, 30}};
+  ASSERT_EQ(GroupFaceRects(t, 2, 1, &g_scratch, &g_faces), Status::kOk);
+  ASSERT_EQ(g_faces.count, 1);
+  EXPECT_EQ(g_faces.faces[0], (FaceRect{10, 12, 30, 30}));
+  // A small class inside a big one with more members is dropped.
+  std::vector<FaceRect> v;
+  for (int i = 0; i < 5; ++i) v.push_back({50, 50, 60, 60});
+  for (int i = 0; i < 2; ++i) v.push_back({60, 60, 24, 24});
+  ASSERT_EQ(GroupFaceRects(v.data(), static_cast<int32_t>(v.size()), 1, &g_scratch, &g_faces), Status::kOk);
+  ASSERT_EQ(g_faces.count, 1);
+  EXPECT_EQ(g_faces.faces[0], (FaceRect{50, 50, 60, 60}));
+  EXPECT_EQ(g_faces.neighbors[0], 5);
+  // Transitive classes: a-b similar, b-c similar, a-c not.
+  const FaceRect chain[] = {{0, 0, 50, 50}, {9, 0, 50, 50}, {18, 0, 50, 50}};
+  ASSERT_EQ(GroupFaceRects(chain, 3, 2, &g_scratch, &g_faces), Status::kOk);
+  ASSERT_EQ(g_faces.count, 1);
+  EXPECT_EQ(g_faces.faces[0], (FaceRect{9, 0, 50, 50}));
+  EXPECT_EQ(GroupFaceRects(r, -1, 1, &g_scratch, &g_faces), Status::kInvalidArgument);
+  EXPECT_EQ(GroupFaceRects(r, kMaxFaceCandidates + 1, 1, &g_scratch, &g_faces), Status::kInvalidArgument);
+}
+
+TEST(CascadeDetect, ParamsValidatedAtInit) {
+  LoadSynthetic("1.0");
+  DetectParams p;
+  p.scale_factor_q24 = 1u << 24;
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  p = DetectParams{};
+  p.scale_factor_q24 = (4u << 24) + 1;
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  p = DetectParams{};
+  p.min_neighbors = -1;
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  p = DetectParams{};
+  p.min_width = kMaxImageWidth + 1;
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.Init(nullptr, DetectParams{}), Status::kInvalidArgument);
+  static FaceDetector fresh;
+  const uint8_t px[64] = {};
+  EXPECT_EQ(fresh.Detect(ConstGrayView(px, 8, 8), &g_faces), Status::kNotInitialised);
+}
+
+// A synthetic scene: a dark oval "face" with eyes and mouth on a gradient.
+std::vector<uint8_t> Scene(int w, int h) {
+  std::vector<uint8_t> px(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      int v = 60 + (x * 100) / w + ((x * 7 + y * 13) % 17);
+      const int dx = x - w / 2, dy = y - h / 2;
+      if (dx * dx * 16 + dy * dy * 9 < 30 * 30 * 16) v = 170;
+      if ((dy + 10) * (dy + 10) + (dx - 12) * (dx - 12) < 25 || (dy + 10) * (dy + 10) + (dx + 12) * (dx + 12) < 25)
+        v = 30;
+      if (dy > 12 && dy < 17 && dx > -10 && dx < 10) v = 60;
+      px[static_cast<size_t>(y) * w + x] = static_cast<uint8_t>(v);
+    }
+  return px;
+}
+
+TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
+  std::vector<uint8_t> blob;
+  std::string err;
+  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &blob, &err)) {
+    GTEST_SKIP() << err << ": skipped";
+  }
+  ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
+  DetectParams p;
+  p.min_neighbors = 0;
+  ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+  const std::vector<uint8_t> img = Scene(160, 120);
+  const ConstGrayView view(img.data(), 160, 120);
+  int64_t allocations = 0;
+  {
+    test::HeapGuard guard;
+    ASSERT_EQ(g_detector.Detect(view, &g_faces), Status::kOk);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0) << "the detector allocated on the heap";
+  const int32_t n = g_faces.count;
+  std::vector<FaceRect> first(g_faces.faces, g_faces.faces + n);
+  ASSERT_EQ(g_detector.Detect(view, &g_faces), Status::kOk);
+  ASSERT_EQ(g_faces.count, n);
+  for (int32_t i = 0; i < n; ++i) EXPECT_EQ(g_faces.faces[i], first[i]);
+  // Every raw window lies inside the image and has a cascade-window multiple size.
+  for (int32_t i = 0; i < n; ++i) {
+    EXPECT_GE(g_faces.faces[i].x, 0);
+    EXPECT_LE(g_faces.faces[i].x + g_faces.faces[i].w, 160 + 1);
+    EXPECT_GE(g_faces.faces[i].w, 24);
+  }
+  // Larger than the capacity: refused.
+  static uint8_t big[(kMaxImageWidth + 1) * 4];
+  EXPECT_EQ(g_detector.Detect(ConstGrayView(big, kMaxImageWidth + 1, 4), &g_faces), Status::kCapacityExceeded);
+  // Smaller than the window: no faces, not an error.
+  ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), 20, 20, 160), &g_faces), Status::kOk);
+  EXPECT_EQ(g_faces.count, 0);
+}
+
+}  // namespace
+}  // namespace hpe::face
