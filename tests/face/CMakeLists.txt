@@ -11,5 +11,27 @@ if(HPE_HOST_TOOLS)
   if(OpenCV_FOUND)
     hpe_test(face_opencv_test SOURCES opencv_agreement_test.cpp LIBS hpe_face hpe_tools_cascade ${OpenCV_LIBS})
     target_include_directories(face_opencv_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_compile_definitions(face_opencv_test PRIVATE HPE_BIN="$<TARGET_FILE:hpe>")
   endif()
 endif()
+
+# The two commands as a user runs them (under qemu in the cross builds).
+set(_cv_cascades /usr/share/opencv4/haarcascades)
+if(EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
+  add_test(NAME hpe.cascade_default COMMAND hpe cascade ${_cv_cascades}/haarcascade_frontalface_default.xml
+           -o ${CMAKE_BINARY_DIR}/face/frontalface_default.blob --cpp ${CMAKE_BINARY_DIR}/face/frontalface_default.cpp)
+  set_tests_properties(hpe.cascade_default PROPERTIES PASS_REGULAR_EXPRESSION "24x24 window, 25 stages, 2913 trees")
+  add_test(NAME hpe.cascade_alt2 COMMAND hpe cascade ${_cv_cascades}/haarcascade_frontalface_alt2.xml
+           -o ${CMAKE_BINARY_DIR}/face/frontalface_alt2.blob)
+  set_tests_properties(hpe.cascade_alt2 PROPERTIES PASS_REGULAR_EXPRESSION "20x20 window, 20 stages, 1047 trees")
+  add_test(NAME hpe.cascade_refuses_tilted COMMAND hpe cascade ${_cv_cascades}/haarcascade_eye_tree_eyeglasses.xml
+           -o ${CMAKE_BINARY_DIR}/face/refused.blob)
+  set_tests_properties(hpe.cascade_refuses_tilted PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(hpe.cascade_default hpe.cascade_alt2 hpe.cascade_refuses_tilted PROPERTIES LABELS cli)
+endif()
+add_test(NAME hpe.cascade_refuses_garbage COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/README.md -o ${CMAKE_BINARY_DIR}/face/x.blob)
+add_test(NAME hpe.detect_help COMMAND hpe detect --help)
+set_tests_properties(hpe.cascade_refuses_garbage PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(hpe.detect_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe detect")
+set_tests_properties(hpe.cascade_refuses_garbage hpe.detect_help PROPERTIES LABELS cli)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/face)

@@ -275,5 +275,32 @@ TEST(CascadeOpenCv, LfwSingleWindowDecisions) {
   }
 }
 
+TEST(CascadeOpenCv, DetectCommandPrintsTheEngineFaces) {
+  HPE_REQUIRE_SHARED_DATA("heads/face_photos/messi5.jpg");
+  cv::CascadeClassifier cvc;
+  if (!LoadBoth("haarcascade_frontalface_default.xml", &cvc)) GTEST_SKIP() << "no cascade: skipped";
+  const cv::Mat g = LoadGray(test::SharedData("heads/face_photos/messi5.jpg"), false);
+  const std::string dir = ::testing::TempDir();
+  const std::string pgm = dir + "/hpe_detect_messi5.pgm", csv = dir + "/hpe_detect_messi5.csv";
+  const std::string out = dir + "/hpe_detect_messi5.out", err = dir + "/hpe_detect_messi5.err";
+  ASSERT_TRUE(cv::imwrite(pgm, g));
+  const std::string cmd = std::string(HPE_BIN) + " detect " + pgm + " -o " + csv + " --repeat 3 > " + out + " 2> " + err;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream fo(out), fe(err);
+  std::string printed((std::istreambuf_iterator<char>(fo)), std::istreambuf_iterator<char>());
+  std::string timing((std::istreambuf_iterator<char>(fe)), std::istreambuf_iterator<char>());
+  std::string expect;
+  for (const tools::Box& b : Engine(g, 1.1, 3, 0, 0)) {
+    expect += std::to_string(b.x) + "," + std::to_string(b.y) + "," + std::to_string(b.w) + "," + std::to_string(b.h) + "\n";
+  }
+  EXPECT_FALSE(expect.empty());
+  EXPECT_EQ(printed, expect);
+  EXPECT_NE(timing.find("detect_ms="), std::string::npos) << timing;
+  std::ifstream fc(csv);
+  std::string header;
+  std::getline(fc, header);
+  EXPECT_EQ(header, "x,y,w,h,neighbors");
+}
+
 }  // namespace
 }  // namespace hpe::face

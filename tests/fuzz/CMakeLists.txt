@@ -22,3 +22,5 @@ endfunction()
 
 hpe_fuzz_target(fuzz_blob SOURCES fuzz_blob.cpp fuzz_blob_seeds.cpp LIBS hpe_core hpe_tools_common SMOKE_RUNS 200000)
 hpe_fuzz_target(fuzz_image_io SOURCES fuzz_image_io.cpp LIBS hpe_tools_common SMOKE_RUNS 100000)
+hpe_fuzz_target(fuzz_cascade_blob SOURCES fuzz_cascade_blob.cpp LIBS hpe_face hpe_tools_cascade SMOKE_RUNS 100000)
+hpe_fuzz_target(fuzz_cascade_xml SOURCES fuzz_cascade_xml.cpp LIBS hpe_tools_cascade SMOKE_RUNS 30000)
