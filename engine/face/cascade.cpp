@@ -1,3 +1,4 @@
+#include "engine/face/detect_codegen.h"  // first: see the header
 #include "engine/face/cascade.h"
 
 #include "engine/core/blob.h"
