@@ -46,7 +46,29 @@ int32_t Find(int32_t* parent, int32_t i) {
   return r;
 }
 
+// kSqrtTable.v[j - 1024] = round(sqrt(j) * 2^8) for j in [1024, 4096).
+struct SqrtTable {
+  uint16_t v[3072];
+  constexpr SqrtTable() : v{} {
+    for (uint32_t j = 0; j < 3072; ++j) v[j] = static_cast<uint16_t>(IsqrtRound64(static_cast<uint64_t>(j + 1024) << 16));
+  }
+};
+constexpr SqrtTable kSqrtTable{};
+
 }  // namespace
+
+uint32_t IsqrtFast64(uint64_t x) {
+  if (x < (uint64_t{1} << 12) || x >= (uint64_t{1} << 62)) return Isqrt64(x);
+  const int e = (63 - std::countl_zero(x)) >> 1;  // 2^e <= sqrt(x) < 2^(e+1), 6 <= e <= 30
+  const uint32_t j = static_cast<uint32_t>(x >> (2 * e - 10));  // [1024, 4096)
+  // sqrt(x) ~ sqrt(j) * 2^(e - 5), relative error < 2^-10.
+  uint64_t r = (static_cast<uint64_t>(kSqrtTable.v[j - 1024]) << e) >> 13;
+  r = (r + x / r) >> 1;  // error < 2^-20
+  r = (r + x / r) >> 1;  // error < 2^-40: r is floor(sqrt(x)) or one above
+  while (r * r > x) --r;
+  while ((r + 1) * (r + 1) <= x) ++r;
+  return static_cast<uint32_t>(r);
+}
 
 Status ValidateDetectParams(const DetectParams& p) {
   if (p.scale_factor_q24 < kMinScaleFactorQ24 || p.scale_factor_q24 > kMaxScaleFactorQ24) {
@@ -209,7 +231,7 @@ int32_t FaceDetector::EvalAt(const uint32_t* ps, const uint64_t* pq) const {
   const uint64_t a = norm_area_;
   const uint64_t nf2 = a * q - static_cast<uint64_t>(s) * s;  // >= 0 (Cauchy-Schwarz)
   if (nf2 <= 100 * a * a) return -1;                           // nf <= 10 A: flat window
-  const int64_t nfq = Isqrt64(nf2 << (2 * kNfFracBits));
+  const int64_t nfq = IsqrtFast64(nf2 << (2 * kNfFracBits));
   const Cascade& c = *cascade_;
   if (c.stumps_only) {
     const CompiledNode* node = nodes_;

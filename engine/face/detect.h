@@ -61,6 +61,11 @@ struct FaceDetections {
   bool truncated = false;             // more than kMaxFaceCandidates / kMaxFaces: extra dropped
 };
 
+// floor(sqrt(x)) for every x < 2^62, exactly as Isqrt64 (core/int_math.h)
+// but in a few dozen cycles: an 11-bit table estimate (built at compile time
+// from Isqrt64), two Newton steps and an exact final correction.
+uint32_t IsqrtFast64(uint64_t x);
+
 // Range checks of DetectParams (kInvalidArgument when out of range).
 Status ValidateDetectParams(const DetectParams& p);
 

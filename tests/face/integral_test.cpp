@@ -77,3 +77,30 @@ TEST(Resize, ConstantStaysConstant) {
 
 }  // namespace
 }  // namespace hpe::face
+
+#include "engine/core/int_math.h"
+#include "engine/core/prng.h"
+#include "engine/face/detect.h"
+
+namespace hpe::face {
+namespace {
+
+TEST(CascadeIsqrt, FastSquareRootEqualsReference) {
+  for (uint64_t x = 0; x < 70000; ++x) ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
+  for (uint64_t r = 1; r < (uint64_t{1} << 31); r = r * 3 + 1) {
+    for (const uint64_t x : {r * r - 1, r * r, r * r + 1, r * r + 2 * r, r * r + 2 * r + 1}) {
+      if (x < (uint64_t{1} << 62)) {
+        ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
+      }
+    }
+  }
+  Pcg32 rng(7);
+  for (int i = 0; i < 200000; ++i) {
+    const uint64_t x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> rng.NextBelow(64);
+    ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
+  }
+  EXPECT_EQ(IsqrtFast64(UINT64_MAX), Isqrt64(UINT64_MAX));
+}
+
+}  // namespace
+}  // namespace hpe::face
