@@ -9,5 +9,7 @@ int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
 int RunCalib(int argc, char** argv);
 int RunStereo(int argc, char** argv);
+int RunCascade(int argc, char** argv);
+int RunDetect(int argc, char** argv);
 
 }  // namespace hpe::tools

@@ -3,6 +3,8 @@
 #include "engine/face/face_tracker.h"
 #include "engine/stereo/reproject.h"
 #include "engine/stereo/stereo_matcher.h"
+#include "engine/face/cascade.h"
+#include "engine/face/detect.h"
 
 namespace hpe::tools {
 
@@ -16,6 +18,9 @@ std::span<const StageMemory> EngineMemoryTable() {
       {"stereo matcher @640x480", stereo::MatcherWorkspaceBytes(640, 480), "same, vga profile"},
       {"stereo matcher @320x240", stereo::MatcherWorkspaceBytes(320, 240), "same, qvga profile"},
       {"stereo depth table", stereo::DepthTable::kBytes, "Z(mm) per 1/16 px disparity"},
+      {"face/cascade", sizeof(hpe::face::Cascade), "parsed Haar cascade (stages, trees, nodes, leaves, features)"},
+      {"face/detect", hpe::face::FaceDetector::kStaticBytes(),
+       "pyramid image, integral + squared integral, compiled nodes, candidates, grouping table"},
   };
   return kTable;
 }
