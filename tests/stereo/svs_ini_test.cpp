@@ -168,7 +168,7 @@ TEST(CalibSvsIni, AcceptsRealisticFile) {
   EXPECT_NEAR(-ini.right.proj[0][3] / ini.right.proj[0][0], -ini.Tx, 0.005);
 }
 
-TEST(CalibSvsIni, DefaultsCrLfAndCaseInsensitiveSections) {
+TEST(CalibSvsIni, DefaultsCrLfNulPaddingAndCaseInsensitiveSections) {
   std::string text = kRealistic;
   text = Replace(text, "[left camera]", "[Left Camera]");
   text = Replace(text, "[stereo]", "[STEREO]");
@@ -179,6 +179,7 @@ TEST(CalibSvsIni, DefaultsCrLfAndCaseInsensitiveSections) {
     if (c == '\n') crlf += '\r';
     crlf += c;
   }
+  crlf += std::string(64, '\0');  // the camera's register block is NUL-padded
   SvsIni ini;
   std::string err;
   ASSERT_TRUE(ParseSvsIni(crlf, &ini, &err)) << err;

@@ -423,7 +423,10 @@ std::string Num(double v) {
 bool ParseSvsIni(const std::string& text, SvsIni* out, std::string* error, std::vector<std::string>* warnings) {
   try {
     SvsIni ini;
-    const std::vector<Section> sections = Tokenize(text, &ini.version);
+    // The camera's register block is padded with NUL (or 0xff) words: the text ends at the first NUL.
+    const size_t nul = text.find('\0');
+    const std::vector<Section> sections =
+        Tokenize(nul == std::string::npos ? text : text.substr(0, nul), &ini.version);
     Interpret(sections, &ini, warnings);
     *out = std::move(ini);
     return true;

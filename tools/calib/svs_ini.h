@@ -2,6 +2,8 @@
 // them in the camera (../shared/HAL-NOTES.md section 2). Host only.
 //
 // Grammar, as this parser reads it:
+//   - the text ends at the first NUL byte, if any (the camera's 4 KB register
+//     block is NUL-padded, HAL-NOTES section 1);
 //   - line 1 starts "# SVS Engine v X.Y" with X.Y >= 2.1;
 //   - lines starting with '#' or a space/tab, and blank lines, are skipped
 //     (except the rows of a matrix, see below); "\r\n" line ends are accepted;
