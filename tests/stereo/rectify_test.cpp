@@ -18,6 +18,7 @@
 #include "engine/stereo/calibration.h"
 #include "tests/support/golden.h"
 #include "tests/support/heap_guard.h"
+#include "tests/support/shared_data.h"
 #include "tools/blob/blob_file.h"
 #include "tools/calib/remap.h"
 #include "tools/calib/svs_ini.h"
@@ -181,6 +182,41 @@ TEST(CalibRectify, WithDistortionMatchesTheFloatReferenceWithinOneGrayLevel) {
               "<= %d, %lld border pixels skipped ]\n",
               static_cast<long long>(compared), 100.0 * exact / compared, worst,
               static_cast<long long>(border_skipped));
+}
+
+TEST(CalibRectify, RealImagesIntegerRemapAgreesWithFloatRemap) {
+  // Real textures (sharp edges): the Q11.5 coordinates move a sample by at
+  // most 1/64 px, so the error can exceed 1 gray level only at steep edges.
+  int64_t total = 0, within1 = 0;
+  int worst = 0;
+  for (const char* set : {"tsukuba", "teddy", "art"}) {
+    const std::string rel = std::string("stereo/") + set + "/left.pgm";
+    HPE_REQUIRE_SHARED_DATA(rel);
+    io::Image img;
+    std::string err;
+    ASSERT_TRUE(io::ReadPnm(test::SharedData(rel), &img, &err, 1)) << err;
+    if (img.width > kMaxImageWidth || img.height > kMaxImageHeight) continue;
+    calib::SvsIni ini = calib::ExampleSvsIni();
+    ASSERT_TRUE(calib::ScaleSvsIni(&ini, img.width, img.height));
+    const calib::FloatMap m = calib::MakeFloatMap(calib::CameraFromSvs(ini.left), img.width, img.height);
+    const std::vector<uint8_t> table = calib::QuantizeMap(m);
+    std::vector<uint8_t> dst(img.pixels.size());
+    ASSERT_EQ(RemapBilinear(ConstGrayView(img.pixels.data(), img.width, img.height),
+                            RemapTable{table, img.width, img.height}, GrayView(dst.data(), img.width, img.height)),
+              Status::kOk);
+    for (size_t i = 0; i < dst.size(); ++i) {
+      const double ref = FloatBilinear(img.pixels, img.width, img.height, m.x[i], m.y[i]);
+      const double d = std::fabs(dst[i] - ref);
+      worst = std::max(worst, static_cast<int>(std::ceil(d - 1e-9)));
+      within1 += d <= 1.0;
+      ++total;
+    }
+  }
+  ASSERT_GT(total, 0);
+  std::printf("[ real images: %lld pixels, %.3f%% within 1 gray level of the float remap, max |diff| <= %d ]\n",
+              static_cast<long long>(total), 100.0 * within1 / total, worst);
+  EXPECT_GE(within1, total * 990 / 1000);  // measured 99.37% (tsukuba, teddy, art)
+  EXPECT_LE(worst, 8);                      // 1/64 px at a 255-level edge; measured 4
 }
 
 TEST(CalibRectify, HostMapMatchesClosedFormAtThePrincipalPoint) {
