@@ -8,5 +8,6 @@ int RunInfo(int argc, char** argv);
 int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
 int RunCalib(int argc, char** argv);
+int RunStereo(int argc, char** argv);
 
 }  // namespace hpe::tools
