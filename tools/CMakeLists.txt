@@ -34,3 +34,7 @@ target_compile_definitions(hpe PRIVATE
   HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
   HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
+if(HPE_HOST_TOOLS)
+  add_subdirectory(synth)
+  target_link_libraries(hpe PRIVATE hpe_synth)
+endif()

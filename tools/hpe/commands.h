@@ -7,5 +7,6 @@ namespace hpe::tools {
 int RunInfo(int argc, char** argv);
 int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
+int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
 
 }  // namespace hpe::tools

@@ -20,6 +20,10 @@ constexpr Command kCommands[] = {
      hpe::tools::RunInfo},
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
+#if HPE_HOST_TOOLS_ON
+    {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
+     hpe::tools::RunSynth},
+#endif
 };
 
 void PrintUsage(FILE* out) {

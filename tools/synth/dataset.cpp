@@ -1,0 +1,377 @@
+#include "tools/synth/dataset.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "tools/common/cli.h"
+#include "tools/common/image_io.h"
+#include "tools/synth/person.h"
+#include "tools/synth/render.h"
+#include "tools/synth/sensor.h"
+
+namespace hpe::synth {
+namespace {
+
+struct Sequence {
+  int person = 0;
+  LightingKind lighting = LightingKind::kDaylight;
+  std::vector<MotionSample> motion;
+  Lighting light;
+  float base_exposure = 1;
+  int64_t first_frame = 0;
+  int64_t time0_us = 0;
+};
+
+const char* LightingName(LightingKind k) { return k == LightingKind::kLamp ? "lamp" : "daylight"; }
+const char* ScenarioName(Scenario s) {
+  return s == Scenario::kRobot ? "robot" : (s == Scenario::kDemo ? "demo" : "portrait");
+}
+
+std::string Fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, a);
+  return buf;
+}
+
+}  // namespace
+
+CalibInfo MakeCalib(const SynthOptions& o) {
+  CalibInfo c;
+  c.width = o.width;
+  c.height = o.height;
+  c.f = o.focal > 0 ? o.focal : 515.0f * o.width / 640.0f;
+  c.cx = o.width * 0.5f;
+  c.cy = o.height * 0.5f;
+  c.baseline = o.baseline;
+  return c;
+}
+
+std::string CalibIni(const CalibInfo& c) {
+  std::string s;
+  char buf[512];
+  s += "# SVS Engine v 4.0 Stereo Camera Calibration File\n";
+  s += "# written by hpe synth: an ideal rectified pair (no distortion, no misalignment)\n\n";
+  std::snprintf(buf, sizeof(buf),
+                "[image]\nmax_linelen %d\nmax_lines %d\nmax_decimation 1\nmax_binning 1\nmax_framediv 1\n"
+                "gamma 0.450000\ncolor_right 1\ncolor 1\nix 0\niy 0\nvergence 0.000000\nrectified 1\n"
+                "width %d\nheight %d\nlinelen %d\nlines %d\ndecimation 1\nbinning 1\nframediv 0\nsubwindow 0\n"
+                "have_rect 1\nautogain 1\nautoexposure 1\nautowhite 0\nautobrightness 0\ngain 0\nexposure 0\n"
+                "contrast 0\nbrightness 0\nsaturation 0\nred 0\nblue 0\n\n",
+                c.width, c.height, c.width, c.height, c.width, c.height);
+  s += buf;
+  s += "[stereo]\nconvx 7\nconvy 7\ncorrxsize 11\ncorrysize 11\nthresh 10\nunique 10\nlr 1\nspecklediff 4\n"
+       "specklesize 100\nndisp 64\ndpp 16\noffx 0\noffy 0\nframe 1.000000\n\n";
+  std::snprintf(buf, sizeof(buf), "[external]\nTx %.6f\nTy 0.000000\nTz 0.000000\nRx 0.000000\nRy 0.000000\nRz 0.000000\n\n",
+                -c.baseline);
+  s += buf;
+  for (int cam = 0; cam < 2; ++cam) {
+    const double p03 = cam == 0 ? 0.0 : -c.f * c.baseline;
+    const double dpx = 0.006 * 640.0 / c.width;
+    std::snprintf(buf, sizeof(buf),
+                  "[%s camera]\npwidth %d\npheight %d\ndpx %.6f\ndpy %.6f\nsx 1.000000\nCx %.6f\nCy %.6f\n"
+                  "f %.6f\nfy %.6f\nalpha 0.000000\nkappa1 0.000000\nkappa2 0.000000\nkappa3 0.000000\n"
+                  "tau1 0.000000\ntau2 0.000000\n"
+                  "proj\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n"
+                  "rect\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n\n",
+                  cam == 0 ? "left" : "right", c.width, c.height, dpx, dpx, c.cx, c.cy, c.f, c.f, c.f, 0.0, c.cx, p03,
+                  0.0, c.f, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+    s += buf;
+  }
+  s += "[global]\nGTx 0.000000\nGTy 0.000000\nGTz 0.000000\nGRx 0.000000\nGRy 0.000000\nGRz 0.000000\n";
+  return s;
+}
+
+bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* sub : {"", "left", "right", "colour", "disparity", "mask"}) {
+    if (!o.mask && std::string(sub) == "mask") continue;
+    fs::create_directories(fs::path(o.out_dir) / sub, ec);
+    if (ec) {
+      *error = "cannot create " + (fs::path(o.out_dir) / sub).string() + ": " + ec.message();
+      return false;
+    }
+  }
+  const CalibInfo calib = MakeCalib(o);
+  const Scenario scen = o.scenario;
+  const float cam_h = CameraHeight(scen == Scenario::kDemo ? Scenario::kRobot : scen);
+  const Room room = BuildRoom(o.seed, cam_h);
+
+  // People (built once each), then the sequences: person x lighting.
+  std::vector<std::unique_ptr<Person>> people;
+  for (int p = 0; p < o.persons; ++p) {
+    PersonParams pp = RandomPerson(o.seed, p);
+    if (scen == Scenario::kDemo) {
+      pp.hair_style = HairStyle::kShort;
+      pp.hair_thickness = 8;
+      pp.fringe = pp.covers_ears = pp.glasses = pp.beard = pp.moustache = false;
+    }
+    people.push_back(std::make_unique<Person>(BuildPerson(pp)));
+  }
+  std::vector<Sequence> seqs;
+  int64_t frame = 0, time_us = 0;
+  const int64_t period_us = static_cast<int64_t>(std::llround(1e6 / o.fps));
+  for (int p = 0; p < o.persons; ++p) {
+    for (LightingKind lk : o.lightings) {
+      Sequence s;
+      s.person = p;
+      s.lighting = lk;
+      MotionConfig mc;
+      mc.scenario = scen;
+      mc.frames = o.frames;
+      mc.fps = o.fps;
+      mc.camera_height = cam_h;
+      mc.half_fov_tan = calib.width * 0.5f / calib.f;
+      mc.tilt_range = o.tilt_range;
+      const uint64_t sseed = HashMix(HashMix(o.seed, static_cast<uint64_t>(p)), static_cast<uint64_t>(lk) + 1);
+      s.motion = MakeMotion(mc, people[p]->params, sseed);
+      s.light = MakeLighting(lk, s.motion.empty() ? Vec3(0, 0, 2000) : s.motion[0].pivot, sseed, &s.base_exposure);
+      s.first_frame = frame;
+      s.time0_us = time_us;
+      frame += o.frames;
+      time_us += o.frames * period_us + 1000000;  // a one-second gap between sequences
+      seqs.push_back(std::move(s));
+    }
+  }
+  const int64_t total = frame;
+  std::vector<std::string> rows(static_cast<size_t>(total));
+
+  std::atomic<int64_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::mutex mu;
+  std::string first_error;
+  cli::Progress progress("hpe synth", total);
+
+  auto worker = [&]() {
+    Renderer renderer;
+    std::vector<View> views;
+    std::vector<Instance> scene;
+    std::vector<uint8_t> mosaic, rgb, gray;
+    SensorModel sensor;
+    sensor.noise = o.noise;
+    std::vector<Camera> cams(2);
+    for (int c = 0; c < 2; ++c) {
+      cams[c].width = calib.width;
+      cams[c].height = calib.height;
+      cams[c].f = calib.f;
+      cams[c].cx = calib.cx;
+      cams[c].cy = calib.cy;
+      cams[c].position = Vec3(c == 0 ? 0.0f : calib.baseline, 0, 0);
+    }
+    for (;;) {
+      const int64_t g = next.fetch_add(1);
+      if (g >= total || failed.load()) break;
+      size_t si = 0;
+      while (si + 1 < seqs.size() && seqs[si + 1].first_frame <= g) ++si;
+      const Sequence& sq = seqs[si];
+      const int fi = static_cast<int>(g - sq.first_frame);
+      const MotionSample& m = sq.motion[fi];
+      const Person& person = *people[sq.person];
+
+      const Mat3 rh = HeadRotation(m.pan, m.tilt, m.roll);
+      const Vec3 head_t = m.pivot - rh * person.pivot;  // head centre, camera frame
+      const Mat3 rb = RotY(-Rad(m.body_yaw));
+      scene.clear();
+      for (size_t i = 0; i < room.meshes.size(); ++i) {
+        Instance in;
+        in.mesh = &room.meshes[i];
+        in.seed = room.seeds[i];
+        scene.push_back(in);
+      }
+      for (const Mesh& mesh : m.seated ? person.body_seated : person.body) {
+        Instance in;
+        in.mesh = &mesh;
+        in.rotation = rb;
+        in.translation = m.pivot;
+        in.person = &person.params;
+        scene.push_back(in);
+      }
+      for (const Mesh& mesh : person.head) {
+        Instance in;
+        in.mesh = &mesh;
+        in.rotation = rh;
+        in.translation = head_t;
+        in.person = &person.params;
+        scene.push_back(in);
+      }
+      renderer.Render(scene, sq.light, cams, &views);
+
+      char name[64];
+      std::string err;
+      bool ok = true;
+      const float exposure = sq.base_exposure * m.exposure;
+      std::string files[5];
+      for (int c = 0; c < 2 && ok; ++c) {
+        CaptureBayer(sensor, views[c].rgb.data(), calib.width, calib.height, exposure,
+                     HashMix(HashMix(o.seed, static_cast<uint64_t>(g)), static_cast<uint64_t>(c) + 77), &mosaic);
+        DemosaicBilinear(mosaic.data(), calib.width, calib.height, &rgb);
+        RgbToGray(rgb, &gray);
+        io::Image img;
+        img.width = calib.width;
+        img.height = calib.height;
+        img.channels = 1;
+        img.pixels = gray;
+        std::snprintf(name, sizeof(name), "%s/%06lld.pgm", c == 0 ? "left" : "right", static_cast<long long>(g));
+        files[c] = name;
+        ok = io::WritePnm((fs::path(o.out_dir) / name).string(), img, &err);
+        if (ok && c == 0) {
+          img.channels = 3;
+          img.pixels = rgb;
+          std::snprintf(name, sizeof(name), "colour/%06lld.ppm", static_cast<long long>(g));
+          files[2] = name;
+          ok = io::WritePnm((fs::path(o.out_dir) / name).string(), img, &err);
+        }
+      }
+      if (ok) {
+        io::FloatImage d;
+        d.width = calib.width;
+        d.height = calib.height;
+        d.data.resize(views[0].depth.size());
+        const float fb = calib.f * calib.baseline;
+        for (size_t i = 0; i < d.data.size(); ++i) {
+          const float z = views[0].depth[i];
+          d.data[i] = std::isfinite(z) && z > 0 ? fb / z : std::numeric_limits<float>::infinity();
+        }
+        std::snprintf(name, sizeof(name), "disparity/%06lld.pfm", static_cast<long long>(g));
+        files[3] = name;
+        ok = io::WritePfm((fs::path(o.out_dir) / name).string(), d, &err);
+      }
+      if (ok && o.mask) {
+        io::Image mk;
+        mk.width = calib.width;
+        mk.height = calib.height;
+        mk.pixels.resize(views[0].object.size());
+        for (size_t i = 0; i < mk.pixels.size(); ++i) mk.pixels[i] = views[0].object[i] == 1 ? 255 : 0;
+        std::snprintf(name, sizeof(name), "mask/%06lld.pgm", static_cast<long long>(g));
+        files[4] = name;
+        ok = io::WritePnm((fs::path(o.out_dir) / name).string(), mk, &err);
+      }
+      if (!ok) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failed.exchange(true)) first_error = err;
+        break;
+      }
+      char row[512];
+      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f\n",
+                    static_cast<long long>(g), static_cast<long long>(sq.time0_us + fi * period_us), files[0].c_str(),
+                    files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), m.pan, m.tilt, m.roll,
+                    head_t.x, head_t.y, head_t.z, sq.person, LightingName(sq.lighting), si, ScenarioName(scen),
+                    exposure, m.body_yaw);
+      rows[static_cast<size_t>(g)] = row;
+      const int64_t d = done.fetch_add(1) + 1;
+      std::lock_guard<std::mutex> lock(mu);
+      if (o.progress) progress.Update(d);
+    }
+  };
+  const int jobs = std::max(1, o.jobs);
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  progress.Finish();
+  if (failed) {
+    *error = first_error;
+    return false;
+  }
+
+  std::string csv =
+      "frame,time_us,left,right,colour,disparity,mask,pan,tilt,roll,x_mm,y_mm,z_mm,person,lighting,sequence,scenario,"
+      "exposure,body_yaw\n";
+  for (const std::string& r : rows) csv += r;
+  std::string persons =
+      "person,description,half_width,half_height,half_depth_front,nose_length,eye_x,eye_y,skin_r,skin_g,skin_b,"
+      "nose_x,nose_y,nose_z,ear_left_x,ear_left_y,ear_left_z,ear_right_x,ear_right_y,ear_right_z,pivot_x,pivot_y,"
+      "pivot_z\n";
+  for (const auto& pp : people) {
+    const Person& p = *pp;
+    char row[768];
+    std::snprintf(row, sizeof(row),
+                  "%d,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,"
+                  "%.2f,%.2f,%.2f\n",
+                  p.params.id, p.params.Describe().c_str(), p.params.half_width, p.params.half_height,
+                  p.params.half_depth_front, p.params.nose_length, p.params.eye_x, p.params.eye_y, p.params.skin.x,
+                  p.params.skin.y, p.params.skin.z, p.nose_tip.x, p.nose_tip.y, p.nose_tip.z, p.ear_left.x,
+                  p.ear_left.y, p.ear_left.z, p.ear_right.x, p.ear_right.y, p.ear_right.z, p.pivot.x, p.pivot.y,
+                  p.pivot.z);
+    persons += row;
+  }
+  const std::string ini = CalibIni(calib);
+  std::string err;
+  if (!cli::WriteFileAtomic((fs::path(o.out_dir) / "frames.csv").string(), csv.data(), csv.size(), &err) ||
+      !cli::WriteFileAtomic((fs::path(o.out_dir) / "persons.csv").string(), persons.data(), persons.size(), &err) ||
+      !cli::WriteFileAtomic((fs::path(o.out_dir) / "calib.ini").string(), ini.data(), ini.size(), &err)) {
+    *error = err;
+    return false;
+  }
+  if (frames_done) *frames_done = total;
+  (void)Fmt;
+  return true;
+}
+
+bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
+                        std::string* error) {
+  const float poses[][3] = {{0, 0, 0}, {45, 0, 0}, {-45, 0, 0}, {90, 0, 0}, {0, 30, 0}, {0, -30, 0}, {0, 0, 20}};
+  const int np = 7;
+  const Room room = BuildRoom(seed, CameraHeight(Scenario::kPortrait));
+  io::Image sheet;
+  sheet.width = tile * np;
+  sheet.height = tile * persons;
+  sheet.channels = 3;
+  sheet.pixels.assign(static_cast<size_t>(sheet.width) * sheet.height * 3, 0);
+  Renderer renderer;
+  std::vector<View> views;
+  std::vector<uint8_t> mosaic, rgb;
+  SensorModel sensor;
+  for (int p = 0; p < persons; ++p) {
+    const Person person = BuildPerson(RandomPerson(seed, p));
+    const Vec3 centre(0, 0, 800);
+    float base_exposure = 1;
+    const Lighting light = MakeLighting(lighting, centre + Vec3(0, 80, 0), HashMix(seed, p), &base_exposure);
+    for (int k = 0; k < np; ++k) {
+      const Mat3 rh = HeadRotation(poses[k][0], poses[k][1], poses[k][2]);
+      const Vec3 pivot = centre + person.pivot;  // the frontal head centre stays at `centre`
+      std::vector<Instance> scene;
+      for (size_t i = 0; i < room.meshes.size(); ++i) {
+        Instance in;
+        in.mesh = &room.meshes[i];
+        in.seed = room.seeds[i];
+        scene.push_back(in);
+      }
+      for (const Mesh& m : person.body_seated) {
+        Instance in;
+        in.mesh = &m;
+        in.translation = pivot;
+        in.person = &person.params;
+        scene.push_back(in);
+      }
+      for (const Mesh& m : person.head) {
+        Instance in;
+        in.mesh = &m;
+        in.rotation = rh;
+        in.translation = pivot - rh * person.pivot;
+        in.person = &person.params;
+        scene.push_back(in);
+      }
+      std::vector<Camera> cams(1);
+      cams[0].width = cams[0].height = tile;
+      cams[0].f = tile * 800.0f / 300.0f;
+      cams[0].cx = cams[0].cy = tile * 0.5f;
+      renderer.Render(scene, light, cams, &views);
+      CaptureBayer(sensor, views[0].rgb.data(), tile, tile, base_exposure, HashMix(seed, p * 16 + k), &mosaic);
+      DemosaicBilinear(mosaic.data(), tile, tile, &rgb);
+      for (int y = 0; y < tile; ++y)
+        std::copy(rgb.begin() + static_cast<size_t>(y) * tile * 3, rgb.begin() + static_cast<size_t>(y + 1) * tile * 3,
+                  sheet.row(p * tile + y) + static_cast<size_t>(k) * tile * 3);
+    }
+  }
+  return io::WritePng(path, sheet, error);
+}
+
+}  // namespace hpe::synth

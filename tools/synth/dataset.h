@@ -1,0 +1,57 @@
+// `hpe synth`: writes a dataset directory (DESIGN.md section 7):
+//   calib.ini                     SVS calibration of the rectified pair
+//   frames.csv                    one row per frame (header row; names relative to DIR)
+//   persons.csv                   person parameters and head-frame landmarks (mm)
+//   left/NNNNNN.pgm right/...pgm  gray images as the camera delivers them
+//   colour/NNNNNN.ppm             left camera colour (demosaiced GRBG)
+//   disparity/NNNNNN.pfm          left-view ground truth, pixels, +inf invalid;
+//                                 d = f * B / Z, x_right = x_left - d
+//   mask/NNNNNN.pgm               head mask (255 = head incl. hair, ears, glasses)
+// Angles in degrees, convention of engine/core/fixed_point.h; x_mm, y_mm, z_mm:
+// the head centre (centre of the skull ellipsoid) in the left camera frame.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tools/synth/world.h"
+
+namespace hpe::synth {
+
+struct SynthOptions {
+  std::string out_dir;
+  uint64_t seed = 1;
+  int persons = 1;
+  int frames = 100;  // per person and lighting
+  int width = 320, height = 240;
+  float focal = 0;  // pixels; 0: 515 * width / 640
+  float baseline = 90;  // mm
+  float fps = 15;
+  std::vector<LightingKind> lightings{LightingKind::kDaylight};
+  Scenario scenario = Scenario::kPortrait;
+  float tilt_range = 60;
+  int jobs = 1;
+  bool mask = true;
+  bool noise = true;
+  bool progress = true;
+};
+
+struct CalibInfo {
+  int width, height;
+  float f, cx, cy, baseline;
+};
+
+CalibInfo MakeCalib(const SynthOptions& o);
+std::string CalibIni(const CalibInfo& c);
+
+// Writes the dataset; returns false with a message on failure. frames_done: total frames.
+bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done);
+
+// A contact sheet of close-ups (persons x poses: frontal, pan +-45, pan 90,
+// tilt +30, tilt -30, roll 20) under `lighting`, written as PNG.
+bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
+                        std::string* error);
+
+}  // namespace hpe::synth

@@ -1,0 +1,76 @@
+// The project's own parametric person: a head made of a deformed ellipsoid
+// with nose, brows, eye sockets, cheeks, lips and chin, painted eyes, brows,
+// lips and hair, ears, optional glasses and beard, a neck and a body.
+//
+// Head frame (millimetres): origin at the head centre (centre of the skull
+// ellipsoid), x toward the person's left (image right when facing the camera),
+// y down, z from the face into the skull: a frontal face looks along -z, into
+// the camera. The head turns about the neck pivot `pivot` (head frame).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tools/synth/mesh.h"
+
+namespace hpe::synth {
+
+enum class HairStyle : uint8_t { kBald, kShort, kMedium, kLong };
+
+struct PersonParams {
+  int id = 0;
+  float half_width = 75, half_height = 112, half_depth_front = 95, half_depth_back = 100;
+  float jaw = 0.3f;         // narrowing of the lower face (0..0.5)
+  float chin = 6;           // chin protrusion (mm)
+  float nose_length = 24;   // nose tip protrusion (mm)
+  float nose_width = 1.0f;  // scale
+  float eye_x = 32;         // half distance between the eyes (mm)
+  float eye_y = -8;         // eye height (mm, y down)
+  float ear_scale = 1.0f;
+  float brow_thickness = 4.5f;
+  Vec3 skin{0.6f, 0.42f, 0.33f};  // linear albedo
+  Vec3 hair{0.05f, 0.035f, 0.02f};
+  Vec3 iris{0.1f, 0.06f, 0.03f};
+  Vec3 lips{0.5f, 0.25f, 0.22f};
+  HairStyle hair_style = HairStyle::kShort;
+  float hair_thickness = 10;
+  bool fringe = false;       // hair down over the forehead
+  bool covers_ears = false;  // hair over the ears
+  bool glasses = false;
+  bool beard = false;
+  bool moustache = false;
+  Vec3 shirt{0.2f, 0.3f, 0.6f};
+  Vec3 shirt2{0.8f, 0.8f, 0.8f};
+  int shirt_pattern = 0;  // 0 plain, 1 stripes, 2 checks
+  Vec3 trousers{0.1f, 0.1f, 0.15f};
+  Vec3 glasses_colour{0.05f, 0.05f, 0.05f};
+  float shoulder_width = 420;
+  float standing_pivot_height = 1550;  // neck pivot above the floor when standing (mm)
+  uint32_t texture_seed = 1;
+
+  std::string Describe() const;
+};
+
+// Many distinct persons from one seed (id mixes into the seed).
+PersonParams RandomPerson(uint64_t seed, int id);
+
+struct Person {
+  PersonParams params;
+  // Skin + hair (+ beard) surface, ears, glasses, long hair: object 1, head frame.
+  std::vector<Mesh> head;
+  // Neck, torso, arms, legs: object 2, body frame (origin = neck pivot, y down,
+  // facing -z), standing and seated.
+  std::vector<Mesh> body, body_seated;
+  Vec3 pivot;  // neck pivot in the head frame
+  // Landmarks in the head frame.
+  Vec3 nose_tip, ear_left, ear_right, eye_left, eye_right;
+};
+
+Person BuildPerson(const PersonParams& p);
+
+// Albedo of the head surface at surface parameters (u, v) (linear RGB), for
+// the renderer's shading pass. tex: solid-texture position (mm, head frame).
+Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3& tex, float footprint);
+
+}  // namespace hpe::synth
