@@ -1,0 +1,302 @@
+// hpe synth: the ground truth agrees with the rendered images.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tools/common/cli.h"
+#include "tools/common/image_io.h"
+#include "tools/synth/dataset.h"
+
+namespace hpe::synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  return out;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::map<std::string, size_t> col;
+  std::vector<std::vector<std::string>> rows;
+  const std::string& at(size_t r, const std::string& name) const { return rows[r][col.at(name)]; }
+  double num(size_t r, const std::string& name) const { return std::atof(at(r, name).c_str()); }
+};
+
+Csv ReadCsv(const std::string& path) {
+  Csv c;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return c;
+  c.header = Split(line);
+  for (size_t i = 0; i < c.header.size(); ++i) c.col[c.header[i]] = i;
+  while (std::getline(in, line)) c.rows.push_back(Split(line));
+  return c;
+}
+
+std::string TempDir(const std::string& name) {
+  const fs::path p = fs::path(testing::TempDir()) / ("hpe_synth_" + name);
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  return p.string();
+}
+
+// A small dataset: 2 persons x 2 lightings x 6 frames, robot scenario (wide poses).
+const std::string& Dataset() {
+  static const std::string dir = [] {
+    SynthOptions o;
+    o.out_dir = TempDir("main");
+    o.seed = 7;
+    o.persons = 2;
+    o.frames = 6;
+    o.fps = 2;  // far apart in time: varied poses
+    o.scenario = Scenario::kRobot;
+    o.lightings = {LightingKind::kDaylight, LightingKind::kLamp};
+    o.progress = false;
+    std::string err;
+    int64_t n = 0;
+    EXPECT_TRUE(WriteDataset(o, &err, &n)) << err;
+    EXPECT_EQ(n, 24);
+    return o.out_dir;
+  }();
+  return dir;
+}
+
+TEST(Synth, FramesCsvHasTheRequiredColumns) {
+  const Csv c = ReadCsv(Dataset() + "/frames.csv");
+  for (const char* name : {"frame", "time_us", "left", "right", "colour", "disparity", "pan", "tilt", "roll", "x_mm",
+                           "y_mm", "z_mm", "person", "lighting"})
+    EXPECT_TRUE(c.col.count(name)) << "missing column " << name;
+  ASSERT_EQ(c.rows.size(), 24u);
+  int64_t last_time = -1;
+  for (size_t r = 0; r < c.rows.size(); ++r) {
+    ASSERT_EQ(c.rows[r].size(), c.header.size());
+    EXPECT_EQ(c.num(r, "frame"), static_cast<double>(r));
+    const int64_t t = std::atoll(c.at(r, "time_us").c_str());
+    EXPECT_GT(t, last_time);
+    last_time = t;
+    for (const char* f : {"left", "right", "colour", "disparity"})
+      EXPECT_TRUE(fs::exists(Dataset() + "/" + c.at(r, f))) << c.at(r, f);
+    EXPECT_TRUE(c.at(r, "lighting") == "daylight" || c.at(r, "lighting") == "lamp");
+    EXPECT_LE(std::fabs(c.num(r, "pan")), 90.0);
+    EXPECT_GT(c.num(r, "z_mm"), 500.0);
+  }
+  std::ifstream ini(Dataset() + "/calib.ini");
+  std::string first;
+  std::getline(ini, first);
+  EXPECT_EQ(first.rfind("# SVS Engine v 4.0 Stereo Camera Calibration File", 0), 0u);
+  std::stringstream rest;
+  rest << ini.rdbuf();
+  for (const char* sec : {"[image]", "[stereo]", "[external]", "[left camera]", "[right camera]", "rectified 1", "proj",
+                          "rect", "kappa1 0.000000"})
+    EXPECT_NE(rest.str().find(sec), std::string::npos) << sec;
+}
+
+// Warping the right image by the left-view ground truth gives the left image
+// back on textured, non-occluded pixels away from depth edges.
+TEST(Synth, RightWarpedByGroundTruthReproducesLeft) {
+  const Csv c = ReadCsv(Dataset() + "/frames.csv");
+  ASSERT_FALSE(c.rows.empty());
+  std::map<std::string, std::pair<double, int64_t>> per_lighting;
+  for (size_t r = 0; r < c.rows.size(); r += 2) {
+    io::Image left, right;
+    io::FloatImage disp;
+    std::string err;
+    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "left"), &left, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "right"), &right, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPfm(Dataset() + "/" + c.at(r, "disparity"), &disp, &err)) << err;
+    const int w = left.width, h = left.height;
+    ASSERT_EQ(disp.width, w);
+    double sum = 0;
+    int64_t n = 0;
+    for (int y = 3; y < h - 3; ++y) {
+      // Occlusion: a pixel is hidden in the right view when a pixel to its right
+      // lands at or left of its own right-image position.
+      std::vector<float> min_right(w + 1, 1e9f);
+      for (int x = w - 1; x >= 0; --x) {
+        const float d = disp.at(x, y);
+        min_right[x] = std::min(min_right[x + 1], std::isfinite(d) ? x - d : 1e9f);
+      }
+      for (int x = 3; x < w - 3; ++x) {
+        const float d = disp.at(x, y);
+        if (!std::isfinite(d)) continue;
+        const float xr = x - d;
+        if (xr < 2 || xr > w - 3) continue;
+        if (min_right[x + 1] < xr + 1.0f) continue;
+        bool edge = false;
+        double s1 = 0, s2 = 0;
+        for (int dy = -2; dy <= 2 && !edge; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            const float dn = disp.at(x + dx, y + dy);
+            if (!std::isfinite(dn) || std::fabs(dn - d) > 0.5f) {
+              edge = true;
+              break;
+            }
+            const double v = left.row(y + dy)[x + dx];
+            s1 += v;
+            s2 += v * v;
+          }
+        if (edge) continue;
+        const double var = s2 / 25 - (s1 / 25) * (s1 / 25);
+        if (var < 9.0) continue;  // textured: local standard deviation >= 3 levels
+        const int x0 = static_cast<int>(std::floor(xr));
+        const float t = xr - x0;
+        const float warped = (1 - t) * right.row(y)[x0] + t * right.row(y)[x0 + 1];
+        sum += std::fabs(warped - left.row(y)[x]);
+        ++n;
+      }
+    }
+    ASSERT_GT(n, w * h / 25) << "too few textured non-occluded pixels in frame " << r;
+    const double mad = sum / n;
+    std::printf("  frame %zu %s: %.3f over %lld\n", r, c.at(r, "lighting").c_str(), mad, static_cast<long long>(n));
+    EXPECT_LT(mad, 3.0) << "frame " << r << " (" << c.at(r, "lighting") << ", pan " << c.at(r, "pan") << ")";
+    per_lighting[c.at(r, "lighting")].first += sum;
+    per_lighting[c.at(r, "lighting")].second += n;
+  }
+  EXPECT_EQ(per_lighting.size(), 2u);
+  for (const auto& [name, acc] : per_lighting)
+    std::printf("  %s: mean |left - warped right| = %.3f levels over %lld pixels\n", name.c_str(),
+                acc.first / acc.second, static_cast<long long>(acc.second));
+}
+
+// The pose in frames.csv agrees with the rendered head: the nose tip and ear
+// landmarks (persons.csv, head frame) projected with pan/tilt/roll and the head
+// centre land on the head mask, and a visible nose tip has the ground-truth depth.
+TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
+  const Csv c = ReadCsv(Dataset() + "/frames.csv");
+  const Csv persons = ReadCsv(Dataset() + "/persons.csv");
+  ASSERT_EQ(persons.rows.size(), 2u);
+  const SynthOptions defaults;
+  SynthOptions o;
+  o.width = 320;
+  o.height = 240;
+  const CalibInfo cal = MakeCalib(o);
+  int checked = 0, on_mask = 0, depth_checked = 0, wrong_sign_off = 0, wrong_sign_checked = 0;
+  for (size_t r = 0; r < c.rows.size(); ++r) {
+    io::Image mask;
+    io::FloatImage disp;
+    std::string err;
+    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "mask"), &mask, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPfm(Dataset() + "/" + c.at(r, "disparity"), &disp, &err)) << err;
+    const int pid = static_cast<int>(c.num(r, "person"));
+    const double pan = c.num(r, "pan") * M_PI / 180, tilt = c.num(r, "tilt") * M_PI / 180,
+                 roll = c.num(r, "roll") * M_PI / 180;
+    // The convention written out independently: head frame x = person's left,
+    // y down, face toward -z; R = Ry(-pan) Rx(-tilt) Rz(roll).
+    auto rotate = [](double pn, double tl, double rl, double v[3]) {
+      double x = v[0] * std::cos(rl) - v[1] * std::sin(rl), y = v[0] * std::sin(rl) + v[1] * std::cos(rl), z = v[2];
+      double y2 = y * std::cos(-tl) - z * std::sin(-tl), z2 = y * std::sin(-tl) + z * std::cos(-tl);
+      v[0] = x * std::cos(-pn) + z2 * std::sin(-pn);
+      v[1] = y2;
+      v[2] = -x * std::sin(-pn) + z2 * std::cos(-pn);
+    };
+    for (const char* lm : {"nose", "ear_left", "ear_right"}) {
+      for (int sign = 1; sign >= -1; sign -= 2) {
+        double v[3] = {persons.num(pid, std::string(lm) + "_x"), persons.num(pid, std::string(lm) + "_y"),
+                       persons.num(pid, std::string(lm) + "_z")};
+        rotate(sign * pan, tilt, roll, v);
+        v[0] += c.num(r, "x_mm");
+        v[1] += c.num(r, "y_mm");
+        v[2] += c.num(r, "z_mm");
+        const int px = static_cast<int>(std::lround(cal.f * v[0] / v[2] + cal.cx));
+        const int py = static_cast<int>(std::lround(cal.f * v[1] / v[2] + cal.cy));
+        if (px < 1 || py < 1 || px >= mask.width - 1 || py >= mask.height - 1) continue;
+        // On the mask within one pixel (the landmark sits on the silhouette when seen edge-on).
+        bool hit = false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) hit = hit || mask.row(py + dy)[px + dx] > 0;
+        if (sign > 0) {
+          ++checked;
+          on_mask += hit;
+          EXPECT_TRUE(hit) << lm << " of frame " << r << " at (" << px << "," << py << ") is off the head";
+          if (std::string(lm) == "nose" && std::fabs(pan) < 0.7 && std::fabs(tilt) < 0.7 && mask.row(py)[px] > 0) {
+            const double d = disp.at(px, py), d_expect = cal.f * cal.baseline / v[2];
+            EXPECT_NEAR(d, d_expect, 0.04 * d_expect) << "nose tip depth, frame " << r;
+            ++depth_checked;
+          }
+        } else if (std::string(lm) == "nose" && std::fabs(pan) > 0.6) {
+          ++wrong_sign_checked;
+          wrong_sign_off += !hit;
+        }
+      }
+    }
+  }
+  (void)defaults;
+  EXPECT_GT(checked, 30);
+  EXPECT_EQ(on_mask, checked);
+  EXPECT_GT(depth_checked, 0);
+  // The check can tell the pan sign: with the sign flipped, a strongly turned
+  // nose falls off the head.
+  if (wrong_sign_checked > 0) EXPECT_GT(wrong_sign_off, 0);
+  std::printf("  %d landmarks on the head mask, %d nose depths checked, %d/%d flipped-pan noses off the head\n",
+              on_mask, depth_checked, wrong_sign_off, wrong_sign_checked);
+}
+
+std::vector<uint8_t> Slurp(const std::string& p) {
+  std::vector<uint8_t> v;
+  std::string err;
+  cli::ReadFile(p, &v, &err);
+  return v;
+}
+
+TEST(Synth, SameSeedGivesTheSameBytes) {
+  std::string dirs[2];
+  for (int k = 0; k < 2; ++k) {
+    SynthOptions o;
+    o.out_dir = TempDir("det" + std::to_string(k));
+    o.seed = 11;
+    o.persons = 2;
+    o.frames = 3;
+    o.lightings = {LightingKind::kDaylight, LightingKind::kLamp};
+    o.jobs = k == 0 ? 1 : 2;  // threads must not change the bytes
+    o.progress = false;
+    std::string err;
+    ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+    dirs[k] = o.out_dir;
+  }
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dirs[0])) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), dirs[0]);
+    const std::vector<uint8_t> a = Slurp(e.path().string()), b = Slurp((fs::path(dirs[1]) / rel).string());
+    EXPECT_FALSE(a.empty()) << rel;
+    EXPECT_TRUE(a == b) << rel << " differs between two runs with the same seed";
+    ++files;
+  }
+  EXPECT_EQ(files, 3 + 12 * 5);
+  // A different seed gives different pictures.
+  SynthOptions o;
+  o.out_dir = TempDir("det_other");
+  o.seed = 12;
+  o.frames = 1;
+  o.progress = false;
+  std::string err;
+  ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+  EXPECT_FALSE(Slurp(o.out_dir + "/left/000000.pgm") == Slurp(dirs[0] + "/left/000000.pgm"));
+}
+
+TEST(Synth, DistinctPersonsFromOneSeed) {
+  std::map<std::string, int> seen;
+  for (int i = 0; i < 20; ++i) {
+    const PersonParams p = RandomPerson(3, i);
+    char key[128];
+    std::snprintf(key, sizeof(key), "%.1f %.1f %.2f %s", p.half_width, p.nose_length, p.skin.x, p.Describe().c_str());
+    ++seen[key];
+  }
+  EXPECT_EQ(seen.size(), 20u);
+}
+
+}  // namespace
+}  // namespace hpe::synth
