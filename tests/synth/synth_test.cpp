@@ -239,7 +239,9 @@ TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
   EXPECT_GT(depth_checked, 0);
   // The check can tell the pan sign: with the sign flipped, a strongly turned
   // nose falls off the head.
-  if (wrong_sign_checked > 0) EXPECT_GT(wrong_sign_off, 0);
+  if (wrong_sign_checked > 0) {
+    EXPECT_GT(wrong_sign_off, 0);
+  }
   std::printf("  %d landmarks on the head mask, %d nose depths checked, %d/%d flipped-pan noses off the head\n",
               on_mask, depth_checked, wrong_sign_off, wrong_sign_checked);
 }

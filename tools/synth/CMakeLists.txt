@@ -7,11 +7,20 @@ add_library(hpe_synth STATIC
   world.cpp
   sensor.cpp
   dataset.cpp
+  scan.cpp
   synth_command.cpp)
 target_link_libraries(hpe_synth PUBLIC hpe_tools_common)
 find_package(Threads REQUIRED)
 target_link_libraries(hpe_synth PUBLIC Threads::Threads)
 hpe_host_target(hpe_synth)
+# JPEG textures for --texture (Debian libjpeg62-turbo-dev); PPM works without.
+find_package(JPEG QUIET)
+if(JPEG_FOUND)
+  target_link_libraries(hpe_synth PRIVATE JPEG::JPEG)
+  target_compile_definitions(hpe_synth PRIVATE HPE_SYNTH_JPEG=1)
+else()
+  target_compile_definitions(hpe_synth PRIVATE HPE_SYNTH_JPEG=0)
+endif()
 
 # Haar check (needs OpenCV): detection rate of OpenCV's frontal-face cascade on
 # near-frontal frames of a dataset.
@@ -22,3 +31,11 @@ if(OpenCV_FOUND)
   target_include_directories(synth_haar_check SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   hpe_host_target(synth_haar_check)
 endif()
+
+# The built-in demo sequence (`hpe synth --preset demo`), made at build time
+# from the project's own parametric assets: build/<preset>/demo.
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/demo/frames.csv
+  COMMAND hpe synth --preset demo -o ${CMAKE_BINARY_DIR}/demo --quiet
+  DEPENDS hpe
+  COMMENT "hpe synth --preset demo -> ${CMAKE_BINARY_DIR}/demo")
+add_custom_target(synth_demo ALL DEPENDS ${CMAKE_BINARY_DIR}/demo/frames.csv)

@@ -14,6 +14,7 @@
 #include "tools/common/image_io.h"
 #include "tools/synth/person.h"
 #include "tools/synth/render.h"
+#include "tools/synth/scan.h"
 #include "tools/synth/sensor.h"
 
 namespace hpe::synth {
@@ -106,6 +107,18 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
 
   // People (built once each), then the sequences: person x lighting.
   std::vector<std::unique_ptr<Person>> people;
+  ScanMesh scan;
+  ScanTexture scan_tex;
+  const bool use_scan = !o.mesh_path.empty();
+  if (use_scan) {
+    if (!LoadGlb(o.mesh_path, &scan, error) || !LoadTexture(o.texture_path, &scan_tex, error)) return false;
+    const std::string note =
+        "Head renders in this dataset use \"Infinite, 3D Head Scan by Lee Perry-Smith\" (Infinite Realities,\n"
+        "ir-ltd.net), licensed under CC BY 3.0, based on a work at www.triplegangers.com.\n"
+        "Mesh: " + o.mesh_path + "\nTexture: " + o.texture_path + "\n";
+    std::string err;
+    cli::WriteFileAtomic((fs::path(o.out_dir) / "ATTRIBUTION.txt").string(), note.data(), note.size(), &err);
+  }
   for (int p = 0; p < o.persons; ++p) {
     PersonParams pp = RandomPerson(o.seed, p);
     if (scen == Scenario::kDemo) {
@@ -113,7 +126,22 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       pp.hair_thickness = 8;
       pp.fringe = pp.covers_ears = pp.glasses = pp.beard = pp.moustache = false;
     }
-    people.push_back(std::make_unique<Person>(BuildPerson(pp)));
+    if (use_scan) {
+      pp.scan = &scan_tex;
+      pp.hair_style = HairStyle::kBald;
+      pp.glasses = pp.beard = pp.moustache = pp.fringe = pp.covers_ears = false;
+    }
+    auto person = std::make_unique<Person>(BuildPerson(pp));
+    if (use_scan) {
+      const Vec3 scale(pp.half_width / 75.0f, pp.half_height / 112.0f, pp.half_depth_front / 95.0f);
+      ScanHead sh = MakeScanHead(scan, 48.0f, scale);
+      person->head.clear();
+      person->head.push_back(std::move(sh.mesh));
+      person->nose_tip = sh.nose_tip;
+      person->ear_left = sh.ear_left;
+      person->ear_right = sh.ear_right;
+    }
+    people.push_back(std::move(person));
   }
   std::vector<Sequence> seqs;
   int64_t frame = 0, time_us = 0;

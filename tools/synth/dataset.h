@@ -36,6 +36,7 @@ struct SynthOptions {
   bool mask = true;
   bool noise = true;
   bool progress = true;
+  std::string mesh_path, texture_path;  // a real head scan instead of the parametric head
 };
 
 struct CalibInfo {

@@ -2,7 +2,8 @@
 // Runs OpenCV's Haar frontal-face cascade on the near-frontal frames of an
 // `hpe synth` dataset (|pan|, |tilt| < max-angle) and reports the detection
 // rate: a frame counts as found when a detection's centre lies on the head mask
-// (or, without masks, within a head radius of the projected head centre).
+// (frames without a mask count as missed).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,14 +34,16 @@ int main(int argc, char** argv) {
   double max_angle = 20;
   long limit = 1000000;
   bool verbose = false;
+  int upscale = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--cascade" && i + 1 < argc) cascade_path = argv[++i];
     else if (a == "--max-angle" && i + 1 < argc) max_angle = std::atof(argv[++i]);
     else if (a == "--limit" && i + 1 < argc) limit = std::atol(argv[++i]);
     else if (a == "--verbose") verbose = true;
+    else if (a == "--upscale" && i + 1 < argc) upscale = std::max(1, std::atoi(argv[++i]));
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: synth_haar_check DIR [--cascade FILE] [--max-angle DEG] [--limit N] [--verbose]\n");
+      std::printf("usage: synth_haar_check DIR [--cascade FILE] [--max-angle DEG] [--limit N] [--upscale K] [--verbose]\n");
       return 0;
     } else dir = a;
   }
@@ -73,15 +76,16 @@ int main(int argc, char** argv) {
     if (f.size() < header.size()) continue;
     const double pan = std::atof(f[col["pan"]].c_str()), tilt = std::atof(f[col["tilt"]].c_str());
     if (std::fabs(pan) >= max_angle || std::fabs(tilt) >= max_angle) continue;
-    const cv::Mat img = cv::imread(dir + "/" + f[col["left"]], cv::IMREAD_GRAYSCALE);
+    cv::Mat img = cv::imread(dir + "/" + f[col["left"]], cv::IMREAD_GRAYSCALE);
     if (img.empty()) continue;
+    if (upscale > 1) cv::resize(img, img, cv::Size(), upscale, upscale, cv::INTER_LINEAR);
     cv::Mat mask;
     if (col.count("mask") && !f[col["mask"]].empty()) mask = cv::imread(dir + "/" + f[col["mask"]], cv::IMREAD_GRAYSCALE);
     std::vector<cv::Rect> faces;
     cascade.detectMultiScale(img, faces, 1.1, 3, 0, cv::Size(20, 20));
     bool hit = false;
     for (const cv::Rect& r : faces) {
-      const cv::Point c(r.x + r.width / 2, r.y + r.height / 2);
+      const cv::Point c((r.x + r.width / 2) / upscale, (r.y + r.height / 2) / upscale);
       const bool on = !mask.empty() && mask.at<uint8_t>(c) > 0;
       if (on) hit = true;
       else ++false_pos;

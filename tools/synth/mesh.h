@@ -29,6 +29,7 @@ enum class Material : uint8_t {
   kWindow,
   kDistractorSkin,  // a second person's hand: skin-coloured clutter
   kMetal,
+  kScan,  // a real head scan's colour texture (ScanTexture)
   kCount
 };
 

@@ -1,5 +1,7 @@
 #include "tools/synth/person.h"
 
+#include "tools/synth/scan.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -323,6 +325,12 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
       return HairAt(p, tex, footprint);
     case Material::kGlasses:
       return p.glasses_colour;
+    case Material::kScan: {
+      if (p.scan == nullptr) return p.skin;
+      // The scan's texture with this person's skin tone (ratio to the scan's mean skin).
+      const Vec3 t = p.scan->Sample(u, v), mean = p.scan->mean;
+      return t * Vec3(p.skin.x / mean.x, p.skin.y / mean.y, p.skin.z / mean.z);
+    }
     case Material::kShirt: {
       const float weave = 0.08f * Fbm(tex, 14.0f, 2, footprint, p.texture_seed + 3);
       const float folds = 0.12f * Fbm(tex, 90.0f, 2, footprint, p.texture_seed + 5);

@@ -16,6 +16,8 @@
 
 namespace hpe::synth {
 
+struct ScanTexture;
+
 enum class HairStyle : uint8_t { kBald, kShort, kMedium, kLong };
 
 struct PersonParams {
@@ -48,6 +50,7 @@ struct PersonParams {
   float shoulder_width = 420;
   float standing_pivot_height = 1550;  // neck pivot above the floor when standing (mm)
   uint32_t texture_seed = 1;
+  const ScanTexture* scan = nullptr;  // set when the head is a real scan (kScan)
 
   std::string Describe() const;
 };

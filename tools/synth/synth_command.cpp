@@ -35,6 +35,9 @@ int RunSynth(int argc, char** argv) {
   args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG (default 60)", &tilt_range, 0, 90);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
   args.Flag("--no-noise", "noise-free sensor (for tests)", &no_noise);
+  std::string mesh, texture;
+  args.Option("--mesh", "FILE.glb", "real head scan (glTF binary) instead of the parametric head", &mesh);
+  args.Option("--texture", "FILE", "colour texture of --mesh (JPEG or PPM)", &texture);
   int64_t portraits = 0;
   args.Option("--portraits", "N", "instead: write DIR/portraits_{daylight,lamp}.png, close-ups of N persons", &portraits,
               0, 100);
@@ -73,6 +76,9 @@ int RunSynth(int argc, char** argv) {
   o.mask = !no_mask;
   o.noise = !no_noise;
   o.progress = !quiet;
+  if (mesh.empty() != texture.empty()) return args.UsageError("--mesh and --texture go together");
+  o.mesh_path = mesh;
+  o.texture_path = texture;
   if (preset == "demo") {
     o.width = 320;
     o.height = 240;
