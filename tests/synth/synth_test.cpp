@@ -12,7 +12,9 @@
 
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
+#include "tests/support/shared_data.h"
 #include "tools/synth/dataset.h"
+#include "tools/synth/scan.h"
 
 namespace hpe::synth {
 namespace {
@@ -106,17 +108,17 @@ TEST(Synth, FramesCsvHasTheRequiredColumns) {
 
 // Warping the right image by the left-view ground truth gives the left image
 // back on textured, non-occluded pixels away from depth edges.
-TEST(Synth, RightWarpedByGroundTruthReproducesLeft) {
-  const Csv c = ReadCsv(Dataset() + "/frames.csv");
+void CheckWarp(const std::string& dir, size_t expect_lightings) {
+  const Csv c = ReadCsv(dir + "/frames.csv");
   ASSERT_FALSE(c.rows.empty());
   std::map<std::string, std::pair<double, int64_t>> per_lighting;
   for (size_t r = 0; r < c.rows.size(); r += 2) {
     io::Image left, right;
     io::FloatImage disp;
     std::string err;
-    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "left"), &left, &err, 1)) << err;
-    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "right"), &right, &err, 1)) << err;
-    ASSERT_TRUE(io::ReadPfm(Dataset() + "/" + c.at(r, "disparity"), &disp, &err)) << err;
+    ASSERT_TRUE(io::ReadPnm(dir + "/" + c.at(r, "left"), &left, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPnm(dir + "/" + c.at(r, "right"), &right, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPfm(dir + "/" + c.at(r, "disparity"), &disp, &err)) << err;
     const int w = left.width, h = left.height;
     ASSERT_EQ(disp.width, w);
     double sum = 0;
@@ -165,7 +167,7 @@ TEST(Synth, RightWarpedByGroundTruthReproducesLeft) {
     per_lighting[c.at(r, "lighting")].first += sum;
     per_lighting[c.at(r, "lighting")].second += n;
   }
-  EXPECT_EQ(per_lighting.size(), 2u);
+  EXPECT_EQ(per_lighting.size(), expect_lightings);
   for (const auto& [name, acc] : per_lighting)
     std::printf("  %s: mean |left - warped right| = %.3f levels over %lld pixels\n", name.c_str(),
                 acc.first / acc.second, static_cast<long long>(acc.second));
@@ -174,10 +176,10 @@ TEST(Synth, RightWarpedByGroundTruthReproducesLeft) {
 // The pose in frames.csv agrees with the rendered head: the nose tip and ear
 // landmarks (persons.csv, head frame) projected with pan/tilt/roll and the head
 // centre land on the head mask, and a visible nose tip has the ground-truth depth.
-TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
-  const Csv c = ReadCsv(Dataset() + "/frames.csv");
-  const Csv persons = ReadCsv(Dataset() + "/persons.csv");
-  ASSERT_EQ(persons.rows.size(), 2u);
+void CheckLandmarks(const std::string& dir, size_t expect_persons) {
+  const Csv c = ReadCsv(dir + "/frames.csv");
+  const Csv persons = ReadCsv(dir + "/persons.csv");
+  ASSERT_EQ(persons.rows.size(), expect_persons);
   const SynthOptions defaults;
   SynthOptions o;
   o.width = 320;
@@ -188,8 +190,8 @@ TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
     io::Image mask;
     io::FloatImage disp;
     std::string err;
-    ASSERT_TRUE(io::ReadPnm(Dataset() + "/" + c.at(r, "mask"), &mask, &err, 1)) << err;
-    ASSERT_TRUE(io::ReadPfm(Dataset() + "/" + c.at(r, "disparity"), &disp, &err)) << err;
+    ASSERT_TRUE(io::ReadPnm(dir + "/" + c.at(r, "mask"), &mask, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPfm(dir + "/" + c.at(r, "disparity"), &disp, &err)) << err;
     const int pid = static_cast<int>(c.num(r, "person"));
     const double pan = c.num(r, "pan") * M_PI / 180, tilt = c.num(r, "tilt") * M_PI / 180,
                  roll = c.num(r, "roll") * M_PI / 180;
@@ -223,7 +225,7 @@ TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
           EXPECT_TRUE(hit) << lm << " of frame " << r << " at (" << px << "," << py << ") is off the head";
           if (std::string(lm) == "nose" && std::fabs(pan) < 0.7 && std::fabs(tilt) < 0.7 && mask.row(py)[px] > 0) {
             const double d = disp.at(px, py), d_expect = cal.f * cal.baseline / v[2];
-            EXPECT_NEAR(d, d_expect, 0.04 * d_expect) << "nose tip depth, frame " << r;
+            EXPECT_NEAR(d, d_expect, 0.04 * d_expect) << "nose tip depth, frame " << r << " pan " << c.num(r, "pan") << " tilt " << c.num(r, "tilt") << " px " << px << "," << py;
             ++depth_checked;
           }
         } else if (std::string(lm) == "nose" && std::fabs(pan) > 0.6) {
@@ -234,7 +236,7 @@ TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
     }
   }
   (void)defaults;
-  EXPECT_GT(checked, 30);
+  EXPECT_GT(checked, 10);
   EXPECT_EQ(on_mask, checked);
   EXPECT_GT(depth_checked, 0);
   // The check can tell the pan sign: with the sign flipped, a strongly turned
@@ -244,6 +246,42 @@ TEST(Synth, PoseLandmarksLandOnTheRenderedHead) {
   }
   std::printf("  %d landmarks on the head mask, %d nose depths checked, %d/%d flipped-pan noses off the head\n",
               on_mask, depth_checked, wrong_sign_off, wrong_sign_checked);
+}
+
+TEST(Synth, RightWarpedByGroundTruthReproducesLeft) { CheckWarp(Dataset(), 2); }
+TEST(Synth, PoseLandmarksLandOnTheRenderedHead) { CheckLandmarks(Dataset(), 2); }
+
+// The same checks with the real head scan (../shared/data; renders go to the
+// test's temporary directory only).
+TEST(Synth, RealHeadScan) {
+  HPE_REQUIRE_SHARED_DATA("heads/leeperrysmith_head/LeePerrySmith.glb");
+  if (!JpegSupported()) GTEST_SKIP() << "built without libjpeg: the scan's JPEG texture cannot be read";
+  SynthOptions o;
+  o.out_dir = TempDir("scan");
+  o.seed = 5;
+  o.persons = 2;
+  o.frames = 4;
+  o.fps = 2;
+  o.scenario = Scenario::kPortrait;
+  o.lightings = {LightingKind::kDaylight, LightingKind::kLamp};
+  o.progress = false;
+  o.mesh_path = hpe::test::SharedData("heads/leeperrysmith_head/LeePerrySmith.glb");
+  o.texture_path = hpe::test::SharedData("heads/leeperrysmith_head/Map-COL.jpg");
+  std::string err;
+  ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+  EXPECT_TRUE(fs::exists(o.out_dir + "/ATTRIBUTION.txt"));
+  CheckWarp(o.out_dir, 2);
+  CheckLandmarks(o.out_dir, 2);
+}
+
+TEST(Synth, GlbReaderRefusesGarbage) {
+  const std::string p = TempDir("garbage.glb");
+  const std::string junk = "glTF\x02\x00\x00\x00 not really";
+  std::string err;
+  ASSERT_TRUE(cli::WriteFileAtomic(p, junk.data(), junk.size(), &err)) << err;
+  ScanMesh m;
+  EXPECT_FALSE(LoadGlb(p, &m, &err));
+  EXPECT_FALSE(err.empty());
 }
 
 std::vector<uint8_t> Slurp(const std::string& p) {

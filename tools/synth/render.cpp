@@ -131,36 +131,43 @@ void Renderer::Rasterize(const Camera& cam, GBuffer* g, bool depth_only) {
         sx[j] = cam.f * v[j]->q.x * iz[j] + cam.cx;
         sy[j] = cam.f * v[j]->q.y * iz[j] + cam.cy;
       }
-      const float area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
-      if (std::fabs(area) < 1e-8f) continue;
-      const float inv_area = 1.0f / area;
+      const double area = (static_cast<double>(sx[1]) - sx[0]) * (static_cast<double>(sy[2]) - sy[0]) -
+                          (static_cast<double>(sx[2]) - sx[0]) * (static_cast<double>(sy[1]) - sy[0]);
+      if (std::fabs(area) < 1e-12) continue;
+      const double inv_area = 1.0 / area;
       const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({sx[0], sx[1], sx[2]}))));
       const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max({sx[0], sx[1], sx[2]}))));
       const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({sy[0], sy[1], sy[2]}))));
       const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max({sy[0], sy[1], sy[2]}))));
       if (x0 > x1 || y0 > y1) continue;
-      // Normalised edge functions l_j(x, y) = A_j x + B_j y + C_j.
-      float A[3], B[3], C[3];
+      // Normalised edge functions l_j(x, y) = A_j (x - ox) + B_j (y - oy) + C_j,
+      // relative to the first vertex so tiny triangles do not lose precision.
+      const double ox = sx[0], oy = sy[0];
+      double A[3], B[3], C[3];
       for (int j = 0; j < 3; ++j) {
         const int p = (j + 1) % 3, q = (j + 2) % 3;
-        A[j] = (sy[p] - sy[q]) * inv_area;
-        B[j] = (sx[q] - sx[p]) * inv_area;
-        C[j] = (sx[p] * sy[q] - sx[q] * sy[p]) * inv_area;
+        const double px = sx[p] - ox, py = sy[p] - oy, qx = sx[q] - ox, qy = sy[q] - oy;
+        A[j] = (py - qy) / area;
+        B[j] = (qx - px) / area;
+        C[j] = (px * qy - qx * py) / area;
       }
-      const float eps = -1e-5f;
+      (void)inv_area;
+      const double eps = -1e-7;
       for (int y = y0; y <= y1; ++y) {
-        float l0 = A[0] * x0 + B[0] * y + C[0], l1 = A[1] * x0 + B[1] * y + C[1], l2 = A[2] * x0 + B[2] * y + C[2];
+        const double rx = x0 - ox, ry = y - oy;
+        double l0 = A[0] * rx + B[0] * ry + C[0], l1 = A[1] * rx + B[1] * ry + C[1], l2 = A[2] * rx + B[2] * ry + C[2];
         float* zrow = g->invz.data() + static_cast<size_t>(y) * w;
         for (int x = x0; x <= x1; ++x, l0 += A[0], l1 += A[1], l2 += A[2]) {
           if (l0 < eps || l1 < eps || l2 < eps) continue;
-          const float z = l0 * iz[0] + l1 * iz[1] + l2 * iz[2];
+          const float z = static_cast<float>(l0 * iz[0] + l1 * iz[1] + l2 * iz[2]);
           if (z <= zrow[x]) continue;
           zrow[x] = z;
           if (depth_only) continue;
           const size_t i = static_cast<size_t>(y) * w + x;
           g->tri[i] = static_cast<int32_t>(t);
           const float inv = 1.0f / z;
-          const float w0 = l0 * iz[0] * inv, w1 = l1 * iz[1] * inv, w2 = l2 * iz[2] * inv;
+          const float w0 = static_cast<float>(l0) * iz[0] * inv, w1 = static_cast<float>(l1) * iz[1] * inv,
+                      w2 = static_cast<float>(l2) * iz[2] * inv;
           g->b1[i] = w0 * v[0]->bary.y + w1 * v[1]->bary.y + w2 * v[2]->bary.y;
           g->b2[i] = w0 * v[0]->bary.z + w1 * v[1]->bary.z + w2 * v[2]->bary.z;
         }
