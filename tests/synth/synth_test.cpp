@@ -26,6 +26,7 @@ std::vector<std::string> Split(const std::string& s) {
   std::stringstream ss(s);
   std::string f;
   while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!s.empty() && s.back() == ',') out.push_back("");
   return out;
 }
 
@@ -301,6 +302,7 @@ TEST(Synth, SameSeedGivesTheSameBytes) {
     o.frames = 3;
     o.lightings = {LightingKind::kDaylight, LightingKind::kLamp};
     o.jobs = k == 0 ? 1 : 2;  // threads must not change the bytes
+    o.raw = true;
     o.progress = false;
     std::string err;
     ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
@@ -315,7 +317,8 @@ TEST(Synth, SameSeedGivesTheSameBytes) {
     EXPECT_TRUE(a == b) << rel << " differs between two runs with the same seed";
     ++files;
   }
-  EXPECT_EQ(files, 3 + 12 * 5);
+  EXPECT_EQ(files, 3 + 12 * 6);
+  EXPECT_EQ(Slurp(dirs[0] + "/raw/000000.raw").size(), 320u * 240u * 2u);
   // A different seed gives different pictures.
   SynthOptions o;
   o.out_dir = TempDir("det_other");

@@ -92,8 +92,9 @@ std::string CalibIni(const CalibInfo& c) {
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  for (const char* sub : {"", "left", "right", "colour", "disparity", "mask"}) {
+  for (const char* sub : {"", "left", "right", "colour", "disparity", "mask", "raw"}) {
     if (!o.mask && std::string(sub) == "mask") continue;
+    if (!o.raw && std::string(sub) == "raw") continue;
     fs::create_directories(fs::path(o.out_dir) / sub, ec);
     if (ec) {
       *error = "cannot create " + (fs::path(o.out_dir) / sub).string() + ": " + ec.message();
@@ -181,7 +182,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
     Renderer renderer;
     std::vector<View> views;
     std::vector<Instance> scene;
-    std::vector<uint8_t> mosaic, rgb, gray;
+    std::vector<uint8_t> mosaic, rgb, gray, interlaced;
     SensorModel sensor;
     sensor.noise = o.noise;
     std::vector<Camera> cams(2);
@@ -235,10 +236,13 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       std::string err;
       bool ok = true;
       const float exposure = sq.base_exposure * m.exposure;
-      std::string files[5];
+      std::string files[6];
+      if (o.raw) interlaced.resize(static_cast<size_t>(calib.width) * calib.height * 2);
       for (int c = 0; c < 2 && ok; ++c) {
         CaptureBayer(sensor, views[c].rgb.data(), calib.width, calib.height, exposure,
                      HashMix(HashMix(o.seed, static_cast<uint64_t>(g)), static_cast<uint64_t>(c) + 77), &mosaic);
+        if (o.raw)
+          for (size_t i = 0; i < mosaic.size(); ++i) interlaced[2 * i + (c == 0 ? 1 : 0)] = mosaic[i];
         DemosaicBilinear(mosaic.data(), calib.width, calib.height, &rgb);
         RgbToGray(rgb, &gray);
         io::Image img;
@@ -281,17 +285,22 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         files[4] = name;
         ok = io::WritePnm((fs::path(o.out_dir) / name).string(), mk, &err);
       }
+      if (ok && o.raw) {
+        std::snprintf(name, sizeof(name), "raw/%06lld.raw", static_cast<long long>(g));
+        files[5] = name;
+        ok = cli::WriteFileAtomic((fs::path(o.out_dir) / name).string(), interlaced.data(), interlaced.size(), &err);
+      }
       if (!ok) {
         std::lock_guard<std::mutex> lock(mu);
         if (!failed.exchange(true)) first_error = err;
         break;
       }
       char row[512];
-      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f\n",
+      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f,%s\n",
                     static_cast<long long>(g), static_cast<long long>(sq.time0_us + fi * period_us), files[0].c_str(),
                     files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), m.pan, m.tilt, m.roll,
                     head_t.x, head_t.y, head_t.z, sq.person, LightingName(sq.lighting), si, ScenarioName(scen),
-                    exposure, m.body_yaw);
+                    exposure, m.body_yaw, files[5].c_str());
       rows[static_cast<size_t>(g)] = row;
       const int64_t d = done.fetch_add(1) + 1;
       std::lock_guard<std::mutex> lock(mu);
@@ -311,7 +320,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
 
   std::string csv =
       "frame,time_us,left,right,colour,disparity,mask,pan,tilt,roll,x_mm,y_mm,z_mm,person,lighting,sequence,scenario,"
-      "exposure,body_yaw\n";
+      "exposure,body_yaw,raw\n";
   for (const std::string& r : rows) csv += r;
   std::string persons =
       "person,description,half_width,half_height,half_depth_front,nose_length,eye_x,eye_y,skin_r,skin_g,skin_b,"

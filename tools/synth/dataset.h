@@ -7,6 +7,7 @@
 //   disparity/NNNNNN.pfm          left-view ground truth, pixels, +inf invalid;
 //                                 d = f * B / Z, x_right = x_left - d
 //   mask/NNNNNN.pgm               head mask (255 = head incl. hair, ears, glasses)
+//   raw/NNNNNN.raw                optional interlaced GRBG frame (see SynthOptions::raw)
 // Angles in degrees, convention of engine/core/fixed_point.h; x_mm, y_mm, z_mm:
 // the head centre (centre of the skull ellipsoid) in the left camera frame.
 #pragma once
@@ -36,6 +37,9 @@ struct SynthOptions {
   bool mask = true;
   bool noise = true;
   bool progress = true;
+  // Also raw/NNNNNN.raw: the Videre-style interlaced frame, 2 bytes per pixel,
+  // byte 2i = right camera's GRBG mosaic, byte 2i+1 = left's (IIDC UYVY order).
+  bool raw = false;
   std::string mesh_path, texture_path;  // a real head scan instead of the parametric head
 };
 

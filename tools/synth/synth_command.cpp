@@ -34,6 +34,8 @@ int RunSynth(int argc, char** argv) {
   args.Option("--fps", "HZ", "frame rate for time_us (default 15)", &fps, 1, 240);
   args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG (default 60)", &tilt_range, 0, 90);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
+  bool raw = false;
+  args.Flag("--raw", "also write raw/NNNNNN.raw: Videre-style interlaced GRBG (byte 2i right, 2i+1 left)", &raw);
   args.Flag("--no-noise", "noise-free sensor (for tests)", &no_noise);
   std::string mesh, texture;
   args.Option("--mesh", "FILE.glb", "real head scan (glTF binary) instead of the parametric head", &mesh);
@@ -76,6 +78,7 @@ int RunSynth(int argc, char** argv) {
   o.mask = !no_mask;
   o.noise = !no_noise;
   o.progress = !quiet;
+  o.raw = raw;
   if (mesh.empty() != texture.empty()) return args.UsageError("--mesh and --texture go together");
   o.mesh_path = mesh;
   o.texture_path = texture;
