@@ -352,6 +352,38 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   return true;
 }
 
+bool WritePreview(const std::string& dir, int64_t frame, std::string* error) {
+  char name[64];
+  io::Image left, right, colour;
+  io::FloatImage disp;
+  std::snprintf(name, sizeof(name), "%06lld", static_cast<long long>(frame));
+  const std::string n = name;
+  if (!io::ReadPnm(dir + "/left/" + n + ".pgm", &left, error, 1) ||
+      !io::ReadPnm(dir + "/right/" + n + ".pgm", &right, error, 1) ||
+      !io::ReadPnm(dir + "/colour/" + n + ".ppm", &colour, error, 3) ||
+      !io::ReadPfm(dir + "/disparity/" + n + ".pfm", &disp, error))
+    return false;
+  for (io::Image* g : {&left, &right}) {
+    std::vector<uint8_t> rgb(g->pixels.size() * 3);
+    for (size_t i = 0; i < g->pixels.size(); ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = g->pixels[i];
+    g->pixels = std::move(rgb);
+    g->channels = 3;
+  }
+  const io::Image dc = io::ColorizeDisparity(disp);
+  const int w = left.width, h = left.height;
+  io::Image out;
+  out.width = 2 * w;
+  out.height = 2 * h;
+  out.channels = 3;
+  out.pixels.assign(static_cast<size_t>(out.width) * out.height * 3, 0);
+  const io::Image* tiles[4] = {&left, &right, &dc, &colour};
+  for (int t = 0; t < 4; ++t)
+    for (int y = 0; y < h; ++y)
+      std::copy(tiles[t]->row(y), tiles[t]->row(y) + static_cast<size_t>(w) * 3,
+                out.row((t / 2) * h + y) + static_cast<size_t>(t % 2) * w * 3);
+  return io::WritePng(dir + "/preview.png", out, error);
+}
+
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
                         std::string* error) {
   const float poses[][3] = {{0, 0, 0}, {45, 0, 0}, {-45, 0, 0}, {90, 0, 0}, {0, 30, 0}, {0, -30, 0}, {0, 0, 20}};
@@ -366,6 +398,7 @@ bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, Lig
   std::vector<View> views;
   std::vector<uint8_t> mosaic, rgb;
   SensorModel sensor;
+  sensor.noise = false;  // pictures for people: no sensor noise
   for (int p = 0; p < persons; ++p) {
     const Person person = BuildPerson(RandomPerson(seed, p));
     const Vec3 centre(0, 0, 800);

@@ -54,6 +54,10 @@ std::string CalibIni(const CalibInfo& c);
 // Writes the dataset; returns false with a message on failure. frames_done: total frames.
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done);
 
+// DIR/preview.png for one frame of a written dataset: left | right on top,
+// colourised ground-truth disparity | left colour below.
+bool WritePreview(const std::string& dir, int64_t frame, std::string* error);
+
 // A contact sheet of close-ups (persons x poses: frontal, pan +-45, pan 90,
 // tilt +30, tilt -30, roll 20) under `lighting`, written as PNG.
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,

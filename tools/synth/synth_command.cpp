@@ -34,6 +34,9 @@ int RunSynth(int argc, char** argv) {
   args.Option("--fps", "HZ", "frame rate for time_us (default 15)", &fps, 1, 240);
   args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG (default 60)", &tilt_range, 0, 90);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
+  int64_t preview = -1;
+  args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
+              -1, INT64_MAX);
   bool raw = false;
   args.Flag("--raw", "also write raw/NNNNNN.raw: Videre-style interlaced GRBG (byte 2i right, 2i+1 left)", &raw);
   args.Flag("--no-noise", "noise-free sensor (for tests)", &no_noise);
@@ -51,13 +54,13 @@ int RunSynth(int argc, char** argv) {
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (out.empty()) return args.UsageError("missing -o DIR");
 
-  if (portraits > 0) {
+  if (portraits > 0) {  // the contact sheets only
     std::string err;
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     for (auto lk : {synth::LightingKind::kDaylight, synth::LightingKind::kLamp}) {
       const std::string path = out + (lk == synth::LightingKind::kLamp ? "/portraits_lamp.png" : "/portraits_daylight.png");
-      if (!synth::WritePortraitSheet(path, static_cast<uint64_t>(seed), static_cast<int>(portraits), lk, 160, &err)) {
+      if (!synth::WritePortraitSheet(path, static_cast<uint64_t>(seed), static_cast<int>(portraits), lk, 128, &err)) {
         std::fprintf(stderr, "hpe synth: %s\n", err.c_str());
         return cli::kExitFailure;
       }
@@ -113,6 +116,10 @@ int RunSynth(int argc, char** argv) {
     return cli::kExitFailure;
   }
   const double sec = (cli::MonotonicMicros() - t0) * 1e-6;
+  if (preview >= 0 && (preview >= n || !synth::WritePreview(out, preview, &error))) {
+    std::fprintf(stderr, "hpe synth: preview: %s\n", preview >= n ? "no such frame" : error.c_str());
+    return cli::kExitFailure;
+  }
   std::printf("hpe synth: %lld frames (%dx%d) in %.2f s (%.1f frames/s, %d jobs) -> %s\n", static_cast<long long>(n),
               o.width, o.height, sec, sec > 0 ? n / sec : 0.0, o.jobs, out.c_str());
   return cli::kExitOk;
