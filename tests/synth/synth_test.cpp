@@ -285,6 +285,103 @@ TEST(Synth, GlbReaderRefusesGarbage) {
   EXPECT_FALSE(err.empty());
 }
 
+// The SVS calibration written with --distort undoes the rig's distortion and
+// misalignment: rectifying the raw left and right images with calib.ini (kappa,
+// Cx/Cy/f, rect, proj) gives the ideal rectified pair of the same scene.
+struct SvsCamera {
+  double f = 0, cx = 0, cy = 0, k1 = 0, k2 = 0, rect[3][3] = {}, proj[3][4] = {};
+};
+
+bool ReadSvs(const std::string& path, SvsCamera cams[2], int* rectified) {
+  std::ifstream in(path);
+  std::string line;
+  int cam = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == ' ') continue;
+    if (line == "[left camera]") { cam = 0; continue; }
+    if (line == "[right camera]") { cam = 1; continue; }
+    if (line[0] == '[') { cam = -1; continue; }
+    std::stringstream ss(line);
+    std::string key;
+    double v = 0;
+    ss >> key;
+    if (key == "rectified" && cam < 0) ss >> *rectified;
+    if (cam < 0) continue;
+    SvsCamera& c = cams[cam];
+    if (key == "rect" || key == "proj") {
+      const int cols = key == "rect" ? 3 : 4;
+      for (int r = 0; r < 3; ++r) {
+        if (!std::getline(in, line)) return false;
+        std::stringstream rs(line);
+        for (int k = 0; k < cols; ++k) rs >> (key == "rect" ? c.rect[r][k] : c.proj[r][k]);
+      }
+      continue;
+    }
+    ss >> v;
+    if (key == "f") c.f = v;
+    if (key == "Cx") c.cx = v;
+    if (key == "Cy") c.cy = v;
+    if (key == "kappa1") c.k1 = v;
+    if (key == "kappa2") c.k2 = v;
+  }
+  return cams[0].f > 0 && cams[1].f > 0;
+}
+
+TEST(Synth, DistortedRigIsUndoneByItsCalibration) {
+  std::string dirs[2];
+  for (int k = 0; k < 2; ++k) {
+    SynthOptions o;
+    o.out_dir = TempDir(k == 0 ? "ideal" : "distorted");
+    o.seed = 21;
+    o.frames = 2;
+    o.noise = false;
+    o.distort = k == 1;
+    o.progress = false;
+    std::string err;
+    ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+    dirs[k] = o.out_dir;
+  }
+  SvsCamera cams[2];
+  int rectified = -1;
+  ASSERT_TRUE(ReadSvs(dirs[1] + "/calib.ini", cams, &rectified));
+  EXPECT_EQ(rectified, 0);
+  EXPECT_LT(cams[0].k1, -0.05);
+  EXPECT_TRUE(fs::exists(dirs[1] + "/calib_rectified.ini"));
+  for (int cam = 0; cam < 2; ++cam) {
+    const std::string name = cam == 0 ? "left/000001.pgm" : "right/000001.pgm";
+    io::Image ideal, raw;
+    std::string err;
+    ASSERT_TRUE(io::ReadPnm(dirs[0] + "/" + name, &ideal, &err, 1)) << err;
+    ASSERT_TRUE(io::ReadPnm(dirs[1] + "/" + name, &raw, &err, 1)) << err;
+    const SvsCamera& c = cams[cam];
+    double sum = 0, sum_unrectified = 0;
+    int64_t n = 0;
+    for (int y = 12; y < ideal.height - 12; ++y)
+      for (int x = 12; x < ideal.width - 12; ++x) {
+        // Rectified pixel -> ray -> raw camera (rect^T) -> distortion -> raw pixel.
+        const double qx = (x - c.proj[0][2]) / c.proj[0][0], qy = (y - c.proj[1][2]) / c.proj[1][1];
+        double p[3];
+        for (int r = 0; r < 3; ++r) p[r] = c.rect[0][r] * qx + c.rect[1][r] * qy + c.rect[2][r];
+        const double px = p[0] / p[2], py = p[1] / p[2], r2 = px * px + py * py;
+        const double kd = 1 + c.k1 * r2 + c.k2 * r2 * r2;
+        const double u = c.f * px * kd + c.cx, v = c.f * py * kd + c.cy;
+        const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
+        if (u0 < 0 || v0 < 0 || u0 + 1 >= raw.width || v0 + 1 >= raw.height) continue;
+        const double tu = u - u0, tv = v - v0;
+        const double s = (1 - tv) * ((1 - tu) * raw.row(v0)[u0] + tu * raw.row(v0)[u0 + 1]) +
+                         tv * ((1 - tu) * raw.row(v0 + 1)[u0] + tu * raw.row(v0 + 1)[u0 + 1]);
+        sum += std::fabs(s - ideal.row(y)[x]);
+        sum_unrectified += std::fabs(static_cast<double>(raw.row(y)[x]) - ideal.row(y)[x]);
+        ++n;
+      }
+    ASSERT_GT(n, 50000);
+    std::printf("  %s: mean |rectified raw - ideal| = %.3f levels (unrectified %.3f)\n", cam == 0 ? "left" : "right",
+                sum / n, sum_unrectified / n);
+    EXPECT_LT(sum / n, 3.0);
+    EXPECT_GT(sum_unrectified / n, 2.0 * sum / n) << "the distortion should be visible";
+  }
+}
+
 std::vector<uint8_t> Slurp(const std::string& p) {
   std::vector<uint8_t> v;
   std::string err;

@@ -51,38 +51,83 @@ CalibInfo MakeCalib(const SynthOptions& o) {
   c.cx = o.width * 0.5f;
   c.cy = o.height * 0.5f;
   c.baseline = o.baseline;
+  c.distorted = o.distort;
+  const float s = o.width / 320.0f;
+  for (int k = 0; k < 2; ++k) {
+    RawCamera& r = c.raw[k];
+    r.f = c.f * (k == 0 ? 1.004f : 0.997f);
+    r.cx = c.cx + (k == 0 ? 2.5f : -1.8f) * s;
+    r.cy = c.cy + (k == 0 ? -1.5f : 2.0f) * s;
+    r.k1 = k == 0 ? -0.16f : -0.15f;
+    r.k2 = k == 0 ? 0.15f : 0.14f;
+    r.rect = k == 0 ? RotX(Rad(0.15f)) * RotZ(Rad(0.1f)) : RotX(Rad(-0.3f)) * RotY(Rad(0.1f)) * RotZ(Rad(-0.15f));
+    if (!o.distort) r = RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3()};
+  }
   return c;
+}
+
+void RawToRectified(const CalibInfo& c, int cam, float u, float v, float* ur, float* vr) {
+  const RawCamera& r = c.raw[cam];
+  const float xd = (u - r.cx) / r.f, yd = (v - r.cy) / r.f;
+  float x = xd, y = yd;
+  for (int it = 0; it < 10; ++it) {
+    const float r2 = x * x + y * y, k = 1 + r.k1 * r2 + r.k2 * r2 * r2;
+    x = xd / k;
+    y = yd / k;
+  }
+  const Vec3 q = r.rect * Vec3(x, y, 1);
+  *ur = c.f * q.x / q.z + c.cx;
+  *vr = c.f * q.y / q.z + c.cy;
+}
+
+void RectifiedToRaw(const CalibInfo& c, int cam, float ur, float vr, float* u, float* v) {
+  const RawCamera& r = c.raw[cam];
+  Vec3 p = r.rect.Transposed() * Vec3((ur - c.cx) / c.f, (vr - c.cy) / c.f, 1);
+  p = p * (1.0f / p.z);
+  const float r2 = p.x * p.x + p.y * p.y, k = 1 + r.k1 * r2 + r.k2 * r2 * r2;
+  *u = r.f * p.x * k + r.cx;
+  *v = r.f * p.y * k + r.cy;
 }
 
 std::string CalibIni(const CalibInfo& c) {
   std::string s;
-  char buf[512];
+  char buf[2048];
   s += "# SVS Engine v 4.0 Stereo Camera Calibration File\n";
-  s += "# written by hpe synth: an ideal rectified pair (no distortion, no misalignment)\n\n";
+  s += c.distorted ? "# written by hpe synth: the physical rig (distortion, misalignment); rect + proj rectify it\n\n"
+                   : "# written by hpe synth: an ideal rectified pair (no distortion, no misalignment)\n\n";
   std::snprintf(buf, sizeof(buf),
                 "[image]\nmax_linelen %d\nmax_lines %d\nmax_decimation 1\nmax_binning 1\nmax_framediv 1\n"
-                "gamma 0.450000\ncolor_right 1\ncolor 1\nix 0\niy 0\nvergence 0.000000\nrectified 1\n"
+                "gamma 0.450000\ncolor_right 1\ncolor 1\nix 0\niy 0\nvergence 0.000000\nrectified %d\n"
                 "width %d\nheight %d\nlinelen %d\nlines %d\ndecimation 1\nbinning 1\nframediv 0\nsubwindow 0\n"
                 "have_rect 1\nautogain 1\nautoexposure 1\nautowhite 0\nautobrightness 0\ngain 0\nexposure 0\n"
                 "contrast 0\nbrightness 0\nsaturation 0\nred 0\nblue 0\n\n",
-                c.width, c.height, c.width, c.height, c.width, c.height);
+                c.width, c.height, c.distorted ? 0 : 1, c.width, c.height, c.width, c.height);
   s += buf;
   s += "[stereo]\nconvx 7\nconvy 7\ncorrxsize 11\ncorrysize 11\nthresh 10\nunique 10\nlr 1\nspecklediff 4\n"
        "specklesize 100\nndisp 64\ndpp 16\noffx 0\noffy 0\nframe 1.000000\n\n";
-  std::snprintf(buf, sizeof(buf), "[external]\nTx %.6f\nTy 0.000000\nTz 0.000000\nRx 0.000000\nRy 0.000000\nRz 0.000000\n\n",
-                -c.baseline);
+  {
+    // Right camera relative to the left (raw frames): rotation Rr^T Rl, small angles.
+    const Mat3 rel = c.distorted ? c.raw[1].rect.Transposed() * c.raw[0].rect : Mat3();
+    const Vec3 t = c.distorted ? c.raw[0].rect.Transposed() * Vec3(-c.baseline, 0, 0) : Vec3(-c.baseline, 0, 0);
+    std::snprintf(buf, sizeof(buf), "[external]\nTx %.6f\nTy %.6f\nTz %.6f\nRx %.6f\nRy %.6f\nRz %.6f\n\n", t.x, t.y,
+                  t.z, 0.5 * (rel.m[2][1] - rel.m[1][2]), 0.5 * (rel.m[0][2] - rel.m[2][0]),
+                  0.5 * (rel.m[1][0] - rel.m[0][1]));
+  }
   s += buf;
   for (int cam = 0; cam < 2; ++cam) {
     const double p03 = cam == 0 ? 0.0 : -c.f * c.baseline;
     const double dpx = 0.006 * 640.0 / c.width;
+    const RawCamera r = c.distorted ? c.raw[cam] : RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3()};
+    const Mat3& R = r.rect;
     std::snprintf(buf, sizeof(buf),
                   "[%s camera]\npwidth %d\npheight %d\ndpx %.6f\ndpy %.6f\nsx 1.000000\nCx %.6f\nCy %.6f\n"
-                  "f %.6f\nfy %.6f\nalpha 0.000000\nkappa1 0.000000\nkappa2 0.000000\nkappa3 0.000000\n"
+                  "f %.6f\nfy %.6f\nalpha 0.000000\nkappa1 %.6f\nkappa2 %.6f\nkappa3 0.000000\n"
                   "tau1 0.000000\ntau2 0.000000\n"
                   "proj\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n"
                   "rect\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n\n",
-                  cam == 0 ? "left" : "right", c.width, c.height, dpx, dpx, c.cx, c.cy, c.f, c.f, c.f, 0.0, c.cx, p03,
-                  0.0, c.f, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+                  cam == 0 ? "left" : "right", c.width, c.height, dpx, dpx, r.cx, r.cy, r.f, r.f, r.k1, r.k2, c.f, 0.0,
+                  c.cx, p03, 0.0, c.f, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0, R.m[0][0], R.m[0][1], R.m[0][2], R.m[1][0],
+                  R.m[1][1], R.m[1][2], R.m[2][0], R.m[2][1], R.m[2][2]);
     s += buf;
   }
   s += "[global]\nGTx 0.000000\nGTy 0.000000\nGTz 0.000000\nGRx 0.000000\nGRy 0.000000\nGRz 0.000000\n";
@@ -178,20 +223,40 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   std::string first_error;
   cli::Progress progress("hpe synth", total);
 
+  // With --distort the rectified views are rendered with a margin and resampled
+  // into the raw (distorted, misaligned) images.
+  const int margin = o.distort ? std::max(8, calib.width / 20) : 0;
+  const int rw = calib.width + 2 * margin, rh_ = calib.height + 2 * margin;
+  std::vector<float> raw_map[2];
+  if (o.distort) {
+    for (int c = 0; c < 2; ++c) {
+      raw_map[c].resize(static_cast<size_t>(calib.width) * calib.height * 2);
+      for (int y = 0; y < calib.height; ++y)
+        for (int x = 0; x < calib.width; ++x) {
+          float ur, vr;
+          RawToRectified(calib, c, static_cast<float>(x), static_cast<float>(y), &ur, &vr);
+          const size_t i = static_cast<size_t>(y) * calib.width + x;
+          raw_map[c][2 * i] = Clamp(ur + margin, 0.0f, rw - 1.001f);
+          raw_map[c][2 * i + 1] = Clamp(vr + margin, 0.0f, rh_ - 1.001f);
+        }
+    }
+  }
+
   auto worker = [&]() {
     Renderer renderer;
     std::vector<View> views;
     std::vector<Instance> scene;
     std::vector<uint8_t> mosaic, rgb, gray, interlaced;
+    std::vector<float> linear;
     SensorModel sensor;
     sensor.noise = o.noise;
     std::vector<Camera> cams(2);
     for (int c = 0; c < 2; ++c) {
-      cams[c].width = calib.width;
-      cams[c].height = calib.height;
+      cams[c].width = rw;
+      cams[c].height = rh_;
       cams[c].f = calib.f;
-      cams[c].cx = calib.cx;
-      cams[c].cy = calib.cy;
+      cams[c].cx = calib.cx + margin;
+      cams[c].cy = calib.cy + margin;
       cams[c].position = Vec3(c == 0 ? 0.0f : calib.baseline, 0, 0);
     }
     for (;;) {
@@ -239,7 +304,27 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       std::string files[6];
       if (o.raw) interlaced.resize(static_cast<size_t>(calib.width) * calib.height * 2);
       for (int c = 0; c < 2 && ok; ++c) {
-        CaptureBayer(sensor, views[c].rgb.data(), calib.width, calib.height, exposure,
+        linear.resize(static_cast<size_t>(calib.width) * calib.height * 3);
+        const std::vector<float>& src = views[c].rgb;
+        for (int y = 0; y < calib.height; ++y)
+          for (int x = 0; x < calib.width; ++x) {
+            const size_t i = static_cast<size_t>(y) * calib.width + x;
+            if (!o.distort) {
+              const size_t j = (static_cast<size_t>(y + margin) * rw + x + margin) * 3;
+              linear[3 * i] = src[j];
+              linear[3 * i + 1] = src[j + 1];
+              linear[3 * i + 2] = src[j + 2];
+              continue;
+            }
+            const float fx = raw_map[c][2 * i], fy = raw_map[c][2 * i + 1];
+            const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+            const float tx = fx - x0, ty = fy - y0;
+            const size_t j = (static_cast<size_t>(y0) * rw + x0) * 3, jd = static_cast<size_t>(rw) * 3;
+            for (int k = 0; k < 3; ++k)
+              linear[3 * i + k] = (1 - ty) * ((1 - tx) * src[j + k] + tx * src[j + 3 + k]) +
+                                  ty * ((1 - tx) * src[j + jd + k] + tx * src[j + jd + 3 + k]);
+          }
+        CaptureBayer(sensor, linear.data(), calib.width, calib.height, exposure,
                      HashMix(HashMix(o.seed, static_cast<uint64_t>(g)), static_cast<uint64_t>(c) + 77), &mosaic);
         if (o.raw)
           for (size_t i = 0; i < mosaic.size(); ++i) interlaced[2 * i + (c == 0 ? 1 : 0)] = mosaic[i];
@@ -265,10 +350,10 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         io::FloatImage d;
         d.width = calib.width;
         d.height = calib.height;
-        d.data.resize(views[0].depth.size());
+        d.data.resize(static_cast<size_t>(calib.width) * calib.height);
         const float fb = calib.f * calib.baseline;
         for (size_t i = 0; i < d.data.size(); ++i) {
-          const float z = views[0].depth[i];
+          const float z = views[0].depth[(i / calib.width + margin) * rw + i % calib.width + margin];
           d.data[i] = std::isfinite(z) && z > 0 ? fb / z : std::numeric_limits<float>::infinity();
         }
         std::snprintf(name, sizeof(name), "disparity/%06lld.pfm", static_cast<long long>(g));
@@ -279,8 +364,9 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         io::Image mk;
         mk.width = calib.width;
         mk.height = calib.height;
-        mk.pixels.resize(views[0].object.size());
-        for (size_t i = 0; i < mk.pixels.size(); ++i) mk.pixels[i] = views[0].object[i] == 1 ? 255 : 0;
+        mk.pixels.resize(static_cast<size_t>(calib.width) * calib.height);
+        for (size_t i = 0; i < mk.pixels.size(); ++i)
+          mk.pixels[i] = views[0].object[(i / calib.width + margin) * rw + i % calib.width + margin] == 1 ? 255 : 0;
         std::snprintf(name, sizeof(name), "mask/%06lld.pgm", static_cast<long long>(g));
         files[4] = name;
         ok = io::WritePnm((fs::path(o.out_dir) / name).string(), mk, &err);
@@ -341,6 +427,16 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   }
   const std::string ini = CalibIni(calib);
   std::string err;
+  if (o.distort) {
+    CalibInfo ideal = calib;
+    ideal.distorted = false;
+    const std::string rect_ini = CalibIni(ideal);
+    if (!cli::WriteFileAtomic((fs::path(o.out_dir) / "calib_rectified.ini").string(), rect_ini.data(), rect_ini.size(),
+                              &err)) {
+      *error = err;
+      return false;
+    }
+  }
   if (!cli::WriteFileAtomic((fs::path(o.out_dir) / "frames.csv").string(), csv.data(), csv.size(), &err) ||
       !cli::WriteFileAtomic((fs::path(o.out_dir) / "persons.csv").string(), persons.data(), persons.size(), &err) ||
       !cli::WriteFileAtomic((fs::path(o.out_dir) / "calib.ini").string(), ini.data(), ini.size(), &err)) {

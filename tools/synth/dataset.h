@@ -40,16 +40,35 @@ struct SynthOptions {
   // Also raw/NNNNNN.raw: the Videre-style interlaced frame, 2 bytes per pixel,
   // byte 2i = right camera's GRBG mosaic, byte 2i+1 = left's (IIDC UYVY order).
   bool raw = false;
+  // Images as a real rig delivers them: lens distortion, principal-point offsets
+  // and a small vertical misalignment, undone by calib.ini (rectified 0);
+  // calib_rectified.ini describes the ideal pair. Ground truth (disparity, mask)
+  // stays in the rectified left view.
+  bool distort = false;
   std::string mesh_path, texture_path;  // a real head scan instead of the parametric head
+};
+
+// The physical camera behind one rectified view (only with --distort): its
+// own principal point, radial distortion (normalised, SVS kappa1/kappa2 =
+// OpenCV k1/k2) and the rectifying rotation rect (q_rectified = rect * p_raw).
+struct RawCamera {
+  float f = 0, cx = 0, cy = 0, k1 = 0, k2 = 0;
+  Mat3 rect;
 };
 
 struct CalibInfo {
   int width, height;
-  float f, cx, cy, baseline;
+  float f, cx, cy, baseline;  // the rectified pair
+  bool distorted = false;
+  RawCamera raw[2];  // left, right
 };
 
 CalibInfo MakeCalib(const SynthOptions& o);
+// SVS text: the physical rig when c.distorted (rectified 0), else the rectified pair.
 std::string CalibIni(const CalibInfo& c);
+// Raw pixel -> rectified pixel of the same camera (for --distort) and back.
+void RawToRectified(const CalibInfo& c, int cam, float u, float v, float* ur, float* vr);
+void RectifiedToRaw(const CalibInfo& c, int cam, float ur, float vr, float* u, float* v);
 
 // Writes the dataset; returns false with a message on failure. frames_done: total frames.
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done);

@@ -37,6 +37,9 @@ int RunSynth(int argc, char** argv) {
   int64_t preview = -1;
   args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
               -1, INT64_MAX);
+  bool distort = false;
+  args.Flag("--distort", "lens distortion + vertical misalignment in the images; calib.ini undoes them, "
+            "calib_rectified.ini is the ideal pair; ground truth stays rectified", &distort);
   bool raw = false;
   args.Flag("--raw", "also write raw/NNNNNN.raw: Videre-style interlaced GRBG (byte 2i right, 2i+1 left)", &raw);
   args.Flag("--no-noise", "noise-free sensor (for tests)", &no_noise);
@@ -82,6 +85,7 @@ int RunSynth(int argc, char** argv) {
   o.noise = !no_noise;
   o.progress = !quiet;
   o.raw = raw;
+  o.distort = distort;
   if (mesh.empty() != texture.empty()) return args.UsageError("--mesh and --texture go together");
   o.mesh_path = mesh;
   o.texture_path = texture;
