@@ -334,12 +334,19 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
     case Material::kShirt: {
       const float weave = 0.08f * Fbm(tex, 14.0f, 2, footprint, p.texture_seed + 3);
       const float folds = 0.12f * Fbm(tex, 90.0f, 2, footprint, p.texture_seed + 5);
+      // Band-limited stripes: edges soften and the pattern fades to its mean as
+      // the pixel footprint approaches the period (no moire, the views agree).
+      auto stripe = [footprint](float coord, float period) {
+        const float ph = 0.5f + 0.5f * std::sin(2.0f * kPi * coord / period);
+        const float w = Clamp(2.0f * footprint / period, 0.08f, 0.5f);
+        const float fade = Clamp((period / footprint - 3.0f) / 2.0f, 0.0f, 1.0f);
+        return Lerp(0.5f, Smooth(0.5f - w, 0.5f + w, ph), fade);
+      };
       Vec3 c = p.shirt;
-      if (p.shirt_pattern == 1 && std::fmod(std::fabs(tex.y + 1000.0f), 40.0f) < 14.0f) c = p.shirt2;
+      if (p.shirt_pattern == 1) c = Mix(p.shirt, p.shirt2, stripe(tex.y, 40.0f));
       if (p.shirt_pattern == 2) {
-        const bool a = std::fmod(std::fabs(tex.y + 1000.0f), 50.0f) < 18.0f;
-        const bool b2 = std::fmod(std::fabs(tex.x + 1000.0f), 50.0f) < 18.0f;
-        if (a != b2) c = Mix(p.shirt, p.shirt2, 0.6f);
+        const float a = stripe(tex.y, 50.0f), b2 = stripe(tex.x, 50.0f);
+        c = Mix(p.shirt, Mix(p.shirt, p.shirt2, 0.6f), a + b2 - 2.0f * a * b2);
       }
       return c * (1.0f + weave + folds);
     }
