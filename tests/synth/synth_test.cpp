@@ -109,7 +109,7 @@ TEST(Synth, FramesCsvHasTheRequiredColumns) {
 
 // Warping the right image by the left-view ground truth gives the left image
 // back on textured, non-occluded pixels away from depth edges.
-void CheckWarp(const std::string& dir, size_t expect_lightings) {
+void CheckWarp(const std::string& dir, size_t expect_lightings, double max_mad = 3.0) {
   const Csv c = ReadCsv(dir + "/frames.csv");
   ASSERT_FALSE(c.rows.empty());
   std::map<std::string, std::pair<double, int64_t>> per_lighting;
@@ -164,7 +164,7 @@ void CheckWarp(const std::string& dir, size_t expect_lightings) {
     ASSERT_GT(n, w * h / 25) << "too few textured non-occluded pixels in frame " << r;
     const double mad = sum / n;
     std::printf("  frame %zu %s: %.3f over %lld\n", r, c.at(r, "lighting").c_str(), mad, static_cast<long long>(n));
-    EXPECT_LT(mad, 3.0) << "frame " << r << " (" << c.at(r, "lighting") << ", pan " << c.at(r, "pan") << ")";
+    EXPECT_LT(mad, max_mad) << "frame " << r << " (" << c.at(r, "lighting") << ", pan " << c.at(r, "pan") << ")";
     per_lighting[c.at(r, "lighting")].first += sum;
     per_lighting[c.at(r, "lighting")].second += n;
   }
@@ -251,6 +251,24 @@ void CheckLandmarks(const std::string& dir, size_t expect_persons) {
 
 TEST(Synth, RightWarpedByGroundTruthReproducesLeft) { CheckWarp(Dataset(), 2); }
 TEST(Synth, PoseLandmarksLandOnTheRenderedHead) { CheckLandmarks(Dataset(), 2); }
+
+// Without sensor noise the warp residual is the renderer's own inconsistency
+// between the views (texture filtering, demosaicing at different phases).
+TEST(Synth, RightWarpedByGroundTruthReproducesLeftWithoutNoise) {
+  SynthOptions o;
+  o.out_dir = TempDir("clean");
+  o.seed = 8;
+  o.persons = 1;
+  o.frames = 4;
+  o.fps = 2;
+  o.scenario = Scenario::kRobot;
+  o.lightings = {LightingKind::kDaylight, LightingKind::kLamp};
+  o.noise = false;
+  o.progress = false;
+  std::string err;
+  ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+  CheckWarp(o.out_dir, 2, 2.5);
+}
 
 // The same checks with the real head scan (../shared/data; renders go to the
 // test's temporary directory only).
