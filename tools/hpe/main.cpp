@@ -16,10 +16,12 @@ struct Command {
 constexpr Command kCommands[] = {
     {"run", "the main job: head pose per frame from a stereo source (default: the built-in demo)",
      hpe::tools::RunRun},
+    {"stereo", "disparity of a rectified pair (SAD or census block matching) -> PFM", hpe::tools::RunStereo},
     {"info", "build profile, SIMD path, static memory per stage, blob format, self-test hash",
      hpe::tools::RunInfo},
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
+    {"calib", "SVS .ini -> calibration blob (rectification tables + geometry); --check a blob", hpe::tools::RunCalib},
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},
