@@ -481,7 +481,11 @@ bool WritePreview(const std::string& dir, int64_t frame, std::string* error) {
 }
 
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
-                        std::string* error) {
+                        std::string* error, const std::string& mesh_path, const std::string& texture_path) {
+  ScanMesh scan;
+  ScanTexture scan_tex;
+  if (!mesh_path.empty() && (!LoadGlb(mesh_path, &scan, error) || !LoadTexture(texture_path, &scan_tex, error)))
+    return false;
   const float poses[][3] = {{0, 0, 0}, {45, 0, 0}, {-45, 0, 0}, {90, 0, 0}, {0, 30, 0}, {0, -30, 0}, {0, 0, 20}};
   const int np = 7;
   const Room room = BuildRoom(seed, CameraHeight(Scenario::kPortrait));
@@ -496,7 +500,18 @@ bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, Lig
   SensorModel sensor;
   sensor.noise = false;  // pictures for people: no sensor noise
   for (int p = 0; p < persons; ++p) {
-    const Person person = BuildPerson(RandomPerson(seed, p));
+    PersonParams pp = RandomPerson(seed, p);
+    if (!mesh_path.empty()) {
+      pp.scan = &scan_tex;
+      pp.hair_style = HairStyle::kBald;
+    }
+    Person person = BuildPerson(pp);
+    if (!mesh_path.empty()) {
+      ScanHead sh = MakeScanHead(scan, 48.0f, Vec3(pp.half_width / 75.0f, pp.half_height / 112.0f,
+                                                   pp.half_depth_front / 95.0f));
+      person.head.clear();
+      person.head.push_back(std::move(sh.mesh));
+    }
     const Vec3 centre(0, 0, 800);
     float base_exposure = 1;
     const Lighting light = MakeLighting(lighting, centre + Vec3(0, 80, 0), HashMix(seed, p), &base_exposure);

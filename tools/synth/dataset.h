@@ -79,7 +79,9 @@ bool WritePreview(const std::string& dir, int64_t frame, std::string* error);
 
 // A contact sheet of close-ups (persons x poses: frontal, pan +-45, pan 90,
 // tilt +30, tilt -30, roll 20) under `lighting`, written as PNG.
+// With mesh_path/texture_path set, the heads are the real scan (written only
+// outside the repository: the scan's licence needs attribution).
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
-                        std::string* error);
+                        std::string* error, const std::string& mesh_path = "", const std::string& texture_path = "");
 
 }  // namespace hpe::synth

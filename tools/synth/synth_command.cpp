@@ -63,7 +63,8 @@ int RunSynth(int argc, char** argv) {
     std::filesystem::create_directories(out, ec);
     for (auto lk : {synth::LightingKind::kDaylight, synth::LightingKind::kLamp}) {
       const std::string path = out + (lk == synth::LightingKind::kLamp ? "/portraits_lamp.png" : "/portraits_daylight.png");
-      if (!synth::WritePortraitSheet(path, static_cast<uint64_t>(seed), static_cast<int>(portraits), lk, 128, &err)) {
+      if (!synth::WritePortraitSheet(path, static_cast<uint64_t>(seed), static_cast<int>(portraits), lk, 128, &err, mesh,
+                                       texture)) {
         std::fprintf(stderr, "hpe synth: %s\n", err.c_str());
         return cli::kExitFailure;
       }
