@@ -25,6 +25,10 @@ constexpr Command kCommands[] = {
     {"cascade", "convert an OpenCV Haar cascade XML into the engine's integer cascade blob", hpe::tools::RunCascade},
     {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
      hpe::tools::RunDetect},
+#if HPE_HOST_TOOLS_ON
+    {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
+     hpe::tools::RunSynth},
+#endif
 };
 
 void PrintUsage(FILE* out) {

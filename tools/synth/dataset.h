@@ -1,0 +1,87 @@
+// `hpe synth`: writes a dataset directory (DESIGN.md section 7):
+//   calib.ini                     SVS calibration of the rectified pair
+//   frames.csv                    one row per frame (header row; names relative to DIR)
+//   persons.csv                   person parameters and head-frame landmarks (mm)
+//   left/NNNNNN.pgm right/...pgm  gray images as the camera delivers them
+//   colour/NNNNNN.ppm             left camera colour (demosaiced GRBG)
+//   disparity/NNNNNN.pfm          left-view ground truth, pixels, +inf invalid;
+//                                 d = f * B / Z, x_right = x_left - d
+//   mask/NNNNNN.pgm               head mask (255 = head incl. hair, ears, glasses)
+//   raw/NNNNNN.raw                optional interlaced GRBG frame (see SynthOptions::raw)
+// Angles in degrees, convention of engine/core/fixed_point.h; x_mm, y_mm, z_mm:
+// the head centre (centre of the skull ellipsoid) in the left camera frame.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tools/synth/world.h"
+
+namespace hpe::synth {
+
+struct SynthOptions {
+  std::string out_dir;
+  uint64_t seed = 1;
+  int persons = 1;
+  int frames = 100;  // per person and lighting
+  int width = 320, height = 240;
+  float focal = 0;  // pixels; 0: 515 * width / 640
+  float baseline = 90;  // mm
+  float fps = 15;
+  std::vector<LightingKind> lightings{LightingKind::kDaylight};
+  Scenario scenario = Scenario::kPortrait;
+  float tilt_range = 60;
+  int jobs = 1;
+  bool mask = true;
+  bool noise = true;
+  bool progress = true;
+  // Also raw/NNNNNN.raw: the Videre-style interlaced frame, 2 bytes per pixel,
+  // byte 2i = right camera's GRBG mosaic, byte 2i+1 = left's (IIDC UYVY order).
+  bool raw = false;
+  // Images as a real rig delivers them: lens distortion, principal-point offsets
+  // and a small vertical misalignment, undone by calib.ini (rectified 0);
+  // calib_rectified.ini describes the ideal pair. Ground truth (disparity, mask)
+  // stays in the rectified left view.
+  bool distort = false;
+  std::string mesh_path, texture_path;  // a real head scan instead of the parametric head
+};
+
+// The physical camera behind one rectified view (only with --distort): its
+// own principal point, radial distortion (normalised, SVS kappa1/kappa2 =
+// OpenCV k1/k2) and the rectifying rotation rect (q_rectified = rect * p_raw).
+struct RawCamera {
+  float f = 0, cx = 0, cy = 0, k1 = 0, k2 = 0;
+  Mat3 rect;
+};
+
+struct CalibInfo {
+  int width, height;
+  float f, cx, cy, baseline;  // the rectified pair
+  bool distorted = false;
+  RawCamera raw[2];  // left, right
+};
+
+CalibInfo MakeCalib(const SynthOptions& o);
+// SVS text: the physical rig when c.distorted (rectified 0), else the rectified pair.
+std::string CalibIni(const CalibInfo& c);
+// Raw pixel -> rectified pixel of the same camera (for --distort) and back.
+void RawToRectified(const CalibInfo& c, int cam, float u, float v, float* ur, float* vr);
+void RectifiedToRaw(const CalibInfo& c, int cam, float ur, float vr, float* u, float* v);
+
+// Writes the dataset; returns false with a message on failure. frames_done: total frames.
+bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done);
+
+// DIR/preview.png for one frame of a written dataset: left | right on top,
+// colourised ground-truth disparity | left colour below.
+bool WritePreview(const std::string& dir, int64_t frame, std::string* error);
+
+// A contact sheet of close-ups (persons x poses: frontal, pan +-45, pan 90,
+// tilt +30, tilt -30, roll 20) under `lighting`, written as PNG.
+// With mesh_path/texture_path set, the heads are the real scan (written only
+// outside the repository: the scan's licence needs attribution).
+bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
+                        std::string* error, const std::string& mesh_path = "", const std::string& texture_path = "");
+
+}  // namespace hpe::synth
