@@ -9,6 +9,7 @@ endif()
 add_library(hpe_tools_common STATIC
   common/cli.cpp
   common/image_io.cpp
+  common/dataset.cpp
   blob/blob_file.cpp
   info/memory_table.cpp)
 target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face)
@@ -29,7 +30,7 @@ add_executable(hpe
   blob/blob.cpp
   run/run.cpp
   stereo/stereo.cpp)
-target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock)
+target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock hpe_pipeline)
 target_compile_definitions(hpe PRIVATE
   HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

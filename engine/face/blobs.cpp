@@ -6,7 +6,8 @@ namespace hpe::face {
 
 Status BlobParams::Validate() const {
   constexpr int32_t kMax = kMaxImageWidth * kMaxImageHeight;
-  if (min_area < 1 || min_area > kMax || min_disparity_pixels < 1 || min_disparity_pixels > kMax) {
+  if (min_area < 1 || min_area > kMax || min_disparity_pixels < 1 || min_disparity_pixels > kMax ||
+      max_disparity_step_q4 < 0 || max_disparity_step_q4 > 4096) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -21,6 +22,17 @@ uint32_t BlobExtractor::Find(uint32_t a) {
 }
 
 Status BlobExtractor::Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
+  return Label(mask, nullptr, 0, params, out);
+}
+
+Status BlobExtractor::Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid,
+                              const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
+  if (!disparity.IsValid() || !SameSize(mask, disparity)) return Status::kInvalidArgument;
+  return Label(mask, &disparity, invalid, params, out);
+}
+
+Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* disparity, int16_t invalid,
+                            const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
   HPE_RETURN_IF_ERROR(params.Validate());
   if (out == nullptr || !mask.IsValid()) return Status::kInvalidArgument;
   if (mask.width() > kMaxImageWidth || mask.height() > kMaxImageHeight) return Status::kCapacityExceeded;
@@ -35,22 +47,32 @@ Status BlobExtractor::Extract(ConstGrayView mask, const BlobParams& params, Stat
   // neighbours (W, NW, N, NE). Label 0 = background.
   uint32_t next = 1;
   parent_[0] = 0;
+  const int32_t step = params.max_disparity_step_q4;
   for (int32_t y = 0; y < height_; ++y) {
     const uint8_t* m = mask.Row(y);
     uint32_t* row = labels_ + static_cast<size_t>(y) * w;
     const uint32_t* up = y > 0 ? row - w : nullptr;
+    const int16_t* drow = disparity ? disparity->Row(y) : nullptr;
+    const int16_t* dup = disparity && y > 0 ? disparity->Row(y - 1) : nullptr;
     for (int32_t x = 0; x < width_; ++x) {
       if (m[x] == 0) {
         row[x] = 0;
         continue;
       }
+      // Depth-aware: a neighbour joins unless both disparities are valid and far apart.
+      const int32_t dc = drow ? drow[x] : -1;
+      const auto near = [&](int32_t dn) {
+        if (dc < 0 || dc == invalid || dn < 0 || dn == invalid) return true;
+        const int32_t diff = dc > dn ? dc - dn : dn - dc;
+        return diff <= step;
+      };
       uint32_t nb[4];
       int n = 0;
-      if (x > 0 && row[x - 1]) nb[n++] = row[x - 1];
+      if (x > 0 && row[x - 1] && (!drow || near(drow[x - 1]))) nb[n++] = row[x - 1];
       if (up) {
-        if (x > 0 && up[x - 1]) nb[n++] = up[x - 1];
-        if (up[x]) nb[n++] = up[x];
-        if (x + 1 < width_ && up[x + 1]) nb[n++] = up[x + 1];
+        if (x > 0 && up[x - 1] && (!dup || near(dup[x - 1]))) nb[n++] = up[x - 1];
+        if (up[x] && (!dup || near(dup[x]))) nb[n++] = up[x];
+        if (x + 1 < width_ && up[x + 1] && (!dup || near(dup[x + 1]))) nb[n++] = up[x + 1];
       }
       if (n == 0) {
         if (next >= kMaxProvisional) return Status::kCapacityExceeded;  // cannot happen within capacity

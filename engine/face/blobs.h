@@ -34,6 +34,10 @@ inline constexpr int16_t kNoDisparity = -1;
 struct BlobParams {
   int32_t min_area = 64;               // pixels; smaller blobs are dropped. 1..(640*480)
   int32_t min_disparity_pixels = 16;   // for a median. 1..(640*480)
+  // With a disparity image, neighbours join only when both disparities are
+  // valid and differ by at most this (1/16 px), or either is invalid: a face
+  // in front of a skin-coloured poster stays its own blob. 0..4096.
+  int32_t max_disparity_step_q4 = 24;
   Status Validate() const;
 };
 
@@ -48,6 +52,10 @@ class BlobExtractor {
   // at least min_area pixels, largest first, at most kMaxBlobs (the rest are
   // dropped and reported by dropped_blobs()).
   Status Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out);
+  // The same with depth-aware connectivity (see BlobParams::max_disparity_step_q4);
+  // `disparity` (int16, 1/16 px, values < 0 or == invalid are invalid) has the mask's size.
+  Status Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
+                 StaticVector<Blob, kMaxBlobs>* out);
 
   // Median of `disparity` (int16, 1/16 px; values < 0 or == invalid are
   // invalid) over the pixels of blob `index` (0-based, from the last
@@ -69,6 +77,8 @@ class BlobExtractor {
 
  private:
   uint32_t Find(uint32_t a);
+  Status Label(ConstGrayView mask, const ImageView<const int16_t>* disparity, int16_t invalid, const BlobParams& params,
+               StaticVector<Blob, kMaxBlobs>* out);
 
   uint32_t labels_[kPixels] = {};
   uint32_t parent_[kMaxProvisional] = {};

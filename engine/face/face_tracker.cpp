@@ -80,9 +80,9 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   }
 
   HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(map_)));
-  HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(closed_)));
-  HPE_RETURN_IF_ERROR(Close3x3(View(closed_), View(tmp_), View(scratch_), View(mask_)));
-  HPE_RETURN_IF_ERROR(blobs_.Extract(View(mask_), params_.blobs, &table_));
+  HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(mask_)));
+  HPE_RETURN_IF_ERROR(Close3x3(View(mask_), View(tmp_), View(scratch_), View(closed_)));
+  HPE_RETURN_IF_ERROR(blobs_.Extract(View(closed_), disparity, invalid, params_.blobs, &table_));
   for (size_t i = 0; i < table_.size(); ++i) {
     HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
   }

@@ -61,8 +61,12 @@ class FaceTracker {
   bool NeedsDetections() const { return !model_.valid(); }
   // 255 on the head's pixels of the last frame with a head (its size).
   ConstGrayView head_mask() const { return ConstGrayView(mask_, width_, height_); }
-  // The skin probability map of the last frame (Q0.8 per pixel).
+  // The skin probability map of the last frame (Q0.8 per pixel) and its
+  // closed binary mask.
   ConstGrayView probability_map() const { return ConstGrayView(map_, width_, height_); }
+  ConstGrayView skin_mask() const { return ConstGrayView(closed_, width_, height_); }
+  // The blobs of the last frame (largest first, median disparity set).
+  std::span<const Blob> blobs() const { return table_.span(); }
   const SkinModel& skin_model() const { return model_; }
   void Reset();
 

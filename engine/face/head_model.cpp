@@ -179,13 +179,16 @@ Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity,
   // A face at the bottom edge has no visible body: that is not a person in view.
   if (total == 0 || body * 256 < p.min_body_share_q8 * total) return Status::kNoData;
   // Top of a silhouette: above the head the scene is not at the face's depth
-  // (a face printed on a wall or a poster has the wall above it).
-  const int32_t ay0 = box.y - box.h / 2 < 0 ? 0 : box.y - box.h / 2;
-  const int32_t ay1 = box.y - box.h / 8;
+  // (a face printed on a wall or a poster has the wall above it). A face box
+  // ends at the eyebrows; forehead and hair reach about 0.7 box heights above
+  // it, so the window is 0.75..1.25 box heights above the box.
+  const int32_t ay0 = box.y - (5 * box.h) / 4 < 0 ? 0 : box.y - (5 * box.h) / 4;
+  const int32_t ay1 = box.y - (3 * box.h) / 4;
   int32_t above = 0, above_same = 0;
   for (int32_t y = ay0; y < ay1; ++y) {
     const int16_t* row = disparity.Row(y);
-    for (int32_t x = box.x < 0 ? 0 : box.x; x < box.x + box.w && x < disparity.width(); ++x) {
+    for (int32_t x = box.x + box.w / 4 < 0 ? 0 : box.x + box.w / 4; x < box.x + (3 * box.w) / 4 && x < disparity.width();
+         ++x) {
       ++above;
       const int16_t v = row[x];
       if (v != invalid && v >= d_lo && v <= d_hi) ++above_same;

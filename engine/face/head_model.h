@@ -50,8 +50,9 @@ struct HeadParams {
   // The head's centre must be above this camera-frame height (y down): faces
   // do not occur close to the ground. -5000..5000 mm.
   int32_t max_center_y_mm = 800;
-  // Blobs with a larger cost are not heads (8.0 = all four measures at 2 sigma).
-  int32_t max_cost_q16 = 8 << 16;
+  // Blobs with a larger cost are not heads (4.5: one measure at 3 sigma, or
+  // all four at 1.5 sigma).
+  int32_t max_cost_q16 = 9 << 15;
   Status Validate() const;
 };
 
@@ -93,8 +94,9 @@ struct FaceCheckParams {
   int32_t max_body_depth_mm = 400;
   int32_t min_body_share_q8 = 96;  // 37.5 %
   int32_t min_valid_share_q8 = 64;  // of the face box, 25 %
-  // Above the face (half a face height) at most this share (Q8) may lie at the
-  // face's depth: the face must be the top of a silhouette.
+  // Above the head (0.75..1.25 face heights above the box, its middle half
+  // wide) at most this share (Q8) may lie at the face's depth: the face must
+  // be the top of a silhouette.
   int32_t max_above_share_q8 = 128;  // 50 %
   Status Validate() const;
 };

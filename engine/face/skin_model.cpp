@@ -5,18 +5,18 @@
 namespace hpe::face {
 namespace {
 
-// kRecip[s] = ceil(2^23 / s) for s = R + G + B in 1..765. Then
-// (32 c kRecip[s]) >> 23 == floor(32 c / s) exactly for every c <= 255: the
-// excess 32 c e / 2^23 (0 <= e < 1) stays below 1/s, the smallest distance of
-// 32 c / s to the next integer, because 32 * 255 * 765 < 2^23.
+// kRecip[s] = ceil(2^24 / s) for s = R + G + B in 1..765. Then
+// (B c kRecip[s]) >> 24 == floor(B c / s) exactly for every c <= 255 (B =
+// kSkinBins): the excess B c e / 2^24 (0 <= e < 1) stays below 1/s, the
+// smallest distance of B c / s to the next integer, because B * 255 * 765 < 2^24.
 struct RecipTable {
   uint32_t v[766];
   constexpr RecipTable() : v{} {
     v[0] = 0;
-    for (uint32_t s = 1; s < 766; ++s) v[s] = ((1u << 23) + s - 1) / s;
+    for (uint32_t s = 1; s < 766; ++s) v[s] = ((1u << 24) + s - 1) / s;
   }
 };
-static_assert(static_cast<uint32_t>(kSkinBins) * 255u * 765u < (1u << 23));
+static_assert(static_cast<uint32_t>(kSkinBins) * 255u * 765u < (1u << 24));
 constexpr RecipTable kRecip{};
 
 }  // namespace
@@ -33,8 +33,8 @@ int32_t SkinBin(uint8_t r, uint8_t g, uint8_t b) {
   const uint32_t s = static_cast<uint32_t>(r) + g + b;
   // bin = floor(kSkinBins * c / s), c <= s, clamped to kSkinBins - 1 (c == s).
   const uint64_t rs = static_cast<uint64_t>(kRecip.v[s]) * kSkinBins;
-  const uint32_t rb = static_cast<uint32_t>((rs * r) >> 23);
-  const uint32_t gb = static_cast<uint32_t>((rs * g) >> 23);
+  const uint32_t rb = static_cast<uint32_t>((rs * r) >> 24);
+  const uint32_t gb = static_cast<uint32_t>((rs * g) >> 24);
   const uint32_t rc = rb < kSkinBins ? rb : kSkinBins - 1;
   const uint32_t gc = gb < kSkinBins ? gb : kSkinBins - 1;
   return static_cast<int32_t>(gc * kSkinBins + rc);
@@ -87,21 +87,29 @@ Status SkinModel::BuildFromBox(ConstRgbView image, int32_t x0, int32_t y0, int32
 }
 
 Status SkinModel::BuildFromHistograms(const SkinModelParams& params) {
-  uint64_t n_plus = 0;
+  uint64_t n_plus = 0, n_minus = 0;
   for (uint32_t c : h_plus_) n_plus += c;
+  for (uint32_t c : h_minus_) n_minus += c;
   if (n_plus < static_cast<uint64_t>(params.min_skin_pixels)) return Status::kNoData;
+  if (n_minus == 0) n_minus = 1;
   for (size_t i = 0; i < lut_.size(); ++i) {
-    // Scaled H+ in Q8, H- in Q8; both smoothed.
-    const uint64_t hp = (static_cast<uint64_t>(h_plus_[i]) + static_cast<uint64_t>(params.smoothing)) *
+    // Likelihoods H+/n+ and H-/n- compared on a common denominator:
+    // hp = H+ n- prior, hm = H- n+ (prior in Q8). Both < 2^19 * 2^19 * 2^12.
+    const uint64_t hp = (static_cast<uint64_t>(h_plus_[i]) + static_cast<uint64_t>(params.smoothing)) * n_minus *
                         static_cast<uint64_t>(params.prior_scale_q8);
-    const uint64_t hm = (static_cast<uint64_t>(h_minus_[i]) + static_cast<uint64_t>(params.smoothing)) * 256u;
+    const uint64_t hm = (static_cast<uint64_t>(h_minus_[i]) + static_cast<uint64_t>(params.smoothing)) * n_plus * 256u;
     if (hp <= hm || h_plus_[i] == 0) {
       lut_[i] = 0;  // ratio test fails (eq. 2.9), or never seen on the skin region
       continue;
     }
-    // p = hp / (hp + hm) in Q0.8, rounded; > 127 here since hp > hm.
-    const int64_t p = RoundedDiv(static_cast<int64_t>(hp) * 255, static_cast<int64_t>(hp + hm));
-    lut_[i] = static_cast<uint8_t>(p);
+    // p = hp / (hp + hm) in Q0.8, rounded; > 127 here since hp > hm. Scaled
+    // down first so that 255 * hp cannot overflow.
+    uint64_t a = hp, b = hm;
+    while (a > (uint64_t{1} << 54)) {
+      a >>= 1;
+      b >>= 1;
+    }
+    lut_[i] = static_cast<uint8_t>(RoundedDiv(static_cast<int64_t>(a) * 255, static_cast<int64_t>(a + b)));
   }
   valid_ = true;
   return Status::kOk;

@@ -6,12 +6,16 @@
 // kSkinBins bins per axis (bin = floor(r * kSkinBins), computed with an integer
 // reciprocal table; R + G + B == 0 maps to the black bin (0, 0)).
 //
-// With n+ skin pixels and n- others, Bayes gives
-//   p(skin | x) = H+(x) / (H+(x) + H-(x))
-// (the priors n+/n and n-/n cancel against p(x|.) = H(x)/n.), and the thesis'
-// test p(skin|x) / p(not skin|x) > 1 (eq. 2.9) is H+(x) > H-(x). The table
-// stores p(skin | x) in Q0.8 (0..255) for bins where the ratio test holds and
-// 0 elsewhere; `prior_scale_q8` weights H+ (256 = the thesis' rule).
+// With n+ skin pixels and n- others, Bayes' rule (eq. 2.8) gives
+//   p(skin | x) / p(not skin | x) = [H+(x) / n+] / [H-(x) / n-] * P(skin) / P(not skin).
+// Taken with the empirical priors n+/n and n-/n the priors cancel and the
+// test is H+(x) > H-(x): a face of a few hundred pixels then loses every
+// colour that a wooden floor or a table shares with it. The engine therefore
+// takes the prior odds as a parameter, `prior_scale_q8` (Q8, 256 = even
+// odds): the table holds
+//   p(skin | x) = H+ n- s / (H+ n- s + H- n+)      (s = prior odds)
+// in Q0.8 (0..255) for bins where the ratio exceeds 1 (eq. 2.9) and 0
+// elsewhere.
 #pragma once
 
 #include <array>
@@ -22,12 +26,12 @@
 
 namespace hpe::face {
 
-inline constexpr int kSkinBins = 32;  // per rg axis: 1024 colour bins
+inline constexpr int kSkinBins = 64;  // per rg axis: 4096 colour bins
 inline constexpr int kSkinLutSize = kSkinBins * kSkinBins;
 
 struct SkinModelParams {
-  // Multiplies H+ before the ratio test, Q8 (256 = 1.0): > 256 favours skin.
-  // Range 16..4096.
+  // Prior odds P(skin) / P(not skin), Q8 (256 = even odds): > 256 favours
+  // skin. Range 16..4096.
   int32_t prior_scale_q8 = 256;
   // Laplace smoothing added to both histograms per bin (counts). 0..1000.
   int32_t smoothing = 1;

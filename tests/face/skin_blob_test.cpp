@@ -28,8 +28,8 @@ TEST(SkinBin, IsTheExactFloorOfTheChromaticity) {
   EXPECT_EQ(SkinBin(0, 0, 0), 0);
   EXPECT_EQ(SkinBin(255, 0, 0), kSkinBins - 1);                    // r = 1
   EXPECT_EQ(SkinBin(0, 255, 0), (kSkinBins - 1) * kSkinBins);      // g = 1
-  EXPECT_EQ(SkinBin(100, 100, 100), 10 * kSkinBins + 10);          // 1/3 -> 10.67
-  EXPECT_EQ(SkinBin(200, 100, 100), 8 * kSkinBins + 16);           // r = 1/2, g = 1/4
+  EXPECT_EQ(SkinBin(100, 100, 100), 21 * kSkinBins + 21);          // 64/3 = 21.33
+  EXPECT_EQ(SkinBin(200, 100, 100), 16 * kSkinBins + 32);          // r = 1/2, g = 1/4
 }
 
 TEST(SkinModel, BayesRatioFromTheFaceRegion) {
@@ -63,20 +63,21 @@ TEST(SkinModel, PriorScaleAndRefusals) {
   SkinModelParams p;
   p.smoothing = 0;
   p.exclude_margin_q8 = 0;
-  // Box of 64 skin pixels, 192 of the same colour outside: ratio 1/3 fails...
+  // Box of 64 skin pixels, 192 of the same colour outside: both likelihoods
+  // are 1, the ratio test (> 1) fails at even odds...
   ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 0);
-  // ...unless H+ is weighted by 4 (then 256 > 192): p = 255 * 256 / 448 = 145.7.
+  // ...and passes at prior odds 4: p = 255 * 4 / 5 = 204.
   p.prior_scale_q8 = 1024;
   ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
-  EXPECT_EQ(m.Probability(200, 140, 110), 146);
+  EXPECT_EQ(m.Probability(200, 140, 110), 204);
   p.min_skin_pixels = 100;
   EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kNoData);
   EXPECT_TRUE(m.valid());  // the previous model stays
   EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 10, 10, 8, 8, p), Status::kOutOfRange);
   // With a margin of a quarter box (2 px) around it: 8x8 in H+, the frame
-  // (12x12 - 8x8 = 80 pixels) in neither, 112 in H-. The ratio 64/112 fails
-  // at prior 1 and passes at prior 4: 255 * 64*4 / (64*4 + 112) = 177.4.
+  // (12x12 - 8x8 = 80 pixels) in neither, 112 in H-: again equal likelihoods,
+  // 0 at even odds and 204 at odds 4.
   p.min_skin_pixels = 16;
   p.exclude_margin_q8 = 64;
   p.prior_scale_q8 = 256;
@@ -84,7 +85,20 @@ TEST(SkinModel, PriorScaleAndRefusals) {
   EXPECT_EQ(m.Probability(200, 140, 110), 0);
   p.prior_scale_q8 = 1024;
   ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8, p), Status::kOk);
-  EXPECT_EQ(m.Probability(200, 140, 110), 177);
+  EXPECT_EQ(m.Probability(200, 140, 110), 204);
+  // Unequal likelihoods: 48 skin + 16 blue in the box, 192 blue outside.
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      const bool in_box = x < 8 && y < 8;
+      px[static_cast<size_t>(y) * 16 + x] = (in_box && y < 6) ? Rgb888{200, 140, 110} : Rgb888{60, 80, 160};
+    }
+  }
+  p.prior_scale_q8 = 256;
+  p.exclude_margin_q8 = 0;
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  EXPECT_EQ(m.Probability(200, 140, 110), 255);  // never outside the box
+  // blue: H+ n- = 16 * 192 = 3072 < H- n+ = 192 * 64: not skin
+  EXPECT_EQ(m.Probability(60, 80, 160), 0);
   p.prior_scale_q8 = 1;
   EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kInvalidArgument);
   SkinModel empty;
@@ -409,6 +423,36 @@ TEST(FaceTracker, RefusesBadParamsAndUninitialisedUse) {
   test::Scene s = MakeScene(test::SceneOptions{});
   FaceResult r;
   EXPECT_EQ(fresh.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kNotInitialised);
+}
+
+}  // namespace
+}  // namespace hpe::face
+
+namespace hpe::face {
+namespace {
+
+TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
+  // One connected mask; the left half at disparity 176 (1/16 px), the right
+  // half at 96: different depths, two blobs. Invalid disparities join.
+  std::vector<uint8_t> m(12 * 4, 255);
+  std::vector<int16_t> d(12 * 4);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 12; ++x) d[static_cast<size_t>(y) * 12 + x] = x < 6 ? 176 : 96;
+  }
+  BlobParams p;
+  p.min_area = 1;
+  StaticVector<Blob, kMaxBlobs> blobs;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+            Status::kOk);
+  ASSERT_EQ(blobs.size(), 2u);
+  EXPECT_EQ(blobs[0].area, 24);
+  EXPECT_EQ(blobs[1].area, 24);
+  for (int y = 0; y < 4; ++y) d[static_cast<size_t>(y) * 12 + 6] = -1;  // an invalid seam joins them
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+            Status::kOk);
+  EXPECT_EQ(blobs.size(), 1u);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), p, &blobs), Status::kOk);  // colour only
+  EXPECT_EQ(blobs.size(), 1u);
 }
 
 }  // namespace

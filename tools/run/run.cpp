@@ -1,30 +1,325 @@
-// hpe run: the main job. Until the per-frame pipeline (stereo -> face -> pose
-// -> Kalman) is built, it says so and runs what exists: the engine self-test.
-#include <cstdio>
-#include <string>
+// hpe run: the main job. Feeds a stereo source frame by frame through the
+// engine pipeline (engine/pipeline) and prints one line per frame.
+#include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/blob.h"
 #include "engine/core/build_info.h"
-#include "engine/core/self_test.h"
+#include "engine/face/cascade.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/stereo/calibration.h"
+#include "tools/blob/blob_file.h"
+#include "tools/calib/remap.h"
+#include "tools/calib/svs_ini.h"
+#include "tools/cascade/haar_cascade.h"
 #include "tools/common/cli.h"
+#include "tools/common/dataset.h"
+#include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
+namespace {
+
+pipeline::Pipeline g_pipeline;  // ~20 MB of engine state: static, as on the board
+
+int64_t ClockMicros(void*) { return cli::MonotonicMicros(); }
+
+std::string ExecutableDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, static_cast<size_t>(n));
+  const size_t slash = p.rfind('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
+}
+
+bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
+
+// calib.ini -> calibration blob bytes (the board's path: the engine parses a blob).
+bool CalibrationBlobFromIni(const std::string& ini_path, std::vector<uint8_t>* blob, std::string* error) {
+  calib::SvsIni ini;
+  if (!calib::ReadSvsIni(ini_path, &ini, error)) return false;
+  calib::CalibrationPayload payload;
+  if (!calib::BuildCalibration(ini, false, kMaxImageWidth, kMaxImageHeight, &payload, error)) return false;
+  const std::vector<uint8_t> bytes = calib::EncodeCalibrationPayload(payload);
+  if (bytes.empty()) {
+    *error = ini_path + ": calibration does not fit the blob format";
+    return false;
+  }
+  *blob = MakeBlob(BlobKind::kCalibration, stereo::kCalibrationPayloadVersion, bytes);
+  return true;
+}
+
+std::string Fmt(const char* f, double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// One picture per frame, four panels: the rectified left image with the
+// Viola-Jones detections (yellow) and the head box (green, mask tinted),
+// the disparity, the skin probability map and the closed skin mask.
+bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipeline& p,
+                        const pipeline::PoseResult& r, std::string* error) {
+  const ConstGrayView left = p.rectified_left();
+  const int w = left.width(), h = left.height();
+  io::Image img;
+  img.width = 2 * w;
+  img.height = 2 * h;
+  img.channels = 3;
+  img.pixels.assign(static_cast<size_t>(img.width) * img.height * 3, 0);
+  auto put = [&](int x, int y, uint8_t cr, uint8_t cg, uint8_t cb) {
+    if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
+    uint8_t* q = img.row(y) + 3 * x;
+    q[0] = cr;
+    q[1] = cg;
+    q[2] = cb;
+  };
+  io::FloatImage disp;
+  disp.width = w;
+  disp.height = h;
+  disp.data.resize(static_cast<size_t>(w) * h);
+  const ImageView<const int16_t> d = p.disparity();
+  const ConstGrayView mask = p.head_mask(), prob = p.tracker().probability_map(), skin = p.tracker().skin_mask();
+  const bool have_face = prob.width() == w && prob.height() == h && p.tracker().skin_model().valid();
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const uint8_t g = left.At(x, y);
+      const bool in_head = r.head_found && mask.width() == w && mask.At(x, y) != 0;
+      put(x, y, in_head ? static_cast<uint8_t>(g / 2) : g, in_head ? static_cast<uint8_t>(g / 2 + 100) : g,
+          in_head ? static_cast<uint8_t>(g / 2) : g);
+      const int16_t v = d.At(x, y);
+      disp.at(x, y) = v == stereo::kInvalidDisparity ? INFINITY : v / 16.0f;
+      if (have_face) {
+        const uint8_t pv = prob.At(x, y);
+        put(x, y + h, pv, pv, pv);
+        const uint8_t sv = skin.At(x, y);
+        put(x + w, y + h, sv, sv, sv);
+      }
+    }
+  }
+  const io::Image cd = io::ColorizeDisparity(disp, static_cast<float>(p.disparity().width() > 0 ? 0 : 1));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const uint8_t* c = cd.row(y) + 3 * x;
+      put(x + w, y, c[0], c[1], c[2]);
+    }
+  }
+  auto box = [&](int x0, int y0, int bw, int bh, uint8_t cr, uint8_t cg, uint8_t cb) {
+    for (int x = x0; x < x0 + bw; ++x) {
+      put(x, y0, cr, cg, cb);
+      put(x, y0 + bh - 1, cr, cg, cb);
+    }
+    for (int y = y0; y < y0 + bh; ++y) {
+      put(x0, y, cr, cg, cb);
+      put(x0 + bw - 1, y, cr, cg, cb);
+    }
+  };
+  if (r.detector_ran) {
+    for (int i = 0; i < p.detections().count; ++i) {
+      const face::FaceRect& f = p.detections().faces[i];
+      box(f.x, f.y, f.w, f.h, 255, 220, 0);
+    }
+  }
+  if (r.head_found) box(r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, 0);
+  char name[64];
+  std::snprintf(name, sizeof name, "/frame%04d.png", index);
+  return io::WritePng(dir + name, img, error);
+}
+
+}  // namespace
 
 int RunRun(int argc, char** argv) {
-  std::string source = "demo", output;
-  cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv]",
-                 "Runs the head-pose engine on a stereo source and prints one line per frame.\n"
-                 "With no option it runs on the built-in demo sequence.");
-  args.Option("--source", "SRC", "demo (built-in sequence), a dataset DIR, or usb (the camera)", &source);
+  std::string source = "demo", output, cascade_path, calib_path;
+  int64_t max_frames = 0, disparities = 48, block = 9;
+  bool quiet = false;
+  cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv] [options]",
+                 "Runs the head-pose engine on a stereo source and prints one line per frame:\n"
+                 "frame, time, tracking status, head box (pixels), head centre (mm, camera frame),\n"
+                 "confidence, pan/tilt/roll (empty until the pose stage lands), looking-at-robot,\n"
+                 "and the engine's time per frame. With no option it runs on the built-in demo\n"
+                 "sequence. A summary against the dataset's ground truth goes to stderr.");
+  args.Option("--source", "SRC", "demo (built-in sequence), a dataset DIR (hpe synth's format), or usb", &source);
   args.Option("--output", "FILE", "also write the per-frame results as CSV", &output);
   args.Alias("-o", "--output");
+  args.Option("--cascade", "FILE", "face cascade blob (hpe cascade) or OpenCV XML [default: OpenCV's frontalface_default]",
+              &cascade_path);
+  args.Option("--calib", "FILE", "calibration blob (hpe calib) [default: the dataset's calib.ini]", &calib_path);
+  args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
+  args.Option("--disparities", "N", "disparity search range", &disparities, 16, 128);
+  args.Option("--block", "N", "stereo block size (odd)", &block, 5, 21);
+  args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
+  std::string pictures;
+  args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
+              &pictures);
   if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (block % 2 == 0) return args.UsageError("--block must be odd");
 
-  std::printf("hpe run: the per-frame pipeline (stereo, face, pose, Kalman) is not built yet;\n"
-              "hpe run: running what exists: the engine core self-test on %s.\n", kArchName);
-  const uint32_t hash = CoreSelfTestHash(4096);
-  std::printf("core self-test: 0x%08x\n", hash);
-  (void)source;
+  std::string err;
+  if (source == "usb") {
+    std::fprintf(stderr,
+                 "hpe run: the USB camera backend (hal/camera over libusb) is not built yet; "
+                 "use --source DIR with a recorded or rendered dataset\n");
+    return cli::kExitFailure;
+  }
+  std::string dir = source;
+  if (source == "demo") {
+    dir = ExecutableDir() + "/../demo";
+    if (!FileExists(dir + "/frames.csv")) {
+#if HPE_HOST_TOOLS_ON
+      std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
+      std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet";
+      char* sargv[] = {a0.data(), a1.data(), a2.data(), a3.data(), dir.data(), a5.data()};
+      if (RunSynth(6, sargv) != 0) return cli::kExitFailure;
+#else
+      std::fprintf(stderr,
+                   "hpe run: no demo sequence at %s; this board build cannot render it: run\n"
+                   "  hpe synth --preset demo -o DIR   on the host, copy DIR over and pass --source DIR\n",
+                   dir.c_str());
+      return cli::kExitFailure;
+#endif
+    }
+  }
+  dataset::Dataset ds;
+  if (!dataset::ReadDataset(dir, &ds, &err)) {
+    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+
+  // Calibration and cascade: blobs, parsed by the engine as on the board.
+  std::vector<uint8_t> calib_blob, cascade_blob;
+  if (calib_path.empty()) {
+    if (!CalibrationBlobFromIni(ds.calib_ini, &calib_blob, &err)) {
+      std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+  } else if (!cli::ReadFile(calib_path, &calib_blob, &err)) {
+    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  static stereo::Calibration calib;
+  Status st = stereo::ParseCalibrationBlob(calib_blob, &calib);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe run: calibration refused: %s\n", StatusName(st));
+    return cli::kExitFailure;
+  }
+  if (cascade_path.empty()) cascade_path = DefaultFrontalFaceCascadePath();
+  if (!LoadCascadeFileAsBlob(cascade_path, &cascade_blob, &err)) {
+    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  static face::Cascade cascade;
+  st = face::LoadCascadeBlob(cascade_blob, &cascade);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe run: cascade refused: %s\n", StatusName(st));
+    return cli::kExitFailure;
+  }
+
+  pipeline::PipelineConfig cfg;
+  cfg.stereo.num_disparities = static_cast<int32_t>(disparities);
+  cfg.stereo.block_size = static_cast<int32_t>(block);
+  cfg.detect.min_width = cfg.detect.min_height = 24;
+  st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, nullptr);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
+                 st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
+    return cli::kExitFailure;
+  }
+
+  const std::string header =
+      "frame,time_us,status,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,looking,"
+      "faces,model,stereo_ms,detect_ms,face_ms,total_ms";
+  std::string csv = header + "\n";
+  if (!quiet) std::printf("%s\n", header.c_str());
+  const size_t n = max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames), ds.frames.size())
+                                  : ds.frames.size();
+  cli::Progress progress("hpe run", static_cast<int64_t>(n));
+  int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0;
+  double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
+  std::vector<double> frame_ms;
+  for (size_t i = 0; i < n; ++i) {
+    const dataset::FrameRecord& f = ds.frames[i];
+    io::Image left, right, colour;
+    if (!io::ReadPnm(f.left, &left, &err, 1) || !io::ReadPnm(f.right, &right, &err, 1) ||
+        !io::ReadPnm(f.colour, &colour, &err, 3)) {
+      std::fprintf(stderr, "hpe run: frame %lld: %s\n", static_cast<long long>(f.frame), err.c_str());
+      return cli::kExitFailure;
+    }
+    pipeline::PoseResult r;
+    st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
+                            ConstGrayView(right.pixels.data(), right.width, right.height),
+                            ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
+                                         colour.height),
+                            f.time_us, &r);
+    if (st != Status::kOk) {
+      std::fprintf(stderr, "hpe run: frame %lld refused: %s (images must have the calibration's size %dx%d)\n",
+                   static_cast<long long>(f.frame), StatusName(st), calib.width, calib.height);
+      return cli::kExitFailure;
+    }
+    const bool person = f.person >= 0 && f.z_mm.has_value();
+    with_person += person;
+    if (r.head_found) {
+      ++tracked;
+      if (person) {
+        ++tracked_with_person;
+        err_x += std::fabs(r.head_x_mm - *f.x_mm);
+        err_y += std::fabs(r.head_y_mm - *f.y_mm);
+        err_z += std::fabs(r.head_z_mm - *f.z_mm);
+      } else {
+        ++false_heads;
+      }
+    }
+    const double ms = r.total_us / 1000.0;
+    total_ms += ms;
+    frame_ms.push_back(ms);
+    std::string line = std::to_string(f.frame) + "," + std::to_string(f.time_us) + "," +
+                       pipeline::TrackStatusName(r.status) + ",";
+    if (r.head_found) {
+      line += std::to_string(r.head_box.x) + "," + std::to_string(r.head_box.y) + "," + std::to_string(r.head_box.w) +
+              "," + std::to_string(r.head_box.h) + "," + std::to_string(r.head_x_mm) + "," +
+              std::to_string(r.head_y_mm) + "," + std::to_string(r.head_z_mm) + "," + std::to_string(r.confidence);
+    } else {
+      line += ",,,,,,,";
+    }
+    line += r.pose_valid ? "," + Fmt("%.2f", r.pan.raw() / 256.0) + "," + Fmt("%.2f", r.tilt.raw() / 256.0) + "," +
+                               Fmt("%.2f", r.roll.raw() / 256.0)
+                         : std::string(",,,");
+    line += std::string(",") + (r.looking_at_robot ? "1" : "0") + "," +
+            (r.detector_ran ? std::to_string(r.faces_detected) : std::string()) + "," + (r.model_built ? "1" : "0") +
+            "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," +
+            Fmt("%.3f", r.detect_us / 1000.0) + "," + Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", ms);
+    csv += line + "\n";
+    if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(i), g_pipeline, r, &err)) {
+      std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (!quiet) std::printf("%s\n", line.c_str());
+    progress.Update(static_cast<int64_t>(i + 1));
+  }
+  progress.Finish();
+  if (!output.empty() && !cli::WriteFileAtomic(output, csv.data(), csv.size(), &err)) {
+    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  std::sort(frame_ms.begin(), frame_ms.end());
+  std::fprintf(stderr, "hpe run: %zu frames from %s (%dx%d, %s): head found in %d of %d frames with a person",
+               n, source == "demo" ? "the demo" : dir.c_str(), calib.width, calib.height, kArchName,
+               tracked_with_person, with_person);
+  if (tracked_with_person > 0) {
+    std::fprintf(stderr, "; mean |error| of the head centre x %.0f, y %.0f, z %.0f mm",
+                 err_x / tracked_with_person, err_y / tracked_with_person, err_z / tracked_with_person);
+  }
+  std::fprintf(stderr, "; %d heads in frames without a person; engine %.2f ms/frame median\n", false_heads,
+               frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
+  std::fprintf(stderr, "hpe run: head pose angles: the pose stage (pattern + MLP + Kalman) is not built yet\n");
+  (void)total_ms;
   return cli::kExitOk;
 }
 

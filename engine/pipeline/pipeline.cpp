@@ -1,0 +1,136 @@
+#include "engine/pipeline/pipeline.h"
+
+#include "engine/core/rounding.h"
+
+namespace hpe::pipeline {
+
+const char* TrackStatusName(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kNoPerson: return "no_person";
+    case TrackStatus::kSearching: return "searching";
+    case TrackStatus::kTracking: return "tracking";
+  }
+  return "unknown";
+}
+
+Status PipelineConfig::Validate() const {
+  HPE_RETURN_IF_ERROR(stereo::ValidateParams(stereo));
+  HPE_RETURN_IF_ERROR(face::ValidateDetectParams(detect));
+  HPE_RETURN_IF_ERROR(face.Validate());
+  if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
+  return Status::kOk;
+}
+
+Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* calibration,
+                      const face::Cascade* cascade, NowMicrosFn clock, void* clock_context) {
+  if (calibration == nullptr || cascade == nullptr) return Status::kInvalidArgument;
+  HPE_RETURN_IF_ERROR(config.Validate());
+  if (!calibration->rectified_input) return Status::kUnsupported;  // colour rectification not built yet
+  if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
+    return Status::kCapacityExceeded;
+  }
+  // Geometry for the face stage: Q16.16 -> 1/16 px (rounded).
+  geometry_.focal_q4 = RoundingShiftRight32(calibration->focal_q16, 12);
+  geometry_.baseline_um = calibration->baseline_um;
+  geometry_.cx_q4 = RoundingShiftRight32(calibration->cx_left_q16, 12);
+  geometry_.cy_q4 = RoundingShiftRight32(calibration->cy_q16, 12);
+  HPE_RETURN_IF_ERROR(geometry_.Validate());
+  HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo));
+  HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect));
+  HPE_RETURN_IF_ERROR(tracker_.Init(config.face, geometry_));
+  config_ = config;
+  calib_ = calibration;
+  clock_ = clock;
+  clock_context_ = clock_context;
+  width_ = calibration->width;
+  height_ = calibration->height;
+  frame_ = 0;
+  have_last_head_ = false;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+stereo::Rect Pipeline::StereoRegion() const {
+  const int32_t m = config_.roi_margin_heads;
+  const face::FaceBox& h = last_head_;
+  int32_t x0 = h.x - m * h.w, x1 = h.x + h.w + m * h.w;
+  int32_t y0 = h.y - m * h.h, y1 = h.y + h.h + m * h.h;
+  x0 = x0 < 0 ? 0 : x0;
+  y0 = y0 < 0 ? 0 : y0;
+  x1 = x1 > width_ ? width_ : x1;
+  y1 = y1 > height_ ? height_ : y1;
+  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+}
+
+Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView colour, int64_t timestamp_us,
+                         PoseResult* out) {
+  if (!initialised_) return Status::kNotInitialised;
+  if (out == nullptr) return Status::kInvalidArgument;
+  if (!colour.IsValid() || colour.width() != width_ || colour.height() != height_) return Status::kInvalidArgument;
+  PoseResult r;
+  r.frame = frame_++;
+  r.timestamp_us = timestamp_us;
+  const int64_t t0 = Now();
+
+  const GrayView left(left_, width_, height_), right(right_, width_, height_);
+  HPE_RETURN_IF_ERROR(stereo::RectifyStereo(*calib_, first, second, left, right));
+  const int64_t t1 = Now();
+
+  const ImageView<int16_t> disp(disparity_, width_, height_);
+  const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && !tracker_.NeedsDetections();
+  if (use_roi) {
+    // Outside the region nothing is known this frame.
+    for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
+    const stereo::Rect roi = StereoRegion();
+    HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), &roi));
+    r.stereo_roi = true;
+    r.stereo_pixels = roi.w * roi.h;
+  } else {
+    HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), nullptr));
+    r.stereo_pixels = width_ * height_;
+  }
+  const int64_t t2 = Now();
+
+  int32_t nboxes = 0;
+  if (tracker_.NeedsDetections()) {
+    HPE_RETURN_IF_ERROR(detector_.Detect(left, &detections_));
+    r.detector_ran = true;
+    r.faces_detected = detections_.count;
+    for (int32_t i = 0; i < detections_.count; ++i) {
+      const face::FaceRect& f = detections_.faces[i];
+      boxes_[nboxes++] = face::FaceBox{f.x, f.y, f.w, f.h};
+    }
+  }
+  const int64_t t3 = Now();
+
+  face::FaceResult fr;
+  HPE_RETURN_IF_ERROR(tracker_.Process(colour, disparity(), stereo::kInvalidDisparity,
+                                       std::span<const face::FaceBox>(boxes_, static_cast<size_t>(nboxes)), &fr));
+  const int64_t t4 = Now();
+
+  r.model_built = fr.model_built;
+  if (fr.head_found) {
+    r.status = TrackStatus::kTracking;
+    r.head_found = true;
+    r.head_box = face::FaceBox{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};
+    r.mask_pixels = fr.blob.area;
+    r.head_x_mm = fr.head.center_x_mm;
+    r.head_y_mm = fr.head.center_y_mm;
+    r.head_z_mm = fr.head.distance_mm;
+    r.confidence = fr.head.confidence;
+    last_head_ = r.head_box;
+    have_last_head_ = true;
+  } else {
+    r.status = fr.state == face::FaceState::kTracking ? TrackStatus::kSearching : TrackStatus::kNoPerson;
+    have_last_head_ = false;
+  }
+  r.rectify_us = static_cast<int32_t>(t1 - t0);
+  r.stereo_us = static_cast<int32_t>(t2 - t1);
+  r.detect_us = static_cast<int32_t>(t3 - t2);
+  r.face_us = static_cast<int32_t>(t4 - t3);
+  r.total_us = static_cast<int32_t>(t4 - t0);
+  *out = r;
+  return Status::kOk;
+}
+
+}  // namespace hpe::pipeline

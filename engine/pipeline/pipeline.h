@@ -1,0 +1,124 @@
+// The per-frame engine: owns every stage's static storage and the tracking
+// state, and turns one stereo frame into a PoseResult (DESIGN.md section 5).
+//
+//   left, right (camera order) --rectify (calibration blob)--> rectified pair
+//   --StereoMatcher--> disparity (1/16 px): full frame while searching, the
+//   region around the last head while tracking (thesis chapter 5)
+//   --FaceDetector (Viola-Jones, only while the skin model is missing)-->
+//   --FaceTracker (depth check, skin LUT, closing, blobs, body model)--> head
+//
+// Pose (pattern + MLP) and the Kalman filter are not part of this build yet:
+// PoseResult::pose_valid stays false and the angles 0 until they land.
+//
+// Memory: one Pipeline holds ~20 MB at 640x480 (stereo workspace, detector
+// pyramid and integral images, tracker images, disparity): static storage.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/core/fixed_point.h"
+#include "engine/core/image_view.h"
+#include "engine/core/status.h"
+#include "engine/face/cascade.h"
+#include "engine/face/detect.h"
+#include "engine/face/face_tracker.h"
+#include "engine/stereo/calibration.h"
+#include "engine/stereo/stereo_matcher.h"
+
+namespace hpe::pipeline {
+
+struct PipelineConfig {
+  stereo::MatcherParams stereo;
+  face::DetectParams detect;
+  face::FaceTrackerParams face;
+  // While tracking, stereo runs only on the last head box grown by this many
+  // head widths on each side (and as much below, for the body). 0 = always
+  // the full frame. 0..8.
+  int32_t roi_margin_heads = 1;
+  Status Validate() const;
+};
+
+enum class TrackStatus : uint8_t {
+  kNoPerson = 0,   // no verified face, no skin model
+  kSearching = 1,  // a skin model exists but no head this frame
+  kTracking = 2,   // head found this frame
+};
+
+const char* TrackStatusName(TrackStatus s);
+
+struct PoseResult {
+  uint32_t frame = 0;        // counts Process() calls from 0
+  int64_t timestamp_us = 0;  // as given
+  TrackStatus status = TrackStatus::kNoPerson;
+  bool head_found = false;
+  face::FaceBox head_box;     // pixels, rectified left image
+  int32_t mask_pixels = 0;    // area of the head mask
+  int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;  // camera frame (x right, y down, z forward)
+  uint8_t confidence = 0;     // body-model fit, Q0.8
+  // Pose stage (not built yet): raw network output and Kalman-filtered angles.
+  bool pose_valid = false;
+  AngleQ8 pan_raw, tilt_raw, roll_raw, pan, tilt, roll;
+  bool looking_at_robot = false;
+  // Stage work of this frame.
+  int32_t faces_detected = 0;     // Viola-Jones detections (0 when not run)
+  bool detector_ran = false;
+  bool model_built = false;       // a new skin model this frame
+  bool stereo_roi = false;        // stereo ran on a region only
+  int32_t stereo_pixels = 0;      // pixels whose disparity was computed
+  // Per-stage time in microseconds from the clock given to Init (0 without).
+  int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, total_us = 0;
+};
+
+// A monotonic microsecond clock supplied by the board program (hal/clock);
+// the engine itself makes no OS call.
+using NowMicrosFn = int64_t (*)(void* context);
+
+class Pipeline {
+ public:
+  // calibration and cascade must outlive the pipeline (they view into their
+  // blobs). The colour image must be rectified already (rectified-input
+  // calibrations): kUnsupported otherwise.
+  Status Init(const PipelineConfig& config, const stereo::Calibration* calibration, const face::Cascade* cascade,
+              NowMicrosFn clock = nullptr, void* clock_context = nullptr);
+
+  // One frame. first/second: the camera's two gray streams in driver order
+  // (the calibration's swap flag decides which is left); colour: the left
+  // camera's colour image. All of the calibration's size.
+  Status Process(ConstGrayView first, ConstGrayView second, ConstRgbView colour, int64_t timestamp_us,
+                 PoseResult* out);
+
+  ImageView<const int16_t> disparity() const {
+    return ImageView<const int16_t>(disparity_, width_, height_);
+  }
+  ConstGrayView rectified_left() const { return ConstGrayView(left_, width_, height_); }
+  ConstGrayView head_mask() const { return tracker_.head_mask(); }
+  const face::FaceTracker& tracker() const { return tracker_; }
+  const face::FaceDetections& detections() const { return detections_; }
+  const face::StereoGeometry& geometry() const { return geometry_; }
+
+ private:
+  int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
+  stereo::Rect StereoRegion() const;
+
+  PipelineConfig config_;
+  const stereo::Calibration* calib_ = nullptr;
+  face::StereoGeometry geometry_;
+  NowMicrosFn clock_ = nullptr;
+  void* clock_context_ = nullptr;
+  bool initialised_ = false;
+  int32_t width_ = 0, height_ = 0;
+  uint32_t frame_ = 0;
+  bool have_last_head_ = false;
+  face::FaceBox last_head_;
+
+  stereo::StereoMatcher matcher_;
+  face::FaceDetector detector_;
+  face::FaceDetections detections_;
+  face::FaceBox boxes_[face::kMaxFaces];
+  face::FaceTracker tracker_;
+  uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
+  uint8_t right_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
+  int16_t disparity_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
+};
+
+}  // namespace hpe::pipeline

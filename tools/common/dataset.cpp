@@ -1,0 +1,141 @@
+#include "tools/common/dataset.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "tools/common/cli.h"
+
+namespace hpe::dataset {
+namespace {
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur.push_back(c);
+    }
+  }
+  f.push_back(cur);
+  return f;
+}
+
+bool ParseNumber(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtod(s.c_str(), &end);
+  return errno == 0 && end != s.c_str() && *end == '\0';
+}
+
+bool ParseInt(const std::string& s, int64_t* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && end != s.c_str() && *end == '\0';
+}
+
+}  // namespace
+
+bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector<FrameRecord>* out,
+                    std::string* error) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) {
+    *error = "frames.csv is empty";
+    return false;
+  }
+  const std::vector<std::string> header = SplitCsvLine(line);
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (const char* need : {"frame", "time_us", "left", "right", "colour"}) {
+    if (!col.count(need)) {
+      *error = std::string("frames.csv: header has no '") + need + "' column";
+      return false;
+    }
+  }
+  const std::string prefix = dir.empty() ? "" : dir + "/";
+  out->clear();
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> f = SplitCsvLine(line);
+    const std::string where = "frames.csv line " + std::to_string(line_no) + ": ";
+    if (f.size() != header.size()) {
+      *error = where + std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size());
+      return false;
+    }
+    FrameRecord r;
+    if (!ParseInt(f[col["frame"]], &r.frame) || !ParseInt(f[col["time_us"]], &r.time_us)) {
+      *error = where + "frame and time_us must be integers";
+      return false;
+    }
+    for (const char* name : {"left", "right", "colour"}) {
+      const std::string& v = f[col[name]];
+      if (v.empty() || v.find("..") != std::string::npos || v[0] == '/') {
+        *error = where + "'" + name + "' must be a file name inside the dataset directory";
+        return false;
+      }
+    }
+    r.left = prefix + f[col["left"]];
+    r.right = prefix + f[col["right"]];
+    r.colour = prefix + f[col["colour"]];
+    if (col.count("disparity") && !f[col["disparity"]].empty()) r.disparity = prefix + f[col["disparity"]];
+    const auto opt = [&](const char* name, std::optional<double>* dst) -> bool {
+      if (!col.count(name) || f[col[name]].empty()) return true;
+      double v = 0;
+      if (!ParseNumber(f[col[name]], &v)) {
+        *error = where + "'" + name + "' is not a number";
+        return false;
+      }
+      *dst = v;
+      return true;
+    };
+    if (!opt("pan", &r.pan) || !opt("tilt", &r.tilt) || !opt("roll", &r.roll) || !opt("x_mm", &r.x_mm) ||
+        !opt("y_mm", &r.y_mm) || !opt("z_mm", &r.z_mm)) {
+      return false;
+    }
+    if (col.count("person") && !f[col["person"]].empty() && !ParseInt(f[col["person"]], &r.person)) {
+      *error = where + "'person' is not an integer";
+      return false;
+    }
+    if (col.count("lighting")) r.lighting = f[col["lighting"]];
+    out->push_back(std::move(r));
+  }
+  if (out->empty()) {
+    *error = "frames.csv has no frames";
+    return false;
+  }
+  return true;
+}
+
+bool ReadDataset(const std::string& dir, Dataset* out, std::string* error) {
+  std::vector<uint8_t> bytes;
+  if (!cli::ReadFile(dir + "/frames.csv", &bytes, error)) return false;
+  Dataset d;
+  d.dir = dir;
+  d.calib_ini = dir + "/calib.ini";
+  struct stat st {};
+  if (::stat(d.calib_ini.c_str(), &st) != 0) {
+    *error = dir + " has no calib.ini";
+    return false;
+  }
+  std::string e;
+  if (!ParseFramesCsv(std::string(bytes.begin(), bytes.end()), dir, &d.frames, &e)) {
+    *error = dir + "/" + e;
+    return false;
+  }
+  *out = std::move(d);
+  return true;
+}
+
+}  // namespace hpe::dataset

@@ -1,0 +1,36 @@
+// Reading a dataset directory (DESIGN.md section 7, written by `hpe synth`):
+// frames.csv with a header row, the image files it names (relative to the
+// directory), calib.ini. Refuses malformed files with the line they fail on.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hpe::dataset {
+
+struct FrameRecord {
+  int64_t frame = 0;
+  int64_t time_us = 0;
+  std::string left, right, colour;  // absolute paths (directory + name)
+  std::string disparity;            // ground-truth PFM, empty when absent
+  // Ground truth where the dataset has it (angles in degrees, the README's
+  // convention; head centre in mm, left camera frame).
+  std::optional<double> pan, tilt, roll, x_mm, y_mm, z_mm;
+  int64_t person = -1;              // -1: no person in the frame (or unknown)
+  std::string lighting;
+};
+
+struct Dataset {
+  std::string dir;
+  std::string calib_ini;  // path of calib.ini
+  std::vector<FrameRecord> frames;
+};
+
+// Parses frames.csv text (dir is prefixed to the file columns).
+bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector<FrameRecord>* out,
+                    std::string* error);
+bool ReadDataset(const std::string& dir, Dataset* out, std::string* error);
+
+}  // namespace hpe::dataset
