@@ -445,6 +445,47 @@ TEST(Synth, SameSeedGivesTheSameBytes) {
   EXPECT_FALSE(Slurp(o.out_dir + "/left/000000.pgm") == Slurp(dirs[0] + "/left/000000.pgm"));
 }
 
+// Motion: robot angles cover -90..90 about uniformly, portrait angles peak at 0,
+// both move smoothly (bounded angular speed per frame at 15 Hz).
+TEST(Synth, MotionHistogramsAndSmoothness) {
+  const PersonParams person = RandomPerson(1, 0);
+  for (Scenario sc : {Scenario::kRobot, Scenario::kPortrait}) {
+    MotionConfig mc;
+    mc.scenario = sc;
+    mc.frames = 6000;
+    mc.fps = 15;
+    mc.camera_height = CameraHeight(sc);
+    int bins[6] = {0}, central = 0;
+    double max_step = 0;
+    for (int run = 0; run < 3; ++run) {
+      const std::vector<MotionSample> m = MakeMotion(mc, person, 100 + run);
+      ASSERT_EQ(m.size(), 6000u);
+      for (size_t i = 0; i < m.size(); ++i) {
+        ASSERT_GE(m[i].pan, -90.0f);
+        ASSERT_LE(m[i].pan, 90.0f);
+        ++bins[std::min(5, static_cast<int>((m[i].pan + 90.0f) / 30.0f))];
+        central += std::fabs(m[i].pan) < 30.0f;
+        if (i > 0) max_step = std::max<double>(max_step, std::fabs(m[i].pan - m[i - 1].pan));
+        EXPECT_GT(m[i].pivot.z, 900.0f);
+        EXPECT_LT(m[i].pivot.z, 3100.0f);
+      }
+    }
+    const double n = 18000;
+    if (sc == Scenario::kRobot) {
+      for (int b = 0; b < 6; ++b) {
+        EXPECT_GT(bins[b] / n, 0.09) << "robot pan bin " << b;
+        EXPECT_LT(bins[b] / n, 0.25) << "robot pan bin " << b;
+      }
+    } else {
+      EXPECT_GT(central / n, 0.5) << "portrait pan should peak at 0";
+    }
+    EXPECT_LT(max_step, 20.0) << "degrees per frame at 15 Hz";
+    std::printf("  %s: pan bins (30 deg) %d %d %d %d %d %d, |pan| < 30: %.0f%%, max step %.1f deg/frame\n",
+                sc == Scenario::kRobot ? "robot" : "portrait", bins[0], bins[1], bins[2], bins[3], bins[4], bins[5],
+                100 * central / n, max_step);
+  }
+}
+
 TEST(Synth, DistinctPersonsFromOneSeed) {
   std::map<std::string, int> seen;
   for (int i = 0; i < 20; ++i) {

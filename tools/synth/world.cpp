@@ -188,7 +188,7 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
         moving = true;
         to = target(from.x);
         const float amp = std::max(std::fabs(to.x - from.x), std::fabs(to.y - from.y));
-        seg_len = 0.25f + amp / r.Uniform(110.0f, 220.0f);
+        seg_len = 0.3f + amp / r.Uniform(80.0f, 160.0f);  // peak speed <= ~250 deg/s
       }
     }
     cur = moving ? Mix(from, to, MinJerk(seg_t / seg_len)) : to;
