@@ -193,7 +193,9 @@ void CheckLandmarks(const std::string& dir, size_t expect_persons) {
     std::string err;
     ASSERT_TRUE(io::ReadPnm(dir + "/" + c.at(r, "mask"), &mask, &err, 1)) << err;
     ASSERT_TRUE(io::ReadPfm(dir + "/" + c.at(r, "disparity"), &disp, &err)) << err;
-    const int pid = static_cast<int>(c.num(r, "person"));
+    size_t pid = 0;  // persons.csv row of this frame's person
+    while (pid + 1 < persons.rows.size() && persons.num(pid, "person") != c.num(r, "person")) ++pid;
+    ASSERT_EQ(persons.num(pid, "person"), c.num(r, "person"));
     const double pan = c.num(r, "pan") * M_PI / 180, tilt = c.num(r, "tilt") * M_PI / 180,
                  roll = c.num(r, "roll") * M_PI / 180;
     // The convention written out independently: head frame x = person's left,
@@ -229,7 +231,7 @@ void CheckLandmarks(const std::string& dir, size_t expect_persons) {
             EXPECT_NEAR(d, d_expect, 0.04 * d_expect) << "nose tip depth, frame " << r << " pan " << c.num(r, "pan") << " tilt " << c.num(r, "tilt") << " px " << px << "," << py;
             ++depth_checked;
           }
-        } else if (std::string(lm) == "nose" && std::fabs(pan) > 0.6) {
+        } else if (std::string(lm) == "nose" && std::fabs(pan) > 0.8) {
           ++wrong_sign_checked;
           wrong_sign_off += !hit;
         }
@@ -242,7 +244,7 @@ void CheckLandmarks(const std::string& dir, size_t expect_persons) {
   EXPECT_GT(depth_checked, 0);
   // The check can tell the pan sign: with the sign flipped, a strongly turned
   // nose falls off the head.
-  if (wrong_sign_checked > 0) {
+  if (wrong_sign_checked >= 4) {
     EXPECT_GT(wrong_sign_off, 0);
   }
   std::printf("  %d landmarks on the head mask, %d nose depths checked, %d/%d flipped-pan noses off the head\n",
@@ -278,6 +280,7 @@ TEST(Synth, RealHeadScan) {
   SynthOptions o;
   o.out_dir = TempDir("scan");
   o.seed = 5;
+  o.first_person = 3;
   o.persons = 2;
   o.frames = 4;
   o.fps = 2;

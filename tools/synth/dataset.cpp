@@ -166,7 +166,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
     cli::WriteFileAtomic((fs::path(o.out_dir) / "ATTRIBUTION.txt").string(), note.data(), note.size(), &err);
   }
   for (int p = 0; p < o.persons; ++p) {
-    PersonParams pp = RandomPerson(o.seed, p);
+    PersonParams pp = RandomPerson(o.seed, o.first_person + p);
     if (scen == Scenario::kDemo) {
       pp.hair_style = HairStyle::kShort;
       pp.hair_thickness = 8;
@@ -204,7 +204,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       mc.camera_height = cam_h;
       mc.half_fov_tan = calib.width * 0.5f / calib.f;
       mc.tilt_range = o.tilt_range;
-      const uint64_t sseed = HashMix(HashMix(o.seed, static_cast<uint64_t>(p)), static_cast<uint64_t>(lk) + 1);
+      const uint64_t sseed =
+          HashMix(HashMix(o.seed, static_cast<uint64_t>(o.first_person + p)), static_cast<uint64_t>(lk) + 1);
       s.motion = MakeMotion(mc, people[p]->params, sseed);
       s.light = MakeLighting(lk, s.motion.empty() ? Vec3(0, 0, 2000) : s.motion[0].pivot, sseed, &s.base_exposure);
       s.first_frame = frame;
@@ -385,7 +386,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f,%s\n",
                     static_cast<long long>(g), static_cast<long long>(sq.time0_us + fi * period_us), files[0].c_str(),
                     files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), m.pan, m.tilt, m.roll,
-                    head_t.x, head_t.y, head_t.z, sq.person, LightingName(sq.lighting), si, ScenarioName(scen),
+                    head_t.x, head_t.y, head_t.z, people[sq.person]->params.id, LightingName(sq.lighting), si, ScenarioName(scen),
                     exposure, m.body_yaw, files[5].c_str());
       rows[static_cast<size_t>(g)] = row;
       const int64_t d = done.fetch_add(1) + 1;

@@ -25,6 +25,7 @@ struct SynthOptions {
   std::string out_dir;
   uint64_t seed = 1;
   int persons = 1;
+  int first_person = 0;  // person ids first_person .. first_person + persons - 1 (disjoint train/test sets)
   int frames = 100;  // per person and lighting
   int width = 320, height = 240;
   float focal = 0;  // pixels; 0: 515 * width / 640

@@ -21,6 +21,9 @@ int RunSynth(int argc, char** argv) {
   args.Alias("-o", "--output");
   args.Option("--seed", "N", "seed: the same command gives the same bytes (default 1)", &seed, 0, INT64_MAX);
   args.Option("--persons", "N", "number of distinct persons (default 1)", &persons, 1, 10000);
+  int64_t first_person = 0;
+  args.Option("--first-person", "ID", "person ids start here (disjoint persons for training and test sets)",
+              &first_person, 0, 1000000);
   args.Option("--frames", "N", "frames per person and lighting (default 100)", &frames, 1, 1000000);
   args.Option("--size", "WxH", "320x240 or 640x480 (default 320x240)", &size);
   args.Option("--lighting", "L", "daylight, lamp or both (default daylight)", &lighting);
@@ -76,6 +79,7 @@ int RunSynth(int argc, char** argv) {
   o.out_dir = out;
   o.seed = static_cast<uint64_t>(seed);
   o.persons = static_cast<int>(persons);
+  o.first_person = static_cast<int>(first_person);
   o.frames = static_cast<int>(frames);
   o.jobs = static_cast<int>(jobs);
   o.baseline = static_cast<float>(baseline);
