@@ -19,23 +19,23 @@ int RunSynth(int argc, char** argv) {
                  "head pose, head position, disparity and head mask, into a dataset directory.");
   args.Option("--output", "DIR", "dataset directory to write (created)", &out);
   args.Alias("-o", "--output");
-  args.Option("--seed", "N", "seed: the same command gives the same bytes (default 1)", &seed, 0, INT64_MAX);
-  args.Option("--persons", "N", "number of distinct persons (default 1)", &persons, 1, 10000);
+  args.Option("--seed", "N", "seed: the same command gives the same bytes", &seed, 0, INT64_MAX);
+  args.Option("--persons", "N", "number of distinct persons", &persons, 1, 10000);
   int64_t first_person = 0;
   args.Option("--first-person", "ID", "person ids start here (disjoint persons for training and test sets)",
               &first_person, 0, 1000000);
-  args.Option("--frames", "N", "frames per person and lighting (default 100)", &frames, 1, 1000000);
-  args.Option("--size", "WxH", "320x240 or 640x480 (default 320x240)", &size);
-  args.Option("--lighting", "L", "daylight, lamp or both (default daylight)", &lighting);
+  args.Option("--frames", "N", "frames per person and lighting", &frames, 1, 1000000);
+  args.Option("--size", "WxH", "320x240 or 640x480", &size);
+  args.Option("--lighting", "L", "daylight, lamp or both", &lighting);
   args.Option("--scenario", "S", "portrait (seated, near, angles peaked at 0) or robot (walking, uniform angles)",
               &scenario);
   args.Option("--preset", "NAME", "demo: 320x240, 60 frames, one person turning left, right, up, down, walking closer",
               &preset);
-  args.Option("--jobs", "N", "worker threads (default 1)", &jobs, 1, 64);
-  args.Option("--baseline", "MM", "stereo baseline in mm (default 90)", &baseline, 10, 1000);
-  args.Option("--focal", "PX", "focal length in pixels (default 515 at 640 wide, scaled)", &focal, 0, 10000);
-  args.Option("--fps", "HZ", "frame rate for time_us (default 15)", &fps, 1, 240);
-  args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG (default 60)", &tilt_range, 0, 90);
+  args.Option("--jobs", "N", "worker threads", &jobs, 1, 64);
+  args.Option("--baseline", "MM", "stereo baseline in mm", &baseline, 10, 1000);
+  args.Option("--focal", "PX", "focal length in pixels (0: 515 at 640 wide, scaled)", &focal, 0, 10000);
+  args.Option("--fps", "HZ", "frame rate for time_us", &fps, 1, 240);
+  args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG", &tilt_range, 0, 90);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
   int64_t preview = -1;
   args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
