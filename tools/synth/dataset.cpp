@@ -35,12 +35,6 @@ const char* ScenarioName(Scenario s) {
   return s == Scenario::kRobot ? "robot" : (s == Scenario::kDemo ? "demo" : "portrait");
 }
 
-std::string Fmt(const char* f, double a) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, a);
-  return buf;
-}
-
 }  // namespace
 
 CalibInfo MakeCalib(const SynthOptions& o) {
@@ -445,7 +439,6 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
     return false;
   }
   if (frames_done) *frames_done = total;
-  (void)Fmt;
   return true;
 }
 

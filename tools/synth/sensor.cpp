@@ -2,23 +2,26 @@
 
 #include <cmath>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 namespace hpe::synth {
 namespace {
 
 constexpr int kLutSize = 16384;
 
+// One table per gamma value (the model's gamma is a constant; a few at most).
 const uint8_t* GammaLut(float gamma) {
-  static std::once_flag once;
-  static uint8_t lut[kLutSize];
-  static float made_for = 0;
-  std::call_once(once, [gamma]() {
-    for (int i = 0; i < kLutSize; ++i)
-      lut[i] = static_cast<uint8_t>(std::lround(255.0 * std::pow(i / double(kLutSize - 1), gamma)));
-    made_for = gamma;
-  });
-  (void)made_for;
-  return lut;
+  static std::mutex mu;
+  static std::vector<std::pair<float, std::vector<uint8_t>>> tables;
+  std::lock_guard<std::mutex> lock(mu);
+  for (const auto& [g, t] : tables)
+    if (g == gamma) return t.data();
+  std::vector<uint8_t> lut(kLutSize);
+  for (int i = 0; i < kLutSize; ++i)
+    lut[i] = static_cast<uint8_t>(std::lround(255.0 * std::pow(i / double(kLutSize - 1), gamma)));
+  tables.emplace_back(gamma, std::move(lut));
+  return tables.back().second.data();
 }
 
 }  // namespace
