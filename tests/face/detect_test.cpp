@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@
 
 namespace hpe::face {
 namespace {
+
+constexpr int32_t kGoldenCount = 26;
+constexpr uint64_t kGoldenHash = 0x579c911140573851ull;
 
 Cascade g_cascade;
 FaceDetector g_detector;
@@ -185,6 +189,50 @@ TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
   // Smaller than the window: no faces, not an error.
   ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), 20, 20, 160), &g_faces), Status::kOk);
   EXPECT_EQ(g_faces.count, 0);
+}
+
+// Same bytes on x86-64, aarch64 and armhf (the cross builds run this under
+// qemu): raw windows of the real cascade on a synthetic 200x150 scene, every
+// scale and position folded into one FNV-1a hash.
+TEST(CascadeDetect, GoldenRawWindowsAcrossArchitectures) {
+  std::vector<uint8_t> blob;
+  std::string err;
+  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &blob, &err)) {
+    GTEST_SKIP() << err << ": skipped";
+  }
+  ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
+  DetectParams p;
+  p.min_neighbors = 0;
+  p.scale_factor_q24 = 20132659u;  // 1.2
+  ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+  std::vector<uint8_t> img = Scene(200, 150);
+  uint32_t state = 12345;
+  for (auto& v : img) {  // texture so that many windows pass the variance gate
+    state = state * 1664525u + 1013904223u;
+    v = static_cast<uint8_t>((v * 3 + (state >> 26)) / 4 + 8);
+  }
+  ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), 200, 150), &g_faces), Status::kOk);
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](int32_t v) {
+    for (int k = 0; k < 4; ++k) {
+      h ^= static_cast<uint8_t>(static_cast<uint32_t>(v) >> (8 * k));
+      h *= 1099511628211ull;
+    }
+  };
+  mix(g_faces.count);
+  for (int32_t i = 0; i < g_faces.count; ++i) {
+    mix(g_faces.faces[i].x);
+    mix(g_faces.faces[i].y);
+    mix(g_faces.faces[i].w);
+    mix(g_faces.faces[i].h);
+  }
+  // Stage reached by every window of the first scale, also hashed.
+  ASSERT_EQ(g_detector.BuildIntegral(ConstGrayView(img.data(), 200, 150)), Status::kOk);
+  for (int32_t y = 0; y + 24 <= 150; y += 3)
+    for (int32_t x = 0; x + 24 <= 200; x += 3) mix(g_detector.EvaluateWindow(x, y));
+  std::printf("golden: count %d hash 0x%016llx\n", g_faces.count, static_cast<unsigned long long>(h));
+  EXPECT_EQ(g_faces.count, kGoldenCount);
+  EXPECT_EQ(h, kGoldenHash);
 }
 
 }  // namespace

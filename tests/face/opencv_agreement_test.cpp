@@ -300,6 +300,15 @@ TEST(CascadeOpenCv, DetectCommandPrintsTheEngineFaces) {
   std::string header;
   std::getline(fc, header);
   EXPECT_EQ(header, "x,y,w,h,neighbors");
+  // The same faces from a converted blob file (hpe cascade -o) as from the XML.
+  const std::string blob = dir + "/hpe_detect_default.blob", out2 = dir + "/hpe_detect_messi5_blob.out";
+  const std::string conv = std::string(HPE_BIN) + " cascade " + tools::DefaultFrontalFaceCascadePath() + " -o " + blob +
+                           " > /dev/null";
+  ASSERT_EQ(std::system(conv.c_str()), 0) << conv;
+  const std::string cmd2 = std::string(HPE_BIN) + " detect " + pgm + " --cascade " + blob + " > " + out2;
+  ASSERT_EQ(std::system(cmd2.c_str()), 0) << cmd2;
+  std::ifstream fo2(out2);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(fo2)), std::istreambuf_iterator<char>()), expect);
 }
 
 }  // namespace
