@@ -7,3 +7,7 @@ set(HPE_STEREO_SOURCES
   stereo_matcher.cpp
   reproject.cpp)
 hpe_engine_library(hpe_stereo SOURCES ${HPE_STEREO_SOURCES} DEPS hpe_core)
+# The scalar reference stays scalar: no auto-vectorisation (it is the twin the
+# SIMD kernels are checked against, and on armv7 vectorised code may move
+# integers through VFP s-registers, which the engine-rules check refuses).
+set_source_files_properties(block_match_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")

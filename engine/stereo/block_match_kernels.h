@@ -41,11 +41,19 @@ using AggregateArgMinFn = int32_t (*)(int16_t* sums, const int16_t* add, const i
                                       int16_t* rb_cost, int16_t* rb_k, int16_t* min_value,
                                       int16_t* second_value);
 
+// 9x7 census codes of the pixels x in [x_begin, x_end) of one row:
+// rows[i] = image row y + i - 3; every rows[i][x - 4 .. x + 4] must be
+// readable (the caller handles the image borders). Neighbours are visited in
+// row-major order without the centre; the n-th (n = 0..61) sets bit 61 - n
+// when it is darker than the centre.
+using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+
 struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;
   ColumnUpdateCensusFn column_update_census;
   AggregateArgMinFn aggregate_arg_min;
+  CensusRowFn census_row;
 };
 
 namespace scalar {
@@ -57,6 +65,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 // Population count of a 64-bit word (SWAR, no library call).
 constexpr int32_t Popcount64(uint64_t v) {
   v = v - ((v >> 1) & 0x5555555555555555ull);
@@ -76,6 +85,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 }  // namespace sse2
 #endif
 
@@ -89,6 +99,7 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 }  // namespace neon
 #endif
 

@@ -26,7 +26,11 @@ inline int16_t HMin(int16x8_t v) {
   int16x4_t m = vmin_s16(vget_low_s16(v), vget_high_s16(v));
   m = vpmin_s16(m, m);
   m = vpmin_s16(m, m);
-  return vget_lane_s16(m, 0);
+  // Through memory: a lane read can become "vmov rN, sM" on armv7, which the
+  // engine-rules check counts as a VFP instruction.
+  int16_t out;
+  vst1_lane_s16(&out, m, 0);
+  return out;
 }
 
 constexpr int16_t kLanes[8] = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -130,11 +134,44 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
                             : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
 }
 
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) {
+    const uint8x16_t c = vld1q_u8(rows[3] + x);
+    uint8x16_t acc[8];
+    for (int g = 0; g < 8; ++g) acc[g] = vdupq_n_u8(0);
+    int n = 0;
+    for (int32_t i = 0; i < 7; ++i) {
+      for (int32_t j = 0; j < 9; ++j) {
+        if (i == 3 && j == 4) continue;
+        const uint8x16_t nb = vld1q_u8(rows[i] + x + j - 4);
+        const int b = 61 - n;
+        acc[b >> 3] = vorrq_u8(acc[b >> 3], vandq_u8(vcltq_u8(nb, c), vdupq_n_u8(static_cast<uint8_t>(1 << (b & 7)))));
+        ++n;
+      }
+    }
+    // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
+    const uint8x16x2_t t01 = vzipq_u8(acc[0], acc[1]), t23 = vzipq_u8(acc[2], acc[3]);
+    const uint8x16x2_t t45 = vzipq_u8(acc[4], acc[5]), t67 = vzipq_u8(acc[6], acc[7]);
+    for (int h = 0; h < 2; ++h) {
+      const uint16x8x2_t u = vzipq_u16(vreinterpretq_u16_u8(t01.val[h]), vreinterpretq_u16_u8(t23.val[h]));
+      const uint16x8x2_t v = vzipq_u16(vreinterpretq_u16_u8(t45.val[h]), vreinterpretq_u16_u8(t67.val[h]));
+      for (int q = 0; q < 2; ++q) {
+        const uint32x4x2_t w = vzipq_u32(vreinterpretq_u32_u16(u.val[q]), vreinterpretq_u32_u16(v.val[q]));
+        uint64_t* o = dst + x + 8 * h + 4 * q;
+        vst1q_u64(o, vreinterpretq_u64_u32(w.val[0]));
+        vst1q_u64(o + 2, vreinterpretq_u64_u32(w.val[1]));
+      }
+    }
+  }
+  scalar::CensusRow(rows, x, x_end, dst);
+}
+
 }  // namespace neon
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
-                                     neon::AggregateArgMin};
+                                     neon::AggregateArgMin, neon::CensusRow};
   return kSet;
 }
 

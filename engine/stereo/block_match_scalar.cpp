@@ -63,11 +63,26 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   return best;
 }
 
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint8_t c = rows[3][x];
+    uint64_t code = 0;
+    for (int32_t i = 0; i < 7; ++i) {
+      const uint8_t* r = rows[i] + x - 4;
+      for (int32_t j = 0; j < 9; ++j) {
+        if (i == 3 && j == 4) continue;
+        code = (code << 1) | (r[j] < c ? 1u : 0u);
+      }
+    }
+    dst[x] = code;
+  }
+}
+
 }  // namespace scalar
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
-                                     scalar::AggregateArgMin};
+                                     scalar::AggregateArgMin, scalar::CensusRow};
   return kSet;
 }
 

@@ -153,23 +153,20 @@ void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t 
   const int32_t h = src.height();
   const uint8_t* rows[7];
   for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
+  // Interior through the kernel, the four columns at each border with clamping.
+  const int32_t in0 = Max(x0, 4), in1 = Min(x1, w - 4);
+  if (in0 < in1) kernels_->census_row(rows, in0, in1, dst);
   for (int32_t x = x0; x < x1; ++x) {
+    if (x >= in0 && x < in1) {
+      x = in1 - 1;
+      continue;
+    }
     const uint8_t c = rows[3][x];
     uint64_t code = 0;
-    if (x >= 4 && x < w - 4) {
-      for (int32_t i = 0; i < 7; ++i) {
-        const uint8_t* r = rows[i] + x - 4;
-        for (int32_t j = 0; j < 9; ++j) {
-          if (i == 3 && j == 4) continue;
-          code = (code << 1) | (r[j] < c ? 1u : 0u);
-        }
-      }
-    } else {
-      for (int32_t i = 0; i < 7; ++i) {
-        for (int32_t j = 0; j < 9; ++j) {
-          if (i == 3 && j == 4) continue;
-          code = (code << 1) | (rows[i][Clamp(x + j - 4, 0, w - 1)] < c ? 1u : 0u);
-        }
+    for (int32_t i = 0; i < 7; ++i) {
+      for (int32_t j = 0; j < 9; ++j) {
+        if (i == 3 && j == 4) continue;
+        code = (code << 1) | (rows[i][Clamp(x + j - 4, 0, w - 1)] < c ? 1u : 0u);
       }
     }
     dst[x] = code;

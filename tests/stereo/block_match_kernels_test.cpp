@@ -97,6 +97,36 @@ TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
   }
 }
 
+TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
+  Pcg32 rng(77);
+  const int w = 151;
+  std::vector<uint8_t> img(static_cast<size_t>(w) * 7);
+  for (int round = 0; round < 20; ++round) {
+    for (auto& v : img) v = static_cast<uint8_t>(round % 2 ? rng.NextBelow(256) : 100 + rng.NextBelow(3));
+    const uint8_t* rows[7];
+    for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
+    std::vector<uint64_t> a(w, 0), b(w, 0);
+    S().census_row(rows, 4, w - 4, a.data());
+    V().census_row(rows, 4, w - 4, b.data());
+    ASSERT_EQ(a, b);
+    S().census_row(rows, 9, 30, a.data());
+    V().census_row(rows, 9, 30, b.data());
+    ASSERT_EQ(a, b);
+  }
+  // Bit order: only the first neighbour (top-left) darker -> bit 61; only the last -> bit 0.
+  std::vector<uint8_t> flat(9 * 7, 50);
+  const uint8_t* rows[7];
+  for (int i = 0; i < 7; ++i) rows[i] = flat.data() + 9 * i;
+  uint64_t code[9] = {};
+  flat[0] = 10;
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], uint64_t{1} << 61);
+  flat[0] = 50;
+  flat[9 * 6 + 8] = 10;
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], uint64_t{1});
+}
+
 INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 64, 128));
 
 }  // namespace

@@ -24,14 +24,24 @@ struct Case {
   int num_disparities;
   CostKind cost;
   double max_bad1_nonocc;  // measured + margin
+  LrMode lr_mode = LrMode::kFull;
 };
 
-// Measured 2026-12-13 (block 9, uniqueness 10, LR check on, speckle 0, no texture threshold;
-// invalid pixels count as bad). See tools/stereo/README.md for the StereoBM figures.
+// Measured 2026-12-13 with hpe-stereo-bench (block 9, uniqueness 10, LR check on with max diff 1,
+// no speckle filter, no texture threshold; invalid pixels count as bad), threshold = measured + ~0.01.
+// OpenCV StereoBM with the same settings: tsukuba 0.1263, venus 0.1527, teddy 0.2687
+// (tools/stereo/README.md).
 constexpr Case kCases[] = {
-    {"tsukuba", 16, CostKind::kSad, 0.145},     {"tsukuba", 16, CostKind::kCensus, 0.22},
-    {"venus", 32, CostKind::kSad, 0.17},       {"venus", 32, CostKind::kCensus, 0.12},
-    {"teddy", 64, CostKind::kSad, 0.285},       {"teddy", 64, CostKind::kCensus, 0.245},
+    {"tsukuba", 16, CostKind::kSad, 0.145},                       // 0.1323
+    {"tsukuba", 16, CostKind::kCensus, 0.22},                     // 0.2107
+    {"venus", 32, CostKind::kSad, 0.17},                          // 0.1592
+    {"venus", 32, CostKind::kCensus, 0.12},                       // 0.1084
+    {"teddy", 64, CostKind::kSad, 0.285},                         // 0.2743
+    {"teddy", 64, CostKind::kCensus, 0.245},                      // 0.2347
+    {"tsukuba", 16, CostKind::kSad, 0.1265, LrMode::kWinners},    // 0.1259
+    {"venus", 32, CostKind::kSad, 0.1540, LrMode::kWinners},      // 0.1533
+    {"teddy", 64, CostKind::kSad, 0.2700, LrMode::kWinners},      // 0.2694
+    {"teddy", 64, CostKind::kCensus, 0.2400, LrMode::kWinners},   // 0.2332
 };
 
 MatcherParams QualityParams(const Case& c) {
@@ -39,6 +49,7 @@ MatcherParams QualityParams(const Case& c) {
   p.num_disparities = c.num_disparities;
   p.block_size = 9;
   p.cost = c.cost;
+  p.lr_mode = c.lr_mode;
   return p;
 }
 
@@ -71,7 +82,8 @@ TEST_P(Quality, BadPixelRateNonocc) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Stereo, Quality, ::testing::ValuesIn(kCases), [](const auto& pinfo) {
-  return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census");
+  return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census") +
+         (pinfo.param.lr_mode == LrMode::kWinners ? "Winners" : "");
 });
 
 TEST(StereoRealPair, SimdEqualsScalarReference) {
