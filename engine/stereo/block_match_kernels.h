@@ -41,6 +41,24 @@ using AggregateArgMinFn = int32_t (*)(int16_t* sums, const int16_t* add, const i
                                       int16_t* rb_cost, int16_t* rb_k, int16_t* min_value,
                                       int16_t* second_value);
 
+// Winner-take-all result of one pixel (window costs of the disparity index
+// best and its two neighbours; 0 where a neighbour does not exist).
+struct RowWta {
+  int16_t best;  // disparity index of the first minimum
+  int16_t c1;    // its window cost
+  int16_t c2;    // least cost more than one index away (INT16_MAX if none)
+  int16_t cm;    // cost at best - 1
+  int16_t cp;    // cost at best + 1
+};
+
+// A whole row of window steps: for x in [x_begin, x_end) the window sum of
+// colsum columns x - r .. x + r (sums is nd entries of scratch), its
+// AggregateArgMin (right-view update at rb_cost + (width - 1 - x) when rb_cost
+// is not null), and out[x]. Needs x_begin - r >= 0 and x_end - 1 + r < width.
+using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin,
+                                int32_t x_end, int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k,
+                                RowWta* out);
+
 // 9x7 census codes of the pixels x in [x_begin, x_end) of one row:
 // rows[i] = image row y + i - 3; every rows[i][x - 4 .. x + 4] must be
 // readable (the caller handles the image borders). Neighbours are visited in
@@ -53,6 +71,7 @@ struct KernelSet {
   ColumnUpdateSadFn column_update_sad;
   ColumnUpdateCensusFn column_update_census;
   AggregateArgMinFn aggregate_arg_min;
+  AggregateRowFn aggregate_row;
   CensusRowFn census_row;
 };
 
@@ -65,6 +84,8 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 // Population count of a 64-bit word (SWAR, no library call).
 constexpr int32_t Popcount64(uint64_t v) {
@@ -85,6 +106,8 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 }  // namespace sse2
 #endif
@@ -99,6 +122,8 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
                         int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 }  // namespace neon
 #endif

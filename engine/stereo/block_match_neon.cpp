@@ -134,6 +134,53 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
                             : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
 }
 
+template <int32_t N, bool kRightBest>
+void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
+                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+  static constexpr int16_t kZero[N] = {};
+  for (int32_t k = 0; k < N; ++k) sums[k] = 0;
+  int16_t unused = 0;
+  for (int32_t x = x_begin - radius; x < x_begin + radius; ++x) {
+    (void)AggregateArgMinImpl<N, false>(sums, colsum + x * N, kZero, nullptr, nullptr, &unused, &unused);
+  }
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
+    RowWta& o = out[x];
+    const int32_t j = width - 1 - x;
+    const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
+                                                            kRightBest ? rb_cost + j : nullptr,
+                                                            kRightBest ? rb_k + j : nullptr, &o.c1, &o.c2);
+    o.best = static_cast<int16_t>(best);
+    o.cm = best > 0 ? sums[best - 1] : 0;
+    o.cp = best < N - 1 ? sums[best + 1] : 0;
+  }
+}
+
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+#define HPE_ROW_CASE(N)                                                                                   \
+  case N:                                                                                                 \
+    if (rb_cost != nullptr) {                                                                             \
+      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);         \
+    } else {                                                                                              \
+      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);        \
+    }                                                                                                     \
+    return;
+  switch (num_disp) {
+    HPE_ROW_CASE(16)
+    HPE_ROW_CASE(32)
+    HPE_ROW_CASE(48)
+    HPE_ROW_CASE(64)
+    HPE_ROW_CASE(80)
+    HPE_ROW_CASE(96)
+    HPE_ROW_CASE(112)
+    HPE_ROW_CASE(128)
+    default:
+      return;  // not a multiple of 16 in [16, 128]: refused by ValidateParams
+  }
+#undef HPE_ROW_CASE
+}
+
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
   int32_t x = x_begin;
   for (; x + 16 <= x_end; x += 16) {
@@ -171,7 +218,8 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
-                                     neon::AggregateArgMin, neon::CensusRow};
+                                     neon::AggregateArgMin, neon::AggregateRow,
+                                     neon::CensusRow};
   return kSet;
 }
 

@@ -63,6 +63,27 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
   return best;
 }
 
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+  static constexpr int16_t kZero[128] = {};
+  for (int32_t k = 0; k < num_disp; ++k) sums[k] = 0;
+  int16_t unused = 0;
+  for (int32_t x = x_begin - radius; x < x_begin + radius; ++x) {
+    (void)AggregateArgMin(sums, colsum + x * num_disp, kZero, num_disp, nullptr, nullptr, &unused, &unused);
+  }
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * num_disp : kZero;
+    RowWta& o = out[x];
+    const int32_t j = width - 1 - x;
+    const int32_t best = AggregateArgMin(sums, colsum + (x + radius) * num_disp, drop, num_disp,
+                                         rb_cost != nullptr ? rb_cost + j : nullptr,
+                                         rb_cost != nullptr ? rb_k + j : nullptr, &o.c1, &o.c2);
+    o.best = static_cast<int16_t>(best);
+    o.cm = best > 0 ? sums[best - 1] : 0;
+    o.cp = best < num_disp - 1 ? sums[best + 1] : 0;
+  }
+}
+
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
   for (int32_t x = x_begin; x < x_end; ++x) {
     const uint8_t c = rows[3][x];
@@ -82,7 +103,8 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
-                                     scalar::AggregateArgMin, scalar::CensusRow};
+                                     scalar::AggregateArgMin, scalar::AggregateRow,
+                                     scalar::CensusRow};
   return kSet;
 }
 

@@ -302,23 +302,17 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
         rb_k_[j] = 0;
       }
     }
-    std::memset(sums_, 0, sizeof(sums_));
+    kn.aggregate_row(colsum_, nd, r, cx0, cx1 + 1, w, sums_, lr_full ? rb_cost_ : nullptr, lr_full ? rb_k_ : nullptr,
+                     wta_);
     int32_t tex = 0;
-    for (int32_t x = cx0 - r; x < cx0 + r; ++x) {
-      int16_t unused = 0;
-      (void)kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x) * nd, kZeroI16, nd, nullptr, nullptr,
-                                 &unused, &unused);
-      tex += tex_col_[x];
+    if (use_tex) {
+      for (int32_t x = cx0 - r; x < cx0 + r; ++x) tex += tex_col_[x];
     }
     for (int32_t x = cx0; x <= cx1; ++x) {
-      // Slide the window: add column x + r, drop x - r - 1 (nothing at the first pixel).
-      const int16_t* drop = x > cx0 ? colsum_ + static_cast<ptrdiff_t>(x - r - 1) * nd : kZeroI16;
-      tex += tex_col_[x + r] - (x > cx0 ? tex_col_[x - r - 1] : 0);
-      int16_t c1 = 0, c2 = 0;
-      const int32_t best =
-          kn.aggregate_arg_min(sums_, colsum_ + static_cast<ptrdiff_t>(x + r) * nd, drop, nd,
-                               lr_full ? rb_cost_ + (w - 1 - x) : nullptr, lr_full ? rb_k_ + (w - 1 - x) : nullptr,
-                               &c1, &c2);
+      if (use_tex) tex += tex_col_[x + r] - (x > cx0 ? tex_col_[x - r - 1] : 0);
+      const kernels::RowWta& t = wta_[x];
+      const int32_t best = t.best;
+      const int32_t c1 = t.c1, c2 = t.c2;
       // Pixels outside the output only matter as claimants of right pixels (kWinners).
       if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
       best_k_[x] = static_cast<int16_t>(best);
@@ -337,7 +331,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
       if (params_.subpixel && best > 0 && best < nd - 1) {
-        d16 += SubpixelOffset16(sums_[best - 1], c1, sums_[best + 1], params_.subpixel_equiangular);
+        d16 += SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
       }
       row_disp_[x] = static_cast<int16_t>(d16);
       row_conf_[x] = static_cast<uint8_t>(conf);

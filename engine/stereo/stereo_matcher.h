@@ -147,6 +147,7 @@ class StereoMatcher {
   uint64_t rev64_sub_[kRevLen];
   int16_t colsum_[static_cast<size_t>(kMaxW) * kMaxDisparities];
   int16_t sums_[kMaxDisparities];
+  kernels::RowWta wta_[kMaxW];
   int32_t tex_col_[kMaxW];
   int16_t rb_cost_[kRevLen];
   int16_t rb_k_[kRevLen];
@@ -161,7 +162,7 @@ class StereoMatcher {
   static constexpr size_t kWorkspaceBytes =
       2 * sizeof(uint8_t) * kMaxW * kMaxH + 2 * sizeof(uint64_t) * kCensusRing * kMaxW +
       2 * kRevLen + 2 * sizeof(uint64_t) * kRevLen + sizeof(int16_t) * kMaxW * kMaxDisparities +
-      sizeof(int16_t) * kMaxDisparities + sizeof(int32_t) * kMaxW + 2 * sizeof(int16_t) * kRevLen +
+      sizeof(int16_t) * kMaxDisparities + sizeof(kernels::RowWta) * kMaxW + sizeof(int32_t) * kMaxW + 2 * sizeof(int16_t) * kRevLen +
       2 * sizeof(int16_t) * kMaxW + kMaxW + sizeof(uint32_t) * kMaxW * kMaxH +
       sizeof(uint32_t) * ((kMaxW * kMaxH + 31) / 32);
 };
@@ -171,7 +172,7 @@ constexpr size_t MatcherWorkspaceBytes(size_t w, size_t h) {
   constexpr size_t ring = StereoMatcher::kCensusRing;
   const size_t rev = w + kMaxDisparities;
   return 2 * w * h + 2 * 8 * ring * w + 2 * rev + 2 * 8 * rev + 2 * w * kMaxDisparities +
-         2 * kMaxDisparities + 4 * w + 2 * 2 * rev + 2 * 2 * w + w + 4 * w * h + 4 * ((w * h + 31) / 32);
+         2 * kMaxDisparities + sizeof(kernels::RowWta) * w + 4 * w + 2 * 2 * rev + 2 * 2 * w + w + 4 * w * h + 4 * ((w * h + 31) / 32);
 }
 static_assert(MatcherWorkspaceBytes(kMaxImageWidth, kMaxImageHeight) == StereoMatcher::kWorkspaceBytes);
 

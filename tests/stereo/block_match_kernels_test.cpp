@@ -127,6 +127,34 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
   EXPECT_EQ(code[4], uint64_t{1});
 }
 
+TEST_P(KernelTwins, AggregateRow) {
+  const int nd = GetParam();
+  const int w = 70, r = 4;
+  Pcg32 rng(300u + static_cast<uint64_t>(nd));
+  std::vector<int16_t> colsum(static_cast<size_t>(w) * nd);
+  for (int round = 0; round < 6; ++round) {
+    for (auto& v : colsum) v = static_cast<int16_t>(round % 2 ? rng.NextBelow(1300) : rng.NextBelow(3));
+    for (bool rb : {false, true}) {
+      std::vector<int16_t> s1(nd), s2(nd), c1(w + nd, INT16_MAX), k1(w + nd, 0);
+      std::vector<int16_t> c2 = c1, k2 = k1;
+      std::vector<RowWta> o1(w, RowWta{}), o2(w, RowWta{});
+      S().aggregate_row(colsum.data(), nd, r, r, w - r, w, s1.data(), rb ? c1.data() : nullptr,
+                        rb ? k1.data() : nullptr, o1.data());
+      V().aggregate_row(colsum.data(), nd, r, r, w - r, w, s2.data(), rb ? c2.data() : nullptr,
+                        rb ? k2.data() : nullptr, o2.data());
+      for (int x = r; x < w - r; ++x) {
+        ASSERT_EQ(o1[x].best, o2[x].best) << x;
+        ASSERT_EQ(o1[x].c1, o2[x].c1) << x;
+        ASSERT_EQ(o1[x].c2, o2[x].c2) << x;
+        ASSERT_EQ(o1[x].cm, o2[x].cm) << x;
+        ASSERT_EQ(o1[x].cp, o2[x].cp) << x;
+      }
+      ASSERT_EQ(c1, c2);
+      ASSERT_EQ(k1, k2);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 64, 128));
 
 }  // namespace
