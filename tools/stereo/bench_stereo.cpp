@@ -98,6 +98,23 @@ double MedianMs(int n, Fn&& fn) {
   return t[t.size() / 2];
 }
 
+// Median over n rounds of time(a) / time(b), a and b run back to back in each
+// round: steadier than two separate medians on a loaded machine.
+template <typename A, typename B>
+double PairedRatio(int n, A&& a, B&& b) {
+  std::vector<double> r;
+  for (int i = 0; i < n; ++i) {
+    const int64_t t0 = hpe::cli::MonotonicMicros();
+    a();
+    const int64_t t1 = hpe::cli::MonotonicMicros();
+    b();
+    const int64_t t2 = hpe::cli::MonotonicMicros();
+    r.push_back(static_cast<double>(t1 - t0) / static_cast<double>(t2 - t1 > 0 ? t2 - t1 : 1));
+  }
+  std::sort(r.begin(), r.end());
+  return r[r.size() / 2];
+}
+
 hpe::io::Image Crop(const hpe::io::Image& src, int w, int h) {
   hpe::io::Image out;
   out.width = w;
@@ -208,5 +225,15 @@ int main(int argc, char** argv) {
   std::printf("engine sad/win         %8.2f ms   ratio engine/bm %.2f\n", sad_win_ms, sad_win_ms / bm_ms);
   std::printf("engine census/win      %8.2f ms   ratio engine/bm %.2f\n", census_win_ms, census_win_ms / bm_ms);
   std::printf("engine sad/win ROI     %8.2f ms   fraction of full frame %.2f\n", roi_win_ms, roi_win_ms / sad_win_ms);
+  // Paired (interleaved) ratios.
+  auto paired = [&](const MatcherParams& p) {
+    if (!hpe::Ok(g_matcher.Init(p))) std::abort();
+    return PairedRatio(
+        repeat, [&] { (void)g_matcher.Compute(lv, rv, dv, hpe::GrayView(), nullptr); }, [&] { (void)RunBm(*bm, l, r); });
+  };
+  std::printf("\nPaired ratios (engine then StereoBM in each round, median of %d rounds):\n", repeat);
+  std::printf("engine sad, LR full     / bm  %.2f\n", paired(sad));
+  std::printf("engine sad, LR winners  / bm  %.2f\n", paired(sad_win));
+  std::printf("engine census, LR full  / bm  %.2f\n", paired(census));
   return 0;
 }
