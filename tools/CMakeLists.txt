@@ -11,7 +11,7 @@ add_library(hpe_tools_common STATIC
   common/image_io.cpp
   blob/blob_file.cpp
   info/memory_table.cpp)
-target_link_libraries(hpe_tools_common PUBLIC hpe_core)
+target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face_skin)
 target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC
   HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
@@ -36,3 +36,4 @@ target_compile_definitions(hpe PRIVATE
   HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
   HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
+include(calib/calib.cmake)

@@ -1,5 +1,5 @@
-# Stereo matching (block_match_*, stereo_matcher, reproject). Rectification
-# (rectify*) is added by its own owner.
+# Stereo matching (block_match_*, stereo_matcher, reproject) and rectification
+# (rectify.cmake: hpe_stereo_rectify).
 set(HPE_STEREO_SOURCES
   block_match_scalar.cpp
   block_match_sse2.cpp
@@ -7,6 +7,7 @@ set(HPE_STEREO_SOURCES
   stereo_matcher.cpp
   reproject.cpp)
 hpe_engine_library(hpe_stereo SOURCES ${HPE_STEREO_SOURCES} DEPS hpe_core)
+include(rectify.cmake)
 # The scalar reference stays scalar: no auto-vectorisation (it is the twin the
 # SIMD kernels are checked against, and on armv7 vectorised code may move
 # integers through VFP s-registers, which the engine-rules check refuses).

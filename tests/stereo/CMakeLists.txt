@@ -4,3 +4,4 @@ hpe_test(stereo_test SOURCES
   stereo_quality_test.cpp
   reproject_test.cpp
   LIBS hpe_stereo hpe_stereo_tools)
+include(rectify.cmake)

@@ -1,5 +1,6 @@
 #include "tools/info/memory_table.h"
 
+#include "engine/face/face_tracker.h"
 #include "engine/stereo/reproject.h"
 #include "engine/stereo/stereo_matcher.h"
 
@@ -8,6 +9,8 @@ namespace hpe::tools {
 std::span<const StageMemory> EngineMemoryTable() {
   static const StageMemory kTable[] = {
       {"core", 0, "no static storage: views, containers and helpers live in their owners"},
+      {"face.track", sizeof(face::FaceTracker),
+       "skin model (H+/H-, LUT), probability map, masks, blob labels and tables"},
       {"stereo matcher", stereo::StereoMatcher::kWorkspaceBytes,
        "StereoMatcher workspace at this build's capacity (prefiltered pair, census ring, column sums, speckle)"},
       {"stereo matcher @640x480", stereo::MatcherWorkspaceBytes(640, 480), "same, vga profile"},
