@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/stereo/stereo_matcher.h"
+#include "engine/core/crc32.h"
+#include "tests/support/golden.h"
 #include "tests/support/shared_data.h"
 #include "tools/stereo/stereo_eval.h"
 
@@ -102,6 +104,51 @@ TEST(StereoRealPair, SimdEqualsScalarReference) {
     const std::vector<int16_t> ref = RunSet(s, p);
     EXPECT_EQ(simd, ref);
   }
+}
+
+}  // namespace
+}  // namespace hpe::stereo
+
+namespace hpe::stereo {
+namespace {
+
+// Same input bytes -> same output bytes on x86-64, aarch64 and armhf: CRC-32 of
+// the disparity and confidence images of real pairs, against a golden file
+// recorded on the host (HPE_GOLDEN_RECORD=1 ctest --preset host -R CrossArch).
+TEST(StereoCrossArch, RealPairOutputHashes) {
+  HPE_REQUIRE_SHARED_DATA("stereo/tsukuba/left.pgm");
+  HPE_REQUIRE_SHARED_DATA("stereo/teddy/left.pgm");
+  std::vector<int64_t> hashes;
+  for (const char* set : {"tsukuba", "teddy"}) {
+    StereoSet s;
+    std::string err;
+    ASSERT_TRUE(tools::stereo::LoadStereoSet(hpe::test::SharedData(std::string("stereo/") + set), set, &s, &err))
+        << err;
+    const int w = s.left.width, h = s.left.height;
+    for (int variant = 0; variant < 4; ++variant) {
+      MatcherParams p;
+      p.num_disparities = 48;
+      p.cost = variant % 2 ? CostKind::kCensus : CostKind::kSad;
+      p.lr_mode = variant / 2 ? LrMode::kWinners : LrMode::kFull;
+      p.texture_threshold = 10;
+      p.speckle_window = 40;
+      ASSERT_EQ(g_m.Init(p), Status::kOk);
+      std::vector<int16_t> d(static_cast<size_t>(w) * h);
+      std::vector<uint8_t> c(d.size());
+      ASSERT_EQ(g_m.Compute(ConstGrayView(s.left.pixels.data(), w, h), ConstGrayView(s.right.pixels.data(), w, h),
+                            ImageView<int16_t>(d.data(), w, h), GrayView(c.data(), w, h)),
+                Status::kOk);
+      std::vector<uint8_t> bytes;
+      for (int16_t v : d) {
+        bytes.push_back(static_cast<uint8_t>(static_cast<uint16_t>(v) & 0xffu));
+        bytes.push_back(static_cast<uint8_t>(static_cast<uint16_t>(v) >> 8));
+      }
+      hashes.push_back(Crc32(bytes));
+      hashes.push_back(Crc32(c));
+    }
+  }
+  EXPECT_TRUE(hpe::test::MatchesGolden("stereo/matcher_real_pairs_crc", hashes,
+                                       "tests/stereo/stereo_quality_test.cpp StereoCrossArch"));
 }
 
 }  // namespace
