@@ -97,6 +97,64 @@ TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
   }
 }
 
+TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
+  Pcg32 rng(77);
+  const int w = 151;
+  std::vector<uint8_t> img(static_cast<size_t>(w) * 7);
+  for (int round = 0; round < 20; ++round) {
+    for (auto& v : img) v = static_cast<uint8_t>(round % 2 ? rng.NextBelow(256) : 100 + rng.NextBelow(3));
+    const uint8_t* rows[7];
+    for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
+    std::vector<uint64_t> a(w, 0), b(w, 0);
+    S().census_row(rows, 4, w - 4, a.data());
+    V().census_row(rows, 4, w - 4, b.data());
+    ASSERT_EQ(a, b);
+    S().census_row(rows, 9, 30, a.data());
+    V().census_row(rows, 9, 30, b.data());
+    ASSERT_EQ(a, b);
+  }
+  // Bit order: only the first neighbour (top-left) darker -> bit 61; only the last -> bit 0.
+  std::vector<uint8_t> flat(9 * 7, 50);
+  const uint8_t* rows[7];
+  for (int i = 0; i < 7; ++i) rows[i] = flat.data() + 9 * i;
+  uint64_t code[9] = {};
+  flat[0] = 10;
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], uint64_t{1} << 61);
+  flat[0] = 50;
+  flat[9 * 6 + 8] = 10;
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], uint64_t{1});
+}
+
+TEST_P(KernelTwins, AggregateRow) {
+  const int nd = GetParam();
+  const int w = 70, r = 4;
+  Pcg32 rng(300u + static_cast<uint64_t>(nd));
+  std::vector<int16_t> colsum(static_cast<size_t>(w) * nd);
+  for (int round = 0; round < 6; ++round) {
+    for (auto& v : colsum) v = static_cast<int16_t>(round % 2 ? rng.NextBelow(1300) : rng.NextBelow(3));
+    for (bool rb : {false, true}) {
+      std::vector<int16_t> s1(nd), s2(nd), c1(w + nd, INT16_MAX), k1(w + nd, 0);
+      std::vector<int16_t> c2 = c1, k2 = k1;
+      std::vector<RowWta> o1(w, RowWta{}), o2(w, RowWta{});
+      S().aggregate_row(colsum.data(), nd, r, r, w - r, w, s1.data(), rb ? c1.data() : nullptr,
+                        rb ? k1.data() : nullptr, o1.data());
+      V().aggregate_row(colsum.data(), nd, r, r, w - r, w, s2.data(), rb ? c2.data() : nullptr,
+                        rb ? k2.data() : nullptr, o2.data());
+      for (int x = r; x < w - r; ++x) {
+        ASSERT_EQ(o1[x].best, o2[x].best) << x;
+        ASSERT_EQ(o1[x].c1, o2[x].c1) << x;
+        ASSERT_EQ(o1[x].c2, o2[x].c2) << x;
+        ASSERT_EQ(o1[x].cm, o2[x].cm) << x;
+        ASSERT_EQ(o1[x].cp, o2[x].cp) << x;
+      }
+      ASSERT_EQ(c1, c2);
+      ASSERT_EQ(k1, k2);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 64, 128));
 
 }  // namespace
