@@ -1,4 +1,3 @@
-#include "engine/face/detect_codegen.h"  // first: see the header
 #include "engine/face/detect.h"
 
 #include "engine/core/int_math.h"

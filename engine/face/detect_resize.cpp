@@ -1,4 +1,3 @@
-#include "engine/face/detect_codegen.h"  // first: see the header
 #include "engine/face/detect_resize.h"
 
 #include <cstdint>

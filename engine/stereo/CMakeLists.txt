@@ -9,6 +9,5 @@ set(HPE_STEREO_SOURCES
 hpe_engine_library(hpe_stereo SOURCES ${HPE_STEREO_SOURCES} DEPS hpe_core)
 include(rectify.cmake)
 # The scalar reference stays scalar: no auto-vectorisation (it is the twin the
-# SIMD kernels are checked against, and on armv7 vectorised code may move
-# integers through VFP s-registers, which the engine-rules check refuses).
+# SIMD kernels are checked against, and the benchmarks compare against it).
 set_source_files_properties(block_match_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
