@@ -59,10 +59,15 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
         row[x] = 0;
         continue;
       }
-      // Depth-aware: a neighbour joins unless both disparities are valid and far apart.
+      // Depth-aware: neighbours join when both disparities are valid and
+      // close, or both invalid. (Invalid pixels gather at depth edges, where
+      // the left-right check removes occlusions: letting them join anything
+      // would glue a face to the poster behind it.)
       const int32_t dc = drow ? drow[x] : -1;
+      const bool c_valid = dc >= 0 && dc != invalid;
       const auto near = [&](int32_t dn) {
-        if (dc < 0 || dc == invalid || dn < 0 || dn == invalid) return true;
+        const bool n_valid = dn >= 0 && dn != invalid;
+        if (!c_valid || !n_valid) return c_valid == n_valid;
         const int32_t diff = dc > dn ? dc - dn : dn - dc;
         return diff <= step;
       };

@@ -35,7 +35,7 @@ struct BlobParams {
   int32_t min_area = 64;               // pixels; smaller blobs are dropped. 1..(640*480)
   int32_t min_disparity_pixels = 16;   // for a median. 1..(640*480)
   // With a disparity image, neighbours join only when both disparities are
-  // valid and differ by at most this (1/16 px), or either is invalid: a face
+  // valid and differ by at most this (1/16 px), or both are invalid: a face
   // in front of a skin-coloured poster stays its own blob. 0..4096.
   int32_t max_disparity_step_q4 = 24;
   Status Validate() const;

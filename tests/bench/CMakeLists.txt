@@ -1,6 +1,6 @@
 # Benchmark programs (never run by ctest: speed is measured, not asserted).
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS)
   add_executable(face_bench face_bench.cpp)
   target_link_libraries(face_bench PRIVATE hpe_face benchmark::benchmark)
   hpe_host_target(face_bench)

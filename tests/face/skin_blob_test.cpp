@@ -433,7 +433,8 @@ namespace {
 
 TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
   // One connected mask; the left half at disparity 176 (1/16 px), the right
-  // half at 96: different depths, two blobs. Invalid disparities join.
+  // half at 96: different depths, two blobs. An invalid seam between them
+  // (occlusion) joins neither: three blobs.
   std::vector<uint8_t> m(12 * 4, 255);
   std::vector<int16_t> d(12 * 4);
   for (int y = 0; y < 4; ++y) {
@@ -447,7 +448,17 @@ TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
   ASSERT_EQ(blobs.size(), 2u);
   EXPECT_EQ(blobs[0].area, 24);
   EXPECT_EQ(blobs[1].area, 24);
-  for (int y = 0; y < 4; ++y) d[static_cast<size_t>(y) * 12 + 6] = -1;  // an invalid seam joins them
+  for (int y = 0; y < 4; ++y) d[static_cast<size_t>(y) * 12 + 6] = -1;
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+            Status::kOk);
+  ASSERT_EQ(blobs.size(), 3u);
+  EXPECT_EQ(blobs[0].area, 24);  // 6 columns at 176
+  EXPECT_EQ(blobs[1].area, 20);  // 5 columns at 96
+  EXPECT_EQ(blobs[2].area, 4);   // the invalid seam
+  // Close disparities (within the step) stay one blob.
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 12; ++x) d[static_cast<size_t>(y) * 12 + x] = static_cast<int16_t>(160 + x * 2);
+  }
   ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
             Status::kOk);
   EXPECT_EQ(blobs.size(), 1u);

@@ -1,5 +1,8 @@
 // hpe synth: the ground truth agrees with the rendered images.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include <cmath>
 #include <cstdio>
@@ -49,10 +52,23 @@ Csv ReadCsv(const std::string& path) {
   return c;
 }
 
+// Per process: ctest runs every test case as its own process, several at once.
+// Removed again when the process ends.
+std::vector<fs::path>& TempDirs() {
+  static std::vector<fs::path> dirs;
+  return dirs;
+}
 std::string TempDir(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("hpe_synth_" + name);
+  const fs::path p = fs::path(testing::TempDir()) / ("hpe_synth_" + name + "_" + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(p, ec);
+  if (TempDirs().empty()) {
+    std::atexit([] {
+      std::error_code e;
+      for (const fs::path& d : TempDirs()) fs::remove_all(d, e);
+    });
+  }
+  TempDirs().push_back(p);
   return p.string();
 }
 

@@ -1,6 +1,6 @@
 # hpe-bench-detect: the engine's cascade against OpenCV's CascadeClassifier
 # (host only, needs Debian's libopencv-dev).
-if(HPE_HOST_TOOLS)
+if(HPE_HOST_TOOLS AND HPE_BUILD_BENCHMARKS)
   find_package(OpenCV QUIET COMPONENTS core imgproc objdetect imgcodecs)
   if(OpenCV_FOUND)
     add_executable(hpe-bench-detect bench_detect.cpp)

@@ -7,7 +7,7 @@ hpe_host_target(hpe_stereo_tools)
 
 # hpe-stereo-bench: engine vs OpenCV StereoBM, only when OpenCV is installed.
 find_package(OpenCV QUIET COMPONENTS core imgproc calib3d)
-if(OpenCV_FOUND)
+if(OpenCV_FOUND AND HPE_BUILD_BENCHMARKS)
   add_executable(hpe-stereo-bench bench_stereo.cpp)
   target_link_libraries(hpe-stereo-bench PRIVATE hpe_stereo_tools ${OpenCV_LIBS})
   target_include_directories(hpe-stereo-bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -25,7 +25,7 @@ endif()
 # Haar check (needs OpenCV): detection rate of OpenCV's frontal-face cascade on
 # near-frontal frames of a dataset.
 find_package(OpenCV QUIET COMPONENTS core imgproc objdetect imgcodecs)
-if(OpenCV_FOUND)
+if(OpenCV_FOUND AND HPE_BUILD_BENCHMARKS)
   add_executable(synth_haar_check haar_check.cpp)
   target_link_libraries(synth_haar_check PRIVATE hpe_tools_common ${OpenCV_LIBS})
   target_include_directories(synth_haar_check SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
