@@ -377,11 +377,11 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         break;
       }
       char row[512];
-      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f,%s\n",
+      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f\n",
                     static_cast<long long>(g), static_cast<long long>(sq.time0_us + fi * period_us), files[0].c_str(),
-                    files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), m.pan, m.tilt, m.roll,
+                    files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), files[5].c_str(), m.pan, m.tilt, m.roll,
                     head_t.x, head_t.y, head_t.z, people[sq.person]->params.id, LightingName(sq.lighting), si, ScenarioName(scen),
-                    exposure, m.body_yaw, files[5].c_str());
+                    exposure, m.body_yaw);
       rows[static_cast<size_t>(g)] = row;
       const int64_t d = done.fetch_add(1) + 1;
       std::lock_guard<std::mutex> lock(mu);
@@ -400,8 +400,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   }
 
   std::string csv =
-      "frame,time_us,left,right,colour,disparity,mask,pan,tilt,roll,x_mm,y_mm,z_mm,person,lighting,sequence,scenario,"
-      "exposure,body_yaw,raw\n";
+      "frame,time_us,left,right,colour,disparity,mask,raw,pan,tilt,roll,x_mm,y_mm,z_mm,person,lighting,sequence,"
+      "scenario,exposure,body_yaw\n";
   for (const std::string& r : rows) csv += r;
   std::string persons =
       "person,description,half_width,half_height,half_depth_front,nose_length,eye_x,eye_y,skin_r,skin_g,skin_b,"

@@ -24,6 +24,7 @@ std::vector<std::string> Split(const std::string& s) {
   std::stringstream ss(s);
   std::string f;
   while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!s.empty() && s.back() == ',') out.push_back("");  // a trailing empty field
   return out;
 }
 
