@@ -9,9 +9,10 @@ endif()
 add_library(hpe_tools_common STATIC
   common/cli.cpp
   common/image_io.cpp
+  common/dataset.cpp
   blob/blob_file.cpp
   info/memory_table.cpp)
-target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face_skin)
+target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face)
 target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC
   HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
@@ -29,7 +30,7 @@ add_executable(hpe
   blob/blob.cpp
   run/run.cpp
   stereo/stereo.cpp)
-target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock)
+target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock hpe_pipeline)
 target_compile_definitions(hpe PRIVATE
   HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
@@ -37,6 +38,9 @@ target_compile_definitions(hpe PRIVATE
   HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
 include(calib/calib.cmake)
+add_subdirectory(cascade)
+add_subdirectory(detect)
+add_subdirectory(bench_detect)
 if(HPE_HOST_TOOLS)
   add_subdirectory(synth)
   target_link_libraries(hpe PRIVATE hpe_synth)

@@ -1,1 +1,15 @@
-include(skin.cmake)
+# Face finding (thesis 2.3, appendix B): integral images, fixed-point
+# Viola-Jones cascade, multi-scale detection with grouping; the adaptive skin
+# colour model, morphology, blobs, body-model head selection and the tracker
+# that ties them together.
+hpe_engine_library(hpe_face SOURCES
+  cascade.cpp
+  detect.cpp
+  detect_resize.cpp
+  integral_image.cpp
+  skin_model.cpp
+  morphology.cpp
+  blobs.cpp
+  head_model.cpp
+  face_tracker.cpp
+  DEPS hpe_core)

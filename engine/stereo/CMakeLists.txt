@@ -8,3 +8,6 @@ set(HPE_STEREO_SOURCES
   reproject.cpp)
 hpe_engine_library(hpe_stereo SOURCES ${HPE_STEREO_SOURCES} DEPS hpe_core)
 include(rectify.cmake)
+# The scalar reference stays scalar: no auto-vectorisation (it is the twin the
+# SIMD kernels are checked against, and the benchmarks compare against it).
+set_source_files_properties(block_match_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/stereo/stereo_matcher.h"
+#include "engine/core/crc32.h"
+#include "tests/support/golden.h"
 #include "tests/support/shared_data.h"
 #include "tools/stereo/stereo_eval.h"
 
@@ -24,14 +26,24 @@ struct Case {
   int num_disparities;
   CostKind cost;
   double max_bad1_nonocc;  // measured + margin
+  LrMode lr_mode = LrMode::kFull;
 };
 
-// Measured 2026-12-13 (block 9, uniqueness 10, LR check on, speckle 0, no texture threshold;
-// invalid pixels count as bad). See tools/stereo/README.md for the StereoBM figures.
+// Measured 2026-12-13 with hpe-stereo-bench (block 9, uniqueness 10, LR check on with max diff 1,
+// no speckle filter, no texture threshold; invalid pixels count as bad), threshold = measured + ~0.01.
+// OpenCV StereoBM with the same settings: tsukuba 0.1263, venus 0.1527, teddy 0.2687
+// (tools/stereo/README.md).
 constexpr Case kCases[] = {
-    {"tsukuba", 16, CostKind::kSad, 0.145},     {"tsukuba", 16, CostKind::kCensus, 0.22},
-    {"venus", 32, CostKind::kSad, 0.17},       {"venus", 32, CostKind::kCensus, 0.12},
-    {"teddy", 64, CostKind::kSad, 0.285},       {"teddy", 64, CostKind::kCensus, 0.245},
+    {"tsukuba", 16, CostKind::kSad, 0.145},                       // 0.1323
+    {"tsukuba", 16, CostKind::kCensus, 0.22},                     // 0.2107
+    {"venus", 32, CostKind::kSad, 0.17},                          // 0.1592
+    {"venus", 32, CostKind::kCensus, 0.12},                       // 0.1084
+    {"teddy", 64, CostKind::kSad, 0.285},                         // 0.2743
+    {"teddy", 64, CostKind::kCensus, 0.245},                      // 0.2347
+    {"tsukuba", 16, CostKind::kSad, 0.1265, LrMode::kWinners},    // 0.1259
+    {"venus", 32, CostKind::kSad, 0.1540, LrMode::kWinners},      // 0.1533
+    {"teddy", 64, CostKind::kSad, 0.2700, LrMode::kWinners},      // 0.2694
+    {"teddy", 64, CostKind::kCensus, 0.2400, LrMode::kWinners},   // 0.2332
 };
 
 MatcherParams QualityParams(const Case& c) {
@@ -39,6 +51,7 @@ MatcherParams QualityParams(const Case& c) {
   p.num_disparities = c.num_disparities;
   p.block_size = 9;
   p.cost = c.cost;
+  p.lr_mode = c.lr_mode;
   return p;
 }
 
@@ -71,7 +84,8 @@ TEST_P(Quality, BadPixelRateNonocc) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Stereo, Quality, ::testing::ValuesIn(kCases), [](const auto& pinfo) {
-  return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census");
+  return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census") +
+         (pinfo.param.lr_mode == LrMode::kWinners ? "Winners" : "");
 });
 
 TEST(StereoRealPair, SimdEqualsScalarReference) {
@@ -90,6 +104,51 @@ TEST(StereoRealPair, SimdEqualsScalarReference) {
     const std::vector<int16_t> ref = RunSet(s, p);
     EXPECT_EQ(simd, ref);
   }
+}
+
+}  // namespace
+}  // namespace hpe::stereo
+
+namespace hpe::stereo {
+namespace {
+
+// Same input bytes -> same output bytes on x86-64, aarch64 and armhf: CRC-32 of
+// the disparity and confidence images of real pairs, against a golden file
+// recorded on the host (HPE_GOLDEN_RECORD=1 ctest --preset host -R CrossArch).
+TEST(StereoCrossArch, RealPairOutputHashes) {
+  HPE_REQUIRE_SHARED_DATA("stereo/tsukuba/left.pgm");
+  HPE_REQUIRE_SHARED_DATA("stereo/teddy/left.pgm");
+  std::vector<int64_t> hashes;
+  for (const char* set : {"tsukuba", "teddy"}) {
+    StereoSet s;
+    std::string err;
+    ASSERT_TRUE(tools::stereo::LoadStereoSet(hpe::test::SharedData(std::string("stereo/") + set), set, &s, &err))
+        << err;
+    const int w = s.left.width, h = s.left.height;
+    for (int variant = 0; variant < 4; ++variant) {
+      MatcherParams p;
+      p.num_disparities = 48;
+      p.cost = variant % 2 ? CostKind::kCensus : CostKind::kSad;
+      p.lr_mode = variant / 2 ? LrMode::kWinners : LrMode::kFull;
+      p.texture_threshold = 10;
+      p.speckle_window = 40;
+      ASSERT_EQ(g_m.Init(p), Status::kOk);
+      std::vector<int16_t> d(static_cast<size_t>(w) * h);
+      std::vector<uint8_t> c(d.size());
+      ASSERT_EQ(g_m.Compute(ConstGrayView(s.left.pixels.data(), w, h), ConstGrayView(s.right.pixels.data(), w, h),
+                            ImageView<int16_t>(d.data(), w, h), GrayView(c.data(), w, h)),
+                Status::kOk);
+      std::vector<uint8_t> bytes;
+      for (int16_t v : d) {
+        bytes.push_back(static_cast<uint8_t>(static_cast<uint16_t>(v) & 0xffu));
+        bytes.push_back(static_cast<uint8_t>(static_cast<uint16_t>(v) >> 8));
+      }
+      hashes.push_back(Crc32(bytes));
+      hashes.push_back(Crc32(c));
+    }
+  }
+  EXPECT_TRUE(hpe::test::MatchesGolden("stereo/matcher_real_pairs_crc", hashes,
+                                       "tests/stereo/stereo_quality_test.cpp StereoCrossArch"));
 }
 
 }  // namespace

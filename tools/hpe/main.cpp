@@ -22,6 +22,9 @@ constexpr Command kCommands[] = {
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
     {"calib", "SVS .ini -> calibration blob (rectification tables + geometry); --check a blob", hpe::tools::RunCalib},
+    {"cascade", "convert an OpenCV Haar cascade XML into the engine's integer cascade blob", hpe::tools::RunCascade},
+    {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
+     hpe::tools::RunDetect},
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},
