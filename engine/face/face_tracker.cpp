@@ -66,7 +66,7 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   if (rgb.width() != width_ || rgb.height() != height_) {
     width_ = rgb.width();
     height_ = rgb.height();
-    model_.Reset();  // a new image size is a new scene
+    model_.Reset();  // a changed image size is a different scene
   }
   FaceResult r;
   if (!model_.valid()) {

@@ -40,7 +40,7 @@ enum class FaceState : uint8_t { kSearching = 0, kTracking = 1 };
 struct FaceResult {
   FaceState state = FaceState::kSearching;
   bool head_found = false;
-  bool model_built = false;   // this frame built a new skin model
+  bool model_built = false;   // this frame built a fresh skin model
   HeadCandidate head;         // valid when head_found
   Blob blob;                  // the head's blob (box, area, centroid, median disparity)
   int32_t frames_without_head = 0;

@@ -62,7 +62,7 @@ struct PoseResult {
   // Stage work of this frame.
   int32_t faces_detected = 0;     // Viola-Jones detections (0 when not run)
   bool detector_ran = false;
-  bool model_built = false;       // a new skin model this frame
+  bool model_built = false;       // a fresh skin model this frame
   bool stereo_roi = false;        // stereo ran on a region only
   int32_t stereo_pixels = 0;      // pixels whose disparity was computed
   // Per-stage time in microseconds from the clock given to Init (0 without).
