@@ -288,9 +288,16 @@ int RunRun(int argc, char** argv) {
     } else {
       line += ",,,,,,,";
     }
-    line += r.pose_valid ? "," + Fmt("%.2f", r.pan.raw() / 256.0) + "," + Fmt("%.2f", r.tilt.raw() / 256.0) + "," +
-                               Fmt("%.2f", r.roll.raw() / 256.0)
-                         : std::string(",,,");
+    if (r.pose_valid) {
+      line += ',';
+      line += Fmt("%.2f", r.pan.raw() / 256.0);
+      line += ',';
+      line += Fmt("%.2f", r.tilt.raw() / 256.0);
+      line += ',';
+      line += Fmt("%.2f", r.roll.raw() / 256.0);
+    } else {
+      line += ",,,";
+    }
     line += std::string(",") + (r.looking_at_robot ? "1" : "0") + "," +
             (r.detector_ran ? std::to_string(r.faces_detected) : std::string()) + "," + (r.model_built ? "1" : "0") +
             "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," +
