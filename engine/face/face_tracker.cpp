@@ -1,5 +1,7 @@
 #include "engine/face/face_tracker.h"
 
+#include "engine/core/rounding.h"
+
 namespace hpe::face {
 
 Status FaceTrackerParams::Validate() const {
@@ -8,7 +10,8 @@ Status FaceTrackerParams::Validate() const {
   HPE_RETURN_IF_ERROR(head.Validate());
   HPE_RETURN_IF_ERROR(face_check.Validate());
   if (skin_threshold == 0 || rebuild_after_frames < 1 || rebuild_after_frames > 10000 ||
-      seed_box_share_q8 < 64 || seed_box_share_q8 > 256) {
+      seed_box_share_q8 < 64 || seed_box_share_q8 > 256 || head_step_mm < 0 || head_step_mm > 2000 ||
+      max_gate_mm < 1 || max_gate_mm > 20000) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -27,6 +30,7 @@ Status FaceTracker::Init(const FaceTrackerParams& params, const StereoGeometry& 
 void FaceTracker::Reset() {
   model_.Reset();
   frames_without_head_ = 0;
+  have_last_head_ = false;
   width_ = height_ = 0;
 }
 
@@ -34,7 +38,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
                               std::span<const FaceBox> detections, bool* built) {
   *built = false;
   // The largest detection that passes the depth check seeds the model.
-  int32_t best = -1, best_area = 0;
+  int32_t best = -1, best_area = 0, best_z = 0;
   for (size_t i = 0; i < detections.size(); ++i) {
     const FaceBox& b = detections[i];
     if (b.w <= 0 || b.h <= 0 || b.x < 0 || b.y < 0 || b.x > width_ - b.w || b.y > height_ - b.h) continue;
@@ -43,6 +47,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
     if (b.w * b.h > best_area) {
       best_area = b.w * b.h;
       best = static_cast<int32_t>(i);
+      best_z = z;
     }
   }
   if (best < 0) return Status::kOk;
@@ -53,7 +58,22 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
   if (s == Status::kNoData) return Status::kOk;  // too small a face to learn from: keep searching
   HPE_RETURN_IF_ERROR(s);
   *built = true;
+  // The face's centre seeds the tracking gate (pixel centre 2*x + w over 2, in 1/16 px).
+  last_head_.x_mm = SaturateCast<int32_t>(
+      RoundedDiv(static_cast<int64_t>(8 * (2 * b.x + b.w - 1) - geometry_.cx_q4) * best_z, geometry_.focal_q4));
+  last_head_.y_mm = SaturateCast<int32_t>(
+      RoundedDiv(static_cast<int64_t>(8 * (2 * b.y + b.h - 1) - geometry_.cy_q4) * best_z, geometry_.focal_q4));
+  last_head_.z_mm = best_z;
+  have_last_head_ = true;
   return Status::kOk;
+}
+
+bool FaceTracker::Gate(HeadPrior* gate) const {
+  if (!model_.valid() || !have_last_head_ || params_.head_step_mm == 0 || gate == nullptr) return false;
+  *gate = last_head_;
+  const int64_t r = static_cast<int64_t>(params_.head_step_mm) * (frames_without_head_ + 1);
+  gate->radius_mm = r > params_.max_gate_mm ? params_.max_gate_mm : static_cast<int32_t>(r);
+  return true;
 }
 
 Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
@@ -87,12 +107,18 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
     HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
   }
   HeadCandidate head;
-  const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head);
+  HeadPrior gate;
+  const bool gated = Gate(&gate);
+  const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head, gated ? &gate : nullptr);
   if (sel == Status::kOk) {
     r.head_found = true;
     r.head = head;
     r.blob = table_[static_cast<size_t>(head.blob_index)];
     frames_without_head_ = 0;
+    last_head_.x_mm = head.center_x_mm;
+    last_head_.y_mm = head.center_y_mm;
+    last_head_.z_mm = head.distance_mm;
+    have_last_head_ = true;
     HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, View(mask_)));
   } else if (sel == Status::kNoData) {
     if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();

@@ -32,6 +32,12 @@ struct FaceTrackerParams {
   // The skin box is the centre of the detection: this share (Q8) of its width
   // and height (the box's corners are background and hair). 64..256.
   int32_t seed_box_share_q8 = 160;
+  // Tracking gate: a head must lie within head_step_mm x (frames since the
+  // last head + 1) of the last head's centre (or of the seeding face), at most
+  // max_gate_mm; a skin-coloured poster behind the head cannot take over.
+  // head_step_mm = 0 turns the gate off. 0..2000, max_gate_mm 1..20000.
+  int32_t head_step_mm = 200;
+  int32_t max_gate_mm = 600;
   Status Validate() const;
 };
 
@@ -68,6 +74,9 @@ class FaceTracker {
   // The blobs of the last frame (largest first, median disparity set).
   std::span<const Blob> blobs() const { return table_.span(); }
   const SkinModel& skin_model() const { return model_; }
+  // The gate the next head must lie in; false while there is none (no skin
+  // model, or the gate is off).
+  bool Gate(HeadPrior* gate) const;
   void Reset();
 
   static constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
@@ -83,6 +92,8 @@ class FaceTracker {
   bool initialised_ = false;
   int32_t width_ = 0, height_ = 0;
   int32_t frames_without_head_ = 0;
+  bool have_last_head_ = false;
+  HeadPrior last_head_;  // centre of the last head (radius unused)
   SkinModel model_;
   BlobExtractor blobs_;
   StaticVector<Blob, kMaxBlobs> table_;

@@ -27,7 +27,8 @@ Status FaceCheckParams::Validate() const {
   if (min_face_width_mm <= 0 || max_face_width_mm <= min_face_width_mm || max_face_width_mm > 2000) {
     return Status::kInvalidArgument;
   }
-  if (max_body_depth_mm <= 0 || min_body_share_q8 < 0 || min_body_share_q8 > 256 || min_valid_share_q8 < 0 ||
+  if (max_body_depth_mm <= 0 || min_body_share_q8 < 0 || min_body_share_q8 > 256 || min_body_valid_share_q8 < 0 ||
+      min_body_valid_share_q8 > 256 || min_valid_share_q8 < 0 ||
       min_valid_share_q8 > 256) {
     return Status::kInvalidArgument;
   }
@@ -86,16 +87,23 @@ Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, 
   return Status::kOk;
 }
 
-Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p, HeadCandidate* best) {
+Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p, HeadCandidate* best,
+                  const HeadPrior* prior) {
   HPE_RETURN_IF_ERROR(g.Validate());
   HPE_RETURN_IF_ERROR(p.Validate());
-  if (best == nullptr) return Status::kInvalidArgument;
+  if (best == nullptr || (prior != nullptr && prior->radius_mm <= 0)) return Status::kInvalidArgument;
   bool found = false;
   HeadCandidate top;
   for (size_t i = 0; i < blobs.size(); ++i) {
     HeadCandidate c;
     if (ScoreBlob(blobs[i], static_cast<int32_t>(i), g, p, &c) != Status::kOk) continue;
     if (c.cost_q16 > p.max_cost_q16 || c.center_y_mm > p.max_center_y_mm) continue;
+    if (prior != nullptr) {
+      const int64_t dx = c.center_x_mm - prior->x_mm, dy = 2 * (c.center_y_mm - prior->y_mm),
+                    dz = c.distance_mm - prior->z_mm;
+      const int64_t r = prior->radius_mm;
+      if (dx * dx + dy * dy + dz * dz > r * r) continue;
+    }
     if (!found || c.cost_q16 < top.cost_q16) {
       top = c;
       found = true;
@@ -145,17 +153,33 @@ DepthStats WindowMedian(ImageView<const int16_t> d, int16_t invalid, int32_t x0,
 
 }  // namespace
 
+const char* FaceCheckName(FaceCheck c) {
+  switch (c) {
+    case FaceCheck::kPassed: return "passed";
+    case FaceCheck::kNoDepth: return "no depth";
+    case FaceCheck::kWrongSize: return "not a face's size";
+    case FaceCheck::kNoBody: return "no body below";
+    case FaceCheck::kNotTop: return "not the top of a silhouette";
+  }
+  return "unknown";
+}
+
 Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity, int16_t invalid,
-                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm) {
+                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm, FaceCheck* why) {
+  FaceCheck unused;
+  FaceCheck& verdict = why != nullptr ? *why : unused;
+  verdict = FaceCheck::kNoDepth;
   HPE_RETURN_IF_ERROR(g.Validate());
   HPE_RETURN_IF_ERROR(p.Validate());
   if (!disparity.IsValid() || box.w <= 0 || box.h <= 0 || distance_mm == nullptr) return Status::kInvalidArgument;
   // Inner half of the face box: the face itself, not the background at its corners.
   const DepthStats face = WindowMedian(disparity, invalid, box.x + box.w / 4, box.y + box.h / 4, box.w / 2, box.h / 2);
   if (face.total == 0 || face.valid * 256 < p.min_valid_share_q8 * face.total) return Status::kNoData;
+  verdict = FaceCheck::kWrongSize;
   const int32_t z = DepthMm(g, face.median_q4);
   const int32_t width_mm = SizeMm(g, box.w, z);
   if (width_mm < p.min_face_width_mm || width_mm > p.max_face_width_mm) return Status::kNoData;
+  verdict = FaceCheck::kNoBody;
   // Body: below the face, disparities whose depth is within max_body_depth_mm.
   const int32_t bx = box.x - box.w / 2, by = box.y + box.h + box.h / 4, bw = 2 * box.w, bh = 2 * box.h;
   const int32_t z_near = z - p.max_body_depth_mm > 100 ? z - p.max_body_depth_mm : 100;
@@ -164,7 +188,7 @@ Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity,
   const int64_t fb = static_cast<int64_t>(g.focal_q4) * g.baseline_um;
   const int32_t d_lo = SaturateCast<int32_t>(fb / (static_cast<int64_t>(z_far) * 1000));
   const int32_t d_hi = SaturateCast<int32_t>(fb / (static_cast<int64_t>(z_near) * 1000));
-  int32_t total = 0, body = 0;
+  int32_t total = 0, valid = 0, body = 0;
   const int32_t xa = bx < 0 ? 0 : bx, ya = by < 0 ? 0 : by;
   const int32_t xb = bx + bw > disparity.width() ? disparity.width() : bx + bw;
   const int32_t yb = by + bh > disparity.height() ? disparity.height() : by + bh;
@@ -173,11 +197,16 @@ Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity,
     for (int32_t x = xa; x < xb; ++x) {
       ++total;
       const int16_t v = row[x];
-      if (v != invalid && v >= d_lo && v <= d_hi) ++body;
+      if (v == invalid) continue;
+      ++valid;
+      if (v >= d_lo && v <= d_hi) ++body;
     }
   }
   // A face at the bottom edge has no visible body: that is not a person in view.
-  if (total == 0 || body * 256 < p.min_body_share_q8 * total) return Status::kNoData;
+  if (total == 0 || valid * 256 < p.min_body_valid_share_q8 * total || body * 256 < p.min_body_share_q8 * valid) {
+    return Status::kNoData;
+  }
+  verdict = FaceCheck::kNotTop;
   // Top of a silhouette: above the head the scene is not at the face's depth
   // (a face printed on a wall or a poster has the wall above it). A face box
   // ends at the eyebrows; forehead and hair reach about 0.7 box heights above
@@ -195,6 +224,7 @@ Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity,
     }
   }
   if (above > 0 && above_same * 256 > p.max_above_share_q8 * above) return Status::kNoData;
+  verdict = FaceCheck::kPassed;
   *distance_mm = z;
   return Status::kOk;
 }

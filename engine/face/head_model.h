@@ -48,8 +48,11 @@ struct BodyModel {
 struct HeadParams {
   BodyModel model;
   // The head's centre must be above this camera-frame height (y down): faces
-  // do not occur close to the ground. -5000..5000 mm.
-  int32_t max_center_y_mm = 800;
+  // do not occur close to the ground, laps and tables are below them. Set it
+  // to the camera's height above the floor minus the lowest head centre
+  // expected (a seated adult's is ~1.1 m above the floor); the default suits
+  // cameras 1.2-1.6 m high. -5000..5000 mm.
+  int32_t max_center_y_mm = 500;
   // Blobs with a larger cost are not heads (4.5: one measure at 3 sigma, or
   // all four at 1.5 sigma).
   int32_t max_cost_q16 = 9 << 15;
@@ -77,10 +80,19 @@ int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm);
 Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, const HeadParams& p,
                  HeadCandidate* out);
 
-// The blob with the lowest cost that passes max_cost and max_center_y.
-// kNoData when none does.
+// Where the head is expected (while tracking): an ellipsoid around the last
+// head's centre, camera frame, millimetres: radius_mm across and in depth,
+// half of it vertically (a head moves little up and down).
+struct HeadPrior {
+  int32_t x_mm = 0, y_mm = 0, z_mm = 0;
+  int32_t radius_mm = 0;  // > 0
+};
+
+// The blob with the lowest cost that passes max_cost and max_center_y (and,
+// with a prior, whose centre lies inside the prior's ellipsoid). kNoData when none
+// does.
 Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p,
-                  HeadCandidate* best);
+                  HeadCandidate* best, const HeadPrior* prior = nullptr);
 
 struct FaceBox {
   int32_t x = 0, y = 0, w = 0, h = 0;
@@ -88,11 +100,14 @@ struct FaceBox {
 
 struct FaceCheckParams {
   int32_t min_face_width_mm = 100, max_face_width_mm = 320;
-  // The body below the face: a box 2 face widths wide and 2 face heights high
-  // under the face must hold at least this share (Q8) of valid pixels within
-  // +-max_body_depth_mm of the face's depth.
+  // The body below the face: in a box 2 face widths wide and 2 face heights
+  // high under the face, at least min_body_valid_share_q8 (Q8) of the pixels
+  // have a disparity, and at least min_body_share_q8 of those lie within
+  // +-max_body_depth_mm of the face's depth. (Shares of the valid pixels:
+  // plain clothing has little texture, so much of a real body has no match.)
   int32_t max_body_depth_mm = 400;
-  int32_t min_body_share_q8 = 96;  // 37.5 %
+  int32_t min_body_share_q8 = 128;       // 50 % of the valid pixels
+  int32_t min_body_valid_share_q8 = 38;  // 15 % of the box
   int32_t min_valid_share_q8 = 64;  // of the face box, 25 %
   // Above the head (0.75..1.25 face heights above the box, its middle half
   // wide) at most this share (Q8) may lie at the face's depth: the face must
@@ -101,12 +116,23 @@ struct FaceCheckParams {
   Status Validate() const;
 };
 
+// Why a detection failed (or passed) the depth check.
+enum class FaceCheck : uint8_t {
+  kPassed = 0,
+  kNoDepth,     // too few valid disparities in the face
+  kWrongSize,   // its width in millimetres is not a face's
+  kNoBody,      // nothing person-like at its depth below it
+  kNotTop,      // what is above it is at its depth (a face on a wall or a poster)
+};
+const char* FaceCheckName(FaceCheck c);
+
 // Thesis 2.3.2: keeps a Viola-Jones detection only if its width in metres
 // fits a face, it sits on top of a person-sized depth region (the body
 // below it at about its depth) and it is the top of that silhouette (not at
-// the depth of what is above it). Sets
-// *distance_mm to the face's depth. kNoData if it fails the check.
+// the depth of what is above it). Sets *distance_mm to the face's depth and,
+// if `why` is given, the verdict. kNoData if it fails the check.
 Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity, int16_t invalid,
-                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm);
+                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm,
+                         FaceCheck* why = nullptr);
 
 }  // namespace hpe::face

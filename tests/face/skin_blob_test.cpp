@@ -344,16 +344,56 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   test::Scene s = MakeScene(test::SceneOptions{});
   const StereoGeometry g = test::Scene::Geometry();
   int32_t z = 0;
-  EXPECT_EQ(VerifyFaceByDepth(s.head, s.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kOk);
+  FaceCheck why = FaceCheck::kNoDepth;
+  EXPECT_EQ(VerifyFaceByDepth(s.head, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kOk);
+  EXPECT_EQ(why, FaceCheck::kPassed);
   EXPECT_NEAR(z, 1500, 40);
-  // The same box on the bare wall (a face on a poster): no body in front.
+  // The same box on the bare wall (a face on a poster): at the wall's depth
+  // it is too wide for a face; and with any size allowed, the wall goes on
+  // above it, so it is not the top of a silhouette.
   test::SceneOptions none;
   none.person = false;
   test::Scene wall = MakeScene(none);
-  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(why, FaceCheck::kWrongSize);
+  FaceCheckParams any_size;
+  any_size.max_face_width_mm = 2000;
+  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, any_size, &z, &why), Status::kNoData);
+  EXPECT_EQ(why, FaceCheck::kNotTop);
   // A detection 3x too small for a face at that depth (a face in a picture frame).
   const FaceBox tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
-  EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(why, FaceCheck::kWrongSize);
+  // No disparity on the face.
+  test::Scene blind = s;
+  for (int16_t& d : blind.disp) d = -1;
+  EXPECT_EQ(VerifyFaceByDepth(s.head, blind.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(why, FaceCheck::kNoDepth);
+}
+
+TEST(VerifyFaceByDepth, PlainClothingWithFewMatchesIsStillABody) {
+  const test::Scene s = MakeScene(test::SceneOptions{});
+  const StereoGeometry g = test::Scene::Geometry();
+  const FaceCheckParams p;
+  // Below the face, keep only every 4th row of disparities (75 % invalid, as
+  // on a plain shirt): the valid rest is at the face's depth, so it passes.
+  test::Scene plain = s;
+  const int32_t body_top = s.head.y + s.head.h;
+  for (int32_t y = body_top; y < plain.kH; ++y) {
+    if (y % 4 == 0) continue;
+    for (int32_t x = 0; x < plain.kW; ++x) plain.disp[static_cast<size_t>(y) * plain.kW + x] = -1;
+  }
+  int32_t z = 0;
+  FaceCheck why = FaceCheck::kNoDepth;
+  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disp_view(), -1, g, p, &z, &why), Status::kOk);
+  EXPECT_EQ(why, FaceCheck::kPassed);
+  // Every row but one in ten invalid: under 15 % of the box valid, no body.
+  for (int32_t y = body_top; y < plain.kH; ++y) {
+    if (y % 10 == 0) continue;
+    for (int32_t x = 0; x < plain.kW; ++x) plain.disp[static_cast<size_t>(y) * plain.kW + x] = -1;
+  }
+  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disp_view(), -1, g, p, &z, &why), Status::kNoData);
+  EXPECT_EQ(why, FaceCheck::kNoBody);
 }
 
 }  // namespace
@@ -396,12 +436,18 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   const ConstGrayView mask = g_tracker.head_mask();
   EXPECT_EQ(mask.At(s.head.x + s.head.w / 2, s.head.y + s.head.h / 2), 255);
   EXPECT_EQ(mask.At(260, 140), 0);  // the hand is not in the head mask
-  // The person walks to 2 m: tracked without detections.
-  o.z_mm = 2000;
-  test::Scene s2 = MakeScene(o);
-  ASSERT_EQ(g_tracker.Process(s2.rgb_view(), s2.disp_view(), -1, {}, &r), Status::kOk);
-  ASSERT_TRUE(r.head_found);
-  EXPECT_NEAR(r.head.distance_mm, 2000, 40);
+  // The person walks to 2 m, 100 mm a frame: tracked without detections.
+  for (int32_t z = 1600; z <= 2000; z += 100) {
+    o.z_mm = z;
+    test::Scene s2 = MakeScene(o);
+    ASSERT_EQ(g_tracker.Process(s2.rgb_view(), s2.disp_view(), -1, {}, &r), Status::kOk);
+    ASSERT_TRUE(r.head_found) << z;
+    EXPECT_NEAR(r.head.distance_mm, z, 40);
+  }
+  HeadPrior gate;
+  ASSERT_TRUE(g_tracker.Gate(&gate));
+  EXPECT_NEAR(gate.z_mm, 2000, 40);
+  EXPECT_EQ(gate.radius_mm, 200);  // head_step_mm, one frame after a head
   // The person leaves: 3 frames without a head drop the model.
   o.person = false;
   test::Scene empty = MakeScene(o);
@@ -412,6 +458,39 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   }
   EXPECT_EQ(r.state, FaceState::kSearching);
   EXPECT_TRUE(g_tracker.NeedsDetections());
+  EXPECT_FALSE(g_tracker.Gate(&gate));
+}
+
+TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
+  FaceTrackerParams p;
+  p.rebuild_after_frames = 10;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  test::Scene s = MakeScene(o);
+  FaceResult r;
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+            Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  // The same head-sized skin blob 1 m further away is no head movement a
+  // person makes in one frame: refused while the gate (200 mm a frame, at
+  // most 600) lasts.
+  o.z_mm = 2500;
+  test::Scene far = MakeScene(o);
+  for (int i = 1; i <= 3; ++i) {
+    ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disp_view(), -1, {}, &r), Status::kOk);
+    EXPECT_FALSE(r.head_found) << i;
+    HeadPrior gate;
+    ASSERT_TRUE(g_tracker.Gate(&gate));
+    EXPECT_EQ(gate.radius_mm, i < 2 ? 200 * (i + 1) : 600);
+  }
+  // With the gate off, the far head is taken at once.
+  p.head_step_mm = 0;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+            Status::kOk);
+  ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disp_view(), -1, {}, &r), Status::kOk);
+  EXPECT_TRUE(r.head_found);
+  EXPECT_NEAR(r.head.distance_mm, 2500, 60);
 }
 
 TEST(FaceTracker, RefusesBadParamsAndUninitialisedUse) {

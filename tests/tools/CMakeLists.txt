@@ -10,7 +10,7 @@ set_tests_properties(hpe.info PROPERTIES PASS_REGULAR_EXPRESSION "architecture:.
 add_test(NAME hpe.run_default COMMAND hpe run --quiet)
 if(HPE_HOST_TOOLS)
   # The demo is rendered at build time (tools/synth); the summary line proves every frame ran.
-  set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "hpe run: 60 frames from the demo .*head found in [0-9]+ of [0-9]+ frames")
+  set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "hpe run: 76 frames from the demo .*head found in (5[7-9]|60) of 60 frames with a person \\((5[7-9]|60) of 60 on the true head[^;]*;[^;]*; 0 heads in frames without a person")
 else()
   # A board build cannot render the demo: it must say how to get one, and fail.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "no demo sequence at .*hpe synth --preset demo")

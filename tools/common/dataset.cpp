@@ -89,7 +89,15 @@ bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector
     r.left = prefix + f[col["left"]];
     r.right = prefix + f[col["right"]];
     r.colour = prefix + f[col["colour"]];
-    if (col.count("disparity") && !f[col["disparity"]].empty()) r.disparity = prefix + f[col["disparity"]];
+    for (const char* name : {"disparity", "mask"}) {
+      if (!col.count(name) || f[col[name]].empty()) continue;
+      const std::string& v = f[col[name]];
+      if (v.find("..") != std::string::npos || v[0] == '/') {
+        *error = where + "'" + name + "' must be a file name inside the dataset directory";
+        return false;
+      }
+      (name[0] == 'd' ? r.disparity : r.mask) = prefix + v;
+    }
     const auto opt = [&](const char* name, std::optional<double>* dst) -> bool {
       if (!col.count(name) || f[col[name]].empty()) return true;
       double v = 0;

@@ -15,6 +15,7 @@ struct FrameRecord {
   int64_t time_us = 0;
   std::string left, right, colour;  // absolute paths (directory + name)
   std::string disparity;            // ground-truth PFM, empty when absent
+  std::string mask;                 // ground-truth head mask PGM (255 = head), empty when absent
   // Ground truth where the dataset has it (angles in degrees, the README's
   // convention; head centre in mm, left camera frame).
   std::optional<double> pan, tilt, roll, x_mm, y_mm, z_mm;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,52 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
   return io::WritePng(dir + name, img, error);
 }
 
+// The tracker's gate before the frame (Gate() after Process() is the next frame's).
+face::HeadPrior explain_gate;
+bool explain_gate_valid = false;
+
+// One line per skin blob: box, area, depth, real size, body-model cost and
+// whether the head selection took it or why not.
+void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::PoseResult& r,
+                  const face::FaceTrackerParams& fp) {
+  const face::HeadParams& hp = fp.head;
+  if (r.detector_ran) {
+    for (int32_t i = 0; i < p.detections().count; ++i) {
+      const face::FaceRect& f = p.detections().faces[i];
+      int32_t z = 0;
+      face::FaceCheck why = face::FaceCheck::kNoDepth;
+      (void)face::VerifyFaceByDepth(face::FaceBox{f.x, f.y, f.w, f.h}, p.disparity(), stereo::kInvalidDisparity,
+                                    p.geometry(), fp.face_check, &z, &why);
+      std::fprintf(stderr, "frame %lld face %d box %d,%d,%dx%d: depth check %s (z %d mm)\n", frame, i, f.x, f.y, f.w,
+                   f.h, face::FaceCheckName(why), z);
+    }
+    if (!r.model_built) return;  // no skin model: no blobs this frame
+  }
+  const std::span<const face::Blob> blobs = p.tracker().blobs();
+  face::HeadPrior gate;
+  const bool gated = explain_gate_valid;
+  gate = explain_gate;
+  for (size_t i = 0; i < blobs.size(); ++i) {
+    const face::Blob& b = blobs[i];
+    face::HeadCandidate c;
+    if (face::ScoreBlob(b, static_cast<int32_t>(i), p.geometry(), hp, &c) != Status::kOk) {
+      std::fprintf(stderr, "frame %lld blob %zu box %d,%d,%dx%d area %d: no depth (%d valid pixels)\n", frame, i, b.x,
+                   b.y, b.w, b.h, b.area, b.valid_disparity_pixels);
+      continue;
+    }
+    const int64_t dx = c.center_x_mm - gate.x_mm, dy = 2 * (c.center_y_mm - gate.y_mm), dz = c.distance_mm - gate.z_mm;
+    const bool outside = gated && dx * dx + dy * dy + dz * dz > static_cast<int64_t>(gate.radius_mm) * gate.radius_mm;
+    const char* verdict = c.cost_q16 > hp.max_cost_q16 ? "cost too high"
+                          : c.center_y_mm > hp.max_center_y_mm ? "too low"
+                          : outside ? "outside the tracking gate" : "candidate";
+    std::fprintf(stderr,
+                 "frame %lld blob %zu box %d,%d,%dx%d area %d: z %d mm, %dx%d mm, %d mm2, ratio %.2f, "
+                 "centre y %d mm, cost %.2f: %s\n",
+                 frame, i, b.x, b.y, b.w, b.h, b.area, c.distance_mm, c.width_mm, c.height_mm, c.area_mm2,
+                 c.ratio_q8 / 256.0, c.center_y_mm, c.cost_q16 / 65536.0, verdict);
+  }
+}
+
 }  // namespace
 
 int RunRun(int argc, char** argv) {
@@ -158,6 +205,8 @@ int RunRun(int argc, char** argv) {
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
               &pictures);
+  bool explain = false;
+  args.Flag("--explain", "print each frame's skin blobs with their body-model scores to stderr (for tuning)", &explain);
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (block % 2 == 0) return args.UsageError("--block must be odd");
@@ -235,13 +284,13 @@ int RunRun(int argc, char** argv) {
 
   const std::string header =
       "frame,time_us,status,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,looking,"
-      "faces,model,stereo_ms,detect_ms,face_ms,total_ms";
+      "faces,model,stereo_ms,detect_ms,face_ms,total_ms,on_true_head";
   std::string csv = header + "\n";
   if (!quiet) std::printf("%s\n", header.c_str());
   const size_t n = max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames), ds.frames.size())
                                   : ds.frames.size();
   cli::Progress progress("hpe run", static_cast<int64_t>(n));
-  int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0;
+  int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
   double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
   std::vector<double> frame_ms;
   for (size_t i = 0; i < n; ++i) {
@@ -253,6 +302,7 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     pipeline::PoseResult r;
+    if (explain) explain_gate_valid = g_pipeline.tracker().Gate(&explain_gate);
     st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
                             ConstGrayView(right.pixels.data(), right.width, right.height),
                             ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
@@ -264,16 +314,36 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     const bool person = f.person >= 0 && f.z_mm.has_value();
+    const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
     with_person += person;
     if (r.head_found) {
       ++tracked;
       if (person) {
         ++tracked_with_person;
+        // On the true head: the centre of the engine's head box lies in the
+        // bounding box of the ground-truth head mask.
+        io::Image gt;
+        if (!f.mask.empty() && io::ReadPnm(f.mask, &gt, &err, 1) && gt.width == left.width && gt.height == left.height) {
+          int x0 = gt.width, y0 = gt.height, x1 = -1, y1 = -1;
+          for (int y = 0; y < gt.height; ++y)
+            for (int x = 0; x < gt.width; ++x)
+              if (gt.row(y)[x] >= 128) {
+                x0 = std::min(x0, x);
+                x1 = std::max(x1, x);
+                y0 = std::min(y0, y);
+                y1 = std::max(y1, y);
+              }
+          const int cx = r.head_box.x + r.head_box.w / 2, cy = r.head_box.y + r.head_box.h / 2;
+          ++checked;
+          truth = x1 >= 0 && cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1 ? "1" : "0";
+          on_head += truth[0] == '1';
+        }
         err_x += std::fabs(r.head_x_mm - *f.x_mm);
         err_y += std::fabs(r.head_y_mm - *f.y_mm);
         err_z += std::fabs(r.head_z_mm - *f.z_mm);
       } else {
         ++false_heads;
+        truth = "0";
       }
     }
     const double ms = r.total_us / 1000.0;
@@ -301,13 +371,14 @@ int RunRun(int argc, char** argv) {
     line += std::string(",") + (r.looking_at_robot ? "1" : "0") + "," +
             (r.detector_ran ? std::to_string(r.faces_detected) : std::string()) + "," + (r.model_built ? "1" : "0") +
             "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," +
-            Fmt("%.3f", r.detect_us / 1000.0) + "," + Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", ms);
+            Fmt("%.3f", r.detect_us / 1000.0) + "," + Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", ms) + "," + truth;
     csv += line + "\n";
     if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(i), g_pipeline, r, &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
       return cli::kExitFailure;
     }
     if (!quiet) std::printf("%s\n", line.c_str());
+    if (explain) ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, cfg.face);
     progress.Update(static_cast<int64_t>(i + 1));
   }
   progress.Finish();
@@ -319,6 +390,7 @@ int RunRun(int argc, char** argv) {
   std::fprintf(stderr, "hpe run: %zu frames from %s (%dx%d, %s): head found in %d of %d frames with a person",
                n, source == "demo" ? "the demo" : dir.c_str(), calib.width, calib.height, kArchName,
                tracked_with_person, with_person);
+  if (checked > 0) std::fprintf(stderr, " (%d of %d on the true head by the ground-truth masks)", on_head, checked);
   if (tracked_with_person > 0) {
     std::fprintf(stderr, "; mean |error| of the head centre x %.0f, y %.0f, z %.0f mm",
                  err_x / tracked_with_person, err_y / tracked_with_person, err_z / tracked_with_person);

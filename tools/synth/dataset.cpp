@@ -204,8 +204,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       s.light = MakeLighting(lk, s.motion.empty() ? Vec3(0, 0, 2000) : s.motion[0].pivot, sseed, &s.base_exposure);
       s.first_frame = frame;
       s.time0_us = time_us;
-      frame += o.frames;
-      time_us += o.frames * period_us + 1000000;  // a one-second gap between sequences
+      frame += o.frames + 2 * o.empty_frames;
+      time_us += (o.frames + 2 * o.empty_frames) * period_us + 1000000;  // a one-second gap between sequences
       seqs.push_back(std::move(s));
     }
   }
@@ -261,7 +261,9 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       while (si + 1 < seqs.size() && seqs[si + 1].first_frame <= g) ++si;
       const Sequence& sq = seqs[si];
       const int fi = static_cast<int>(g - sq.first_frame);
-      const MotionSample& m = sq.motion[fi];
+      const int mi = fi - o.empty_frames;
+      const bool present = mi >= 0 && mi < o.frames;
+      const MotionSample& m = sq.motion[present ? mi : (mi < 0 ? 0 : o.frames - 1)];
       const Person& person = *people[sq.person];
 
       const Mat3 rh = HeadRotation(m.pan, m.tilt, m.roll);
@@ -275,6 +277,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         scene.push_back(in);
       }
       for (const Mesh& mesh : m.seated ? person.body_seated : person.body) {
+        if (!present) break;
         Instance in;
         in.mesh = &mesh;
         in.rotation = rb;
@@ -283,6 +286,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         scene.push_back(in);
       }
       for (const Mesh& mesh : person.head) {
+        if (!present) break;
         Instance in;
         in.mesh = &mesh;
         in.rotation = rh;
@@ -377,11 +381,17 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
         break;
       }
       char row[512];
-      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d,%s,%zu,%s,%.4f,%.3f\n",
+      char pose[160] = ",,,,,,-1";
+      if (present) {
+        std::snprintf(pose, sizeof(pose), "%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d", m.pan, m.tilt, m.roll, head_t.x,
+                      head_t.y, head_t.z, people[sq.person]->params.id);
+      }
+      char yaw[32] = "";
+      if (present) std::snprintf(yaw, sizeof(yaw), "%.3f", m.body_yaw);
+      std::snprintf(row, sizeof(row), "%lld,%lld,%s,%s,%s,%s,%s,%s,%s,%s,%zu,%s,%.4f,%s\n",
                     static_cast<long long>(g), static_cast<long long>(sq.time0_us + fi * period_us), files[0].c_str(),
-                    files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), files[5].c_str(), m.pan, m.tilt, m.roll,
-                    head_t.x, head_t.y, head_t.z, people[sq.person]->params.id, LightingName(sq.lighting), si, ScenarioName(scen),
-                    exposure, m.body_yaw);
+                    files[1].c_str(), files[2].c_str(), files[3].c_str(), files[4].c_str(), files[5].c_str(), pose,
+                    LightingName(sq.lighting), si, ScenarioName(scen), exposure, yaw);
       rows[static_cast<size_t>(g)] = row;
       const int64_t d = done.fetch_add(1) + 1;
       std::lock_guard<std::mutex> lock(mu);

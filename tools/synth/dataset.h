@@ -27,6 +27,9 @@ struct SynthOptions {
   int persons = 1;
   int first_person = 0;  // person ids first_person .. first_person + persons - 1 (disjoint train/test sets)
   int frames = 100;  // per person and lighting
+  // The room alone (person -1, no pose) for this many frames before and after
+  // each sequence's person frames: the person walks in, and out again.
+  int empty_frames = 0;
   int width = 320, height = 240;
   float focal = 0;  // pixels; 0: 515 * width / 640
   float baseline = 90;  // mm

@@ -25,11 +25,14 @@ int RunSynth(int argc, char** argv) {
   args.Option("--first-person", "ID", "person ids start here (disjoint persons for training and test sets)",
               &first_person, 0, 1000000);
   args.Option("--frames", "N", "frames per person and lighting", &frames, 1, 1000000);
+  int64_t empty = 0;
+  args.Option("--empty", "N", "the room alone for N frames before and after each person's frames (person -1)",
+              &empty, 0, 100000);
   args.Option("--size", "WxH", "320x240 or 640x480", &size);
   args.Option("--lighting", "L", "daylight, lamp or both", &lighting);
   args.Option("--scenario", "S", "portrait (seated, near, angles peaked at 0) or robot (walking, uniform angles)",
               &scenario);
-  args.Option("--preset", "NAME", "demo: 320x240, 60 frames, one person turning left, right, up, down, walking closer",
+  args.Option("--preset", "NAME", "demo: 640x480, 8 frames of the room, 60 of one person turning left, right, up, down, walking closer, 8 of the room",
               &preset);
   args.Option("--jobs", "N", "worker threads", &jobs, 1, 64);
   args.Option("--baseline", "MM", "stereo baseline in mm", &baseline, 10, 1000);
@@ -81,6 +84,7 @@ int RunSynth(int argc, char** argv) {
   o.persons = static_cast<int>(persons);
   o.first_person = static_cast<int>(first_person);
   o.frames = static_cast<int>(frames);
+  o.empty_frames = static_cast<int>(empty);
   o.jobs = static_cast<int>(jobs);
   o.baseline = static_cast<float>(baseline);
   o.focal = static_cast<float>(focal);
@@ -95,9 +99,10 @@ int RunSynth(int argc, char** argv) {
   o.mesh_path = mesh;
   o.texture_path = texture;
   if (preset == "demo") {
-    o.width = 320;
-    o.height = 240;
+    o.width = 640;
+    o.height = 480;
     o.frames = 60;
+    o.empty_frames = 8;
     o.persons = 1;
     o.scenario = synth::Scenario::kDemo;
     o.lightings = {synth::LightingKind::kDaylight};
