@@ -13,6 +13,15 @@ const char* TrackStatusName(TrackStatus s) {
   return "unknown";
 }
 
+face::StereoGeometry FaceGeometry(const stereo::Calibration& calibration) {
+  face::StereoGeometry g;
+  g.focal_q4 = RoundingShiftRight32(calibration.focal_q16, 12);  // Q16.16 -> 1/16 px
+  g.baseline_um = calibration.baseline_um;
+  g.cx_q4 = RoundingShiftRight32(calibration.cx_left_q16, 12);
+  g.cy_q4 = RoundingShiftRight32(calibration.cy_q16, 12);
+  return g;
+}
+
 Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(stereo::ValidateParams(stereo));
   HPE_RETURN_IF_ERROR(face::ValidateDetectParams(detect));
@@ -29,11 +38,7 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
     return Status::kCapacityExceeded;
   }
-  // Geometry for the face stage: Q16.16 -> 1/16 px (rounded).
-  geometry_.focal_q4 = RoundingShiftRight32(calibration->focal_q16, 12);
-  geometry_.baseline_um = calibration->baseline_um;
-  geometry_.cx_q4 = RoundingShiftRight32(calibration->cx_left_q16, 12);
-  geometry_.cy_q4 = RoundingShiftRight32(calibration->cy_q16, 12);
+  geometry_ = FaceGeometry(*calibration);
   HPE_RETURN_IF_ERROR(geometry_.Validate());
   HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo));
   HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect));

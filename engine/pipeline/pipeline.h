@@ -69,6 +69,10 @@ struct PoseResult {
   int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, total_us = 0;
 };
 
+// The face stage's geometry (1/16 px, micrometres) from a calibration's
+// Q16.16 focal length and principal point, rounded.
+face::StereoGeometry FaceGeometry(const stereo::Calibration& calibration);
+
 // A monotonic microsecond clock supplied by the board program (hal/clock);
 // the engine itself makes no OS call.
 using NowMicrosFn = int64_t (*)(void* context);

@@ -36,3 +36,18 @@ set_tests_properties(hpe.cascade_refuses_garbage PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(hpe.detect_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe detect")
 set_tests_properties(hpe.cascade_refuses_garbage hpe.detect_help PROPERTIES LABELS cli)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/face)
+
+# hpe detect --skin on a frame of the demo (rendered at build time on the host):
+# the frontal face at 2.3 m passes the depth check and its head is found there.
+if(HPE_HOST_TOOLS AND EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
+  set(_demo ${CMAKE_BINARY_DIR}/demo)
+  add_test(NAME hpe.detect_skin_demo_frame
+           COMMAND hpe detect ${_demo}/left/000012.pgm --skin ${CMAKE_BINARY_DIR}/face/demo12
+                   --right ${_demo}/right/000012.pgm --colour ${_demo}/colour/000012.ppm --calib ${_demo}/calib.ini)
+  set_tests_properties(hpe.detect_skin_demo_frame PROPERTIES
+    PASS_REGULAR_EXPRESSION "depth check passed at 22[0-9][0-9] mm.*head [0-9]+,1[67][0-9],3[0-9],6[0-9] at 2[23][0-9][0-9] mm.*wrote .*demo12_head.png"
+    LABELS cli)
+  add_test(NAME hpe.detect_skin_needs_right_and_calib COMMAND hpe detect ${_demo}/left/000012.pgm --skin ${CMAKE_BINARY_DIR}/face/x)
+  set_tests_properties(hpe.detect_skin_needs_right_and_calib PROPERTIES
+    PASS_REGULAR_EXPRESSION "--skin needs --right FILE and --calib FILE" LABELS cli)
+endif()

@@ -1,5 +1,7 @@
 // hpe detect IMAGE [-o faces.csv]: faces found by the engine's fixed-point
-// Viola-Jones cascade (engine/face/detect.h) on a PGM/PPM image.
+// Viola-Jones cascade (engine/face/detect.h) on a PGM/PPM image; with --skin,
+// the whole face stage (depth check, skin model, blobs, head) on a stereo
+// frame, drawn as pictures.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,11 @@
 
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
+#include "engine/face/face_tracker.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/stereo/calibration.h"
+#include "engine/stereo/stereo_matcher.h"
+#include "tools/calib/calib_file.h"
 #include "tools/cascade/haar_cascade.h"
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
@@ -18,6 +25,159 @@ namespace {
 
 face::Cascade g_cascade;
 face::FaceDetector g_detector;
+stereo::StereoMatcher g_matcher;
+face::FaceTracker g_tracker;
+stereo::Calibration g_calib;
+
+struct SkinOptions {
+  std::string prefix, right, colour, calib;
+  int64_t disparities = 64, block = 9;
+};
+
+// The face stage on one rectified stereo frame: engine disparity, the depth
+// check of each detection, the skin model seeded by the best one, the head.
+// Writes PREFIX_skin.png (p(skin) map, Q0.8 as gray), PREFIX_head.png (left
+// colour; skin mask dimmed in, head mask green, detections yellow, head box
+// green) and PREFIX_disparity.png.
+int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image& gray,
+            const face::FaceDetections& faces) {
+  std::string err;
+  io::Image right, colour;
+  if (!io::ReadPnm(o.right, &right, &err, 1) || !io::ReadPnm(o.colour.empty() ? image_path : o.colour, &colour, &err, 3)) {
+    std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  if (right.width != gray.width || right.height != gray.height || colour.width != gray.width ||
+      colour.height != gray.height) {
+    std::fprintf(stderr, "hpe detect: the left, right and colour images must have one size (%dx%d)\n", gray.width,
+                 gray.height);
+    return cli::kExitFailure;
+  }
+  std::vector<uint8_t> blob;
+  if (!calib::LoadCalibrationFileAsBlob(o.calib, &blob, &err)) {
+    std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  Status st = stereo::ParseCalibrationBlob(blob, &g_calib);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe detect: %s: calibration refused (%s)\n", o.calib.c_str(), StatusName(st));
+    return cli::kExitFailure;
+  }
+  if (!g_calib.rectified_input) {
+    std::fprintf(stderr, "hpe detect: --skin needs a rectified pair (calibration with rectified 1)\n");
+    return cli::kExitFailure;
+  }
+  if (g_calib.width != gray.width || g_calib.height != gray.height) {
+    std::fprintf(stderr, "hpe detect: the calibration is for %dx%d, the images are %dx%d\n", g_calib.width,
+                 g_calib.height, gray.width, gray.height);
+    return cli::kExitFailure;
+  }
+  stereo::MatcherParams mp;
+  mp.num_disparities = static_cast<int32_t>(o.disparities);
+  mp.block_size = static_cast<int32_t>(o.block);
+  st = g_matcher.Init(mp);
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe detect: stereo parameters refused (%s)\n", StatusName(st));
+    return cli::kExitUsage;
+  }
+  const int w = gray.width, h = gray.height;
+  std::vector<int16_t> disp(static_cast<size_t>(w) * h);
+  st = g_matcher.Compute(ConstGrayView(gray.pixels.data(), w, h), ConstGrayView(right.pixels.data(), w, h),
+                         ImageView<int16_t>(disp.data(), w, h), GrayView(), nullptr);
+  const face::StereoGeometry geo = pipeline::FaceGeometry(g_calib);
+  face::FaceTrackerParams tp;
+  if (st == Status::kOk) st = g_tracker.Init(tp, geo);
+  std::vector<face::FaceBox> boxes;
+  for (int32_t i = 0; i < faces.count; ++i) {
+    const face::FaceRect& f = faces.faces[i];
+    boxes.push_back(face::FaceBox{f.x, f.y, f.w, f.h});
+    int32_t z = 0;
+    face::FaceCheck why = face::FaceCheck::kNoDepth;
+    (void)face::VerifyFaceByDepth(boxes.back(), ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity,
+                                  geo, tp.face_check, &z, &why);
+    std::fprintf(stderr, "hpe detect: face %d,%d,%d,%d: depth check %s%s\n", f.x, f.y, f.w, f.h,
+                 face::FaceCheckName(why), why == face::FaceCheck::kPassed ? (" at " + std::to_string(z) + " mm").c_str() : "");
+  }
+  face::FaceResult fr;
+  if (st == Status::kOk) {
+    st = g_tracker.Process(ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), w, h),
+                           ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity, boxes, &fr);
+  }
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "hpe detect: face stage failed (%s)\n", StatusName(st));
+    return cli::kExitFailure;
+  }
+  if (!fr.model_built) {
+    std::fprintf(stderr, "hpe detect: no detection passed the depth check: no skin model, no head\n");
+  } else if (!fr.head_found) {
+    std::fprintf(stderr, "hpe detect: skin model built; no blob fits the head model\n");
+  } else {
+    std::fprintf(stderr,
+                 "hpe detect: head %d,%d,%d,%d at %d mm (x %d, y %d mm): %dx%d mm, %d cm2, confidence %d/255\n",
+                 fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, fr.head.distance_mm, fr.head.center_x_mm,
+                 fr.head.center_y_mm, fr.head.width_mm, fr.head.height_mm, fr.head.area_mm2 / 100, fr.head.confidence);
+  }
+
+  // Pictures.
+  const ConstGrayView prob = g_tracker.probability_map(), closed = g_tracker.skin_mask(), head = g_tracker.head_mask();
+  const bool have_maps = fr.model_built && prob.width() == w && prob.height() == h;
+  io::Image pm;
+  pm.width = w;
+  pm.height = h;
+  pm.channels = 1;
+  pm.pixels.assign(static_cast<size_t>(w) * h, 0);
+  io::Image hi = colour;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      uint8_t* q = hi.row(y) + 3 * x;
+      if (have_maps) {
+        pm.row(y)[x] = prob.At(x, y);
+        if (closed.At(x, y) == 0) {
+          for (int c = 0; c < 3; ++c) q[c] = static_cast<uint8_t>(q[c] / 3);
+        }
+        if (fr.head_found && head.At(x, y) != 0) {
+          q[0] = static_cast<uint8_t>(q[0] / 2);
+          q[1] = static_cast<uint8_t>(q[1] / 2 + 120);
+          q[2] = static_cast<uint8_t>(q[2] / 2);
+        }
+      }
+    }
+  }
+  auto box = [&](int x0, int y0, int bw, int bh, uint8_t r, uint8_t g, uint8_t b) {
+    auto put = [&](int x, int y) {
+      if (x < 0 || y < 0 || x >= w || y >= h) return;
+      uint8_t* q = hi.row(y) + 3 * x;
+      q[0] = r;
+      q[1] = g;
+      q[2] = b;
+    };
+    for (int x = x0; x < x0 + bw; ++x) {
+      put(x, y0);
+      put(x, y0 + bh - 1);
+    }
+    for (int y = y0; y < y0 + bh; ++y) {
+      put(x0, y);
+      put(x0 + bw - 1, y);
+    }
+  };
+  for (const face::FaceBox& b : boxes) box(b.x, b.y, b.w, b.h, 255, 220, 0);
+  if (fr.head_found) box(fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, 0, 255, 0);
+  io::FloatImage fd;
+  fd.width = w;
+  fd.height = h;
+  fd.data.resize(disp.size());
+  for (size_t i = 0; i < disp.size(); ++i) {
+    fd.data[i] = disp[i] == stereo::kInvalidDisparity ? INFINITY : static_cast<float>(disp[i]) / 16.0f;
+  }
+  if (!io::WritePng(o.prefix + "_skin.png", pm, &err) || !io::WritePng(o.prefix + "_head.png", hi, &err) ||
+      !io::WritePng(o.prefix + "_disparity.png", io::ColorizeDisparity(fd), &err)) {
+    std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  std::fprintf(stderr, "hpe detect: wrote %s_skin.png, %s_head.png, %s_disparity.png\n", o.prefix.c_str(),
+               o.prefix.c_str(), o.prefix.c_str());
+  return cli::kExitOk;
+}
 
 }  // namespace
 
@@ -41,7 +201,23 @@ int RunDetect(int argc, char** argv) {
   args.Option("--max-size", "PX", "largest face side (default 0 = the image)", &max_size, 0, 640);
   args.Option("--repeat", "N", "run N times and print the median time as detect_ms=VALUE on stderr", &repeat, 0,
               100000);
+  SkinOptions skin;
+  args.Option("--skin", "PREFIX",
+              "also run the face stage on a stereo frame (IMAGE = left) and write PREFIX_skin.png (p(skin) map), "
+              "PREFIX_head.png (skin mask, head mask and box) and PREFIX_disparity.png; needs --right and --calib",
+              &skin.prefix);
+  args.Option("--right", "FILE", "--skin: the right image of the rectified pair (PGM/PPM)", &skin.right);
+  args.Option("--colour", "FILE", "--skin: the left colour image (PPM) [default: IMAGE]", &skin.colour);
+  args.Option("--calib", "FILE", "--skin: calibration, SVS .ini or blob (hpe calib), rectified 1", &skin.calib);
+  args.Option("--disparities", "N", "--skin: disparity search range (multiple of 16)", &skin.disparities, 16, 128);
   if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (!skin.prefix.empty() && (skin.right.empty() || skin.calib.empty())) {
+    return args.UsageError("--skin needs --right FILE and --calib FILE");
+  }
+  if (skin.prefix.empty() && (!skin.right.empty() || !skin.calib.empty() || !skin.colour.empty())) {
+    return args.UsageError("--right, --colour and --calib go with --skin");
+  }
+  if (skin.disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
 
   io::Image img;
   std::string err;
@@ -104,6 +280,7 @@ int RunDetect(int argc, char** argv) {
     std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
     return cli::kExitFailure;
   }
+  if (!skin.prefix.empty()) return RunSkin(skin, image_path, img, faces);
   return cli::kExitOk;
 }
 

@@ -16,8 +16,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
 #include "tools/blob/blob_file.h"
-#include "tools/calib/remap.h"
-#include "tools/calib/svs_ini.h"
+#include "tools/calib/calib_file.h"
 #include "tools/cascade/haar_cascade.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
@@ -41,21 +40,6 @@ std::string ExecutableDir() {
 }
 
 bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
-
-// calib.ini -> calibration blob bytes (the board's path: the engine parses a blob).
-bool CalibrationBlobFromIni(const std::string& ini_path, std::vector<uint8_t>* blob, std::string* error) {
-  calib::SvsIni ini;
-  if (!calib::ReadSvsIni(ini_path, &ini, error)) return false;
-  calib::CalibrationPayload payload;
-  if (!calib::BuildCalibration(ini, false, kMaxImageWidth, kMaxImageHeight, &payload, error)) return false;
-  const std::vector<uint8_t> bytes = calib::EncodeCalibrationPayload(payload);
-  if (bytes.empty()) {
-    *error = ini_path + ": calibration does not fit the blob format";
-    return false;
-  }
-  *blob = MakeBlob(BlobKind::kCalibration, stereo::kCalibrationPayloadVersion, bytes);
-  return true;
-}
 
 std::string Fmt(const char* f, double v) {
   char b[32];
@@ -197,7 +181,7 @@ int RunRun(int argc, char** argv) {
   args.Alias("-o", "--output");
   args.Option("--cascade", "FILE", "face cascade blob (hpe cascade) or OpenCV XML [default: OpenCV's frontalface_default]",
               &cascade_path);
-  args.Option("--calib", "FILE", "calibration blob (hpe calib) [default: the dataset's calib.ini]", &calib_path);
+  args.Option("--calib", "FILE", "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini]", &calib_path);
   args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
   args.Option("--disparities", "N", "disparity search range", &disparities, 16, 128);
   args.Option("--block", "N", "stereo block size (odd)", &block, 5, 21);
@@ -244,12 +228,7 @@ int RunRun(int argc, char** argv) {
 
   // Calibration and cascade: blobs, parsed by the engine as on the board.
   std::vector<uint8_t> calib_blob, cascade_blob;
-  if (calib_path.empty()) {
-    if (!CalibrationBlobFromIni(ds.calib_ini, &calib_blob, &err)) {
-      std::fprintf(stderr, "hpe run: %s\n", err.c_str());
-      return cli::kExitFailure;
-    }
-  } else if (!cli::ReadFile(calib_path, &calib_blob, &err)) {
+  if (!calib::LoadCalibrationFileAsBlob(calib_path.empty() ? ds.calib_ini : calib_path, &calib_blob, &err)) {
     std::fprintf(stderr, "hpe run: %s\n", err.c_str());
     return cli::kExitFailure;
   }
