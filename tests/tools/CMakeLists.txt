@@ -1,4 +1,4 @@
-hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp)
+hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp)
 
 # The hpe program itself, as a user runs it (under qemu in the cross builds).
 add_test(NAME hpe.help COMMAND hpe --help)

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <sstream>
@@ -32,7 +33,7 @@ bool ParseNumber(const std::string& s, double* v) {
   char* end = nullptr;
   errno = 0;
   *v = std::strtod(s.c_str(), &end);
-  return errno == 0 && end != s.c_str() && *end == '\0';
+  return errno == 0 && end != s.c_str() && *end == '\0' && std::isfinite(*v);
 }
 
 bool ParseInt(const std::string& s, int64_t* v) {
