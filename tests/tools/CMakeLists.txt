@@ -21,3 +21,14 @@ add_test(NAME hpe.blob_info_rejects_garbage COMMAND hpe blob info ${PROJECT_SOUR
 set_tests_properties(hpe.blob_info_rejects_garbage PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(hpe.help hpe.unknown_command_is_usage_error hpe.info hpe.run_default hpe.run_help
   hpe.blob_info_rejects_garbage PROPERTIES LABELS cli)
+
+if(HPE_HOST_TOOLS)
+  add_test(NAME hpe.bench_help COMMAND hpe bench --help)
+  set_tests_properties(hpe.bench_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe bench BENCH.*stereo.*detect" LABELS cli)
+  add_test(NAME hpe.bench_unknown COMMAND hpe bench frobnicate)
+  set_tests_properties(hpe.bench_unknown PROPERTIES PASS_REGULAR_EXPRESSION "unknown bench 'frobnicate'" LABELS cli)
+  if(TARGET hpe-bench-detect)
+    add_test(NAME hpe.bench_detect_help COMMAND hpe bench detect --help)
+    set_tests_properties(hpe.bench_detect_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe-bench-detect" LABELS cli)
+  endif()
+endif()

@@ -12,5 +12,6 @@ int RunStereo(int argc, char** argv);
 int RunCascade(int argc, char** argv);
 int RunDetect(int argc, char** argv);
 int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
+int RunBench(int argc, char** argv);  // host tools only
 
 }  // namespace hpe::tools

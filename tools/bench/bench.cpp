@@ -1,0 +1,84 @@
+// hpe bench stereo|detect [options]: the engine against its OpenCV peer,
+// measured in one run. The benchmarks link OpenCV, which the hpe program
+// itself must not, so each is its own program next to hpe (bin/) and this
+// subcommand hands over to it.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "tools/common/cli.h"
+#include "tools/hpe/commands.h"
+
+namespace hpe::tools {
+namespace {
+
+struct Bench {
+  const char* name;
+  const char* program;
+  const char* summary;
+};
+
+constexpr Bench kBenches[] = {
+    {"stereo", "hpe-stereo-bench",
+     "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
+    {"detect", "hpe-bench-detect",
+     "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
+};
+
+void Usage(FILE* out) {
+  std::fprintf(out,
+               "usage: hpe bench BENCH [options]    (hpe bench BENCH --help for its options)\n\n"
+               "Times the engine against its OpenCV peer in the same run, single thread.\n\nbenches:\n");
+  for (const Bench& b : kBenches) std::fprintf(out, "  %-8s %s\n", b.name, b.summary);
+}
+
+std::string ExecutableDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, static_cast<size_t>(n));
+  const size_t slash = p.rfind('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
+}
+
+}  // namespace
+
+int RunBench(int argc, char** argv) {
+  if (argc < 2) {
+    Usage(stderr);
+    return cli::kExitUsage;
+  }
+  const std::string which = argv[1];
+  if (which == "--help" || which == "-h") {
+    Usage(stdout);
+    return cli::kExitOk;
+  }
+  for (const Bench& b : kBenches) {
+    if (which != b.name) continue;
+    const std::string path = ExecutableDir() + "/" + b.program;
+    if (access(path.c_str(), X_OK) != 0) {
+      std::fprintf(stderr,
+                   "hpe bench %s: %s is not built (it needs OpenCV: Debian's libopencv-dev, then reconfigure "
+                   "with -DHPE_BUILD_BENCHMARKS=ON)\n",
+                   b.name, path.c_str());
+      return cli::kExitFailure;
+    }
+    std::vector<char*> args;
+    std::string arg0 = path;
+    args.push_back(arg0.data());
+    for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+    args.push_back(nullptr);
+    execv(path.c_str(), args.data());
+    std::fprintf(stderr, "hpe bench %s: cannot run %s: %s\n", b.name, path.c_str(), std::strerror(errno));
+    return cli::kExitFailure;
+  }
+  std::fprintf(stderr, "hpe bench: unknown bench '%s'\n\n", which.c_str());
+  Usage(stderr);
+  return cli::kExitUsage;
+}
+
+}  // namespace hpe::tools
