@@ -5,34 +5,74 @@ namespace {
 
 bool Compatible(ConstGrayView a, ConstGrayView b) { return a.IsValid() && b.IsValid() && SameSize(a, b); }
 
-// One separable 3x3 pass: op = max (dilation) or min (erosion), outside
-// pixels read as kBorder.
+inline uint8_t Bin(uint8_t v) { return v ? 255 : 0; }
+
+// Eight pixels at a time in a 64-bit word (binary images are 0/255, so max
+// is OR and min is AND). Unaligned loads at x-1 and x+1 give the neighbours,
+// so nothing depends on byte order.
+constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7Full;
+constexpr uint64_t kHigh = 0x8080808080808080ull;
+
+// 0xFF in every byte that is non-zero, 0 elsewhere.
+inline uint64_t BinWord(uint64_t v) { return (((((v & kLow7) + kLow7) | v) & kHigh) >> 7) * 0xFFull; }
+
+inline uint64_t Load8(const uint8_t* p) {
+  uint64_t v;
+  __builtin_memcpy(&v, p, 8);
+  return v;
+}
+inline void Store8(uint8_t* p, uint64_t v) { __builtin_memcpy(p, &v, 8); }
+
+// Pixels x0..x0+7 of a row of width w, binarised; kBorder outside the row.
+template <uint8_t kBorder>
+inline uint64_t RowWord(const uint8_t* s, int32_t x0, int32_t w) {
+  if (x0 >= 0 && x0 + 8 <= w) return BinWord(Load8(s + x0));
+  uint8_t b[8];
+  for (int32_t k = 0; k < 8; ++k) {
+    const int32_t x = x0 + k;
+    b[k] = x >= 0 && x < w ? Bin(s[x]) : kBorder;
+  }
+  return Load8(b);
+}
+
+// One separable 3x3 pass: max (dilation) or min (erosion), outside pixels
+// read as kBorder; the output is 0/255.
 template <bool kMax, uint8_t kBorder>
 Status Pass3x3(ConstGrayView in, GrayView scratch, GrayView out) {
   if (!Compatible(in, scratch) || !Compatible(in, out)) return Status::kInvalidArgument;
   const int32_t w = in.width(), h = in.height();
-  auto pick = [](uint8_t a, uint8_t b) -> uint8_t { return kMax ? (a > b ? a : b) : (a < b ? a : b); };
+  auto op = [](uint64_t a, uint64_t b) -> uint64_t { return kMax ? (a | b) : (a & b); };
+  auto store = [w](uint8_t* d, int32_t x, uint64_t v) {
+    if (x + 8 <= w) {
+      Store8(d + x, v);
+      return;
+    }
+    uint8_t b[8];
+    Store8(b, v);
+    for (int32_t k = 0; x + k < w; ++k) d[x + k] = b[k];
+  };
   // Horizontal 1x3 on binarised input.
   for (int32_t y = 0; y < h; ++y) {
     const uint8_t* s = in.Row(y);
     uint8_t* d = scratch.Row(y);
-    for (int32_t x = 0; x < w; ++x) {
-      const uint8_t c = s[x] ? 255 : 0;
-      const uint8_t l = x > 0 ? (s[x - 1] ? 255 : 0) : kBorder;
-      const uint8_t r = x + 1 < w ? (s[x + 1] ? 255 : 0) : kBorder;
-      d[x] = pick(pick(l, c), r);
+    for (int32_t x = 0; x < w; x += 8) {
+      store(d, x, op(op(RowWord<kBorder>(s, x - 1, w), RowWord<kBorder>(s, x, w)), RowWord<kBorder>(s, x + 1, w)));
     }
   }
-  // Vertical 3x1.
+  // Vertical 3x1 (scratch is 0/255 already).
+  constexpr uint64_t kBorderWord = kBorder ? ~0ull : 0ull;
   for (int32_t y = 0; y < h; ++y) {
     const uint8_t* up = y > 0 ? scratch.Row(y - 1) : nullptr;
     const uint8_t* mid = scratch.Row(y);
     const uint8_t* dn = y + 1 < h ? scratch.Row(y + 1) : nullptr;
     uint8_t* d = out.Row(y);
-    for (int32_t x = 0; x < w; ++x) {
-      const uint8_t u = up ? up[x] : kBorder;
-      const uint8_t b = dn ? dn[x] : kBorder;
-      d[x] = pick(pick(u, mid[x]), b);
+    int32_t x = 0;
+    for (; x + 8 <= w; x += 8) {
+      Store8(d + x, op(op(up ? Load8(up + x) : kBorderWord, Load8(mid + x)), dn ? Load8(dn + x) : kBorderWord));
+    }
+    for (; x < w; ++x) {
+      const uint8_t u = up ? up[x] : kBorder, b = dn ? dn[x] : kBorder;
+      d[x] = static_cast<uint8_t>(kMax ? (u | mid[x] | b) : (u & mid[x] & b));
     }
   }
   return Status::kOk;
@@ -62,7 +102,7 @@ Status Close3x3(ConstGrayView in, GrayView tmp, GrayView scratch, GrayView out) 
   for (int32_t y = 0; y < in.height(); ++y) {
     const uint8_t* s = in.Row(y);
     uint8_t* d = out.Row(y);
-    for (int32_t x = 0; x < in.width(); ++x) d[x] = (s[x] || d[x]) ? 255 : 0;
+    for (int32_t x = 0; x < in.width(); ++x) d[x] = static_cast<uint8_t>(Bin(s[x]) | d[x]);
   }
   return Status::kOk;
 }

@@ -161,6 +161,60 @@ TEST(Morphology, DilateErodeAndBorders) {
             Status::kInvalidArgument);
 }
 
+// The word-at-a-time passes against the 3x3 definition, pixel by pixel, on
+// random masks (any non-zero value is foreground) of every width up to 37 and
+// with row padding: borders, tails and strides.
+TEST(Morphology, WordPassesEqualThePixelDefinition) {
+  Pcg32 rng(7);
+  for (int32_t w = 1; w <= 37; ++w) {
+    for (int32_t h : {1, 2, 3, 9}) {
+      const int32_t stride = w + static_cast<int32_t>(rng.NextBelow(5));
+      std::vector<uint8_t> in(static_cast<size_t>(stride) * h), tmp(in.size()), scratch(in.size()), out(in.size());
+      for (uint8_t& v : in) v = rng.NextBelow(3) == 0 ? static_cast<uint8_t>(1 + rng.NextBelow(255)) : 0;
+      const auto at = [&](const std::vector<uint8_t>& m, int32_t x, int32_t y, bool outside) {
+        if (x < 0 || y < 0 || x >= w || y >= h) return outside;
+        return m[static_cast<size_t>(y) * stride + x] != 0;
+      };
+      const auto view = [&](std::vector<uint8_t>& m) { return GrayView(m.data(), w, h, stride); };
+      for (int op = 0; op < 3; ++op) {
+        Status st;
+        if (op == 0) st = Dilate3x3(ConstGrayView(in.data(), w, h, stride), view(scratch), view(out));
+        else if (op == 1) st = Erode3x3(ConstGrayView(in.data(), w, h, stride), view(scratch), view(out));
+        else st = Close3x3(ConstGrayView(in.data(), w, h, stride), view(tmp), view(scratch), view(out));
+        ASSERT_EQ(st, Status::kOk);
+        for (int32_t y = 0; y < h; ++y) {
+          for (int32_t x = 0; x < w; ++x) {
+            bool want = false;
+            if (op == 2) {
+              // Closing with the outside as background, input pixels kept.
+              bool all = true;
+              for (int32_t dy = -1; dy <= 1; ++dy)
+                for (int32_t dx = -1; dx <= 1; ++dx) {
+                  bool any = false;
+                  for (int32_t ey = -1; ey <= 1; ++ey)
+                    for (int32_t ex = -1; ex <= 1; ++ex) any |= at(in, x + dx + ex, y + dy + ey, false);
+                  const bool inside = x + dx >= 0 && y + dy >= 0 && x + dx < w && y + dy < h;
+                  all &= inside && any;
+                }
+              want = all || at(in, x, y, false);
+            } else {
+              bool any = false, all = true;
+              for (int32_t dy = -1; dy <= 1; ++dy)
+                for (int32_t dx = -1; dx <= 1; ++dx) {
+                  any |= at(in, x + dx, y + dy, false);
+                  all &= at(in, x + dx, y + dy, true);
+                }
+              want = op == 0 ? any : all;
+            }
+            ASSERT_EQ(out[static_cast<size_t>(y) * stride + x], want ? 255 : 0)
+                << "op " << op << " " << w << "x" << h << " stride " << stride << " at " << x << "," << y;
+          }
+        }
+      }
+    }
+  }
+}
+
 BlobExtractor g_blobs;  // 2.4 MB: static storage, as on the board
 
 TEST(Blobs, EightConnectedComponentsWithStatistics) {
