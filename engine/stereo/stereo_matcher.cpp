@@ -148,11 +148,7 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uin
 
 // 9x7 census (9 wide, 7 high) without the centre: bit i is set when the i-th
 // neighbour (row-major order) is darker than the centre. Replicated borders.
-void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint64_t* dst) const {
-  const int32_t w = src.width();
-  const int32_t h = src.height();
-  const uint8_t* rows[7];
-  for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
+void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const {
   // Interior through the kernel, the four columns at each border with clamping.
   const int32_t in0 = Max(x0, 4), in1 = Min(x1, w - 4);
   if (in0 < in1) kernels_->census_row(rows, in0, in1, dst);
@@ -171,6 +167,29 @@ void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t 
     }
     dst[x] = code;
   }
+}
+
+// (a + 2b + c) vertically, then [1 2 1] horizontally, (sum + 8) >> 4: the
+// rounded 3x3 binomial mean (the sum is non-negative, so this is the core
+// rounding rule), 0..255.
+void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst) {
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  const uint8_t* a = src.Row(Max(y - 1, 0));
+  const uint8_t* b = src.Row(y);
+  const uint8_t* c = src.Row(Min(y + 1, h - 1));
+  auto v = [&](int32_t x) { return a[x] + 2 * b[x] + c[x]; };
+  if (w == 1) {
+    dst[0] = static_cast<uint8_t>((4 * v(0) + 8) >> 4);
+    return;
+  }
+  dst[0] = static_cast<uint8_t>((3 * v(0) + v(1) + 8) >> 4);
+  for (int32_t x = 1; x < w - 1; ++x) {
+    const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
+                      (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
+    dst[x] = static_cast<uint8_t>((s + 8) >> 4);
+  }
+  dst[w - 1] = static_cast<uint8_t>((v(w - 2) + 3 * v(w - 1) + 8) >> 4);
 }
 
 Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
@@ -245,9 +264,26 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     const uint64_t* src = census_r_[y & (kCensusRing - 1)];
     for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
   };
+  // Census rows: of the smoothed images (a ring of kSmoothRing rows each, made
+  // in increasing y as the census rows need them) or of the raw images.
+  const bool smooth = params_.census_smooth;
+  int32_t smooth_next = Max(cy0 - r - 3, 0);  // next row to smooth
   auto census_rows = [&](int32_t y) {
-    CensusRow(left, y, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
-    CensusRow(right, y, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
+    const uint8_t* rows_l[7];
+    const uint8_t* rows_r[7];
+    if (smooth) {
+      for (; smooth_next <= Min(y + 3, h - 1); ++smooth_next) {
+        SmoothRow(left, smooth_next, smooth_l_[smooth_next & (kSmoothRing - 1)]);
+        SmoothRow(right, smooth_next, smooth_r_[smooth_next & (kSmoothRing - 1)]);
+      }
+    }
+    for (int32_t i = 0; i < 7; ++i) {
+      const int32_t yy = Clamp(y + i - 3, 0, h - 1);
+      rows_l[i] = smooth ? smooth_l_[yy & (kSmoothRing - 1)] : left.Row(yy);
+      rows_r[i] = smooth ? smooth_r_[yy & (kSmoothRing - 1)] : right.Row(yy);
+    }
+    CensusRow(rows_l, w, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
+    CensusRow(rows_r, w, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
   };
   // Adds image row ya to the column sums and removes row ys (ys < 0: nothing).
   auto column_update = [&](int32_t ya, int32_t ys) {

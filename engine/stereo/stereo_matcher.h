@@ -1,5 +1,6 @@
 // Stereo block matching on rectified 8-bit gray pairs (thesis 2.2, SVS-style):
-// prefilter -> SAD or census/Hamming cost over a square window -> winner-take-
+// prefilter (x-Sobel or LoG for SAD, 3x3 binomial smoothing for census) ->
+// SAD or census/Hamming cost over a square window -> winner-take-
 // all over num_disparities candidates starting at min_disparity (the horopter
 // offset) -> texture test, uniqueness test, left-right check -> 1/16 px
 // subpixel -> optional speckle filter -> disparity + confidence.
@@ -65,7 +66,8 @@ inline constexpr int32_t kMaxWindowCost = kMaxBlockSize * kMaxBlockSize * 2 * kM
 
 enum class CostKind : uint8_t {
   kSad = 0,     // SAD of prefiltered intensities
-  kCensus = 1,  // Hamming distance of 9x7 census codes (62 bits) of the raw images
+  kCensus = 1,  // Hamming distance of 9x7 census codes (62 bits) of the images smoothed by a
+                // 3x3 binomial ([1 2 1]^T [1 2 1] / 16, rounded; census_smooth) or of the raw images
 };
 
 enum class PrefilterKind : uint8_t {
@@ -91,11 +93,14 @@ struct MatcherParams {
   PrefilterKind prefilter = PrefilterKind::kSobelX;
   int32_t prefilter_cap = 31;      // [1, 31]: prefiltered values are clamped to +-cap
   int32_t texture_threshold = 0;   // [0, kMaxWindowCost]: window sum of |prefiltered| below it -> invalid
-  int32_t uniqueness_ratio = 10;   // [0, 100] percent; 0 = off. Invalid when some cost c more
+  // Defaults (uniqueness 5, LrMode::kWinners, census_smooth) from the measured sweep
+  // `hpe-stereo-bench --sweep` on the Middlebury pairs (tools/stereo/README.md).
+  int32_t uniqueness_ratio = 5;    // [0, 100] percent; 0 = off. Invalid when some cost c more
                                    // than one disparity from the best c1 has c <= c1 + floor(c1 * ratio / 100)
   bool lr_check = true;            // left-right consistency check
   int32_t lr_max_diff = 1;         // [0, 16] pixels
-  LrMode lr_mode = LrMode::kFull;
+  LrMode lr_mode = LrMode::kWinners;
+  bool census_smooth = true;       // census of 3x3-binomial-smoothed images (false: of the raw images)
   bool subpixel = true;            // fit to 1/16 px (subpixel.h); off: whole pixels
   bool subpixel_equiangular = false;  // true: equiangular (V) fit; false: parabola
   int32_t speckle_window = 0;      // [0, 65536] pixels; 0 = off. Connected regions (4-neighbours
@@ -112,6 +117,7 @@ class StereoMatcher {
   static constexpr int32_t kMaxW = kMaxImageWidth;
   static constexpr int32_t kMaxH = kMaxImageHeight;
   static constexpr int32_t kCensusRing = 32;  // >= kMaxBlockSize + 1 rows, power of two
+  static constexpr int32_t kSmoothRing = 8;   // >= 7 smoothed rows (the census height), power of two
   static constexpr int32_t kRevLen = kMaxW + kMaxDisparities;
 
   Status Init(const MatcherParams& params);
@@ -129,7 +135,10 @@ class StereoMatcher {
 
  private:
   void PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uint8_t* dst) const;
-  void CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint64_t* dst) const;
+  // rows[i]: row y + i - 3 (clamped to the image) of the image the codes are made of.
+  void CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const;
+  // Row y of src through the 3x3 binomial (replicated borders) into dst[0, w).
+  static void SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst);
   void SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const Rect& r);
 
   MatcherParams params_{};
@@ -141,6 +150,8 @@ class StereoMatcher {
   uint8_t pre_r_[static_cast<size_t>(kMaxW) * kMaxH];
   uint64_t census_l_[kCensusRing][kMaxW];
   uint64_t census_r_[kCensusRing][kMaxW];
+  uint8_t smooth_l_[kSmoothRing][kMaxW];
+  uint8_t smooth_r_[kSmoothRing][kMaxW];
   uint8_t rev_add_[kRevLen];
   uint8_t rev_sub_[kRevLen];
   uint64_t rev64_add_[kRevLen];
@@ -160,7 +171,7 @@ class StereoMatcher {
  public:
   // Static storage of one matcher at the build's capacity.
   static constexpr size_t kWorkspaceBytes =
-      2 * sizeof(uint8_t) * kMaxW * kMaxH + 2 * sizeof(uint64_t) * kCensusRing * kMaxW +
+      2 * sizeof(uint8_t) * kMaxW * kMaxH + 2 * sizeof(uint64_t) * kCensusRing * kMaxW + 2 * kSmoothRing * kMaxW +
       2 * kRevLen + 2 * sizeof(uint64_t) * kRevLen + sizeof(int16_t) * kMaxW * kMaxDisparities +
       sizeof(int16_t) * kMaxDisparities + sizeof(kernels::RowWta) * kMaxW + sizeof(int32_t) * kMaxW + 2 * sizeof(int16_t) * kRevLen +
       2 * sizeof(int16_t) * kMaxW + kMaxW + sizeof(uint32_t) * kMaxW * kMaxH +
@@ -170,8 +181,9 @@ class StereoMatcher {
 // Workspace of a matcher for a given capacity, for memory reports (hpe info).
 constexpr size_t MatcherWorkspaceBytes(size_t w, size_t h) {
   constexpr size_t ring = StereoMatcher::kCensusRing;
+  constexpr size_t sring = StereoMatcher::kSmoothRing;
   const size_t rev = w + kMaxDisparities;
-  return 2 * w * h + 2 * 8 * ring * w + 2 * rev + 2 * 8 * rev + 2 * w * kMaxDisparities +
+  return 2 * w * h + 2 * 8 * ring * w + 2 * sring * w + 2 * rev + 2 * 8 * rev + 2 * w * kMaxDisparities +
          2 * kMaxDisparities + sizeof(kernels::RowWta) * w + 4 * w + 2 * 2 * rev + 2 * 2 * w + w + 4 * w * h + 4 * ((w * h + 31) / 32);
 }
 static_assert(MatcherWorkspaceBytes(kMaxImageWidth, kMaxImageHeight) == StereoMatcher::kWorkspaceBytes);

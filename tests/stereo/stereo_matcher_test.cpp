@@ -194,6 +194,58 @@ TEST_P(CostTest, NoHeapDuringCompute) {
 INSTANTIATE_TEST_SUITE_P(Stereo, CostTest, ::testing::Values(CostKind::kSad, CostKind::kCensus),
                          [](const auto& pinfo) { return pinfo.param == CostKind::kSad ? "Sad" : "Census"; });
 
+// The documented smoothing (3x3 binomial [1 2 1]^T [1 2 1], (sum + 8) >> 4,
+// replicated borders), written out here independently of the engine.
+std::vector<uint8_t> Binomial3x3(const std::vector<uint8_t>& img, int w, int h) {
+  std::vector<uint8_t> out(img.size());
+  auto at = [&](int x, int y) {
+    x = x < 0 ? 0 : (x >= w ? w - 1 : x);
+    y = y < 0 ? 0 : (y >= h ? h - 1 : y);
+    return static_cast<int>(img[static_cast<size_t>(y) * w + x]);
+  };
+  constexpr int k[3] = {1, 2, 1};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      int s = 0;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) s += k[i] * k[j] * at(x + j - 1, y + i - 1);
+      }
+      out[static_cast<size_t>(y) * w + x] = static_cast<uint8_t>((s + 8) >> 4);
+    }
+  }
+  return out;
+}
+
+// census_smooth (the default) = census of the raw codes of the smoothed pair,
+// bit for bit, full frame and ROI, SIMD and scalar kernels.
+TEST(StereoMatcher, SmoothedCensusIsCensusOfTheSmoothedPair) {
+  const Pair p = test::OcclusionPair(97, 45, 3, 9, 30, 60, 10, 32);
+  Pair sm = p;
+  sm.left = Binomial3x3(p.left, p.w, p.h);
+  sm.right = Binomial3x3(p.right, p.w, p.h);
+  ASSERT_NE(sm.left, p.left);
+  for (bool reference : {false, true}) {
+    MatcherParams mp = Base(CostKind::kCensus);
+    mp.reference_kernels = reference;
+    EXPECT_TRUE(mp.census_smooth);
+    MatcherParams raw = mp;
+    raw.census_smooth = false;
+    ASSERT_EQ(g_m.Init(mp), Status::kOk);
+    ASSERT_EQ(g_m2.Init(raw), Status::kOk);
+    const Out a = Match(g_m, p);
+    const Out b = Match(g_m2, sm);
+    EXPECT_EQ(a.d, b.d);
+    EXPECT_EQ(a.c, b.c);
+    const Out unsmoothed = Match(g_m2, p);
+    EXPECT_NE(a.d, unsmoothed.d);
+    const Rect roi{20, 2, 50, 30};
+    const Out ra = Match(g_m, p, &roi);
+    const Out rb = Match(g_m2, sm, &roi);
+    EXPECT_EQ(ra.d, rb.d);
+    EXPECT_EQ(ra.c, rb.c);
+  }
+}
+
 TEST(StereoMatcher, LogPrefilterFindsTheShift) {
   const Pair p = test::ShiftedPair(80, 40, 6, 5);
   MatcherParams mp = Base(CostKind::kSad);

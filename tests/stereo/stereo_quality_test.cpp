@@ -21,30 +21,51 @@ using tools::stereo::StereoSet;
 
 StereoMatcher g_m;
 
+// OpenCV 4.6.0 StereoBM on the same pairs, block 9 and disparity range (PREFILTER_XSOBEL, cap 31,
+// texture 0, uniqueness 10, disp12MaxDiff 1, speckle 0; single thread), bad-1.0 nonocc with invalid
+// pixels counted as bad, measured with hpe-stereo-bench 2026-12-13 (tools/stereo/README.md). Every
+// engine figure below must be no worse than these.
+constexpr double kStereoBmTsukuba = 0.1263;
+constexpr double kStereoBmVenus = 0.1527;
+constexpr double kStereoBmTeddy = 0.2687;
+
+// Threshold table version: bump it (and say why here) whenever the figures move.
+//   v1 2026-12-13: uniqueness 10, LrMode::kFull default, census of the raw images.
+//   v2 2026-12-13: defaults uniqueness 5, LrMode::kWinners, census of 3x3-smoothed images
+//                  (hpe-stereo-bench --sweep); thresholds = measured + ~0.002, never above StereoBM.
+constexpr int kThresholdVersion = 2;
+
 struct Case {
   const char* set;
   int num_disparities;
   CostKind cost;
-  double max_bad1_nonocc;  // measured + margin
-  LrMode lr_mode = LrMode::kFull;
+  double max_bad1_nonocc;  // measured + margin, <= stereo_bm
+  double stereo_bm;        // StereoBM's figure for the set
+  LrMode lr_mode = MatcherParams{}.lr_mode;
 };
 
-// Measured 2026-12-13 with hpe-stereo-bench (block 9, uniqueness 10, LR check on with max diff 1,
-// no speckle filter, no texture threshold; invalid pixels count as bad), threshold = measured + ~0.01.
-// OpenCV StereoBM with the same settings: tsukuba 0.1263, venus 0.1527, teddy 0.2687
-// (tools/stereo/README.md).
+// Engine defaults (MatcherParams{}), block 9; the measured value in the comment.
 constexpr Case kCases[] = {
-    {"tsukuba", 16, CostKind::kSad, 0.145},                       // 0.1323
-    {"tsukuba", 16, CostKind::kCensus, 0.22},                     // 0.2107
-    {"venus", 32, CostKind::kSad, 0.17},                          // 0.1592
-    {"venus", 32, CostKind::kCensus, 0.12},                       // 0.1084
-    {"teddy", 64, CostKind::kSad, 0.285},                         // 0.2743
-    {"teddy", 64, CostKind::kCensus, 0.245},                      // 0.2347
-    {"tsukuba", 16, CostKind::kSad, 0.1265, LrMode::kWinners},    // 0.1259
-    {"venus", 32, CostKind::kSad, 0.1540, LrMode::kWinners},      // 0.1533
-    {"teddy", 64, CostKind::kSad, 0.2700, LrMode::kWinners},      // 0.2694
-    {"teddy", 64, CostKind::kCensus, 0.2400, LrMode::kWinners},   // 0.2332
+    {"tsukuba", 16, CostKind::kSad, 0.1170, kStereoBmTsukuba},                    // 0.1149
+    {"tsukuba", 16, CostKind::kCensus, 0.1070, kStereoBmTsukuba},                 // 0.1048
+    {"venus", 32, CostKind::kSad, 0.1380, kStereoBmVenus},                        // 0.1359
+    {"venus", 32, CostKind::kCensus, 0.1080, kStereoBmVenus},                     // 0.1059
+    {"teddy", 64, CostKind::kSad, 0.2600, kStereoBmTeddy},                        // 0.2583
+    {"teddy", 64, CostKind::kCensus, 0.2290, kStereoBmTeddy},                     // 0.2273
+    // The same with the full (SVS-style) left-right check.
+    {"tsukuba", 16, CostKind::kSad, 0.1250, kStereoBmTsukuba, LrMode::kFull},     // 0.1231
+    {"tsukuba", 16, CostKind::kCensus, 0.1150, kStereoBmTsukuba, LrMode::kFull},  // 0.1128
+    {"venus", 32, CostKind::kSad, 0.1460, kStereoBmVenus, LrMode::kFull},         // 0.1440
+    {"venus", 32, CostKind::kCensus, 0.1110, kStereoBmVenus, LrMode::kFull},      // 0.1093
+    {"teddy", 64, CostKind::kSad, 0.2665, kStereoBmTeddy, LrMode::kFull},         // 0.2646
+    {"teddy", 64, CostKind::kCensus, 0.2325, kStereoBmTeddy, LrMode::kFull},      // 0.2305
 };
+static_assert([] {
+  for (const Case& c : kCases) {
+    if (c.max_bad1_nonocc > c.stereo_bm) return false;
+  }
+  return true;
+}(), "a threshold above StereoBM's figure");
 
 MatcherParams QualityParams(const Case& c) {
   MatcherParams p;
@@ -78,14 +99,17 @@ TEST_P(Quality, BadPixelRateNonocc) {
   const std::vector<int16_t> d = RunSet(s, QualityParams(c));
   const auto b1 = tools::stereo::EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 1.0);
   const auto b2 = tools::stereo::EvaluateBad(d, kInvalidDisparity, s, s.mask_nonocc, 2.0);
-  std::printf("[quality] %s %s D=%d: bad1.0 nonocc %.4f, bad2.0 nonocc %.4f, density %.3f\n", c.set,
-              c.cost == CostKind::kSad ? "sad" : "census", c.num_disparities, b1.rate(), b2.rate(), b1.density());
+  std::printf("[quality v%d] %s %s lr %s D=%d: bad1.0 nonocc %.4f (StereoBM %.4f), bad2.0 nonocc %.4f, density %.3f\n",
+              kThresholdVersion, c.set, c.cost == CostKind::kSad ? "sad" : "census",
+              c.lr_mode == LrMode::kFull ? "full" : "winners", c.num_disparities, b1.rate(), c.stereo_bm, b2.rate(),
+              b1.density());
+  EXPECT_LE(b1.rate(), c.stereo_bm) << "worse than OpenCV StereoBM";
   EXPECT_LE(b1.rate(), c.max_bad1_nonocc);
 }
 
 INSTANTIATE_TEST_SUITE_P(Stereo, Quality, ::testing::ValuesIn(kCases), [](const auto& pinfo) {
   return std::string(pinfo.param.set) + (pinfo.param.cost == CostKind::kSad ? "Sad" : "Census") +
-         (pinfo.param.lr_mode == LrMode::kWinners ? "Winners" : "");
+         (pinfo.param.lr_mode == LrMode::kFull ? "LrFull" : "");
 });
 
 TEST(StereoRealPair, SimdEqualsScalarReference) {

@@ -1,14 +1,18 @@
 // hpe-stereo-bench: the engine's block matcher against OpenCV's StereoBM
-// (single thread, same images, same block size, range and checks).
+// (single thread, same images, same block size and disparity range; the
+// engine with its defaults and with StereoBM's post-filter settings).
 //
-//   hpe-stereo-bench [--data DIR] [--repeat N]
+//   hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]
 //
 // 1. Quality on the Middlebury pairs with masks (tsukuba, venus, teddy):
 //    bad-1.0 and bad-2.0 rates on nonocc and all pixels (invalid counts as bad)
-//    and density, for engine SAD, engine census and StereoBM.
+//    and density, for engine SAD and census (defaults and variants) and StereoBM.
 // 2. Speed at 640x480 (a crop of reindeer_half), 64 disparities, block 9,
 //    left-right check on: median ms of N runs each, and the ratio engine / StereoBM;
 //    also the ROI mode with a 160x200 window.
+// --sweep: instead, bad-1.0 nonocc of both costs over a grid of post-filter
+//    settings (LR mode, uniqueness, prefilter, LR max diff) next to StereoBM's,
+//    the measurement behind the engine's defaults.
 // A program, never a test: nothing here asserts on time.
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -34,25 +38,36 @@ using hpe::tools::stereo::StereoSet;
 
 StereoMatcher g_matcher;
 
-MatcherParams EngineParams(int nd, CostKind cost, hpe::stereo::LrMode lr = hpe::stereo::LrMode::kFull) {
+// The engine's defaults (MatcherParams{}) at block 9 and the set's range.
+MatcherParams EngineParams(int nd, CostKind cost) {
   MatcherParams p;
   p.num_disparities = nd;
   p.block_size = 9;
   p.cost = cost;
-  p.prefilter_cap = 31;
+  return p;
+}
+
+// StereoBM's post-filter settings as configured in MakeBm (uniqueness 10, its
+// winners-only left-right check with max diff 1); the costs as the defaults.
+MatcherParams BmLikeParams(int nd, CostKind cost) {
+  MatcherParams p = EngineParams(nd, cost);
   p.uniqueness_ratio = 10;
-  p.lr_check = true;
+  p.lr_mode = hpe::stereo::LrMode::kWinners;
   p.lr_max_diff = 1;
+  return p;
+}
+
+MatcherParams WithLr(MatcherParams p, hpe::stereo::LrMode lr) {
   p.lr_mode = lr;
   return p;
 }
 
-cv::Ptr<cv::StereoBM> MakeBm(int nd) {
+cv::Ptr<cv::StereoBM> MakeBm(int nd, int uniqueness = 10) {
   cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(nd, 9);
   bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
   bm->setPreFilterCap(31);
   bm->setTextureThreshold(0);
-  bm->setUniquenessRatio(10);
+  bm->setUniquenessRatio(uniqueness);
   bm->setDisp12MaxDiff(1);
   bm->setSpeckleWindowSize(0);
   bm->setMinDisparity(0);
@@ -125,22 +140,87 @@ hpe::io::Image Crop(const hpe::io::Image& src, int w, int h) {
   return out;
 }
 
+
+// Bad-1.0 nonocc over a grid of settings, both costs, the three masked sets.
+int Sweep(const std::string& data) {
+  struct SetCase {
+    const char* name;
+    int nd;
+  };
+  const SetCase sets[] = {{"tsukuba", 16}, {"venus", 32}, {"teddy", 64}};
+  StereoSet loaded[3];
+  double bm_rate[3];
+  for (int i = 0; i < 3; ++i) {
+    std::string err;
+    if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sets[i].name, sets[i].name, &loaded[i], &err)) {
+      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      return 1;
+    }
+    cv::Ptr<cv::StereoBM> bm = MakeBm(sets[i].nd);
+    bm_rate[i] = hpe::tools::stereo::EvaluateBad(RunBm(*bm, loaded[i].left, loaded[i].right), kInvalidDisparity,
+                                                 loaded[i], loaded[i].mask_nonocc, 1.0)
+                     .rate();
+  }
+  std::printf("bad-1.0 nonocc (invalid = bad), block 9; margin = min over sets of (StereoBM - engine)\n");
+  std::printf("%-7s %-8s %5s %-6s %4s %9s %9s %9s %8s\n", "cost", "lr", "uniq", "pref", "lrd", "tsukuba", "venus",
+              "teddy", "margin");
+  std::printf("%-7s %-8s %5d %-6s %4d %9.4f %9.4f %9.4f\n", "bm", "disp12", 10, "xsobel", 1, bm_rate[0], bm_rate[1],
+              bm_rate[2]);
+  using hpe::stereo::LrMode;
+  using hpe::stereo::PrefilterKind;
+  for (int variant = 0; variant < 3; ++variant) {  // sad, census (smoothed), census of the raw images
+    const CostKind cost = variant == 0 ? CostKind::kSad : CostKind::kCensus;
+    const bool smooth = variant != 2;
+    for (LrMode lr : {LrMode::kFull, LrMode::kWinners}) {
+      for (int uniq : {0, 2, 3, 4, 5, 6, 7, 8, 10}) {
+        for (PrefilterKind pf : {PrefilterKind::kSobelX, PrefilterKind::kLoG}) {
+          if (cost == CostKind::kCensus && pf != PrefilterKind::kSobelX) continue;  // census ignores it
+          for (int lrd : {1, 2}) {
+            double rate[3];
+            double margin = 1.0;
+            for (int i = 0; i < 3; ++i) {
+              MatcherParams p = WithLr(EngineParams(sets[i].nd, cost), lr);
+              p.uniqueness_ratio = uniq;
+              p.prefilter = pf;
+              p.lr_max_diff = lrd;
+              p.census_smooth = smooth;
+              rate[i] = hpe::tools::stereo::EvaluateBad(RunEngine(loaded[i].left, loaded[i].right, p),
+                                                        kInvalidDisparity, loaded[i], loaded[i].mask_nonocc, 1.0)
+                            .rate();
+              margin = std::min(margin, bm_rate[i] - rate[i]);
+            }
+            std::printf("%-7s %-8s %5d %-6s %4d %9.4f %9.4f %9.4f %+8.4f\n",
+                        variant == 0 ? "sad" : (smooth ? "census" : "cen-raw"),
+                        lr == LrMode::kFull ? "full" : "winners", uniq, pf == PrefilterKind::kSobelX ? "sobel" : "log",
+                        lrd, rate[0], rate[1], rate[2], margin);
+          }
+        }
+      }
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string data = std::string(HPE_SOURCE_DIR_FOR_BENCH) + "/../shared/data/stereo";
   int repeat = 15;
+  bool sweep = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       data = argv[++i];
     } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--sweep")) {
+      sweep = true;
     } else {
-      std::fprintf(stderr, "usage: hpe-stereo-bench [--data DIR] [--repeat N]\n");
+      std::fprintf(stderr, "usage: hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
   cv::setNumThreads(1);
+  if (sweep) return Sweep(data);
   std::printf("engine kernels: %s; OpenCV %s, threads %d\n\n", hpe::stereo::kernels::SimdKernels().name,
               CV_VERSION, cv::getNumThreads());
 
@@ -149,9 +229,15 @@ int main(int argc, char** argv) {
     int nd;
   };
   const SetCase sets[] = {{"tsukuba", 16}, {"venus", 32}, {"teddy", 64}};
-  std::printf("Quality: block 9, uniqueness 10, LR check (max diff 1), no texture threshold, no speckle filter;\n"
-              "invalid pixels count as bad.\n");
-  std::printf("(engine sad/census: LR check LrMode::kFull; eng */win: LrMode::kWinners)\n");
+  {
+    const MatcherParams d;
+    std::printf("Quality: block 9; engine defaults: uniqueness %d, LR check %s (max diff %d), census %s,\n"
+                "no texture threshold, no speckle filter; invalid pixels count as bad.\n",
+                d.uniqueness_ratio, d.lr_mode == hpe::stereo::LrMode::kFull ? "full" : "winners", d.lr_max_diff,
+                d.census_smooth ? "of 3x3-smoothed images" : "of raw images");
+  }
+  std::printf("(*/lrfull: defaults with LrMode::kFull; */bmset: StereoBM's settings: uniqueness 10, winners, max diff 1;\n"
+              " census/raw: census of the raw images; bm u5: StereoBM at uniqueness 5)\n");
   std::printf("%-8s %3s %-14s %10s %10s %10s %10s %8s\n", "set", "D", "method", "bad1 noocc", "bad2 noocc",
               "bad1 all", "bad2 all", "density");
   for (const SetCase& sc : sets) {
@@ -171,10 +257,17 @@ int main(int argc, char** argv) {
                   a1.rate(), a2.rate(), n1.density());
     };
     using hpe::stereo::LrMode;
-    report("engine sad", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kSad)));
-    report("engine census", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kCensus)));
-    report("eng sad/win", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kSad, LrMode::kWinners)));
-    report("eng census/win", RunEngine(s.left, s.right, EngineParams(sc.nd, CostKind::kCensus, LrMode::kWinners)));
+    const MatcherParams sad = EngineParams(sc.nd, CostKind::kSad), census = EngineParams(sc.nd, CostKind::kCensus);
+    MatcherParams census_raw = census;
+    census_raw.census_smooth = false;
+    report("engine sad", RunEngine(s.left, s.right, sad));
+    report("engine census", RunEngine(s.left, s.right, census));
+    report("sad/lrfull", RunEngine(s.left, s.right, WithLr(sad, LrMode::kFull)));
+    report("census/lrfull", RunEngine(s.left, s.right, WithLr(census, LrMode::kFull)));
+    report("census/raw", RunEngine(s.left, s.right, census_raw));
+    report("sad/bmset", RunEngine(s.left, s.right, BmLikeParams(sc.nd, CostKind::kSad)));
+    report("census/bmset", RunEngine(s.left, s.right, BmLikeParams(sc.nd, CostKind::kCensus)));
+    report("opencv bm u5", RunBm(*MakeBm(sc.nd, 5), s.left, s.right));
     cv::Ptr<cv::StereoBM> bm = MakeBm(sc.nd);
     report("opencv bm", RunBm(*bm, s.left, s.right));
   }
@@ -192,9 +285,10 @@ int main(int argc, char** argv) {
   const double bm_ms = MedianMs(repeat, [&] { (void)RunBm(*bm, l, r); });
   const MatcherParams sad = EngineParams(64, CostKind::kSad);
   const MatcherParams census = EngineParams(64, CostKind::kCensus);
+  const MatcherParams sad_full = WithLr(sad, hpe::stereo::LrMode::kFull);
+  const MatcherParams census_full = WithLr(census, hpe::stereo::LrMode::kFull);
   MatcherParams sad_ref = sad;
   sad_ref.reference_kernels = true;
-  if (!hpe::Ok(g_matcher.Init(sad))) return 1;
   std::vector<int16_t> d(640 * 480);
   const hpe::ConstGrayView lv(l.pixels.data(), 640, 480), rv(r.pixels.data(), 640, 480);
   const hpe::ImageView<int16_t> dv(d.data(), 640, 480);
@@ -202,29 +296,28 @@ int main(int argc, char** argv) {
     if (!hpe::Ok(g_matcher.Init(p))) std::abort();
     return MedianMs(repeat, [&] { (void)g_matcher.Compute(lv, rv, dv, hpe::GrayView(), roi); });
   };
+  const hpe::stereo::Rect roi{240, 140, 160, 200};
   const double sad_ms = time_engine(sad, nullptr);
   const double census_ms = time_engine(census, nullptr);
+  const double sad_full_ms = time_engine(sad_full, nullptr);
+  const double census_full_ms = time_engine(census_full, nullptr);
   const double ref_ms = time_engine(sad_ref, nullptr);
-  const hpe::stereo::Rect roi{240, 140, 160, 200};
   const double roi_ms = time_engine(sad, &roi);
-  const MatcherParams sad_win = EngineParams(64, CostKind::kSad, hpe::stereo::LrMode::kWinners);
-  const MatcherParams census_win = EngineParams(64, CostKind::kCensus, hpe::stereo::LrMode::kWinners);
-  const double sad_win_ms = time_engine(sad_win, nullptr);
-  const double census_win_ms = time_engine(census_win, nullptr);
-  const double roi_win_ms = time_engine(sad_win, &roi);
+  const double roi_full_ms = time_engine(sad_full, &roi);
+  const char* kn = hpe::stereo::kernels::SimdKernels().name;
   std::printf("\nSpeed: 640x480 (reindeer_half crop), 64 disparities, block 9, LR check, single thread, median of %d\n",
               repeat);
-  std::printf("opencv StereoBM        %8.2f ms\n", bm_ms);
-  std::printf("engine sad (%s)      %8.2f ms   ratio engine/bm %.2f\n", hpe::stereo::kernels::SimdKernels().name,
-              sad_ms, sad_ms / bm_ms);
-  std::printf("engine census (%s)   %8.2f ms   ratio engine/bm %.2f\n", hpe::stereo::kernels::SimdKernels().name,
-              census_ms, census_ms / bm_ms);
-  std::printf("engine sad (scalar)    %8.2f ms   ratio engine/bm %.2f\n", ref_ms, ref_ms / bm_ms);
-  std::printf("engine sad ROI 160x200 %8.2f ms   fraction of full frame %.2f\n", roi_ms, roi_ms / sad_ms);
-  std::printf("LR check = left winners only (LrMode::kWinners, StereoBM's kind):\n");
-  std::printf("engine sad/win         %8.2f ms   ratio engine/bm %.2f\n", sad_win_ms, sad_win_ms / bm_ms);
-  std::printf("engine census/win      %8.2f ms   ratio engine/bm %.2f\n", census_win_ms, census_win_ms / bm_ms);
-  std::printf("engine sad/win ROI     %8.2f ms   fraction of full frame %.2f\n", roi_win_ms, roi_win_ms / sad_win_ms);
+  std::printf("opencv StereoBM            %8.2f ms\n", bm_ms);
+  std::printf("engine sad (%s)          %8.2f ms   ratio engine/bm %.2f   (defaults: LR winners)\n", kn, sad_ms,
+              sad_ms / bm_ms);
+  std::printf("engine census (%s)       %8.2f ms   ratio engine/bm %.2f   (defaults: LR winners)\n", kn, census_ms,
+              census_ms / bm_ms);
+  std::printf("engine sad, LR full        %8.2f ms   ratio engine/bm %.2f\n", sad_full_ms, sad_full_ms / bm_ms);
+  std::printf("engine census, LR full     %8.2f ms   ratio engine/bm %.2f\n", census_full_ms, census_full_ms / bm_ms);
+  std::printf("engine sad (scalar)        %8.2f ms   ratio engine/bm %.2f\n", ref_ms, ref_ms / bm_ms);
+  std::printf("engine sad ROI 160x200     %8.2f ms   fraction of full frame %.2f\n", roi_ms, roi_ms / sad_ms);
+  std::printf("engine sad ROI, LR full    %8.2f ms   fraction of full frame %.2f\n", roi_full_ms,
+              roi_full_ms / sad_full_ms);
   // Paired (interleaved) ratios.
   auto paired = [&](const MatcherParams& p) {
     if (!hpe::Ok(g_matcher.Init(p))) std::abort();
@@ -232,8 +325,8 @@ int main(int argc, char** argv) {
         repeat, [&] { (void)g_matcher.Compute(lv, rv, dv, hpe::GrayView(), nullptr); }, [&] { (void)RunBm(*bm, l, r); });
   };
   std::printf("\nPaired ratios (engine then StereoBM in each round, median of %d rounds):\n", repeat);
-  std::printf("engine sad, LR full     / bm  %.2f\n", paired(sad));
-  std::printf("engine sad, LR winners  / bm  %.2f\n", paired(sad_win));
-  std::printf("engine census, LR full  / bm  %.2f\n", paired(census));
+  std::printf("engine sad (defaults)      / bm  %.2f\n", paired(sad));
+  std::printf("engine sad, LR full        / bm  %.2f\n", paired(sad_full));
+  std::printf("engine census (defaults)   / bm  %.2f\n", paired(census));
   return 0;
 }
