@@ -5,3 +5,4 @@ hpe_test(stereo_test SOURCES
   reproject_test.cpp
   LIBS hpe_stereo hpe_stereo_tools)
 include(rectify.cmake)
+include(stereo_cli.cmake)

@@ -1,7 +1,7 @@
 # Host helpers for the stereo engine (pair loading, bad-pixel rates), used by
 # `hpe stereo`, the stereo tests and the OpenCV benchmark.
 add_library(hpe_stereo_tools STATIC stereo_eval.cpp)
-target_link_libraries(hpe_stereo_tools PUBLIC hpe_stereo hpe_tools_common)
+target_link_libraries(hpe_stereo_tools PUBLIC hpe_stereo hpe_stereo_rectify hpe_tools_common)
 target_include_directories(hpe_stereo_tools PUBLIC ${PROJECT_SOURCE_DIR})
 hpe_host_target(hpe_stereo_tools)
 

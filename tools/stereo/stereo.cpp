@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "engine/stereo/calibration.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
@@ -16,18 +18,79 @@ namespace hpe::tools {
 namespace {
 // 2.5 MB of workspace: static storage, as on the board.
 hpe::stereo::StereoMatcher g_matcher;
+// Reads the calibration blob at path and replaces *first / *second (the
+// camera's streams, as read) by the rectified left and right views. Prints the
+// reason and returns kExitFailure on a bad blob or a size mismatch.
+int RectifyThroughCalib(const std::string& path, const std::string& prefix, const std::string& first_path,
+                        const std::string& second_path, io::Image* first, io::Image* second) {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  if (!cli::ReadFile(path, &bytes, &error)) {
+    std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+    return cli::kExitFailure;
+  }
+  hpe::stereo::Calibration c;
+  const hpe::Status st = hpe::stereo::ParseCalibrationBlob(bytes, &c);
+  if (!hpe::Ok(st)) {
+    std::fprintf(stderr, "hpe stereo: %s is not a valid calibration blob for this build (%dx%d at most): %s\n",
+                 path.c_str(), kMaxImageWidth, kMaxImageHeight, hpe::StatusName(st));
+    return cli::kExitFailure;
+  }
+  const io::Image* in[2] = {first, second};
+  const std::string* names[2] = {&first_path, &second_path};
+  for (int k = 0; k < 2; ++k) {
+    if (in[k]->width != c.width || in[k]->height != c.height) {
+      std::fprintf(stderr, "hpe stereo: %s is %dx%d but the calibration %s is for %dx%d\n", names[k]->c_str(),
+                   in[k]->width, in[k]->height, path.c_str(), c.width, c.height);
+      return cli::kExitFailure;
+    }
+  }
+  if (c.rectified_input) {
+    // Nothing to remap; only the stream order may differ.
+    if (c.swap_inputs) std::swap(*first, *second);
+  } else {
+    io::Image out[2] = {*first, *second};
+    const hpe::Status rs = hpe::stereo::RectifyStereo(
+        c, ConstGrayView(first->pixels.data(), c.width, c.height),
+        ConstGrayView(second->pixels.data(), c.width, c.height), GrayView(out[0].pixels.data(), c.width, c.height),
+        GrayView(out[1].pixels.data(), c.width, c.height));
+    if (!hpe::Ok(rs)) {
+      std::fprintf(stderr, "hpe stereo: rectification through %s failed: %s\n", path.c_str(), hpe::StatusName(rs));
+      return cli::kExitFailure;
+    }
+    *first = std::move(out[0]);
+    *second = std::move(out[1]);
+  }
+  if (!prefix.empty()) {
+    const io::Image* views[2] = {first, second};
+    const char* suffix[2] = {"-left.pgm", "-right.pgm"};
+    for (int k = 0; k < 2; ++k) {
+      if (!io::WritePnm(prefix + suffix[k], *views[k], &error)) {
+        std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+        return cli::kExitFailure;
+      }
+    }
+  }
+  return cli::kExitOk;
+}
+
 }  // namespace
 
 int RunStereo(int argc, char** argv) {
-  std::string lr_mode = "full";
+  const hpe::stereo::MatcherParams defaults;  // the engine's defaults are the command's
+  std::string lr_mode = defaults.lr_mode == hpe::stereo::LrMode::kFull ? "full" : "winners";
   std::string left_path, right_path, output, png, cost = "sad", roi_text, prefilter = "sobel";
-  int64_t disparities = 64, block = 9, min_disp = 0, repeat = 0, texture = 0, uniqueness = 10;
-  int64_t speckle = 0, speckle_range = 16, cap = 31;
-  bool parabola = false, no_lr = false, no_subpixel = false, reference = false;
+  std::string calib_path, rectified_prefix;
+  int64_t disparities = defaults.num_disparities, block = defaults.block_size, min_disp = defaults.min_disparity;
+  int64_t repeat = 0, texture = defaults.texture_threshold, uniqueness = defaults.uniqueness_ratio;
+  int64_t speckle = defaults.speckle_window, speckle_range = defaults.speckle_range, cap = defaults.prefilter_cap;
+  int64_t lr_max_diff = defaults.lr_max_diff;
+  bool equiangular = defaults.subpixel_equiangular, no_lr = false, no_subpixel = false, reference = false, census_raw = false;
   cli::Args args("hpe stereo", "LEFT RIGHT -o DISP.pfm [options]",
                  "Disparity of a rectified stereo pair (8-bit PGM/PPM; colour is converted to gray)\n"
-                 "with the engine's integer block matcher. Writes the left-view disparity in pixels\n"
-                 "as PFM (Middlebury's format, +inf where invalid).");
+                 "with the engine's integer block matcher, or of a raw pair rectified first through\n"
+                 "a calibration blob (--calib). Writes the left-view disparity in pixels as PFM\n"
+                 "(Middlebury's format, +inf where invalid). Defaults are the engine's (MatcherParams).");
   args.Positional("LEFT", "left image (PGM/PPM)", &left_path);
   args.Positional("RIGHT", "right image, same size", &right_path);
   args.Option("--output", "DISP.pfm", "disparity output (required)", &output);
@@ -37,6 +100,7 @@ int RunStereo(int argc, char** argv) {
               -128, 256);
   args.Option("--block", "N", "window side, odd", &block, 5, 21);
   args.Option("--cost", "sad|census", "matching cost", &cost);
+  args.Flag("--census-raw", "census of the raw images instead of the 3x3-smoothed ones", &census_raw);
   args.Option("--prefilter", "sobel|log", "prefilter for SAD and texture", &prefilter);
   args.Option("--prefilter-cap", "N", "prefilter clamp", &cap, 1, 31);
   args.Option("--texture", "N", "texture threshold, window sum", &texture, 0,
@@ -47,16 +111,23 @@ int RunStereo(int argc, char** argv) {
   args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px",
               &speckle_range, 0, 2048);
   args.Flag("--no-lr", "switch the left-right check off", &no_lr);
-  args.Option("--lr", "full|winners", "left-right check: full right-view search or left winners only (default full)",
-              &lr_mode);
+  args.Option("--lr", "full|winners",
+              "left-right check: full right-view search, or left winners only", &lr_mode);
+  args.Option("--lr-max-diff", "N", "left-right check: largest difference kept, pixels", &lr_max_diff, 0, 16);
   args.Flag("--no-subpixel", "whole-pixel disparities", &no_subpixel);
-  args.Flag("--parabola", "parabola subpixel fit instead of the equiangular one", &parabola);
+  args.Flag("--equiangular", "equiangular (V) subpixel fit instead of the parabola", &equiangular);
   args.Flag("--reference", "use the scalar reference kernels instead of the SIMD path", &reference);
   args.Option("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_text);
+  args.Option("--calib", "FILE",
+              "calibration blob (hpe calib): rectify LEFT, RIGHT (the camera's streams) first "
+              "(a rectified-input blob: swap only)",
+              &calib_path);
+  args.Option("--write-rectified", "PREFIX", "with --calib: also write the rectified pair as PREFIX-left.pgm, "
+              "PREFIX-right.pgm", &rectified_prefix);
   args.Option("--png", "FILE", "also write a colour-mapped picture (near warm, far cool, invalid black)", &png);
   args.Option("--repeat", "N", "compute N times, print the median time as stereo_ms=VALUE on stderr", &repeat,
               0, 100000);
-  args.Epilog("exit codes: 0 success, 1 failure (files, sizes), 2 bad usage");
+  args.Epilog("exit codes: 0 success, 1 failure (files, sizes, calibration blob), 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (output.empty()) return args.UsageError("-o DISP.pfm is required");
 
@@ -68,8 +139,10 @@ int RunStereo(int argc, char** argv) {
   p.texture_threshold = static_cast<int32_t>(texture);
   p.uniqueness_ratio = static_cast<int32_t>(uniqueness);
   p.lr_check = !no_lr;
+  p.lr_max_diff = static_cast<int32_t>(lr_max_diff);
+  p.census_smooth = !census_raw;
   p.subpixel = !no_subpixel;
-  p.subpixel_equiangular = !parabola;
+  p.subpixel_equiangular = equiangular;
   p.speckle_window = static_cast<int32_t>(speckle);
   p.speckle_range = static_cast<int32_t>(speckle_range);
   p.reference_kernels = reference;
@@ -106,6 +179,11 @@ int RunStereo(int argc, char** argv) {
   if (!io::ReadPnm(right_path, &right, &error, 1)) {
     std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
     return cli::kExitFailure;
+  }
+  if (!rectified_prefix.empty() && calib_path.empty()) return args.UsageError("--write-rectified needs --calib");
+  if (!calib_path.empty()) {
+    const int rc = RectifyThroughCalib(calib_path, rectified_prefix, left_path, right_path, &left, &right);
+    if (rc != cli::kExitOk) return rc;
   }
   if (left.width != right.width || left.height != right.height) {
     std::fprintf(stderr, "hpe stereo: %s is %dx%d but %s is %dx%d: the pair must be the same size\n",
