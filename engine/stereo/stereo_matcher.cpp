@@ -229,10 +229,16 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   const int32_t vx0 = r + Max(0, min_d + nd - 1);
   const int32_t vx1 = w - 1 - r + Min(0, min_d);
   const int32_t cy0 = Max(vy0, o.y), cy1 = Min(vy1, oy1);
+  // Columns that get window sums: the output pixels and, with the left-right
+  // check, those that can meet them in the right view (nd - 1 either side).
+  // With kWinners only pixels in [vx0, vx1] claim right pixels, so nothing
+  // outside that range is needed (the full frame saves nd - 1 columns a row).
   const bool lr = params_.lr_check;
+  const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
+  const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
   const int32_t margin = lr ? nd - 1 : 0;
-  const int32_t cx0 = Max(r, Max(o.x, vx0) - margin);
-  const int32_t cx1 = Min(w - 1 - r, Min(ox1, vx1) + margin);
+  const int32_t cx0 = Max(Max(r, Max(o.x, vx0) - margin), lr_winners ? vx0 : 0);
+  const int32_t cx1 = Min(Min(w - 1 - r, Min(ox1, vx1) + margin), lr_winners ? vx1 : w);
   const int32_t px0 = Max(o.x, vx0), px1 = Min(ox1, vx1);  // pixels that get a disparity
   if (cy0 > cy1 || px0 > px1 || cx0 > cx1) return Status::kOk;
 
@@ -328,8 +334,6 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
 
   const int32_t ratio = params_.uniqueness_ratio;
-  const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
-  const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
   for (int32_t y = cy0; y <= cy1; ++y) {
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
@@ -352,34 +356,35 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       // Pixels outside the output only matter as claimants of right pixels (kWinners).
       if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
       best_k_[x] = static_cast<int16_t>(best);
-      row_disp_[x] = kInvalidDisparity;
-      row_conf_[x] = 0;
-      if (use_tex && tex < tex_thr) continue;
-      // Best cost more than one disparity away from the winner.
-      if (ratio > 0 && c2 <= c1 + c1 * ratio / 100) continue;  // c1 >= 0: the division floors
+      // Branch-free from here: whether a pixel passes is data-dependent, so
+      // everything is computed and the result selected.
+      // Texture, then uniqueness: the best cost more than one disparity away
+      // from the winner must exceed c1 + floor(c1 * ratio / 100) (c1 >= 0).
+      const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && c2 <= c1 + c1 * ratio / 100);
       if (lr_winners) {
         const int32_t j = w - 1 - x + best;
-        if (c1 < rb_cost_[j]) {
-          rb_cost_[j] = c1;
-          rb_k_[j] = static_cast<int16_t>(best);
-        }
+        const bool take = pass && c1 < rb_cost_[j];
+        rb_cost_[j] = take ? static_cast<int16_t>(c1) : rb_cost_[j];
+        rb_k_[j] = take ? static_cast<int16_t>(best) : rb_k_[j];
       }
       const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
-      if (params_.subpixel && best > 0 && best < nd - 1) {
-        d16 += SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
+      if (params_.subpixel) {
+        const int32_t off = SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
+        d16 += best > 0 && best < nd - 1 ? off : 0;
       }
-      row_disp_[x] = static_cast<int16_t>(d16);
-      row_conf_[x] = static_cast<uint8_t>(conf);
+      row_disp_[x] = pass ? static_cast<int16_t>(d16) : kInvalidDisparity;
+      row_conf_[x] = pass ? static_cast<uint8_t>(conf) : uint8_t{0};
     }
     int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
+    const int32_t lr_max_diff = params_.lr_max_diff;
     for (int32_t x = px0; x <= px1; ++x) {
       int16_t d = row_disp_[x];
-      if (lr && d != kInvalidDisparity) {
+      if (lr) {  // branch-free select, as above
         const int32_t k = best_k_[x];
         const int32_t kr = rb_k_[w - 1 - x + k];
-        if (k - kr > params_.lr_max_diff || kr - k > params_.lr_max_diff) d = kInvalidDisparity;
+        d = k - kr > lr_max_diff || kr - k > lr_max_diff ? kInvalidDisparity : d;
       }
       drow[x] = d;
       if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : row_conf_[x];

@@ -23,22 +23,17 @@ constexpr int32_t SubpixelOffset16(int32_t c_minus, int32_t c0, int32_t c_plus, 
   if (den <= 0) return 0;
   const int32_t n = 8 * (diff < 0 ? -diff : diff);  // 0 <= n <= 8 * den
   // q = floor((2n + den) / (2 den)) = round(n / den) with ties up, in [0, 8].
+  // Branch-free (0/1 flags times the step): the costs make these tests
+  // unpredictable, and this runs once per valid pixel.
   int32_t t = 2 * n + den;
   const int32_t d2 = 2 * den;
-  int32_t q = 0;
-  if (t >= 8 * d2) {
-    q = 8;
-  } else {
-    if (t >= 4 * d2) {
-      q += 4;
-      t -= 4 * d2;
-    }
-    if (t >= 2 * d2) {
-      q += 2;
-      t -= 2 * d2;
-    }
-    if (t >= d2) q += 1;
-  }
+  const int32_t all8 = static_cast<int32_t>(t >= 8 * d2);
+  const int32_t b4 = static_cast<int32_t>(t >= 4 * d2);
+  t -= b4 * 4 * d2;
+  const int32_t b2 = static_cast<int32_t>(t >= 2 * d2);
+  t -= b2 * 2 * d2;
+  const int32_t b1 = static_cast<int32_t>(t >= d2);
+  const int32_t q = all8 * 8 + (1 - all8) * (4 * b4 + 2 * b2 + b1);
   return diff < 0 ? -q : q;
 }
 
