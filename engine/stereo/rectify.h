@@ -29,6 +29,9 @@
 //   The sum is non-negative, so "+ 512 >> 10" is the engine's rounding rule
 //   (nearest, ties away from zero; core/rounding.h) and the result is 0..255.
 // An identity table (entry = 32 * (x, y)) reproduces the source bit for bit.
+// RemapBilinear runs a SIMD row kernel (SSE2 / NEON, remap_kernels.h) where it
+// applies (source at least 2 px wide, row stride <= 32767 bytes), else the
+// scalar reference row; both give the same bytes (tests/stereo/rectify_test.cpp).
 #pragma once
 
 #include <cstddef>

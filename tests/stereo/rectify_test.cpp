@@ -16,6 +16,7 @@
 #include "engine/core/crc32.h"
 #include "engine/core/prng.h"
 #include "engine/stereo/calibration.h"
+#include "engine/stereo/remap_kernels.h"
 #include "tests/support/golden.h"
 #include "tests/support/heap_guard.h"
 #include "tests/support/shared_data.h"
@@ -339,6 +340,100 @@ TEST(CalibRectify, StridedViewsWork) {
     for (int x = 0; x < stride; ++x) {
       EXPECT_EQ(dst[y * stride + x], x < w ? src[y * stride + x] : 7) << x << "," << y;
     }
+  }
+}
+
+// The SIMD remap row (SSE2 / NEON) equals the scalar reference bit for bit:
+// random coordinates around and across every border (negative, 0, the last
+// pixel exactly, one step past it, kRemapOutside, far outside), every
+// fraction, row lengths that are and are not multiples of 8, sources from
+// 2 px wide, unaligned table bytes and padded rows.
+TEST(CalibRectify, SimdRemapRowEqualsScalarReference) {
+  Pcg32 rng(2024);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int sw = 2 + static_cast<int>(rng.NextBelow(trial < 20 ? 6 : 90));
+    const int sh = 1 + static_cast<int>(rng.NextBelow(trial < 20 ? 4 : 60));
+    const int stride = sw + static_cast<int>(rng.NextBelow(9));
+    const int n = 1 + static_cast<int>(rng.NextBelow(70));
+    std::vector<uint8_t> src(static_cast<size_t>(stride) * sh);
+    for (uint8_t& p : src) p = static_cast<uint8_t>(rng.NextU32());
+    const int off = static_cast<int>(rng.NextBelow(4));  // table bytes at any alignment
+    std::vector<uint8_t> table(static_cast<size_t>(off) + 4 * static_cast<size_t>(n));
+    auto coord = [&](int size) -> int16_t {
+      const int max = 32 * (size - 1);
+      switch (rng.NextBelow(8)) {
+        case 0: return 0;
+        case 1: return static_cast<int16_t>(max);
+        case 2: return static_cast<int16_t>(max + 1);
+        case 3: return static_cast<int16_t>(-1 - static_cast<int>(rng.NextBelow(40)));
+        case 4: return kRemapOutside;
+        case 5: return static_cast<int16_t>(rng.NextU32());
+        case 6: return static_cast<int16_t>(max - static_cast<int>(rng.NextBelow(32)));
+        default: return static_cast<int16_t>(rng.NextBelow(static_cast<uint32_t>(max + 1)));
+      }
+    };
+    for (int i = 0; i < n; ++i) {
+      const int16_t sx = coord(sw), sy = coord(sh);
+      const size_t b = static_cast<size_t>(off) + 4 * static_cast<size_t>(i);
+      table[b] = static_cast<uint8_t>(static_cast<uint16_t>(sx));
+      table[b + 1] = static_cast<uint8_t>(static_cast<uint16_t>(sx) >> 8);
+      table[b + 2] = static_cast<uint8_t>(static_cast<uint16_t>(sy));
+      table[b + 3] = static_cast<uint8_t>(static_cast<uint16_t>(sy) >> 8);
+    }
+    std::vector<uint8_t> ref(static_cast<size_t>(n), 1), simd(static_cast<size_t>(n), 2);
+    remap::ScalarRemapRow()(src.data(), stride, sw, sh, table.data() + off, n, ref.data());
+    ASSERT_TRUE(remap::SimdRowApplies(sw, stride));
+    remap::SimdRemapRow()(src.data(), stride, sw, sh, table.data() + off, n, simd.data());
+    ASSERT_EQ(simd, ref) << remap::SimdRemapName() << " trial " << trial << ": " << sw << "x" << sh << " stride "
+                         << stride << " n " << n;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 300);
+}
+
+// RemapBilinear on a full-size smooth table (a rotation, scale and shift) and
+// real-looking content equals the scalar rows, and falls back to them where
+// the SIMD row does not apply (1 px wide source, stride above 32767).
+TEST(CalibRectify, RemapBilinearEqualsScalarRowsOnAWholeImage) {
+  const int w = 640 > kMaxImageWidth ? kMaxImageWidth : 640, h = 480 > kMaxImageHeight ? kMaxImageHeight : 480;
+  const std::vector<uint8_t> src = SmoothImage(w, h);
+  std::vector<uint8_t> table(4 * static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double c = std::cos(0.02), s = std::sin(0.02);
+      const double sx = 1.01 * (c * (x - w / 2.0) - s * (y - h / 2.0)) + w / 2.0 + 0.3;
+      const double sy = 1.01 * (s * (x - w / 2.0) + c * (y - h / 2.0)) + h / 2.0 - 0.7;
+      PutEntry(&table, static_cast<size_t>(y) * w + x, static_cast<int16_t>(std::lround(32 * sx)),
+               static_cast<int16_t>(std::lround(32 * sy)));
+    }
+  }
+  std::vector<uint8_t> out(static_cast<size_t>(w) * h), ref(out.size());
+  ASSERT_EQ(RemapBilinear(ConstGrayView(src.data(), w, h), RemapTable{table, w, h}, GrayView(out.data(), w, h)),
+            Status::kOk);
+  for (int y = 0; y < h; ++y) {
+    remap::ScalarRemapRow()(src.data(), w, w, h, table.data() + 4 * static_cast<size_t>(y) * w, w,
+                            ref.data() + static_cast<size_t>(y) * w);
+  }
+  EXPECT_EQ(out, ref);
+  // A 1-pixel-wide source and a source row stride of 40000 bytes take the scalar rows.
+  const int th = 3, tw = 16;
+  std::vector<uint8_t> wide(40000 * static_cast<size_t>(th));
+  for (size_t i = 0; i < wide.size(); ++i) wide[i] = static_cast<uint8_t>(i * 7 + i / 40000);
+  std::vector<uint8_t> t2(4 * static_cast<size_t>(tw) * th);
+  for (int i = 0; i < tw * th; ++i) PutEntry(&t2, static_cast<size_t>(i), static_cast<int16_t>(i * 9 % 70),
+                                             static_cast<int16_t>(i * 5 % 80));
+  for (int src_w : {1, 3}) {
+    EXPECT_FALSE(remap::SimdRowApplies(src_w, 40000));
+    std::vector<uint8_t> o2(static_cast<size_t>(tw) * th), r2(o2.size());
+    ASSERT_EQ(RemapBilinear(ConstGrayView(wide.data(), src_w, th, 40000), RemapTable{t2, tw, th},
+                            GrayView(o2.data(), tw, th)),
+              Status::kOk);
+    for (int y = 0; y < th; ++y) {
+      remap::ScalarRemapRow()(wide.data(), 40000, src_w, th, t2.data() + 4 * static_cast<size_t>(y) * tw, tw,
+                              r2.data() + static_cast<size_t>(y) * tw);
+    }
+    EXPECT_EQ(o2, r2);
   }
 }
 

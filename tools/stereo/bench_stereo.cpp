@@ -19,11 +19,14 @@
 #include <opencv2/core/utility.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "engine/stereo/rectify.h"
+#include "engine/stereo/remap_kernels.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "tools/common/cli.h"
 #include "tools/stereo/stereo_eval.h"
@@ -328,5 +331,35 @@ int main(int argc, char** argv) {
   std::printf("engine sad (defaults)      / bm  %.2f\n", paired(sad));
   std::printf("engine sad, LR full        / bm  %.2f\n", paired(sad_full));
   std::printf("engine census (defaults)   / bm  %.2f\n", paired(census));
+
+  // Rectification: the integer remap at 640x480 through a smooth table (1 degree rotation, 1% scale,
+  // subpixel shift), SIMD rows against the scalar reference rows.
+  std::vector<uint8_t> table(4 * 640 * 480);
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      const double c = std::cos(0.0175), sn = std::sin(0.0175);
+      const double sx = 1.01 * (c * (x - 320) - sn * (y - 240)) + 320.3;
+      const double sy = 1.01 * (sn * (x - 320) + c * (y - 240)) + 239.6;
+      const auto q = [](double v) { return static_cast<uint16_t>(static_cast<int16_t>(std::lround(32 * v))); };
+      uint8_t* e = &table[4 * (static_cast<size_t>(y) * 640 + x)];
+      e[0] = static_cast<uint8_t>(q(sx));
+      e[1] = static_cast<uint8_t>(q(sx) >> 8);
+      e[2] = static_cast<uint8_t>(q(sy));
+      e[3] = static_cast<uint8_t>(q(sy) >> 8);
+    }
+  }
+  std::vector<uint8_t> rect(640 * 480), rect_ref(640 * 480);
+  const hpe::stereo::RemapTable rt{table, 640, 480};
+  const double remap_ms =
+      MedianMs(repeat, [&] { (void)hpe::stereo::RemapBilinear(lv, rt, hpe::GrayView(rect.data(), 640, 480)); });
+  const double remap_ref_ms = MedianMs(repeat, [&] {
+    for (int y = 0; y < 480; ++y) {
+      hpe::stereo::remap::ScalarRemapRow()(l.pixels.data(), 640, 640, 480, table.data() + 4 * 640 * y, 640,
+                                           rect_ref.data() + 640 * y);
+    }
+  });
+  std::printf("\nRemap 640x480 (one image): %s %.3f ms, scalar %.3f ms, speed-up %.2f, same bytes: %s\n",
+              hpe::stereo::remap::SimdRemapName(), remap_ms, remap_ref_ms, remap_ref_ms / remap_ms,
+              rect == rect_ref ? "yes" : "NO");
   return 0;
 }
