@@ -359,8 +359,10 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       // Branch-free from here: whether a pixel passes is data-dependent, so
       // everything is computed and the result selected.
       // Texture, then uniqueness: the best cost more than one disparity away
-      // from the winner must exceed c1 + floor(c1 * ratio / 100) (c1 >= 0).
-      const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && c2 <= c1 + c1 * ratio / 100);
+      // from the winner must exceed c1 + floor(c1 * ratio / 100). With c1 >= 0
+      // and c2 >= c1, c2 - c1 <= floor(c1 * ratio / 100) <=> 100 (c2 - c1) <= c1 * ratio
+      // (integers: 100 a <= b <=> a <= floor(b / 100)), without the division.
+      const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && 100 * (c2 - c1) <= c1 * ratio);
       if (lr_winners) {
         const int32_t j = w - 1 - x + best;
         const bool take = pass && c1 < rb_cost_[j];
