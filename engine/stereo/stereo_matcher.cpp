@@ -148,11 +148,7 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uin
 
 // 9x7 census (9 wide, 7 high) without the centre: bit i is set when the i-th
 // neighbour (row-major order) is darker than the centre. Replicated borders.
-void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint64_t* dst) const {
-  const int32_t w = src.width();
-  const int32_t h = src.height();
-  const uint8_t* rows[7];
-  for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
+void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const {
   // Interior through the kernel, the four columns at each border with clamping.
   const int32_t in0 = Max(x0, 4), in1 = Min(x1, w - 4);
   if (in0 < in1) kernels_->census_row(rows, in0, in1, dst);
@@ -171,6 +167,29 @@ void StereoMatcher::CensusRow(ConstGrayView src, int32_t y, int32_t x0, int32_t 
     }
     dst[x] = code;
   }
+}
+
+// (a + 2b + c) vertically, then [1 2 1] horizontally, (sum + 8) >> 4: the
+// rounded 3x3 binomial mean (the sum is non-negative, so this is the core
+// rounding rule), 0..255.
+void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst) {
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  const uint8_t* a = src.Row(Max(y - 1, 0));
+  const uint8_t* b = src.Row(y);
+  const uint8_t* c = src.Row(Min(y + 1, h - 1));
+  auto v = [&](int32_t x) { return a[x] + 2 * b[x] + c[x]; };
+  if (w == 1) {
+    dst[0] = static_cast<uint8_t>((4 * v(0) + 8) >> 4);
+    return;
+  }
+  dst[0] = static_cast<uint8_t>((3 * v(0) + v(1) + 8) >> 4);
+  for (int32_t x = 1; x < w - 1; ++x) {
+    const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
+                      (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
+    dst[x] = static_cast<uint8_t>((s + 8) >> 4);
+  }
+  dst[w - 1] = static_cast<uint8_t>((v(w - 2) + 3 * v(w - 1) + 8) >> 4);
 }
 
 Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
@@ -210,10 +229,16 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   const int32_t vx0 = r + Max(0, min_d + nd - 1);
   const int32_t vx1 = w - 1 - r + Min(0, min_d);
   const int32_t cy0 = Max(vy0, o.y), cy1 = Min(vy1, oy1);
+  // Columns that get window sums: the output pixels and, with the left-right
+  // check, those that can meet them in the right view (nd - 1 either side).
+  // With kWinners only pixels in [vx0, vx1] claim right pixels, so nothing
+  // outside that range is needed (the full frame saves nd - 1 columns a row).
   const bool lr = params_.lr_check;
+  const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
+  const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
   const int32_t margin = lr ? nd - 1 : 0;
-  const int32_t cx0 = Max(r, Max(o.x, vx0) - margin);
-  const int32_t cx1 = Min(w - 1 - r, Min(ox1, vx1) + margin);
+  const int32_t cx0 = Max(Max(r, Max(o.x, vx0) - margin), lr_winners ? vx0 : 0);
+  const int32_t cx1 = Min(Min(w - 1 - r, Min(ox1, vx1) + margin), lr_winners ? vx1 : w);
   const int32_t px0 = Max(o.x, vx0), px1 = Min(ox1, vx1);  // pixels that get a disparity
   if (cy0 > cy1 || px0 > px1 || cx0 > cx1) return Status::kOk;
 
@@ -245,9 +270,26 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     const uint64_t* src = census_r_[y & (kCensusRing - 1)];
     for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
   };
+  // Census rows: of the smoothed images (a ring of kSmoothRing rows each, made
+  // in increasing y as the census rows need them) or of the raw images.
+  const bool smooth = params_.census_smooth;
+  int32_t smooth_next = Max(cy0 - r - 3, 0);  // next row to smooth
   auto census_rows = [&](int32_t y) {
-    CensusRow(left, y, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
-    CensusRow(right, y, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
+    const uint8_t* rows_l[7];
+    const uint8_t* rows_r[7];
+    if (smooth) {
+      for (; smooth_next <= Min(y + 3, h - 1); ++smooth_next) {
+        SmoothRow(left, smooth_next, smooth_l_[smooth_next & (kSmoothRing - 1)]);
+        SmoothRow(right, smooth_next, smooth_r_[smooth_next & (kSmoothRing - 1)]);
+      }
+    }
+    for (int32_t i = 0; i < 7; ++i) {
+      const int32_t yy = Clamp(y + i - 3, 0, h - 1);
+      rows_l[i] = smooth ? smooth_l_[yy & (kSmoothRing - 1)] : left.Row(yy);
+      rows_r[i] = smooth ? smooth_r_[yy & (kSmoothRing - 1)] : right.Row(yy);
+    }
+    CensusRow(rows_l, w, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
+    CensusRow(rows_r, w, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
   };
   // Adds image row ya to the column sums and removes row ys (ys < 0: nothing).
   auto column_update = [&](int32_t ya, int32_t ys) {
@@ -292,8 +334,6 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
 
   const int32_t ratio = params_.uniqueness_ratio;
-  const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
-  const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
   for (int32_t y = cy0; y <= cy1; ++y) {
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
@@ -316,34 +356,37 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       // Pixels outside the output only matter as claimants of right pixels (kWinners).
       if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
       best_k_[x] = static_cast<int16_t>(best);
-      row_disp_[x] = kInvalidDisparity;
-      row_conf_[x] = 0;
-      if (use_tex && tex < tex_thr) continue;
-      // Best cost more than one disparity away from the winner.
-      if (ratio > 0 && c2 <= c1 + c1 * ratio / 100) continue;  // c1 >= 0: the division floors
+      // Branch-free from here: whether a pixel passes is data-dependent, so
+      // everything is computed and the result selected.
+      // Texture, then uniqueness: the best cost more than one disparity away
+      // from the winner must exceed c1 + floor(c1 * ratio / 100). With c1 >= 0
+      // and c2 >= c1, c2 - c1 <= floor(c1 * ratio / 100) <=> 100 (c2 - c1) <= c1 * ratio
+      // (integers: 100 a <= b <=> a <= floor(b / 100)), without the division.
+      const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && 100 * (c2 - c1) <= c1 * ratio);
       if (lr_winners) {
         const int32_t j = w - 1 - x + best;
-        if (c1 < rb_cost_[j]) {
-          rb_cost_[j] = c1;
-          rb_k_[j] = static_cast<int16_t>(best);
-        }
+        const bool take = pass && c1 < rb_cost_[j];
+        rb_cost_[j] = take ? static_cast<int16_t>(c1) : rb_cost_[j];
+        rb_k_[j] = take ? static_cast<int16_t>(best) : rb_k_[j];
       }
       const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
-      if (params_.subpixel && best > 0 && best < nd - 1) {
-        d16 += SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
+      if (params_.subpixel) {
+        const int32_t off = SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
+        d16 += best > 0 && best < nd - 1 ? off : 0;
       }
-      row_disp_[x] = static_cast<int16_t>(d16);
-      row_conf_[x] = static_cast<uint8_t>(conf);
+      row_disp_[x] = pass ? static_cast<int16_t>(d16) : kInvalidDisparity;
+      row_conf_[x] = pass ? static_cast<uint8_t>(conf) : uint8_t{0};
     }
     int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
+    const int32_t lr_max_diff = params_.lr_max_diff;
     for (int32_t x = px0; x <= px1; ++x) {
       int16_t d = row_disp_[x];
-      if (lr && d != kInvalidDisparity) {
+      if (lr) {  // branch-free select, as above
         const int32_t k = best_k_[x];
         const int32_t kr = rb_k_[w - 1 - x + k];
-        if (k - kr > params_.lr_max_diff || kr - k > params_.lr_max_diff) d = kInvalidDisparity;
+        d = k - kr > lr_max_diff || kr - k > lr_max_diff ? kInvalidDisparity : d;
       }
       drow[x] = d;
       if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : row_conf_[x];
