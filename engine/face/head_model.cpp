@@ -19,7 +19,9 @@ Status HeadParams::Validate() const {
   for (const Gaussian* g : gs) {
     if (g->sigma <= 0 || g->mean <= 0 || g->mean > 10'000'000) return Status::kInvalidArgument;
   }
-  if (max_center_y_mm < -5000 || max_center_y_mm > 5000 || max_cost_q16 <= 0) return Status::kInvalidArgument;
+  if (max_center_y_mm < -5000 || max_center_y_mm > 5000 || max_cost_q16 <= 0 || max_cost_gated_q16 < max_cost_q16) {
+    return Status::kInvalidArgument;
+  }
   return Status::kOk;
 }
 
@@ -97,7 +99,8 @@ Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const He
   for (size_t i = 0; i < blobs.size(); ++i) {
     HeadCandidate c;
     if (ScoreBlob(blobs[i], static_cast<int32_t>(i), g, p, &c) != Status::kOk) continue;
-    if (c.cost_q16 > p.max_cost_q16 || c.center_y_mm > p.max_center_y_mm) continue;
+    const int32_t max_cost = prior != nullptr ? p.max_cost_gated_q16 : p.max_cost_q16;
+    if (c.cost_q16 > max_cost || c.center_y_mm > p.max_center_y_mm) continue;
     if (prior != nullptr) {
       const int64_t dx = c.center_x_mm - prior->x_mm, dy = 2 * (c.center_y_mm - prior->y_mm),
                     dz = c.distance_mm - prior->z_mm;

@@ -56,6 +56,10 @@ struct HeadParams {
   // Blobs with a larger cost are not heads (4.5: one measure at 3 sigma, or
   // all four at 1.5 sigma).
   int32_t max_cost_q16 = 9 << 15;
+  // Inside a tracking gate (SelectHead with a prior) the head was just there:
+  // that evidence allows a worse fit (a head half in shadow, hair or collar
+  // taken for skin under warm light). >= max_cost_q16.
+  int32_t max_cost_gated_q16 = 9 << 16;
   Status Validate() const;
 };
 
@@ -89,7 +93,8 @@ struct HeadPrior {
 };
 
 // The blob with the lowest cost that passes max_cost and max_center_y (and,
-// with a prior, whose centre lies inside the prior's ellipsoid). kNoData when none
+// with a prior, whose centre lies inside the prior's ellipsoid; max_cost_gated
+// then). kNoData when none
 // does.
 Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p,
                   HeadCandidate* best, const HeadPrior* prior = nullptr);

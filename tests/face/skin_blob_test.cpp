@@ -322,6 +322,41 @@ TEST(HeadModel, DepthAndSizeFromDisparity) {
   EXPECT_EQ(ScoreBlob(b, 0, g, HeadParams{}, &c), Status::kNoData);
 }
 
+TEST(HeadModel, SelectHeadGateAndItsLooserCost) {
+  const StereoGeometry g = test::Scene::Geometry();
+  // A blob at 1.5 m a little too big for a head (64 x 90 px = 240 x 338 mm,
+  // area 0.064 m2: z = 1, 1.6 and 2.6): cost about 5, above max_cost (4.5)
+  // and below the gated 9.
+  Blob b;
+  b.w = 64;
+  b.h = 90;
+  b.area = 64 * 90 * 785 / 1000;
+  b.cx_q4 = 160 * 16;
+  b.cy_q4 = 80 * 16;
+  b.median_disparity_q4 = 384;
+  const Blob blobs[] = {b};
+  HeadCandidate c;
+  ASSERT_EQ(ScoreBlob(b, 0, g, HeadParams{}, &c), Status::kOk);
+  ASSERT_GT(c.cost_q16, HeadParams{}.max_cost_q16);
+  ASSERT_LT(c.cost_q16, HeadParams{}.max_cost_gated_q16);
+  EXPECT_EQ(SelectHead(blobs, g, HeadParams{}, &c), Status::kNoData);
+  // With a tracking gate around where it is, the looser cost applies.
+  HeadPrior near{0, -150, 1500, 200};
+  EXPECT_EQ(SelectHead(blobs, g, HeadParams{}, &c, &near), Status::kOk);
+  EXPECT_EQ(c.distance_mm, 1500);
+  // A gate elsewhere: 150 mm to the side but 120 mm higher counts double
+  // vertically (sqrt(150^2 + 240^2) > 250).
+  HeadPrior off{150, -270, 1500, 250};
+  EXPECT_EQ(SelectHead(blobs, g, HeadParams{}, &c, &off), Status::kNoData);
+  HeadPrior off_x{240, -150, 1500, 250};  // only across: inside
+  EXPECT_EQ(SelectHead(blobs, g, HeadParams{}, &c, &off_x), Status::kOk);
+  HeadPrior bad{0, 0, 1500, 0};
+  EXPECT_EQ(SelectHead(blobs, g, HeadParams{}, &c, &bad), Status::kInvalidArgument);
+  HeadParams p;
+  p.max_cost_gated_q16 = p.max_cost_q16 - 1;
+  EXPECT_EQ(p.Validate(), Status::kInvalidArgument);
+}
+
 // The whole colour-and-depth head finder on synthetic scenes: skin model from
 // the face box, probability map, closing, blobs, median disparity, body model.
 struct HeadFinder {

@@ -153,7 +153,7 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
     }
     const int64_t dx = c.center_x_mm - gate.x_mm, dy = 2 * (c.center_y_mm - gate.y_mm), dz = c.distance_mm - gate.z_mm;
     const bool outside = gated && dx * dx + dy * dy + dz * dz > static_cast<int64_t>(gate.radius_mm) * gate.radius_mm;
-    const char* verdict = c.cost_q16 > hp.max_cost_q16 ? "cost too high"
+    const char* verdict = c.cost_q16 > (gated ? hp.max_cost_gated_q16 : hp.max_cost_q16) ? "cost too high"
                           : c.center_y_mm > hp.max_center_y_mm ? "too low"
                           : outside ? "outside the tracking gate" : "candidate";
     std::fprintf(stderr,
