@@ -67,6 +67,26 @@ stereo::Rect Pipeline::StereoRegion() const {
   return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
 }
 
+void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
+  point_step_ = 1;
+  while (area / (point_step_ * point_step_) > kMaxHeadPoints) ++point_step_;
+  num_points_ = 0;
+  const ConstGrayView mask = tracker_.head_mask();
+  const ImageView<const int16_t> d = disparity();
+  for (int32_t y = box.y; y < box.y + box.h && num_points_ < kMaxHeadPoints; y += point_step_) {
+    const uint8_t* m = mask.Row(y);
+    const int16_t* dr = d.Row(y);
+    for (int32_t x = box.x; x < box.x + box.w && num_points_ < kMaxHeadPoints; x += point_step_) {
+      if (m[x] == 0 || dr[x] <= 0) continue;  // kInvalidDisparity is negative
+      const int32_t z = face::DepthMm(geometry_, dr[x]);
+      stereo::Point3Mm& p = points_[num_points_++];
+      p.z = z;
+      p.x = SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(16 * x - geometry_.cx_q4) * z, geometry_.focal_q4));
+      p.y = SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(16 * y - geometry_.cy_q4) * z, geometry_.focal_q4));
+    }
+  }
+}
+
 Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView colour, int64_t timestamp_us,
                          PoseResult* out) {
   if (!initialised_) return Status::kNotInitialised;
@@ -123,9 +143,12 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.head_y_mm = fr.head.center_y_mm;
     r.head_z_mm = fr.head.distance_mm;
     r.confidence = fr.head.confidence;
+    CollectHeadPoints(r.head_box, r.mask_pixels);
+    r.head_points = num_points_;
     last_head_ = r.head_box;
     have_last_head_ = true;
   } else {
+    num_points_ = 0;
     r.status = fr.state == face::FaceState::kTracking ? TrackStatus::kSearching : TrackStatus::kNoPerson;
     have_last_head_ = false;
   }

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "engine/core/fixed_point.h"
 #include "engine/core/image_view.h"
@@ -23,6 +24,7 @@
 #include "engine/face/detect.h"
 #include "engine/face/face_tracker.h"
 #include "engine/stereo/calibration.h"
+#include "engine/stereo/reproject.h"
 #include "engine/stereo/stereo_matcher.h"
 
 namespace hpe::pipeline {
@@ -53,6 +55,7 @@ struct PoseResult {
   bool head_found = false;
   face::FaceBox head_box;     // pixels, rectified left image
   int32_t mask_pixels = 0;    // area of the head mask
+  int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())
   int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;  // camera frame (x right, y down, z forward)
   uint8_t confidence = 0;     // body-model fit, Q0.8
   // Pose stage (not built yet): raw network output and Kalman-filtered angles.
@@ -96,6 +99,14 @@ class Pipeline {
   }
   ConstGrayView rectified_left() const { return ConstGrayView(left_, width_, height_); }
   ConstGrayView head_mask() const { return tracker_.head_mask(); }
+  // The head's 3D points of the last frame with a head (mm, camera frame):
+  // the mask's pixels with a valid disparity, on a grid of head_point_step()
+  // pixels chosen so that at most kMaxHeadPoints fit. Empty without a head.
+  std::span<const stereo::Point3Mm> head_points() const {
+    return std::span<const stereo::Point3Mm>(points_, static_cast<size_t>(num_points_));
+  }
+  int32_t head_point_step() const { return point_step_; }
+  static constexpr int32_t kMaxHeadPoints = 2048;
   const face::FaceTracker& tracker() const { return tracker_; }
   const face::FaceDetections& detections() const { return detections_; }
   const face::StereoGeometry& geometry() const { return geometry_; }
@@ -103,6 +114,7 @@ class Pipeline {
  private:
   int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
   stereo::Rect StereoRegion() const;
+  void CollectHeadPoints(const face::FaceBox& box, int32_t area);
 
   PipelineConfig config_;
   const stereo::Calibration* calib_ = nullptr;
@@ -120,6 +132,8 @@ class Pipeline {
   face::FaceDetections detections_;
   face::FaceBox boxes_[face::kMaxFaces];
   face::FaceTracker tracker_;
+  stereo::Point3Mm points_[kMaxHeadPoints];
+  int32_t num_points_ = 0, point_step_ = 1;
   uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   uint8_t right_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   int16_t disparity_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};

@@ -1,0 +1,226 @@
+// The whole engine pipeline on the demo sequence (hpe synth --preset demo,
+// rendered by the host build): the face stage's quality on it, the head's 3D
+// points, and one hash per frame of everything the engine produced, equal on
+// every architecture and build (DESIGN.md section 9). The host preset's run
+// writes the reference hashes next to its demo; host-asan, aarch64 and armhf
+// read that demo and compare with them (run-tests.sh builds host first). The
+// demo is at HPE_DEMO_DIR (default: the host build's); without it the tests
+// skip with the path they looked at.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "engine/core/crc32.h"
+#include "engine/face/cascade.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/stereo/calibration.h"
+#include "tests/support/heap_guard.h"
+#include "tools/calib/calib_file.h"
+#include "tools/cascade/haar_cascade.h"
+#include "tools/common/dataset.h"
+#include "tools/common/image_io.h"
+
+namespace hpe::pipeline {
+namespace {
+
+Pipeline g_pipeline;  // ~20 MB: static storage, as on the board
+stereo::Calibration g_calib;
+face::Cascade g_cascade;
+std::vector<uint8_t> g_calib_blob, g_cascade_blob;
+
+std::string DemoDir() {
+  const char* env = std::getenv("HPE_DEMO_DIR");
+  return env != nullptr && env[0] != '\0' ? env : HPE_DEFAULT_DEMO_DIR;
+}
+
+struct FrameOut {
+  PoseResult r;
+  uint32_t hash = 0;
+  bool person = false;
+  bool on_head = false;  // head box centre inside the ground-truth mask's box
+  int32_t median_point_z = 0;
+};
+
+// Runs the pipeline over the demo; false (with a skip message) without it.
+bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!dataset::ReadDataset(DemoDir(), &ds, &err)) {
+    *why = "no demo sequence (" + err + "); set HPE_DEMO_DIR or build the host preset first";
+    return false;
+  }
+  if (!calib::LoadCalibrationFileAsBlob(ds.calib_ini, &g_calib_blob, &err)) {
+    ADD_FAILURE() << err;
+    return false;
+  }
+  if (stereo::ParseCalibrationBlob(g_calib_blob, &g_calib) != Status::kOk) {
+    ADD_FAILURE() << "demo calibration refused";
+    return false;
+  }
+  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &g_cascade_blob, &err)) {
+    *why = err + " (Debian package opencv-data)";
+    return false;
+  }
+  if (face::LoadCascadeBlob(g_cascade_blob, &g_cascade) != Status::kOk) {
+    ADD_FAILURE() << "cascade refused";
+    return false;
+  }
+  PipelineConfig cfg;  // as hpe run: 48 disparities, block 9, faces from 24 px
+  cfg.stereo.num_disparities = 48;
+  cfg.detect.min_width = cfg.detect.min_height = 24;
+  if (g_pipeline.Init(cfg, &g_calib, &g_cascade) != Status::kOk) {
+    ADD_FAILURE() << "pipeline refused the demo's configuration";
+    return false;
+  }
+  for (const dataset::FrameRecord& f : ds.frames) {
+    io::Image left, right, colour, mask;
+    if (!io::ReadPnm(f.left, &left, &err, 1) || !io::ReadPnm(f.right, &right, &err, 1) ||
+        !io::ReadPnm(f.colour, &colour, &err, 3)) {
+      ADD_FAILURE() << err;
+      return false;
+    }
+    FrameOut fo;
+    int64_t allocations = 0;
+    Status st;
+    {
+      test::HeapGuard guard;
+      st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
+                              ConstGrayView(right.pixels.data(), right.width, right.height),
+                              ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
+                                           colour.height),
+                              f.time_us, &fo.r);
+      allocations = guard.allocations();
+    }
+    if (st != Status::kOk || allocations != 0) {
+      ADD_FAILURE() << "frame " << f.frame << ": " << StatusName(st) << ", " << allocations << " allocations";
+      return false;
+    }
+    const PoseResult& r = fo.r;
+    const int32_t fields[] = {static_cast<int32_t>(r.status), r.head_found, r.head_box.x, r.head_box.y,
+                              r.head_box.w, r.head_box.h, r.mask_pixels, r.head_points, r.head_x_mm,
+                              r.head_y_mm, r.head_z_mm, r.confidence, r.faces_detected, r.detector_ran,
+                              r.model_built, r.stereo_roi, r.stereo_pixels};
+    uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
+    const ImageView<const int16_t> d = g_pipeline.disparity();
+    for (int32_t y = 0; y < d.height(); ++y) {
+      h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(d.Row(y)), sizeof(int16_t) * d.width()), h);
+    }
+    if (r.head_found) {
+      const ConstGrayView m = g_pipeline.head_mask();
+      for (int32_t y = 0; y < m.height(); ++y) h = Crc32(std::span<const uint8_t>(m.Row(y), m.width()), h);
+      std::vector<int32_t> zs;
+      for (const stereo::Point3Mm& p : g_pipeline.head_points()) zs.push_back(p.z);
+      for (const stereo::Point3Mm& p : g_pipeline.head_points()) {
+        const int32_t xyz[] = {p.x, p.y, p.z};
+        h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(xyz), sizeof xyz), h);
+      }
+      if (!zs.empty()) {
+        std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+        fo.median_point_z = zs[zs.size() / 2];
+      }
+    }
+    fo.hash = h;
+    fo.person = f.person >= 0;
+    if (fo.person && r.head_found && !f.mask.empty() && io::ReadPnm(f.mask, &mask, &err, 1)) {
+      int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+      for (int y = 0; y < mask.height; ++y)
+        for (int x = 0; x < mask.width; ++x)
+          if (mask.row(y)[x] >= 128) {
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+          }
+      const int cx = r.head_box.x + r.head_box.w / 2, cy = r.head_box.y + r.head_box.h / 2;
+      fo.on_head = x1 >= 0 && cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1;
+    }
+    out->push_back(fo);
+  }
+  return true;
+}
+
+const std::vector<FrameOut>* Demo(std::string* why) {
+  static std::vector<FrameOut> frames;
+  static bool ran = false, ok = false;
+  static std::string reason;
+  if (!ran) {
+    ran = true;
+    ok = RunDemo(&frames, &reason);
+  }
+  *why = reason;
+  return ok ? &frames : nullptr;
+}
+
+TEST(PipelineDemo, HeadOnTheTrueHeadInAtLeast95PercentAndNoneWithoutAPerson) {
+  std::string why;
+  const std::vector<FrameOut>* frames = Demo(&why);
+  if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  int with_person = 0, on_head = 0, without = 0, false_heads = 0;
+  for (const FrameOut& f : *frames) {
+    if (f.person) {
+      ++with_person;
+      on_head += f.on_head;
+    } else {
+      ++without;
+      false_heads += f.r.head_found;
+    }
+  }
+  EXPECT_EQ(with_person, 60);
+  EXPECT_EQ(without, 16);
+  EXPECT_GE(on_head * 100, 95 * with_person) << on_head << " of " << with_person;
+  EXPECT_EQ(false_heads, 0);
+}
+
+TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
+  std::string why;
+  const std::vector<FrameOut>* frames = Demo(&why);
+  if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  int checked = 0;
+  for (const FrameOut& f : *frames) {
+    if (!f.r.head_found) {
+      EXPECT_EQ(f.r.head_points, 0);
+      continue;
+    }
+    ++checked;
+    EXPECT_GT(f.r.head_points, 100) << f.r.frame;  // a head of 40x60 px and more
+    EXPECT_LE(f.r.head_points, Pipeline::kMaxHeadPoints);
+    EXPECT_NEAR(f.median_point_z, f.r.head_z_mm, 60) << f.r.frame;
+  }
+  EXPECT_GT(checked, 50);
+}
+
+std::string HashesPath() { return DemoDir() + "/engine_hashes.txt"; }
+
+TEST(PipelineDemo, SameOutputHashesOnEveryArchitecture) {
+  std::string why;
+  const std::vector<FrameOut>* frames = Demo(&why);
+  if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  std::string text = std::string("# engine output hash per demo frame; written by ") + HPE_BUILD_NAME + "\n";
+  for (const FrameOut& f : *frames) text += std::to_string(f.hash) + "\n";
+  if (HPE_WRITES_REFERENCE) {
+    std::ofstream out(HashesPath(), std::ios::binary | std::ios::trunc);
+    out << text;
+    ASSERT_TRUE(out.good()) << "cannot write " << HashesPath();
+    return;
+  }
+  std::ifstream in(HashesPath(), std::ios::binary);
+  if (!in) GTEST_SKIP() << "no reference hashes at " << HashesPath() << ": run the host preset's tests first";
+  std::string header, line;
+  std::getline(in, header);
+  size_t i = 0, mismatches = 0;
+  while (std::getline(in, line) && i < frames->size()) {
+    if (std::stoull(line) != (*frames)[i].hash && mismatches++ < 5) {
+      ADD_FAILURE() << "frame " << i << ": hash " << (*frames)[i].hash << ", reference (" << header << ") " << line;
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, frames->size()) << "the reference has " << i << " frames";
+  EXPECT_EQ(mismatches, 0u);
+}
+
+}  // namespace
+}  // namespace hpe::pipeline
