@@ -229,10 +229,14 @@ Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_
 Status BlobExtractor::BlobMask(int32_t index, GrayView out) const {
   if (index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
   if (!out.IsValid() || out.width() != width_ || out.height() != height_) return Status::kInvalidArgument;
+  const Blob& b = last_[static_cast<size_t>(index)];
   const uint32_t id = static_cast<uint32_t>(index) + 1;
   for (int32_t y = 0; y < height_; ++y) {
     uint8_t* o = out.Row(y);
-    for (int32_t x = 0; x < width_; ++x) o[x] = LabelAt(x, y) == id ? 255 : 0;
+    for (int32_t x = 0; x < width_; ++x) o[x] = 0;
+    if (y < b.y || y >= b.y + b.h) continue;
+    const uint32_t* l = labels_ + static_cast<size_t>(y) * static_cast<size_t>(width_);
+    for (int32_t x = b.x; x < b.x + b.w; ++x) o[x] = l[x] == id ? 255 : 0;
   }
   return Status::kOk;
 }

@@ -25,14 +25,19 @@ inline void Store8(uint8_t* p, uint64_t v) { __builtin_memcpy(p, &v, 8); }
 
 // Pixels x0..x0+7 of a row of width w, binarised; kBorder outside the row.
 template <uint8_t kBorder>
-inline uint64_t RowWord(const uint8_t* s, int32_t x0, int32_t w) {
-  if (x0 >= 0 && x0 + 8 <= w) return BinWord(Load8(s + x0));
+uint64_t RowWordAtEdge(const uint8_t* s, int32_t x0, int32_t w) {
   uint8_t b[8];
   for (int32_t k = 0; k < 8; ++k) {
     const int32_t x = x0 + k;
     b[k] = x >= 0 && x < w ? Bin(s[x]) : kBorder;
   }
   return Load8(b);
+}
+
+template <uint8_t kBorder>
+[[gnu::always_inline]] inline uint64_t RowWord(const uint8_t* s, int32_t x0, int32_t w) {
+  if (x0 >= 0 && x0 + 8 <= w) [[likely]] return BinWord(Load8(s + x0));
+  return RowWordAtEdge<kBorder>(s, x0, w);
 }
 
 // One separable 3x3 pass: max (dilation) or min (erosion), outside pixels

@@ -32,9 +32,10 @@ Status SkinModelParams::Validate() const {
 int32_t SkinBin(uint8_t r, uint8_t g, uint8_t b) {
   const uint32_t s = static_cast<uint32_t>(r) + g + b;
   // bin = floor(kSkinBins * c / s), c <= s, clamped to kSkinBins - 1 (c == s).
-  const uint64_t rs = static_cast<uint64_t>(kRecip.v[s]) * kSkinBins;
-  const uint32_t rb = static_cast<uint32_t>((rs * r) >> 24);
-  const uint32_t gb = static_cast<uint32_t>((rs * g) >> 24);
+  // 32 bits suffice: rs * c < 2^30 c / s + 64 c <= 2^30 + 16320 for c <= s.
+  const uint32_t rs = kRecip.v[s] * static_cast<uint32_t>(kSkinBins);
+  const uint32_t rb = (rs * r) >> 24;
+  const uint32_t gb = (rs * g) >> 24;
   const uint32_t rc = rb < kSkinBins ? rb : kSkinBins - 1;
   const uint32_t gc = gb < kSkinBins ? gb : kSkinBins - 1;
   return static_cast<int32_t>(gc * kSkinBins + rc);

@@ -15,16 +15,20 @@ namespace hpe::face {
 namespace {
 
 TEST(SkinBin, IsTheExactFloorOfTheChromaticity) {
-  Pcg32 rng(17);
-  for (int i = 0; i < 200000; ++i) {
-    const uint32_t r = rng.NextBelow(256), g = rng.NextBelow(256), b = rng.NextBelow(256);
-    const uint32_t s = r + g + b;
-    const uint32_t rb = s ? std::min<uint32_t>(kSkinBins * r / s, kSkinBins - 1) : 0;
-    const uint32_t gb = s ? std::min<uint32_t>(kSkinBins * g / s, kSkinBins - 1) : 0;
-    ASSERT_EQ(SkinBin(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b)),
-              static_cast<int32_t>(gb * kSkinBins + rb))
-        << r << "," << g << "," << b;
+  // Every colour: the reciprocal-table arithmetic equals the division.
+  int64_t wrong = 0;
+  for (uint32_t r = 0; r < 256; ++r) {
+    for (uint32_t g = 0; g < 256; ++g) {
+      for (uint32_t b = 0; b < 256; ++b) {
+        const uint32_t s = r + g + b;
+        const uint32_t rb = s ? std::min<uint32_t>(kSkinBins * r / s, kSkinBins - 1) : 0;
+        const uint32_t gb = s ? std::min<uint32_t>(kSkinBins * g / s, kSkinBins - 1) : 0;
+        wrong += SkinBin(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b)) !=
+                 static_cast<int32_t>(gb * kSkinBins + rb);
+      }
+    }
   }
+  EXPECT_EQ(wrong, 0);
   EXPECT_EQ(SkinBin(0, 0, 0), 0);
   EXPECT_EQ(SkinBin(255, 0, 0), kSkinBins - 1);                    // r = 1
   EXPECT_EQ(SkinBin(0, 255, 0), (kSkinBins - 1) * kSkinBins);      // g = 1

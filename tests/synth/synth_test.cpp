@@ -123,6 +123,41 @@ TEST(Synth, FramesCsvHasTheRequiredColumns) {
     EXPECT_NE(rest.str().find(sec), std::string::npos) << sec;
 }
 
+// --empty N: the room alone before and after the person: no pose, person -1,
+// an empty head mask, the same room as the person's frames.
+TEST(Synth, EmptyFramesBeforeAndAfterThePerson) {
+  SynthOptions o;
+  o.out_dir = TempDir("empty");
+  o.seed = 9;
+  o.frames = 2;
+  o.empty_frames = 2;
+  o.width = 320;
+  o.height = 240;
+  o.scenario = Scenario::kDemo;
+  o.progress = false;
+  std::string err;
+  int64_t n = 0;
+  ASSERT_TRUE(WriteDataset(o, &err, &n)) << err;
+  EXPECT_EQ(n, 6);
+  const Csv c = ReadCsv(o.out_dir + "/frames.csv");
+  ASSERT_EQ(c.rows.size(), 6u);
+  for (size_t r = 0; r < 6; ++r) {
+    const bool person = r == 2 || r == 3;
+    EXPECT_EQ(c.at(r, "person"), person ? "0" : "-1") << r;
+    for (const char* f : {"pan", "tilt", "roll", "x_mm", "y_mm", "z_mm", "body_yaw"})
+      EXPECT_EQ(c.at(r, f).empty(), !person) << r << " " << f;
+    io::Image mask;
+    ASSERT_TRUE(io::ReadPnm(o.out_dir + "/" + c.at(r, "mask"), &mask, &err, 1)) << err;
+    size_t head = 0;
+    for (uint8_t v : mask.pixels) head += v != 0;
+    if (person) EXPECT_GT(head, 100u) << r;
+    else EXPECT_EQ(head, 0u) << r;
+  }
+  // Frame times run on at the frame rate through the empty frames.
+  EXPECT_EQ(std::atoll(c.at(5, "time_us").c_str()) - std::atoll(c.at(0, "time_us").c_str()),
+            5 * static_cast<long long>(std::llround(1e6 / o.fps)));
+}
+
 // Warping the right image by the left-view ground truth gives the left image
 // back on textured, non-occluded pixels away from depth edges.
 void CheckWarp(const std::string& dir, size_t expect_lightings, double max_mad = 3.0) {

@@ -203,8 +203,8 @@ int RunDetect(int argc, char** argv) {
               100000);
   SkinOptions skin;
   args.Option("--skin", "PREFIX",
-              "also run the face stage on a stereo frame (IMAGE = left) and write PREFIX_skin.png (p(skin) map), "
-              "PREFIX_head.png (skin mask, head mask and box) and PREFIX_disparity.png; needs --right and --calib",
+              "also run the face stage on a stereo frame (IMAGE = left; needs --right and --calib): "
+              "PREFIX_skin.png (p(skin)), PREFIX_head.png (skin and head masks), PREFIX_disparity.png",
               &skin.prefix);
   args.Option("--right", "FILE", "--skin: the right image of the rectified pair (PGM/PPM)", &skin.right);
   args.Option("--colour", "FILE", "--skin: the left colour image (PPM) [default: IMAGE]", &skin.colour);
