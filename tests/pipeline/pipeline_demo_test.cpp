@@ -69,9 +69,8 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
     ADD_FAILURE() << "cascade refused";
     return false;
   }
-  PipelineConfig cfg;  // as hpe run: 48 disparities, block 9, faces from 24 px
+  PipelineConfig cfg;  // as hpe run: 48 disparities, the rest the pipeline's defaults
   cfg.stereo.num_disparities = 48;
-  cfg.detect.min_width = cfg.detect.min_height = 24;
   if (g_pipeline.Init(cfg, &g_calib, &g_cascade) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
     return false;

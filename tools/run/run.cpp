@@ -185,6 +185,9 @@ int RunRun(int argc, char** argv) {
   args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
   args.Option("--disparities", "N", "disparity search range", &disparities, 16, 128);
   args.Option("--block", "N", "stereo block size (odd)", &block, 5, 21);
+  int64_t min_neighbors = pipeline::PipelineConfig{}.detect.min_neighbors;
+  args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
+              &min_neighbors, 1, 100);
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
@@ -253,7 +256,7 @@ int RunRun(int argc, char** argv) {
   pipeline::PipelineConfig cfg;
   cfg.stereo.num_disparities = static_cast<int32_t>(disparities);
   cfg.stereo.block_size = static_cast<int32_t>(block);
-  cfg.detect.min_width = cfg.detect.min_height = 24;
+  cfg.detect.min_neighbors = static_cast<int32_t>(min_neighbors);
   st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, nullptr);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
