@@ -1,7 +1,5 @@
 #include "engine/face/face_tracker.h"
 
-#include "engine/core/rounding.h"
-
 namespace hpe::face {
 
 Status FaceTrackerParams::Validate() const {
@@ -59,10 +57,8 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
   HPE_RETURN_IF_ERROR(s);
   *built = true;
   // The face's centre seeds the tracking gate (pixel centre 2*x + w over 2, in 1/16 px).
-  last_head_.x_mm = SaturateCast<int32_t>(
-      RoundedDiv(static_cast<int64_t>(8 * (2 * b.x + b.w - 1) - geometry_.cx_q4) * best_z, geometry_.focal_q4));
-  last_head_.y_mm = SaturateCast<int32_t>(
-      RoundedDiv(static_cast<int64_t>(8 * (2 * b.y + b.h - 1) - geometry_.cy_q4) * best_z, geometry_.focal_q4));
+  last_head_.x_mm = CameraMm(geometry_, 8 * (2 * b.x + b.w - 1), geometry_.cx_q4, best_z);
+  last_head_.y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, best_z);
   last_head_.z_mm = best_z;
   have_last_head_ = true;
   return Status::kOk;

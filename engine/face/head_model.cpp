@@ -48,6 +48,16 @@ int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm) {
   return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(pixels) * z_mm * 16, g.focal_q4));
 }
 
+int32_t CameraMm(const StereoGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm) {
+  return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(coord_q4 - principal_q4) * z_mm, g.focal_q4));
+}
+
+bool InsideGate(const HeadCandidate& c, const HeadPrior& prior) {
+  const int64_t dx = c.center_x_mm - prior.x_mm, dy = 2 * (c.center_y_mm - prior.y_mm), dz = c.distance_mm - prior.z_mm;
+  const int64_t r = prior.radius_mm;
+  return dx * dx + dy * dy + dz * dz <= r * r;
+}
+
 namespace {
 
 // ((m - mu) / sigma)^2 / 2 in Q16, saturated.
@@ -74,10 +84,8 @@ Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, 
       static_cast<int64_t>(g.focal_q4) * g.focal_q4));
   c.ratio_q8 = c.width_mm > 0 ? SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(c.height_mm) * 256, c.width_mm))
                               : INT32_MAX;
-  c.center_x_mm = SaturateCast<int32_t>(
-      RoundedDiv(static_cast<int64_t>(blob.cx_q4 - g.cx_q4) * c.distance_mm, g.focal_q4));
-  c.center_y_mm = SaturateCast<int32_t>(
-      RoundedDiv(static_cast<int64_t>(blob.cy_q4 - g.cy_q4) * c.distance_mm, g.focal_q4));
+  c.center_x_mm = CameraMm(g, blob.cx_q4, g.cx_q4, c.distance_mm);
+  c.center_y_mm = CameraMm(g, blob.cy_q4, g.cy_q4, c.distance_mm);
   const int64_t cost = HalfZ2Q16(c.width_mm, p.model.width_mm) + HalfZ2Q16(c.height_mm, p.model.height_mm) +
                        HalfZ2Q16(c.area_mm2, p.model.area_mm2) + HalfZ2Q16(c.ratio_q8, p.model.ratio_q8);
   c.cost_q16 = SaturateCast<int32_t>(cost);
@@ -101,12 +109,7 @@ Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const He
     if (ScoreBlob(blobs[i], static_cast<int32_t>(i), g, p, &c) != Status::kOk) continue;
     const int32_t max_cost = prior != nullptr ? p.max_cost_gated_q16 : p.max_cost_q16;
     if (c.cost_q16 > max_cost || c.center_y_mm > p.max_center_y_mm) continue;
-    if (prior != nullptr) {
-      const int64_t dx = c.center_x_mm - prior->x_mm, dy = 2 * (c.center_y_mm - prior->y_mm),
-                    dz = c.distance_mm - prior->z_mm;
-      const int64_t r = prior->radius_mm;
-      if (dx * dx + dy * dy + dz * dz > r * r) continue;
-    }
+    if (prior != nullptr && !InsideGate(c, *prior)) continue;
     if (!found || c.cost_q16 < top.cost_q16) {
       top = c;
       found = true;

@@ -78,6 +78,10 @@ struct HeadCandidate {
 int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4);
 // Real-world size of `pixels` at depth z_mm: millimetres.
 int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm);
+// Camera-frame X (or Y) in millimetres of image coordinate coord_q4 (1/16 px)
+// at depth z_mm, against the principal point's coordinate principal_q4
+// (g.cx_q4 or g.cy_q4): (coord - principal) * Z / f, rounded.
+int32_t CameraMm(const StereoGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm);
 
 // Scores one blob (its median disparity must be set). kNoData if the blob has
 // no valid disparity.
@@ -91,6 +95,9 @@ struct HeadPrior {
   int32_t x_mm = 0, y_mm = 0, z_mm = 0;
   int32_t radius_mm = 0;  // > 0
 };
+
+// True if the candidate's centre lies inside the prior's ellipsoid.
+bool InsideGate(const HeadCandidate& c, const HeadPrior& prior);
 
 // The blob with the lowest cost that passes max_cost and max_center_y (and,
 // with a prior, whose centre lies inside the prior's ellipsoid; max_cost_gated

@@ -81,8 +81,8 @@ void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
       const int32_t z = face::DepthMm(geometry_, dr[x]);
       stereo::Point3Mm& p = points_[num_points_++];
       p.z = z;
-      p.x = SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(16 * x - geometry_.cx_q4) * z, geometry_.focal_q4));
-      p.y = SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(16 * y - geometry_.cy_q4) * z, geometry_.focal_q4));
+      p.x = face::CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
+      p.y = face::CameraMm(geometry_, 16 * y, geometry_.cy_q4, z);
     }
   }
 }

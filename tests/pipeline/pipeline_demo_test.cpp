@@ -76,7 +76,7 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
     return false;
   }
   for (const dataset::FrameRecord& f : ds.frames) {
-    io::Image left, right, colour, mask;
+    io::Image left, right, colour;
     if (!io::ReadPnm(f.left, &left, &err, 1) || !io::ReadPnm(f.right, &right, &err, 1) ||
         !io::ReadPnm(f.colour, &colour, &err, 3)) {
       ADD_FAILURE() << err;
@@ -124,18 +124,11 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
     }
     fo.hash = h;
     fo.person = f.person >= 0;
-    if (fo.person && r.head_found && !f.mask.empty() && io::ReadPnm(f.mask, &mask, &err, 1)) {
-      int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
-      for (int y = 0; y < mask.height; ++y)
-        for (int x = 0; x < mask.width; ++x)
-          if (mask.row(y)[x] >= 128) {
-            x0 = std::min(x0, x);
-            x1 = std::max(x1, x);
-            y0 = std::min(y0, y);
-            y1 = std::max(y1, y);
-          }
-      const int cx = r.head_box.x + r.head_box.w / 2, cy = r.head_box.y + r.head_box.h / 2;
-      fo.on_head = x1 >= 0 && cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1;
+    if (fo.person && r.head_found &&
+        !dataset::OnTrueHead(f, left.width, left.height, r.head_box.x + r.head_box.w / 2,
+                             r.head_box.y + r.head_box.h / 2, &fo.on_head, &err)) {
+      ADD_FAILURE() << err;
+      return false;
     }
     out->push_back(fo);
   }
@@ -201,6 +194,8 @@ TEST(PipelineDemo, SameOutputHashesOnEveryArchitecture) {
   std::string text = std::string("# engine output hash per demo frame; written by ") + HPE_BUILD_NAME + "\n";
   for (const FrameOut& f : *frames) text += std::to_string(f.hash) + "\n";
   if (HPE_WRITES_REFERENCE) {
+    // The reference build: what it writes, the other builds must reproduce.
+    EXPECT_EQ(frames->size(), 76u);
     std::ofstream out(HashesPath(), std::ios::binary | std::ios::trunc);
     out << text;
     ASSERT_TRUE(out.good()) << "cannot write " << HashesPath();

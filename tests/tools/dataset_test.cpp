@@ -2,10 +2,14 @@
 // back exactly; malformed files are refused with the line they fail on.
 #include "tools/common/dataset.h"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
+
+#include "tools/common/image_io.h"
 
 namespace hpe::dataset {
 namespace {
@@ -95,6 +99,40 @@ TEST(Dataset, MissingDirectoryOrCalibrationIsRefused) {
   std::string err;
   EXPECT_FALSE(ReadDataset("/nonexistent-hpe-dataset", &d, &err));
   EXPECT_NE(err.find("/nonexistent-hpe-dataset/frames.csv"), std::string::npos) << err;
+}
+
+TEST(Dataset, OnTrueHeadIsTheGroundTruthMasksBoundingBox) {
+  io::Image m;
+  m.width = 8;
+  m.height = 6;
+  m.channels = 1;
+  m.pixels.assign(48, 0);
+  m.pixels[1 * 8 + 3] = 255;  // (3, 1)
+  m.pixels[4 * 8 + 5] = 200;  // (5, 4)
+  m.pixels[2 * 8 + 1] = 127;  // below 128: not head
+  FrameRecord f;
+  f.mask = testing::TempDir() + "/hpe_mask_" + std::to_string(::getpid()) + ".pgm";
+  std::string err;
+  ASSERT_TRUE(io::WritePnm(f.mask, m, &err)) << err;
+  bool on = false;
+  ASSERT_TRUE(OnTrueHead(f, 8, 6, 4, 3, &on, &err)) << err;
+  EXPECT_TRUE(on);
+  ASSERT_TRUE(OnTrueHead(f, 8, 6, 3, 1, &on, &err));
+  EXPECT_TRUE(on);
+  ASSERT_TRUE(OnTrueHead(f, 8, 6, 2, 3, &on, &err));  // left of the box
+  EXPECT_FALSE(on);
+  ASSERT_TRUE(OnTrueHead(f, 8, 6, 4, 5, &on, &err));  // below it
+  EXPECT_FALSE(on);
+  EXPECT_FALSE(OnTrueHead(f, 16, 12, 4, 3, &on, &err));
+  EXPECT_NE(err.find("is not 16x12"), std::string::npos) << err;
+  m.pixels.assign(48, 0);
+  ASSERT_TRUE(io::WritePnm(f.mask, m, &err));
+  ASSERT_TRUE(OnTrueHead(f, 8, 6, 4, 3, &on, &err));  // an empty mask: nowhere is the head
+  EXPECT_FALSE(on);
+  ::unlink(f.mask.c_str());
+  f.mask.clear();
+  EXPECT_FALSE(OnTrueHead(f, 8, 6, 4, 3, &on, &err));
+  EXPECT_NE(err.find("no ground-truth mask"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -142,4 +142,25 @@ TEST(Pnm, ReadsTheRealTsukubaPair) {
 }
 
 }  // namespace
+TEST(DrawBox, OutlineClippedToTheImage) {
+  Image img;
+  img.width = 5;
+  img.height = 4;
+  img.channels = 3;
+  img.pixels.assign(60, 0);
+  DrawBox(&img, 1, 1, 3, 2, 9, 8, 7);
+  std::string marks;
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 5; ++x) marks += img.row(y)[3 * x] == 9 ? '#' : '.';
+    marks += '\n';
+  }
+  EXPECT_EQ(marks, ".....\n.###.\n.###.\n.....\n");
+  EXPECT_EQ(img.row(1)[3 * 1 + 1], 8);
+  EXPECT_EQ(img.row(1)[3 * 1 + 2], 7);
+  DrawBox(&img, 3, -1, 10, 3, 1, 1, 1);  // partly outside: drawn where inside, no write outside
+  EXPECT_EQ(img.row(1)[3 * 4], 1);
+  EXPECT_EQ(img.row(1)[3 * 3], 1);
+  EXPECT_EQ(img.pixels.size(), 60u);
+}
+
 }  // namespace hpe::io

@@ -36,15 +36,6 @@ void Usage(FILE* out) {
   for (const Bench& b : kBenches) std::fprintf(out, "  %-8s %s\n", b.name, b.summary);
 }
 
-std::string ExecutableDir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string p(buf, static_cast<size_t>(n));
-  const size_t slash = p.rfind('/');
-  return slash == std::string::npos ? "." : p.substr(0, slash);
-}
-
 }  // namespace
 
 int RunBench(int argc, char** argv) {
@@ -59,7 +50,7 @@ int RunBench(int argc, char** argv) {
   }
   for (const Bench& b : kBenches) {
     if (which != b.name) continue;
-    const std::string path = ExecutableDir() + "/" + b.program;
+    const std::string path = cli::ExecutableDir() + "/" + b.program;
     if (access(path.c_str(), X_OK) != 0) {
       std::fprintf(stderr,
                    "hpe bench %s: %s is not built (it needs OpenCV: Debian's libopencv-dev, then reconfigure "

@@ -209,6 +209,15 @@ int64_t MonotonicMicros() {
       .count();
 }
 
+std::string ExecutableDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  const std::string p(buf, static_cast<size_t>(n));
+  const size_t slash = p.rfind('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
+}
+
 Progress::Progress(std::string label, int64_t total)
     : label_(std::move(label)), total_(total > 0 ? total : 1), start_us_(MonotonicMicros()),
       tty_(isatty(STDERR_FILENO) == 1) {}

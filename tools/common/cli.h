@@ -98,4 +98,8 @@ bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std
 
 int64_t MonotonicMicros();
 
+// The directory of the running program (/proc/self/exe), "." if unknown: the
+// demo and the benchmark programs live beside it.
+std::string ExecutableDir();
+
 }  // namespace hpe::cli

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "tools/common/cli.h"
+#include "tools/common/image_io.h"
 
 namespace hpe::dataset {
 namespace {
@@ -144,6 +145,32 @@ bool ReadDataset(const std::string& dir, Dataset* out, std::string* error) {
     return false;
   }
   *out = std::move(d);
+  return true;
+}
+
+bool OnTrueHead(const FrameRecord& frame, int width, int height, int x, int y, bool* on_head, std::string* error) {
+  if (frame.mask.empty()) {
+    *error = "frame " + std::to_string(frame.frame) + " has no ground-truth mask";
+    return false;
+  }
+  io::Image mask;
+  if (!io::ReadPnm(frame.mask, &mask, error, 1)) return false;
+  if (mask.width != width || mask.height != height) {
+    *error = frame.mask + ": the mask is not " + std::to_string(width) + "x" + std::to_string(height);
+    return false;
+  }
+  int x0 = width, y0 = height, x1 = -1, y1 = -1;
+  for (int my = 0; my < height; ++my) {
+    const uint8_t* row = mask.row(my);
+    for (int mx = 0; mx < width; ++mx) {
+      if (row[mx] < 128) continue;
+      x0 = mx < x0 ? mx : x0;
+      x1 = mx > x1 ? mx : x1;
+      y0 = my < y0 ? my : y0;
+      y1 = my;
+    }
+  }
+  *on_head = x1 >= 0 && x >= x0 && x <= x1 && y >= y0 && y <= y1;
   return true;
 }
 

@@ -34,4 +34,11 @@ bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector
                     std::string* error);
 bool ReadDataset(const std::string& dir, Dataset* out, std::string* error);
 
+// The scoring rule of "the head found is the true head": the point (x, y)
+// (the centre of the engine's head box) lies in the bounding box of the
+// frame's ground-truth head mask (pixels >= 128). False with a message when
+// the frame has no mask or it cannot be read or has another size than
+// width x height; *on_head is then untouched.
+bool OnTrueHead(const FrameRecord& frame, int width, int height, int x, int y, bool* on_head, std::string* error);
+
 }  // namespace hpe::dataset

@@ -295,6 +295,25 @@ bool WritePng(const std::string& path, const Image& img, std::string* error) {
   return cli::WriteFileAtomic(path, out.data(), out.size(), error);
 }
 
+void DrawBox(Image* img, int x0, int y0, int w, int h, uint8_t r, uint8_t g, uint8_t b) {
+  if (img->channels != 3) return;
+  auto put = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= img->width || y >= img->height) return;
+    uint8_t* q = img->row(y) + 3 * x;
+    q[0] = r;
+    q[1] = g;
+    q[2] = b;
+  };
+  for (int x = x0; x < x0 + w; ++x) {
+    put(x, y0);
+    put(x, y0 + h - 1);
+  }
+  for (int y = y0; y < y0 + h; ++y) {
+    put(x0, y);
+    put(x0 + w - 1, y);
+  }
+}
+
 Image ColorizeDisparity(const FloatImage& disparity, float max_disparity) {
   Image img;
   img.width = disparity.width;

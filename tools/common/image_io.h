@@ -62,6 +62,9 @@ bool WritePfm(const std::string& path, const FloatImage& img, std::string* error
 // Gray or RGB PNG (8-bit), stored deflate blocks: no compression library.
 bool WritePng(const std::string& path, const Image& img, std::string* error);
 
+// A one-pixel rectangle outline on an RGB image, clipped to it.
+void DrawBox(Image* img, int x, int y, int w, int h, uint8_t r, uint8_t g, uint8_t b);
+
 // Disparity (pixels, +inf invalid) to a colour picture: near = warm, far =
 // cool, invalid = black. max_disparity <= 0 takes the image's maximum.
 Image ColorizeDisparity(const FloatImage& disparity, float max_disparity = 0.0f);

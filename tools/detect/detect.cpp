@@ -143,25 +143,8 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
       }
     }
   }
-  auto box = [&](int x0, int y0, int bw, int bh, uint8_t r, uint8_t g, uint8_t b) {
-    auto put = [&](int x, int y) {
-      if (x < 0 || y < 0 || x >= w || y >= h) return;
-      uint8_t* q = hi.row(y) + 3 * x;
-      q[0] = r;
-      q[1] = g;
-      q[2] = b;
-    };
-    for (int x = x0; x < x0 + bw; ++x) {
-      put(x, y0);
-      put(x, y0 + bh - 1);
-    }
-    for (int y = y0; y < y0 + bh; ++y) {
-      put(x0, y);
-      put(x0 + bw - 1, y);
-    }
-  };
-  for (const face::FaceBox& b : boxes) box(b.x, b.y, b.w, b.h, 255, 220, 0);
-  if (fr.head_found) box(fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, 0, 255, 0);
+  for (const face::FaceBox& b : boxes) io::DrawBox(&hi, b.x, b.y, b.w, b.h, 255, 220, 0);
+  if (fr.head_found) io::DrawBox(&hi, fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, 0, 255, 0);
   io::FloatImage fd;
   fd.width = w;
   fd.height = h;

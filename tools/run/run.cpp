@@ -30,15 +30,6 @@ pipeline::Pipeline g_pipeline;  // ~20 MB of engine state: static, as on the boa
 
 int64_t ClockMicros(void*) { return cli::MonotonicMicros(); }
 
-std::string ExecutableDir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string p(buf, static_cast<size_t>(n));
-  const size_t slash = p.rfind('/');
-  return slash == std::string::npos ? "." : p.substr(0, slash);
-}
-
 bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
 
 std::string Fmt(const char* f, double v) {
@@ -96,36 +87,24 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
       put(x + w, y, c[0], c[1], c[2]);
     }
   }
-  auto box = [&](int x0, int y0, int bw, int bh, uint8_t cr, uint8_t cg, uint8_t cb) {
-    for (int x = x0; x < x0 + bw; ++x) {
-      put(x, y0, cr, cg, cb);
-      put(x, y0 + bh - 1, cr, cg, cb);
-    }
-    for (int y = y0; y < y0 + bh; ++y) {
-      put(x0, y, cr, cg, cb);
-      put(x0 + bw - 1, y, cr, cg, cb);
-    }
-  };
   if (r.detector_ran) {
     for (int i = 0; i < p.detections().count; ++i) {
       const face::FaceRect& f = p.detections().faces[i];
-      box(f.x, f.y, f.w, f.h, 255, 220, 0);
+      io::DrawBox(&img, f.x, f.y, f.w, f.h, 255, 220, 0);
     }
   }
-  if (r.head_found) box(r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, 0);
+  if (r.head_found) io::DrawBox(&img, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, 0);
   char name[64];
   std::snprintf(name, sizeof name, "/frame%04d.png", index);
   return io::WritePng(dir + name, img, error);
 }
 
-// The tracker's gate before the frame (Gate() after Process() is the next frame's).
-face::HeadPrior explain_gate;
-bool explain_gate_valid = false;
-
 // One line per skin blob: box, area, depth, real size, body-model cost and
 // whether the head selection took it or why not.
+// `gate`: the tracker's gate before the frame (nullptr: none); Gate() after
+// Process() is already the next frame's.
 void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::PoseResult& r,
-                  const face::FaceTrackerParams& fp) {
+                  const face::FaceTrackerParams& fp, const face::HeadPrior* gate) {
   const face::HeadParams& hp = fp.head;
   if (r.detector_ran) {
     for (int32_t i = 0; i < p.detections().count; ++i) {
@@ -134,15 +113,14 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
       face::FaceCheck why = face::FaceCheck::kNoDepth;
       (void)face::VerifyFaceByDepth(face::FaceBox{f.x, f.y, f.w, f.h}, p.disparity(), stereo::kInvalidDisparity,
                                     p.geometry(), fp.face_check, &z, &why);
-      std::fprintf(stderr, "frame %lld face %d box %d,%d,%dx%d: depth check %s (z %d mm)\n", frame, i, f.x, f.y, f.w,
-                   f.h, face::FaceCheckName(why), z);
+      std::fprintf(stderr, "frame %lld face %d box %d,%d,%dx%d: depth check %s", frame, i, f.x, f.y, f.w, f.h,
+                   face::FaceCheckName(why));
+      if (why == face::FaceCheck::kPassed) std::fprintf(stderr, " at %d mm", z);
+      std::fprintf(stderr, "\n");
     }
     if (!r.model_built) return;  // no skin model: no blobs this frame
   }
   const std::span<const face::Blob> blobs = p.tracker().blobs();
-  face::HeadPrior gate;
-  const bool gated = explain_gate_valid;
-  gate = explain_gate;
   for (size_t i = 0; i < blobs.size(); ++i) {
     const face::Blob& b = blobs[i];
     face::HeadCandidate c;
@@ -151,9 +129,8 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
                    b.y, b.w, b.h, b.area, b.valid_disparity_pixels);
       continue;
     }
-    const int64_t dx = c.center_x_mm - gate.x_mm, dy = 2 * (c.center_y_mm - gate.y_mm), dz = c.distance_mm - gate.z_mm;
-    const bool outside = gated && dx * dx + dy * dy + dz * dz > static_cast<int64_t>(gate.radius_mm) * gate.radius_mm;
-    const char* verdict = c.cost_q16 > (gated ? hp.max_cost_gated_q16 : hp.max_cost_q16) ? "cost too high"
+    const bool outside = gate != nullptr && !face::InsideGate(c, *gate);
+    const char* verdict = c.cost_q16 > (gate != nullptr ? hp.max_cost_gated_q16 : hp.max_cost_q16) ? "cost too high"
                           : c.center_y_mm > hp.max_center_y_mm ? "too low"
                           : outside ? "outside the tracking gate" : "candidate";
     std::fprintf(stderr,
@@ -207,7 +184,7 @@ int RunRun(int argc, char** argv) {
   }
   std::string dir = source;
   if (source == "demo") {
-    dir = ExecutableDir() + "/../demo";
+    dir = cli::ExecutableDir() + "/../demo";
     if (!FileExists(dir + "/frames.csv")) {
 #if HPE_HOST_TOOLS_ON
       std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
@@ -284,7 +261,8 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     pipeline::PoseResult r;
-    if (explain) explain_gate_valid = g_pipeline.tracker().Gate(&explain_gate);
+    face::HeadPrior gate;
+    const bool gated = explain && g_pipeline.tracker().Gate(&gate);
     st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
                             ConstGrayView(right.pixels.data(), right.width, right.height),
                             ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
@@ -302,23 +280,13 @@ int RunRun(int argc, char** argv) {
       ++tracked;
       if (person) {
         ++tracked_with_person;
-        // On the true head: the centre of the engine's head box lies in the
-        // bounding box of the ground-truth head mask.
-        io::Image gt;
-        if (!f.mask.empty() && io::ReadPnm(f.mask, &gt, &err, 1) && gt.width == left.width && gt.height == left.height) {
-          int x0 = gt.width, y0 = gt.height, x1 = -1, y1 = -1;
-          for (int y = 0; y < gt.height; ++y)
-            for (int x = 0; x < gt.width; ++x)
-              if (gt.row(y)[x] >= 128) {
-                x0 = std::min(x0, x);
-                x1 = std::max(x1, x);
-                y0 = std::min(y0, y);
-                y1 = std::max(y1, y);
-              }
-          const int cx = r.head_box.x + r.head_box.w / 2, cy = r.head_box.y + r.head_box.h / 2;
+        bool on = false;
+        std::string mask_err;
+        if (dataset::OnTrueHead(f, left.width, left.height, r.head_box.x + r.head_box.w / 2,
+                                r.head_box.y + r.head_box.h / 2, &on, &mask_err)) {
           ++checked;
-          truth = x1 >= 0 && cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1 ? "1" : "0";
-          on_head += truth[0] == '1';
+          truth = on ? "1" : "0";
+          on_head += on;
         }
         err_x += std::fabs(r.head_x_mm - *f.x_mm);
         err_y += std::fabs(r.head_y_mm - *f.y_mm);
@@ -360,7 +328,7 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     if (!quiet) std::printf("%s\n", line.c_str());
-    if (explain) ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, cfg.face);
+    if (explain) ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, cfg.face, gated ? &gate : nullptr);
     progress.Update(static_cast<int64_t>(i + 1));
   }
   progress.Finish();
