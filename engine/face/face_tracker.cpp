@@ -7,12 +7,22 @@ Status FaceTrackerParams::Validate() const {
   HPE_RETURN_IF_ERROR(blobs.Validate());
   HPE_RETURN_IF_ERROR(head.Validate());
   HPE_RETURN_IF_ERROR(face_check.Validate());
+  HPE_RETURN_IF_ERROR(depth_head.Validate());
   if (skin_threshold == 0 || rebuild_after_frames < 1 || rebuild_after_frames > 10000 ||
       seed_box_share_q8 < 64 || seed_box_share_q8 > 256 || head_step_mm < 0 || head_step_mm > 2000 ||
       max_gate_mm < 1 || max_gate_mm > 20000) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
+}
+
+const char* HeadSourceName(HeadSource s) {
+  switch (s) {
+    case HeadSource::kNone: return "none";
+    case HeadSource::kSkin: return "skin";
+    case HeadSource::kDepth: return "depth";
+  }
+  return "unknown";
 }
 
 Status FaceTracker::Init(const FaceTrackerParams& params, const StereoGeometry& geometry) {
@@ -28,6 +38,7 @@ Status FaceTracker::Init(const FaceTrackerParams& params, const StereoGeometry& 
 void FaceTracker::Reset() {
   model_.Reset();
   frames_without_head_ = 0;
+  frames_since_head_ = 0;
   have_last_head_ = false;
   width_ = height_ = 0;
 }
@@ -61,13 +72,14 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
   last_head_.y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, best_z);
   last_head_.z_mm = best_z;
   have_last_head_ = true;
+  frames_since_head_ = 0;
   return Status::kOk;
 }
 
 bool FaceTracker::Gate(HeadPrior* gate) const {
-  if (!model_.valid() || !have_last_head_ || params_.head_step_mm == 0 || gate == nullptr) return false;
+  if (!have_last_head_ || params_.head_step_mm == 0 || gate == nullptr) return false;
   *gate = last_head_;
-  const int64_t r = static_cast<int64_t>(params_.head_step_mm) * (frames_without_head_ + 1);
+  const int64_t r = static_cast<int64_t>(params_.head_step_mm) * (frames_since_head_ + 1);
   gate->radius_mm = r > params_.max_gate_mm ? params_.max_gate_mm : static_cast<int32_t>(r);
   return true;
 }
@@ -87,42 +99,64 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   FaceResult r;
   if (!model_.valid()) {
     HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity, invalid, detections, &r.model_built));
-    if (!model_.valid()) {
-      r.state = FaceState::kSearching;
-      *out = r;
-      return Status::kOk;
-    }
-    frames_without_head_ = 0;
+    if (model_.valid()) frames_without_head_ = 0;
   }
-
-  HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(map_)));
-  HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(mask_)));
-  HPE_RETURN_IF_ERROR(Close3x3(View(mask_), View(tmp_), View(scratch_), View(closed_)));
-  HPE_RETURN_IF_ERROR(blobs_.Extract(View(closed_), disparity, invalid, params_.blobs, &table_));
-  for (size_t i = 0; i < table_.size(); ++i) {
-    HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
-  }
-  HeadCandidate head;
   HeadPrior gate;
   const bool gated = Gate(&gate);
-  const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head, gated ? &gate : nullptr);
-  if (sel == Status::kOk) {
-    r.head_found = true;
-    r.head = head;
-    r.blob = table_[static_cast<size_t>(head.blob_index)];
-    frames_without_head_ = 0;
-    last_head_.x_mm = head.center_x_mm;
-    last_head_.y_mm = head.center_y_mm;
-    last_head_.z_mm = head.distance_mm;
-    have_last_head_ = true;
-    HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, View(mask_)));
-  } else if (sel == Status::kNoData) {
-    if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+
+  if (model_.valid()) {
+    HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(map_)));
+    HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(mask_)));
+    HPE_RETURN_IF_ERROR(Close3x3(View(mask_), View(tmp_), View(scratch_), View(closed_)));
+    HPE_RETURN_IF_ERROR(blobs_.Extract(View(closed_), disparity, invalid, params_.blobs, &table_));
+    for (size_t i = 0; i < table_.size(); ++i) {
+      HPE_RETURN_IF_ERROR(
+          blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
+    }
+    HeadCandidate head;
+    const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head, gated ? &gate : nullptr);
+    if (sel == Status::kOk) {
+      r.head_found = true;
+      r.source = HeadSource::kSkin;
+      r.head = head;
+      r.blob = table_[static_cast<size_t>(head.blob_index)];
+      frames_without_head_ = 0;
+      HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, View(mask_)));
+    } else if (sel == Status::kNoData) {
+      if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+    } else {
+      return sel;
+    }
   } else {
-    return sel;
+    table_.Clear();
+  }
+
+  if (!r.head_found && params_.depth_fallback) {
+    HeadCandidate head;
+    Blob blob;
+    const Status s = depth_.Find(disparity, invalid, geometry_, params_.depth_head, params_.head,
+                                 gated ? &gate : nullptr, View(mask_), &blob, &head);
+    if (s == Status::kOk) {
+      r.head_found = true;
+      r.source = HeadSource::kDepth;
+      r.head = head;
+      r.blob = blob;
+    } else if (s != Status::kNoData) {
+      return s;
+    }
+  }
+
+  if (r.head_found) {
+    frames_since_head_ = 0;
+    last_head_.x_mm = r.head.center_x_mm;
+    last_head_.y_mm = r.head.center_y_mm;
+    last_head_.z_mm = r.head.distance_mm;
+    have_last_head_ = true;
+  } else if (++frames_since_head_ >= params_.rebuild_after_frames) {
+    have_last_head_ = false;  // lost: the next head may be anywhere
   }
   r.frames_without_head = frames_without_head_;
-  r.state = model_.valid() ? FaceState::kTracking : FaceState::kSearching;
+  r.state = model_.valid() || r.head_found ? FaceState::kTracking : FaceState::kSearching;
   *out = r;
   return Status::kOk;
 }

@@ -6,6 +6,11 @@
 //   searching --(detection verified by depth: model built)--> tracking
 //   tracking  --(no head for N frames: model dropped)------> searching
 //
+// Whenever colour finds no head (no model yet, a head turned to profile, a
+// model learnt under other light) the head-and-shoulders silhouette in the
+// disparity map stands in (depth_head.h), inside the tracking gate while
+// there is one; it does not reset the model's rebuild count.
+//
 // Memory: all images and tables live inside the object (kStaticBytes at the
 // build's capacity profile); keep it in static storage.
 #pragma once
@@ -16,6 +21,7 @@
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/blobs.h"
+#include "engine/face/depth_head.h"
 #include "engine/face/head_model.h"
 #include "engine/face/morphology.h"
 #include "engine/face/skin_model.h"
@@ -27,6 +33,8 @@ struct FaceTrackerParams {
   BlobParams blobs;
   HeadParams head;
   FaceCheckParams face_check;
+  DepthHeadParams depth_head;
+  bool depth_fallback = true;         // the silhouette when colour finds no head
   uint8_t skin_threshold = 128;       // p(skin|x) in Q0.8; 128 = the thesis' ratio > 1. 1..255
   int32_t rebuild_after_frames = 15;  // 1..10000
   // The skin box is the centre of the detection: this share (Q8) of its width
@@ -36,6 +44,7 @@ struct FaceTrackerParams {
   // last head + 1) of the last head's centre (or of the seeding face), at most
   // max_gate_mm; a skin-coloured poster behind the head cannot take over.
   // head_step_mm = 0 turns the gate off. 0..2000, max_gate_mm 1..20000.
+  // The gate is dropped after rebuild_after_frames frames without a head.
   int32_t head_step_mm = 200;
   int32_t max_gate_mm = 600;
   Status Validate() const;
@@ -43,13 +52,18 @@ struct FaceTrackerParams {
 
 enum class FaceState : uint8_t { kSearching = 0, kTracking = 1 };
 
+// What found the head: the skin blob (thesis 2.3.4) or the depth silhouette.
+enum class HeadSource : uint8_t { kNone = 0, kSkin = 1, kDepth = 2 };
+const char* HeadSourceName(HeadSource s);
+
 struct FaceResult {
   FaceState state = FaceState::kSearching;
   bool head_found = false;
+  HeadSource source = HeadSource::kNone;
   bool model_built = false;   // this frame built a fresh skin model
-  HeadCandidate head;         // valid when head_found
+  HeadCandidate head;         // valid when head_found (blob_index -1 from depth)
   Blob blob;                  // the head's blob (box, area, centroid, median disparity)
-  int32_t frames_without_head = 0;
+  int32_t frames_without_head = 0;  // frames since colour last found the head
 };
 
 class FaceTracker {
@@ -74,13 +88,15 @@ class FaceTracker {
   // The blobs of the last frame (largest first, median disparity set).
   std::span<const Blob> blobs() const { return table_.span(); }
   const SkinModel& skin_model() const { return model_; }
-  // The gate the next head must lie in; false while there is none (no skin
-  // model, or the gate is off).
+  const DepthHeadFinder& depth_head() const { return depth_; }
+  // The gate the next head must lie in; false while there is none (no head
+  // for rebuild_after_frames frames, or the gate is off).
   bool Gate(HeadPrior* gate) const;
   void Reset();
 
   static constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
-  static constexpr size_t kStaticBytes = 5 * kImageBytes + sizeof(SkinModel) + sizeof(BlobExtractor);
+  static constexpr size_t kStaticBytes =
+      5 * kImageBytes + sizeof(SkinModel) + sizeof(BlobExtractor) + sizeof(DepthHeadFinder);
 
  private:
   GrayView View(uint8_t* p) const { return GrayView(p, width_, height_); }
@@ -91,11 +107,13 @@ class FaceTracker {
   StereoGeometry geometry_;
   bool initialised_ = false;
   int32_t width_ = 0, height_ = 0;
-  int32_t frames_without_head_ = 0;
+  int32_t frames_without_head_ = 0;  // by colour: counts to the model's rebuild
+  int32_t frames_since_head_ = 0;    // by either: widens the gate
   bool have_last_head_ = false;
   HeadPrior last_head_;  // centre of the last head (radius unused)
   SkinModel model_;
   BlobExtractor blobs_;
+  DepthHeadFinder depth_;
   StaticVector<Blob, kMaxBlobs> table_;
   uint8_t map_[kImageBytes] = {};
   uint8_t tmp_[kImageBytes] = {};

@@ -44,6 +44,10 @@ int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4) {
       RoundedDiv(static_cast<int64_t>(g.focal_q4) * g.baseline_um, static_cast<int64_t>(disparity_q4) * 1000));
 }
 
+int32_t DisparityQ4(const StereoGeometry& g, int32_t z_mm) {
+  return SaturateCast<int32_t>(static_cast<int64_t>(g.focal_q4) * g.baseline_um / (static_cast<int64_t>(z_mm) * 1000));
+}
+
 int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm) {
   return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(pixels) * z_mm * 16, g.focal_q4));
 }
@@ -190,10 +194,7 @@ Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity,
   const int32_t bx = box.x - box.w / 2, by = box.y + box.h + box.h / 4, bw = 2 * box.w, bh = 2 * box.h;
   const int32_t z_near = z - p.max_body_depth_mm > 100 ? z - p.max_body_depth_mm : 100;
   const int32_t z_far = z + p.max_body_depth_mm;
-  // Depth z lies in [z_near, z_far] <=> d in [d(z_far), d(z_near)].
-  const int64_t fb = static_cast<int64_t>(g.focal_q4) * g.baseline_um;
-  const int32_t d_lo = SaturateCast<int32_t>(fb / (static_cast<int64_t>(z_far) * 1000));
-  const int32_t d_hi = SaturateCast<int32_t>(fb / (static_cast<int64_t>(z_near) * 1000));
+  const int32_t d_lo = DisparityQ4(g, z_far), d_hi = DisparityQ4(g, z_near);
   int32_t total = 0, valid = 0, body = 0;
   const int32_t xa = bx < 0 ? 0 : bx, ya = by < 0 ? 0 : by;
   const int32_t xb = bx + bw > disparity.width() ? disparity.width() : bx + bw;

@@ -76,6 +76,9 @@ struct HeadCandidate {
 
 // Depth from a disparity (1/16 px, > 0): millimetres, rounded; 0 if d <= 0.
 int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4);
+// Disparity (1/16 px) of depth z_mm > 0, truncated (a depth band [z0, z1]
+// is the disparity band [DisparityQ4(z1), DisparityQ4(z0)]).
+int32_t DisparityQ4(const StereoGeometry& g, int32_t z_mm);
 // Real-world size of `pixels` at depth z_mm: millimetres.
 int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm);
 // Camera-frame X (or Y) in millimetres of image coordinate coord_q4 (1/16 px)

@@ -27,6 +27,7 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(face::ValidateDetectParams(detect));
   HPE_RETURN_IF_ERROR(face.Validate());
   if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
+  if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
   return Status::kOk;
 }
 
@@ -102,7 +103,10 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t1 = Now();
 
   const ImageView<int16_t> disp(disparity_, width_, height_);
-  const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && !tracker_.NeedsDetections();
+  // The detector scans the whole frame, and so needs the whole disparity map
+  // for its depth check.
+  const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 &&
+                       !(config_.seed_detector && tracker_.NeedsDetections());
   if (use_roi) {
     // Outside the region nothing is known this frame.
     for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
@@ -117,7 +121,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t2 = Now();
 
   int32_t nboxes = 0;
-  if (tracker_.NeedsDetections()) {
+  if (config_.seed_detector && tracker_.NeedsDetections()) {
     HPE_RETURN_IF_ERROR(detector_.Detect(left, &detections_));
     r.detector_ran = true;
     r.faces_detected = detections_.count;
@@ -137,6 +141,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   if (fr.head_found) {
     r.status = TrackStatus::kTracking;
     r.head_found = true;
+    r.head_source = fr.source;
     r.head_box = face::FaceBox{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};
     r.mask_pixels = fr.blob.area;
     r.head_x_mm = fr.head.center_x_mm;

@@ -5,7 +5,8 @@
 //   --StereoMatcher--> disparity (1/16 px): full frame while searching, the
 //   region around the last head while tracking (thesis chapter 5)
 //   --FaceDetector (Viola-Jones, only while the skin model is missing)-->
-//   --FaceTracker (depth check, skin LUT, closing, blobs, body model)--> head
+//   --FaceTracker (depth check, skin LUT, closing, blobs, body model; the
+//     head-and-shoulders depth silhouette when colour finds no head)--> head
 //
 // Pose (pattern + MLP) and the Kalman filter are not part of this build yet:
 // PoseResult::pose_valid stays false and the angles 0 until they land.
@@ -43,6 +44,10 @@ struct PipelineConfig {
     return d;
   }();
   face::FaceTrackerParams face;
+  // false: no Viola-Jones seed, hence no skin model: the head comes from the
+  // depth silhouette alone (face.depth_fallback must be on). For a gray-only
+  // camera, or a board too slow for the detector's full-frame scans.
+  bool seed_detector = true;
   // While tracking, stereo runs only on the last head box grown by this many
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
@@ -63,6 +68,7 @@ struct PoseResult {
   int64_t timestamp_us = 0;  // as given
   TrackStatus status = TrackStatus::kNoPerson;
   bool head_found = false;
+  face::HeadSource head_source = face::HeadSource::kNone;  // skin blob or depth silhouette
   face::FaceBox head_box;     // pixels, rectified left image
   int32_t mask_pixels = 0;    // area of the head mask
   int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())

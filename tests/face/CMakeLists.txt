@@ -1,4 +1,5 @@
 hpe_test(face_skin_test SOURCES skin_blob_test.cpp LIBS hpe_face)
+hpe_test(face_depth_test SOURCES depth_head_test.cpp LIBS hpe_face)
 hpe_test(face_test SOURCES
   cascade_blob_test.cpp
   cascade_xml_test.cpp

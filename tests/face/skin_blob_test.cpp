@@ -500,6 +500,7 @@ FaceTracker g_tracker;  // ~4 MB at 640x480: static storage
 TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   FaceTrackerParams p;
   p.rebuild_after_frames = 3;
+  p.depth_fallback = false;  // colour alone here; depth_head_test.cpp has both
   ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
   test::SceneOptions o;
   o.hand = true;
@@ -557,6 +558,7 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
 TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   FaceTrackerParams p;
   p.rebuild_after_frames = 10;
+  p.depth_fallback = false;
   ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
   test::SceneOptions o;
   test::Scene s = MakeScene(o);

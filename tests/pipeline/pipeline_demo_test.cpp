@@ -1,7 +1,8 @@
 // The whole engine pipeline on the demo sequence (hpe synth --preset demo,
-// rendered by the host build): the face stage's quality on it, the head's 3D
-// points, and one hash per frame of everything the engine produced, equal on
-// every architecture and build (DESIGN.md section 9). The host preset's run
+// rendered by the host build), as configured by default and with the depth
+// silhouette alone (no detector, no skin model): the face stage's quality on
+// it, the head's 3D points, and one hash per frame of everything the engine
+// produced, equal on every architecture and build (DESIGN.md section 9). The host preset's run
 // writes the reference hashes next to its demo; host-asan, aarch64 and armhf
 // read that demo and compare with them (run-tests.sh builds host first). The
 // demo is at HPE_DEMO_DIR (default: the host build's); without it the tests
@@ -46,7 +47,7 @@ struct FrameOut {
 };
 
 // Runs the pipeline over the demo; false (with a skip message) without it.
-bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
+bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
   dataset::Dataset ds;
   std::string err;
   if (!dataset::ReadDataset(DemoDir(), &ds, &err)) {
@@ -71,6 +72,7 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
   }
   PipelineConfig cfg;  // as hpe run: 48 disparities, the rest the pipeline's defaults
   cfg.stereo.num_disparities = 48;
+  cfg.seed_detector = !depth_only;
   if (g_pipeline.Init(cfg, &g_calib, &g_cascade) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
     return false;
@@ -99,7 +101,8 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
       return false;
     }
     const PoseResult& r = fo.r;
-    const int32_t fields[] = {static_cast<int32_t>(r.status), r.head_found, r.head_box.x, r.head_box.y,
+    const int32_t fields[] = {static_cast<int32_t>(r.status), r.head_found, static_cast<int32_t>(r.head_source),
+                              r.head_box.x, r.head_box.y,
                               r.head_box.w, r.head_box.h, r.mask_pixels, r.head_points, r.head_x_mm,
                               r.head_y_mm, r.head_z_mm, r.confidence, r.faces_detected, r.detector_ran,
                               r.model_built, r.stereo_roi, r.stereo_pixels};
@@ -135,44 +138,76 @@ bool RunDemo(std::vector<FrameOut>* out, std::string* why) {
   return true;
 }
 
-const std::vector<FrameOut>* Demo(std::string* why) {
-  static std::vector<FrameOut> frames;
-  static bool ran = false, ok = false;
-  static std::string reason;
-  if (!ran) {
-    ran = true;
-    ok = RunDemo(&frames, &reason);
+const std::vector<FrameOut>* Demo(bool depth_only, std::string* why) {
+  static std::vector<FrameOut> frames[2];
+  static bool ran[2] = {false, false}, ok[2] = {false, false};
+  static std::string reason[2];
+  const int v = depth_only ? 1 : 0;
+  if (!ran[v]) {
+    ran[v] = true;
+    ok[v] = RunDemo(depth_only, &frames[v], &reason[v]);
   }
-  *why = reason;
-  return ok ? &frames : nullptr;
+  *why = reason[v];
+  return ok[v] ? &frames[v] : nullptr;
+}
+
+struct Quality {
+  int with_person = 0, on_head = 0, without = 0, false_heads = 0, by_depth = 0;
+};
+
+Quality Count(const std::vector<FrameOut>& frames) {
+  Quality q;
+  for (const FrameOut& f : frames) {
+    q.by_depth += f.r.head_found && f.r.head_source == face::HeadSource::kDepth;
+    if (f.person) {
+      ++q.with_person;
+      q.on_head += f.on_head;
+    } else {
+      ++q.without;
+      q.false_heads += f.r.head_found;
+    }
+  }
+  return q;
 }
 
 TEST(PipelineDemo, HeadOnTheTrueHeadInAtLeast95PercentAndNoneWithoutAPerson) {
   std::string why;
-  const std::vector<FrameOut>* frames = Demo(&why);
+  const std::vector<FrameOut>* frames = Demo(false, &why);
   if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
-  int with_person = 0, on_head = 0, without = 0, false_heads = 0;
+  const Quality q = Count(*frames);
+  EXPECT_EQ(q.with_person, 60);
+  EXPECT_EQ(q.without, 16);
+  EXPECT_GE(q.on_head * 100, 95 * q.with_person) << q.on_head << " of " << q.with_person;
+  EXPECT_EQ(q.false_heads, 0);
+}
+
+TEST(PipelineDemo, DepthSilhouetteAloneFindsTheHeadToo) {
+  std::string why;
+  const std::vector<FrameOut>* frames = Demo(true, &why);
+  if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  const Quality q = Count(*frames);
+  EXPECT_EQ(q.with_person, 60);
+  EXPECT_GE(q.on_head * 100, 95 * q.with_person) << q.on_head << " of " << q.with_person;
+  EXPECT_EQ(q.false_heads, 0);
+  int heads = 0;
   for (const FrameOut& f : *frames) {
-    if (f.person) {
-      ++with_person;
-      on_head += f.on_head;
-    } else {
-      ++without;
-      false_heads += f.r.head_found;
-    }
+    heads += f.r.head_found;
+    EXPECT_FALSE(f.r.detector_ran) << f.r.frame;
+    EXPECT_FALSE(f.r.model_built) << f.r.frame;
   }
-  EXPECT_EQ(with_person, 60);
-  EXPECT_EQ(without, 16);
-  EXPECT_GE(on_head * 100, 95 * with_person) << on_head << " of " << with_person;
-  EXPECT_EQ(false_heads, 0);
+  EXPECT_EQ(q.by_depth, heads);  // every head from the silhouette
 }
 
 TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
   std::string why;
-  const std::vector<FrameOut>* frames = Demo(&why);
+  const std::vector<FrameOut>* frames = Demo(false, &why);
   if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  const std::vector<FrameOut>* depth = Demo(true, &why);
+  ASSERT_NE(depth, nullptr) << why;
+  std::vector<FrameOut> both = *frames;
+  both.insert(both.end(), depth->begin(), depth->end());
   int checked = 0;
-  for (const FrameOut& f : *frames) {
+  for (const FrameOut& f : both) {
     if (!f.r.head_found) {
       EXPECT_EQ(f.r.head_points, 0);
       continue;
@@ -182,20 +217,25 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
     EXPECT_LE(f.r.head_points, Pipeline::kMaxHeadPoints);
     EXPECT_NEAR(f.median_point_z, f.r.head_z_mm, 60) << f.r.frame;
   }
-  EXPECT_GT(checked, 50);
+  EXPECT_GT(checked, 110);
 }
 
 std::string HashesPath() { return DemoDir() + "/engine_hashes.txt"; }
 
 TEST(PipelineDemo, SameOutputHashesOnEveryArchitecture) {
   std::string why;
-  const std::vector<FrameOut>* frames = Demo(&why);
-  if (frames == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  const std::vector<FrameOut>* colour = Demo(false, &why);
+  if (colour == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  const std::vector<FrameOut>* depth = Demo(true, &why);
+  ASSERT_NE(depth, nullptr) << why;
+  std::vector<FrameOut> all = *colour;  // the default run's frames, then the depth-only run's
+  all.insert(all.end(), depth->begin(), depth->end());
+  const std::vector<FrameOut>* frames = &all;
   std::string text = std::string("# engine output hash per demo frame; written by ") + HPE_BUILD_NAME + "\n";
   for (const FrameOut& f : *frames) text += std::to_string(f.hash) + "\n";
   if (HPE_WRITES_REFERENCE) {
     // The reference build: what it writes, the other builds must reproduce.
-    EXPECT_EQ(frames->size(), 76u);
+    EXPECT_EQ(frames->size(), 2 * 76u);
     std::ofstream out(HashesPath(), std::ios::binary | std::ios::trunc);
     out << text;
     ASSERT_TRUE(out.good()) << "cannot write " << HashesPath();

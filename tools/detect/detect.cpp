@@ -108,14 +108,20 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
     return cli::kExitFailure;
   }
   if (!fr.model_built) {
-    std::fprintf(stderr, "hpe detect: no detection passed the depth check: no skin model, no head\n");
-  } else if (!fr.head_found) {
+    std::fprintf(stderr, "hpe detect: no detection passed the depth check: no skin model\n");
+  } else if (fr.source != face::HeadSource::kSkin) {
     std::fprintf(stderr, "hpe detect: skin model built; no blob fits the head model\n");
+  }
+  if (!fr.head_found) {
+    std::fprintf(stderr, "hpe detect: no head (depth silhouette: %s)\n",
+                 face::DepthHeadCheckName(g_tracker.depth_head().last_check()));
   } else {
     std::fprintf(stderr,
-                 "hpe detect: head %d,%d,%d,%d at %d mm (x %d, y %d mm): %dx%d mm, %d cm2, confidence %d/255\n",
+                 "hpe detect: head %d,%d,%d,%d at %d mm (x %d, y %d mm): %dx%d mm, %d cm2, confidence %d/255, "
+                 "from the %s\n",
                  fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, fr.head.distance_mm, fr.head.center_x_mm,
-                 fr.head.center_y_mm, fr.head.width_mm, fr.head.height_mm, fr.head.area_mm2 / 100, fr.head.confidence);
+                 fr.head.center_y_mm, fr.head.width_mm, fr.head.height_mm, fr.head.area_mm2 / 100, fr.head.confidence,
+                 fr.source == face::HeadSource::kSkin ? "skin colour model" : "depth silhouette");
   }
 
   // Pictures.

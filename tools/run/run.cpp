@@ -39,7 +39,8 @@ std::string Fmt(const char* f, double v) {
 }
 
 // One picture per frame, four panels: the rectified left image with the
-// Viola-Jones detections (yellow) and the head box (green, mask tinted),
+// Viola-Jones detections (yellow) and the head box (green from the skin
+// model, cyan from the depth silhouette; mask tinted),
 // the disparity, the skin probability map and the closed skin mask.
 bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipeline& p,
                         const pipeline::PoseResult& r, std::string* error) {
@@ -93,7 +94,10 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
       io::DrawBox(&img, f.x, f.y, f.w, f.h, 255, 220, 0);
     }
   }
-  if (r.head_found) io::DrawBox(&img, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, 0);
+  if (r.head_found) {
+    const bool depth = r.head_source == face::HeadSource::kDepth;
+    io::DrawBox(&img, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, depth ? 255 : 0);
+  }
   char name[64];
   std::snprintf(name, sizeof name, "/frame%04d.png", index);
   return io::WritePng(dir + name, img, error);
@@ -118,8 +122,16 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
       if (why == face::FaceCheck::kPassed) std::fprintf(stderr, " at %d mm", z);
       std::fprintf(stderr, "\n");
     }
-    if (!r.model_built) return;  // no skin model: no blobs this frame
   }
+  const face::DepthHeadFinder& depth = p.tracker().depth_head();
+  if (r.head_found && r.head_source == face::HeadSource::kDepth) {
+    std::fprintf(stderr, "frame %lld depth silhouette box %d,%d,%dx%d at %d mm, template score %.2f: head (no skin head)\n",
+                 frame, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, r.head_z_mm,
+                 depth.last_score_q8() / 256.0);
+  } else if (!r.head_found && fp.depth_fallback) {
+    std::fprintf(stderr, "frame %lld depth silhouette: %s\n", frame, face::DepthHeadCheckName(depth.last_check()));
+  }
+  if (!p.tracker().skin_model().valid() && !r.model_built) return;  // no skin model: no blobs this frame
   const std::span<const face::Blob> blobs = p.tracker().blobs();
   for (size_t i = 0; i < blobs.size(); ++i) {
     const face::Blob& b = blobs[i];
@@ -169,8 +181,10 @@ int RunRun(int argc, char** argv) {
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
               &pictures);
+  bool depth_only = false;
+  args.Flag("--depth-only", "no face detector and no skin model: the head from the depth silhouette alone", &depth_only);
   bool explain = false;
-  args.Flag("--explain", "print each frame's skin blobs with their body-model scores to stderr (for tuning)", &explain);
+  args.Flag("--explain", "print each frame's faces, skin blobs (body-model scores) and depth-silhouette verdict to stderr", &explain);
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (block % 2 == 0) return args.UsageError("--block must be odd");
@@ -234,6 +248,7 @@ int RunRun(int argc, char** argv) {
   cfg.stereo.num_disparities = static_cast<int32_t>(disparities);
   cfg.stereo.block_size = static_cast<int32_t>(block);
   cfg.detect.min_neighbors = static_cast<int32_t>(min_neighbors);
+  cfg.seed_detector = !depth_only;
   st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, nullptr);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
@@ -242,7 +257,7 @@ int RunRun(int argc, char** argv) {
   }
 
   const std::string header =
-      "frame,time_us,status,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,looking,"
+      "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,looking,"
       "faces,model,stereo_ms,detect_ms,face_ms,total_ms,on_true_head";
   std::string csv = header + "\n";
   if (!quiet) std::printf("%s\n", header.c_str());
@@ -250,6 +265,7 @@ int RunRun(int argc, char** argv) {
                                   : ds.frames.size();
   cli::Progress progress("hpe run", static_cast<int64_t>(n));
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
+  int by_depth = 0;
   double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
   std::vector<double> frame_ms;
   for (size_t i = 0; i < n; ++i) {
@@ -278,6 +294,7 @@ int RunRun(int argc, char** argv) {
     with_person += person;
     if (r.head_found) {
       ++tracked;
+      by_depth += r.head_source == face::HeadSource::kDepth;
       if (person) {
         ++tracked_with_person;
         bool on = false;
@@ -300,7 +317,8 @@ int RunRun(int argc, char** argv) {
     total_ms += ms;
     frame_ms.push_back(ms);
     std::string line = std::to_string(f.frame) + "," + std::to_string(f.time_us) + "," +
-                       pipeline::TrackStatusName(r.status) + ",";
+                       pipeline::TrackStatusName(r.status) + "," +
+                       (r.head_found ? face::HeadSourceName(r.head_source) : "") + ",";
     if (r.head_found) {
       line += std::to_string(r.head_box.x) + "," + std::to_string(r.head_box.y) + "," + std::to_string(r.head_box.w) +
               "," + std::to_string(r.head_box.h) + "," + std::to_string(r.head_x_mm) + "," +
@@ -347,6 +365,8 @@ int RunRun(int argc, char** argv) {
   }
   std::fprintf(stderr, "; %d heads in frames without a person; engine %.2f ms/frame median\n", false_heads,
                frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
+  std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
+               tracked, tracked - by_depth, by_depth);
   std::fprintf(stderr, "hpe run: head pose angles: the pose stage (pattern + MLP + Kalman) is not built yet\n");
   (void)total_ms;
   return cli::kExitOk;

@@ -1,0 +1,255 @@
+// The head-and-shoulders depth silhouette (engine/face/depth_head.h) on the
+// synthetic scenes of scene.h, and the tracker that falls back on it.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "engine/face/depth_head.h"
+#include "engine/face/face_tracker.h"
+#include "tests/face/scene.h"
+#include "tests/support/heap_guard.h"
+
+namespace hpe::face {
+namespace {
+
+DepthHeadFinder g_finder;
+std::vector<uint8_t> g_mask;
+
+struct Found {
+  Status status = Status::kNoData;
+  Blob blob;
+  HeadCandidate head;
+  DepthHeadCheck check = DepthHeadCheck::kNoSilhouette;
+};
+
+Found FindIn(const test::Scene& s, const HeadPrior* prior = nullptr, const DepthHeadParams& p = DepthHeadParams{}) {
+  g_mask.assign(static_cast<size_t>(s.kW) * s.kH, 7);
+  Found f;
+  f.status = g_finder.Find(s.disp_view(), -1, s.geometry(), p, HeadParams{}, prior, GrayView(g_mask.data(), s.kW, s.kH),
+                           &f.blob, &f.head);
+  f.check = g_finder.last_check();
+  return f;
+}
+
+uint8_t MaskAt(const test::Scene& s, int x, int y) { return g_mask[static_cast<size_t>(y) * s.kW + x]; }
+
+TEST(DepthHead, FindsTheHeadOfAPersonInFrontOfAWall) {
+  const test::Scene s = MakeScene(test::SceneOptions{});  // head centre (160, 80) at 1.5 m, 53x69 px
+  Found f = FindIn(s);  // sizes the test's mask
+  int64_t allocations = 0;
+  {
+    test::HeapGuard guard;
+    f = FindIn(s);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  ASSERT_EQ(f.status, Status::kOk);
+  EXPECT_EQ(f.check, DepthHeadCheck::kFound);
+  EXPECT_EQ(f.head.blob_index, -1);
+  EXPECT_NEAR(f.head.distance_mm, 1500, 30);
+  // The box starts at the top of the head and spans the body model's 275 mm
+  // (head and neck): 73 px at 1.5 m and f = 400 px.
+  const int head_top = 80 - 69 / 2;
+  EXPECT_NEAR(f.blob.y, head_top, 2);
+  EXPECT_NEAR(f.blob.h, 73, 3);
+  EXPECT_NEAR(f.blob.x + f.blob.w / 2, 160, 2);
+  EXPECT_NEAR(f.head.width_mm, 200, 20);
+  EXPECT_NEAR(f.head.center_x_mm, 0, 10);
+  EXPECT_LT(f.head.cost_q16, HeadParams{}.max_cost_q16);
+  // The mask: 255 on the head, 0 on the wall and the torso (every pixel written).
+  EXPECT_EQ(MaskAt(s, 160, 80), 255);
+  EXPECT_EQ(MaskAt(s, 160, 20), 0);
+  EXPECT_EQ(MaskAt(s, 100, 80), 0);
+  EXPECT_EQ(MaskAt(s, 160, 200), 0);
+  int area = 0;
+  for (uint8_t m : g_mask) {
+    EXPECT_TRUE(m == 0 || m == 255);
+    area += m == 255;
+  }
+  EXPECT_EQ(area, f.blob.area);
+  EXPECT_GT(f.blob.valid_disparity_pixels, 0);
+  EXPECT_GT(g_finder.last_score_q8(), 256);  // head all in band, background all behind, body below
+}
+
+TEST(DepthHead, DistancesAndImageSizes) {
+  for (int scale : {1, 2}) {
+    for (int z : {1100, 2000, 3000}) {
+      test::SceneOptions o;
+      o.scale = scale;
+      o.z_mm = z;
+      const test::Scene s = MakeScene(o);
+      const Found f = FindIn(s);
+      ASSERT_EQ(f.status, Status::kOk) << "scale " << scale << " z " << z << ": " << DepthHeadCheckName(f.check);
+      EXPECT_NEAR(f.head.distance_mm, z, z / 40) << scale << " " << z;
+      EXPECT_NEAR(f.blob.x + f.blob.w / 2, 160 * scale, 3 * scale) << scale << " " << z;
+      EXPECT_EQ(MaskAt(s, 160 * scale, 80 * scale), 255) << scale << " " << z;
+    }
+  }
+}
+
+TEST(DepthHead, NoPersonNoHead) {
+  test::SceneOptions o;
+  o.person = false;
+  o.hand = true;  // a hand at 1 m has nothing below it
+  o.panel = true;
+  EXPECT_EQ(FindIn(MakeScene(o)).status, Status::kNoData);
+  // A cabinet 0.6 m wide at 2 m standing on the floor: its top is no head
+  // (at head height there is cabinet on both sides).
+  test::Scene cabinet = MakeScene(o);
+  for (int y = 110; y < cabinet.kH; ++y) {
+    for (int x = 100; x < 220; ++x) cabinet.disp[static_cast<size_t>(y) * cabinet.kW + x] = test::DispQ4(2000);
+  }
+  EXPECT_EQ(FindIn(cabinet).status, Status::kNoData);
+  // A floor lamp at 2 m: a head-sized shade on a 3 cm pole: nothing
+  // shoulder-wide below it.
+  test::Scene lamp = MakeScene(o);
+  for (int y = 60; y < lamp.kH; ++y) {
+    const bool shade = y < 100;
+    for (int x = shade ? 140 : 157; x < (shade ? 180 : 163); ++x) {
+      lamp.disp[static_cast<size_t>(y) * lamp.kW + x] = test::DispQ4(2000);
+    }
+  }
+  EXPECT_EQ(FindIn(lamp).status, Status::kNoData);
+  // All of it without any match.
+  test::Scene blind = MakeScene(o);
+  for (int16_t& d : blind.disp) d = -1;
+  EXPECT_EQ(FindIn(blind).status, Status::kNoData);
+}
+
+TEST(DepthHead, ASilhouetteNeedsSeenBackground) {
+  // The person in front of a wall without texture (no matches): nothing
+  // shows that the head stands out, so no head.
+  test::Scene s = MakeScene(test::SceneOptions{});
+  const int16_t wall = test::DispQ4(4000);
+  for (int16_t& d : s.disp) d = d == wall ? -1 : d;
+  EXPECT_EQ(FindIn(s).status, Status::kNoData);
+}
+
+TEST(DepthHead, PlainShirtWithFewMatchesIsStillABody) {
+  // Three rows in four below the chin without a match (a plain shirt): the
+  // body's remaining matches are at the person's depth.
+  test::Scene s = MakeScene(test::SceneOptions{});
+  for (int y = 120; y < s.kH; ++y) {
+    if (y % 4 == 0) continue;
+    for (int x = 100; x < 220; ++x) s.disp[static_cast<size_t>(y) * s.kW + x] = -1;
+  }
+  // Cells need a share of matching pixels: with 8x8 cells every cell below
+  // keeps 16 of 64 and passes at min_cell_share 64 (25 %), not at the default 96.
+  EXPECT_EQ(FindIn(s).status, Status::kNoData);
+  DepthHeadParams p;
+  p.min_cell_share_q8 = 64;
+  EXPECT_EQ(FindIn(s, nullptr, p).status, Status::kOk);
+}
+
+TEST(DepthHead, TheGateRestrictsTheSearch) {
+  const test::Scene s = MakeScene(test::SceneOptions{});
+  const Found free = FindIn(s);
+  ASSERT_EQ(free.status, Status::kOk);
+  HeadPrior near{free.head.center_x_mm + 50, free.head.center_y_mm, free.head.distance_mm - 50, 200};
+  EXPECT_EQ(FindIn(s, &near).status, Status::kOk);
+  HeadPrior away{free.head.center_x_mm + 1000, free.head.center_y_mm, free.head.distance_mm, 400};
+  EXPECT_EQ(FindIn(s, &away).status, Status::kNoData);
+}
+
+TEST(DepthHead, TheNearerOfTwoPeople) {
+  // Two people, at 1.5 m and at 2.5 m beside: the better silhouette wins,
+  // and each alone is found where it stands.
+  test::SceneOptions a;
+  a.head_cx = 90;
+  test::Scene s = MakeScene(a);
+  test::SceneOptions b;
+  b.head_cx = 240;
+  b.z_mm = 2500;
+  const test::Scene other = MakeScene(b);
+  const int16_t wall = test::DispQ4(4000);
+  for (size_t i = 0; i < s.disp.size(); ++i) {
+    if (s.disp[i] == wall && other.disp[i] != wall) s.disp[i] = other.disp[i];
+  }
+  const Found f = FindIn(s);
+  ASSERT_EQ(f.status, Status::kOk);
+  const int cx = f.blob.x + f.blob.w / 2;
+  EXPECT_TRUE((cx > 80 && cx < 100) || (cx > 230 && cx < 250)) << cx;
+  // Gated on the far one, the far one.
+  const HeadPrior gate{CameraMm(s.geometry(), 16 * 240, s.geometry().cx_q4, 2500),
+                       CameraMm(s.geometry(), 16 * 80, s.geometry().cy_q4, 2500), 2500, 400};
+  const Found g = FindIn(s, &gate);
+  ASSERT_EQ(g.status, Status::kOk);
+  EXPECT_NEAR(g.blob.x + g.blob.w / 2, 240, 3);
+  EXPECT_NEAR(g.head.distance_mm, 2500, 60);
+}
+
+TEST(DepthHead, RefusesBadInput) {
+  const test::Scene s = MakeScene(test::SceneOptions{});
+  std::vector<uint8_t> small(10 * 10);
+  Blob b;
+  HeadCandidate c;
+  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr,
+                          GrayView(small.data(), 10, 10), &b, &c),
+            Status::kInvalidArgument);
+  g_mask.assign(static_cast<size_t>(s.kW) * s.kH, 0);
+  const GrayView m(g_mask.data(), s.kW, s.kH);
+  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr, m, nullptr, &c),
+            Status::kInvalidArgument);
+  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, StereoGeometry{}, DepthHeadParams{}, HeadParams{}, nullptr, m, &b, &c),
+            Status::kInvalidArgument);
+  const HeadPrior no_radius{0, 0, 1500, 0};
+  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, &no_radius, m, &b, &c),
+            Status::kInvalidArgument);
+  DepthHeadParams bad;
+  bad.band_mm = 10;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
+  bad = DepthHeadParams{};
+  bad.min_z_mm = bad.max_z_mm;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
+  bad = DepthHeadParams{};
+  bad.max_side_share_q8 = 257;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
+  bad = DepthHeadParams{};
+  bad.min_cell_share_q8 = 0;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
+  EXPECT_EQ(DepthHeadParams{}.Validate(), Status::kOk);
+}
+
+FaceTracker g_tracker;
+
+TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
+  ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  o.hand = true;
+  test::Scene s = MakeScene(o);
+  FaceResult r;
+  // No face detected (a head turned away): the silhouette gives the head.
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kDepth);
+  EXPECT_EQ(r.state, FaceState::kTracking);
+  EXPECT_FALSE(r.model_built);
+  EXPECT_TRUE(g_tracker.NeedsDetections());  // still no skin model: keep detecting
+  EXPECT_NEAR(r.head.distance_mm, 1500, 30);
+  EXPECT_EQ(g_tracker.head_mask().At(160, 80), 255);
+  HeadPrior gate;
+  ASSERT_TRUE(g_tracker.Gate(&gate));  // the depth head is tracked too
+  EXPECT_EQ(gate.radius_mm, 200);
+  // The face is detected: the skin model takes over.
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+            Status::kOk);
+  EXPECT_TRUE(r.model_built);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kSkin);
+  // The person leaves: no head from either.
+  o.person = false;
+  test::Scene empty = MakeScene(o);
+  ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disp_view(), -1, {}, &r), Status::kOk);
+  EXPECT_FALSE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kNone);
+  // Off: without a face there is no head.
+  FaceTrackerParams off;
+  off.depth_fallback = false;
+  ASSERT_EQ(g_tracker.Init(off, test::Scene::Geometry()), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  EXPECT_FALSE(r.head_found);
+  EXPECT_EQ(r.state, FaceState::kSearching);
+}
+
+}  // namespace
+}  // namespace hpe::face
