@@ -5,8 +5,8 @@
 namespace hpe::face {
 
 Status DepthHeadParams::Validate() const {
-  const int32_t shares[] = {min_cell_share_q8, min_head_share_q8, max_above_share_q8,
-                            max_side_share_q8, min_side_far_share_q8, min_body_share_q8,
+  const int32_t shares[] = {min_cell_share_q8, min_head_share_q8, min_head_cover_share_q8, max_above_share_q8,
+                            max_side_share_q8, min_side_far_share_q8, min_side_valid_share_q8, min_body_share_q8,
                             min_body_cover_share_q8};
   for (int32_t s : shares) {
     if (s < 0 || s > 256) return Status::kInvalidArgument;
@@ -168,8 +168,11 @@ Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid
       }
       const Band band = BandAround(g, z, p.band_mm);
       const Counts h = count(px, py, z, band, -70, 70, -90, 90);
+      // Of the head's matched cells (a head without texture under dim light
+      // matches only at its outline), and enough of them.
+      if (h.valid == 0 || h.in_band * 256 < p.min_head_share_q8 * h.valid) continue;
       const int32_t head_share = h.Share(h.in_band);
-      if (head_share < p.min_head_share_q8) continue;
+      if (head_share < p.min_head_cover_share_q8) continue;
       const Counts above = count(px, py, z, band, -70, 70, -230, -130);
       const int32_t above_share = above.Share(above.in_band);
       if (above_share > p.max_above_share_q8) continue;
@@ -177,7 +180,12 @@ Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid
       const Counts right = count(px, py, z, band, 150, 260, -110, 20);
       const int32_t ls = left.Share(left.in_band), rs = right.Share(right.in_band);
       if (ls > p.max_side_share_q8 || rs > p.max_side_share_q8) continue;
-      if (left.Share(left.far) < p.min_side_far_share_q8 || right.Share(right.far) < p.min_side_far_share_q8) continue;
+      // Seen background: most of each side's matched cells behind the band
+      // (dim light leaves few matches beside a head, but those few agree).
+      auto background = [&](const Counts& c) {
+        return c.valid * 256 >= p.min_side_valid_share_q8 * c.total && c.far * 256 >= p.min_side_far_share_q8 * c.valid;
+      };
+      if (!background(left) || !background(right)) continue;
       const Counts body = count(px, py, z, band, -220, 220, 200, 450);
       if (body.total == 0 || body.valid == 0) continue;
       const int32_t body_share = (body.in_band * 256) / body.valid;

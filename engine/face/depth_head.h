@@ -14,10 +14,12 @@
 // whose depth is within band_mm of Z.
 //
 //            above:  |x| <= 70, -230 <= y <= -130   at most max_above_share in band
-//   side |   head:   |x| <= 70,  -90 <= y <=   90   at least min_head_share in band   | side
+//   side |   head:   |x| <= 70,  -90 <= y <=   90   at least min_head_share of its   | side
+//                    valid cells and min_head_cover_share of all its cells in band
 //   150 <= |x| <= 260, -110 <= y <= 20: each side at most max_side_share in band
-//                    and at least min_side_far_share behind the band (a
-//                    silhouette needs seen background: no match is no evidence)
+//                    and, of at least min_side_valid_share valid cells, at least
+//                    min_side_far_share behind the band (a silhouette needs
+//                    seen background: no match is no evidence)
 //            body:   |x| <= 220, 200 <= y <= 450    at least min_body_share of its valid
 //                    cells and min_body_cover_share of all its cells in band
 //
@@ -48,10 +50,12 @@ inline constexpr int32_t kMaxDepthCellsY = (kMaxImageHeight + kDepthCellPx - 1) 
 struct DepthHeadParams {
   int32_t min_cell_share_q8 = 96;     // of a cell's pixels agreeing with its median (Q8). 1..256
   int32_t band_mm = 250;              // depth band of the person around the head. 50..1000
-  int32_t min_head_share_q8 = 160;    // 62.5 %. 0..256
+  int32_t min_head_share_q8 = 160;    // 62.5 % of the head's valid cells. 0..256
+  int32_t min_head_cover_share_q8 = 90;  // 35 % of all its cells. 0..256
   int32_t max_above_share_q8 = 51;    // 20 %. 0..256
   int32_t max_side_share_q8 = 64;     // 25 %. 0..256
-  int32_t min_side_far_share_q8 = 64; // 25 %. 0..256
+  int32_t min_side_far_share_q8 = 128;  // 50 % of a side's valid cells. 0..256
+  int32_t min_side_valid_share_q8 = 26;  // 10 % of its cells. 0..256
   int32_t min_body_share_q8 = 128;    // 50 % of the body's valid cells. 0..256
   int32_t min_body_cover_share_q8 = 64;  // 25 % of all the body's cells. 0..256
   // Heads considered: beyond 4 m a head is ~7 cells of 8 px at f = 515 px

@@ -125,6 +125,43 @@ TEST(DepthHead, ASilhouetteNeedsSeenBackground) {
   EXPECT_EQ(FindIn(s).status, Status::kNoData);
 }
 
+// Keeps the wall's matches only in every sixth 8x8 cell (diagonally).
+void SparseWall(test::Scene* s) {
+  const int16_t wall = test::DispQ4(4000);
+  for (int y = 0; y < s->kH; ++y) {
+    for (int x = 0; x < s->kW; ++x) {
+      int16_t& d = s->disp[static_cast<size_t>(y) * s->kW + x];
+      if (d == wall && (x / 8 + y / 8) % 6 != 0) d = -1;
+    }
+  }
+}
+
+TEST(DepthHead, DimLightOutlineOnlyAndFewBackgroundMatches) {
+  // Under a dim lamp an untextured face matches only at its outline, and the
+  // wall beside it in a sixth of the cells: still a head.
+  test::Scene s = MakeScene(test::SceneOptions{});
+  const int16_t head = test::DispQ4(1500);
+  for (int y = 0; y < s.kH; ++y) {
+    for (int x = 0; x < s.kW; ++x) {
+      int16_t& d = s.disp[static_cast<size_t>(y) * s.kW + x];
+      const int dx = x - 160, dy = y - 80;
+      if (d == head && dx * dx + dy * dy < 14 * 14) d = -1;  // the middle 28 px of the 53 px face
+    }
+  }
+  SparseWall(&s);
+  const Found f = FindIn(s);
+  ASSERT_EQ(f.status, Status::kOk) << DepthHeadCheckName(f.check);
+  EXPECT_NEAR(f.head.distance_mm, 1500, 30);
+  EXPECT_NEAR(f.blob.x + f.blob.w / 2, 160, 3);
+  // The sparse wall alone: each of its matched cells has its own depth on
+  // both sides where anything matched, and too few matches to be a head.
+  test::SceneOptions none;
+  none.person = false;
+  test::Scene wall = MakeScene(none);
+  SparseWall(&wall);
+  EXPECT_EQ(FindIn(wall).status, Status::kNoData);
+}
+
 TEST(DepthHead, PlainShirtWithFewMatchesIsStillABody) {
   // Three rows in four below the chin without a match (a plain shirt): the
   // body's remaining matches are at the person's depth.
