@@ -60,43 +60,51 @@ struct Counts {
 void DepthHeadFinder::ReduceToCells(ImageView<const int16_t> disparity, int16_t invalid, const DepthHeadParams& p) {
   cw_ = (disparity.width() + kDepthCellPx - 1) / kDepthCellPx;
   ch_ = (disparity.height() + kDepthCellPx - 1) / kDepthCellPx;
+  uint8_t hist[kWholeBins] = {};  // all zero between cells: each cell takes back what it counted
+  int16_t values[(kDepthCellPx / 2) * (kDepthCellPx / 2)];
   for (int32_t cy = 0; cy < ch_; ++cy) {
     const int32_t y0 = cy * kDepthCellPx;
     const int32_t y1 = y0 + kDepthCellPx < disparity.height() ? y0 + kDepthCellPx : disparity.height();
     for (int32_t cx = 0; cx < cw_; ++cx) {
       const int32_t x0 = cx * kDepthCellPx;
       const int32_t x1 = x0 + kDepthCellPx < disparity.width() ? x0 + kDepthCellPx : disparity.width();
-      uint8_t hist[kWholeBins] = {};
-      int32_t valid = 0;
-      for (int32_t y = y0; y < y1; ++y) {
+      // Every other pixel of every other row: a quarter of the pixels give
+      // the cell's statistics as well, at a quarter of the loads.
+      int32_t n = 0, samples = 0;
+      for (int32_t y = y0; y < y1; y += 2) {
         const int16_t* row = disparity.Row(y);
-        for (int32_t x = x0; x < x1; ++x) {
+        for (int32_t x = x0; x < x1; x += 2) {
           const int16_t v = row[x];
-          if (v == invalid || v <= 0) continue;
-          ++hist[v >= (kWholeBins - 1) * 16 ? kWholeBins - 1 : v >> 4];
-          ++valid;
+          values[n] = v;
+          n += (v != invalid && v > 0) ? 1 : 0;
+          ++samples;
         }
       }
       int16_t cell = 0;
-      const int32_t pixels = (x1 - x0) * (y1 - y0);
-      if (valid * 256 >= p.min_cell_share_q8 * pixels) {
-        int32_t m = 0;
-        for (int32_t acc = 0; m < kWholeBins; ++m) {
+      const int32_t need = p.min_cell_share_q8 * samples;  // Q8 samples
+      if (n * 256 >= need) {
+        int32_t lo_bin = kWholeBins, hi_bin = 0;
+        for (int32_t i = 0; i < n; ++i) {
+          const int32_t b = values[i] >= (kWholeBins - 1) * 16 ? kWholeBins - 1 : values[i] >> 4;
+          ++hist[b];
+          lo_bin = b < lo_bin ? b : lo_bin;
+          hi_bin = b > hi_bin ? b : hi_bin;
+        }
+        int32_t m = lo_bin;
+        for (int32_t acc = 0; m < hi_bin; ++m) {
           acc += hist[m];
-          if (acc * 2 >= valid) break;
+          if (acc * 2 >= n) break;
         }
+        for (int32_t b = lo_bin; b <= hi_bin; ++b) hist[b] = 0;
         const int32_t lo = (m - 1) * 16, hi = (m + 2) * 16;  // bins m-1..m+1
-        int32_t n = 0, sum = 0;
-        for (int32_t y = y0; y < y1; ++y) {
-          const int16_t* row = disparity.Row(y);
-          for (int32_t x = x0; x < x1; ++x) {
-            const int16_t v = row[x];
-            if (v == invalid || v <= 0 || v < lo || v >= hi) continue;
-            ++n;
-            sum += v;
-          }
+        int32_t agree = 0, sum = 0;
+        for (int32_t i = 0; i < n; ++i) {
+          const int32_t v = values[i];
+          const bool in = v >= lo && v < hi;
+          agree += in ? 1 : 0;
+          sum += in ? v : 0;
         }
-        if (n * 256 >= p.min_cell_share_q8 * pixels) cell = static_cast<int16_t>((sum + n / 2) / n);
+        if (agree * 256 >= need) cell = static_cast<int16_t>((sum + agree / 2) / agree);
       }
       cells_[cy * cw_ + cx] = cell;
     }

@@ -4,9 +4,10 @@
 // a head turned to profile, a skin model learnt under another light).
 //
 // The disparity map (1/16 px) is reduced to cells of kDepthCellPx x
-// kDepthCellPx pixels; a cell's disparity is the mean of the valid values
-// within 1 px of its median, and the cell counts only if at least
-// min_cell_share_q8 of its pixels are such values (the random matches of
+// kDepthCellPx pixels, sampled at their even rows and columns; a cell's
+// disparity is the mean of the valid samples within 1 px of their median,
+// and the cell counts only if at least min_cell_share_q8 of its samples are
+// such values (the random matches of
 // textureless walls and ceilings do not agree with each other and drop out).
 // Every cell is then tried as the centre of a head at that cell's depth Z,
 // with the template below in millimetres (x right, y down, from the head's
@@ -48,7 +49,7 @@ inline constexpr int32_t kMaxDepthCellsX = (kMaxImageWidth + kDepthCellPx - 1) /
 inline constexpr int32_t kMaxDepthCellsY = (kMaxImageHeight + kDepthCellPx - 1) / kDepthCellPx;
 
 struct DepthHeadParams {
-  int32_t min_cell_share_q8 = 96;     // of a cell's pixels agreeing with its median (Q8). 1..256
+  int32_t min_cell_share_q8 = 96;     // of a cell's samples agreeing with their median (Q8). 1..256
   int32_t band_mm = 250;              // depth band of the person around the head. 50..1000
   int32_t min_head_share_q8 = 160;    // 62.5 % of the head's valid cells. 0..256
   int32_t min_head_cover_share_q8 = 90;  // 35 % of all its cells. 0..256

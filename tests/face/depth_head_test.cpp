@@ -163,19 +163,24 @@ TEST(DepthHead, DimLightOutlineOnlyAndFewBackgroundMatches) {
 }
 
 TEST(DepthHead, PlainShirtWithFewMatchesIsStillABody) {
-  // Three rows in four below the chin without a match (a plain shirt): the
-  // body's remaining matches are at the person's depth.
-  test::Scene s = MakeScene(test::SceneOptions{});
-  for (int y = 120; y < s.kH; ++y) {
-    if (y % 4 == 0) continue;
-    for (int x = 100; x < 220; ++x) s.disp[static_cast<size_t>(y) * s.kW + x] = -1;
+  // Below the chin, matches in the even columns of every fourth row only (a
+  // plain shirt): cells are sampled on the even rows and columns, so each
+  // cell below keeps 8 of its 16 samples and passes the default cell share
+  // (37.5 %); with one row in eight (4 of 16, 25 %) it takes
+  // min_cell_share 64.
+  const test::Scene s = MakeScene(test::SceneOptions{});
+  for (int every : {4, 8}) {
+    test::Scene plain = s;
+    for (int y = 120; y < plain.kH; ++y) {
+      for (int x = 100; x < 220; ++x) {
+        if (y % every != 0 || x % 2 != 0) plain.disp[static_cast<size_t>(y) * plain.kW + x] = -1;
+      }
+    }
+    DepthHeadParams p;
+    EXPECT_EQ(FindIn(plain, nullptr, p).status, every == 4 ? Status::kOk : Status::kNoData) << every;
+    p.min_cell_share_q8 = 64;
+    EXPECT_EQ(FindIn(plain, nullptr, p).status, Status::kOk) << every;
   }
-  // Cells need a share of matching pixels: with 8x8 cells every cell below
-  // keeps 16 of 64 and passes at min_cell_share 64 (25 %), not at the default 96.
-  EXPECT_EQ(FindIn(s).status, Status::kNoData);
-  DepthHeadParams p;
-  p.min_cell_share_q8 = 64;
-  EXPECT_EQ(FindIn(s, nullptr, p).status, Status::kOk);
 }
 
 TEST(DepthHead, TheGateRestrictsTheSearch) {
