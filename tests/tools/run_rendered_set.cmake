@@ -1,0 +1,38 @@
+# Renders a random-pose sequence with hpe synth and runs hpe run on it; fails
+# unless the head is on the true head (ground-truth mask) in at least MIN_PCT
+# percent of the frames with a person and no head is reported without one.
+#   cmake -DHPE=path/to/hpe -DDIR=out/dir -DSYNTH="--scenario robot ..." -DMIN_PCT=95 -P run_rendered_set.cmake
+foreach(v HPE DIR SYNTH MIN_PCT)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run_rendered_set.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+separate_arguments(_synth UNIX_COMMAND "${SYNTH}")
+file(REMOVE_RECURSE ${DIR})
+execute_process(COMMAND ${HPE} synth -o ${DIR} ${_synth} --quiet RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hpe synth failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${HPE} run --source ${DIR} --quiet RESULT_VARIABLE rc ERROR_VARIABLE summary OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hpe run failed (${rc}): ${summary}")
+endif()
+message(STATUS "hpe synth ${SYNTH}\n${summary}")
+if(NOT summary MATCHES "head found in ([0-9]+) of ([0-9]+) frames with a person \\(([0-9]+) of [0-9]+ on the true head")
+  message(FATAL_ERROR "no summary line with ground truth in the output of hpe run")
+endif()
+set(_found ${CMAKE_MATCH_1})
+set(_with_person ${CMAKE_MATCH_2})
+set(_on_head ${CMAKE_MATCH_3})
+if(NOT summary MATCHES "; ([0-9]+) heads in frames without a person")
+  message(FATAL_ERROR "no count of heads in frames without a person")
+endif()
+set(_false ${CMAKE_MATCH_1})
+math(EXPR _lhs "${_on_head} * 100")
+math(EXPR _rhs "${MIN_PCT} * ${_with_person}")
+if(_lhs LESS _rhs OR NOT _false EQUAL 0 OR _with_person EQUAL 0)
+  message(FATAL_ERROR "head on the true head in ${_on_head} of ${_with_person} frames with a person "
+                      "(need ${MIN_PCT} %), ${_false} heads without a person (need 0)")
+endif()
+message(STATUS "rendered set: head on the true head in ${_on_head} of ${_with_person} frames with a person, "
+               "${_false} heads in frames without a person: ok")
