@@ -28,6 +28,9 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(face.Validate());
   if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
+  if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000) {
+    return Status::kInvalidArgument;
+  }
   return Status::kOk;
 }
 
@@ -61,6 +64,17 @@ stereo::Rect Pipeline::StereoRegion() const {
   const face::FaceBox& h = last_head_;
   int32_t x0 = h.x - m * h.w, x1 = h.x + h.w + m * h.w;
   int32_t y0 = h.y - m * h.h, y1 = h.y + h.h + m * h.h;
+  x0 = x0 < 0 ? 0 : x0;
+  y0 = y0 < 0 ? 0 : y0;
+  x1 = x1 > width_ ? width_ : x1;
+  y1 = y1 > height_ ? height_ : y1;
+  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+}
+
+stereo::Rect Pipeline::DetectRegion() const {
+  const face::FaceBox& h = last_head_;
+  const int32_t m = config_.detect_roi_heads * (h.w > h.h ? h.w : h.h);
+  int32_t x0 = h.x - m, x1 = h.x + h.w + m, y0 = h.y - m, y1 = h.y + h.h + m;
   x0 = x0 < 0 ? 0 : x0;
   y0 = y0 < 0 ? 0 : y0;
   x1 = x1 > width_ ? width_ : x1;
@@ -103,10 +117,12 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t1 = Now();
 
   const ImageView<int16_t> disp(disparity_, width_, height_);
-  // The detector scans the whole frame, and so needs the whole disparity map
-  // for its depth check.
-  const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 &&
-                       !(config_.seed_detector && tracker_.NeedsDetections());
+  // A whole-frame detection needs the whole disparity map for its depth
+  // checks; a detection around the tracked head only needs the head's region.
+  const bool detect = config_.seed_detector && tracker_.NeedsDetections();
+  const bool detect_roi = detect && have_last_head_ && config_.detect_roi_heads > 0 &&
+                          r.frame % static_cast<uint32_t>(config_.full_detect_every) != 0;
+  const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && (!detect || detect_roi);
   if (use_roi) {
     // Outside the region nothing is known this frame.
     for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
@@ -121,9 +137,19 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t2 = Now();
 
   int32_t nboxes = 0;
-  if (config_.seed_detector && tracker_.NeedsDetections()) {
-    HPE_RETURN_IF_ERROR(detector_.Detect(left, &detections_));
+  if (detect) {
+    const bool roi = detect_roi;
+    stereo::Rect region{0, 0, width_, height_};
+    if (roi) region = DetectRegion();
+    ConstGrayView view;
+    HPE_RETURN_IF_ERROR(ConstGrayView(left).Sub(region.x, region.y, region.w, region.h, &view));
+    HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_));
+    for (int32_t i = 0; i < detections_.count; ++i) {  // back to whole-image coordinates
+      detections_.faces[i].x += region.x;
+      detections_.faces[i].y += region.y;
+    }
     r.detector_ran = true;
+    r.detector_roi = roi;
     r.faces_detected = detections_.count;
     for (int32_t i = 0; i < detections_.count; ++i) {
       const face::FaceRect& f = detections_.faces[i];

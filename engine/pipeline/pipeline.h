@@ -48,6 +48,12 @@ struct PipelineConfig {
   // depth silhouette alone (face.depth_fallback must be on). For a gray-only
   // camera, or a board too slow for the detector's full-frame scans.
   bool seed_detector = true;
+  // While a head is tracked without a skin model (from the depth
+  // silhouette), the detector scans only the head's box grown by this many
+  // head widths on each side, and the whole frame every full_detect_every-th
+  // frame (a face elsewhere). 0 = always the whole frame. 0..8; 1..1000.
+  int32_t detect_roi_heads = 1;
+  int32_t full_detect_every = 8;
   // While tracking, stereo runs only on the last head box grown by this many
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
@@ -81,6 +87,7 @@ struct PoseResult {
   // Stage work of this frame.
   int32_t faces_detected = 0;     // Viola-Jones detections (0 when not run)
   bool detector_ran = false;
+  bool detector_roi = false;      // on the tracked head's region only
   bool model_built = false;       // a fresh skin model this frame
   bool stereo_roi = false;        // stereo ran on a region only
   int32_t stereo_pixels = 0;      // pixels whose disparity was computed
@@ -130,6 +137,7 @@ class Pipeline {
  private:
   int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
   stereo::Rect StereoRegion() const;
+  stereo::Rect DetectRegion() const;
   void CollectHeadPoints(const face::FaceBox& box, int32_t area);
 
   PipelineConfig config_;

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -105,7 +106,7 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
                               r.head_box.x, r.head_box.y,
                               r.head_box.w, r.head_box.h, r.mask_pixels, r.head_points, r.head_x_mm,
                               r.head_y_mm, r.head_z_mm, r.confidence, r.faces_detected, r.detector_ran,
-                              r.model_built, r.stereo_roi, r.stereo_pixels};
+                              r.model_built, r.stereo_roi, r.stereo_pixels, r.detector_roi};
     uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
     const ImageView<const int16_t> d = g_pipeline.disparity();
     for (int32_t y = 0; y < d.height(); ++y) {
@@ -218,6 +219,80 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
     EXPECT_NEAR(f.median_point_z, f.r.head_z_mm, 60) << f.r.frame;
   }
   EXPECT_GT(checked, 110);
+}
+
+Pipeline g_roi_pipeline;
+face::FaceDetector g_full_detector;
+face::FaceDetections g_full;
+
+bool Overlaps(const face::FaceRect& a, const face::FaceRect& b) {  // IoU >= 0.5
+  const int32_t ix = std::max(0, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
+  const int32_t iy = std::max(0, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
+  const int64_t inter = static_cast<int64_t>(ix) * iy;
+  return 2 * inter >= static_cast<int64_t>(a.w) * a.h + static_cast<int64_t>(b.w) * b.h - inter;
+}
+
+TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
+  std::string why;
+  if (Demo(false, &why) == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
+  dataset::Dataset ds;
+  std::string err;
+  ASSERT_TRUE(dataset::ReadDataset(DemoDir(), &ds, &err)) << err;
+  // No face can pass this depth check, so the skin model never seeds: the
+  // depth silhouette tracks the head and the detector scans around it.
+  PipelineConfig cfg;
+  cfg.stereo.num_disparities = 48;
+  cfg.face.face_check.min_face_width_mm = 1900;
+  cfg.face.face_check.max_face_width_mm = 2000;
+  ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_calib, &g_cascade), Status::kOk);
+  ASSERT_EQ(g_full_detector.Init(&g_cascade, cfg.detect), Status::kOk);
+  int roi_frames = 0, roi_faces = 0, matched = 0, true_faces = 0, true_found = 0;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    if (f.frame >= 40) break;  // enough: the person faces the camera from frame 8
+    io::Image left, right, colour;
+    ASSERT_TRUE(io::ReadPnm(f.left, &left, &err, 1) && io::ReadPnm(f.right, &right, &err, 1) &&
+                io::ReadPnm(f.colour, &colour, &err, 3))
+        << err;
+    PoseResult r;
+    ASSERT_EQ(g_roi_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
+                                     ConstGrayView(right.pixels.data(), right.width, right.height),
+                                     ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()),
+                                                  colour.width, colour.height),
+                                     f.time_us, &r),
+              Status::kOk);
+    EXPECT_FALSE(r.model_built);
+    if (!r.detector_roi) continue;
+    EXPECT_TRUE(r.stereo_roi) << f.frame;
+    ++roi_frames;
+    ASSERT_EQ(g_full_detector.Detect(g_roi_pipeline.rectified_left(), &g_full), Status::kOk);
+    const face::FaceDetections& roi = g_roi_pipeline.detections();
+    // The scan grid of a window is not the whole frame's at every scale
+    // (the region's origin divided by the scale is not whole), so borderline
+    // windows differ: most faces agree, in both directions (measured: 17 of
+    // 20 and 17 of 20).
+    for (int32_t i = 0; i < roi.count; ++i) {
+      ++roi_faces;
+      bool found = false;
+      for (int32_t j = 0; j < g_full.count && !found; ++j) found = Overlaps(roi.faces[i], g_full.faces[j]);
+      matched += found;
+    }
+    for (int32_t j = 0; j < g_full.count; ++j) {
+      const face::FaceRect& w = g_full.faces[j];
+      bool on_head = false;
+      ASSERT_TRUE(dataset::OnTrueHead(f, left.width, left.height, w.x + w.w / 2, w.y + w.h / 2, &on_head, &err)) << err;
+      if (!on_head) continue;
+      ++true_faces;
+      bool found = false;
+      for (int32_t i = 0; i < roi.count && !found; ++i) found = Overlaps(roi.faces[i], w);
+      true_found += found;
+    }
+  }
+  std::fprintf(stderr, "region scans: %d frames, %d of %d region faces in the whole frame's, %d of %d true faces\n",
+               roi_frames, matched, roi_faces, true_found, true_faces);
+  EXPECT_GE(roi_frames, 20);  // 32 frames with the person, every 8th scans the whole frame
+  EXPECT_GE(true_faces, 15);
+  EXPECT_GE(true_found * 100, 80 * true_faces) << true_found << " of " << true_faces;
+  EXPECT_GE(matched * 100, 80 * roi_faces) << matched << " of " << roi_faces;
 }
 
 std::string HashesPath() { return DemoDir() + "/engine_hashes.txt"; }
