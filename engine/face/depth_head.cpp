@@ -211,7 +211,10 @@ Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid
   score_ = best_score;
 
   // Pixel level: the head's depth from the in-band cells of its region.
-  const int32_t pcx = best_cx * kDepthCellPx + kDepthCellPx / 2, pcy = best_cy * kDepthCellPx + kDepthCellPx / 2;
+  // The best cell's centre, inside the image (the last cells may be partial).
+  const int32_t pcx0 = best_cx * kDepthCellPx + kDepthCellPx / 2, pcy0 = best_cy * kDepthCellPx + kDepthCellPx / 2;
+  const int32_t pcx = pcx0 < disparity.width() ? pcx0 : disparity.width() - 1;
+  const int32_t pcy = pcy0 < disparity.height() ? pcy0 : disparity.height() - 1;
   int32_t z = DepthMm(g, cells_[best_cy * cw_ + best_cx]);
   {
     const Band band = BandAround(g, z, p.band_mm);

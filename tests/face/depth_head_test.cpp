@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "engine/core/prng.h"
 #include "engine/face/depth_head.h"
 #include "engine/face/face_tracker.h"
 #include "tests/face/scene.h"
@@ -250,6 +251,62 @@ TEST(DepthHead, RefusesBadInput) {
   bad.min_cell_share_q8 = 0;
   EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
   EXPECT_EQ(DepthHeadParams{}.Validate(), Status::kOk);
+}
+
+TEST(DepthHead, AnyMapOfAnySizeIsSafe) {
+  // Random disparity maps (blocky, with holes and wild values) of sizes that
+  // are not multiples of a cell, and the scene cut at odd sizes: never out of
+  // bounds (ASan watches), and a head found lies inside the image with its
+  // mask.
+  Pcg32 rng(2026);
+  const StereoGeometry g{400 * 16, 90'000, 160 * 16, 120 * 16};
+  std::vector<int16_t> d;
+  int found = 0;
+  for (int iter = 0; iter < 300; ++iter) {
+    const int w = rng.NextInRange(1, 333), h = rng.NextInRange(1, 250);
+    d.assign(static_cast<size_t>(w) * h, -1);
+    const int block = rng.NextInRange(1, 40);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        Pcg32 cell(static_cast<uint64_t>((x / block) * 7919 + (y / block)) * 31 + static_cast<uint64_t>(iter));
+        const uint32_t kind = cell.NextBelow(4);
+        int16_t v = kind == 0 ? -1 : static_cast<int16_t>(kind == 1 ? cell.NextInRange(-20, 4000) : 16 * (10 + kind * 6));
+        if (rng.NextBelow(16) == 0) v = static_cast<int16_t>(rng.NextInRange(-32768, 32767));
+        d[static_cast<size_t>(y) * w + x] = v;
+      }
+    }
+    g_mask.assign(static_cast<size_t>(w) * h, 0);
+    Blob b;
+    HeadCandidate c;
+    const Status st = g_finder.Find(ImageView<const int16_t>(d.data(), w, h), -1, g, DepthHeadParams{}, HeadParams{},
+                                    nullptr, GrayView(g_mask.data(), w, h), &b, &c);
+    ASSERT_TRUE(st == Status::kOk || st == Status::kNoData) << StatusName(st);
+    if (st != Status::kOk) continue;
+    ++found;
+    EXPECT_TRUE(b.x >= 0 && b.y >= 0 && b.w > 0 && b.h > 0 && b.x + b.w <= w && b.y + b.h <= h);
+    int area = 0;
+    for (uint8_t m : g_mask) area += m == 255;
+    EXPECT_EQ(area, b.area);
+  }
+  // The person scene cut to odd sizes: the head stays found while it is whole.
+  const test::Scene s = MakeScene(test::SceneOptions{});
+  for (int w : {201, 203, 317}) {
+    for (int h : {237, 239}) {
+      std::vector<int16_t> cut(static_cast<size_t>(w) * h);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) cut[static_cast<size_t>(y) * w + x] = s.disp[static_cast<size_t>(y) * s.kW + x];
+      }
+      g_mask.assign(static_cast<size_t>(w) * h, 0);
+      Blob b;
+      HeadCandidate c;
+      EXPECT_EQ(g_finder.Find(ImageView<const int16_t>(cut.data(), w, h), -1, s.geometry(), DepthHeadParams{},
+                              HeadParams{}, nullptr, GrayView(g_mask.data(), w, h), &b, &c),
+                Status::kOk)
+          << w << "x" << h;
+      EXPECT_NEAR(b.x + b.w / 2, 160, 3) << w << "x" << h;
+    }
+  }
+  RecordProperty("random_maps_with_a_head", found);
 }
 
 FaceTracker g_tracker;
