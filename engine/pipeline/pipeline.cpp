@@ -138,9 +138,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
 
   int32_t nboxes = 0;
   if (detect) {
-    const bool roi = detect_roi;
-    stereo::Rect region{0, 0, width_, height_};
-    if (roi) region = DetectRegion();
+    const stereo::Rect region = detect_roi ? DetectRegion() : stereo::Rect{0, 0, width_, height_};
     ConstGrayView view;
     HPE_RETURN_IF_ERROR(ConstGrayView(left).Sub(region.x, region.y, region.w, region.h, &view));
     HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_));
@@ -149,7 +147,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
       detections_.faces[i].y += region.y;
     }
     r.detector_ran = true;
-    r.detector_roi = roi;
+    r.detector_roi = detect_roi;
     r.faces_detected = detections_.count;
     for (int32_t i = 0; i < detections_.count; ++i) {
       const face::FaceRect& f = detections_.faces[i];
