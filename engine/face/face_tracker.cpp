@@ -85,7 +85,7 @@ bool FaceTracker::Gate(HeadPrior* gate) const {
 }
 
 Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                            std::span<const FaceBox> detections, FaceResult* out) {
+                            std::span<const FaceBox> detections, FaceResult* out, const FaceBox* region) {
   if (!initialised_) return Status::kNotInitialised;
   if (out == nullptr || !rgb.IsValid() || !disparity.IsValid() || !SameSize(rgb, disparity)) {
     return Status::kInvalidArgument;
@@ -96,6 +96,10 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
     height_ = rgb.height();
     model_.Reset();  // a changed image size is a different scene
   }
+  if (region != nullptr && (region->w <= 0 || region->h <= 0 || region->x < 0 || region->y < 0 ||
+                            region->x > width_ - region->w || region->y > height_ - region->h)) {
+    return Status::kInvalidArgument;
+  }
   FaceResult r;
   if (!model_.valid()) {
     HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity, invalid, detections, &r.model_built));
@@ -105,13 +109,35 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   const bool gated = Gate(&gate);
 
   if (model_.valid()) {
-    HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(map_)));
-    HPE_RETURN_IF_ERROR(Threshold(View(map_), params_.skin_threshold, View(mask_)));
-    HPE_RETURN_IF_ERROR(Close3x3(View(mask_), View(tmp_), View(scratch_), View(closed_)));
-    HPE_RETURN_IF_ERROR(blobs_.Extract(View(closed_), disparity, invalid, params_.blobs, &table_));
+    // The colour work on `region` (or the whole image): sub-views of every
+    // buffer, blobs moved back to image coordinates.
+    const FaceBox all{0, 0, width_, height_};
+    const FaceBox& a = region != nullptr ? *region : all;
+    ConstRgbView rgb_a;
+    ImageView<const int16_t> disp_a;
+    GrayView map_a, mask_a, tmp_a, scratch_a, closed_a;
+    HPE_RETURN_IF_ERROR(rgb.Sub(a.x, a.y, a.w, a.h, &rgb_a));
+    HPE_RETURN_IF_ERROR(disparity.Sub(a.x, a.y, a.w, a.h, &disp_a));
+    HPE_RETURN_IF_ERROR(View(map_).Sub(a.x, a.y, a.w, a.h, &map_a));
+    HPE_RETURN_IF_ERROR(View(mask_).Sub(a.x, a.y, a.w, a.h, &mask_a));
+    HPE_RETURN_IF_ERROR(View(tmp_).Sub(a.x, a.y, a.w, a.h, &tmp_a));
+    HPE_RETURN_IF_ERROR(View(scratch_).Sub(a.x, a.y, a.w, a.h, &scratch_a));
+    HPE_RETURN_IF_ERROR(View(closed_).Sub(a.x, a.y, a.w, a.h, &closed_a));
+    if (region != nullptr) {
+      const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
+      for (size_t i = 0; i < n; ++i) map_[i] = closed_[i] = 0;
+    }
+    HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb_a, map_a));
+    HPE_RETURN_IF_ERROR(Threshold(map_a, params_.skin_threshold, mask_a));
+    HPE_RETURN_IF_ERROR(Close3x3(mask_a, tmp_a, scratch_a, closed_a));
+    HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, disp_a, invalid, params_.blobs, &table_));
     for (size_t i = 0; i < table_.size(); ++i) {
-      HPE_RETURN_IF_ERROR(
-          blobs_.MedianDisparity(disparity, invalid, params_.blobs, static_cast<int32_t>(i), &table_[i]));
+      Blob& b = table_[i];
+      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disp_a, invalid, params_.blobs, static_cast<int32_t>(i), &b));
+      b.x += a.x;
+      b.y += a.y;
+      b.cx_q4 += 16 * a.x;
+      b.cy_q4 += 16 * a.y;
     }
     HeadCandidate head;
     const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head, gated ? &gate : nullptr);
@@ -121,7 +147,11 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
       r.head = head;
       r.blob = table_[static_cast<size_t>(head.blob_index)];
       frames_without_head_ = 0;
-      HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, View(mask_)));
+      if (region != nullptr) {
+        const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
+        for (size_t i = 0; i < n; ++i) mask_[i] = 0;
+      }
+      HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, mask_a));
     } else if (sel == Status::kNoData) {
       if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
     } else {

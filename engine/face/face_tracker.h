@@ -74,8 +74,13 @@ class FaceTracker {
   // disparity (int16, 1/16 px, `invalid` marks no match), `detections` the
   // face detector's boxes for this frame (may be empty; only used while
   // searching: see NeedsDetections()).
+  //
+  // `region` (optional, inside the image): the only pixels with a disparity
+  // this frame (the pipeline's stereo region while tracking). Colour is then
+  // processed there alone, since a skin blob without depth cannot be scored;
+  // the probability map and skin mask are 0 outside it.
   Status Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                 std::span<const FaceBox> detections, FaceResult* out);
+                 std::span<const FaceBox> detections, FaceResult* out, const FaceBox* region = nullptr);
 
   // True while there is no skin model: run the face detector on this frame.
   bool NeedsDetections() const { return !model_.valid(); }

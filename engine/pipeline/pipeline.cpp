@@ -123,10 +123,12 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const bool detect_roi = detect && have_last_head_ && config_.detect_roi_heads > 0 &&
                           r.frame % static_cast<uint32_t>(config_.full_detect_every) != 0;
   const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && (!detect || detect_roi);
+  face::FaceBox face_region;
   if (use_roi) {
     // Outside the region nothing is known this frame.
     for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
     const stereo::Rect roi = StereoRegion();
+    face_region = face::FaceBox{roi.x, roi.y, roi.w, roi.h};
     HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), &roi));
     r.stereo_roi = true;
     r.stereo_pixels = roi.w * roi.h;
@@ -158,7 +160,8 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
 
   face::FaceResult fr;
   HPE_RETURN_IF_ERROR(tracker_.Process(colour, disparity(), stereo::kInvalidDisparity,
-                                       std::span<const face::FaceBox>(boxes_, static_cast<size_t>(nboxes)), &fr));
+                                       std::span<const face::FaceBox>(boxes_, static_cast<size_t>(nboxes)), &fr,
+                                       use_roi ? &face_region : nullptr));
   const int64_t t4 = Now();
 
   r.model_built = fr.model_built;

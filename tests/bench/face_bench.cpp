@@ -1,12 +1,14 @@
 // Per-frame cost of the colour-and-depth head finder (skin LUT map, closing,
 // blobs, median disparities, body model) at 640x480 and 320x240 on a
-// synthetic scene with a person, a hand and a wooden panel; and of the
+// synthetic scene with a person, a hand and a wooden panel (whole frame, and
+// the stereo region around the head as while tracking); and of the
 // depth silhouette alone (depth_head.h), as when colour finds no head.
 //   build/host/tests/face_bench [--benchmark_filter=...]
 // Run under callgrind for instruction counts:
 //   valgrind --tool=callgrind build/host/tests/face_bench --benchmark_filter=640 --benchmark_min_time=0.01
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/face/depth_head.h"
@@ -36,17 +38,23 @@ void BM_FaceTrackerFrame(benchmark::State& state) {
     state.SkipWithError("no head in the benchmark scene");
     return;
   }
+  // Arg 1: colour on the pipeline's stereo region while tracking (the head's
+  // box grown by one head on each side) instead of the whole frame.
+  const hpe::face::Blob h = r.blob;
+  const int32_t x0 = std::max(0, h.x - h.w), y0 = std::max(0, h.y - h.h);
+  const hpe::face::FaceBox region{x0, y0, std::min(s.kW, h.x + 2 * h.w) - x0, std::min(s.kH, h.y + 2 * h.h) - y0};
+  const hpe::face::FaceBox* in = state.range(1) != 0 ? &region : nullptr;
   for (auto _ : state) {
-    if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r) != hpe::Status::kOk || !r.head_found) {
+    if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r, in) != hpe::Status::kOk || !r.head_found) {
       state.SkipWithError("lost the head");
       return;
     }
     benchmark::DoNotOptimize(r);
   }
-  state.SetLabel(std::to_string(s.kW) + "x" + std::to_string(s.kH));
+  state.SetLabel(std::to_string(s.kW) + "x" + std::to_string(s.kH) + (in != nullptr ? " region" : ""));
   state.counters["Mpix/s"] = benchmark::Counter(static_cast<double>(s.kW) * s.kH, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_FaceTrackerFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FaceTrackerFrame)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})->Unit(benchmark::kMillisecond);
 
 void BM_DepthSilhouette(benchmark::State& state) {
   hpe::test::SceneOptions o;

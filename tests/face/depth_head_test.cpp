@@ -350,5 +350,47 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   EXPECT_EQ(r.state, FaceState::kSearching);
 }
 
+TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
+  FaceTrackerParams p;
+  p.depth_fallback = false;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  o.hand = true;
+  test::Scene s = MakeScene(o);
+  FaceResult whole, part;
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &whole),
+            Status::kOk);
+  ASSERT_TRUE(whole.head_found);
+  // The stereo region around the head (the hand at 250..286 x 130..170 is outside it).
+  const FaceBox region{100, 10, 120, 200};
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &region), Status::kOk);
+  ASSERT_TRUE(part.head_found);
+  EXPECT_EQ(part.source, HeadSource::kSkin);
+  EXPECT_EQ(part.blob.x, whole.blob.x);
+  EXPECT_EQ(part.blob.y, whole.blob.y);
+  EXPECT_EQ(part.blob.w, whole.blob.w);
+  EXPECT_EQ(part.blob.h, whole.blob.h);
+  EXPECT_EQ(part.blob.area, whole.blob.area);
+  EXPECT_EQ(part.blob.cx_q4, whole.blob.cx_q4);
+  EXPECT_EQ(part.blob.cy_q4, whole.blob.cy_q4);
+  EXPECT_EQ(part.head.distance_mm, whole.head.distance_mm);
+  EXPECT_EQ(g_tracker.head_mask().At(160, 80), 255);
+  EXPECT_EQ(g_tracker.probability_map().At(260, 140), 0);  // the hand: not looked at
+  EXPECT_EQ(g_tracker.skin_mask().At(260, 140), 0);
+  for (int y = 0; y < s.kH; ++y) {
+    for (int x = 0; x < s.kW; ++x) {
+      const bool inside = x >= region.x && x < region.x + region.w && y >= region.y && y < region.y + region.h;
+      if (!inside) {
+        ASSERT_EQ(g_tracker.head_mask().At(x, y), 0) << x << "," << y;
+      }
+    }
+  }
+  // A region outside the image, or empty, is refused.
+  const FaceBox bad[] = {{0, 0, 0, 10}, {-1, 0, 10, 10}, {300, 0, 21, 10}, {0, 230, 10, 11}};
+  for (const FaceBox& b : bad) {
+    EXPECT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &b), Status::kInvalidArgument);
+  }
+}
+
 }  // namespace
 }  // namespace hpe::face
