@@ -266,25 +266,27 @@ Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid
     for (int32_t y = top; y <= skull_bottom; ++y) n += in_band(x, y) ? 1 : 0;
     return 10 * n >= rows;
   };
-  int32_t x0 = -1, x1 = -1;
-  for (int32_t x = pcx, gap = 0; x >= outer0 && gap <= max_gap; --x) {
-    if (column_ok(x)) {
-      x0 = x;
-      gap = 0;
-      if (x1 < 0) x1 = x;
-    } else {
-      ++gap;
+  // From `start` in direction `step` up to `limit`: the nearest and the
+  // furthest good column (-1 if none).
+  struct Run {
+    int32_t nearest = -1, furthest = -1;
+  };
+  auto walk = [&](int32_t start, int32_t step, int32_t limit) {
+    Run run;
+    for (int32_t x = start, gap = 0; (step < 0 ? x >= limit : x <= limit) && gap <= max_gap; x += step) {
+      if (column_ok(x)) {
+        run.furthest = x;
+        if (run.nearest < 0) run.nearest = x;
+        gap = 0;
+      } else {
+        ++gap;
+      }
     }
-  }
-  for (int32_t x = pcx + 1, gap = 0; x <= outer1 && gap <= max_gap; ++x) {
-    if (column_ok(x)) {
-      x1 = x;
-      gap = 0;
-      if (x0 < 0) x0 = x;
-    } else {
-      ++gap;
-    }
-  }
+    return run;
+  };
+  const Run left = walk(pcx, -1, outer0), right = walk(pcx + 1, 1, outer1);
+  const int32_t x0 = left.furthest >= 0 ? left.furthest : right.nearest;
+  const int32_t x1 = right.furthest >= 0 ? right.furthest : left.nearest;
   if (x0 < 0 || x1 < 0) return Status::kNoData;
 
   Blob b;

@@ -59,27 +59,28 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   return Status::kOk;
 }
 
+namespace {
+
+// `box` grown by mx on the left and right and my above and below, clipped to
+// the w x h image.
+stereo::Rect GrownInside(const face::FaceBox& box, int32_t mx, int32_t my, int32_t w, int32_t h) {
+  const int32_t x0 = box.x - mx < 0 ? 0 : box.x - mx, y0 = box.y - my < 0 ? 0 : box.y - my;
+  const int32_t x1 = box.x + box.w + mx > w ? w : box.x + box.w + mx;
+  const int32_t y1 = box.y + box.h + my > h ? h : box.y + box.h + my;
+  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
 stereo::Rect Pipeline::StereoRegion() const {
   const int32_t m = config_.roi_margin_heads;
-  const face::FaceBox& h = last_head_;
-  int32_t x0 = h.x - m * h.w, x1 = h.x + h.w + m * h.w;
-  int32_t y0 = h.y - m * h.h, y1 = h.y + h.h + m * h.h;
-  x0 = x0 < 0 ? 0 : x0;
-  y0 = y0 < 0 ? 0 : y0;
-  x1 = x1 > width_ ? width_ : x1;
-  y1 = y1 > height_ ? height_ : y1;
-  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+  return GrownInside(last_head_, m * last_head_.w, m * last_head_.h, width_, height_);
 }
 
 stereo::Rect Pipeline::DetectRegion() const {
   const face::FaceBox& h = last_head_;
   const int32_t m = config_.detect_roi_heads * (h.w > h.h ? h.w : h.h);
-  int32_t x0 = h.x - m, x1 = h.x + h.w + m, y0 = h.y - m, y1 = h.y + h.h + m;
-  x0 = x0 < 0 ? 0 : x0;
-  y0 = y0 < 0 ? 0 : y0;
-  x1 = x1 > width_ ? width_ : x1;
-  y1 = y1 > height_ ? height_ : y1;
-  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+  return GrownInside(h, m, m, width_, height_);
 }
 
 void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
