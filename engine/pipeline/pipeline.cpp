@@ -89,16 +89,21 @@ void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
   num_points_ = 0;
   const ConstGrayView mask = tracker_.head_mask();
   const ImageView<const int16_t> d = disparity();
+  const ConstGrayView gray = rectified_left();
   for (int32_t y = box.y; y < box.y + box.h && num_points_ < kMaxHeadPoints; y += point_step_) {
     const uint8_t* m = mask.Row(y);
     const int16_t* dr = d.Row(y);
+    const uint8_t* g = gray.Row(y);
     for (int32_t x = box.x; x < box.x + box.w && num_points_ < kMaxHeadPoints; x += point_step_) {
       if (m[x] == 0 || dr[x] <= 0) continue;  // kInvalidDisparity is negative
       const int32_t z = face::DepthMm(geometry_, dr[x]);
-      stereo::Point3Mm& p = points_[num_points_++];
-      p.z = z;
-      p.x = face::CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
-      p.y = face::CameraMm(geometry_, 16 * y, geometry_.cy_q4, z);
+      HeadSample& p = points_[num_points_++];
+      p.z_mm = z;
+      p.x_mm = face::CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
+      p.y_mm = face::CameraMm(geometry_, 16 * y, geometry_.cy_q4, z);
+      p.u = static_cast<int16_t>(x);
+      p.v = static_cast<int16_t>(y);
+      p.gray = g[x];
     }
   }
 }

@@ -19,6 +19,7 @@
 #include <span>
 
 #include "engine/core/fixed_point.h"
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/cascade.h"
@@ -122,11 +123,12 @@ class Pipeline {
   }
   ConstGrayView rectified_left() const { return ConstGrayView(left_, width_, height_); }
   ConstGrayView head_mask() const { return tracker_.head_mask(); }
-  // The head's 3D points of the last frame with a head (mm, camera frame):
-  // the mask's pixels with a valid disparity, on a grid of head_point_step()
-  // pixels chosen so that at most kMaxHeadPoints fit. Empty without a head.
-  std::span<const stereo::Point3Mm> head_points() const {
-    return std::span<const stereo::Point3Mm>(points_, static_cast<size_t>(num_points_));
+  // The head's samples of the last frame with a head (3D point in mm, camera
+  // frame, pixel and gray value of the rectified left image): the mask's
+  // pixels with a valid disparity, on a grid of head_point_step() pixels
+  // chosen so that at most kMaxHeadPoints fit. Empty without a head.
+  std::span<const HeadSample> head_points() const {
+    return std::span<const HeadSample>(points_, static_cast<size_t>(num_points_));
   }
   int32_t head_point_step() const { return point_step_; }
   static constexpr int32_t kMaxHeadPoints = 2048;
@@ -156,7 +158,7 @@ class Pipeline {
   face::FaceDetections detections_;
   face::FaceBox boxes_[face::kMaxFaces];
   face::FaceTracker tracker_;
-  stereo::Point3Mm points_[kMaxHeadPoints];
+  HeadSample points_[kMaxHeadPoints];
   int32_t num_points_ = 0, point_step_ = 1;
   uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   uint8_t right_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};

@@ -116,9 +116,9 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
       const ConstGrayView m = g_pipeline.head_mask();
       for (int32_t y = 0; y < m.height(); ++y) h = Crc32(std::span<const uint8_t>(m.Row(y), m.width()), h);
       std::vector<int32_t> zs;
-      for (const stereo::Point3Mm& p : g_pipeline.head_points()) zs.push_back(p.z);
-      for (const stereo::Point3Mm& p : g_pipeline.head_points()) {
-        const int32_t xyz[] = {p.x, p.y, p.z};
+      for (const HeadSample& p : g_pipeline.head_points()) zs.push_back(p.z_mm);
+      for (const HeadSample& p : g_pipeline.head_points()) {
+        const int32_t xyz[] = {p.x_mm, p.y_mm, p.z_mm};
         h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(xyz), sizeof xyz), h);
       }
       if (!zs.empty()) {
