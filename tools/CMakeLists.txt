@@ -10,8 +10,7 @@ add_library(hpe_tools_common STATIC
   common/cli.cpp
   common/image_io.cpp
   common/dataset.cpp
-  blob/blob_file.cpp
-  info/memory_table.cpp)
+  blob/blob_file.cpp)
 target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face)
 target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC

@@ -66,6 +66,20 @@ constexpr int64_t RoundedDiv(int64_t num, int64_t den) {
   return q;
 }
 
+// v limited to [lo, hi] (lo <= hi), and the smaller / larger of two.
+template <typename T>
+constexpr T Clamp(T v, T lo, T hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+template <typename T>
+constexpr T Min(T a, T b) {
+  return a < b ? a : b;
+}
+template <typename T>
+constexpr T Max(T a, T b) {
+  return a > b ? a : b;
+}
+
 constexpr int32_t SatAdd32(int32_t a, int32_t b) {
   return SaturateCast<int32_t>(static_cast<int64_t>(a) + b);
 }

@@ -13,27 +13,37 @@ Status BlobParams::Validate() const {
   return Status::kOk;
 }
 
+Status BlobExtractor::Init(const BlobParams& params, Scratch* scratch) {
+  ws_ = nullptr;
+  if (scratch == nullptr) return Status::kInvalidArgument;
+  HPE_RETURN_IF_ERROR(params.Validate());
+  params_ = params;
+  ws_ = scratch;
+  return Status::kOk;
+}
+
 uint32_t BlobExtractor::Find(uint32_t a) {
-  while (parent_[a] != a) {
-    parent_[a] = parent_[parent_[a]];  // path halving
-    a = parent_[a];
+  while (ws_->parent[a] != a) {
+    ws_->parent[a] = ws_->parent[ws_->parent[a]];  // path halving
+    a = ws_->parent[a];
   }
   return a;
 }
 
-Status BlobExtractor::Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
-  return Label(mask, nullptr, 0, params, out);
+Status BlobExtractor::Extract(ConstGrayView mask, StaticVector<Blob, kMaxBlobs>* out) {
+  return Label(mask, nullptr, 0, out);
 }
 
 Status BlobExtractor::Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid,
-                              const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
+                              StaticVector<Blob, kMaxBlobs>* out) {
   if (!disparity.IsValid() || !SameSize(mask, disparity)) return Status::kInvalidArgument;
-  return Label(mask, &disparity, invalid, params, out);
+  return Label(mask, &disparity, invalid, out);
 }
 
 Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* disparity, int16_t invalid,
-                            const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out) {
-  HPE_RETURN_IF_ERROR(params.Validate());
+                            StaticVector<Blob, kMaxBlobs>* out) {
+  if (ws_ == nullptr) return Status::kNotInitialised;
+  const BlobParams& params = params_;
   if (out == nullptr || !mask.IsValid()) return Status::kInvalidArgument;
   if (mask.width() > kMaxImageWidth || mask.height() > kMaxImageHeight) return Status::kCapacityExceeded;
   width_ = mask.width();
@@ -46,11 +56,11 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   // Pass 1: provisional labels, unions through the 4 already-visited
   // neighbours (W, NW, N, NE). Label 0 = background.
   uint32_t next = 1;
-  parent_[0] = 0;
+  ws_->parent[0] = 0;
   const int32_t step = params.max_disparity_step_q4;
   for (int32_t y = 0; y < height_; ++y) {
     const uint8_t* m = mask.Row(y);
-    uint32_t* row = labels_ + static_cast<size_t>(y) * w;
+    uint32_t* row = ws_->labels + static_cast<size_t>(y) * w;
     const uint32_t* up = y > 0 ? row - w : nullptr;
     const int16_t* drow = disparity ? disparity->Row(y) : nullptr;
     const int16_t* dup = disparity && y > 0 ? disparity->Row(y - 1) : nullptr;
@@ -81,7 +91,7 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
       }
       if (n == 0) {
         if (next >= kMaxProvisional) return Status::kCapacityExceeded;  // cannot happen within capacity
-        parent_[next] = next;
+        ws_->parent[next] = next;
         row[x] = next++;
         continue;
       }
@@ -91,10 +101,10 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
         if (r != root) {
           // Union by smaller index keeps roots stable and the result deterministic.
           if (r < root) {
-            parent_[root] = r;
+            ws_->parent[root] = r;
             root = r;
           } else {
-            parent_[r] = root;
+            ws_->parent[r] = root;
           }
         }
       }
@@ -103,12 +113,12 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   }
 
   // Area per root.
-  for (uint32_t i = 0; i < next; ++i) area_[i] = 0;
+  for (uint32_t i = 0; i < next; ++i) ws_->area[i] = 0;
   const size_t npix = w * static_cast<size_t>(height_);
   for (size_t i = 0; i < npix; ++i) {
-    if (labels_[i]) {
-      labels_[i] = Find(labels_[i]);
-      ++area_[labels_[i]];
+    if (ws_->labels[i]) {
+      ws_->labels[i] = Find(ws_->labels[i]);
+      ++ws_->area[ws_->labels[i]];
     }
   }
 
@@ -116,18 +126,18 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   // first, i.e. earlier in raster order).
   StaticVector<uint32_t, kMaxBlobs> roots;
   for (uint32_t r = 1; r < next; ++r) {
-    if (parent_[r] != r || area_[r] < static_cast<uint32_t>(params.min_area)) continue;
+    if (ws_->parent[r] != r || ws_->area[r] < static_cast<uint32_t>(params.min_area)) continue;
     if (roots.full()) {
       // Replace the smallest kept root if this one is larger.
       size_t smallest = 0;
       for (size_t k = 1; k < roots.size(); ++k) {
-        if (area_[roots[k]] < area_[roots[smallest]] ||
-            (area_[roots[k]] == area_[roots[smallest]] && roots[k] > roots[smallest])) {
+        if (ws_->area[roots[k]] < ws_->area[roots[smallest]] ||
+            (ws_->area[roots[k]] == ws_->area[roots[smallest]] && roots[k] > roots[smallest])) {
           smallest = k;
         }
       }
       ++dropped_;
-      if (area_[r] > area_[roots[smallest]]) roots[smallest] = r;
+      if (ws_->area[r] > ws_->area[roots[smallest]]) roots[smallest] = r;
       continue;
     }
     (void)roots.PushBack(r);
@@ -136,19 +146,19 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   for (size_t i = 1; i < roots.size(); ++i) {
     const uint32_t v = roots[i];
     size_t j = i;
-    while (j > 0 && (area_[roots[j - 1]] < area_[v] || (area_[roots[j - 1]] == area_[v] && roots[j - 1] > v))) {
+    while (j > 0 && (ws_->area[roots[j - 1]] < ws_->area[v] || (ws_->area[roots[j - 1]] == ws_->area[v] && roots[j - 1] > v))) {
       roots[j] = roots[j - 1];
       --j;
     }
     roots[j] = v;
   }
 
-  // Per-blob statistics; area_ now maps root -> blob index + 1.
+  // Per-blob statistics; ws_->area now maps root -> blob index + 1.
   int64_t sx[kMaxBlobs] = {}, sy[kMaxBlobs] = {};
   int32_t x0[kMaxBlobs], y0[kMaxBlobs], x1[kMaxBlobs], y1[kMaxBlobs];
   for (size_t k = 0; k < roots.size(); ++k) {
     Blob b;
-    b.area = static_cast<int32_t>(area_[roots[k]]);
+    b.area = static_cast<int32_t>(ws_->area[roots[k]]);
     b.median_disparity_q4 = kNoDisparity;
     (void)last_.PushBack(b);
     x0[k] = width_;
@@ -156,13 +166,13 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
     x1[k] = -1;
     y1[k] = -1;
   }
-  for (uint32_t i = 0; i < next; ++i) area_[i] = 0;
-  for (size_t k = 0; k < roots.size(); ++k) area_[roots[k]] = static_cast<uint32_t>(k + 1);
+  for (uint32_t i = 0; i < next; ++i) ws_->area[i] = 0;
+  for (size_t k = 0; k < roots.size(); ++k) ws_->area[roots[k]] = static_cast<uint32_t>(k + 1);
   for (int32_t y = 0; y < height_; ++y) {
-    uint32_t* row = labels_ + static_cast<size_t>(y) * w;
+    uint32_t* row = ws_->labels + static_cast<size_t>(y) * w;
     for (int32_t x = 0; x < width_; ++x) {
       if (row[x] == 0) continue;
-      const uint32_t id = area_[row[x]];
+      const uint32_t id = ws_->area[row[x]];
       row[x] = id;
       if (id == 0) continue;
       const size_t k = id - 1;
@@ -187,15 +197,15 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   return Status::kOk;
 }
 
-Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
-                                      int32_t index, Blob* blob) {
-  HPE_RETURN_IF_ERROR(params.Validate());
+Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, int32_t index, Blob* blob) {
+  if (ws_ == nullptr) return Status::kNotInitialised;
+  const BlobParams& params = params_;
   if (blob == nullptr || index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
   if (!disparity.IsValid() || disparity.width() != width_ || disparity.height() != height_) {
     return Status::kInvalidArgument;
   }
   const Blob& b = last_[static_cast<size_t>(index)];
-  for (uint32_t& h : hist_) h = 0;
+  for (uint32_t& h : ws_->hist) h = 0;
   const uint32_t id = static_cast<uint32_t>(index) + 1;
   int32_t count = 0;
   for (int32_t y = b.y; y < b.y + b.h; ++y) {
@@ -204,7 +214,7 @@ Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_
       if (LabelAt(x, y) != id) continue;
       const int16_t v = d[x];
       if (v == invalid || v < 0) continue;
-      ++hist_[v > kMaxDisparityQ4 ? kMaxDisparityQ4 : v];
+      ++ws_->hist[v > kMaxDisparityQ4 ? kMaxDisparityQ4 : v];
       ++count;
     }
   }
@@ -217,7 +227,7 @@ Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_
   const int32_t half = (count + 1) / 2;
   int32_t acc = 0;
   for (int32_t v = 0; v <= kMaxDisparityQ4; ++v) {
-    acc += static_cast<int32_t>(hist_[v]);
+    acc += static_cast<int32_t>(ws_->hist[v]);
     if (acc >= half) {
       blob->median_disparity_q4 = static_cast<int16_t>(v);
       break;
@@ -235,7 +245,7 @@ Status BlobExtractor::BlobMask(int32_t index, GrayView out) const {
     uint8_t* o = out.Row(y);
     for (int32_t x = 0; x < width_; ++x) o[x] = 0;
     if (y < b.y || y >= b.y + b.h) continue;
-    const uint32_t* l = labels_ + static_cast<size_t>(y) * static_cast<size_t>(width_);
+    const uint32_t* l = ws_->labels + static_cast<size_t>(y) * static_cast<size_t>(width_);
     for (int32_t x = b.x; x < b.x + b.w; ++x) o[x] = l[x] == id ? 255 : 0;
   }
   return Status::kOk;

@@ -2,10 +2,11 @@
 // binary mask with a bounded blob table, per-blob box, area, centroid, median
 // disparity and mask.
 //
-// Memory: a BlobExtractor owns its label image and union-find tables for the
-// build's capacity profile (kStaticBytes, ~2.4 MB at 640x480); keep it in
-// static storage (the pipeline does). Labels after Extract(): blob i of the
-// output table has label i + 1; pixels of dropped blobs and background are 0.
+// Memory: the label image and union-find tables for the build's capacity
+// profile (~2.4 MB at 640x480) are a BlobScratch the caller lends at Init
+// (the pipeline lends its arena). Labels after Extract(): blob i of the
+// output table has label i + 1; pixels of dropped blobs and background are 0;
+// they stay valid until someone else writes the scratch.
 #pragma once
 
 #include <cstddef>
@@ -41,49 +42,59 @@ struct BlobParams {
   Status Validate() const;
 };
 
-class BlobExtractor {
- public:
+struct BlobScratch {
   static constexpr size_t kPixels = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
   // 8-connectivity: at most one provisional label per 2x2 cell... plus one.
   static constexpr size_t kMaxProvisional = kPixels / 2 + 2;
   static constexpr int32_t kMaxDisparityQ4 = 128 * 16;
+  uint32_t labels[kPixels];
+  uint32_t parent[kMaxProvisional];
+  uint32_t area[kMaxProvisional];  // area per root, then blob index + 1 per root
+  uint32_t hist[kMaxDisparityQ4 + 1];
+};
+
+class BlobExtractor {
+ public:
+  using Scratch = BlobScratch;
+  static constexpr size_t kPixels = Scratch::kPixels;
+  static constexpr size_t kMaxProvisional = Scratch::kMaxProvisional;
+  static constexpr int32_t kMaxDisparityQ4 = Scratch::kMaxDisparityQ4;
+
+  // Validates params once; scratch: caller-owned, must outlive the extractor.
+  Status Init(const BlobParams& params, Scratch* scratch);
+  const BlobParams& params() const { return params_; }
 
   // Labels `mask` (non-zero = foreground) and fills `out` with the blobs of
   // at least min_area pixels, largest first, at most kMaxBlobs (the rest are
   // dropped and reported by dropped_blobs()).
-  Status Extract(ConstGrayView mask, const BlobParams& params, StaticVector<Blob, kMaxBlobs>* out);
+  Status Extract(ConstGrayView mask, StaticVector<Blob, kMaxBlobs>* out);
   // The same with depth-aware connectivity (see BlobParams::max_disparity_step_q4);
   // `disparity` (int16, 1/16 px, values < 0 or == invalid are invalid) has the mask's size.
-  Status Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
+  Status Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid,
                  StaticVector<Blob, kMaxBlobs>* out);
 
   // Median of `disparity` (int16, 1/16 px; values < 0 or == invalid are
   // invalid) over the pixels of blob `index` (0-based, from the last
   // Extract()). Sets blob->median_disparity_q4 and valid_disparity_pixels.
-  Status MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, const BlobParams& params,
-                         int32_t index, Blob* blob);
+  Status MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, int32_t index, Blob* blob);
 
   // 255 on the pixels of blob `index`, 0 elsewhere (out: the mask's size).
   Status BlobMask(int32_t index, GrayView out) const;
 
   // Label of pixel (x, y) after Extract(): blob index + 1, or 0.
   uint32_t LabelAt(int32_t x, int32_t y) const {
-    return labels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+    return ws_->labels[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
   }
   int32_t dropped_blobs() const { return dropped_; }
 
-  static constexpr size_t kStaticBytes = sizeof(uint32_t) * (kPixels + 2 * kMaxProvisional) +
-                                         sizeof(uint32_t) * (kMaxDisparityQ4 + 1);
 
  private:
   uint32_t Find(uint32_t a);
-  Status Label(ConstGrayView mask, const ImageView<const int16_t>* disparity, int16_t invalid, const BlobParams& params,
+  Status Label(ConstGrayView mask, const ImageView<const int16_t>* disparity, int16_t invalid,
                StaticVector<Blob, kMaxBlobs>* out);
 
-  uint32_t labels_[kPixels] = {};
-  uint32_t parent_[kMaxProvisional] = {};
-  uint32_t area_[kMaxProvisional] = {};  // area per root, then blob index + 1 per root
-  uint32_t hist_[kMaxDisparityQ4 + 1] = {};
+  BlobParams params_;
+  Scratch* ws_ = nullptr;  // null until Init
   StaticVector<Blob, kMaxBlobs> last_;
   int32_t width_ = 0, height_ = 0;
   int32_t dropped_ = 0;

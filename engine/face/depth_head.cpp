@@ -36,7 +36,7 @@ constexpr int32_t kWholeBins = 129;  // whole-pixel disparities 0..127, 128 = la
 constexpr int32_t FloorDiv(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 // Pixels spanned by mm at depth z_mm, rounded (mm may be negative).
-int32_t PixelsOfMm(const StereoGeometry& g, int32_t mm, int32_t z_mm) {
+int32_t PixelsOfMm(const CameraGeometry& g, int32_t mm, int32_t z_mm) {
   return static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(mm) * g.focal_q4, static_cast<int64_t>(z_mm) * 16));
 }
 
@@ -45,7 +45,7 @@ struct Band {
   bool Contains(int32_t d) const { return d >= lo && d <= hi; }
 };
 
-Band BandAround(const StereoGeometry& g, int32_t z_mm, int32_t band_mm) {
+Band BandAround(const CameraGeometry& g, int32_t z_mm, int32_t band_mm) {
   const int32_t z_near = z_mm - band_mm > 100 ? z_mm - band_mm : 100;
   return Band{DisparityQ4(g, z_mm + band_mm), DisparityQ4(g, z_near)};
 }
@@ -111,7 +111,7 @@ void DepthHeadFinder::ReduceToCells(ImageView<const int16_t> disparity, int16_t 
   }
 }
 
-Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid, const StereoGeometry& g,
+Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid, const CameraGeometry& g,
                              const DepthHeadParams& p, const HeadParams& head, const HeadPrior* prior, GrayView mask,
                              Blob* blob, HeadCandidate* out) {
   HPE_RETURN_IF_ERROR(g.Validate());

@@ -82,7 +82,7 @@ class DepthHeadFinder {
   // head's pixels of `mask` (the disparity's size; every other pixel 0), the
   // head's blob (box, area, centroid, median disparity) and its body-model
   // candidate (blob_index -1). kNoData when no head is found.
-  Status Find(ImageView<const int16_t> disparity, int16_t invalid, const StereoGeometry& g,
+  Status Find(ImageView<const int16_t> disparity, int16_t invalid, const CameraGeometry& g,
               const DepthHeadParams& p, const HeadParams& head, const HeadPrior* prior, GrayView mask, Blob* blob,
               HeadCandidate* out);
 

@@ -27,7 +27,7 @@ int32_t DivRoundEven(int32_t num, int32_t den) {
 
 int32_t AbsDiff(int32_t a, int32_t b) { return a > b ? a - b : b - a; }
 
-bool Similar(const FaceRect& a, const FaceRect& b) {
+bool Similar(const Rect& a, const Rect& b) {
   // OpenCV SimilarRects: |edge difference| <= eps * (min w + min h) / 2, eps 0.2.
   const int32_t s = (a.w < b.w ? a.w : b.w) + (a.h < b.h ? a.h : b.h);
   return 10 * AbsDiff(a.x, b.x) <= s && 10 * AbsDiff(a.y, b.y) <= s &&
@@ -83,7 +83,7 @@ Status ValidateDetectParams(const DetectParams& p) {
   return Status::kOk;
 }
 
-Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, GroupScratch* g,
+Status GroupFaceRects(const Rect* rects, int32_t n, int32_t min_neighbors, GroupScratch* g,
                       FaceDetections* out) {
   if (out == nullptr || g == nullptr || n < 0 || n > kMaxFaceCandidates || (n > 0 && rects == nullptr) ||
       min_neighbors < 0) {
@@ -138,12 +138,12 @@ Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, G
   for (int32_t i = 0; i < classes; ++i) {
     const int32_t n1 = g->count[i];
     if (n1 <= min_neighbors) continue;
-    const FaceRect r1{g->sum[i][0], g->sum[i][1], g->sum[i][2], g->sum[i][3]};
+    const Rect r1{g->sum[i][0], g->sum[i][1], g->sum[i][2], g->sum[i][3]};
     bool inside = false;
     for (int32_t j = 0; j < classes && !inside; ++j) {
       const int32_t n2 = g->count[j];
       if (j == i || n2 <= min_neighbors) continue;
-      const FaceRect r2{g->sum[j][0], g->sum[j][1], g->sum[j][2], g->sum[j][3]};
+      const Rect r2{g->sum[j][0], g->sum[j][1], g->sum[j][2], g->sum[j][3]};
       const int32_t dx = (2 * r2.w + 5) / 10;  // round(0.2 * w)
       const int32_t dy = (2 * r2.h + 5) / 10;
       const int32_t big = n1 > 3 ? n1 : 3;
@@ -162,9 +162,11 @@ Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, G
   return Status::kOk;
 }
 
-Status FaceDetector::Init(const Cascade* cascade, const DetectParams& params) {
+Status FaceDetector::Init(const Cascade* cascade, const DetectParams& params, Scratch* scratch) {
   ready_ = false;
-  if (cascade == nullptr) return Status::kInvalidArgument;
+  integral_built_ = false;
+  if (cascade == nullptr || scratch == nullptr) return Status::kInvalidArgument;
+  ws_ = scratch;
   HPE_RETURN_IF_ERROR(ValidateDetectParams(params));
   const Cascade& c = *cascade;
   if (c.window_width < 3 || c.window_height < 3 || c.window_width > kMaxCascadeWindow ||
@@ -263,15 +265,18 @@ int32_t FaceDetector::EvalAt(const uint32_t* ps, const uint64_t* pq) const {
 
 Status FaceDetector::BuildIntegral(ConstGrayView image) {
   if (!ready_) return Status::kNotInitialised;
-  return ComputeIntegral(image, &integral_);
+  integral_built_ = false;
+  HPE_RETURN_IF_ERROR(ComputeIntegral(image, &ws_->integral));
+  integral_built_ = true;
+  return Status::kOk;
 }
 
 int32_t FaceDetector::EvaluateWindow(int32_t x, int32_t y) const {
-  if (!ready_ || integral_.width == 0) return -1;
+  if (!ready_ || !integral_built_) return -1;
   const Cascade& c = *cascade_;
-  if (x < 0 || y < 0 || x > integral_.width - c.window_width || y > integral_.height - c.window_height) return -1;
+  if (x < 0 || y < 0 || x > ws_->integral.width - c.window_width || y > ws_->integral.height - c.window_height) return -1;
   const size_t o = static_cast<size_t>(y) * kIntegralStride + static_cast<size_t>(x);
-  return EvalAt(integral_.sum + o, integral_.sqsum + o);
+  return EvalAt(ws_->integral.sum + o, ws_->integral.sqsum + o);
 }
 
 Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
@@ -295,19 +300,21 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
     const int32_t sw = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_w) << 32, static_cast<int64_t>(f_now)));
     const int32_t sh = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_h) << 32, static_cast<int64_t>(f_now)));
     if (sw < c.window_width || sh < c.window_height) continue;
-    GrayView scaled(pyramid_, sw, sh);
+    GrayView scaled(ws_->pyramid, sw, sh);
     HPE_RETURN_IF_ERROR(ResizeBilinearU8(image, scaled));
-    HPE_RETURN_IF_ERROR(ComputeIntegral(ConstGrayView(scaled), &integral_));
+    integral_built_ = false;
+    HPE_RETURN_IF_ERROR(ComputeIntegral(ConstGrayView(scaled), &ws_->integral));
+    integral_built_ = true;
     const int32_t step = f_now >= 2 * kOneQ32 ? 1 : 2;
     const int32_t nx = sw + 1 - c.window_width;
     const int32_t ny = sh + 1 - c.window_height;
     for (int32_t y = 0; y < ny; y += step) {
       const size_t row = static_cast<size_t>(y) * kIntegralStride;
       for (int32_t x = 0; x < nx; x += step) {
-        const int32_t r = EvalAt(integral_.sum + row + x, integral_.sqsum + row + x);
+        const int32_t r = EvalAt(ws_->integral.sum + row + x, ws_->integral.sqsum + row + x);
         if (r > 0) {
           if (n < kMaxFaceCandidates) {
-            candidates_[n] = FaceRect{RoundQ32(static_cast<uint64_t>(x) * f_now),
+            ws_->candidates[n] = Rect{RoundQ32(static_cast<uint64_t>(x) * f_now),
                                       RoundQ32(static_cast<uint64_t>(y) * f_now), win_w, win_h};
             ++n;
           } else {
@@ -319,7 +326,7 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
       }
     }
   }
-  HPE_RETURN_IF_ERROR(GroupFaceRects(candidates_, n, params_.min_neighbors, &group_, out));
+  HPE_RETURN_IF_ERROR(GroupFaceRects(ws_->candidates, n, params_.min_neighbors, &ws_->group, out));
   out->truncated = out->truncated || truncated;
   return Status::kOk;
 }

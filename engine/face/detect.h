@@ -27,6 +27,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/cascade.h"
@@ -41,11 +42,6 @@ inline constexpr uint32_t kDefaultScaleFactorQ24 = 18454938u;
 inline constexpr uint32_t kMinScaleFactorQ24 = (1u << 24) + 1u;  // > 1.0
 inline constexpr uint32_t kMaxScaleFactorQ24 = 4u << 24;         // <= 4.0
 
-struct FaceRect {
-  int32_t x = 0, y = 0, w = 0, h = 0;  // input-image pixels
-  friend constexpr bool operator==(const FaceRect&, const FaceRect&) = default;
-};
-
 struct DetectParams {
   uint32_t scale_factor_q24 = kDefaultScaleFactorQ24;  // (1.0, 4.0] in Q8.24
   int32_t min_neighbors = 3;                            // 0..1000; 0 = no grouping
@@ -55,7 +51,7 @@ struct DetectParams {
 
 struct FaceDetections {
   int32_t count = 0;
-  FaceRect faces[kMaxFaces];
+  Rect faces[kMaxFaces];
   int32_t neighbors[kMaxFaces] = {};  // members of each face's class (1 without grouping)
   int32_t candidates = 0;             // accepted windows before grouping
   bool truncated = false;             // more than kMaxFaceCandidates / kMaxFaces: extra dropped
@@ -80,14 +76,25 @@ struct GroupScratch {
 // Groups raw candidates into *out (OpenCV groupRectangles rules, see the
 // header comment); 0 <= n <= kMaxFaceCandidates, min_neighbors >= 0. Faces
 // come in the order of their classes' first member.
-Status GroupFaceRects(const FaceRect* rects, int32_t n, int32_t min_neighbors, GroupScratch* scratch,
+Status GroupFaceRects(const Rect* rects, int32_t n, int32_t min_neighbors, GroupScratch* scratch,
                       FaceDetections* out);
+
+// The detector's per-frame working memory at this build's capacity.
+struct DetectScratch {
+  uint8_t pyramid[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight];
+  IntegralImage integral;
+  Rect candidates[kMaxFaceCandidates];
+  GroupScratch group;
+};
 
 class FaceDetector {
  public:
+  using Scratch = DetectScratch;
   // Compiles the cascade's rects into integral-image offsets once; validates
   // params. The cascade must stay alive and unchanged while the detector runs.
-  Status Init(const Cascade* cascade, const DetectParams& params);
+  // Validates params and compiles the cascade once. scratch: caller-owned,
+  // must outlive the detector; others may reuse it between calls.
+  Status Init(const Cascade* cascade, const DetectParams& params, Scratch* scratch);
 
   // Detects faces in an 8-bit gray image of at most kMaxImageWidth x
   // kMaxImageHeight. kNotInitialised before a successful Init.
@@ -102,7 +109,12 @@ class FaceDetector {
 
   const DetectParams& params() const { return params_; }
 
-  static constexpr size_t kStaticBytes();
+  // Memory plan (pipeline.h): the compiled cascade stays in the object; the
+  // pyramid level, integral images, candidates and grouping table are
+  // borrowed for each Detect() / BuildIntegral() and mean nothing after
+  // EvaluateWindow's last use.
+  static constexpr size_t PersistentBytes();
+  static constexpr size_t ScratchBytes() { return sizeof(Scratch); }
 
  private:
   struct CompiledNode {
@@ -122,12 +134,10 @@ class FaceDetector {
   uint64_t norm_area_ = 0;
   int32_t shift_ = 0;
   CompiledNode nodes_[kMaxCascadeNodes];
-  uint8_t pyramid_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight];
-  IntegralImage integral_;
-  FaceRect candidates_[kMaxFaceCandidates];
-  GroupScratch group_;
+  Scratch* ws_ = nullptr;    // borrowed from Init's caller
+  bool integral_built_ = false;  // the scratch holds integral images (until someone else uses it)
 };
 
-constexpr size_t FaceDetector::kStaticBytes() { return sizeof(FaceDetector); }
+constexpr size_t FaceDetector::PersistentBytes() { return sizeof(FaceDetector); }
 
 }  // namespace hpe::face

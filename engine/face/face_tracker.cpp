@@ -25,9 +25,13 @@ const char* HeadSourceName(HeadSource s) {
   return "unknown";
 }
 
-Status FaceTracker::Init(const FaceTrackerParams& params, const StereoGeometry& geometry) {
+Status FaceTracker::Init(const FaceTrackerParams& params, const CameraGeometry& geometry, Scratch* scratch) {
+  initialised_ = false;
+  if (scratch == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(params.Validate());
   HPE_RETURN_IF_ERROR(geometry.Validate());
+  HPE_RETURN_IF_ERROR(blobs_.Init(params.blobs, &scratch->blobs));
+  ws_ = scratch;
   params_ = params;
   geometry_ = geometry;
   initialised_ = true;
@@ -44,12 +48,12 @@ void FaceTracker::Reset() {
 }
 
 Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                              std::span<const FaceBox> detections, bool* built) {
+                              std::span<const Rect> detections, bool* built) {
   *built = false;
   // The largest detection that passes the depth check seeds the model.
   int32_t best = -1, best_area = 0, best_z = 0;
   for (size_t i = 0; i < detections.size(); ++i) {
-    const FaceBox& b = detections[i];
+    const Rect& b = detections[i];
     if (b.w <= 0 || b.h <= 0 || b.x < 0 || b.y < 0 || b.x > width_ - b.w || b.y > height_ - b.h) continue;
     int32_t z = 0;
     if (VerifyFaceByDepth(b, disparity, invalid, geometry_, params_.face_check, &z) != Status::kOk) continue;
@@ -60,7 +64,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
     }
   }
   if (best < 0) return Status::kOk;
-  const FaceBox& b = detections[static_cast<size_t>(best)];
+  const Rect& b = detections[static_cast<size_t>(best)];
   const int32_t sw = (b.w * params_.seed_box_share_q8) >> 8, sh = (b.h * params_.seed_box_share_q8) >> 8;
   const Status s = model_.BuildFromBox(rgb, b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, sw > 0 ? sw : 1,
                                        sh > 0 ? sh : 1, params_.skin);
@@ -85,7 +89,7 @@ bool FaceTracker::Gate(HeadPrior* gate) const {
 }
 
 Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                            std::span<const FaceBox> detections, FaceResult* out, const FaceBox* region) {
+                            std::span<const Rect> detections, FaceResult* out, const Rect* region) {
   if (!initialised_) return Status::kNotInitialised;
   if (out == nullptr || !rgb.IsValid() || !disparity.IsValid() || !SameSize(rgb, disparity)) {
     return Status::kInvalidArgument;
@@ -111,29 +115,29 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   if (model_.valid()) {
     // The colour work on `region` (or the whole image): sub-views of every
     // buffer, blobs moved back to image coordinates.
-    const FaceBox all{0, 0, width_, height_};
-    const FaceBox& a = region != nullptr ? *region : all;
+    const Rect all{0, 0, width_, height_};
+    const Rect& a = region != nullptr ? *region : all;
     ConstRgbView rgb_a;
     ImageView<const int16_t> disp_a;
     GrayView map_a, mask_a, tmp_a, scratch_a, closed_a;
     HPE_RETURN_IF_ERROR(rgb.Sub(a.x, a.y, a.w, a.h, &rgb_a));
     HPE_RETURN_IF_ERROR(disparity.Sub(a.x, a.y, a.w, a.h, &disp_a));
-    HPE_RETURN_IF_ERROR(View(map_).Sub(a.x, a.y, a.w, a.h, &map_a));
+    HPE_RETURN_IF_ERROR(View(ws_->map).Sub(a.x, a.y, a.w, a.h, &map_a));
     HPE_RETURN_IF_ERROR(View(mask_).Sub(a.x, a.y, a.w, a.h, &mask_a));
-    HPE_RETURN_IF_ERROR(View(tmp_).Sub(a.x, a.y, a.w, a.h, &tmp_a));
-    HPE_RETURN_IF_ERROR(View(scratch_).Sub(a.x, a.y, a.w, a.h, &scratch_a));
-    HPE_RETURN_IF_ERROR(View(closed_).Sub(a.x, a.y, a.w, a.h, &closed_a));
+    HPE_RETURN_IF_ERROR(View(ws_->tmp).Sub(a.x, a.y, a.w, a.h, &tmp_a));
+    HPE_RETURN_IF_ERROR(View(ws_->scratch).Sub(a.x, a.y, a.w, a.h, &scratch_a));
+    HPE_RETURN_IF_ERROR(View(ws_->closed).Sub(a.x, a.y, a.w, a.h, &closed_a));
     if (region != nullptr) {
       const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
-      for (size_t i = 0; i < n; ++i) map_[i] = closed_[i] = 0;
+      for (size_t i = 0; i < n; ++i) ws_->map[i] = ws_->closed[i] = 0;
     }
     HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb_a, map_a));
     HPE_RETURN_IF_ERROR(Threshold(map_a, params_.skin_threshold, mask_a));
     HPE_RETURN_IF_ERROR(Close3x3(mask_a, tmp_a, scratch_a, closed_a));
-    HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, disp_a, invalid, params_.blobs, &table_));
+    HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, disp_a, invalid, &table_));
     for (size_t i = 0; i < table_.size(); ++i) {
       Blob& b = table_[i];
-      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disp_a, invalid, params_.blobs, static_cast<int32_t>(i), &b));
+      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disp_a, invalid, static_cast<int32_t>(i), &b));
       b.x += a.x;
       b.y += a.y;
       b.cx_q4 += 16 * a.x;
@@ -159,6 +163,10 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
     }
   } else {
     table_.Clear();
+    // No colour this frame: the map and mask say so (their bytes are the
+    // arena's, which other stages wrote).
+    const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
+    for (size_t i = 0; i < n; ++i) ws_->map[i] = ws_->closed[i] = 0;
   }
 
   if (!r.head_found && params_.depth_fallback) {

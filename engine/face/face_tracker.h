@@ -11,8 +11,11 @@
 // disparity map stands in (depth_head.h), inside the tracking gate while
 // there is one; it does not reset the model's rebuild count.
 //
-// Memory: all images and tables live inside the object (kStaticBytes at the
-// build's capacity profile); keep it in static storage.
+// Memory: the skin model, the head mask and the tracking state live in the
+// object; the probability map, the closing's images and the blob labels are
+// a FaceTrackerScratch the caller lends at Init (the pipeline lends its
+// arena): they are valid from the end of Process() until someone else
+// writes the scratch.
 #pragma once
 
 #include <cstdint>
@@ -66,9 +69,20 @@ struct FaceResult {
   int32_t frames_without_head = 0;  // frames since colour last found the head
 };
 
+struct FaceTrackerScratch {
+  static constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
+  uint8_t map[kImageBytes];
+  uint8_t tmp[kImageBytes];
+  uint8_t scratch[kImageBytes];
+  uint8_t closed[kImageBytes];
+  BlobScratch blobs;
+};
+
 class FaceTracker {
  public:
-  Status Init(const FaceTrackerParams& params, const StereoGeometry& geometry);
+  using Scratch = FaceTrackerScratch;
+  // Validates params once. scratch: caller-owned, must outlive the tracker.
+  Status Init(const FaceTrackerParams& params, const CameraGeometry& geometry, Scratch* scratch);
 
   // One frame: `rgb` the left colour image, `disparity` its left-view
   // disparity (int16, 1/16 px, `invalid` marks no match), `detections` the
@@ -80,7 +94,7 @@ class FaceTracker {
   // processed there alone, since a skin blob without depth cannot be scored;
   // the probability map and skin mask are 0 outside it.
   Status Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                 std::span<const FaceBox> detections, FaceResult* out, const FaceBox* region = nullptr);
+                 std::span<const Rect> detections, FaceResult* out, const Rect* region = nullptr);
 
   // True while there is no skin model: run the face detector on this frame.
   bool NeedsDetections() const { return !model_.valid(); }
@@ -88,8 +102,8 @@ class FaceTracker {
   ConstGrayView head_mask() const { return ConstGrayView(mask_, width_, height_); }
   // The skin probability map of the last frame (Q0.8 per pixel) and its
   // closed binary mask.
-  ConstGrayView probability_map() const { return ConstGrayView(map_, width_, height_); }
-  ConstGrayView skin_mask() const { return ConstGrayView(closed_, width_, height_); }
+  ConstGrayView probability_map() const { return ConstGrayView(ws_->map, width_, height_); }
+  ConstGrayView skin_mask() const { return ConstGrayView(ws_->closed, width_, height_); }
   // The blobs of the last frame (largest first, median disparity set).
   std::span<const Blob> blobs() const { return table_.span(); }
   const SkinModel& skin_model() const { return model_; }
@@ -99,17 +113,18 @@ class FaceTracker {
   bool Gate(HeadPrior* gate) const;
   void Reset();
 
-  static constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
-  static constexpr size_t kStaticBytes =
-      5 * kImageBytes + sizeof(SkinModel) + sizeof(BlobExtractor) + sizeof(DepthHeadFinder);
+  static constexpr size_t kImageBytes = Scratch::kImageBytes;
+  // Memory plan (pipeline.h).
+  static constexpr size_t PersistentBytes();
+  static constexpr size_t ScratchBytes() { return sizeof(Scratch); }
 
  private:
   GrayView View(uint8_t* p) const { return GrayView(p, width_, height_); }
   Status SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
-                   std::span<const FaceBox> detections, bool* built);
+                   std::span<const Rect> detections, bool* built);
 
   FaceTrackerParams params_;
-  StereoGeometry geometry_;
+  CameraGeometry geometry_;
   bool initialised_ = false;
   int32_t width_ = 0, height_ = 0;
   int32_t frames_without_head_ = 0;  // by colour: counts to the model's rebuild
@@ -120,11 +135,10 @@ class FaceTracker {
   BlobExtractor blobs_;
   DepthHeadFinder depth_;
   StaticVector<Blob, kMaxBlobs> table_;
-  uint8_t map_[kImageBytes] = {};
-  uint8_t tmp_[kImageBytes] = {};
-  uint8_t scratch_[kImageBytes] = {};
-  uint8_t closed_[kImageBytes] = {};
+  Scratch* ws_ = nullptr;  // borrowed from Init's caller
   uint8_t mask_[kImageBytes] = {};
 };
+
+constexpr size_t FaceTracker::PersistentBytes() { return sizeof(FaceTracker); }
 
 }  // namespace hpe::face

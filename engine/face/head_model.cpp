@@ -5,15 +5,6 @@
 
 namespace hpe::face {
 
-Status StereoGeometry::Validate() const {
-  if (focal_q4 < 16 * 100 || focal_q4 > 16 * 4000) return Status::kInvalidArgument;
-  if (baseline_um < 10'000 || baseline_um > 1'000'000) return Status::kInvalidArgument;
-  if (cx_q4 < 0 || cy_q4 < 0 || cx_q4 > 16 * kMaxImageWidth || cy_q4 > 16 * kMaxImageHeight) {
-    return Status::kInvalidArgument;
-  }
-  return Status::kOk;
-}
-
 Status HeadParams::Validate() const {
   const Gaussian* gs[] = {&model.width_mm, &model.height_mm, &model.area_mm2, &model.ratio_q8};
   for (const Gaussian* g : gs) {
@@ -37,25 +28,6 @@ Status FaceCheckParams::Validate() const {
   return Status::kOk;
 }
 
-int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4) {
-  if (disparity_q4 <= 0) return 0;
-  // f_q4 / d_q4 is f / d; baseline_um / 1000 is mm.
-  return SaturateCast<int32_t>(
-      RoundedDiv(static_cast<int64_t>(g.focal_q4) * g.baseline_um, static_cast<int64_t>(disparity_q4) * 1000));
-}
-
-int32_t DisparityQ4(const StereoGeometry& g, int32_t z_mm) {
-  return SaturateCast<int32_t>(static_cast<int64_t>(g.focal_q4) * g.baseline_um / (static_cast<int64_t>(z_mm) * 1000));
-}
-
-int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm) {
-  return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(pixels) * z_mm * 16, g.focal_q4));
-}
-
-int32_t CameraMm(const StereoGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm) {
-  return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(coord_q4 - principal_q4) * z_mm, g.focal_q4));
-}
-
 bool InsideGate(const HeadCandidate& c, const HeadPrior& prior) {
   const int64_t dx = c.center_x_mm - prior.x_mm, dy = 2 * (c.center_y_mm - prior.y_mm), dz = c.distance_mm - prior.z_mm;
   const int64_t r = prior.radius_mm;
@@ -73,7 +45,7 @@ int64_t HalfZ2Q16(int64_t m, const Gaussian& gs) {
 
 }  // namespace
 
-Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, const HeadParams& p,
+Status ScoreBlob(const Blob& blob, int32_t blob_index, const CameraGeometry& g, const HeadParams& p,
                  HeadCandidate* out) {
   if (out == nullptr) return Status::kInvalidArgument;
   if (blob.median_disparity_q4 <= 0) return Status::kNoData;
@@ -101,7 +73,7 @@ Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, 
   return Status::kOk;
 }
 
-Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p, HeadCandidate* best,
+Status SelectHead(std::span<const Blob> blobs, const CameraGeometry& g, const HeadParams& p, HeadCandidate* best,
                   const HeadPrior* prior) {
   HPE_RETURN_IF_ERROR(g.Validate());
   HPE_RETURN_IF_ERROR(p.Validate());
@@ -174,8 +146,8 @@ const char* FaceCheckName(FaceCheck c) {
   return "unknown";
 }
 
-Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity, int16_t invalid,
-                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm, FaceCheck* why) {
+Status VerifyFaceByDepth(const Rect& box, ImageView<const int16_t> disparity, int16_t invalid,
+                         const CameraGeometry& g, const FaceCheckParams& p, int32_t* distance_mm, FaceCheck* why) {
   FaceCheck unused;
   FaceCheck& verdict = why != nullptr ? *why : unused;
   verdict = FaceCheck::kNoDepth;

@@ -17,19 +17,12 @@
 #include <cstdint>
 #include <span>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/blobs.h"
 
 namespace hpe::face {
-
-struct StereoGeometry {
-  int32_t focal_q4 = 0;     // focal length, 1/16 px; 16*100 .. 16*4000
-  int32_t baseline_um = 0;  // baseline, micrometres; 10'000 .. 1'000'000
-  int32_t cx_q4 = 0;        // principal point, 1/16 px
-  int32_t cy_q4 = 0;
-  Status Validate() const;
-};
 
 // One Gaussian of the body model: mean and standard deviation.
 struct Gaussian {
@@ -74,21 +67,9 @@ struct HeadCandidate {
   uint8_t confidence = 0;                       // 255 * exp(-cost)
 };
 
-// Depth from a disparity (1/16 px, > 0): millimetres, rounded; 0 if d <= 0.
-int32_t DepthMm(const StereoGeometry& g, int32_t disparity_q4);
-// Disparity (1/16 px) of depth z_mm > 0, truncated (a depth band [z0, z1]
-// is the disparity band [DisparityQ4(z1), DisparityQ4(z0)]).
-int32_t DisparityQ4(const StereoGeometry& g, int32_t z_mm);
-// Real-world size of `pixels` at depth z_mm: millimetres.
-int32_t SizeMm(const StereoGeometry& g, int32_t pixels, int32_t z_mm);
-// Camera-frame X (or Y) in millimetres of image coordinate coord_q4 (1/16 px)
-// at depth z_mm, against the principal point's coordinate principal_q4
-// (g.cx_q4 or g.cy_q4): (coord - principal) * Z / f, rounded.
-int32_t CameraMm(const StereoGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm);
-
 // Scores one blob (its median disparity must be set). kNoData if the blob has
 // no valid disparity.
-Status ScoreBlob(const Blob& blob, int32_t blob_index, const StereoGeometry& g, const HeadParams& p,
+Status ScoreBlob(const Blob& blob, int32_t blob_index, const CameraGeometry& g, const HeadParams& p,
                  HeadCandidate* out);
 
 // Where the head is expected (while tracking): an ellipsoid around the last
@@ -106,12 +87,8 @@ bool InsideGate(const HeadCandidate& c, const HeadPrior& prior);
 // with a prior, whose centre lies inside the prior's ellipsoid; max_cost_gated
 // then). kNoData when none
 // does.
-Status SelectHead(std::span<const Blob> blobs, const StereoGeometry& g, const HeadParams& p,
+Status SelectHead(std::span<const Blob> blobs, const CameraGeometry& g, const HeadParams& p,
                   HeadCandidate* best, const HeadPrior* prior = nullptr);
-
-struct FaceBox {
-  int32_t x = 0, y = 0, w = 0, h = 0;
-};
 
 struct FaceCheckParams {
   int32_t min_face_width_mm = 100, max_face_width_mm = 320;
@@ -146,8 +123,8 @@ const char* FaceCheckName(FaceCheck c);
 // below it at about its depth) and it is the top of that silhouette (not at
 // the depth of what is above it). Sets *distance_mm to the face's depth and,
 // if `why` is given, the verdict. kNoData if it fails the check.
-Status VerifyFaceByDepth(const FaceBox& box, ImageView<const int16_t> disparity, int16_t invalid,
-                         const StereoGeometry& g, const FaceCheckParams& p, int32_t* distance_mm,
+Status VerifyFaceByDepth(const Rect& box, ImageView<const int16_t> disparity, int16_t invalid,
+                         const CameraGeometry& g, const FaceCheckParams& p, int32_t* distance_mm,
                          FaceCheck* why = nullptr);
 
 }  // namespace hpe::face

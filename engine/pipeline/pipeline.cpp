@@ -13,14 +13,45 @@ const char* TrackStatusName(TrackStatus s) {
   return "unknown";
 }
 
-face::StereoGeometry FaceGeometry(const stereo::Calibration& calibration) {
-  face::StereoGeometry g;
-  g.focal_q4 = RoundingShiftRight32(calibration.focal_q16, 12);  // Q16.16 -> 1/16 px
-  g.baseline_um = calibration.baseline_um;
-  g.cx_q4 = RoundingShiftRight32(calibration.cx_left_q16, 12);
-  g.cy_q4 = RoundingShiftRight32(calibration.cy_q16, 12);
-  return g;
+namespace {
+
+constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
+constexpr size_t kFrameBytes = 2 * kImageBytes + sizeof(int16_t) * kImageBytes;  // rectified pair, disparity
+constexpr size_t kHeadPointBytes = sizeof(HeadSample) * Pipeline::kMaxHeadPoints;
+
+constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
+    {"stereo", stereo::StereoMatcher::PersistentBytes(), stereo::StereoMatcher::ScratchBytes(),
+     "matcher state | prefiltered pair, census rings, column sums, speckle queue"},
+    {"face.detect", face::FaceDetector::PersistentBytes(), face::FaceDetector::ScratchBytes(),
+     "compiled cascade | pyramid level, integral + squared integral, candidates, grouping"},
+    {"face.track", face::FaceTracker::PersistentBytes(), face::FaceTracker::ScratchBytes(),
+     "skin model, head mask, silhouette cells, blob table | probability map, closing, blob labels"},
+    {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px)"},
+    {"head points", kHeadPointBytes + stereo::DepthTable::kBytes, 0, "the head's samples (mm, pixel, gray), depth per disparity"},
+    {"arena", Pipeline::kArenaBytes, 0, "the scratch column above, one stage after the other: the largest"},
+};
+
+constexpr size_t StagesBytes() {
+  size_t n = 0;
+  for (const StageMemory& m : kStages) n += m.persistent_bytes;
+  return n;
 }
+
+// The plan accounts for every large member; what it does not name (the
+// configuration, tracking state, detections, padding) is small.
+static_assert(sizeof(Pipeline) >= StagesBytes() && sizeof(Pipeline) - StagesBytes() < 64 * 1024);
+static_assert(Pipeline::kArenaBytes >= stereo::StereoMatcher::ScratchBytes() &&
+              Pipeline::kArenaBytes >= face::FaceDetector::ScratchBytes() &&
+              Pipeline::kArenaBytes >= face::FaceTracker::ScratchBytes());
+
+constexpr StageMemory kPlan[Pipeline::kPlanRows] = {
+    kStages[0], kStages[1], kStages[2], kStages[3], kStages[4], kStages[5],
+    {"pipeline", sizeof(Pipeline) - StagesBytes(), 0, "configuration, tracking state, detections, clock"},
+};
+
+}  // namespace
+
+std::span<const StageMemory> Pipeline::MemoryPlan() { return std::span<const StageMemory>(kPlan, kPlanRows); }
 
 Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(stereo::ValidateParams(stereo));
@@ -42,11 +73,11 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
     return Status::kCapacityExceeded;
   }
-  geometry_ = FaceGeometry(*calibration);
-  HPE_RETURN_IF_ERROR(geometry_.Validate());
-  HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo));
-  HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect));
-  HPE_RETURN_IF_ERROR(tracker_.Init(config.face, geometry_));
+  geometry_ = stereo::GeometryOf(*calibration);
+  HPE_RETURN_IF_ERROR(depth_.Init(geometry_));
+  HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo, &arena_.stereo));
+  HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect, &arena_.detect));
+  HPE_RETURN_IF_ERROR(tracker_.Init(config.face, geometry_, &arena_.track));
   config_ = config;
   calib_ = calibration;
   clock_ = clock;
@@ -63,27 +94,26 @@ namespace {
 
 // `box` grown by mx on the left and right and my above and below, clipped to
 // the w x h image.
-stereo::Rect GrownInside(const face::FaceBox& box, int32_t mx, int32_t my, int32_t w, int32_t h) {
-  const int32_t x0 = box.x - mx < 0 ? 0 : box.x - mx, y0 = box.y - my < 0 ? 0 : box.y - my;
-  const int32_t x1 = box.x + box.w + mx > w ? w : box.x + box.w + mx;
-  const int32_t y1 = box.y + box.h + my > h ? h : box.y + box.h + my;
-  return stereo::Rect{x0, y0, x1 - x0, y1 - y0};
+Rect GrownInside(const Rect& box, int32_t mx, int32_t my, int32_t w, int32_t h) {
+  const int32_t x0 = Max(box.x - mx, 0), y0 = Max(box.y - my, 0);
+  const int32_t x1 = Min(box.x + box.w + mx, w), y1 = Min(box.y + box.h + my, h);
+  return Rect{x0, y0, x1 - x0, y1 - y0};
 }
 
 }  // namespace
 
-stereo::Rect Pipeline::StereoRegion() const {
+Rect Pipeline::StereoRegion() const {
   const int32_t m = config_.roi_margin_heads;
   return GrownInside(last_head_, m * last_head_.w, m * last_head_.h, width_, height_);
 }
 
-stereo::Rect Pipeline::DetectRegion() const {
-  const face::FaceBox& h = last_head_;
-  const int32_t m = config_.detect_roi_heads * (h.w > h.h ? h.w : h.h);
+Rect Pipeline::DetectRegion() const {
+  const Rect& h = last_head_;
+  const int32_t m = config_.detect_roi_heads * Max(h.w, h.h);
   return GrownInside(h, m, m, width_, height_);
 }
 
-void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
+void Pipeline::CollectHeadPoints(const Rect& box, int32_t area) {
   point_step_ = 1;
   while (area / (point_step_ * point_step_) > kMaxHeadPoints) ++point_step_;
   num_points_ = 0;
@@ -96,11 +126,11 @@ void Pipeline::CollectHeadPoints(const face::FaceBox& box, int32_t area) {
     const uint8_t* g = gray.Row(y);
     for (int32_t x = box.x; x < box.x + box.w && num_points_ < kMaxHeadPoints; x += point_step_) {
       if (m[x] == 0 || dr[x] <= 0) continue;  // kInvalidDisparity is negative
-      const int32_t z = face::DepthMm(geometry_, dr[x]);
+      const int32_t z = depth_.DepthMm(dr[x]);
       HeadSample& p = points_[num_points_++];
       p.z_mm = z;
-      p.x_mm = face::CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
-      p.y_mm = face::CameraMm(geometry_, 16 * y, geometry_.cy_q4, z);
+      p.x_mm = CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
+      p.y_mm = CameraMm(geometry_, 16 * y, geometry_.cy_q4, z);
       p.u = static_cast<int16_t>(x);
       p.v = static_cast<int16_t>(y);
       p.gray = g[x];
@@ -129,12 +159,12 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const bool detect_roi = detect && have_last_head_ && config_.detect_roi_heads > 0 &&
                           r.frame % static_cast<uint32_t>(config_.full_detect_every) != 0;
   const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && (!detect || detect_roi);
-  face::FaceBox face_region;
+  Rect face_region;
   if (use_roi) {
     // Outside the region nothing is known this frame.
     for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
-    const stereo::Rect roi = StereoRegion();
-    face_region = face::FaceBox{roi.x, roi.y, roi.w, roi.h};
+    const Rect roi = StereoRegion();
+    face_region = roi;
     HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), &roi));
     r.stereo_roi = true;
     r.stereo_pixels = roi.w * roi.h;
@@ -144,9 +174,9 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   }
   const int64_t t2 = Now();
 
-  int32_t nboxes = 0;
+  int32_t nboxes = 0;  // detections handed to the tracker
   if (detect) {
-    const stereo::Rect region = detect_roi ? DetectRegion() : stereo::Rect{0, 0, width_, height_};
+    const Rect region = detect_roi ? DetectRegion() : Rect{0, 0, width_, height_};
     ConstGrayView view;
     HPE_RETURN_IF_ERROR(ConstGrayView(left).Sub(region.x, region.y, region.w, region.h, &view));
     HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_));
@@ -157,16 +187,13 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.detector_ran = true;
     r.detector_roi = detect_roi;
     r.faces_detected = detections_.count;
-    for (int32_t i = 0; i < detections_.count; ++i) {
-      const face::FaceRect& f = detections_.faces[i];
-      boxes_[nboxes++] = face::FaceBox{f.x, f.y, f.w, f.h};
-    }
+    nboxes = detections_.count;
   }
   const int64_t t3 = Now();
 
   face::FaceResult fr;
   HPE_RETURN_IF_ERROR(tracker_.Process(colour, disparity(), stereo::kInvalidDisparity,
-                                       std::span<const face::FaceBox>(boxes_, static_cast<size_t>(nboxes)), &fr,
+                                       std::span<const Rect>(detections_.faces, static_cast<size_t>(nboxes)), &fr,
                                        use_roi ? &face_region : nullptr));
   const int64_t t4 = Now();
 
@@ -175,7 +202,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.status = TrackStatus::kTracking;
     r.head_found = true;
     r.head_source = fr.source;
-    r.head_box = face::FaceBox{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};
+    r.head_box = Rect{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};  // the blob's box
     r.mask_pixels = fr.blob.area;
     r.head_x_mm = fr.head.center_x_mm;
     r.head_y_mm = fr.head.center_y_mm;

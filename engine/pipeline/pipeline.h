@@ -11,13 +11,18 @@
 // Pose (pattern + MLP) and the Kalman filter are not part of this build yet:
 // PoseResult::pose_valid stays false and the angles 0 until they land.
 //
-// Memory: one Pipeline holds ~20 MB at 640x480 (stereo workspace, detector
-// pyramid and integral images, tracker images, disparity): static storage.
+// Memory: one plan (Pipeline::MemoryPlan(), printed by `hpe info`). Each
+// stage keeps its persistent state in the Pipeline; the stages' per-frame
+// scratch (the matcher's workspace, the detector's pyramid and integral
+// images, the tracker's colour images and blob labels) is one arena that
+// they use one after the other in a frame. sizeof(Pipeline) is the plan's
+// total (static_assert in pipeline.cpp): 7.5 MB at 640x480, 1.9 MB at 320x240.
 #pragma once
 
 #include <cstdint>
 #include <span>
 
+#include "engine/core/arena.h"
 #include "engine/core/fixed_point.h"
 #include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
@@ -76,7 +81,7 @@ struct PoseResult {
   TrackStatus status = TrackStatus::kNoPerson;
   bool head_found = false;
   face::HeadSource head_source = face::HeadSource::kNone;  // skin blob or depth silhouette
-  face::FaceBox head_box;     // pixels, rectified left image
+  Rect head_box;     // pixels, rectified left image
   int32_t mask_pixels = 0;    // area of the head mask
   int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())
   int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;  // camera frame (x right, y down, z forward)
@@ -96,16 +101,30 @@ struct PoseResult {
   int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, total_us = 0;
 };
 
-// The face stage's geometry (1/16 px, micrometres) from a calibration's
-// Q16.16 focal length and principal point, rounded.
-face::StereoGeometry FaceGeometry(const stereo::Calibration& calibration);
-
 // A monotonic microsecond clock supplied by the board program (hal/clock);
 // the engine itself makes no OS call.
 using NowMicrosFn = int64_t (*)(void* context);
 
+// The stages' per-frame scratch: one set of bytes, used in turn by the
+// matcher (stereo), the detector (while searching) and the tracker (colour,
+// closing, blobs). Views into it (the tracker's probability map and skin
+// mask) stay valid until the next Process().
+union ScratchArena {
+  ScratchArena() : stereo{} {}
+  stereo::StereoMatcher::Scratch stereo;
+  face::FaceDetector::Scratch detect;
+  face::FaceTracker::Scratch track;
+};
+
 class Pipeline {
  public:
+  // The memory plan of this build's profile: one row per stage (persistent
+  // bytes, scratch bytes borrowed from the arena), then the arena and the
+  // pipeline's own frame buffers. Total = sizeof(Pipeline).
+  static constexpr int32_t kPlanRows = 7;
+  static std::span<const StageMemory> MemoryPlan();
+  static constexpr size_t kArenaBytes = sizeof(ScratchArena);
+
   // calibration and cascade must outlive the pipeline (they view into their
   // blobs). The colour image must be rectified already (rectified-input
   // calibrations): kUnsupported otherwise.
@@ -134,29 +153,30 @@ class Pipeline {
   static constexpr int32_t kMaxHeadPoints = 2048;
   const face::FaceTracker& tracker() const { return tracker_; }
   const face::FaceDetections& detections() const { return detections_; }
-  const face::StereoGeometry& geometry() const { return geometry_; }
+  const CameraGeometry& geometry() const { return geometry_; }
 
  private:
   int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
-  stereo::Rect StereoRegion() const;
-  stereo::Rect DetectRegion() const;
-  void CollectHeadPoints(const face::FaceBox& box, int32_t area);
+  Rect StereoRegion() const;
+  Rect DetectRegion() const;
+  void CollectHeadPoints(const Rect& box, int32_t area);
 
   PipelineConfig config_;
   const stereo::Calibration* calib_ = nullptr;
-  face::StereoGeometry geometry_;
+  CameraGeometry geometry_;
+  stereo::DepthTable depth_;
   NowMicrosFn clock_ = nullptr;
   void* clock_context_ = nullptr;
   bool initialised_ = false;
   int32_t width_ = 0, height_ = 0;
   uint32_t frame_ = 0;
   bool have_last_head_ = false;
-  face::FaceBox last_head_;
+  Rect last_head_;
 
+  ScratchArena arena_;
   stereo::StereoMatcher matcher_;
   face::FaceDetector detector_;
   face::FaceDetections detections_;
-  face::FaceBox boxes_[face::kMaxFaces];
   face::FaceTracker tracker_;
   HeadSample points_[kMaxHeadPoints];
   int32_t num_points_ = 0, point_step_ = 1;

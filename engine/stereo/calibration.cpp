@@ -1,5 +1,7 @@
 #include "engine/stereo/calibration.h"
 
+#include "engine/core/rounding.h"
+
 #include "engine/core/byte_io.h"
 
 namespace hpe::stereo {
@@ -107,6 +109,15 @@ Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGray
   }
   HPE_RETURN_IF_ERROR(RectifyOne(calib, calib.left, in_left, out_left));
   return RectifyOne(calib, calib.right, in_right, out_right);
+}
+
+CameraGeometry GeometryOf(const Calibration& calibration) {
+  CameraGeometry g;
+  g.focal_q4 = RoundingShiftRight32(calibration.focal_q16, 12);  // Q16.16 -> 1/16 px
+  g.baseline_um = calibration.baseline_um;
+  g.cx_q4 = RoundingShiftRight32(calibration.cx_left_q16, 12);
+  g.cy_q4 = RoundingShiftRight32(calibration.cy_q16, 12);
+  return g;
 }
 
 }  // namespace hpe::stereo

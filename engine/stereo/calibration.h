@@ -45,6 +45,7 @@
 #include <span>
 
 #include "engine/core/blob.h"
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/stereo/rectify.h"
@@ -76,6 +77,10 @@ struct Calibration {
   RemapTable left;           // empty when rectified_input
   RemapTable right;          // empty when rectified_input
 };
+
+// The camera geometry of a calibration in the stages' units (1/16 px,
+// micrometres), rounded by the engine's rule from the Q16.16 values.
+CameraGeometry GeometryOf(const Calibration& calibration);
 
 // Parses a payload (the bytes after the blob header). Checks, in this order:
 //   fewer than 32 bytes                                  -> kBlobTruncated

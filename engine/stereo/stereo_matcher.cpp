@@ -9,10 +9,6 @@ namespace hpe::stereo {
 
 namespace {
 
-constexpr int32_t Clamp(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
-constexpr int32_t Max(int32_t a, int32_t b) { return a > b ? a : b; }
-constexpr int32_t Min(int32_t a, int32_t b) { return a < b ? a : b; }
-
 // round(num / den), ties away from zero: the core rule (RoundedDiv in
 // core/rounding.h) in 32 bits, for den > 0 and |num| < 2^29.
 constexpr int32_t RoundedDivPos(int32_t num, int32_t den) {
@@ -89,9 +85,11 @@ Status ValidateParams(const MatcherParams& p) {
   return Status::kOk;
 }
 
-Status StereoMatcher::Init(const MatcherParams& params) {
+Status StereoMatcher::Init(const MatcherParams& params, Scratch* scratch) {
   initialised_ = false;
+  if (scratch == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(ValidateParams(params));
+  ws_ = scratch;
   params_ = params;
   kernels_ = params.reference_kernels ? &kernels::ScalarKernels() : &kernels::SimdKernels();
   initialised_ = true;
@@ -253,21 +251,21 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   const int32_t rx1 = Clamp(sx1 - min_d, 0, w - 1);
   const int32_t j_lo = w - 1 - sx1, j_hi = w - 1 - sx0 + nd - 1;  // reversed-row index range
 
-  if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, pre_l_);
-  if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, pre_r_);
+  if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, ws_->pre_l);
+  if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, ws_->pre_r);
 
   // rev[j] = src[clamp(w - 1 - min_d - j)]: the part inside the row is a
   // reversed copy, the ends replicate the border pixels.
   const int32_t j_in_lo = Max(j_lo, -min_d), j_in_hi = Min(j_hi, w - 1 - min_d);
   auto build_rev_u8 = [&](int32_t y, uint8_t* rev) {
-    const uint8_t* src = pre_r_ + static_cast<ptrdiff_t>(y) * w;
+    const uint8_t* src = ws_->pre_r + static_cast<ptrdiff_t>(y) * w;
     for (int32_t j = j_lo; j < Min(j_in_lo, j_hi + 1); ++j) rev[j] = src[w - 1];
     const uint8_t* s = src + (w - 1 - min_d);
     for (int32_t j = j_in_lo; j <= j_in_hi; ++j) rev[j] = s[-j];
     for (int32_t j = Max(j_in_hi + 1, j_lo); j <= j_hi; ++j) rev[j] = src[0];
   };
   auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
-    const uint64_t* src = census_r_[y & (kCensusRing - 1)];
+    const uint64_t* src = ws_->census_r[y & (kCensusRing - 1)];
     for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
   };
   // Census rows: of the smoothed images (a ring of kSmoothRing rows each, made
@@ -279,58 +277,58 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     const uint8_t* rows_r[7];
     if (smooth) {
       for (; smooth_next <= Min(y + 3, h - 1); ++smooth_next) {
-        SmoothRow(left, smooth_next, smooth_l_[smooth_next & (kSmoothRing - 1)]);
-        SmoothRow(right, smooth_next, smooth_r_[smooth_next & (kSmoothRing - 1)]);
+        SmoothRow(left, smooth_next, ws_->smooth_l[smooth_next & (kSmoothRing - 1)]);
+        SmoothRow(right, smooth_next, ws_->smooth_r[smooth_next & (kSmoothRing - 1)]);
       }
     }
     for (int32_t i = 0; i < 7; ++i) {
       const int32_t yy = Clamp(y + i - 3, 0, h - 1);
-      rows_l[i] = smooth ? smooth_l_[yy & (kSmoothRing - 1)] : left.Row(yy);
-      rows_r[i] = smooth ? smooth_r_[yy & (kSmoothRing - 1)] : right.Row(yy);
+      rows_l[i] = smooth ? ws_->smooth_l[yy & (kSmoothRing - 1)] : left.Row(yy);
+      rows_r[i] = smooth ? ws_->smooth_r[yy & (kSmoothRing - 1)] : right.Row(yy);
     }
-    CensusRow(rows_l, w, sx0, sx1 + 1, census_l_[y & (kCensusRing - 1)]);
-    CensusRow(rows_r, w, rx0, rx1 + 1, census_r_[y & (kCensusRing - 1)]);
+    CensusRow(rows_l, w, sx0, sx1 + 1, ws_->census_l[y & (kCensusRing - 1)]);
+    CensusRow(rows_r, w, rx0, rx1 + 1, ws_->census_r[y & (kCensusRing - 1)]);
   };
   // Adds image row ya to the column sums and removes row ys (ys < 0: nothing).
   auto column_update = [&](int32_t ya, int32_t ys) {
     if (sad) {
-      build_rev_u8(ya, rev_add_);
-      const uint8_t* la = pre_l_ + static_cast<ptrdiff_t>(ya) * w;
+      build_rev_u8(ya, ws_->rev_add);
+      const uint8_t* la = ws_->pre_l + static_cast<ptrdiff_t>(ya) * w;
       const uint8_t* ls = kZeroU8;
       const uint8_t* rs = kZeroU8;
       if (ys >= 0) {
-        build_rev_u8(ys, rev_sub_);
-        ls = pre_l_ + static_cast<ptrdiff_t>(ys) * w;
-        rs = rev_sub_;
+        build_rev_u8(ys, ws_->rev_sub);
+        ls = ws_->pre_l + static_cast<ptrdiff_t>(ys) * w;
+        rs = ws_->rev_sub;
       }
-      kn.column_update_sad(la, rev_add_, ls, rs, sx0, sx1 + 1, w, nd, colsum_);
+      kn.column_update_sad(la, ws_->rev_add, ls, rs, sx0, sx1 + 1, w, nd, ws_->colsum);
     } else {
       census_rows(ya);
-      build_rev_u64(ya, rev64_add_);
+      build_rev_u64(ya, ws_->rev64_add);
       const uint64_t* ls = kZeroU64;
       const uint64_t* rs = kZeroU64;
       if (ys >= 0) {
-        build_rev_u64(ys, rev64_sub_);
-        ls = census_l_[ys & (kCensusRing - 1)];
-        rs = rev64_sub_;
+        build_rev_u64(ys, ws_->rev64_sub);
+        ls = ws_->census_l[ys & (kCensusRing - 1)];
+        rs = ws_->rev64_sub;
       }
-      kn.column_update_census(census_l_[ya & (kCensusRing - 1)], rev64_add_, ls, rs, sx0, sx1 + 1, w,
-                              nd, colsum_);
+      kn.column_update_census(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev64_add, ls, rs, sx0, sx1 + 1, w,
+                              nd, ws_->colsum);
     }
     if (use_tex) {
-      const uint8_t* la = pre_l_ + static_cast<ptrdiff_t>(ya) * w;
-      const uint8_t* ls = ys >= 0 ? pre_l_ + static_cast<ptrdiff_t>(ys) * w : nullptr;
+      const uint8_t* la = ws_->pre_l + static_cast<ptrdiff_t>(ya) * w;
+      const uint8_t* ls = ys >= 0 ? ws_->pre_l + static_cast<ptrdiff_t>(ys) * w : nullptr;
       for (int32_t x = sx0; x <= sx1; ++x) {
-        int32_t v = tex_col_[x] + (la[x] > cap ? la[x] - cap : cap - la[x]);
+        int32_t v = ws_->tex_col[x] + (la[x] > cap ? la[x] - cap : cap - la[x]);
         if (ls != nullptr) v -= ls[x] > cap ? ls[x] - cap : cap - ls[x];
-        tex_col_[x] = v;
+        ws_->tex_col[x] = v;
       }
     }
   };
 
-  std::memset(colsum_ + static_cast<ptrdiff_t>(sx0) * nd, 0,
+  std::memset(ws_->colsum + static_cast<ptrdiff_t>(sx0) * nd, 0,
               sizeof(int16_t) * static_cast<size_t>(sx1 - sx0 + 1) * static_cast<size_t>(nd));
-  std::memset(tex_col_ + sx0, 0, sizeof(int32_t) * static_cast<size_t>(sx1 - sx0 + 1));
+  std::memset(ws_->tex_col + sx0, 0, sizeof(int32_t) * static_cast<size_t>(sx1 - sx0 + 1));
   for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
 
   const int32_t ratio = params_.uniqueness_ratio;
@@ -338,24 +336,24 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
       for (int32_t j = w - 1 - cx1; j <= w - 1 - cx0 + nd - 1; ++j) {
-        rb_cost_[j] = INT16_MAX;
-        rb_k_[j] = 0;
+        ws_->rb_cost[j] = INT16_MAX;
+        ws_->rb_k[j] = 0;
       }
     }
-    kn.aggregate_row(colsum_, nd, r, cx0, cx1 + 1, w, sums_, lr_full ? rb_cost_ : nullptr, lr_full ? rb_k_ : nullptr,
-                     wta_);
+    kn.aggregate_row(ws_->colsum, nd, r, cx0, cx1 + 1, w, ws_->sums, lr_full ? ws_->rb_cost : nullptr, lr_full ? ws_->rb_k : nullptr,
+                     ws_->wta);
     int32_t tex = 0;
     if (use_tex) {
-      for (int32_t x = cx0 - r; x < cx0 + r; ++x) tex += tex_col_[x];
+      for (int32_t x = cx0 - r; x < cx0 + r; ++x) tex += ws_->tex_col[x];
     }
     for (int32_t x = cx0; x <= cx1; ++x) {
-      if (use_tex) tex += tex_col_[x + r] - (x > cx0 ? tex_col_[x - r - 1] : 0);
-      const kernels::RowWta& t = wta_[x];
+      if (use_tex) tex += ws_->tex_col[x + r] - (x > cx0 ? ws_->tex_col[x - r - 1] : 0);
+      const kernels::RowWta& t = ws_->wta[x];
       const int32_t best = t.best;
       const int32_t c1 = t.c1, c2 = t.c2;
       // Pixels outside the output only matter as claimants of right pixels (kWinners).
       if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
-      best_k_[x] = static_cast<int16_t>(best);
+      ws_->best_k[x] = static_cast<int16_t>(best);
       // Branch-free from here: whether a pixel passes is data-dependent, so
       // everything is computed and the result selected.
       // Texture, then uniqueness: the best cost more than one disparity away
@@ -365,9 +363,9 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && 100 * (c2 - c1) <= c1 * ratio);
       if (lr_winners) {
         const int32_t j = w - 1 - x + best;
-        const bool take = pass && c1 < rb_cost_[j];
-        rb_cost_[j] = take ? static_cast<int16_t>(c1) : rb_cost_[j];
-        rb_k_[j] = take ? static_cast<int16_t>(best) : rb_k_[j];
+        const bool take = pass && c1 < ws_->rb_cost[j];
+        ws_->rb_cost[j] = take ? static_cast<int16_t>(c1) : ws_->rb_cost[j];
+        ws_->rb_k[j] = take ? static_cast<int16_t>(best) : ws_->rb_k[j];
       }
       const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
       int32_t d16 = (min_d + best) * kDisparityOne;
@@ -375,21 +373,21 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
         const int32_t off = SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
         d16 += best > 0 && best < nd - 1 ? off : 0;
       }
-      row_disp_[x] = pass ? static_cast<int16_t>(d16) : kInvalidDisparity;
-      row_conf_[x] = pass ? static_cast<uint8_t>(conf) : uint8_t{0};
+      ws_->row_disp[x] = pass ? static_cast<int16_t>(d16) : kInvalidDisparity;
+      ws_->row_conf[x] = pass ? static_cast<uint8_t>(conf) : uint8_t{0};
     }
     int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
     const int32_t lr_max_diff = params_.lr_max_diff;
     for (int32_t x = px0; x <= px1; ++x) {
-      int16_t d = row_disp_[x];
+      int16_t d = ws_->row_disp[x];
       if (lr) {  // branch-free select, as above
-        const int32_t k = best_k_[x];
-        const int32_t kr = rb_k_[w - 1 - x + k];
+        const int32_t k = ws_->best_k[x];
+        const int32_t kr = ws_->rb_k[w - 1 - x + k];
         d = k - kr > lr_max_diff || kr - k > lr_max_diff ? kInvalidDisparity : d;
       }
       drow[x] = d;
-      if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : row_conf_[x];
+      if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : ws_->row_conf[x];
     }
   }
 
@@ -403,12 +401,12 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
   const int32_t range = params_.speckle_range;
   const int32_t min_size = params_.speckle_window;
   auto idx = [w](int32_t x, int32_t y) { return static_cast<uint32_t>(y) * static_cast<uint32_t>(w) + static_cast<uint32_t>(x); };
-  auto seen = [this](uint32_t i) { return (speckle_seen_[i >> 5] >> (i & 31u)) & 1u; };
-  auto mark = [this](uint32_t i) { speckle_seen_[i >> 5] |= 1u << (i & 31u); };
+  auto seen = [this](uint32_t i) { return (ws_->speckle_seen[i >> 5] >> (i & 31u)) & 1u; };
+  auto mark = [this](uint32_t i) { ws_->speckle_seen[i >> 5] |= 1u << (i & 31u); };
   for (int32_t y = rc.y; y <= y1; ++y) {
     for (int32_t x = rc.x; x <= x1; ++x) {
       const uint32_t i = idx(x, y);
-      speckle_seen_[i >> 5] &= ~(1u << (i & 31u));
+      ws_->speckle_seen[i >> 5] &= ~(1u << (i & 31u));
     }
   }
   for (int32_t y = rc.y; y <= y1; ++y) {
@@ -417,9 +415,9 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
       if (Row16(disp, y)[x] == kInvalidDisparity || seen(seed)) continue;
       mark(seed);
       uint32_t n = 0;
-      speckle_queue_[n++] = seed;
+      ws_->speckle_queue[n++] = seed;
       for (uint32_t head = 0; head < n; ++head) {
-        const uint32_t p = speckle_queue_[head];
+        const uint32_t p = ws_->speckle_queue[head];
         const int32_t px = static_cast<int32_t>(p % static_cast<uint32_t>(w));
         const int32_t py = static_cast<int32_t>(p / static_cast<uint32_t>(w));
         const int32_t dp = Row16(disp, py)[px];
@@ -432,13 +430,13 @@ void StereoMatcher::SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const 
           const int32_t dq = Row16(disp, ny[t])[nx[t]];
           if (dq == kInvalidDisparity || dq - dp > range || dp - dq > range) continue;
           mark(q);
-          speckle_queue_[n++] = q;
+          ws_->speckle_queue[n++] = q;
         }
       }
       if (n < static_cast<uint32_t>(min_size)) {
         for (uint32_t t = 0; t < n; ++t) {
-          const int32_t px = static_cast<int32_t>(speckle_queue_[t] % static_cast<uint32_t>(w));
-          const int32_t py = static_cast<int32_t>(speckle_queue_[t] / static_cast<uint32_t>(w));
+          const int32_t px = static_cast<int32_t>(ws_->speckle_queue[t] % static_cast<uint32_t>(w));
+          const int32_t py = static_cast<int32_t>(ws_->speckle_queue[t] / static_cast<uint32_t>(w));
           Row16(disp, py)[px] = kInvalidDisparity;
           if (!conf.empty()) conf.At(px, py) = 0;
         }

@@ -47,6 +47,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/stereo/block_match_kernels.h"
@@ -81,10 +82,6 @@ enum class LrMode : uint8_t {
                  // winner lands on a right pixel claims it (cheaper; OpenCV StereoBM's kind)
 };
 
-struct Rect {
-  int32_t x = 0, y = 0, w = 0, h = 0;
-};
-
 struct MatcherParams {
   int32_t num_disparities = 64;  // [16, 128], multiple of 16
   int32_t min_disparity = 0;     // [-128, 256] pixels: the horopter offset
@@ -112,15 +109,55 @@ struct MatcherParams {
 // Checks every field against its documented range.
 Status ValidateParams(const MatcherParams& p);
 
-class StereoMatcher {
- public:
+// The matcher's per-frame working memory (prefiltered pair, census rings,
+// column sums, row buffers, speckle queue) at this build's capacity. Nothing
+// in it survives a Compute() call: the pipeline lends it from its scratch
+// arena, where the next stage reuses the same bytes.
+struct MatcherScratch {
   static constexpr int32_t kMaxW = kMaxImageWidth;
   static constexpr int32_t kMaxH = kMaxImageHeight;
   static constexpr int32_t kCensusRing = 32;  // >= kMaxBlockSize + 1 rows, power of two
   static constexpr int32_t kSmoothRing = 8;   // >= 7 smoothed rows (the census height), power of two
   static constexpr int32_t kRevLen = kMaxW + kMaxDisparities;
+  uint8_t pre_l[static_cast<size_t>(kMaxW) * kMaxH];
+  uint8_t pre_r[static_cast<size_t>(kMaxW) * kMaxH];
+  uint64_t census_l[kCensusRing][kMaxW];
+  uint64_t census_r[kCensusRing][kMaxW];
+  uint8_t smooth_l[kSmoothRing][kMaxW];
+  uint8_t smooth_r[kSmoothRing][kMaxW];
+  uint8_t rev_add[kRevLen];
+  uint8_t rev_sub[kRevLen];
+  uint64_t rev64_add[kRevLen];
+  uint64_t rev64_sub[kRevLen];
+  int16_t colsum[static_cast<size_t>(kMaxW) * kMaxDisparities];
+  int16_t sums[kMaxDisparities];
+  kernels::RowWta wta[kMaxW];
+  int32_t tex_col[kMaxW];
+  int16_t rb_cost[kRevLen];
+  int16_t rb_k[kRevLen];
+  int16_t best_k[kMaxW];
+  int16_t row_disp[kMaxW];
+  uint8_t row_conf[kMaxW];
+  uint32_t speckle_queue[static_cast<size_t>(kMaxW) * kMaxH];
+  uint32_t speckle_seen[(static_cast<size_t>(kMaxW) * kMaxH + 31) / 32];
+};
 
-  Status Init(const MatcherParams& params);
+class StereoMatcher {
+ public:
+  using Scratch = MatcherScratch;
+  static constexpr int32_t kMaxW = Scratch::kMaxW;
+  static constexpr int32_t kMaxH = Scratch::kMaxH;
+  static constexpr int32_t kCensusRing = Scratch::kCensusRing;
+  static constexpr int32_t kSmoothRing = Scratch::kSmoothRing;
+  static constexpr int32_t kRevLen = Scratch::kRevLen;
+  // Memory plan (pipeline.h): bytes the matcher object keeps, and the scratch
+  // it borrows for each Compute().
+  static constexpr size_t PersistentBytes();
+  static constexpr size_t ScratchBytes() { return sizeof(Scratch); }
+
+  // Validates params once. scratch: caller-owned, must outlive the matcher
+  // and may be reused by others between Compute() calls.
+  Status Init(const MatcherParams& params, Scratch* scratch);
   const MatcherParams& params() const { return params_; }
   const char* kernel_name() const { return kernels_ ? kernels_->name : "none"; }
 
@@ -144,48 +181,9 @@ class StereoMatcher {
   MatcherParams params_{};
   bool initialised_ = false;
   const kernels::KernelSet* kernels_ = nullptr;
-
-  // Workspace (static capacity).
-  uint8_t pre_l_[static_cast<size_t>(kMaxW) * kMaxH];
-  uint8_t pre_r_[static_cast<size_t>(kMaxW) * kMaxH];
-  uint64_t census_l_[kCensusRing][kMaxW];
-  uint64_t census_r_[kCensusRing][kMaxW];
-  uint8_t smooth_l_[kSmoothRing][kMaxW];
-  uint8_t smooth_r_[kSmoothRing][kMaxW];
-  uint8_t rev_add_[kRevLen];
-  uint8_t rev_sub_[kRevLen];
-  uint64_t rev64_add_[kRevLen];
-  uint64_t rev64_sub_[kRevLen];
-  int16_t colsum_[static_cast<size_t>(kMaxW) * kMaxDisparities];
-  int16_t sums_[kMaxDisparities];
-  kernels::RowWta wta_[kMaxW];
-  int32_t tex_col_[kMaxW];
-  int16_t rb_cost_[kRevLen];
-  int16_t rb_k_[kRevLen];
-  int16_t best_k_[kMaxW];
-  int16_t row_disp_[kMaxW];
-  uint8_t row_conf_[kMaxW];
-  uint32_t speckle_queue_[static_cast<size_t>(kMaxW) * kMaxH];
-  uint32_t speckle_seen_[(static_cast<size_t>(kMaxW) * kMaxH + 31) / 32];
-
- public:
-  // Static storage of one matcher at the build's capacity.
-  static constexpr size_t kWorkspaceBytes =
-      2 * sizeof(uint8_t) * kMaxW * kMaxH + 2 * sizeof(uint64_t) * kCensusRing * kMaxW + 2 * kSmoothRing * kMaxW +
-      2 * kRevLen + 2 * sizeof(uint64_t) * kRevLen + sizeof(int16_t) * kMaxW * kMaxDisparities +
-      sizeof(int16_t) * kMaxDisparities + sizeof(kernels::RowWta) * kMaxW + sizeof(int32_t) * kMaxW + 2 * sizeof(int16_t) * kRevLen +
-      2 * sizeof(int16_t) * kMaxW + kMaxW + sizeof(uint32_t) * kMaxW * kMaxH +
-      sizeof(uint32_t) * ((kMaxW * kMaxH + 31) / 32);
+  MatcherScratch* ws_ = nullptr;  // borrowed from Init's caller
 };
 
-// Workspace of a matcher for a given capacity, for memory reports (hpe info).
-constexpr size_t MatcherWorkspaceBytes(size_t w, size_t h) {
-  constexpr size_t ring = StereoMatcher::kCensusRing;
-  constexpr size_t sring = StereoMatcher::kSmoothRing;
-  const size_t rev = w + kMaxDisparities;
-  return 2 * w * h + 2 * 8 * ring * w + 2 * sring * w + 2 * rev + 2 * 8 * rev + 2 * w * kMaxDisparities +
-         2 * kMaxDisparities + sizeof(kernels::RowWta) * w + 4 * w + 2 * 2 * rev + 2 * 2 * w + w + 4 * w * h + 4 * ((w * h + 31) / 32);
-}
-static_assert(MatcherWorkspaceBytes(kMaxImageWidth, kMaxImageHeight) == StereoMatcher::kWorkspaceBytes);
+constexpr size_t StereoMatcher::PersistentBytes() { return sizeof(StereoMatcher); }
 
 }  // namespace hpe::stereo

@@ -11,13 +11,14 @@
 #include <algorithm>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/face/depth_head.h"
 #include "engine/face/face_tracker.h"
 #include "tests/face/scene.h"
 
 namespace {
 
-hpe::face::FaceTracker g_tracker;
+hpe::WithScratch<hpe::face::FaceTracker> g_tracker;
 hpe::face::DepthHeadFinder g_depth;
 
 void BM_FaceTrackerFrame(benchmark::State& state) {
@@ -31,8 +32,8 @@ void BM_FaceTrackerFrame(benchmark::State& state) {
     return;
   }
   hpe::face::FaceResult r;
-  const hpe::face::FaceBox det = s.head;
-  if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const hpe::face::FaceBox>(&det, 1), &r) !=
+  const hpe::Rect det = s.head;
+  if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const hpe::Rect>(&det, 1), &r) !=
           hpe::Status::kOk ||
       !r.head_found) {
     state.SkipWithError("no head in the benchmark scene");
@@ -42,8 +43,8 @@ void BM_FaceTrackerFrame(benchmark::State& state) {
   // box grown by one head on each side) instead of the whole frame.
   const hpe::face::Blob h = r.blob;
   const int32_t x0 = std::max(0, h.x - h.w), y0 = std::max(0, h.y - h.h);
-  const hpe::face::FaceBox region{x0, y0, std::min(s.kW, h.x + 2 * h.w) - x0, std::min(s.kH, h.y + 2 * h.h) - y0};
-  const hpe::face::FaceBox* in = state.range(1) != 0 ? &region : nullptr;
+  const hpe::Rect region{x0, y0, std::min(s.kW, h.x + 2 * h.w) - x0, std::min(s.kH, h.y + 2 * h.h) - y0};
+  const hpe::Rect* in = state.range(1) != 0 ? &region : nullptr;
   for (auto _ : state) {
     if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r, in) != hpe::Status::kOk || !r.head_found) {
       state.SkipWithError("lost the head");

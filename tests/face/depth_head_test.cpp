@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/core/prng.h"
 #include "engine/face/depth_head.h"
 #include "engine/face/face_tracker.h"
@@ -233,7 +234,7 @@ TEST(DepthHead, RefusesBadInput) {
   const GrayView m(g_mask.data(), s.kW, s.kH);
   EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr, m, nullptr, &c),
             Status::kInvalidArgument);
-  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, StereoGeometry{}, DepthHeadParams{}, HeadParams{}, nullptr, m, &b, &c),
+  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, CameraGeometry{}, DepthHeadParams{}, HeadParams{}, nullptr, m, &b, &c),
             Status::kInvalidArgument);
   const HeadPrior no_radius{0, 0, 1500, 0};
   EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, &no_radius, m, &b, &c),
@@ -259,7 +260,7 @@ TEST(DepthHead, AnyMapOfAnySizeIsSafe) {
   // bounds (ASan watches), and a head found lies inside the image with its
   // mask.
   Pcg32 rng(2026);
-  const StereoGeometry g{400 * 16, 90'000, 160 * 16, 120 * 16};
+  const CameraGeometry g{400 * 16, 90'000, 160 * 16, 120 * 16};
   std::vector<int16_t> d;
   int found = 0;
   for (int iter = 0; iter < 300; ++iter) {
@@ -309,7 +310,7 @@ TEST(DepthHead, AnyMapOfAnySizeIsSafe) {
   RecordProperty("random_maps_with_a_head", found);
 }
 
-FaceTracker g_tracker;
+WithScratch<FaceTracker> g_tracker;
 
 TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
@@ -330,7 +331,7 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   ASSERT_TRUE(g_tracker.Gate(&gate));  // the depth head is tracked too
   EXPECT_EQ(gate.radius_mm, 200);
   // The face is detected: the skin model takes over.
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
   EXPECT_TRUE(r.model_built);
   ASSERT_TRUE(r.head_found);
@@ -358,11 +359,11 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   o.hand = true;
   test::Scene s = MakeScene(o);
   FaceResult whole, part;
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &whole),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &whole),
             Status::kOk);
   ASSERT_TRUE(whole.head_found);
   // The stereo region around the head (the hand at 250..286 x 130..170 is outside it).
-  const FaceBox region{100, 10, 120, 200};
+  const Rect region{100, 10, 120, 200};
   ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &region), Status::kOk);
   ASSERT_TRUE(part.head_found);
   EXPECT_EQ(part.source, HeadSource::kSkin);
@@ -386,8 +387,8 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
     }
   }
   // A region outside the image, or empty, is refused.
-  const FaceBox bad[] = {{0, 0, 0, 10}, {-1, 0, 10, 10}, {300, 0, 21, 10}, {0, 230, 10, 11}};
-  for (const FaceBox& b : bad) {
+  const Rect bad[] = {{0, 0, 0, 10}, {-1, 0, 10, 10}, {300, 0, 21, 10}, {0, 230, 10, 11}};
+  for (const Rect& b : bad) {
     EXPECT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &b), Status::kInvalidArgument);
   }
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
 #include "tests/face/synthetic_cascade.h"
@@ -20,7 +21,7 @@ constexpr int32_t kGoldenCount = 26;
 constexpr uint64_t kGoldenHash = 0x579c911140573851ull;
 
 Cascade g_cascade;
-FaceDetector g_detector;
+WithScratch<FaceDetector> g_detector;
 FaceDetections g_faces;
 GroupScratch g_scratch;
 
@@ -88,31 +89,31 @@ TEST(CascadeDetect, VarianceGateRejectsFlatWindows) {
 }
 
 TEST(CascadeDetect, GroupingFollowsOpenCvRules) {
-  const FaceRect r[] = {{10, 10, 24, 24}, {11, 10, 24, 24}, {10, 12, 25, 25}, {100, 100, 24, 24}};
+  const Rect r[] = {{10, 10, 24, 24}, {11, 10, 24, 24}, {10, 12, 25, 25}, {100, 100, 24, 24}};
   ASSERT_EQ(GroupFaceRects(r, 4, 2, &g_scratch, &g_faces), Status::kOk);
   ASSERT_EQ(g_faces.count, 1);
-  EXPECT_EQ(g_faces.faces[0], (FaceRect{10, 11, 24, 24}));  // rounded means of 31/3, 32/3, 73/3, 73/3
+  EXPECT_EQ(g_faces.faces[0], (Rect{10, 11, 24, 24}));  // rounded means of 31/3, 32/3, 73/3, 73/3
   EXPECT_EQ(g_faces.neighbors[0], 3);
   ASSERT_EQ(GroupFaceRects(r, 4, 0, &g_scratch, &g_faces), Status::kOk);
   EXPECT_EQ(g_faces.count, 4);
   // Ties round to even: x = 10.5 -> 10, 11.5 -> 12.
-  const FaceRect t[] = {{10, 11, 30, 30}, {11, 12, 30, 30}, {200, 200, 30, 30}, {201, 200, 30, 30}};
+  const Rect t[] = {{10, 11, 30, 30}, {11, 12, 30, 30}, {200, 200, 30, 30}, {201, 200, 30, 30}};
   ASSERT_EQ(GroupFaceRects(t, 2, 1, &g_scratch, &g_faces), Status::kOk);
   ASSERT_EQ(g_faces.count, 1);
-  EXPECT_EQ(g_faces.faces[0], (FaceRect{10, 12, 30, 30}));
+  EXPECT_EQ(g_faces.faces[0], (Rect{10, 12, 30, 30}));
   // A small class inside a big one with more members is dropped.
-  std::vector<FaceRect> v;
+  std::vector<Rect> v;
   for (int i = 0; i < 5; ++i) v.push_back({50, 50, 60, 60});
   for (int i = 0; i < 2; ++i) v.push_back({60, 60, 24, 24});
   ASSERT_EQ(GroupFaceRects(v.data(), static_cast<int32_t>(v.size()), 1, &g_scratch, &g_faces), Status::kOk);
   ASSERT_EQ(g_faces.count, 1);
-  EXPECT_EQ(g_faces.faces[0], (FaceRect{50, 50, 60, 60}));
+  EXPECT_EQ(g_faces.faces[0], (Rect{50, 50, 60, 60}));
   EXPECT_EQ(g_faces.neighbors[0], 5);
   // Transitive classes: a-b similar, b-c similar, a-c not.
-  const FaceRect chain[] = {{0, 0, 50, 50}, {9, 0, 50, 50}, {18, 0, 50, 50}};
+  const Rect chain[] = {{0, 0, 50, 50}, {9, 0, 50, 50}, {18, 0, 50, 50}};
   ASSERT_EQ(GroupFaceRects(chain, 3, 2, &g_scratch, &g_faces), Status::kOk);
   ASSERT_EQ(g_faces.count, 1);
-  EXPECT_EQ(g_faces.faces[0], (FaceRect{9, 0, 50, 50}));
+  EXPECT_EQ(g_faces.faces[0], (Rect{9, 0, 50, 50}));
   EXPECT_EQ(GroupFaceRects(r, -1, 1, &g_scratch, &g_faces), Status::kInvalidArgument);
   EXPECT_EQ(GroupFaceRects(r, kMaxFaceCandidates + 1, 1, &g_scratch, &g_faces), Status::kInvalidArgument);
 }
@@ -132,7 +133,7 @@ TEST(CascadeDetect, ParamsValidatedAtInit) {
   p.min_width = kMaxImageWidth + 1;
   EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
   EXPECT_EQ(g_detector.Init(nullptr, DetectParams{}), Status::kInvalidArgument);
-  static FaceDetector fresh;
+  static WithScratch<FaceDetector> fresh;
   const uint8_t px[64] = {};
   EXPECT_EQ(fresh.Detect(ConstGrayView(px, 8, 8), &g_faces), Status::kNotInitialised);
 }
@@ -173,7 +174,7 @@ TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
   }
   EXPECT_EQ(allocations, 0) << "the detector allocated on the heap";
   const int32_t n = g_faces.count;
-  std::vector<FaceRect> first(g_faces.faces, g_faces.faces + n);
+  std::vector<Rect> first(g_faces.faces, g_faces.faces + n);
   ASSERT_EQ(g_detector.Detect(view, &g_faces), Status::kOk);
   ASSERT_EQ(g_faces.count, n);
   for (int32_t i = 0; i < n; ++i) EXPECT_EQ(g_faces.faces[i], first[i]);

@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "engine/core/arena.h"
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
 #include "engine/face/detect_resize.h"
@@ -29,7 +30,7 @@ namespace hpe::face {
 namespace {
 
 Cascade g_cascade;
-FaceDetector g_detector;
+WithScratch<FaceDetector> g_detector;
 FaceDetections g_faces;
 
 bool LoadBoth(const std::string& xml_name, cv::CascadeClassifier* cvc) {
@@ -53,7 +54,7 @@ std::vector<tools::Box> Engine(const cv::Mat& gray, double scale, int min_neighb
   EXPECT_FALSE(g_faces.truncated);
   std::vector<tools::Box> out;
   for (int32_t i = 0; i < g_faces.count; ++i) {
-    const FaceRect& r = g_faces.faces[i];
+    const Rect& r = g_faces.faces[i];
     out.push_back({r.x, r.y, r.w, r.h});
   }
   return out;

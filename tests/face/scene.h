@@ -17,13 +17,13 @@ struct Scene {
   int kW = 320, kH = 240, k = 1;  // size and scale (1 = 320x240, 2 = 640x480)
   std::vector<Rgb888> rgb;
   std::vector<int16_t> disp;
-  face::FaceBox head;  // true head box (skin part)
+  Rect head;  // true head box (skin part)
   RgbView rgb_view() { return RgbView(rgb.data(), kW, kH); }
   ImageView<const int16_t> disp_view() const { return ImageView<const int16_t>(disp.data(), kW, kH); }
-  face::StereoGeometry geometry() const {
-    return face::StereoGeometry{400 * 16 * k, 90'000, 160 * 16 * k, 120 * 16 * k};
+  CameraGeometry geometry() const {
+    return CameraGeometry{400 * 16 * k, 90'000, 160 * 16 * k, 120 * 16 * k};
   }
-  static face::StereoGeometry Geometry() { return face::StereoGeometry{400 * 16, 90'000, 160 * 16, 120 * 16}; }
+  static CameraGeometry Geometry() { return CameraGeometry{400 * 16, 90'000, 160 * 16, 120 * 16}; }
 };
 
 struct SceneOptions {
@@ -91,7 +91,7 @@ inline Scene MakeScene(const SceneOptions& in) {
         }
       }
     }
-    s.head = face::FaceBox{o.head_cx - hw / 2, o.head_cy - hh / 2 + hh / 5, hw + 1, hh - hh / 5 + 1};
+    s.head = Rect{o.head_cx - hw / 2, o.head_cy - hh / 2 + hh / 5, hw + 1, hh - hh / 5 + 1};
   }
   if (o.hand) {  // a hand 9 x 10 cm at 1 m, beside the person
     for (int y = 130 * k; y < (130 + 40) * k; ++y) {

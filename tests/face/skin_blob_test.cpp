@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/core/prng.h"
 #include "engine/face/blobs.h"
 #include "engine/face/face_tracker.h"
@@ -219,7 +220,7 @@ TEST(Morphology, WordPassesEqualThePixelDefinition) {
   }
 }
 
-BlobExtractor g_blobs;  // 2.4 MB: static storage, as on the board
+WithScratch<BlobExtractor> g_blobs;  // 2.4 MB: static storage, as on the board
 
 TEST(Blobs, EightConnectedComponentsWithStatistics) {
   const char* in[] = {"##......#.",
@@ -233,7 +234,8 @@ TEST(Blobs, EightConnectedComponentsWithStatistics) {
   BlobParams p;
   p.min_area = 1;
   StaticVector<Blob, kMaxBlobs> blobs;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), p, &blobs), Status::kOk);
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), &blobs), Status::kOk);
   ASSERT_EQ(blobs.size(), 4u);
   // Largest first: the 3x3 square, the 2x2 square, the diagonal pair, the single pixel.
   EXPECT_EQ(blobs[0].area, 9);
@@ -251,7 +253,8 @@ TEST(Blobs, EightConnectedComponentsWithStatistics) {
   EXPECT_EQ(g_blobs.LabelAt(9, 1), 3u);
   EXPECT_EQ(g_blobs.LabelAt(3, 3), 0u);
   p.min_area = 3;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), p, &blobs), Status::kOk);
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 10, 7), &blobs), Status::kOk);
   EXPECT_EQ(blobs.size(), 2u);
   EXPECT_EQ(g_blobs.LabelAt(9, 1), 0u);
 }
@@ -266,13 +269,15 @@ TEST(Blobs, UShapesMergeAndTheTableIsBounded) {
   BlobParams p;
   p.min_area = 1;
   StaticVector<Blob, kMaxBlobs> blobs;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(comb.data(), 20, 6), p, &blobs), Status::kOk);
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(comb.data(), 20, 6), &blobs), Status::kOk);
   ASSERT_EQ(blobs.size(), 1u);
   EXPECT_EQ(blobs[0].area, 70);
   // 100 isolated pixels: the 64 first kept, 36 dropped and reported.
   std::vector<uint8_t> dots(40 * 10, 0);
   for (int i = 0; i < 100; ++i) dots[static_cast<size_t>(i / 20) * 2 * 40 + (i % 20) * 2] = 255;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(dots.data(), 40, 10), p, &blobs), Status::kOk);
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(dots.data(), 40, 10), &blobs), Status::kOk);
   EXPECT_EQ(blobs.size(), static_cast<size_t>(kMaxBlobs));
   EXPECT_EQ(g_blobs.dropped_blobs(), 36);
 }
@@ -289,9 +294,10 @@ TEST(Blobs, MedianDisparityAndMask) {
   p.min_area = 1;
   p.min_disparity_pixels = 3;
   StaticVector<Blob, kMaxBlobs> blobs;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 8, 4), p, &blobs), Status::kOk);
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 8, 4), &blobs), Status::kOk);
   ASSERT_EQ(blobs.size(), 1u);
-  ASSERT_EQ(g_blobs.MedianDisparity(ImageView<const int16_t>(d.data(), 8, 4), -1, p, 0, &blobs[0]), Status::kOk);
+  ASSERT_EQ(g_blobs.MedianDisparity(ImageView<const int16_t>(d.data(), 8, 4), -1, 0, &blobs[0]), Status::kOk);
   EXPECT_EQ(blobs[0].valid_disparity_pixels, 5);
   EXPECT_EQ(blobs[0].median_disparity_q4, 200);  // of 100 120 200 250 300
   std::vector<uint8_t> mask(8 * 4);
@@ -301,7 +307,7 @@ TEST(Blobs, MedianDisparityAndMask) {
 }
 
 TEST(HeadModel, DepthAndSizeFromDisparity) {
-  const StereoGeometry g = test::Scene::Geometry();
+  const CameraGeometry g = test::Scene::Geometry();
   EXPECT_EQ(DepthMm(g, 384), 1500);    // 400 px * 90 mm / 24 px
   EXPECT_EQ(DepthMm(g, 0), 0);
   EXPECT_EQ(DepthMm(g, 1), 576000);
@@ -327,7 +333,7 @@ TEST(HeadModel, DepthAndSizeFromDisparity) {
 }
 
 TEST(HeadModel, SelectHeadGateAndItsLooserCost) {
-  const StereoGeometry g = test::Scene::Geometry();
+  const CameraGeometry g = test::Scene::Geometry();
   // A blob at 1.5 m a little too big for a head (64 x 90 px = 240 x 338 mm,
   // area 0.064 m2: z = 1, 1.6 and 2.6): cost about 5, above max_cost (4.5)
   // and below the gated 9.
@@ -375,9 +381,10 @@ struct HeadFinder {
     HPE_RETURN_IF_ERROR(Threshold(V(map), 128, V(bin)));
     HPE_RETURN_IF_ERROR(Close3x3(V(bin), V(tmp), V(scratch), V(closed)));
     BlobParams bp;
-    HPE_RETURN_IF_ERROR(g_blobs.Extract(V(closed), bp, &blobs));
+    HPE_RETURN_IF_ERROR(g_blobs.Init(bp));
+    HPE_RETURN_IF_ERROR(g_blobs.Extract(V(closed), &blobs));
     for (size_t i = 0; i < blobs.size(); ++i) {
-      HPE_RETURN_IF_ERROR(g_blobs.MedianDisparity(s.disp_view(), -1, bp, static_cast<int32_t>(i), &blobs[i]));
+      HPE_RETURN_IF_ERROR(g_blobs.MedianDisparity(s.disp_view(), -1, static_cast<int32_t>(i), &blobs[i]));
     }
     return SelectHead(blobs.span(), test::Scene::Geometry(), HeadParams{}, head);
   }
@@ -391,7 +398,7 @@ TEST(HeadFinder, ChoosesTheHeadNotTheHandOrTheWoodenPanel) {
     o.z_mm = z;
     test::Scene s = MakeScene(o);
     HeadFinder f;
-    const FaceBox& t = s.head;
+    const Rect& t = s.head;
     ASSERT_EQ(f.model.BuildFromBox(s.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
               Status::kOk);
     HeadCandidate head;
@@ -424,7 +431,7 @@ TEST(HeadFinder, NoPersonNoHead) {
   o.panel = true;
   test::Scene with = MakeScene(o);
   HeadFinder f;
-  const FaceBox& t = with.head;
+  const Rect& t = with.head;
   ASSERT_EQ(f.model.BuildFromBox(with.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
             Status::kOk);
   o.person = false;
@@ -435,7 +442,7 @@ TEST(HeadFinder, NoPersonNoHead) {
 
 TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   test::Scene s = MakeScene(test::SceneOptions{});
-  const StereoGeometry g = test::Scene::Geometry();
+  const CameraGeometry g = test::Scene::Geometry();
   int32_t z = 0;
   FaceCheck why = FaceCheck::kNoDepth;
   EXPECT_EQ(VerifyFaceByDepth(s.head, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kOk);
@@ -454,7 +461,7 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, any_size, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kNotTop);
   // A detection 3x too small for a face at that depth (a face in a picture frame).
-  const FaceBox tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
+  const Rect tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
   EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kWrongSize);
   // No disparity on the face.
@@ -466,7 +473,7 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
 
 TEST(VerifyFaceByDepth, PlainClothingWithFewMatchesIsStillABody) {
   const test::Scene s = MakeScene(test::SceneOptions{});
-  const StereoGeometry g = test::Scene::Geometry();
+  const CameraGeometry g = test::Scene::Geometry();
   const FaceCheckParams p;
   // Below the face, keep only every 4th row of disparities (75 % invalid, as
   // on a plain shirt): the valid rest is at the face's depth, so it passes.
@@ -495,7 +502,7 @@ TEST(VerifyFaceByDepth, PlainClothingWithFewMatchesIsStillABody) {
 namespace hpe::face {
 namespace {
 
-FaceTracker g_tracker;  // ~4 MB at 640x480: static storage
+WithScratch<FaceTracker> g_tracker;  // ~4 MB at 640x480: static storage
 
 TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   FaceTrackerParams p;
@@ -511,11 +518,11 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   EXPECT_EQ(r.state, FaceState::kSearching);
   EXPECT_TRUE(g_tracker.NeedsDetections());
   // A detection on the hand (no body under it, wrong size) does not seed the model.
-  const FaceBox hand{250, 130, 36, 40};
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&hand, 1), &r), Status::kOk);
+  const Rect hand{250, 130, 36, 40};
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&hand, 1), &r), Status::kOk);
   EXPECT_FALSE(r.model_built);
   // The real face seeds it and the head is found in the same frame.
-  const FaceBox dets[] = {hand, s.head};
+  const Rect dets[] = {hand, s.head};
   int64_t allocs = 0;
   {
     test::HeapGuard g;
@@ -563,7 +570,7 @@ TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   test::SceneOptions o;
   test::Scene s = MakeScene(o);
   FaceResult r;
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
   ASSERT_TRUE(r.head_found);
   // The same head-sized skin blob 1 m further away is no head movement a
@@ -581,7 +588,7 @@ TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   // With the gate off, the far head is taken at once.
   p.head_step_mm = 0;
   ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const FaceBox>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
   ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disp_view(), -1, {}, &r), Status::kOk);
   EXPECT_TRUE(r.head_found);
@@ -592,8 +599,8 @@ TEST(FaceTracker, RefusesBadParamsAndUninitialisedUse) {
   FaceTrackerParams p;
   p.rebuild_after_frames = 0;
   EXPECT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kInvalidArgument);
-  EXPECT_EQ(g_tracker.Init(FaceTrackerParams{}, StereoGeometry{}), Status::kInvalidArgument);
-  static FaceTracker fresh;
+  EXPECT_EQ(g_tracker.Init(FaceTrackerParams{}, CameraGeometry{}), Status::kInvalidArgument);
+  static WithScratch<FaceTracker> fresh;
   test::Scene s = MakeScene(test::SceneOptions{});
   FaceResult r;
   EXPECT_EQ(fresh.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kNotInitialised);
@@ -617,13 +624,15 @@ TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
   BlobParams p;
   p.min_area = 1;
   StaticVector<Blob, kMaxBlobs> blobs;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
             Status::kOk);
   ASSERT_EQ(blobs.size(), 2u);
   EXPECT_EQ(blobs[0].area, 24);
   EXPECT_EQ(blobs[1].area, 24);
   for (int y = 0; y < 4; ++y) d[static_cast<size_t>(y) * 12 + 6] = -1;
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
             Status::kOk);
   ASSERT_EQ(blobs.size(), 3u);
   EXPECT_EQ(blobs[0].area, 24);  // 6 columns at 176
@@ -633,10 +642,12 @@ TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
   for (int y = 0; y < 4; ++y) {
     for (int x = 0; x < 12; ++x) d[static_cast<size_t>(y) * 12 + x] = static_cast<int16_t>(160 + x * 2);
   }
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, p, &blobs),
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
             Status::kOk);
   EXPECT_EQ(blobs.size(), 1u);
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), p, &blobs), Status::kOk);  // colour only
+  ASSERT_EQ(g_blobs.Init(p), Status::kOk);
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), &blobs), Status::kOk);  // colour only
   EXPECT_EQ(blobs.size(), 1u);
 }
 

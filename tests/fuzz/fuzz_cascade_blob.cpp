@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/core/blob.h"
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
@@ -18,7 +19,7 @@
 namespace {
 
 hpe::face::Cascade g_cascade;
-hpe::face::FaceDetector g_detector;
+hpe::WithScratch<hpe::face::FaceDetector> g_detector;
 hpe::face::FaceDetections g_faces;
 
 void Run() {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/core/crc32.h"
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
@@ -222,10 +223,10 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
 }
 
 Pipeline g_roi_pipeline;
-face::FaceDetector g_full_detector;
+WithScratch<face::FaceDetector> g_full_detector;
 face::FaceDetections g_full;
 
-bool Overlaps(const face::FaceRect& a, const face::FaceRect& b) {  // IoU >= 0.5
+bool Overlaps(const Rect& a, const Rect& b) {  // IoU >= 0.5
   const int32_t ix = std::max(0, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
   const int32_t iy = std::max(0, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
   const int64_t inter = static_cast<int64_t>(ix) * iy;
@@ -277,7 +278,7 @@ TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
       matched += found;
     }
     for (int32_t j = 0; j < g_full.count; ++j) {
-      const face::FaceRect& w = g_full.faces[j];
+      const Rect& w = g_full.faces[j];
       bool on_head = false;
       ASSERT_TRUE(dataset::OnTrueHead(f, left.width, left.height, w.x + w.w / 2, w.y + w.h / 2, &on_head, &err)) << err;
       if (!on_head) continue;

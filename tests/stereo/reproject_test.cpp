@@ -8,7 +8,7 @@ namespace {
 DepthTable g_table;
 
 TEST(StereoReproject, DepthFromDisparity) {
-  ASSERT_EQ(g_table.Init({500, 120, 16 * 320, 16 * 240}), Status::kOk);
+  ASSERT_EQ(g_table.Init({16 * 500, 120000, 16 * 320, 16 * 240}), Status::kOk);
   EXPECT_EQ(g_table.DepthMm(10 * 16), 6000);          // 500 * 120 / 10
   EXPECT_EQ(g_table.DepthMm(7 * 16), 8571);           // 8571.43 -> 8571
   EXPECT_EQ(g_table.DepthMm(16 * 16 + 8), 3636);      // 60000 / 16.5 = 3636.36
@@ -20,12 +20,22 @@ TEST(StereoReproject, DepthFromDisparity) {
   EXPECT_EQ(p.x, 600);   // 50 px * 6000 / 500
   EXPECT_EQ(p.y, -300);
   EXPECT_FALSE(g_table.Reproject(1, 1, kInvalidDisparity, &p));
+  // The table is the division: every disparity of several geometries.
+  for (const CameraGeometry g : {CameraGeometry{16 * 500, 120000, 16 * 320, 16 * 240},
+                                 CameraGeometry{16 * 377 + 5, 89'731, 16 * 160 + 3, 16 * 120 - 7},
+                                 CameraGeometry{16 * 4000, 1'000'000, 0, 0}}) {
+    ASSERT_EQ(g_table.Init(g), Status::kOk);
+    for (int32_t d = -16; d <= DepthTable::kMaxD16 + 16; ++d) {
+      const int16_t d16 = static_cast<int16_t>(d);
+      ASSERT_EQ(g_table.DepthMm(d16), d > DepthTable::kMaxD16 ? 0 : hpe::DepthMm(g, d16)) << d;
+    }
+  }
 }
 
 TEST(StereoReproject, BadParamsRefused) {
-  EXPECT_EQ(g_table.Init({0, 120, 0, 0}), Status::kInvalidArgument);
-  EXPECT_EQ(g_table.Init({500, 0, 0, 0}), Status::kInvalidArgument);
-  EXPECT_EQ(g_table.Init({500, 120, -1, 0}), Status::kInvalidArgument);
+  EXPECT_EQ(g_table.Init({0, 120000, 0, 0}), Status::kInvalidArgument);
+  EXPECT_EQ(g_table.Init({16 * 500, 0, 0, 0}), Status::kInvalidArgument);
+  EXPECT_EQ(g_table.Init({16 * 500, 120000, -1, 0}), Status::kInvalidArgument);
   Point3Mm p;
   EXPECT_FALSE(g_table.Reproject(1, 1, 160, &p));  // failed Init leaves it unusable
 }

@@ -1,3 +1,4 @@
+#include "engine/core/arena.h"
 #include "engine/stereo/stereo_matcher.h"
 
 #include <gtest/gtest.h>
@@ -12,8 +13,8 @@ namespace {
 
 using test::Pair;
 
-StereoMatcher g_m;  // 2.5 MB: static storage, as the engine wants
-StereoMatcher g_m2;
+WithScratch<StereoMatcher> g_m;  // 2.5 MB: static storage, as the engine wants
+WithScratch<StereoMatcher> g_m2;
 
 struct Out {
   std::vector<int16_t> d;
@@ -307,7 +308,7 @@ TEST(StereoMatcher, BadParamsAreRefused) {
   auto refused = [](auto mutate) {
     MatcherParams p;
     mutate(p);
-    StereoMatcher* m = &g_m;
+    WithScratch<StereoMatcher>* m = &g_m;
     return m->Init(p) == Status::kInvalidArgument;
   };
   EXPECT_TRUE(refused([](MatcherParams& p) { p.num_disparities = 8; }));
@@ -331,7 +332,7 @@ TEST(StereoMatcher, BadParamsAreRefused) {
 }
 
 TEST(StereoMatcher, BadInputsAreRefused) {
-  static StereoMatcher fresh;
+  static WithScratch<StereoMatcher> fresh;
   const Pair p = test::ShiftedPair(64, 32, 4, 7);
   std::vector<int16_t> d(static_cast<size_t>(p.w) * p.h);
   std::vector<uint8_t> c(d.size());

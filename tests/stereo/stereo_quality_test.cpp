@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "engine/core/crc32.h"
 #include "tests/support/golden.h"
@@ -19,7 +20,7 @@ namespace {
 
 using tools::stereo::StereoSet;
 
-StereoMatcher g_m;
+WithScratch<StereoMatcher> g_m;
 
 // OpenCV 4.6.0 StereoBM on the same pairs, block 9 and disparity range (PREFILTER_XSOBEL, cap 31,
 // texture 0, uniqueness 10, disp12MaxDiff 1, speckle 0; single thread), bad-1.0 nonocc with invalid

@@ -6,7 +6,7 @@ set_tests_properties(hpe.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe COM
 add_test(NAME hpe.unknown_command_is_usage_error COMMAND hpe frobnicate)
 set_tests_properties(hpe.unknown_command_is_usage_error PROPERTIES WILL_FAIL TRUE)
 add_test(NAME hpe.info COMMAND hpe info)
-set_tests_properties(hpe.info PROPERTIES PASS_REGULAR_EXPRESSION "architecture:.*simd:.*board profile:.*blob container: +version 1.*engine static memory.*self-test hash: +0x[0-9a-f]+")
+set_tests_properties(hpe.info PROPERTIES PASS_REGULAR_EXPRESSION "architecture:.*simd:.*board profile:.*blob container: +version 1.*memory plan.*pipeline static memory: [0-9]+ bytes.*self-test hash: +0x[0-9a-f]+")
 add_test(NAME hpe.run_default COMMAND hpe run --quiet)
 if(HPE_HOST_TOOLS)
   # The demo is rendered at build time (tools/synth); the summary line proves every frame ran.

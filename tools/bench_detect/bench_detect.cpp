@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "engine/core/arena.h"
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
 #include "tools/bench_detect/face_compare.h"
@@ -26,7 +27,7 @@
 namespace {
 
 hpe::face::Cascade g_cascade;
-hpe::face::FaceDetector g_detector;
+hpe::WithScratch<hpe::face::FaceDetector> g_detector;
 hpe::face::FaceDetections g_faces;
 
 double Median(std::vector<double> v) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
 #include "engine/face/face_tracker.h"
@@ -24,9 +25,9 @@ namespace hpe::tools {
 namespace {
 
 face::Cascade g_cascade;
-face::FaceDetector g_detector;
-stereo::StereoMatcher g_matcher;
-face::FaceTracker g_tracker;
+WithScratch<face::FaceDetector> g_detector;
+WithScratch<stereo::StereoMatcher> g_matcher;
+WithScratch<face::FaceTracker> g_tracker;
 stereo::Calibration g_calib;
 
 struct SkinOptions {
@@ -84,13 +85,13 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
   std::vector<int16_t> disp(static_cast<size_t>(w) * h);
   st = g_matcher.Compute(ConstGrayView(gray.pixels.data(), w, h), ConstGrayView(right.pixels.data(), w, h),
                          ImageView<int16_t>(disp.data(), w, h), GrayView(), nullptr);
-  const face::StereoGeometry geo = pipeline::FaceGeometry(g_calib);
+  const CameraGeometry geo = stereo::GeometryOf(g_calib);
   face::FaceTrackerParams tp;
   if (st == Status::kOk) st = g_tracker.Init(tp, geo);
-  std::vector<face::FaceBox> boxes;
+  std::vector<Rect> boxes;
   for (int32_t i = 0; i < faces.count; ++i) {
-    const face::FaceRect& f = faces.faces[i];
-    boxes.push_back(face::FaceBox{f.x, f.y, f.w, f.h});
+    const Rect& f = faces.faces[i];
+    boxes.push_back(Rect{f.x, f.y, f.w, f.h});
     int32_t z = 0;
     face::FaceCheck why = face::FaceCheck::kNoDepth;
     (void)face::VerifyFaceByDepth(boxes.back(), ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity,
@@ -149,7 +150,7 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
       }
     }
   }
-  for (const face::FaceBox& b : boxes) io::DrawBox(&hi, b.x, b.y, b.w, b.h, 255, 220, 0);
+  for (const Rect& b : boxes) io::DrawBox(&hi, b.x, b.y, b.w, b.h, 255, 220, 0);
   if (fr.head_found) io::DrawBox(&hi, fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h, 0, 255, 0);
   io::FloatImage fd;
   fd.width = w;
@@ -255,7 +256,7 @@ int RunDetect(int argc, char** argv) {
   }
   std::string csv = "x,y,w,h,neighbors\n";
   for (int32_t i = 0; i < faces.count; ++i) {
-    const face::FaceRect& r = faces.faces[i];
+    const Rect& r = faces.faces[i];
     std::printf("%d,%d,%d,%d\n", r.x, r.y, r.w, r.h);
     csv += std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.w) + "," + std::to_string(r.h) +
            "," + std::to_string(faces.neighbors[i]) + "\n";

@@ -4,17 +4,18 @@
 #include "engine/core/blob.h"
 #include "engine/core/build_info.h"
 #include "engine/core/self_test.h"
+#include "engine/pipeline/pipeline.h"
 #include "hal/board/board_info.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
-#include "tools/info/memory_table.h"
 
 namespace hpe::tools {
 
 int RunInfo(int argc, char** argv) {
   cli::Args args("hpe info", "[options]",
                  "Prints the build profile (architecture, SIMD path, board capacity profile), the\n"
-                 "static memory each engine stage reserves, the blob format version, the device\n"
+                 "engine's memory plan (per stage: bytes kept between frames, and scratch bytes\n"
+                 "borrowed from the one arena the stages share in turn), the blob format version, the device\n"
                  "libraries found at run time and the engine's arithmetic self-test hash (equal\n"
                  "on every architecture for the same source).");
   if (auto rc = args.Parse(argc, argv)) return *rc;
@@ -27,13 +28,14 @@ int RunInfo(int argc, char** argv) {
               kProfileMaxHeight);
   std::printf("blob container:     version %u, header %zu bytes, payload <= %u bytes\n",
               kBlobContainerVersion, kBlobHeaderBytes, kBlobMaxPayloadBytes);
-  std::printf("engine static memory (bytes):\n");
+  std::printf("memory plan (bytes, profile %s):\n", HPE_BOARD_PROFILE_NAME);
+  std::printf("  %-12s %10s %10s  %s\n", "stage", "persistent", "scratch", "what (persistent | scratch)");
   size_t total = 0;
-  for (const StageMemory& s : EngineMemoryTable()) {
-    std::printf("  %-10s %10zu  %s\n", s.stage, s.bytes, s.what);
-    total += s.bytes;
+  for (const StageMemory& s : pipeline::Pipeline::MemoryPlan()) {
+    std::printf("  %-12s %10zu %10zu  %s\n", s.stage, s.persistent_bytes, s.scratch_bytes, s.what);
+    total += s.persistent_bytes;
   }
-  std::printf("  %-10s %10zu\n", "total", total);
+  std::printf("pipeline static memory: %zu bytes\n", total);
   const hal::DeviceLibraries libs = hal::QueryDeviceLibraries();
   std::printf("device libraries:   libusb %s, libgpiod %s\n", libs.libusb, libs.libgpiod);
   std::printf("host tools:         %s\n", HPE_HOST_TOOLS_ON ? "yes" : "no (board build)");

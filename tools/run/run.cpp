@@ -90,7 +90,7 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
   }
   if (r.detector_ran) {
     for (int i = 0; i < p.detections().count; ++i) {
-      const face::FaceRect& f = p.detections().faces[i];
+      const Rect& f = p.detections().faces[i];
       io::DrawBox(&img, f.x, f.y, f.w, f.h, 255, 220, 0);
     }
   }
@@ -112,10 +112,10 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
   const face::HeadParams& hp = fp.head;
   if (r.detector_ran) {
     for (int32_t i = 0; i < p.detections().count; ++i) {
-      const face::FaceRect& f = p.detections().faces[i];
+      const Rect& f = p.detections().faces[i];
       int32_t z = 0;
       face::FaceCheck why = face::FaceCheck::kNoDepth;
-      (void)face::VerifyFaceByDepth(face::FaceBox{f.x, f.y, f.w, f.h}, p.disparity(), stereo::kInvalidDisparity,
+      (void)face::VerifyFaceByDepth(Rect{f.x, f.y, f.w, f.h}, p.disparity(), stereo::kInvalidDisparity,
                                     p.geometry(), fp.face_check, &z, &why);
       std::fprintf(stderr, "frame %lld face %d box %d,%d,%dx%d: depth check %s", frame, i, f.x, f.y, f.w, f.h,
                    face::FaceCheckName(why));

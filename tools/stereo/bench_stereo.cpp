@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/stereo/rectify.h"
 #include "engine/stereo/remap_kernels.h"
 #include "engine/stereo/stereo_matcher.h"
@@ -39,7 +40,7 @@ using hpe::stereo::MatcherParams;
 using hpe::stereo::StereoMatcher;
 using hpe::tools::stereo::StereoSet;
 
-StereoMatcher g_matcher;
+hpe::WithScratch<StereoMatcher> g_matcher;
 
 // The engine's defaults (MatcherParams{}) at block 9 and the set's range.
 MatcherParams EngineParams(int nd, CostKind cost) {
@@ -78,7 +79,7 @@ cv::Ptr<cv::StereoBM> MakeBm(int nd, int uniqueness = 10) {
 }
 
 std::vector<int16_t> RunEngine(const hpe::io::Image& l, const hpe::io::Image& r, const MatcherParams& p,
-                               const hpe::stereo::Rect* roi = nullptr) {
+                               const hpe::Rect* roi = nullptr) {
   if (!hpe::Ok(g_matcher.Init(p))) std::abort();
   std::vector<int16_t> d(static_cast<size_t>(l.width) * l.height, kInvalidDisparity);
   const hpe::Status s = g_matcher.Compute(hpe::ConstGrayView(l.pixels.data(), l.width, l.height),
@@ -295,11 +296,11 @@ int main(int argc, char** argv) {
   std::vector<int16_t> d(640 * 480);
   const hpe::ConstGrayView lv(l.pixels.data(), 640, 480), rv(r.pixels.data(), 640, 480);
   const hpe::ImageView<int16_t> dv(d.data(), 640, 480);
-  auto time_engine = [&](const MatcherParams& p, const hpe::stereo::Rect* roi) {
+  auto time_engine = [&](const MatcherParams& p, const hpe::Rect* roi) {
     if (!hpe::Ok(g_matcher.Init(p))) std::abort();
     return MedianMs(repeat, [&] { (void)g_matcher.Compute(lv, rv, dv, hpe::GrayView(), roi); });
   };
-  const hpe::stereo::Rect roi{240, 140, 160, 200};
+  const hpe::Rect roi{240, 140, 160, 200};
   const double sad_ms = time_engine(sad, nullptr);
   const double census_ms = time_engine(census, nullptr);
   const double sad_full_ms = time_engine(sad_full, nullptr);

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/arena.h"
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "tools/common/cli.h"
@@ -17,7 +18,7 @@ namespace hpe::tools {
 
 namespace {
 // 2.5 MB of workspace: static storage, as on the board.
-hpe::stereo::StereoMatcher g_matcher;
+hpe::WithScratch<hpe::stereo::StereoMatcher> g_matcher;
 // Reads the calibration blob at path and replaces *first / *second (the
 // camera's streams, as read) by the rectified left and right views. Prints the
 // reason and returns kExitFailure on a bad blob or a size mismatch.
@@ -195,7 +196,7 @@ int RunStereo(int argc, char** argv) {
                  left.height, kMaxImageWidth, kMaxImageHeight);
     return cli::kExitFailure;
   }
-  hpe::stereo::Rect roi;
+  hpe::Rect roi;
   const bool use_roi = !roi_text.empty();
   if (use_roi) {
     std::vector<int64_t> v;
