@@ -43,11 +43,11 @@ int32_t SizeMm(const CameraGeometry& g, int32_t pixels, int32_t z_mm);
 int32_t CameraMm(const CameraGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm);
 
 // A left-view disparity map (int16, 1/16 px; borrowed) and the value its
-// producer writes where there is no match. Values below 0 are invalid too.
+// producer writes where there is no match (stereo::kInvalidDisparity for the
+// engine's matcher). Negative values are no match either.
 struct DisparityView {
   ImageView<const int16_t> map;
   int16_t invalid = -1;
-  bool IsValid(int16_t d) const { return d >= 0 && d != invalid; }
 };
 
 // One pixel of the head mask with a valid disparity: its 3D point in the left

@@ -34,8 +34,10 @@ Status BlobExtractor::Extract(ConstGrayView mask, StaticVector<Blob, kMaxBlobs>*
   return Label(mask, nullptr, 0, out);
 }
 
-Status BlobExtractor::Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid,
+Status BlobExtractor::Extract(ConstGrayView mask, DisparityView disparity_view,
                               StaticVector<Blob, kMaxBlobs>* out) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
   if (!disparity.IsValid() || !SameSize(mask, disparity)) return Status::kInvalidArgument;
   return Label(mask, &disparity, invalid, out);
 }
@@ -197,7 +199,9 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   return Status::kOk;
 }
 
-Status BlobExtractor::MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, int32_t index, Blob* blob) {
+Status BlobExtractor::MedianDisparity(DisparityView disparity_view, int32_t index, Blob* blob) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
   if (ws_ == nullptr) return Status::kNotInitialised;
   const BlobParams& params = params_;
   if (blob == nullptr || index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/static_vector.h"
 #include "engine/core/status.h"
@@ -70,13 +71,13 @@ class BlobExtractor {
   Status Extract(ConstGrayView mask, StaticVector<Blob, kMaxBlobs>* out);
   // The same with depth-aware connectivity (see BlobParams::max_disparity_step_q4);
   // `disparity` (int16, 1/16 px, values < 0 or == invalid are invalid) has the mask's size.
-  Status Extract(ConstGrayView mask, ImageView<const int16_t> disparity, int16_t invalid,
+  Status Extract(ConstGrayView mask, DisparityView disparity,
                  StaticVector<Blob, kMaxBlobs>* out);
 
   // Median of `disparity` (int16, 1/16 px; values < 0 or == invalid are
   // invalid) over the pixels of blob `index` (0-based, from the last
   // Extract()). Sets blob->median_disparity_q4 and valid_disparity_pixels.
-  Status MedianDisparity(ImageView<const int16_t> disparity, int16_t invalid, int32_t index, Blob* blob);
+  Status MedianDisparity(DisparityView disparity, int32_t index, Blob* blob);
 
   // 255 on the pixels of blob `index`, 0 elsewhere (out: the mask's size).
   Status BlobMask(int32_t index, GrayView out) const;

@@ -57,7 +57,9 @@ struct Counts {
 
 }  // namespace
 
-void DepthHeadFinder::ReduceToCells(ImageView<const int16_t> disparity, int16_t invalid, const DepthHeadParams& p) {
+void DepthHeadFinder::ReduceToCells(DisparityView disparity_view, const DepthHeadParams& p) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
   cw_ = (disparity.width() + kDepthCellPx - 1) / kDepthCellPx;
   ch_ = (disparity.height() + kDepthCellPx - 1) / kDepthCellPx;
   uint8_t hist[kWholeBins] = {};  // all zero between cells: each cell takes back what it counted
@@ -111,12 +113,26 @@ void DepthHeadFinder::ReduceToCells(ImageView<const int16_t> disparity, int16_t 
   }
 }
 
-Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid, const CameraGeometry& g,
-                             const DepthHeadParams& p, const HeadParams& head, const HeadPrior* prior, GrayView mask,
-                             Blob* blob, HeadCandidate* out) {
+Status DepthHeadFinder::Init(const DepthHeadParams& p, const HeadParams& head, const CameraGeometry& g) {
+  initialised_ = false;
   HPE_RETURN_IF_ERROR(g.Validate());
   HPE_RETURN_IF_ERROR(p.Validate());
   HPE_RETURN_IF_ERROR(head.Validate());
+  p_ = p;
+  head_ = head;
+  g_ = g;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+Status DepthHeadFinder::Find(DisparityView disparity_view, const HeadPrior* prior, GrayView mask, Blob* blob,
+                             HeadCandidate* out) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
+  if (!initialised_) return Status::kNotInitialised;
+  const DepthHeadParams& p = p_;
+  const HeadParams& head = head_;
+  const CameraGeometry& g = g_;
   if (!disparity.IsValid() || !mask.IsValid() || !SameSize(disparity, mask) || blob == nullptr || out == nullptr ||
       (prior != nullptr && prior->radius_mm <= 0)) {
     return Status::kInvalidArgument;
@@ -128,7 +144,7 @@ Status DepthHeadFinder::Find(ImageView<const int16_t> disparity, int16_t invalid
     uint8_t* row = mask.Row(y);
     for (int32_t x = 0; x < mask.width(); ++x) row[x] = 0;
   }
-  ReduceToCells(disparity, invalid, p);
+  ReduceToCells(disparity_view, p);
 
   // Cells whose centres lie in [centre + a_mm, centre + b_mm] on one axis.
   auto cell_range = [&](int32_t centre_px, int32_t a_mm, int32_t b_mm, int32_t z, int32_t n, int32_t* c0, int32_t* c1) {

@@ -37,6 +37,7 @@
 
 #include <cstdint>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/blobs.h"
@@ -82,9 +83,10 @@ class DepthHeadFinder {
   // head's pixels of `mask` (the disparity's size; every other pixel 0), the
   // head's blob (box, area, centroid, median disparity) and its body-model
   // candidate (blob_index -1). kNoData when no head is found.
-  Status Find(ImageView<const int16_t> disparity, int16_t invalid, const CameraGeometry& g,
-              const DepthHeadParams& p, const HeadParams& head, const HeadPrior* prior, GrayView mask, Blob* blob,
-              HeadCandidate* out);
+  // Validates the silhouette's and the body model's parameters and the
+  // camera once.
+  Status Init(const DepthHeadParams& p, const HeadParams& head, const CameraGeometry& g);
+  Status Find(DisparityView disparity, const HeadPrior* prior, GrayView mask, Blob* blob, HeadCandidate* out);
 
   DepthHeadCheck last_check() const { return check_; }
   // Template score of the best silhouette of the last Find() (Q8, may be < 0).
@@ -93,8 +95,12 @@ class DepthHeadFinder {
   static constexpr size_t kStaticBytes = sizeof(int16_t) * kMaxDepthCellsX * kMaxDepthCellsY;
 
  private:
-  void ReduceToCells(ImageView<const int16_t> disparity, int16_t invalid, const DepthHeadParams& p);
+  void ReduceToCells(DisparityView disparity, const DepthHeadParams& p);
 
+  DepthHeadParams p_;
+  HeadParams head_;
+  CameraGeometry g_;
+  bool initialised_ = false;
   int16_t cells_[kMaxDepthCellsX * kMaxDepthCellsY] = {};  // 1/16 px, 0 = no depth
   int32_t cw_ = 0, ch_ = 0;
   DepthHeadCheck check_ = DepthHeadCheck::kNoSilhouette;

@@ -1,5 +1,7 @@
 #include "engine/face/face_tracker.h"
 
+#include "engine/core/rounding.h"
+
 namespace hpe::face {
 
 Status FaceTrackerParams::Validate() const {
@@ -31,6 +33,8 @@ Status FaceTracker::Init(const FaceTrackerParams& params, const CameraGeometry& 
   HPE_RETURN_IF_ERROR(params.Validate());
   HPE_RETURN_IF_ERROR(geometry.Validate());
   HPE_RETURN_IF_ERROR(blobs_.Init(params.blobs, &scratch->blobs));
+  HPE_RETURN_IF_ERROR(model_.Init(params.skin));
+  HPE_RETURN_IF_ERROR(depth_.Init(params.depth_head, params.head, geometry));
   ws_ = scratch;
   params_ = params;
   geometry_ = geometry;
@@ -47,7 +51,7 @@ void FaceTracker::Reset() {
   width_ = height_ = 0;
 }
 
-Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+Status FaceTracker::SeedModel(ConstRgbView rgb, DisparityView disparity_view,
                               std::span<const Rect> detections, bool* built) {
   *built = false;
   // The largest detection that passes the depth check seeds the model.
@@ -56,7 +60,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
     const Rect& b = detections[i];
     if (b.w <= 0 || b.h <= 0 || b.x < 0 || b.y < 0 || b.x > width_ - b.w || b.y > height_ - b.h) continue;
     int32_t z = 0;
-    if (VerifyFaceByDepth(b, disparity, invalid, geometry_, params_.face_check, &z) != Status::kOk) continue;
+    if (VerifyFaceByDepth(b, disparity_view, geometry_, params_.face_check, &z) != Status::kOk) continue;
     if (b.w * b.h > best_area) {
       best_area = b.w * b.h;
       best = static_cast<int32_t>(i);
@@ -66,8 +70,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, ImageView<const int16_t> dispari
   if (best < 0) return Status::kOk;
   const Rect& b = detections[static_cast<size_t>(best)];
   const int32_t sw = (b.w * params_.seed_box_share_q8) >> 8, sh = (b.h * params_.seed_box_share_q8) >> 8;
-  const Status s = model_.BuildFromBox(rgb, b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, sw > 0 ? sw : 1,
-                                       sh > 0 ? sh : 1, params_.skin);
+  const Status s = model_.BuildFromBox(rgb, b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, Max(sw, 1), Max(sh, 1));
   if (s == Status::kNoData) return Status::kOk;  // too small a face to learn from: keep searching
   HPE_RETURN_IF_ERROR(s);
   *built = true;
@@ -88,8 +91,10 @@ bool FaceTracker::Gate(HeadPrior* gate) const {
   return true;
 }
 
-Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
                             std::span<const Rect> detections, FaceResult* out, const Rect* region) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
   if (!initialised_) return Status::kNotInitialised;
   if (out == nullptr || !rgb.IsValid() || !disparity.IsValid() || !SameSize(rgb, disparity)) {
     return Status::kInvalidArgument;
@@ -106,7 +111,7 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   }
   FaceResult r;
   if (!model_.valid()) {
-    HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity, invalid, detections, &r.model_built));
+    HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity_view, detections, &r.model_built));
     if (model_.valid()) frames_without_head_ = 0;
   }
   HeadPrior gate;
@@ -134,10 +139,10 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
     HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb_a, map_a));
     HPE_RETURN_IF_ERROR(Threshold(map_a, params_.skin_threshold, mask_a));
     HPE_RETURN_IF_ERROR(Close3x3(mask_a, tmp_a, scratch_a, closed_a));
-    HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, disp_a, invalid, &table_));
+    HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, DisparityView{disp_a, invalid}, &table_));
     for (size_t i = 0; i < table_.size(); ++i) {
       Blob& b = table_[i];
-      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(disp_a, invalid, static_cast<int32_t>(i), &b));
+      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(DisparityView{disp_a, invalid}, static_cast<int32_t>(i), &b));
       b.x += a.x;
       b.y += a.y;
       b.cx_q4 += 16 * a.x;
@@ -172,8 +177,7 @@ Status FaceTracker::Process(ConstRgbView rgb, ImageView<const int16_t> disparity
   if (!r.head_found && params_.depth_fallback) {
     HeadCandidate head;
     Blob blob;
-    const Status s = depth_.Find(disparity, invalid, geometry_, params_.depth_head, params_.head,
-                                 gated ? &gate : nullptr, View(mask_), &blob, &head);
+    const Status s = depth_.Find(disparity_view, gated ? &gate : nullptr, View(mask_), &blob, &head);
     if (s == Status::kOk) {
       r.head_found = true;
       r.source = HeadSource::kDepth;

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <span>
 
+#include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/blobs.h"
@@ -93,7 +94,7 @@ class FaceTracker {
   // this frame (the pipeline's stereo region while tracking). Colour is then
   // processed there alone, since a skin blob without depth cannot be scored;
   // the probability map and skin mask are 0 outside it.
-  Status Process(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+  Status Process(ConstRgbView rgb, DisparityView disparity,
                  std::span<const Rect> detections, FaceResult* out, const Rect* region = nullptr);
 
   // True while there is no skin model: run the face detector on this frame.
@@ -120,7 +121,7 @@ class FaceTracker {
 
  private:
   GrayView View(uint8_t* p) const { return GrayView(p, width_, height_); }
-  Status SeedModel(ConstRgbView rgb, ImageView<const int16_t> disparity, int16_t invalid,
+  Status SeedModel(ConstRgbView rgb, DisparityView disparity,
                    std::span<const Rect> detections, bool* built);
 
   FaceTrackerParams params_;

@@ -75,8 +75,6 @@ Status ScoreBlob(const Blob& blob, int32_t blob_index, const CameraGeometry& g, 
 
 Status SelectHead(std::span<const Blob> blobs, const CameraGeometry& g, const HeadParams& p, HeadCandidate* best,
                   const HeadPrior* prior) {
-  HPE_RETURN_IF_ERROR(g.Validate());
-  HPE_RETURN_IF_ERROR(p.Validate());
   if (best == nullptr || (prior != nullptr && prior->radius_mm <= 0)) return Status::kInvalidArgument;
   bool found = false;
   HeadCandidate top;
@@ -146,13 +144,13 @@ const char* FaceCheckName(FaceCheck c) {
   return "unknown";
 }
 
-Status VerifyFaceByDepth(const Rect& box, ImageView<const int16_t> disparity, int16_t invalid,
+Status VerifyFaceByDepth(const Rect& box, DisparityView disparity_view,
                          const CameraGeometry& g, const FaceCheckParams& p, int32_t* distance_mm, FaceCheck* why) {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  const int16_t invalid = disparity_view.invalid;
   FaceCheck unused;
   FaceCheck& verdict = why != nullptr ? *why : unused;
   verdict = FaceCheck::kNoDepth;
-  HPE_RETURN_IF_ERROR(g.Validate());
-  HPE_RETURN_IF_ERROR(p.Validate());
   if (!disparity.IsValid() || box.w <= 0 || box.h <= 0 || distance_mm == nullptr) return Status::kInvalidArgument;
   // Inner half of the face box: the face itself, not the background at its corners.
   const DepthStats face = WindowMedian(disparity, invalid, box.x + box.w / 4, box.y + box.h / 4, box.w / 2, box.h / 2);

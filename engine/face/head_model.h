@@ -67,6 +67,10 @@ struct HeadCandidate {
   uint8_t confidence = 0;                       // 255 * exp(-cost)
 };
 
+// The per-frame functions below (ScoreBlob, SelectHead, VerifyFaceByDepth)
+// take a camera and parameters that have passed Validate() (FaceTracker::Init
+// checks them once); they do not check them again.
+//
 // Scores one blob (its median disparity must be set). kNoData if the blob has
 // no valid disparity.
 Status ScoreBlob(const Blob& blob, int32_t blob_index, const CameraGeometry& g, const HeadParams& p,
@@ -123,7 +127,7 @@ const char* FaceCheckName(FaceCheck c);
 // below it at about its depth) and it is the top of that silhouette (not at
 // the depth of what is above it). Sets *distance_mm to the face's depth and,
 // if `why` is given, the verdict. kNoData if it fails the check.
-Status VerifyFaceByDepth(const Rect& box, ImageView<const int16_t> disparity, int16_t invalid,
+Status VerifyFaceByDepth(const Rect& box, DisparityView disparity,
                          const CameraGeometry& g, const FaceCheckParams& p, int32_t* distance_mm,
                          FaceCheck* why = nullptr);
 

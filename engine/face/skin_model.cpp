@@ -41,8 +41,15 @@ int32_t SkinBin(uint8_t r, uint8_t g, uint8_t b) {
   return static_cast<int32_t>(gc * kSkinBins + rc);
 }
 
-Status SkinModel::Build(ConstRgbView image, ConstGrayView skin_mask, const SkinModelParams& params) {
+Status SkinModel::Init(const SkinModelParams& params) {
   HPE_RETURN_IF_ERROR(params.Validate());
+  params_ = params;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+Status SkinModel::Build(ConstRgbView image, ConstGrayView skin_mask) {
+  if (!initialised_) return Status::kNotInitialised;
   if (!image.IsValid() || !skin_mask.IsValid() || !SameSize(image, skin_mask)) return Status::kInvalidArgument;
   h_plus_.fill(0);
   h_minus_.fill(0);
@@ -58,12 +65,12 @@ Status SkinModel::Build(ConstRgbView image, ConstGrayView skin_mask, const SkinM
       }
     }
   }
-  return BuildFromHistograms(params);
+  return BuildFromHistograms();
 }
 
-Status SkinModel::BuildFromBox(ConstRgbView image, int32_t x0, int32_t y0, int32_t w, int32_t h,
-                               const SkinModelParams& params) {
-  HPE_RETURN_IF_ERROR(params.Validate());
+Status SkinModel::BuildFromBox(ConstRgbView image, int32_t x0, int32_t y0, int32_t w, int32_t h) {
+  if (!initialised_) return Status::kNotInitialised;
+  const SkinModelParams& params = params_;
   if (!image.IsValid()) return Status::kInvalidArgument;
   if (x0 < 0 || y0 < 0 || w <= 0 || h <= 0 || x0 > image.width() - w || y0 > image.height() - h) {
     return Status::kOutOfRange;
@@ -84,10 +91,11 @@ Status SkinModel::BuildFromBox(ConstRgbView image, int32_t x0, int32_t y0, int32
       }
     }
   }
-  return BuildFromHistograms(params);
+  return BuildFromHistograms();
 }
 
-Status SkinModel::BuildFromHistograms(const SkinModelParams& params) {
+Status SkinModel::BuildFromHistograms() {
+  const SkinModelParams& params = params_;
   uint64_t n_plus = 0, n_minus = 0;
   for (uint32_t c : h_plus_) n_plus += c;
   for (uint32_t c : h_minus_) n_minus += c;

@@ -52,16 +52,19 @@ int32_t SkinBin(uint8_t r, uint8_t g, uint8_t b);
 
 class SkinModel {
  public:
+  // Validates and keeps the parameters of every later Build (a model built
+  // before stays in place).
+  Status Init(const SkinModelParams& params);
+
   // Builds H+ from the pixels of `image` where `skin_mask` != 0 and H- from
   // the others (skin_mask must have the image's size). Refuses too few skin
-  // pixels (kNoData) and bad params (kInvalidArgument); on failure the previous
+  // pixels (kNoData), and kNotInitialised before Init; on failure the previous
   // model stays in place.
-  Status Build(ConstRgbView image, ConstGrayView skin_mask, const SkinModelParams& params);
+  Status Build(ConstRgbView image, ConstGrayView skin_mask);
 
   // The same with the skin region given as a rectangle (x, y, w, h) inside
   // the image, e.g. the inner part of a verified Viola-Jones detection.
-  Status BuildFromBox(ConstRgbView image, int32_t x, int32_t y, int32_t w, int32_t h,
-                      const SkinModelParams& params);
+  Status BuildFromBox(ConstRgbView image, int32_t x, int32_t y, int32_t w, int32_t h);
 
   bool valid() const { return valid_; }
   void Reset() { valid_ = false; }
@@ -78,7 +81,10 @@ class SkinModel {
   const std::array<uint8_t, kSkinLutSize>& lut() const { return lut_; }
 
  private:
-  Status BuildFromHistograms(const SkinModelParams& params);
+  Status BuildFromHistograms();
+
+  SkinModelParams params_;
+  bool initialised_ = false;
 
   std::array<uint32_t, kSkinLutSize> h_plus_{};
   std::array<uint32_t, kSkinLutSize> h_minus_{};

@@ -192,7 +192,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t3 = Now();
 
   face::FaceResult fr;
-  HPE_RETURN_IF_ERROR(tracker_.Process(colour, disparity(), stereo::kInvalidDisparity,
+  HPE_RETURN_IF_ERROR(tracker_.Process(colour, DisparityView{disparity(), stereo::kInvalidDisparity},
                                        std::span<const Rect>(detections_.faces, static_cast<size_t>(nboxes)), &fr,
                                        use_roi ? &face_region : nullptr));
   const int64_t t4 = Now();

@@ -33,7 +33,7 @@ void BM_FaceTrackerFrame(benchmark::State& state) {
   }
   hpe::face::FaceResult r;
   const hpe::Rect det = s.head;
-  if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const hpe::Rect>(&det, 1), &r) !=
+  if (g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const hpe::Rect>(&det, 1), &r) !=
           hpe::Status::kOk ||
       !r.head_found) {
     state.SkipWithError("no head in the benchmark scene");
@@ -46,7 +46,7 @@ void BM_FaceTrackerFrame(benchmark::State& state) {
   const hpe::Rect region{x0, y0, std::min(s.kW, h.x + 2 * h.w) - x0, std::min(s.kH, h.y + 2 * h.h) - y0};
   const hpe::Rect* in = state.range(1) != 0 ? &region : nullptr;
   for (auto _ : state) {
-    if (g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r, in) != hpe::Status::kOk || !r.head_found) {
+    if (g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r, in) != hpe::Status::kOk || !r.head_found) {
       state.SkipWithError("lost the head");
       return;
     }
@@ -67,9 +67,12 @@ void BM_DepthSilhouette(benchmark::State& state) {
   const hpe::GrayView m(mask.data(), s.kW, s.kH);
   hpe::face::Blob blob;
   hpe::face::HeadCandidate head;
+  if (g_depth.Init(hpe::face::DepthHeadParams{}, hpe::face::HeadParams{}, s.geometry()) != hpe::Status::kOk) {
+    state.SkipWithError("bad parameters");
+    return;
+  }
   for (auto _ : state) {
-    if (g_depth.Find(s.disp_view(), -1, s.geometry(), hpe::face::DepthHeadParams{}, hpe::face::HeadParams{}, nullptr,
-                     m, &blob, &head) != hpe::Status::kOk) {
+    if (g_depth.Find(s.disparity(), nullptr, m, &blob, &head) != hpe::Status::kOk) {
       state.SkipWithError("no head in the benchmark scene");
       return;
     }

@@ -24,10 +24,17 @@ struct Found {
   DepthHeadCheck check = DepthHeadCheck::kNoSilhouette;
 };
 
+// Init with these parameters, then Find (the finder validates at Init).
+Status FindWith(DepthHeadFinder& finder, DisparityView d, const CameraGeometry& g, const DepthHeadParams& p,
+                const HeadParams& h, const HeadPrior* prior, GrayView mask, Blob* blob, HeadCandidate* out) {
+  HPE_RETURN_IF_ERROR(finder.Init(p, h, g));
+  return finder.Find(d, prior, mask, blob, out);
+}
+
 Found FindIn(const test::Scene& s, const HeadPrior* prior = nullptr, const DepthHeadParams& p = DepthHeadParams{}) {
   g_mask.assign(static_cast<size_t>(s.kW) * s.kH, 7);
   Found f;
-  f.status = g_finder.Find(s.disp_view(), -1, s.geometry(), p, HeadParams{}, prior, GrayView(g_mask.data(), s.kW, s.kH),
+  f.status = FindWith(g_finder, s.disparity(), s.geometry(), p, HeadParams{}, prior, GrayView(g_mask.data(), s.kW, s.kH),
                            &f.blob, &f.head);
   f.check = g_finder.last_check();
   return f;
@@ -227,17 +234,17 @@ TEST(DepthHead, RefusesBadInput) {
   std::vector<uint8_t> small(10 * 10);
   Blob b;
   HeadCandidate c;
-  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr,
+  EXPECT_EQ(FindWith(g_finder, s.disparity(), s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr,
                           GrayView(small.data(), 10, 10), &b, &c),
             Status::kInvalidArgument);
   g_mask.assign(static_cast<size_t>(s.kW) * s.kH, 0);
   const GrayView m(g_mask.data(), s.kW, s.kH);
-  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr, m, nullptr, &c),
+  EXPECT_EQ(FindWith(g_finder, s.disparity(), s.geometry(), DepthHeadParams{}, HeadParams{}, nullptr, m, nullptr, &c),
             Status::kInvalidArgument);
-  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, CameraGeometry{}, DepthHeadParams{}, HeadParams{}, nullptr, m, &b, &c),
+  EXPECT_EQ(FindWith(g_finder, s.disparity(), CameraGeometry{}, DepthHeadParams{}, HeadParams{}, nullptr, m, &b, &c),
             Status::kInvalidArgument);
   const HeadPrior no_radius{0, 0, 1500, 0};
-  EXPECT_EQ(g_finder.Find(s.disp_view(), -1, s.geometry(), DepthHeadParams{}, HeadParams{}, &no_radius, m, &b, &c),
+  EXPECT_EQ(FindWith(g_finder, s.disparity(), s.geometry(), DepthHeadParams{}, HeadParams{}, &no_radius, m, &b, &c),
             Status::kInvalidArgument);
   DepthHeadParams bad;
   bad.band_mm = 10;
@@ -279,7 +286,7 @@ TEST(DepthHead, AnyMapOfAnySizeIsSafe) {
     g_mask.assign(static_cast<size_t>(w) * h, 0);
     Blob b;
     HeadCandidate c;
-    const Status st = g_finder.Find(ImageView<const int16_t>(d.data(), w, h), -1, g, DepthHeadParams{}, HeadParams{},
+    const Status st = FindWith(g_finder, DisparityView{ImageView<const int16_t>(d.data(), w, h), -1}, g, DepthHeadParams{}, HeadParams{},
                                     nullptr, GrayView(g_mask.data(), w, h), &b, &c);
     ASSERT_TRUE(st == Status::kOk || st == Status::kNoData) << StatusName(st);
     if (st != Status::kOk) continue;
@@ -300,7 +307,7 @@ TEST(DepthHead, AnyMapOfAnySizeIsSafe) {
       g_mask.assign(static_cast<size_t>(w) * h, 0);
       Blob b;
       HeadCandidate c;
-      EXPECT_EQ(g_finder.Find(ImageView<const int16_t>(cut.data(), w, h), -1, s.geometry(), DepthHeadParams{},
+      EXPECT_EQ(FindWith(g_finder, DisparityView{ImageView<const int16_t>(cut.data(), w, h), -1}, s.geometry(), DepthHeadParams{},
                               HeadParams{}, nullptr, GrayView(g_mask.data(), w, h), &b, &c),
                 Status::kOk)
           << w << "x" << h;
@@ -319,7 +326,7 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   test::Scene s = MakeScene(o);
   FaceResult r;
   // No face detected (a head turned away): the silhouette gives the head.
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kOk);
   ASSERT_TRUE(r.head_found);
   EXPECT_EQ(r.source, HeadSource::kDepth);
   EXPECT_EQ(r.state, FaceState::kTracking);
@@ -331,7 +338,7 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   ASSERT_TRUE(g_tracker.Gate(&gate));  // the depth head is tracked too
   EXPECT_EQ(gate.radius_mm, 200);
   // The face is detected: the skin model takes over.
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
   EXPECT_TRUE(r.model_built);
   ASSERT_TRUE(r.head_found);
@@ -339,14 +346,14 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   // The person leaves: no head from either.
   o.person = false;
   test::Scene empty = MakeScene(o);
-  ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disparity(), {}, &r), Status::kOk);
   EXPECT_FALSE(r.head_found);
   EXPECT_EQ(r.source, HeadSource::kNone);
   // Off: without a face there is no head.
   FaceTrackerParams off;
   off.depth_fallback = false;
   ASSERT_EQ(g_tracker.Init(off, test::Scene::Geometry()), Status::kOk);
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kOk);
   EXPECT_FALSE(r.head_found);
   EXPECT_EQ(r.state, FaceState::kSearching);
 }
@@ -359,12 +366,12 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   o.hand = true;
   test::Scene s = MakeScene(o);
   FaceResult whole, part;
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &whole),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &whole),
             Status::kOk);
   ASSERT_TRUE(whole.head_found);
   // The stereo region around the head (the hand at 250..286 x 130..170 is outside it).
   const Rect region{100, 10, 120, 200};
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &region), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &part, &region), Status::kOk);
   ASSERT_TRUE(part.head_found);
   EXPECT_EQ(part.source, HeadSource::kSkin);
   EXPECT_EQ(part.blob.x, whole.blob.x);
@@ -389,7 +396,7 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   // A region outside the image, or empty, is refused.
   const Rect bad[] = {{0, 0, 0, 10}, {-1, 0, 10, 10}, {300, 0, 21, 10}, {0, 230, 10, 11}};
   for (const Rect& b : bad) {
-    EXPECT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &part, &b), Status::kInvalidArgument);
+    EXPECT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &part, &b), Status::kInvalidArgument);
   }
 }
 

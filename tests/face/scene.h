@@ -20,6 +20,7 @@ struct Scene {
   Rect head;  // true head box (skin part)
   RgbView rgb_view() { return RgbView(rgb.data(), kW, kH); }
   ImageView<const int16_t> disp_view() const { return ImageView<const int16_t>(disp.data(), kW, kH); }
+  DisparityView disparity() const { return DisparityView{disp_view(), -1}; }
   CameraGeometry geometry() const {
     return CameraGeometry{400 * 16 * k, 90'000, 160 * 16 * k, 120 * 16 * k};
   }

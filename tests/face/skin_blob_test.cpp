@@ -52,7 +52,8 @@ TEST(SkinModel, BayesRatioFromTheFaceRegion) {
   SkinModel m;
   SkinModelParams p;
   p.smoothing = 0;
-  ASSERT_EQ(m.Build(ConstRgbView(px.data(), 64, 32), ConstGrayView(mask.data(), 64, 32), p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.Build(ConstRgbView(px.data(), 64, 32), ConstGrayView(mask.data(), 64, 32)), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 251);  // 255 * 1024 / 1040 = 251.08
   EXPECT_EQ(m.Probability(60, 80, 160), 0);      // never on skin: ratio test fails
   EXPECT_EQ(m.Probability(0, 255, 0), 0);
@@ -70,26 +71,32 @@ TEST(SkinModel, PriorScaleAndRefusals) {
   p.exclude_margin_q8 = 0;
   // Box of 64 skin pixels, 192 of the same colour outside: both likelihoods
   // are 1, the ratio test (> 1) fails at even odds...
-  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 0);
   // ...and passes at prior odds 4: p = 255 * 4 / 5 = 204.
   p.prior_scale_q8 = 1024;
-  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 204);
   p.min_skin_pixels = 100;
-  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kNoData);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8), Status::kNoData);
   EXPECT_TRUE(m.valid());  // the previous model stays
-  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 10, 10, 8, 8, p), Status::kOutOfRange);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 10, 10, 8, 8), Status::kOutOfRange);
   // With a margin of a quarter box (2 px) around it: 8x8 in H+, the frame
   // (12x12 - 8x8 = 80 pixels) in neither, 112 in H-: again equal likelihoods,
   // 0 at even odds and 204 at odds 4.
   p.min_skin_pixels = 16;
   p.exclude_margin_q8 = 64;
   p.prior_scale_q8 = 256;
-  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8, p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 0);
   p.prior_scale_q8 = 1024;
-  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8, p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 4, 4, 8, 8), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 204);
   // Unequal likelihoods: 48 skin + 16 blue in the box, 192 blue outside.
   for (int y = 0; y < 16; ++y) {
@@ -100,12 +107,13 @@ TEST(SkinModel, PriorScaleAndRefusals) {
   }
   p.prior_scale_q8 = 256;
   p.exclude_margin_q8 = 0;
-  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kOk);
+  ASSERT_EQ(m.Init(p), Status::kOk);
+  ASSERT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8), Status::kOk);
   EXPECT_EQ(m.Probability(200, 140, 110), 255);  // never outside the box
   // blue: H+ n- = 16 * 192 = 3072 < H- n+ = 192 * 64: not skin
   EXPECT_EQ(m.Probability(60, 80, 160), 0);
   p.prior_scale_q8 = 1;
-  EXPECT_EQ(m.BuildFromBox(ConstRgbView(px.data(), 16, 16), 0, 0, 8, 8, p), Status::kInvalidArgument);
+  EXPECT_EQ(m.Init(p), Status::kInvalidArgument);
   SkinModel empty;
   std::vector<uint8_t> map(16 * 16);
   EXPECT_EQ(empty.ProbabilityMap(ConstRgbView(px.data(), 16, 16), GrayView(map.data(), 16, 16)),
@@ -297,7 +305,7 @@ TEST(Blobs, MedianDisparityAndMask) {
   ASSERT_EQ(g_blobs.Init(p), Status::kOk);
   ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 8, 4), &blobs), Status::kOk);
   ASSERT_EQ(blobs.size(), 1u);
-  ASSERT_EQ(g_blobs.MedianDisparity(ImageView<const int16_t>(d.data(), 8, 4), -1, 0, &blobs[0]), Status::kOk);
+  ASSERT_EQ(g_blobs.MedianDisparity(DisparityView{ImageView<const int16_t>(d.data(), 8, 4), -1}, 0, &blobs[0]), Status::kOk);
   EXPECT_EQ(blobs[0].valid_disparity_pixels, 5);
   EXPECT_EQ(blobs[0].median_disparity_q4, 200);  // of 100 120 200 250 300
   std::vector<uint8_t> mask(8 * 4);
@@ -384,7 +392,7 @@ struct HeadFinder {
     HPE_RETURN_IF_ERROR(g_blobs.Init(bp));
     HPE_RETURN_IF_ERROR(g_blobs.Extract(V(closed), &blobs));
     for (size_t i = 0; i < blobs.size(); ++i) {
-      HPE_RETURN_IF_ERROR(g_blobs.MedianDisparity(s.disp_view(), -1, static_cast<int32_t>(i), &blobs[i]));
+      HPE_RETURN_IF_ERROR(g_blobs.MedianDisparity(s.disparity(), static_cast<int32_t>(i), &blobs[i]));
     }
     return SelectHead(blobs.span(), test::Scene::Geometry(), HeadParams{}, head);
   }
@@ -399,7 +407,8 @@ TEST(HeadFinder, ChoosesTheHeadNotTheHandOrTheWoodenPanel) {
     test::Scene s = MakeScene(o);
     HeadFinder f;
     const Rect& t = s.head;
-    ASSERT_EQ(f.model.BuildFromBox(s.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
+    ASSERT_EQ(f.model.Init(SkinModelParams{}), Status::kOk);
+    ASSERT_EQ(f.model.BuildFromBox(s.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2),
               Status::kOk);
     HeadCandidate head;
     int64_t allocs = 0;
@@ -432,7 +441,8 @@ TEST(HeadFinder, NoPersonNoHead) {
   test::Scene with = MakeScene(o);
   HeadFinder f;
   const Rect& t = with.head;
-  ASSERT_EQ(f.model.BuildFromBox(with.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2, SkinModelParams{}),
+  ASSERT_EQ(f.model.Init(SkinModelParams{}), Status::kOk);
+  ASSERT_EQ(f.model.BuildFromBox(with.rgb_view(), t.x + t.w / 4, t.y + t.h / 4, t.w / 2, t.h / 2),
             Status::kOk);
   o.person = false;
   test::Scene without = MakeScene(o);
@@ -445,7 +455,7 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   const CameraGeometry g = test::Scene::Geometry();
   int32_t z = 0;
   FaceCheck why = FaceCheck::kNoDepth;
-  EXPECT_EQ(VerifyFaceByDepth(s.head, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kOk);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, s.disparity(), g, FaceCheckParams{}, &z, &why), Status::kOk);
   EXPECT_EQ(why, FaceCheck::kPassed);
   EXPECT_NEAR(z, 1500, 40);
   // The same box on the bare wall (a face on a poster): at the wall's depth
@@ -454,20 +464,20 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   test::SceneOptions none;
   none.person = false;
   test::Scene wall = MakeScene(none);
-  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disparity(), g, FaceCheckParams{}, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kWrongSize);
   FaceCheckParams any_size;
   any_size.max_face_width_mm = 2000;
-  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disp_view(), -1, g, any_size, &z, &why), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, wall.disparity(), g, any_size, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kNotTop);
   // A detection 3x too small for a face at that depth (a face in a picture frame).
   const Rect tiny{s.head.x + s.head.w / 3, s.head.y + s.head.h / 3, s.head.w / 3, s.head.h / 3};
-  EXPECT_EQ(VerifyFaceByDepth(tiny, s.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(tiny, s.disparity(), g, FaceCheckParams{}, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kWrongSize);
   // No disparity on the face.
   test::Scene blind = s;
   for (int16_t& d : blind.disp) d = -1;
-  EXPECT_EQ(VerifyFaceByDepth(s.head, blind.disp_view(), -1, g, FaceCheckParams{}, &z, &why), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, blind.disparity(), g, FaceCheckParams{}, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kNoDepth);
 }
 
@@ -485,14 +495,14 @@ TEST(VerifyFaceByDepth, PlainClothingWithFewMatchesIsStillABody) {
   }
   int32_t z = 0;
   FaceCheck why = FaceCheck::kNoDepth;
-  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disp_view(), -1, g, p, &z, &why), Status::kOk);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disparity(), g, p, &z, &why), Status::kOk);
   EXPECT_EQ(why, FaceCheck::kPassed);
   // Every row but one in ten invalid: under 15 % of the box valid, no body.
   for (int32_t y = body_top; y < plain.kH; ++y) {
     if (y % 10 == 0) continue;
     for (int32_t x = 0; x < plain.kW; ++x) plain.disp[static_cast<size_t>(y) * plain.kW + x] = -1;
   }
-  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disp_view(), -1, g, p, &z, &why), Status::kNoData);
+  EXPECT_EQ(VerifyFaceByDepth(s.head, plain.disparity(), g, p, &z, &why), Status::kNoData);
   EXPECT_EQ(why, FaceCheck::kNoBody);
 }
 
@@ -514,19 +524,19 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   test::Scene s = MakeScene(o);
   FaceResult r;
   // No detection yet: searching.
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kOk);
   EXPECT_EQ(r.state, FaceState::kSearching);
   EXPECT_TRUE(g_tracker.NeedsDetections());
   // A detection on the hand (no body under it, wrong size) does not seed the model.
   const Rect hand{250, 130, 36, 40};
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&hand, 1), &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&hand, 1), &r), Status::kOk);
   EXPECT_FALSE(r.model_built);
   // The real face seeds it and the head is found in the same frame.
   const Rect dets[] = {hand, s.head};
   int64_t allocs = 0;
   {
     test::HeapGuard g;
-    ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, dets, &r), Status::kOk);
+    ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), dets, &r), Status::kOk);
     allocs = g.allocations();
   }
   EXPECT_EQ(allocs, 0);
@@ -541,7 +551,7 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   for (int32_t z = 1600; z <= 2000; z += 100) {
     o.z_mm = z;
     test::Scene s2 = MakeScene(o);
-    ASSERT_EQ(g_tracker.Process(s2.rgb_view(), s2.disp_view(), -1, {}, &r), Status::kOk);
+    ASSERT_EQ(g_tracker.Process(s2.rgb_view(), s2.disparity(), {}, &r), Status::kOk);
     ASSERT_TRUE(r.head_found) << z;
     EXPECT_NEAR(r.head.distance_mm, z, 40);
   }
@@ -553,7 +563,7 @@ TEST(FaceTracker, SeedsTracksLosesAndRebuilds) {
   o.person = false;
   test::Scene empty = MakeScene(o);
   for (int i = 1; i <= 3; ++i) {
-    ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disp_view(), -1, {}, &r), Status::kOk);
+    ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disparity(), {}, &r), Status::kOk);
     EXPECT_FALSE(r.head_found);
     EXPECT_EQ(r.frames_without_head, i);
   }
@@ -570,7 +580,7 @@ TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   test::SceneOptions o;
   test::Scene s = MakeScene(o);
   FaceResult r;
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
   ASSERT_TRUE(r.head_found);
   // The same head-sized skin blob 1 m further away is no head movement a
@@ -579,7 +589,7 @@ TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   o.z_mm = 2500;
   test::Scene far = MakeScene(o);
   for (int i = 1; i <= 3; ++i) {
-    ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disp_view(), -1, {}, &r), Status::kOk);
+    ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disparity(), {}, &r), Status::kOk);
     EXPECT_FALSE(r.head_found) << i;
     HeadPrior gate;
     ASSERT_TRUE(g_tracker.Gate(&gate));
@@ -588,9 +598,9 @@ TEST(FaceTracker, GateKeepsAHeadThatJumpsFromBeingTaken) {
   // With the gate off, the far head is taken at once.
   p.head_step_mm = 0;
   ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
-  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disp_view(), -1, std::span<const Rect>(&s.head, 1), &r),
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r),
             Status::kOk);
-  ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disp_view(), -1, {}, &r), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(far.rgb_view(), far.disparity(), {}, &r), Status::kOk);
   EXPECT_TRUE(r.head_found);
   EXPECT_NEAR(r.head.distance_mm, 2500, 60);
 }
@@ -603,7 +613,7 @@ TEST(FaceTracker, RefusesBadParamsAndUninitialisedUse) {
   static WithScratch<FaceTracker> fresh;
   test::Scene s = MakeScene(test::SceneOptions{});
   FaceResult r;
-  EXPECT_EQ(fresh.Process(s.rgb_view(), s.disp_view(), -1, {}, &r), Status::kNotInitialised);
+  EXPECT_EQ(fresh.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kNotInitialised);
 }
 
 }  // namespace
@@ -625,14 +635,14 @@ TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
   p.min_area = 1;
   StaticVector<Blob, kMaxBlobs> blobs;
   ASSERT_EQ(g_blobs.Init(p), Status::kOk);
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), DisparityView{ImageView<const int16_t>(d.data(), 12, 4), -1}, &blobs),
             Status::kOk);
   ASSERT_EQ(blobs.size(), 2u);
   EXPECT_EQ(blobs[0].area, 24);
   EXPECT_EQ(blobs[1].area, 24);
   for (int y = 0; y < 4; ++y) d[static_cast<size_t>(y) * 12 + 6] = -1;
   ASSERT_EQ(g_blobs.Init(p), Status::kOk);
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), DisparityView{ImageView<const int16_t>(d.data(), 12, 4), -1}, &blobs),
             Status::kOk);
   ASSERT_EQ(blobs.size(), 3u);
   EXPECT_EQ(blobs[0].area, 24);  // 6 columns at 176
@@ -643,7 +653,7 @@ TEST(Blobs, DepthAwareConnectivitySplitsAFaceFromThePosterBehindIt) {
     for (int x = 0; x < 12; ++x) d[static_cast<size_t>(y) * 12 + x] = static_cast<int16_t>(160 + x * 2);
   }
   ASSERT_EQ(g_blobs.Init(p), Status::kOk);
-  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), ImageView<const int16_t>(d.data(), 12, 4), -1, &blobs),
+  ASSERT_EQ(g_blobs.Extract(ConstGrayView(m.data(), 12, 4), DisparityView{ImageView<const int16_t>(d.data(), 12, 4), -1}, &blobs),
             Status::kOk);
   EXPECT_EQ(blobs.size(), 1u);
   ASSERT_EQ(g_blobs.Init(p), Status::kOk);

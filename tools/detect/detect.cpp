@@ -94,7 +94,7 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
     boxes.push_back(Rect{f.x, f.y, f.w, f.h});
     int32_t z = 0;
     face::FaceCheck why = face::FaceCheck::kNoDepth;
-    (void)face::VerifyFaceByDepth(boxes.back(), ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity,
+    (void)face::VerifyFaceByDepth(boxes.back(), DisparityView{ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity},
                                   geo, tp.face_check, &z, &why);
     std::fprintf(stderr, "hpe detect: face %d,%d,%d,%d: depth check %s%s\n", f.x, f.y, f.w, f.h,
                  face::FaceCheckName(why), why == face::FaceCheck::kPassed ? (" at " + std::to_string(z) + " mm").c_str() : "");
@@ -102,7 +102,7 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
   face::FaceResult fr;
   if (st == Status::kOk) {
     st = g_tracker.Process(ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), w, h),
-                           ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity, boxes, &fr);
+                           DisparityView{ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity}, boxes, &fr);
   }
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe detect: face stage failed (%s)\n", StatusName(st));

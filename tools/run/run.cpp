@@ -115,7 +115,7 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
       const Rect& f = p.detections().faces[i];
       int32_t z = 0;
       face::FaceCheck why = face::FaceCheck::kNoDepth;
-      (void)face::VerifyFaceByDepth(Rect{f.x, f.y, f.w, f.h}, p.disparity(), stereo::kInvalidDisparity,
+      (void)face::VerifyFaceByDepth(Rect{f.x, f.y, f.w, f.h}, DisparityView{p.disparity(), stereo::kInvalidDisparity},
                                     p.geometry(), fp.face_check, &z, &why);
       std::fprintf(stderr, "frame %lld face %d box %d,%d,%dx%d: depth check %s", frame, i, f.x, f.y, f.w, f.h,
                    face::FaceCheckName(why));
