@@ -106,7 +106,7 @@ void DepthHeadFinder::ReduceToCells(DisparityView disparity_view, const DepthHea
           agree += in ? 1 : 0;
           sum += in ? v : 0;
         }
-        if (agree * 256 >= need) cell = static_cast<int16_t>((sum + agree / 2) / agree);
+        if (agree * 256 >= need) cell = static_cast<int16_t>(RoundedDiv(sum, agree));
       }
       cells_[cy * cw_ + cx] = cell;
     }
@@ -248,7 +248,7 @@ Status DepthHeadFinder::Find(DisparityView disparity_view, const HeadPrior* prio
         }
       }
     }
-    if (n > 0) z = DepthMm(g, static_cast<int32_t>((sum + n / 2) / n));
+    if (n > 0) z = DepthMm(g, static_cast<int32_t>(RoundedDiv(sum, n)));
   }
   const Band band = BandAround(g, z, p.band_mm);
   const int32_t w = disparity.width(), hgt = disparity.height();

@@ -1,5 +1,7 @@
 #include "engine/stereo/rectify.h"
 
+#include "engine/core/rounding.h"
+
 #include <cstddef>
 
 #include "engine/stereo/remap_kernels.h"
@@ -62,7 +64,6 @@ void RemapRow(const uint8_t* src, int32_t stride, int32_t src_w, int32_t src_h, 
   const uint32_t max_sy = static_cast<uint32_t>(h - 1) << kRemapFracBits;
   constexpr int32_t kFracMask = kRemapOne - 1;
   constexpr int32_t kShift = 2 * kRemapFracBits;
-  constexpr int32_t kHalf = 1 << (kShift - 1);
   const uint8_t* entry = entries;
   for (int32_t x = 0; x < n; ++x, entry += kRemapEntryBytes) {
     const int32_t sx = LoadI16(entry);
@@ -81,7 +82,7 @@ void RemapRow(const uint8_t* src, int32_t stride, int32_t src_w, int32_t src_h, 
     const int32_t top = r0[x0] * (kRemapOne - fx) + r0[x1] * fx;     // Q.5, <= 255 * 32
     const int32_t bottom = r1[x0] * (kRemapOne - fx) + r1[x1] * fx;  // Q.5
     const int32_t v = top * (kRemapOne - fy) + bottom * fy;            // Q.10, <= 255 * 1024
-    dst[x] = static_cast<uint8_t>((v + kHalf) >> kShift);
+    dst[x] = static_cast<uint8_t>(RoundingShiftRight32(v, kShift));
   }
 }
 

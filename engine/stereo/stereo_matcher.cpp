@@ -178,16 +178,16 @@ void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst) {
   const uint8_t* c = src.Row(Min(y + 1, h - 1));
   auto v = [&](int32_t x) { return a[x] + 2 * b[x] + c[x]; };
   if (w == 1) {
-    dst[0] = static_cast<uint8_t>((4 * v(0) + 8) >> 4);
+    dst[0] = static_cast<uint8_t>(RoundingShiftRight32(4 * v(0), 4));
     return;
   }
-  dst[0] = static_cast<uint8_t>((3 * v(0) + v(1) + 8) >> 4);
+  dst[0] = static_cast<uint8_t>(RoundingShiftRight32(3 * v(0) + v(1), 4));
   for (int32_t x = 1; x < w - 1; ++x) {
     const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
                       (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
-    dst[x] = static_cast<uint8_t>((s + 8) >> 4);
+    dst[x] = static_cast<uint8_t>(RoundingShiftRight32(s, 4));
   }
-  dst[w - 1] = static_cast<uint8_t>((v(w - 2) + 3 * v(w - 1) + 8) >> 4);
+  dst[w - 1] = static_cast<uint8_t>(RoundingShiftRight32(v(w - 2) + 3 * v(w - 1), 4));
 }
 
 Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
