@@ -44,6 +44,11 @@ static_assert(Pipeline::kArenaBytes >= stereo::StereoMatcher::ScratchBytes() &&
               Pipeline::kArenaBytes >= face::FaceDetector::ScratchBytes() &&
               Pipeline::kArenaBytes >= face::FaceTracker::ScratchBytes());
 
+// The budget of issue 10: 12 MiB at 640x480, 3.5 MiB at 320x240, with room
+// left for the pose stage.
+static_assert(kMaxImageWidth * kMaxImageHeight > 320 * 240 ? sizeof(Pipeline) <= 12u * 1024 * 1024
+                                                           : sizeof(Pipeline) <= 3584u * 1024);
+
 constexpr StageMemory kPlan[Pipeline::kPlanRows] = {
     kStages[0], kStages[1], kStages[2], kStages[3], kStages[4], kStages[5],
     {"pipeline", sizeof(Pipeline) - StagesBytes(), 0, "configuration, tracking state, detections, clock"},
