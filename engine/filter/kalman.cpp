@@ -1,0 +1,189 @@
+#include "engine/filter/kalman.h"
+
+#include <bit>
+
+#include "engine/core/rounding.h"
+
+namespace hpe::filter {
+namespace {
+
+constexpr int64_t kMicrosPerSecond = 1'000'000;
+constexpr int kStateFrac = 32;  // angle and velocity
+constexpr int kCovFrac = 24;    // covariance
+constexpr int kGainFrac = 30;
+constexpr int64_t kStateLimit = int64_t{1} << (20 + kStateFrac);  // +-2^20 deg, deg/s
+
+constexpr int64_t Clamp(int64_t v, int64_t lim) { return v > lim ? lim : (v < -lim ? -lim : v); }
+
+// round(num * 2^30 / den) for den > 0, any num, saturated. Both are first
+// scaled down (the same shift, rounded) until den < 2^32, so that the
+// remainder times 2^30 fits; the quotient keeps about 31 significant bits.
+// Odd in num: DivQ30(-n, d) == -DivQ30(n, d).
+int64_t DivQ30(int64_t num, int64_t den) {
+  const int len = 64 - std::countl_zero(static_cast<uint64_t>(den));
+  if (len > 32) {
+    const int k = len - 32;
+    num = RoundingShiftRight(num, k);
+    den = RoundingShiftRight(den, k);
+  }
+  const int64_t q = num / den;  // toward zero
+  const int64_t rem = num % den;
+  const int64_t whole = q > (INT64_MAX >> kGainFrac)    ? INT64_MAX
+                        : q < -(INT64_MAX >> kGainFrac) ? -INT64_MAX
+                                                        : q * (int64_t{1} << kGainFrac);
+  return SatAdd64(whole, RoundedDiv(rem * (int64_t{1} << kGainFrac), den));
+}
+
+int64_t Mul(int64_t a, int64_t b, int shift) { return MulShiftRound64(a, b, shift); }
+
+}  // namespace
+
+Status KalmanParams::Validate() const {
+  if (q_q8 < 1u || q_q8 > 256'000'000u) return Status::kInvalidArgument;
+  if (r_q8 < 1u || r_q8 > 8'294'400u) return Status::kInvalidArgument;
+  if (reset_after_frames < 1u || reset_after_frames > 10000u) return Status::kInvalidArgument;
+  if (init_angle_var_q8 > 8'294'400u) return Status::kInvalidArgument;
+  if (init_velocity_var_q8 < 1u || init_velocity_var_q8 > 256'000'000u) return Status::kInvalidArgument;
+  if (max_gap_us < 1000 || max_gap_us > 10'000'000) return Status::kInvalidArgument;
+  return Status::kOk;
+}
+
+Status AngleKalman::Init(const KalmanParams& params) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  params_ = params;
+  initialised_ = true;
+  Reset();
+  return Status::kOk;
+}
+
+void AngleKalman::Reset() {
+  has_state_ = false;
+  missed_ = 0;
+  t_us_ = t_meas_us_ = 0;
+  x0_ = x1_ = 0;
+  p00_ = p01_ = p11_ = 0;
+}
+
+void AngleKalman::Start(int64_t t_us, AngleQ8 measured) {
+  has_state_ = true;
+  missed_ = 0;
+  t_us_ = t_meas_us_ = t_us;
+  x0_ = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
+  x1_ = 0;
+  const uint32_t var0 = params_.init_angle_var_q8 != 0 ? params_.init_angle_var_q8 : params_.r_q8;
+  p00_ = static_cast<int64_t>(var0) << (kCovFrac - 8);
+  p01_ = 0;
+  p11_ = static_cast<int64_t>(params_.init_velocity_var_q8) << (kCovFrac - 8);
+}
+
+// x = A x, P = A P A^T + Q(dt) from the state's time to t_us (t_us >= t_us_,
+// t_us - t_us_ <= max_gap_us, checked by the callers).
+void AngleKalman::PropagateTo(int64_t t_us) {
+  const int64_t dt_us = t_us - t_us_;
+  t_us_ = t_us;
+  if (dt_us == 0) return;
+  const int64_t dt = RoundedDiv(dt_us * (int64_t{1} << kStateFrac), kMicrosPerSecond);  // Q32 s
+  x0_ = Clamp(SatAdd64(x0_, Mul(x1_, dt, kStateFrac)), kStateLimit);
+
+  const int64_t q = static_cast<int64_t>(params_.q_q8) << (kCovFrac - 8);
+  const int64_t q11 = Mul(q, dt, kStateFrac);               // q dt
+  const int64_t q_dt2 = Mul(q11, dt, kStateFrac);           // q dt^2
+  const int64_t q01 = RoundingShiftRight(q_dt2, 1);         // q dt^2 / 2
+  const int64_t q00 = RoundedDiv(Mul(q_dt2, dt, kStateFrac), 3);  // q dt^3 / 3
+
+  const int64_t t01 = SatAdd64(p01_, Mul(p11_, dt, kStateFrac));  // P01 + dt P11
+  const int64_t p00 = SatAdd64(SatAdd64(p00_, Mul(p01_, dt, kStateFrac)), Mul(t01, dt, kStateFrac));
+  p00_ = SatAdd64(p00, q00);
+  p01_ = SatAdd64(t01, q01);
+  p11_ = SatAdd64(p11_, q11);
+}
+
+Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
+  if (!initialised_) return Status::kNotInitialised;
+  if (has_state_ && (t_us < t_us_ || SatSub64(t_us, t_meas_us_) > params_.max_gap_us)) has_state_ = false;
+  if (!has_state_) {
+    Start(t_us, measured);
+    return Status::kOk;
+  }
+  PropagateTo(t_us);
+  missed_ = 0;
+  t_meas_us_ = t_us;
+
+  const int64_t r = static_cast<int64_t>(params_.r_q8) << (kCovFrac - 8);
+  const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^16
+  const int64_t k0 = DivQ30(p00_, s);
+  const int64_t k1 = DivQ30(p01_, s);
+  const int64_t g = DivQ30(r, s);  // r / S = 1 - K0
+  const int64_t z = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
+  const int64_t innovation = SatSub64(z, x0_);
+  x0_ = Clamp(SatAdd64(x0_, Mul(k0, innovation, kGainFrac)), kStateLimit);
+  x1_ = Clamp(SatAdd64(x1_, Mul(k1, innovation, kGainFrac)), kStateLimit);
+
+  int64_t p11 = SatSub64(p11_, Mul(k1, p01_, kGainFrac));
+  if (p11 < 0) p11 = 0;  // only by rounding of a (near) singular P
+  p11_ = p11;
+  p01_ = Mul(g, p01_, kGainFrac);
+  p00_ = Mul(g, p00_, kGainFrac);
+  return Status::kOk;
+}
+
+Status AngleKalman::Predict(int64_t t_us) {
+  if (!initialised_) return Status::kNotInitialised;
+  if (missed_ < UINT32_MAX) ++missed_;
+  if (!has_state_) return Status::kOk;
+  if (missed_ >= params_.reset_after_frames || t_us < t_us_ ||
+      SatSub64(t_us, t_meas_us_) > params_.max_gap_us) {
+    has_state_ = false;  // forget; frames_without_measurement() keeps counting
+    return Status::kOk;
+  }
+  PropagateTo(t_us);
+  return Status::kOk;
+}
+
+AngleQ8 AngleKalman::angle() const {
+  if (!has_state_) return AngleQ8{};
+  return AngleQ8::FromRaw(SaturateCast<int16_t>(RoundingShiftRight(x0_, kStateFrac - 8)));
+}
+
+int32_t AngleKalman::velocity_q8() const {
+  if (!has_state_) return 0;
+  return SaturateCast<int32_t>(RoundingShiftRight(x1_, kStateFrac - 8));
+}
+
+uint32_t AngleKalman::angle_variance_q8() const {
+  if (!has_state_) return 0;
+  return SaturateCast<uint32_t>(RoundingShiftRight(p00_, kCovFrac - 8));
+}
+
+Status PoseFilterParams::Validate() const {
+  HPE_RETURN_IF_ERROR(pan.Validate());
+  HPE_RETURN_IF_ERROR(tilt.Validate());
+  return roll.Validate();
+}
+
+Status PoseFilter::Init(const PoseFilterParams& params) {
+  HPE_RETURN_IF_ERROR(params.Validate());
+  HPE_RETURN_IF_ERROR(pan_.Init(params.pan));
+  HPE_RETURN_IF_ERROR(tilt_.Init(params.tilt));
+  return roll_.Init(params.roll);
+}
+
+Status PoseFilter::Update(int64_t t_us, AngleQ8 pan, AngleQ8 tilt, AngleQ8 roll) {
+  HPE_RETURN_IF_ERROR(pan_.Update(t_us, pan));
+  HPE_RETURN_IF_ERROR(tilt_.Update(t_us, tilt));
+  return roll_.Update(t_us, roll);
+}
+
+Status PoseFilter::Predict(int64_t t_us) {
+  HPE_RETURN_IF_ERROR(pan_.Predict(t_us));
+  HPE_RETURN_IF_ERROR(tilt_.Predict(t_us));
+  return roll_.Predict(t_us);
+}
+
+void PoseFilter::Reset() {
+  pan_.Reset();
+  tilt_.Reset();
+  roll_.Reset();
+}
+
+}  // namespace hpe::filter
