@@ -9,7 +9,7 @@ namespace {
 
 constexpr int64_t kMicrosPerSecond = 1'000'000;
 constexpr int kStateFrac = 32;  // angle and velocity
-constexpr int kCovFrac = 24;    // covariance
+constexpr int kCovFrac = 32;    // covariance
 constexpr int kGainFrac = 30;
 constexpr int64_t kStateLimit = int64_t{1} << (20 + kStateFrac);  // +-2^20 deg, deg/s
 
@@ -110,7 +110,7 @@ Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
   t_meas_us_ = t_us;
 
   const int64_t r = static_cast<int64_t>(params_.r_q8) << (kCovFrac - 8);
-  const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^16
+  const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^24
   const int64_t k0 = DivQ30(p00_, s);
   const int64_t k1 = DivQ30(p01_, s);
   const int64_t g = DivQ30(r, s);  // r / S = 1 - K0
@@ -142,7 +142,9 @@ Status AngleKalman::Predict(int64_t t_us) {
 
 AngleQ8 AngleKalman::angle() const {
   if (!has_state_) return AngleQ8{};
-  return AngleQ8::FromRaw(SaturateCast<int16_t>(RoundingShiftRight(x0_, kStateFrac - 8)));
+  // Saturated symmetrically (+-32767) so that mirrored inputs stay mirrored.
+  const int64_t a = RoundingShiftRight(x0_, kStateFrac - 8);
+  return AngleQ8::FromRaw(static_cast<int16_t>(Clamp(a, INT16_MAX)));
 }
 
 int32_t AngleKalman::velocity_q8() const {

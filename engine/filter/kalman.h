@@ -16,13 +16,13 @@
 // Fixed point (all int64, saturating, the engine's one rounding rule):
 //   angle          Q32 degrees          (step 2^-32 deg, clamped to +-2^20 deg)
 //   velocity       Q32 degrees / second (clamped to +-2^20 deg/s)
-//   covariance     Q24: P00 deg^2, P01 deg^2/s, P11 deg^2/s^2
+//   covariance     Q32: P00 deg^2, P01 deg^2/s, P11 deg^2/s^2
 //   dt             Q32 seconds (RoundedDiv of the microseconds by 10^6)
 //   gains K0, K1   Q30 (K1 in 1/s), by a 64-bit division by S
-// With the Params ranges below nothing can reach the int64 limits: the
-// covariance is bounded by its Riccati steady state while measurements come,
-// and by q T^3 / 3 + P11 T^2 over at most max_gap_us without one (the filter
-// forgets after that). The state is odd-symmetric: the mirrored measurement
+// With the Params ranges below nothing reaches the int64 limits (2^31 deg^2
+// in Q32): the covariance is bounded by its Riccati steady state while
+// measurements come, and by P00 + P11 T^2 + q T^3 / 3 <= 4.4e8 deg^2 over at
+// most max_gap_us = T <= 10 s without one (the filter forgets after that). The state is odd-symmetric: the mirrored measurement
 // sequence (z -> -z, same timestamps) gives the exactly mirrored output.
 //
 // Timestamps:
@@ -89,8 +89,9 @@ class AngleKalman {
 
   // True while the filter has a state (after an Update, until it forgets).
   bool valid() const { return has_state_; }
-  // The filtered angle, degrees Q8.8 (saturated to the AngleQ8 range); 0
-  // when !valid().
+  // The filtered angle, degrees Q8.8, saturated to +-(128 - 1/256) (a
+  // prediction through a gap may run past the measurable range); 0 when
+  // !valid().
   AngleQ8 angle() const;
   // Angular velocity, deg/s in Q24.8 (saturated to int32); 0 when !valid().
   int32_t velocity_q8() const;
@@ -102,9 +103,9 @@ class AngleKalman {
   // The raw state, for tests and diagnostics (formats in the header comment).
   int64_t angle_q32() const { return x0_; }
   int64_t velocity_q32() const { return x1_; }
-  int64_t p00_q24() const { return p00_; }
-  int64_t p01_q24() const { return p01_; }
-  int64_t p11_q24() const { return p11_; }
+  int64_t p00_q32() const { return p00_; }
+  int64_t p01_q32() const { return p01_; }
+  int64_t p11_q32() const { return p11_; }
 
  private:
   void Start(int64_t t_us, AngleQ8 measured);

@@ -1,0 +1,3 @@
+# engine/filter: the fixed-point Kalman filter against its double reference,
+# the looking-at-robot decision, and (host tools) the noise fit.
+hpe_test(filter_test SOURCES kalman_test.cpp looking_test.cpp LIBS hpe_filter)
