@@ -10,9 +10,10 @@ add_library(hpe_tools_common STATIC
   common/cli.cpp
   common/image_io.cpp
   common/dataset.cpp
+  common/kalman_fit.cpp
   blob/blob_file.cpp
   info/memory_table.cpp)
-target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face)
+target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face hpe_filter)
 target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC
   HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")

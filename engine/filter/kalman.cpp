@@ -39,12 +39,12 @@ int64_t Mul(int64_t a, int64_t b, int shift) { return MulShiftRound64(a, b, shif
 }  // namespace
 
 Status KalmanParams::Validate() const {
-  if (q_q8 < 1u || q_q8 > 256'000'000u) return Status::kInvalidArgument;
-  if (r_q8 < 1u || r_q8 > 8'294'400u) return Status::kInvalidArgument;
-  if (reset_after_frames < 1u || reset_after_frames > 10000u) return Status::kInvalidArgument;
-  if (init_angle_var_q8 > 8'294'400u) return Status::kInvalidArgument;
-  if (init_velocity_var_q8 < 1u || init_velocity_var_q8 > 256'000'000u) return Status::kInvalidArgument;
-  if (max_gap_us < 1000 || max_gap_us > 10'000'000) return Status::kInvalidArgument;
+  if (q_q8 < 1u || q_q8 > kMaxQQ8) return Status::kInvalidArgument;
+  if (r_q8 < 1u || r_q8 > kMaxRQ8) return Status::kInvalidArgument;
+  if (reset_after_frames < 1u || reset_after_frames > kMaxResetFrames) return Status::kInvalidArgument;
+  if (init_angle_var_q8 > kMaxRQ8) return Status::kInvalidArgument;
+  if (init_velocity_var_q8 < 1u || init_velocity_var_q8 > kMaxInitVelocityVarQ8) return Status::kInvalidArgument;
+  if (max_gap_us < kMinGapUs || max_gap_us > kMaxGapUs) return Status::kInvalidArgument;
   return Status::kOk;
 }
 

@@ -47,6 +47,13 @@
 
 namespace hpe::filter {
 
+// The accepted ranges of KalmanParams (Validate()).
+inline constexpr uint32_t kMaxQQ8 = 256'000'000u;            // 10^6 deg^2/s^3
+inline constexpr uint32_t kMaxRQ8 = 8'294'400u;              // 180^2 deg^2
+inline constexpr uint32_t kMaxResetFrames = 10000u;
+inline constexpr uint32_t kMaxInitVelocityVarQ8 = 256'000'000u;  // (1000 deg/s)^2
+inline constexpr int64_t kMinGapUs = 1000, kMaxGapUs = 10'000'000;
+
 struct KalmanParams {
   // Spectral density of the white angular acceleration, deg^2/s^3 in Q24.8.
   // 1 .. 256'000'000 (1/256 .. 10^6 deg^2/s^3). Default 2000 deg^2/s^3.

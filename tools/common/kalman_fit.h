@@ -1,0 +1,90 @@
+// Host side of the Kalman filter (engine/filter/kalman.h): estimating its
+// noise parameters from data, as thesis 3.4.4 does, and converting them to
+// the integer fields the model blob carries (q_q8, r_q8: Q24.8).
+//
+//   r (deg^2): the variance of the measurement error, from residuals
+//              network output - ground truth, one per frame with both;
+//   q (deg^2/s^3): the spectral density of a white angular acceleration,
+//              from ground-truth angle sequences with timestamps.
+//
+// q from the truth: for three consecutive samples (t0, a0), (t1, a1),
+// (t2, a2) with steps h1 = t1 - t0, h2 = t2 - t1, the change of the mean
+// velocity  D = (a2 - a1) / h2 - (a1 - a0) / h1  under white acceleration of
+// density q has  E[D^2] = q (h1 + h2) / 3  (for equal steps h, the second
+// difference h D has variance (2/3) q h^3). So
+//     q = sum_k D_k^2 / sum_k (h1_k + h2_k) / 3
+// over every triple of every sequence, unbiased for unequal steps. A step
+// that is not positive or longer than max_step_us breaks the sequence (no
+// triple spans it). Real head motion is not white acceleration (fixations,
+// minimum-jerk shifts): q is then the white-acceleration model that matches
+// the motion's mean squared acceleration at the data's frame rate.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/filter/kalman.h"
+#include "tools/common/dataset.h"
+
+namespace hpe::tools {
+
+enum class VarianceMethod {
+  kSample,  // unbiased sample variance about the mean
+  kRobust,  // (1.4826 * median absolute deviation from the median)^2: the
+            // Gaussian variance, unmoved by a few wild outputs
+};
+
+struct MeasurementNoise {
+  double bias_deg = 0;       // mean (kSample) or median (kRobust) of the residuals
+  double variance_deg2 = 0;  // r
+  size_t samples = 0;
+};
+
+// Residuals in degrees (network - truth); non-finite values are skipped.
+// Fewer than 2 usable residuals give variance 0 and samples < 2.
+MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
+                                          VarianceMethod method = VarianceMethod::kSample);
+
+struct TimedAngle {
+  int64_t t_us = 0;
+  double deg = 0;
+};
+
+struct ProcessFitOptions {
+  // A step longer than this (or not positive) breaks a sequence.
+  int64_t max_step_us = 500'000;
+  // Variance of independent noise on the truth itself, deg^2 (0 for exact
+  // truth; step^2 / 12 for angles written with a rounding step, e.g.
+  // (0.001)^2 / 12 for frames.csv's three decimals). Its share of D^2 is
+  // removed.
+  double truth_noise_var_deg2 = 0;
+};
+
+struct ProcessNoise {
+  double q_deg2_s3 = 0;
+  size_t triples = 0;   // terms in the sums
+  size_t segments = 0;  // unbroken runs with at least 3 samples
+};
+
+ProcessNoise EstimateProcessNoise(std::span<const std::vector<TimedAngle>> sequences,
+                                  const ProcessFitOptions& options = {});
+
+enum class AngleAxis { kPan, kTilt, kRoll };
+
+// Ground-truth runs of one angle from a dataset's frames, in file order: a
+// run ends at a frame without that angle or without a person, at a change of
+// person, and at a step <= 0 or > max_step_us.
+std::vector<std::vector<TimedAngle>> TruthSequences(const std::vector<dataset::FrameRecord>& frames, AngleAxis axis,
+                                                    int64_t max_step_us = 500'000);
+
+// v * 256 rounded to the nearest integer and clamped to [lo, hi] (NaN -> lo).
+uint32_t ToQ24_8(double v, uint32_t lo, uint32_t hi);
+
+// q (deg^2/s^3) and r (deg^2) as the engine's parameters, each clamped into
+// the range KalmanParams::Validate() accepts; the other fields keep their
+// defaults. The result always validates.
+filter::KalmanParams ToKalmanParams(double q_deg2_s3, double r_deg2, uint32_t reset_after_frames = 15);
+
+}  // namespace hpe::tools
