@@ -3,6 +3,7 @@
 #include <bit>
 
 #include "engine/core/rounding.h"
+#include "engine/filter/mul_round.h"
 
 namespace hpe::filter {
 namespace {
@@ -34,7 +35,7 @@ int64_t DivQ30(int64_t num, int64_t den) {
   return SatAdd64(whole, RoundedDiv(rem * (int64_t{1} << kGainFrac), den));
 }
 
-int64_t Mul(int64_t a, int64_t b, int shift) { return MulShiftRound64(a, b, shift); }
+int64_t Mul(int64_t a, int64_t b, int shift) { return MulRound64(a, b, shift); }
 
 }  // namespace
 
@@ -113,7 +114,7 @@ Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
   const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^24
   const int64_t k0 = DivQ30(p00_, s);
   const int64_t k1 = DivQ30(p01_, s);
-  const int64_t g = DivQ30(r, s);  // r / S = 1 - K0
+  const int64_t g = (int64_t{1} << kGainFrac) - k0;  // r / S = 1 - K0
   const int64_t z = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
   const int64_t innovation = SatSub64(z, x0_);
   x0_ = Clamp(SatAdd64(x0_, Mul(k0, innovation, kGainFrac)), kStateLimit);

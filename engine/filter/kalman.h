@@ -56,8 +56,10 @@ inline constexpr int64_t kMinGapUs = 1000, kMaxGapUs = 10'000'000;
 
 struct KalmanParams {
   // Spectral density of the white angular acceleration, deg^2/s^3 in Q24.8.
-  // 1 .. 256'000'000 (1/256 .. 10^6 deg^2/s^3). Default 2000 deg^2/s^3.
-  uint32_t q_q8 = 2000u * 256u;
+  // 1 .. 256'000'000 (1/256 .. 10^6 deg^2/s^3). Default 4000 deg^2/s^3: the
+  // pan motion of `hpe synth` (fixations and minimum-jerk shifts at up to
+  // ~250 deg/s) gives 3300..5000 by tools/common/kalman_fit at 15 frames/s.
+  uint32_t q_q8 = 4000u * 256u;
   // Measurement variance (the network's angle error), deg^2 in Q24.8.
   // 1 .. 8'294'400 (1/256 .. 180^2 deg^2). Default 100 deg^2 (10 deg std).
   uint32_t r_q8 = 100u * 256u;
