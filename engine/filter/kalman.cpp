@@ -16,23 +16,21 @@ constexpr int64_t kStateLimit = int64_t{1} << (20 + kStateFrac);  // +-2^20 deg,
 
 constexpr int64_t Clamp(int64_t v, int64_t lim) { return v > lim ? lim : (v < -lim ? -lim : v); }
 
-// round(num * 2^30 / den) for den > 0, any num, saturated. Both are first
-// scaled down (the same shift, rounded) until den < 2^32, so that the
-// remainder times 2^30 fits; the quotient keeps about 31 significant bits.
-// Odd in num: DivQ30(-n, d) == -DivQ30(n, d).
-int64_t DivQ30(int64_t num, int64_t den) {
-  const int len = 64 - std::countl_zero(static_cast<uint64_t>(den));
+// The gains K0 = P00 / S and K1 = P01 / S in Q30 (S > 0) with one division:
+// S (and both numerators, by the same rounded shift) is brought below 2^32,
+// inv = floor(2^62 / S) (>= 2^30, relative error < 2^-30), K = num * inv / 2^32
+// rounded. K0 <= 2^30 as P00 < S. Odd in the numerators.
+void GainsQ30(int64_t p00, int64_t p01, int64_t s, int64_t* k0, int64_t* k1) {
+  const int len = 64 - std::countl_zero(static_cast<uint64_t>(s));
   if (len > 32) {
     const int k = len - 32;
-    num = RoundingShiftRight(num, k);
-    den = RoundingShiftRight(den, k);
+    p00 = RoundingShiftRight(p00, k);
+    p01 = RoundingShiftRight(p01, k);
+    s = RoundingShiftRight(s, k);
   }
-  const int64_t q = num / den;  // toward zero
-  const int64_t rem = num % den;
-  const int64_t whole = q > (INT64_MAX >> kGainFrac)    ? INT64_MAX
-                        : q < -(INT64_MAX >> kGainFrac) ? -INT64_MAX
-                                                        : q * (int64_t{1} << kGainFrac);
-  return SatAdd64(whole, RoundedDiv(rem * (int64_t{1} << kGainFrac), den));
+  const int64_t inv = static_cast<int64_t>((uint64_t{1} << 62) / static_cast<uint64_t>(s));
+  *k0 = MulRound64(p00, inv, 32);
+  *k1 = MulRound64(p01, inv, 32);
 }
 
 int64_t Mul(int64_t a, int64_t b, int shift) { return MulRound64(a, b, shift); }
@@ -112,8 +110,8 @@ Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
 
   const int64_t r = static_cast<int64_t>(params_.r_q8) << (kCovFrac - 8);
   const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^24
-  const int64_t k0 = DivQ30(p00_, s);
-  const int64_t k1 = DivQ30(p01_, s);
+  int64_t k0 = 0, k1 = 0;
+  GainsQ30(p00_, p01_, s, &k0, &k1);
   const int64_t g = (int64_t{1} << kGainFrac) - k0;  // r / S = 1 - K0
   const int64_t z = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
   const int64_t innovation = SatSub64(z, x0_);

@@ -18,7 +18,7 @@
 //   velocity       Q32 degrees / second (clamped to +-2^20 deg/s)
 //   covariance     Q32: P00 deg^2, P01 deg^2/s, P11 deg^2/s^2
 //   dt             Q32 seconds (RoundedDiv of the microseconds by 10^6)
-//   gains K0, K1   Q30 (K1 in 1/s), by a 64-bit division by S
+//   gains K0, K1   Q30 (K1 in 1/s), from one 64-bit division 2^62 / S
 // With the Params ranges below nothing reaches the int64 limits (2^31 deg^2
 // in Q32): the covariance is bounded by its Riccati steady state while
 // measurements come, and by P00 + P11 T^2 + q T^3 / 3 <= 4.4e8 deg^2 over at

@@ -575,7 +575,7 @@ uint32_t CrossArchCrc(int frames) {
 TEST(CrossArch, KalmanOutputsOf100000FramesMatchTheLiteral) {
   const uint32_t crc = CrossArchCrc(100'000);
   std::printf("kalman CRC of 10^5 frames: 0x%08x\n", crc);
-  EXPECT_EQ(crc, 0xd80548b0u);  // host x86-64; aarch64 and armhf must agree
+  EXPECT_EQ(crc, 0xdb3b23b3u);  // host x86-64; aarch64 and armhf must agree
 }
 
 }  // namespace
