@@ -72,6 +72,25 @@ TEST(KalmanFit, MeasurementVarianceSampleAndRobust) {
   EXPECT_EQ(EstimateMeasurementNoise(std::vector<double>{3.0}).variance_deg2, 0.0);
 }
 
+TEST(KalmanFit, ResidualCorrelation) {
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (double rho : {0.0, 0.5, 0.8}) {
+    std::vector<std::vector<double>> runs;
+    for (int s = 0; s < 100; ++s) {
+      std::vector<double> run;
+      double e = g(rng);
+      for (int i = 0; i < 200; ++i) {
+        e = rho * e + std::sqrt(1 - rho * rho) * g(rng);
+        run.push_back(e + 3.0 * s);  // each run has its own bias: removed per run
+      }
+      runs.push_back(std::move(run));
+    }
+    EXPECT_NEAR(ResidualLag1Correlation(runs), rho, 0.03) << rho;
+  }
+  EXPECT_EQ(ResidualLag1Correlation(std::vector<std::vector<double>>{{1.0}}), 0.0);
+}
+
 TEST(KalmanFit, ProcessNoiseFromUnequalStepsAndBreaks) {
   std::mt19937_64 rng(2);
   const double q = 3000.0;

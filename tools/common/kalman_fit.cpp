@@ -47,6 +47,25 @@ MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
   return out;
 }
 
+double ResidualLag1Correlation(std::span<const std::vector<double>> runs) {
+  double num = 0, den = 0;
+  size_t pairs = 0;
+  for (const std::vector<double>& run : runs) {
+    if (run.size() < 2) continue;
+    double mean = 0;
+    for (double v : run) mean += v;
+    mean /= static_cast<double>(run.size());
+    for (size_t i = 0; i < run.size(); ++i) {
+      den += (run[i] - mean) * (run[i] - mean);
+      if (i > 0) {
+        num += (run[i] - mean) * (run[i - 1] - mean);
+        ++pairs;
+      }
+    }
+  }
+  return pairs >= 2 && den > 0 ? num / den : 0.0;
+}
+
 ProcessNoise EstimateProcessNoise(std::span<const std::vector<TimedAngle>> sequences,
                                   const ProcessFitOptions& options) {
   ProcessNoise out;

@@ -47,6 +47,15 @@ struct MeasurementNoise {
 MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
                                           VarianceMethod method = VarianceMethod::kSample);
 
+// Lag-1 autocorrelation of the residuals within runs of consecutive frames
+// (each run in time order; pooled over runs, about each run's mean), in
+// [-1, 1]; 0 with fewer than two pairs. The filter assumes white
+// measurement noise: on simulated robot-scenario motion with a 9.7-degree
+// mean error the filter brings 9.8 -> 6.4 degrees for white noise, 10.0 ->
+// 8.4 at correlation 0.5 and nothing at 0.8. A high value says the network's
+// errors follow the person (a bias per pose), which no smoothing removes.
+double ResidualLag1Correlation(std::span<const std::vector<double>> runs);
+
 struct TimedAngle {
   int64_t t_us = 0;
   double deg = 0;
