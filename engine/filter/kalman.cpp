@@ -175,6 +175,12 @@ Status PoseFilter::Update(int64_t t_us, AngleQ8 pan, AngleQ8 tilt, AngleQ8 roll)
   return roll_.Update(t_us, roll);
 }
 
+Status PoseFilter::UpdatePanTilt(int64_t t_us, AngleQ8 pan, AngleQ8 tilt) {
+  HPE_RETURN_IF_ERROR(pan_.Update(t_us, pan));
+  HPE_RETURN_IF_ERROR(tilt_.Update(t_us, tilt));
+  return roll_.Predict(t_us);
+}
+
 Status PoseFilter::Predict(int64_t t_us) {
   HPE_RETURN_IF_ERROR(pan_.Predict(t_us));
   HPE_RETURN_IF_ERROR(tilt_.Predict(t_us));

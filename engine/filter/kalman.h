@@ -140,9 +140,14 @@ class PoseFilter {
  public:
   Status Init(const PoseFilterParams& params);
   Status Update(int64_t t_us, AngleQ8 pan, AngleQ8 tilt, AngleQ8 roll);
+  // A model without a roll network: pan and tilt measured, roll predicted
+  // (so roll() forgets after reset_after_frames and stays !valid()).
+  Status UpdatePanTilt(int64_t t_us, AngleQ8 pan, AngleQ8 tilt);
+  // A frame without a pose (no head, or a pose the pipeline refused).
   Status Predict(int64_t t_us);
   void Reset();
 
+  // Pan (and tilt, fed together) have a state.
   bool valid() const { return pan_.valid(); }
   const AngleKalman& pan() const { return pan_; }
   const AngleKalman& tilt() const { return tilt_; }

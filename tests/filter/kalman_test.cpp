@@ -523,6 +523,17 @@ TEST(PoseFilter, ThreeIndependentFilters) {
   }
   pose.Reset();
   EXPECT_FALSE(pose.valid());
+
+  // Without a roll network: roll is predicted, then forgotten after its reset (3 frames).
+  ASSERT_EQ(pose.Update(0, AngleQ8::FromInt(10), AngleQ8::FromInt(-5), AngleQ8::FromInt(2)), Status::kOk);
+  for (int i = 1; i <= 3; ++i) {
+    ASSERT_EQ(pose.UpdatePanTilt(i * kFrameUs, AngleQ8::FromInt(10), AngleQ8::FromInt(-5)), Status::kOk);
+    EXPECT_EQ(pose.roll().valid(), i < 3) << i;
+    EXPECT_TRUE(pose.valid());
+    EXPECT_EQ(pose.pan().angle(), AngleQ8::FromInt(10));
+    EXPECT_EQ(pose.tilt().angle(), AngleQ8::FromInt(-5));
+  }
+  EXPECT_EQ(PoseFilter{}.UpdatePanTilt(0, AngleQ8{}, AngleQ8{}), Status::kNotInitialised);
 }
 
 // Integer input (PCG32) -> integer output: the CRC of 10^5 frames' outputs
