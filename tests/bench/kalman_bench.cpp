@@ -155,7 +155,42 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 }  // namespace
 
+// One pass of each filter over the sequence, outside Google Benchmark, for
+// instruction counts:  valgrind --tool=callgrind --toggle-collect='*OnePass*'
+//                      build/host/tests/kalman_bench --one-pass
+static __attribute__((noinline)) int32_t FixedOnePass(const std::vector<Frame>& seq) {
+  hpe::filter::AngleKalman k;
+  if (k.Init(Params()) != hpe::Status::kOk) return 0;
+  int32_t sum = 0;
+  for (const Frame& f : seq) {
+    const hpe::Status s = f.measured ? k.Update(f.t_us, hpe::AngleQ8::FromRaw(f.z_raw)) : k.Predict(f.t_us);
+    if (s != hpe::Status::kOk) return 0;
+    sum += k.angle().raw();
+  }
+  return sum;
+}
+
+static __attribute__((noinline)) float EigenOnePass(const std::vector<Frame>& seq) {
+  EigenKalman k(Params());
+  float sum = 0;
+  for (const Frame& f : seq) {
+    if (f.measured) {
+      k.Update(f.t_us, f.z_raw / 256.0f);
+    } else {
+      k.Predict(f.t_us);
+    }
+    sum += k.angle();
+  }
+  return sum;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--one-pass") {
+    const std::vector<Frame>& seq = Sequence();
+    std::printf("one pass over %zu frames: fixed sum %d, eigen sum %.1f\n", seq.size(), FixedOnePass(seq),
+                static_cast<double>(EigenOnePass(seq)));
+    return 0;
+  }
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
