@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
 
+#include "engine/filter/kalman.h"
 #include "tests/filter/kalman_reference.h"
 
 namespace hpe::tools {
@@ -266,6 +268,101 @@ TEST(KalmanFit, FittedParametersFilterBest) {
   EXPECT_LT(best, rms(q_fit / 10, r_fit));
   EXPECT_LT(best, rms(q_fit, 10 * r_fit));
   EXPECT_LT(best, rms(q_fit, r_fit / 10));
+}
+
+// Head motion of the kind `hpe synth` renders (tools/synth/world.cpp): gaze
+// targets uniform in +-90 degrees, minimum-jerk shifts at 80..160 deg/s plus
+// 0.3 s, fixations of 0.25..1.6 s, 15 frames/s.
+std::vector<TimedAngle> SynthLikePan(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto mj = [](double s) { return s * s * s * (10 - 15 * s + 6 * s * s); };
+  std::vector<TimedAngle> out;
+  double from = -90 + 180 * u(rng), to = from, seg_t = 0, seg_len = 0.3 + 0.9 * u(rng);
+  bool moving = false;
+  for (int i = 0; i < n; ++i) {
+    seg_t += 1.0 / 15;
+    if (seg_t >= seg_len) {
+      seg_t -= seg_len;
+      from = to;
+      moving = !moving;
+      if (moving) {
+        to = -90 + 180 * u(rng);
+        seg_len = 0.3 + std::fabs(to - from) / (80 + 80 * u(rng));
+      } else {
+        seg_len = 0.25 + 1.35 * u(rng);
+      }
+    }
+    const double a = moving ? from + (to - from) * mj(std::min(1.0, seg_t / seg_len)) : to;
+    out.push_back({static_cast<int64_t>(i) * 66'667, a});
+  }
+  return out;
+}
+
+// The fixed-point filter with fitted q and r on that motion, network-like
+// noise of 9.7 degrees mean absolute error (the thesis' robot scenario),
+// white and correlated from frame to frame: the gain shrinks as the
+// correlation grows (the thesis saw 9.7 -> 9.1 degrees).
+TEST(KalmanFit, FilterGainOnSynthLikeMotionShrinksWithCorrelatedNoise) {
+  std::mt19937_64 rng(8);
+  std::vector<std::vector<TimedAngle>> truth;
+  for (int s = 0; s < 60; ++s) truth.push_back(SynthLikePan(rng, 300));
+  const double q = EstimateProcessNoise(truth).q_deg2_s3;
+  EXPECT_GT(q, 2000);
+  EXPECT_LT(q, 8000);
+  const double sigma = 9.7 * std::sqrt(3.14159265358979 / 2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double gain[3] = {0, 0, 0};
+  const double rhos[3] = {0.0, 0.5, 0.8};
+  for (int c = 0; c < 3; ++c) {
+    const double rho = rhos[c];
+    double raw = 0, filtered = 0;
+    int n = 0;
+    for (const auto& seq : truth) {
+      filter::AngleKalman k;
+      ASSERT_EQ(k.Init(ToKalmanParams(q, sigma * sigma)), Status::kOk);
+      double e = sigma * g(rng);
+      for (const TimedAngle& a : seq) {
+        e = rho * e + std::sqrt(1 - rho * rho) * sigma * g(rng);
+        const double z = std::clamp(a.deg + e, -127.0, 127.0);
+        ASSERT_EQ(k.Update(a.t_us, AngleQ8::FromRaw(static_cast<int16_t>(std::lround(z * 256)))), Status::kOk);
+        raw += std::fabs(z - a.deg);
+        filtered += std::fabs(k.angle().raw() / 256.0 - a.deg);
+        ++n;
+      }
+    }
+    gain[c] = filtered / raw;
+    std::printf("synth-like pan, q %.0f, r %.1f, noise correlation %.1f: mean abs error raw %.2f, filtered %.2f deg\n",
+                q, sigma * sigma, rho, raw / n, filtered / n);
+  }
+  EXPECT_LT(gain[0], 0.8);
+  EXPECT_LT(gain[0], gain[1]);
+  EXPECT_LT(gain[1], gain[2]);
+
+  // Strongly correlated noise: the fitted r trails the noise; tuning by
+  // replay (the engine's filter on the same runs) finds a better r.
+  std::vector<std::vector<ReplayFrame>> runs;
+  for (const auto& seq : truth) {
+    std::vector<ReplayFrame> run;
+    double e = sigma * g(rng);
+    for (size_t i = 0; i < seq.size(); ++i) {
+      e = 0.8 * e + 0.6 * sigma * g(rng);
+      ReplayFrame f;
+      f.t_us = seq[i].t_us;
+      f.truth_deg = seq[i].deg;
+      f.measured = i % 40 < 37;  // 3 frames without a pose every 40
+      f.measured_deg = seq[i].deg + e;
+      run.push_back(f);
+    }
+    runs.push_back(std::move(run));
+  }
+  const TuneResult t = TuneKalmanParams(runs, q, sigma * sigma);
+  std::printf("correlation 0.8, tuned by replay: raw %.2f, fitted %.2f, tuned %.2f deg (q %.0f, r %.1f)\n",
+              t.start.raw_mae_deg, t.start.filtered_mae_deg, t.best.filtered_mae_deg, t.params.q_q8 / 256.0,
+              t.params.r_q8 / 256.0);
+  EXPECT_GT(t.start.frames, 15'000u);
+  EXPECT_LT(t.best.filtered_mae_deg, t.start.filtered_mae_deg);
+  EXPECT_LT(t.best.filtered_mae_deg, t.start.raw_mae_deg);
+  EXPECT_EQ(t.params.Validate(), Status::kOk);
 }
 
 }  // namespace

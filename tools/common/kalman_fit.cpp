@@ -125,6 +125,51 @@ std::vector<std::vector<TimedAngle>> TruthSequences(const std::vector<dataset::F
   return out;
 }
 
+ReplayScore ReplayFilter(const filter::KalmanParams& params, std::span<const std::vector<ReplayFrame>> runs) {
+  ReplayScore score;
+  double raw = 0, filtered = 0;
+  for (const std::vector<ReplayFrame>& run : runs) {
+    filter::AngleKalman k;
+    if (k.Init(params) != Status::kOk) return score;
+    for (const ReplayFrame& f : run) {
+      if (!f.measured) {
+        (void)k.Predict(f.t_us);
+        continue;
+      }
+      const double z = std::clamp(std::round(f.measured_deg * 256.0), -32767.0, 32767.0);
+      (void)k.Update(f.t_us, AngleQ8::FromRaw(static_cast<int16_t>(z)));
+      raw += std::fabs(z / 256.0 - f.truth_deg);
+      filtered += std::fabs(k.angle().raw() / 256.0 - f.truth_deg);
+      ++score.frames;
+    }
+  }
+  if (score.frames > 0) {
+    score.raw_mae_deg = raw / static_cast<double>(score.frames);
+    score.filtered_mae_deg = filtered / static_cast<double>(score.frames);
+  }
+  return score;
+}
+
+TuneResult TuneKalmanParams(std::span<const std::vector<ReplayFrame>> runs, double q0_deg2_s3, double r0_deg2,
+                            uint32_t reset_after_frames) {
+  TuneResult out;
+  out.params = ToKalmanParams(q0_deg2_s3, r0_deg2, reset_after_frames);
+  out.start = ReplayFilter(out.params, runs);
+  out.best = out.start;
+  for (int qe = -3; qe <= 3; ++qe) {
+    for (int re = -3; re <= 5; ++re) {
+      const filter::KalmanParams p =
+          ToKalmanParams(std::ldexp(q0_deg2_s3, qe), std::ldexp(r0_deg2, re), reset_after_frames);
+      const ReplayScore s = ReplayFilter(p, runs);
+      if (s.frames > 0 && s.filtered_mae_deg < out.best.filtered_mae_deg) {
+        out.best = s;
+        out.params = p;
+      }
+    }
+  }
+  return out;
+}
+
 uint32_t ToQ24_8(double v, uint32_t lo, uint32_t hi) {
   if (!(v == v)) return lo;
   const double s = std::round(v * 256.0);

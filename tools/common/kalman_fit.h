@@ -88,6 +88,42 @@ enum class AngleAxis { kPan, kTilt, kRoll };
 std::vector<std::vector<TimedAngle>> TruthSequences(const std::vector<dataset::FrameRecord>& frames, AngleAxis axis,
                                                     int64_t max_step_us = 500'000);
 
+// Replaying measured sequences through the engine's own filter (the exact
+// board arithmetic), to check or tune fitted parameters on held-out data
+// (e.g. the network's outputs on the cross-evaluation set).
+struct ReplayFrame {
+  int64_t t_us = 0;
+  double truth_deg = 0;
+  bool measured = false;  // false: a frame without a pose (Predict)
+  double measured_deg = 0;
+};
+
+struct ReplayScore {
+  double raw_mae_deg = 0;       // mean |measured - truth| over the measured frames
+  double filtered_mae_deg = 0;  // mean |filtered - truth| over the same frames
+  size_t frames = 0;
+};
+
+// Each run starts with a fresh filter; measurements are rounded to Q8.8.
+ReplayScore ReplayFilter(const filter::KalmanParams& params, std::span<const std::vector<ReplayFrame>> runs);
+
+struct TuneResult {
+  filter::KalmanParams params;  // the best of the grid
+  ReplayScore best;
+  ReplayScore start;  // at (q0, r0)
+};
+
+// The filtered mean absolute error over a grid of q0 x {1/8 .. 8} and
+// r0 x {1/8 .. 32} (factors of 2); the best point wins (ties: the first).
+// The white-noise model behind the fit fails when the measurement errors
+// persist from frame to frame: then the fitted (q, r) can filter worse than
+// no filter at all (the estimate trails each run of error), and the grid
+// finds the best trade-off (for strongly correlated errors: follow the
+// measurements closely). tests/filter: correlation 0.8 on synth-like motion,
+// raw 9.78, fitted 10.22, tuned 9.78 degrees.
+TuneResult TuneKalmanParams(std::span<const std::vector<ReplayFrame>> runs, double q0_deg2_s3, double r0_deg2,
+                            uint32_t reset_after_frames = 15);
+
 // v * 256 rounded to the nearest integer and clamped to [lo, hi] (NaN -> lo).
 uint32_t ToQ24_8(double v, uint32_t lo, uint32_t hi);
 
