@@ -50,10 +50,11 @@ MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
 // Lag-1 autocorrelation of the residuals within runs of consecutive frames
 // (each run in time order; pooled over runs, about each run's mean), in
 // [-1, 1]; 0 with fewer than two pairs. The filter assumes white
-// measurement noise: on simulated robot-scenario motion with a 9.7-degree
-// mean error the filter brings 9.8 -> 6.4 degrees for white noise, 10.0 ->
-// 8.4 at correlation 0.5 and nothing at 0.8. A high value says the network's
-// errors follow the person (a bias per pose), which no smoothing removes.
+// measurement noise: on synth-like motion with a 9.7-degree mean error it
+// brings 9.79 -> 6.58 degrees for white noise, 9.70 -> 8.61 at correlation
+// 0.5, and 9.95 -> 10.42 (worse) at 0.8 (tests/filter). A high value says the
+// network's errors persist (a bias per pose), which no smoothing removes:
+// check the parameters with TuneKalmanParams below.
 double ResidualLag1Correlation(std::span<const std::vector<double>> runs);
 
 struct TimedAngle {
