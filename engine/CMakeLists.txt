@@ -3,6 +3,7 @@
 add_subdirectory(core)
 add_subdirectory(stereo)
 add_subdirectory(face)
+add_subdirectory(pose)
 add_subdirectory(pipeline)
 
 hpe_add_engine_rules_check()

@@ -1,0 +1,3 @@
+hpe_test(pose_test SOURCES
+  pattern_test.cpp
+  LIBS hpe_pose)
