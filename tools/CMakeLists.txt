@@ -17,6 +17,10 @@ target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hpe_tools_common PUBLIC
   HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
 hpe_host_target(hpe_tools_common)
+# The pose model's exporter and describer (tools/common/pose_model.h).
+add_library(hpe_tools_pose STATIC common/pose_model.cpp)
+target_link_libraries(hpe_tools_pose PUBLIC hpe_tools_common hpe_pose)
+hpe_host_target(hpe_tools_pose)
 add_subdirectory(stereo)
 
 set(HPE_HOST_TOOLS_ON 0)
@@ -30,7 +34,7 @@ add_executable(hpe
   blob/blob.cpp
   run/run.cpp
   stereo/stereo.cpp)
-target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock hpe_pipeline)
+target_link_libraries(hpe PRIVATE hpe_tools_common hpe_tools_pose hpe_stereo_tools hpe_hal_board hpe_hal_clock hpe_pipeline)
 target_compile_definitions(hpe PRIVATE
   HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

@@ -1,0 +1,143 @@
+// The pose model blob's parser and the estimator (pose_model.h).
+#include "engine/pose/pose_model.h"
+
+#include "engine/core/blob.h"
+#include "engine/core/byte_io.h"
+
+namespace hpe::pose {
+
+const char* PoseAngleName(PoseAngle a) {
+  switch (a) {
+    case PoseAngle::kPan: return "pan";
+    case PoseAngle::kTilt: return "tilt";
+    case PoseAngle::kRoll: return "roll";
+  }
+  return "?";
+}
+
+namespace {
+
+bool ShiftOk(int32_t s) { return s >= -31 && s <= 30; }
+
+Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNoise* noise) {
+  const int32_t hidden = r.U16();
+  const uint16_t reserved = r.U16();
+  const int16_t at0 = r.I16(), at1 = r.I16();
+  noise->q_q8 = r.U32();
+  noise->r_q8 = r.U32();
+  noise->reset_after_frames = r.U32();
+  net->b2 = r.I32();
+  net->m2 = r.I32();
+  net->s2 = r.I8();
+  const uint8_t r0 = r.U8(), r1 = r.U8(), r2 = r.U8();
+  if (!r.ok()) return Status::kMalformed;
+  if (hidden < 1) return Status::kMalformed;
+  if (hidden > kMaxHidden) return Status::kCapacityExceeded;
+  if (reserved != 0 || r0 != 0 || r1 != 0 || r2 != 0) return Status::kMalformed;
+  if (at0 == at1 || net->m2 < 0 || !ShiftOk(net->s2)) return Status::kMalformed;
+  net->inputs = inputs;
+  net->hidden = hidden;
+  net->angle_at_0_q8 = at0;
+  net->angle_at_1_q8 = at1;
+  for (int32_t j = 0; j < hidden; ++j) net->b1[j] = r.I32();
+  for (int32_t j = 0; j < hidden; ++j) net->m1[j] = r.I32();
+  for (int32_t j = 0; j < hidden; ++j) net->w2[j] = r.I16();
+  for (int32_t j = 0; j < hidden; ++j) net->s1[j] = r.I8();
+  const std::span<const uint8_t> w1 = r.Bytes(static_cast<size_t>(hidden) * static_cast<size_t>(inputs));
+  if (!r.ok()) return Status::kMalformed;
+  for (int32_t j = 0; j < hidden; ++j) {
+    if (net->m1[j] < 0 || !ShiftOk(net->s1[j])) return Status::kMalformed;
+  }
+  // int8 and uint8 are both byte types: viewing the bytes as int8 is defined.
+  net->w1 = reinterpret_cast<const int8_t*>(w1.data());
+  return ValidateQuantisedMlp(*net) == Status::kOk ? Status::kOk : Status::kMalformed;
+}
+
+}  // namespace
+
+Status PoseModel::Parse(std::span<const uint8_t> blob) {
+  BlobView view;
+  HPE_RETURN_IF_ERROR(ParseBlob(blob, BlobKind::kMlp, kPoseModelPayloadVersion, &view));
+  ByteReader r(view.payload);
+  PoseModel m;
+  const uint8_t variant = r.U8();
+  const uint8_t networks = r.U8();
+  const uint16_t inputs = r.U16();
+  PatternParams pp;
+  const uint8_t grid = r.U8(), rule = r.U8();
+  pp.box_trim_per_mille = r.U16();
+  pp.depth_trim_per_mille = r.U16();
+  pp.depth_span_mm = r.U16();
+  pp.min_samples = r.U16();
+  pp.empty_depth = r.U8();
+  pp.empty_gray = r.U8();
+  const uint16_t provenance_bytes = r.U16();
+  const uint16_t reserved = r.U16();
+  if (!r.ok()) return Status::kMalformed;
+  if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) return Status::kMalformed;
+  m.variant_ = static_cast<PatternVariant>(variant);
+  if (networks == 0 || (networks & ~7u) != 0 || reserved != 0) return Status::kMalformed;
+  if (static_cast<int32_t>(inputs) != PatternInputs(m.variant_)) return Status::kMalformed;
+  if (grid > static_cast<uint8_t>(PatternGrid::kPixels) || rule > static_cast<uint8_t>(CellRule::kNearestCentre)) {
+    return Status::kMalformed;
+  }
+  pp.grid = static_cast<PatternGrid>(grid);
+  pp.cell_rule = static_cast<CellRule>(rule);
+  if (ValidatePatternParams(pp) != Status::kOk) return Status::kMalformed;
+  if (provenance_bytes > kMaxProvenanceBytes) return Status::kCapacityExceeded;
+  m.pattern_ = pp;
+  for (int32_t a = 0; a < kPoseAngles; ++a) {
+    if ((networks & (1u << a)) == 0) continue;
+    HPE_RETURN_IF_ERROR(ParseNetwork(r, inputs, &m.nets_[a], &m.noise_[a]));
+    m.has_[a] = true;
+  }
+  const std::span<const uint8_t> text = r.Bytes(provenance_bytes);
+  if (!r.ok() || r.remaining() != 0) return Status::kMalformed;
+  for (const uint8_t c : text) {
+    if (c == 0) return Status::kMalformed;
+  }
+  m.provenance_ = text;
+  m.parsed_ = true;
+  *this = m;
+  return Status::kOk;
+}
+
+Status PoseEstimator::Init(const PoseModel* model) { return Init(model, kernels::SimdMlpKernels()); }
+
+Status PoseEstimator::Init(const PoseModel* model, const kernels::MlpKernelSet& k) {
+  model_ = nullptr;
+  if (model == nullptr) return Status::kInvalidArgument;
+  if (!model->parsed()) return Status::kNotInitialised;
+  HPE_RETURN_IF_ERROR(builder_.Init(model->pattern_params()));
+  model_ = model;
+  kernels_ = &k;
+  pattern_size_ = 0;
+  return Status::kOk;
+}
+
+Status PoseEstimator::EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out) const {
+  if (model_ == nullptr) return Status::kNotInitialised;
+  if (out == nullptr) return Status::kInvalidArgument;
+  if (pattern.size() < static_cast<size_t>(model_->inputs())) return Status::kCapacityExceeded;
+  PoseEstimate e;
+  for (int32_t a = 0; a < kPoseAngles; ++a) {
+    const PoseAngle angle = static_cast<PoseAngle>(a);
+    if (!model_->has(angle)) continue;
+    HPE_RETURN_IF_ERROR(RunMlp(model_->network(angle), pattern, *kernels_, &e.output_q15[a], &e.angle[a]));
+    e.has[a] = true;
+  }
+  *out = e;
+  return Status::kOk;
+}
+
+Status PoseEstimator::Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats) {
+  if (model_ == nullptr) return Status::kNotInitialised;
+  if (out == nullptr) return Status::kInvalidArgument;
+  const std::span<uint8_t> buf(pattern_, static_cast<size_t>(model_->inputs()));
+  pattern_size_ = 0;
+  HPE_RETURN_IF_ERROR(builder_.Build(head, model_->variant(), buf, stats));
+  pattern_size_ = model_->inputs();
+  return EstimateFromPattern(buf, out);
+}
+
+}  // namespace hpe::pose

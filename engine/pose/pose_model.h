@@ -1,0 +1,142 @@
+// The pose model blob (BlobKind::kMlp, payload version 1) and the estimator
+// that runs its networks on a head.
+//
+// Payload v1, little-endian, no padding, every field read through ByteReader
+// (no alignment assumed):
+//   off size field
+//     0    1 variant             PatternVariant (0 gray+depth, 1 gray, 2 depth)
+//     1    1 networks            bit 0 pan, bit 1 tilt, bit 2 roll; >= 1 bit, bits 3..7 zero
+//     2    2 inputs              = PatternInputs(variant)
+//     4    1 pattern grid        PatternGrid        } the PatternParams the
+//     5    1 pattern cell rule   CellRule           } networks were trained
+//     6    2 box_trim_per_mille                     } with (pattern.h; the
+//     8    2 depth_trim_per_mille                   } ranges there are
+//    10    2 depth_span_mm                          } checked)
+//    12    2 min_samples                            }
+//    14    1 empty_depth                            }
+//    15    1 empty_gray                             }
+//    16    2 provenance_bytes    <= kMaxProvenanceBytes
+//    18    2 reserved            0
+//    20      then per network present, in the order pan, tilt, roll:
+//          2 hidden              [1, kMaxHidden]
+//          2 reserved            0
+//          2 angle_at_0_q8       int16 AngleQ8: the angle of output 0  } must differ
+//          2 angle_at_1_q8       int16 AngleQ8: the angle of output 1  }
+//          4 q_q8                Kalman process noise: spectral density of white angular
+//                                acceleration, deg^2/s^3, Q24.8 (unsigned)
+//          4 r_q8                Kalman measurement variance, deg^2, Q24.8 (unsigned)
+//          4 reset_after_frames  the filter resets after this many frames without a measurement
+//          4 b2                  int32   } output layer (mlp.h)
+//          4 m2                  int32, [0, 2^31)
+//          1 s2                  int8, [-31, 30]
+//          3 reserved            0
+//          4*hidden b1           int32
+//          4*hidden m1           int32, each [0, 2^31)
+//          2*hidden w2           int16
+//          1*hidden s1           int8, each [-31, 30]
+//          hidden*inputs w1      int8, row-major (row j = hidden unit j): viewed, not copied
+//      then provenance_bytes of text (training command, dataset, date; UTF-8, no NUL byte)
+//   and nothing after it.
+// The filter fields are carried, not interpreted, here: engine/filter checks them.
+//
+// Parse refuses, leaving the model as it was: container errors as ParseBlob
+// reports them (kind must be kMlp, payload version 1); kCapacityExceeded for
+// hidden > kMaxHidden or provenance longer than kMaxProvenanceBytes (this
+// build's capacities); kMalformed for anything else that does not fit (unknown
+// variant or network bits, inputs != PatternInputs(variant), bad pattern
+// parameters, non-zero reserved bytes, multipliers or shifts out of range,
+// equal angle ends, a NUL in the provenance, a payload shorter or longer than
+// its fields).
+//
+// Ownership: a parsed model points into the blob's bytes (w1 and provenance);
+// the caller keeps them alive and unchanged while the model is used.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "engine/core/fixed_point.h"
+#include "engine/core/geometry.h"
+#include "engine/core/status.h"
+#include "engine/pose/mlp.h"
+#include "engine/pose/pattern.h"
+
+namespace hpe::pose {
+
+enum class PoseAngle : uint8_t { kPan = 0, kTilt = 1, kRoll = 2 };
+inline constexpr int32_t kPoseAngles = 3;
+inline constexpr uint16_t kPoseModelPayloadVersion = 1;
+inline constexpr int32_t kMaxProvenanceBytes = 2048;
+inline constexpr size_t kPoseModelFixedBytes = 20;  // payload bytes before the first network
+inline constexpr size_t kPoseNetworkFixedBytes = 32;  // bytes of a network before its arrays
+
+// "pan", "tilt", "roll" ("?" otherwise). Never null.
+const char* PoseAngleName(PoseAngle a);
+
+struct FilterNoise {
+  uint32_t q_q8 = 0;               // deg^2/s^3, Q24.8
+  uint32_t r_q8 = 0;               // deg^2, Q24.8
+  uint32_t reset_after_frames = 0;  // frames without a measurement
+};
+
+class PoseModel {
+ public:
+  // Parses a whole blob (container header + payload). See above.
+  Status Parse(std::span<const uint8_t> blob);
+
+  bool parsed() const { return parsed_; }
+  PatternVariant variant() const { return variant_; }
+  int32_t inputs() const { return PatternInputs(variant_); }
+  const PatternParams& pattern_params() const { return pattern_; }
+  bool has(PoseAngle a) const { return has_[static_cast<int32_t>(a) % kPoseAngles]; }
+  const QuantisedMlp& network(PoseAngle a) const { return nets_[static_cast<int32_t>(a) % kPoseAngles]; }
+  const FilterNoise& noise(PoseAngle a) const { return noise_[static_cast<int32_t>(a) % kPoseAngles]; }
+  std::span<const uint8_t> provenance() const { return provenance_; }
+
+ private:
+  bool parsed_ = false;
+  PatternVariant variant_ = PatternVariant::kGrayDepth;
+  PatternParams pattern_;
+  bool has_[kPoseAngles] = {};
+  QuantisedMlp nets_[kPoseAngles];
+  FilterNoise noise_[kPoseAngles];
+  std::span<const uint8_t> provenance_;
+};
+
+// One frame's raw network outputs.
+struct PoseEstimate {
+  bool has[kPoseAngles] = {};         // the model has this angle's network
+  AngleQ8 angle[kPoseAngles] = {};    // pan, tilt, roll (Q8.8 degrees, README's convention)
+  int32_t output_q15[kPoseAngles] = {};  // the networks' outputs, 0..32768
+};
+
+class PoseEstimator {
+ public:
+  // Keeps a pointer to a parsed model (kNotInitialised if it is not parsed);
+  // the model and its blob must outlive the estimator. The kernel set defaults
+  // to the fastest this CPU runs (kernels::SimdMlpKernels()).
+  Status Init(const PoseModel* model);
+  Status Init(const PoseModel* model, const kernels::MlpKernelSet& k);
+
+  // Runs every network of the model on a pattern of the model's variant
+  // (pattern.size() >= model inputs, else kCapacityExceeded).
+  Status EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out) const;
+
+  // Builds the model's pattern from the head's samples (PatternBuilder with
+  // the model's PatternParams; its statuses, e.g. kNoData) into the
+  // estimator's own buffer (pattern()), then runs the networks.
+  Status Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats = nullptr);
+
+  // The pattern of the last successful Estimate (empty before).
+  std::span<const uint8_t> pattern() const { return {pattern_, static_cast<size_t>(pattern_size_)}; }
+  const kernels::MlpKernelSet& kernels() const { return *kernels_; }
+
+ private:
+  const PoseModel* model_ = nullptr;
+  const kernels::MlpKernelSet* kernels_ = nullptr;
+  PatternBuilder builder_;
+  uint8_t pattern_[kMaxPatternInputs] = {};
+  int32_t pattern_size_ = 0;
+};
+
+}  // namespace hpe::pose
