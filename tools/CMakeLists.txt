@@ -20,6 +20,9 @@ hpe_host_target(hpe_tools_common)
 # The pose model's exporter and describer (tools/common/pose_model.h).
 add_library(hpe_tools_pose STATIC common/pose_model.cpp)
 target_link_libraries(hpe_tools_pose PUBLIC hpe_tools_common hpe_pose)
+# No fused multiply-add: the same networks give the same blob bytes on x86-64,
+# aarch64 and armhf.
+target_compile_options(hpe_tools_pose PRIVATE -ffp-contract=off)
 hpe_host_target(hpe_tools_pose)
 add_subdirectory(stereo)
 

@@ -8,6 +8,7 @@
 #include "engine/core/crc32.h"
 #include "tools/blob/blob_file.h"
 #include "tools/common/cli.h"
+#include "tools/common/pose_model.h"
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
@@ -76,6 +77,9 @@ int RunBlob(int argc, char** argv) {
     std::printf("payload crc32:    0x%08x (verified)\n", Crc32(view.payload));
     if (view.total_bytes != bytes.size()) {
       std::printf("trailing bytes:   %zu after the blob\n", bytes.size() - view.total_bytes);
+    }
+    if (view.kind == BlobKind::kMlp) {
+      std::fputs(DescribePoseModel(std::span<const uint8_t>(bytes.data(), view.total_bytes)).c_str(), stdout);
     }
     return cli::kExitOk;
   }
