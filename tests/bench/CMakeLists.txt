@@ -6,3 +6,12 @@ if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS)
   hpe_host_target(face_bench)
   set_target_properties(face_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 endif()
+
+# hpe bench pose: int8 networks vs Eigen float (a plain program; needs Eigen).
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+if(Eigen3_FOUND AND HPE_BUILD_BENCHMARKS)
+  add_executable(pose_bench pose_bench.cpp pose_bench_eigen.cpp)
+  target_link_libraries(pose_bench PRIVATE hpe_pose hpe_tools_pose Eigen3::Eigen)
+  hpe_host_target(pose_bench)
+  set_target_properties(pose_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+endif()
