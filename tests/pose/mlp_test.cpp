@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <vector>
 
 #include "engine/core/prng.h"
@@ -22,11 +23,15 @@ namespace {
 
 using kernels::MlpKernelSet;
 
-// Under qemu (cross builds) the stand-in training runs fewer epochs.
+// Under qemu (cross builds) the stand-in training runs fewer epochs on fewer
+// shapes (the host runs them all; the int8 arithmetic is the same everywhere,
+// which the golden test checks).
 #if defined(HPE_POSE_FEW_EPOCHS)
 constexpr int kTrainEpochs = 8;
+constexpr size_t kMaxCases = 2;
 #else
 constexpr int kTrainEpochs = 20;
+constexpr size_t kMaxCases = 100;
 #endif
 
 TEST(Mlp, SigmoidTableIsTheLogistic) {
@@ -147,7 +152,8 @@ TEST(MlpQuantised, TrainedInt8AgreesWithTheFloatNetwork) {
   const Case cases[] = {{PatternVariant::kGrayDepth, 70}, {PatternVariant::kGrayDepth, 60},
                         {PatternVariant::kGrayDepth, 80}, {PatternVariant::kGray, 70}, {PatternVariant::kDepth, 70}};
   uint64_t seed = 1;
-  for (const Case& c : cases) {
+  for (size_t ci = 0; ci < std::size(cases) && ci < kMaxCases; ++ci) {
+    const Case& c = cases[ci];
     std::vector<double> pans, test_pans;
     const std::vector<std::vector<uint8_t>> train = test::MakePatterns(c.v, 200, 1000 + seed, &pans);
     const std::vector<std::vector<uint8_t>> patterns = test::MakePatterns(c.v, 200, 2000 + seed, &test_pans);
@@ -178,7 +184,8 @@ TEST(MlpQuantised, RandomInt8AgreesWithTheFloatNetwork) {
                         {PatternVariant::kGray, 70, 4, 6},      {PatternVariant::kDepth, 70, 6, 8},
                         {PatternVariant::kGrayDepth, 128, 4, 16}, {PatternVariant::kGray, 1, 8, 3}};
   uint64_t seed = 1;
-  for (const Case& c : cases) {
+  for (size_t ci = 0; ci < std::size(cases) && ci < kMaxCases; ++ci) {
+    const Case& c = cases[ci];
     const std::vector<std::vector<uint8_t>> train = test::MakePatterns(c.v, 100, 1000 + seed);
     const std::vector<std::vector<uint8_t>> patterns = test::MakePatterns(c.v, 200, 2000 + seed);
     const tools::FloatMlp f = test::RandomFloatMlp(PatternInputs(c.v), c.hidden, c.s1, c.s2, seed++);
