@@ -3,10 +3,12 @@
 // exactly the scalar result: the sums are exact int32 arithmetic (no
 // saturation can occur within the documented ranges), so any order agrees.
 //
-// SIMD trick (all twins): w ^ 0x80 turns an int8 weight w into the unsigned
-// byte w + 128, so a row's sum is sum (w + 128) x - 128 sum x with both factors
-// unsigned bytes: a zero-extending unpack (SSE2/AVX2) or vmull_u8 (NEON)
-// replaces the sign extension, and sum x is computed once per call.
+// SIMD tricks. SSE2 and NEON: w ^ 0x80 turns an int8 weight w into the
+// unsigned byte w + 128, so a row's sum is sum (w + 128) x - 128 sum x with
+// both factors unsigned bytes: a zero-extending unpack (SSE2) or vmull_u8
+// (NEON) replaces the sign extension, and sum x is computed once per call.
+// AVX2: x = 2 (x >> 1) + (x & 1), so vpmaddubsw (u8 x s8 pairs) cannot
+// saturate (see mlp_kernels_avx2.cpp).
 #pragma once
 
 #include <cstdint>
