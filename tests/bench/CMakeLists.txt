@@ -7,11 +7,12 @@ if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS)
   set_target_properties(face_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 endif()
 
-# hpe bench pose: int8 networks vs Eigen float (a plain program; needs Eigen).
+# hpe bench pose: int8 networks vs Eigen float (a plain program; needs Eigen),
+# built as bin/hpe-pose-bench beside hpe (`hpe bench pose` hands over to it).
 find_package(Eigen3 3.3 QUIET NO_MODULE)
 if(Eigen3_FOUND AND HPE_BUILD_BENCHMARKS)
   add_executable(pose_bench pose_bench.cpp pose_bench_eigen.cpp)
   target_link_libraries(pose_bench PRIVATE hpe_pose hpe_tools_pose Eigen3::Eigen)
   hpe_host_target(pose_bench)
-  set_target_properties(pose_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  set_target_properties(pose_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin OUTPUT_NAME hpe-pose-bench)
 endif()

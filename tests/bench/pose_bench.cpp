@@ -1,13 +1,13 @@
 // hpe bench pose: one int8 inference of each network shape against an Eigen
 // float forward pass of the same shape (MatrixXf * VectorXf + sigmoid, single
 // thread), in the same run, and the pattern builder on a 2048-sample head.
-//   build/host/tests/pose_bench [--quick]
+//   hpe bench pose [--quick]      (= build/host/bin/hpe-pose-bench)
 // Prints, per shape, the time of each int8 kernel (scalar, the SSE2 / NEON
 // twin, AVX2 where the CPU has it) and of Eigen, and ratio= (int8 with the
 // kernel the engine picks on this CPU / Eigen). Times are the best of several
 // repetitions of a loop over 64 different patterns, int8 and float runs
 // interleaved (the machine is shared: the best time is the least disturbed).
-// For instruction counts: valgrind --tool=callgrind build/host/tests/pose_bench --quick
+// For instruction counts: valgrind --tool=callgrind build/host/bin/hpe-pose-bench --quick
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

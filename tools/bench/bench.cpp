@@ -1,7 +1,7 @@
-// hpe bench stereo|detect [options]: the engine against its OpenCV peer,
-// measured in one run. The benchmarks link OpenCV, which the hpe program
-// itself must not, so each is its own program next to hpe (bin/) and this
-// subcommand hands over to it.
+// hpe bench stereo|detect|pose [options]: the engine against its OpenCV (or
+// Eigen) peer, measured in one run. The benchmarks link OpenCV or Eigen, which
+// the hpe program itself must not, so each is its own program next to hpe
+// (bin/) and this subcommand hands over to it.
 #include <unistd.h>
 
 #include <cerrno>
@@ -27,12 +27,14 @@ constexpr Bench kBenches[] = {
      "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
     {"detect", "hpe-bench-detect",
      "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
+    {"pose", "hpe-pose-bench",
+     "engine int8 networks vs an Eigen float forward pass of each shape: time ratio; pattern builder time"},
 };
 
 void Usage(FILE* out) {
   std::fprintf(out,
                "usage: hpe bench BENCH [options]    (hpe bench BENCH --help for its options)\n\n"
-               "Times the engine against its OpenCV peer in the same run, single thread.\n\nbenches:\n");
+               "Times the engine against its OpenCV or Eigen peer in the same run, single thread.\n\nbenches:\n");
   for (const Bench& b : kBenches) std::fprintf(out, "  %-8s %s\n", b.name, b.summary);
 }
 
@@ -53,8 +55,8 @@ int RunBench(int argc, char** argv) {
     const std::string path = cli::ExecutableDir() + "/" + b.program;
     if (access(path.c_str(), X_OK) != 0) {
       std::fprintf(stderr,
-                   "hpe bench %s: %s is not built (it needs OpenCV: Debian's libopencv-dev, then reconfigure "
-                   "with -DHPE_BUILD_BENCHMARKS=ON)\n",
+                   "hpe bench %s: %s is not built (it needs OpenCV or Eigen: Debian's libopencv-dev, "
+                   "libeigen3-dev, then reconfigure with -DHPE_BUILD_BENCHMARKS=ON)\n",
                    b.name, path.c_str());
       return cli::kExitFailure;
     }
