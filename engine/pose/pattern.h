@@ -43,7 +43,7 @@
 // (the thesis' pattern: depth above, gray below); kGray: the gray half only;
 // kDepth: the depth half only.
 //
-// Memory: no heap, no static state; Build uses about 10 KiB of stack. Build is
+// Memory: no heap, no static state; Build uses about 18 KiB of stack. Build is
 // const and may run on several threads with one builder.
 #pragma once
 
