@@ -47,7 +47,18 @@ double TimeInt8(const hpe::pose::QuantisedMlp& net, const std::vector<std::vecto
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::printf("usage: hpe bench pose [--quick]\n\nOne int8 inference of each network shape (768/1536 inputs x "
+                "60/70/80 hidden) against an Eigen float forward pass of the same shape, single thread, in one run; "
+                "prints the times and ratio= (int8 / float), and the pattern builder's time for a 2048-sample "
+                "head. --quick: one short round (for valgrind --tool=callgrind).\n");
+    return 0;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  if (argc > 2 || (argc == 2 && !quick)) {
+    std::fprintf(stderr, "hpe bench pose: unknown option '%s' (see --help)\n", argv[argc - 1]);
+    return 2;
+  }
   const int iterations = quick ? 50 : 1000, repeats = quick ? 1 : 3, rounds = quick ? 1 : 6;
   namespace pose = hpe::pose;
   namespace kernels = hpe::pose::kernels;
