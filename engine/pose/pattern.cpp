@@ -175,6 +175,36 @@ Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v,
   }
   // used >= 1 (the box encloses at least the k-th smallest sample), so filled >= 1.
 
+  // 3b. Holes: one pass on the occupancy before the pass.
+  int32_t holes = 0;
+  if (params_.fill_holes) {
+    bool was_full[kPatternCells];
+    for (int32_t i = 0; i < kPatternCells; ++i) was_full[i] = cells[i].count != 0;
+    for (int32_t r = 0; r < kPatternRows; ++r) {
+      for (int32_t c = 0; c < kPatternCols; ++c) {
+        const int32_t i = r * kPatternCols + c;
+        if (was_full[i]) continue;
+        const bool left = c > 0 && was_full[i - 1], right = c + 1 < kPatternCols && was_full[i + 1];
+        const bool up = r > 0 && was_full[i - kPatternCols], down = r + 1 < kPatternRows && was_full[i + kPatternCols];
+        if (!(left && right) && !(up && down)) continue;
+        int32_t n_nb = 0, sz = 0, sg = 0;
+        const int32_t nb[4] = {left ? i - 1 : -1, right ? i + 1 : -1, up ? i - kPatternCols : -1,
+                               down ? i + kPatternCols : -1};
+        for (const int32_t k : nb) {
+          if (k < 0) continue;
+          ++n_nb;
+          sz += zs[k];
+          sg += grays[k];
+        }
+        zs[i] = static_cast<int32_t>(RoundedDiv(sz, n_nb));
+        grays[i] = static_cast<uint8_t>(RoundedDiv(sg, n_nb));
+        cells[i].count = 1;  // filled from now on (was_full keeps the pass on the old occupancy)
+        ++holes;
+      }
+    }
+    filled += holes;
+  }
+
   // 4. Depth range over the filled cells.
   int32_t z_near = z_min, z_far = z_max;
   if (params_.depth_trim_per_mille > 0) {
@@ -225,6 +255,7 @@ Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v,
   if (stats != nullptr) {
     stats->samples = used;
     stats->filled_cells = filled;
+    stats->filled_holes = holes;
     stats->z_min_mm = z_near;
     stats->z_max_mm = z_far;
     stats->box_x_lo = x_lo;

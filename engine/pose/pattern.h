@@ -25,6 +25,12 @@
 //                       sample in the span) - a fixed rule in place of the
 //                       thesis' random pixel.
 //     A cell with no sample is empty.
+//  3b. Holes (fill_holes): in one pass over the occupancy as it was after
+//     step 3, an empty cell whose left and right neighbours are both filled,
+//     or whose upper and lower neighbours are both filled, takes the rounded
+//     mean depth and gray of its filled 4-neighbours (2 to 4 of them) and
+//     counts as filled from then on. It closes the one-cell holes and stripes
+//     left by missing disparities and by a sampling step as wide as a cell.
 //  4. Depth (thesis 2.4.3), near = bright: over the filled cells' depths z,
 //     z_near = the k-th smallest, k = floor(filled * depth_trim_per_mille /
 //     1000), z_far = the k-th largest (depth_span_mm > 0: z_far = z_near +
@@ -100,6 +106,7 @@ struct PatternParams {
   int32_t min_samples = 32;           // [1, kMaxPatternSamples]: fewer valid samples -> kNoData
   uint8_t empty_depth = 0;            // value of an empty cell's depth (0 = farther than the head)
   uint8_t empty_gray = 0;             // value of an empty cell's gray
+  bool fill_holes = true;             // step 3b
 };
 
 // Checks every field's range: kOk or kInvalidArgument.
@@ -107,7 +114,8 @@ Status ValidatePatternParams(const PatternParams& p);
 
 struct PatternStats {
   int32_t samples = 0;       // valid samples inside the box (used for the cells)
-  int32_t filled_cells = 0;  // cells with at least one sample (0..768)
+  int32_t filled_cells = 0;  // cells with a value (a sample, or a filled hole): 1..768
+  int32_t filled_holes = 0;  // of these, holes filled by step 3b
   int32_t z_min_mm = 0;      // z_near: depth mapped to 255
   int32_t z_max_mm = 0;      // z_far: depth mapped to 0
   int32_t box_x_lo = 0, box_x_hi = 0;  // the bounding box, inclusive, in the grid's units (mm or px)

@@ -72,11 +72,13 @@ Status PoseModel::Parse(std::span<const uint8_t> blob) {
   pp.empty_depth = r.U8();
   pp.empty_gray = r.U8();
   const uint16_t provenance_bytes = r.U16();
-  const uint16_t reserved = r.U16();
+  const uint16_t flags = r.U16();
   if (!r.ok()) return Status::kMalformed;
+  if ((flags & ~1u) != 0) return Status::kMalformed;
+  pp.fill_holes = (flags & 1u) != 0;
   if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) return Status::kMalformed;
   m.variant_ = static_cast<PatternVariant>(variant);
-  if (networks == 0 || (networks & ~7u) != 0 || reserved != 0) return Status::kMalformed;
+  if (networks == 0 || (networks & ~7u) != 0) return Status::kMalformed;
   if (static_cast<int32_t>(inputs) != PatternInputs(m.variant_)) return Status::kMalformed;
   if (grid > static_cast<uint8_t>(PatternGrid::kPixels) || rule > static_cast<uint8_t>(CellRule::kNearestCentre)) {
     return Status::kMalformed;

@@ -16,7 +16,7 @@
 //    14    1 empty_depth                            }
 //    15    1 empty_gray                             }
 //    16    2 provenance_bytes    <= kMaxProvenanceBytes
-//    18    2 reserved            0
+//    18    2 pattern flags       bit 0 fill_holes; bits 1..15 zero
 //    20      then per network present, in the order pan, tilt, roll:
 //          2 hidden              [1, kMaxHidden]
 //          2 reserved            0
@@ -43,8 +43,8 @@
 // reports them (kind must be kMlp, payload version 1); kCapacityExceeded for
 // hidden > kMaxHidden or provenance longer than kMaxProvenanceBytes (this
 // build's capacities); kMalformed for anything else that does not fit (unknown
-// variant or network bits, inputs != PatternInputs(variant), bad pattern
-// parameters, non-zero reserved bytes, multipliers or shifts out of range,
+// variant, network or pattern flag bits, inputs != PatternInputs(variant), bad
+// pattern parameters, non-zero reserved bytes, multipliers or shifts out of range,
 // equal angle ends, a NUL in the provenance, a payload shorter or longer than
 // its fields).
 //

@@ -76,13 +76,35 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
       if (d < best[i]) best[i] = d, sz[i] = q.z, sg[i] = q.g, cnt[i] = 1;
     }
   }
-  std::vector<double> cz, cg;
   std::vector<int> full(768, 0);
   for (int i = 0; i < 768; ++i) {
     if (cnt[i] == 0) continue;
     full[i] = 1;
     sz[i] = std::round(sz[i] / cnt[i]);
     sg[i] = std::round(sg[i] / cnt[i]);
+  }
+  int holes = 0;
+  if (p.fill_holes) {
+    const std::vector<int> was = full;
+    auto at = [&](int r, int c) { return r >= 0 && r < 32 && c >= 0 && c < 24 && was[r * 24 + c]; };
+    for (int r = 0; r < 32; ++r) {
+      for (int c = 0; c < 24; ++c) {
+        if (was[r * 24 + c] || !((at(r, c - 1) && at(r, c + 1)) || (at(r - 1, c) && at(r + 1, c)))) continue;
+        double z = 0, g = 0, k = 0;
+        for (auto [dr, dc] : {std::pair{0, -1}, {0, 1}, {-1, 0}, {1, 0}}) {
+          if (!at(r + dr, c + dc)) continue;
+          z += sz[(r + dr) * 24 + c + dc], g += sg[(r + dr) * 24 + c + dc], k += 1;
+        }
+        sz[r * 24 + c] = std::round(z / k);
+        sg[r * 24 + c] = std::round(g / k);
+        full[r * 24 + c] = 1;
+        ++holes;
+      }
+    }
+  }
+  std::vector<double> cz, cg;
+  for (int i = 0; i < 768; ++i) {
+    if (!full[i]) continue;
     cz.push_back(sz[i]);
     cg.push_back(sg[i]);
   }
@@ -108,6 +130,7 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
   if (st) {
     st->samples = used;
     st->filled_cells = int32_t(f);
+    st->filled_holes = holes;
     st->z_min_mm = int32_t(znear);
     st->z_max_mm = int32_t(zfar);
   }
@@ -220,6 +243,44 @@ TEST(Pattern, NearestCentreTakesTheCentralSample) {
   EXPECT_EQ(out[0], 128);  // gray 20
 }
 
+// Step 3b: a cell between two filled cells (in a row or a column) takes the
+// mean of its filled 4-neighbours; a cell with filled neighbours on one side
+// of each line only stays empty.
+TEST(Pattern, FillsOneCellHoles) {
+  PatternParams p;
+  p.grid = PatternGrid::kPixels;
+  p.depth_trim_per_mille = 0;
+  p.min_samples = 1;
+  const PatternBuilder b = Builder(p);
+  // Cells (row v, column u) of a 24 x 32 px box (corners pin the box).
+  const std::vector<HeadSample> head = {
+      S(0, 0, 1000, 0, 0, 10),    S(0, 0, 1400, 23, 31, 250),  // box corners
+      S(0, 0, 1100, 4, 10, 20),   S(0, 0, 1200, 6, 10, 40),    // (10,5) lies between: z 1150, gray 30
+      S(0, 0, 1300, 5, 9, 100),                                // and above it: 3 neighbours -> z 1200, gray 53
+      S(0, 0, 1000, 12, 20, 60),  S(0, 0, 1300, 12, 22, 80),   // (21,12) between vertically: z 1150, gray 70
+      S(0, 0, 1000, 15, 5, 90),   S(0, 0, 1000, 16, 6, 90),    // a diagonal pair: (5,16), (6,15) stay empty
+  };
+  std::vector<uint8_t> out(1536);
+  PatternStats st;
+  ASSERT_EQ(b.Build(head, PatternVariant::kGrayDepth, out, &st), Status::kOk);
+  EXPECT_EQ(st.filled_holes, 2);
+  EXPECT_EQ(st.filled_cells, 11);
+  // depth = round(255 (1400 - z) / 400)
+  EXPECT_EQ(out[10 * 24 + 5], 128);   // z = (1100 + 1200 + 1300) / 3 = 1200: 255 * 200 / 400 = 127.5
+  EXPECT_EQ(out[21 * 24 + 12], 159);  // z 1150: 255 * 250 / 400 = 159.4
+  // Gray over the 11 filled cells 10 20 40 53 60 70 80 90 90 100 250 (cdf_min 1, N 11):
+  EXPECT_EQ(out[768 + 10 * 24 + 5], 77);    // gray round(160 / 3) = 53: 255 * 3 / 10 = 76.5
+  EXPECT_EQ(out[768 + 21 * 24 + 12], 128);  // gray 70: 255 * 5 / 10 = 127.5
+  EXPECT_EQ(out[5 * 24 + 16], 0);     // empty: filled neighbours on one side of each line
+  EXPECT_EQ(out[6 * 24 + 15], 0);
+  p.fill_holes = false;
+  const PatternBuilder nofill = Builder(p);
+  ASSERT_EQ(nofill.Build(head, PatternVariant::kGrayDepth, out, &st), Status::kOk);
+  EXPECT_EQ(st.filled_holes, 0);
+  EXPECT_EQ(st.filled_cells, 9);
+  EXPECT_EQ(out[10 * 24 + 5], 0);
+}
+
 TEST(Pattern, UniformGrayAndFlatDepth) {
   PatternParams p;
   p.grid = PatternGrid::kPixels;
@@ -319,6 +380,7 @@ TEST(Pattern, MatchesTheDoubleReferenceOnRandomClouds) {
     p.min_samples = rng.NextInRange(1, 64);
     p.empty_depth = static_cast<uint8_t>(rng.NextBelow(256));
     p.empty_gray = static_cast<uint8_t>(rng.NextBelow(256));
+    p.fill_holes = rng.NextBelow(4) != 0;
     const PatternBuilder b = Builder(p);
     const PatternVariant v = static_cast<PatternVariant>(rng.NextBelow(3));
     const int n = trial < 20 ? static_cast<int>(rng.NextInRange(1, 8)) : static_cast<int>(rng.NextInRange(1, 2048));
@@ -344,6 +406,7 @@ TEST(Pattern, MatchesTheDoubleReferenceOnRandomClouds) {
     ASSERT_EQ(std::vector<uint8_t>(out.begin(), out.end()), want) << "trial " << trial;
     EXPECT_EQ(st.samples, want_st.samples);
     EXPECT_EQ(st.filled_cells, want_st.filled_cells);
+    EXPECT_EQ(st.filled_holes, want_st.filled_holes);
     EXPECT_EQ(st.z_min_mm, want_st.z_min_mm);
     EXPECT_EQ(st.z_max_mm, want_st.z_max_mm);
   }

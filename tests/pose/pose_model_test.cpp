@@ -32,6 +32,7 @@ tools::PoseModelSpec Spec(PatternVariant v, int hidden, uint8_t mask) {
   spec.variant = v;
   spec.pattern.box_trim_per_mille = 10;
   spec.pattern.depth_span_mm = 180;
+  spec.pattern.fill_holes = v != PatternVariant::kDepth;
   for (int a = 0; a < kPoseAngles; ++a) {
     if ((mask & (1u << a)) == 0) continue;
     spec.networks[a] = test::TinyFloatMlp(PatternInputs(v), hidden, 40 + static_cast<uint64_t>(a));
@@ -81,6 +82,7 @@ TEST(PoseModelBlob, RoundTrip) {
   EXPECT_EQ(m.pattern_params().box_trim_per_mille, 10);
   EXPECT_EQ(m.pattern_params().depth_span_mm, 180);
   EXPECT_EQ(m.pattern_params().depth_trim_per_mille, 20);
+  EXPECT_TRUE(m.pattern_params().fill_holes);
   EXPECT_TRUE(m.has(PoseAngle::kPan));
   EXPECT_TRUE(m.has(PoseAngle::kTilt));
   EXPECT_FALSE(m.has(PoseAngle::kRoll));
@@ -174,7 +176,9 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(10, {0xd1, 0x07}), Status::kMalformed);  // depth span 2001
   EXPECT_EQ(with(12, {0, 0}), Status::kMalformed);      // min samples 0
   EXPECT_EQ(with(16, {0x01, 0x08}), Status::kCapacityExceeded);  // provenance 2049 bytes
-  EXPECT_EQ(with(18, {1}), Status::kMalformed);         // reserved
+  EXPECT_EQ(with(18, {2}), Status::kMalformed);         // an unknown pattern flag
+  EXPECT_EQ(with(19, {0x80}), Status::kMalformed);
+  EXPECT_EQ(with(18, {0}), Status::kOk);                // fill_holes off
   EXPECT_EQ(with(net, {0, 0}), Status::kMalformed);     // hidden 0
   EXPECT_EQ(with(net, {129, 0}), Status::kCapacityExceeded);  // hidden 129
   EXPECT_EQ(with(net, {4, 0}), Status::kMalformed);     // hidden 4: the sizes no longer add up
@@ -221,6 +225,7 @@ TEST(PoseModelBlob, FailedParseKeepsTheModel) {
   EXPECT_TRUE(m.parsed());
   EXPECT_TRUE(m.has(PoseAngle::kRoll));
   EXPECT_EQ(m.variant(), PatternVariant::kDepth);
+  EXPECT_FALSE(m.pattern_params().fill_holes);
 }
 
 TEST(PoseEstimator, RunsEveryNetworkOfTheModel) {
@@ -291,6 +296,7 @@ TEST(PoseModelBlob, DescribesAModelInWords) {
   EXPECT_NE(d.find("-90.00..+90.00 deg"), std::string::npos);
   EXPECT_NE(d.find("q 12.500 deg^2/s^3, r 20.250 deg^2, reset after 30 frames"), std::string::npos);
   EXPECT_NE(d.find("depth span 180 mm"), std::string::npos);
+  EXPECT_NE(d.find("one-cell holes filled"), std::string::npos);
   EXPECT_NE(d.find("hpe train sets/robot"), std::string::npos);
   std::vector<uint8_t> bad = Blob(Spec(PatternVariant::kGray, 2, 1));
   bad[kBlobHeaderBytes + 1] = 0;  // no network (and a wrong CRC)

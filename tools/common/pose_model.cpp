@@ -171,7 +171,7 @@ bool MakePoseModelBlob(const PoseModelSpec& spec, std::vector<uint8_t>* blob, st
   w.U8(pp.empty_depth);
   w.U8(pp.empty_gray);
   w.U16(static_cast<uint16_t>(spec.provenance.size()));
-  w.U16(0);
+  w.U16(pp.fill_holes ? 1 : 0);
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     if (!spec.networks[a]) continue;
     const pose::QuantisedMlp& n = q[a].net;
@@ -217,11 +217,11 @@ std::string DescribePoseModel(std::span<const uint8_t> blob) {
   const pose::PatternParams& p = m.pattern_params();
   std::snprintf(buf, sizeof buf,
                 "pattern:          cells in %s, %s per cell, box trim %d per mille, depth trim %d per mille, "
-                "depth span %s, at least %d samples, empty cells depth %d gray %d\n",
+                "depth span %s, at least %d samples, one-cell holes %s, empty cells depth %d gray %d\n",
                 p.grid == pose::PatternGrid::kPixels ? "pixels" : "millimetres",
                 p.cell_rule == pose::CellRule::kMean ? "mean" : "sample nearest the centre", p.box_trim_per_mille,
                 p.depth_trim_per_mille, p.depth_span_mm == 0 ? "the head's own" : (std::to_string(p.depth_span_mm) + " mm").c_str(),
-                p.min_samples, p.empty_depth, p.empty_gray);
+                p.min_samples, p.fill_holes ? "filled" : "kept", p.empty_depth, p.empty_gray);
   s += buf;
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     const pose::PoseAngle angle = static_cast<pose::PoseAngle>(a);
