@@ -26,6 +26,8 @@ constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
      "compiled cascade | pyramid level, integral + squared integral, candidates, grouping"},
     {"face.track", face::FaceTracker::PersistentBytes(), face::FaceTracker::ScratchBytes(),
      "skin model, head mask, silhouette cells, blob table | probability map, closing, blob labels"},
+    {"pose", sizeof(pose::PoseEstimator) + sizeof(filter::PoseFilter) + sizeof(filter::LookingDetector), 0,
+     "pattern, network view, Kalman states, looking flag (the weights stay in the model blob)"},
     {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px)"},
     {"head points", kHeadPointBytes + stereo::DepthTable::kBytes, 0, "the head's samples (mm, pixel, gray), depth per disparity"},
     {"arena", Pipeline::kArenaBytes, 0, "the scratch column above, one stage after the other: the largest"},
@@ -50,7 +52,7 @@ static_assert(kMaxImageWidth * kMaxImageHeight > 320 * 240 ? sizeof(Pipeline) <=
                                                            : sizeof(Pipeline) <= 3584u * 1024);
 
 constexpr StageMemory kPlan[Pipeline::kPlanRows] = {
-    kStages[0], kStages[1], kStages[2], kStages[3], kStages[4], kStages[5],
+    kStages[0], kStages[1], kStages[2], kStages[3], kStages[4], kStages[5], kStages[6],
     {"pipeline", sizeof(Pipeline) - StagesBytes(), 0, "configuration, tracking state, detections, clock"},
 };
 
@@ -64,14 +66,32 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(face.Validate());
   if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
+  HPE_RETURN_IF_ERROR(looking.Validate());
   if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
 }
 
+namespace {
+
+// The model's noise per angle (hpe train measured it); the filter's defaults
+// for an angle the model has no network for.
+filter::KalmanParams NoiseOf(const pose::PoseModel& m, pose::PoseAngle a) {
+  filter::KalmanParams k;
+  if (m.has(a)) {
+    k.q_q8 = m.noise(a).q_q8;
+    k.r_q8 = m.noise(a).r_q8;
+    k.reset_after_frames = m.noise(a).reset_after_frames;
+  }
+  return k;
+}
+
+}  // namespace
+
 Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* calibration,
-                      const face::Cascade* cascade, NowMicrosFn clock, void* clock_context) {
+                      const face::Cascade* cascade, const pose::PoseModel* model, NowMicrosFn clock,
+                      void* clock_context) {
   if (calibration == nullptr || cascade == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(config.Validate());
   if (!calibration->rectified_input) return Status::kUnsupported;  // colour rectification not built yet
@@ -83,6 +103,17 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo, &arena_.stereo));
   HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect, &arena_.detect));
   HPE_RETURN_IF_ERROR(tracker_.Init(config.face, geometry_, &arena_.track));
+  if (model != nullptr) {
+    HPE_RETURN_IF_ERROR(estimator_.Init(model));
+    filter::PoseFilterParams fp;
+    fp.pan = NoiseOf(*model, pose::PoseAngle::kPan);
+    fp.tilt = NoiseOf(*model, pose::PoseAngle::kTilt);
+    fp.roll = NoiseOf(*model, pose::PoseAngle::kRoll);
+    HPE_RETURN_IF_ERROR(filter_.Init(fp));  // a model whose noise is out of range is refused
+    if (!model->has(pose::PoseAngle::kPan) || !model->has(pose::PoseAngle::kTilt)) return Status::kUnsupported;
+  }
+  HPE_RETURN_IF_ERROR(looking_.Init(config.looking));
+  model_ = model;
   config_ = config;
   calib_ = calibration;
   clock_ = clock;
@@ -222,12 +253,58 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.status = fr.state == face::FaceState::kTracking ? TrackStatus::kSearching : TrackStatus::kNoPerson;
     have_last_head_ = false;
   }
+  HPE_RETURN_IF_ERROR(EstimatePose(&r));
+  const int64_t t5 = Now();
+
   r.rectify_us = static_cast<int32_t>(t1 - t0);
   r.stereo_us = static_cast<int32_t>(t2 - t1);
   r.detect_us = static_cast<int32_t>(t3 - t2);
   r.face_us = static_cast<int32_t>(t4 - t3);
-  r.total_us = static_cast<int32_t>(t4 - t0);
+  r.pose_us = static_cast<int32_t>(t5 - t4);
+  r.total_us = static_cast<int32_t>(t5 - t0);
   *out = r;
+  return Status::kOk;
+}
+
+Status Pipeline::EstimatePose(PoseResult* r) {
+  if (model_ == nullptr) return Status::kOk;
+  bool measured = false;
+  if (r->head_found) {
+    pose::PoseEstimate e;
+    const Status s = estimator_.Estimate(head_points(), &e);
+    if (s == Status::kOk) {
+      measured = true;
+      r->pose_valid = true;
+      r->has_roll = e.has[static_cast<int32_t>(pose::PoseAngle::kRoll)];
+      r->pan_raw = e.angle[static_cast<int32_t>(pose::PoseAngle::kPan)];
+      r->tilt_raw = e.angle[static_cast<int32_t>(pose::PoseAngle::kTilt)];
+      r->roll_raw = e.angle[static_cast<int32_t>(pose::PoseAngle::kRoll)];
+      HPE_RETURN_IF_ERROR(r->has_roll ? filter_.Update(r->timestamp_us, r->pan_raw, r->tilt_raw, r->roll_raw)
+                                      : filter_.UpdatePanTilt(r->timestamp_us, r->pan_raw, r->tilt_raw));
+    } else if (s != Status::kNoData) {  // too few samples for a pattern: a frame without a pose
+      return s;
+    }
+  }
+  if (!measured) HPE_RETURN_IF_ERROR(filter_.Predict(r->timestamp_us));
+  r->filtered_valid = filter_.valid();
+  if (r->filtered_valid) {
+    r->pan = filter_.pan().angle();
+    r->tilt = filter_.tilt().angle();
+    if (filter_.roll().valid()) r->roll = filter_.roll().angle();
+  }
+  // Looking needs this frame's head (its position) and a filtered direction.
+  if (measured && r->filtered_valid) {
+    filter::GazeInput g;
+    g.pan = r->pan;
+    g.tilt = r->tilt;
+    g.x_mm = r->head_x_mm;
+    g.y_mm = r->head_y_mm;
+    g.z_mm = r->head_z_mm;
+    r->looking_at_robot = looking_.Update(g);
+  } else {
+    r->looking_at_robot = looking_.UpdateNoPose();
+  }
+  r->off_axis_deg_q8 = looking_.last_off_axis_deg_q8();
   return Status::kOk;
 }
 

@@ -7,9 +7,10 @@
 //   --FaceDetector (Viola-Jones, only while the skin model is missing)-->
 //   --FaceTracker (depth check, skin LUT, closing, blobs, body model; the
 //     head-and-shoulders depth silhouette when colour finds no head)--> head
-//
-// Pose (pattern + MLP) and the Kalman filter are not part of this build yet:
-// PoseResult::pose_valid stays false and the angles 0 until they land.
+//   --PoseEstimator (2x24x32 pattern of the head's samples, int8 MLP per
+//     angle)--> raw pan, tilt, roll --PoseFilter (Kalman, constant velocity;
+//     predicts through frames without a pose)--> filtered angles
+//   --LookingDetector (cone, hysteresis)--> looking at the robot
 //
 // Memory: one plan (Pipeline::MemoryPlan(), printed by `hpe info`). Each
 // stage keeps its persistent state in the Pipeline; the stages' per-frame
@@ -30,6 +31,9 @@
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
 #include "engine/face/face_tracker.h"
+#include "engine/filter/kalman.h"
+#include "engine/filter/looking.h"
+#include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/reproject.h"
 #include "engine/stereo/stereo_matcher.h"
@@ -64,6 +68,9 @@ struct PipelineConfig {
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
   int32_t roi_margin_heads = 1;
+  // Looking at the robot: the filtered face direction within this cone of
+  // the line from the head to the camera (filter/looking.h).
+  filter::LookingParams looking;
   Status Validate() const;
 };
 
@@ -86,10 +93,19 @@ struct PoseResult {
   int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())
   int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;  // camera frame (x right, y down, z forward)
   uint8_t confidence = 0;     // body-model fit, Q0.8
-  // Pose stage (not built yet): raw network output and Kalman-filtered angles.
+  // Pose stage. Angles in Q8.8 degrees, the README's convention (pan > 0:
+  // face turned toward image right; tilt > 0: looking up; roll > 0: top of
+  // the head toward image right), the same as `hpe synth`'s ground truth.
+  // pose_valid: the networks ran on this frame's head (the *_raw angles).
+  // filtered_valid: the Kalman filter has a state (pan, tilt, roll), also
+  // while it predicts through frames without a pose. has_roll: the model has
+  // a roll network (else roll_raw and roll stay 0).
   bool pose_valid = false;
+  bool filtered_valid = false;
+  bool has_roll = false;
   AngleQ8 pan_raw, tilt_raw, roll_raw, pan, tilt, roll;
-  bool looking_at_robot = false;
+  int32_t off_axis_deg_q8 = 0;    // filtered face direction vs the line to the camera, degrees Q24.8
+  bool looking_at_robot = false;  // inside the cone, with hysteresis and a minimum of frames
   // Stage work of this frame.
   int32_t faces_detected = 0;     // Viola-Jones detections (0 when not run)
   bool detector_ran = false;
@@ -98,7 +114,7 @@ struct PoseResult {
   bool stereo_roi = false;        // stereo ran on a region only
   int32_t stereo_pixels = 0;      // pixels whose disparity was computed
   // Per-stage time in microseconds from the clock given to Init (0 without).
-  int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, total_us = 0;
+  int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, pose_us = 0, total_us = 0;
 };
 
 // A monotonic microsecond clock supplied by the board program (hal/clock);
@@ -121,15 +137,16 @@ class Pipeline {
   // The memory plan of this build's profile: one row per stage (persistent
   // bytes, scratch bytes borrowed from the arena), then the arena and the
   // pipeline's own frame buffers. Total = sizeof(Pipeline).
-  static constexpr int32_t kPlanRows = 7;
+  static constexpr int32_t kPlanRows = 8;
   static std::span<const StageMemory> MemoryPlan();
   static constexpr size_t kArenaBytes = sizeof(ScratchArena);
 
-  // calibration and cascade must outlive the pipeline (they view into their
-  // blobs). The colour image must be rectified already (rectified-input
-  // calibrations): kUnsupported otherwise.
+  // calibration, cascade and model must outlive the pipeline (they view
+  // into their blobs). model: a parsed pose model, or null for a pipeline
+  // that finds heads only (pose_valid stays false). The colour image must be
+  // rectified already (rectified-input calibrations): kUnsupported otherwise.
   Status Init(const PipelineConfig& config, const stereo::Calibration* calibration, const face::Cascade* cascade,
-              NowMicrosFn clock = nullptr, void* clock_context = nullptr);
+              const pose::PoseModel* model, NowMicrosFn clock = nullptr, void* clock_context = nullptr);
 
   // One frame. first/second: the camera's two gray streams in driver order
   // (the calibration's swap flag decides which is left); colour: the left
@@ -152,6 +169,10 @@ class Pipeline {
   int32_t head_point_step() const { return point_step_; }
   static constexpr int32_t kMaxHeadPoints = 2048;
   const face::FaceTracker& tracker() const { return tracker_; }
+  // The pattern of the last frame with a pose (the model's variant; empty
+  // before the first, and without a model).
+  std::span<const uint8_t> pattern() const { return estimator_.pattern(); }
+  const pose::PoseModel* model() const { return model_; }
   const face::FaceDetections& detections() const { return detections_; }
   const CameraGeometry& geometry() const { return geometry_; }
 
@@ -160,6 +181,9 @@ class Pipeline {
   Rect StereoRegion() const;
   Rect DetectRegion() const;
   void CollectHeadPoints(const Rect& box, int32_t area);
+  // The pose stage of one frame: networks on the head, the filter, the
+  // looking decision (no-op without a model).
+  Status EstimatePose(PoseResult* r);
 
   PipelineConfig config_;
   const stereo::Calibration* calib_ = nullptr;
@@ -178,6 +202,10 @@ class Pipeline {
   face::FaceDetector detector_;
   face::FaceDetections detections_;
   face::FaceTracker tracker_;
+  const pose::PoseModel* model_ = nullptr;
+  pose::PoseEstimator estimator_;
+  filter::PoseFilter filter_;
+  filter::LookingDetector looking_;
   HeadSample points_[kMaxHeadPoints];
   int32_t num_points_ = 0, point_step_ = 1;
   uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};

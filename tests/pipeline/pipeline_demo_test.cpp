@@ -75,7 +75,7 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
   PipelineConfig cfg;  // as hpe run: 48 disparities, the rest the pipeline's defaults
   cfg.stereo.num_disparities = 48;
   cfg.seed_detector = !depth_only;
-  if (g_pipeline.Init(cfg, &g_calib, &g_cascade) != Status::kOk) {
+  if (g_pipeline.Init(cfg, &g_calib, &g_cascade, nullptr) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
     return false;
   }
@@ -245,7 +245,7 @@ TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
   cfg.stereo.num_disparities = 48;
   cfg.face.face_check.min_face_width_mm = 1900;
   cfg.face.face_check.max_face_width_mm = 2000;
-  ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_calib, &g_cascade), Status::kOk);
+  ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_calib, &g_cascade, nullptr), Status::kOk);
   ASSERT_EQ(g_full_detector.Init(&g_cascade, cfg.detect), Status::kOk);
   int roi_frames = 0, roi_faces = 0, matched = 0, true_faces = 0, true_found = 0;
   for (const dataset::FrameRecord& f : ds.frames) {

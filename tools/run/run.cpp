@@ -249,7 +249,7 @@ int RunRun(int argc, char** argv) {
   cfg.stereo.block_size = static_cast<int32_t>(block);
   cfg.detect.min_neighbors = static_cast<int32_t>(min_neighbors);
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, nullptr);
+  st = g_pipeline.Init(cfg, &calib, &cascade, nullptr, ClockMicros, nullptr);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
                  st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
