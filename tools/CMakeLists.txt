@@ -44,6 +44,7 @@ add_subdirectory(bench_detect)
 if(HPE_HOST_TOOLS)
   add_subdirectory(synth)
   target_link_libraries(hpe PRIVATE hpe_synth)
+  add_subdirectory(train)
   # hpe bench: hands over to the OpenCV benchmark programs built beside hpe.
   target_sources(hpe PRIVATE bench/bench.cpp)
 endif()

@@ -44,3 +44,8 @@ if(HPE_HOST_TOOLS)
     set_tests_properties(hpe.bench_detect_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe-bench-detect" LABELS cli)
   endif()
 endif()
+
+# hpe train (host only): trainer, splits, pattern cache, curve.
+if(HPE_HOST_TOOLS)
+  hpe_test(train_test SOURCES train_test.cpp LIBS hpe_train)
+endif()

@@ -1,0 +1,284 @@
+// hpe train's pieces: the Eigen trainer learns a known function, is
+// deterministic and stops early on the cross-evaluation set; the splits keep
+// persons apart; the pattern cache round-trips and refuses what is not its own.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+
+#include "engine/core/prng.h"
+#include "tools/common/float_mlp.h"
+#include "tools/train/curve.h"
+#include "tools/train/mlp_trainer.h"
+#include "tools/train/pattern_set.h"
+#include "tools/train/split.h"
+
+namespace hpe::train {
+namespace {
+
+// Patterns of 48 random bytes whose angle is a linear function of three of
+// them: angle = -60 + 120 (0.5 p5 + 0.3 p17 + 0.2 p40) / 255 degrees.
+struct Synthetic {
+  std::vector<uint8_t> bytes;
+  std::vector<double> deg;
+};
+constexpr int kInputs = 48;
+double TrueAngle(const uint8_t* p) { return -60.0 + 120.0 * (0.5 * p[5] + 0.3 * p[17] + 0.2 * p[40]) / 255.0; }
+Synthetic MakeSynthetic(int n, uint64_t seed) {
+  Synthetic s;
+  Pcg32 rng(seed);
+  s.bytes.resize(static_cast<size_t>(n) * kInputs);
+  for (uint8_t& b : s.bytes) b = static_cast<uint8_t>(rng.NextU32() >> 24);
+  for (int i = 0; i < n; ++i) s.deg.push_back(TrueAngle(s.bytes.data() + static_cast<size_t>(i) * kInputs));
+  return s;
+}
+std::vector<size_t> All(int n) {
+  std::vector<size_t> v(static_cast<size_t>(n));
+  for (size_t i = 0; i < v.size(); ++i) v[i] = i;
+  return v;
+}
+
+// Mean |error| on the test set through the double oracle of float_mlp.h (not
+// the trainer's own Eigen forward pass).
+double OracleTestMae(const tools::FloatMlp& net, const Synthetic& test) {
+  double e = 0;
+  for (size_t i = 0; i < test.deg.size(); ++i) {
+    e += std::fabs(tools::OutputToDegrees(tools::FloatMlpOutput(net, test.bytes.data() + i * kInputs)) - test.deg[i]);
+  }
+  return e / static_cast<double>(test.deg.size());
+}
+
+struct Trained {
+  TrainResult r;
+  double test_mae;
+};
+Trained TrainSynthetic(TrainMethod m, int epochs, uint64_t seed = 7) {
+  const Synthetic tr = MakeSynthetic(2000, 1), cr = MakeSynthetic(300, 2), te = MakeSynthetic(300, 3);
+  TrainOptions o;
+  o.hidden = 8;
+  o.max_epochs = epochs;
+  o.patience = epochs;
+  o.method = m;
+  o.seed = seed;
+  o.batch = 16;
+  const TrainResult r = TrainMlp(PatternMatrix(tr.bytes.data(), kInputs, All(2000)), tr.deg,
+                                 PatternMatrix(cr.bytes.data(), kInputs, All(300)), cr.deg, o, {});
+  return {r, OracleTestMae(r.net, te)};
+}
+
+TEST(TrainMlp, AdamLearnsALinearFunctionOfThreePixels) {
+  const Trained t = TrainSynthetic(TrainMethod::kAdam, 60);
+  ASSERT_TRUE(t.r.net.Valid());
+  EXPECT_EQ(t.r.net.inputs, kInputs);
+  EXPECT_EQ(t.r.net.hidden, 8);
+  // Before training the error is that of a constant output (about 17 deg);
+  // the target is linear in three inputs: well under 2 degrees.
+  EXPECT_GT(t.r.curve.front().cross_mae_deg, 10.0);
+  std::printf("adam: test mean |error| %.3f deg (best epoch %d)\n", t.test_mae, t.r.best_epoch);
+  EXPECT_LT(t.test_mae, 2.0) << "adam, best epoch " << t.r.best_epoch;
+  EXPECT_NEAR(t.r.best_cross_mae_deg, t.test_mae, 1.0);
+}
+
+TEST(TrainMlp, RpropAndBackpropLearnItToo) {
+  const Trained rp = TrainSynthetic(TrainMethod::kRprop, 300);
+  std::printf("rprop: test mean |error| %.3f deg\n", rp.test_mae);
+  EXPECT_LT(rp.test_mae, 2.5) << "rprop";
+  const Trained bp = TrainSynthetic(TrainMethod::kBackprop, 60);
+  std::printf("backprop: test mean |error| %.3f deg\n", bp.test_mae);
+  EXPECT_LT(bp.test_mae, 3.0) << "backprop";
+}
+
+TEST(TrainMlp, EigenForwardPassAgreesWithTheDoubleOracle) {
+  const Trained t = TrainSynthetic(TrainMethod::kAdam, 5);
+  const Synthetic te = MakeSynthetic(200, 9);
+  const std::vector<double> p = PredictDegrees(t.r.net, PatternMatrix(te.bytes.data(), kInputs, All(200)));
+  ASSERT_EQ(p.size(), 200u);
+  for (size_t i = 0; i < p.size(); ++i) {
+    EXPECT_NEAR(p[i], tools::OutputToDegrees(tools::FloatMlpOutput(t.r.net, te.bytes.data() + i * kInputs)), 1e-3);
+  }
+}
+
+TEST(TrainMlp, SameSeedSameWeightsBitForBit) {
+  for (TrainMethod m : {TrainMethod::kAdam, TrainMethod::kRprop, TrainMethod::kBackprop}) {
+    const Trained a = TrainSynthetic(m, 4, 11), b = TrainSynthetic(m, 4, 11), c = TrainSynthetic(m, 4, 12);
+    ASSERT_EQ(a.r.net.w1.size(), b.r.net.w1.size());
+    EXPECT_EQ(0, std::memcmp(a.r.net.w1.data(), b.r.net.w1.data(), a.r.net.w1.size() * sizeof(float)))
+        << TrainMethodName(m);
+    EXPECT_EQ(a.r.net.w2, b.r.net.w2);
+    EXPECT_EQ(a.r.net.b1, b.r.net.b1);
+    EXPECT_EQ(a.r.net.b2, b.r.net.b2);
+    EXPECT_NE(a.r.net.w1, c.r.net.w1) << "another seed, other weights";
+  }
+}
+
+TEST(TrainMlp, KeepsTheBestCrossEvaluationEpochAndStopsAfterPatience) {
+  // Few training patterns, many hidden units: it overfits, cross error rises.
+  const Synthetic tr = MakeSynthetic(60, 21), cr = MakeSynthetic(200, 22);
+  TrainOptions o;
+  o.hidden = 40;
+  o.max_epochs = 400;
+  o.patience = 15;
+  o.method = TrainMethod::kAdam;
+  o.learning_rate = 0.01;
+  o.batch = 8;
+  int calls = 0;
+  const TrainResult r = TrainMlp(PatternMatrix(tr.bytes.data(), kInputs, All(60)), tr.deg,
+                                 PatternMatrix(cr.bytes.data(), kInputs, All(200)), cr.deg, o,
+                                 [&](const EpochError&) { ++calls; });
+  ASSERT_FALSE(r.curve.empty());
+  EXPECT_EQ(calls, static_cast<int>(r.curve.size()));
+  double best = 1e9;
+  int best_epoch = -1;
+  for (const EpochError& e : r.curve) {
+    if (e.cross_mse < best) {
+      best = e.cross_mse;
+      best_epoch = e.epoch;
+    }
+  }
+  EXPECT_EQ(r.best_epoch, best_epoch);
+  EXPECT_LT(r.curve.back().epoch, o.max_epochs) << "early stopping never fired";
+  EXPECT_EQ(r.curve.back().epoch, r.best_epoch + o.patience);
+  // The kept weights give the best epoch's cross error (oracle forward pass).
+  double mae = 0;
+  for (size_t i = 0; i < cr.deg.size(); ++i) {
+    mae += std::fabs(tools::OutputToDegrees(tools::FloatMlpOutput(r.net, cr.bytes.data() + i * kInputs)) - cr.deg[i]);
+  }
+  EXPECT_NEAR(mae / 200.0, r.best_cross_mae_deg, 1e-3);
+}
+
+std::vector<PatternLabel> Labels(int persons, int frames_each) {
+  std::vector<PatternLabel> v;
+  for (int p = 0; p < persons; ++p) {
+    for (int f = 0; f < frames_each; ++f) {
+      PatternLabel l;
+      l.person = p;
+      l.person_key = p;
+      l.frame = f;
+      v.push_back(l);
+    }
+  }
+  return v;
+}
+
+TEST(Split, KnownUsersIs80_10_10OfTheFramesAndCoversEachOnce) {
+  const auto labels = Labels(3, 100);
+  Split s;
+  std::string err;
+  ASSERT_TRUE(MakeSplit(labels, SplitMode::kKnown, {}, 5, &s, &err)) << err;
+  EXPECT_EQ(s.train.size(), 240u);
+  EXPECT_EQ(s.cross.size(), 30u);
+  EXPECT_EQ(s.test.size(), 30u);
+  std::set<size_t> all(s.train.begin(), s.train.end());
+  all.insert(s.cross.begin(), s.cross.end());
+  all.insert(s.test.begin(), s.test.end());
+  EXPECT_EQ(all.size(), 300u);
+  Split t;
+  ASSERT_TRUE(MakeSplit(labels, SplitMode::kKnown, {}, 5, &t, &err));
+  EXPECT_EQ(s.test, t.test) << "same seed, same sets";
+  ASSERT_TRUE(MakeSplit(labels, SplitMode::kKnown, {}, 6, &t, &err));
+  EXPECT_NE(s.test, t.test);
+}
+
+TEST(Split, UnknownUsersNeverShareAPersonBetweenSets) {
+  for (int persons : {3, 5, 10}) {
+    const auto labels = Labels(persons, 20);
+    Split s;
+    std::string err;
+    ASSERT_TRUE(MakeSplit(labels, SplitMode::kUnknown, {}, 3, &s, &err)) << err;
+    auto persons_of = [&](const std::vector<size_t>& idx) {
+      std::set<int32_t> p;
+      for (size_t i : idx) p.insert(labels[i].person_key);
+      return p;
+    };
+    const auto a = persons_of(s.train), b = persons_of(s.cross), c = persons_of(s.test);
+    for (int32_t p : a) EXPECT_TRUE(!b.count(p) && !c.count(p)) << persons << " persons: " << s.note;
+    for (int32_t p : b) EXPECT_FALSE(c.count(p));
+    EXPECT_EQ(a.size() + b.size() + c.size(), static_cast<size_t>(persons));
+    EXPECT_GE(b.size(), 1u);
+    EXPECT_GE(c.size(), 1u);
+    EXPECT_EQ(c.size(), static_cast<size_t>(std::max(1L, std::lround(0.2 * persons))));
+    EXPECT_EQ(s.train.size() + s.cross.size() + s.test.size(), labels.size());
+  }
+}
+
+TEST(Split, TwoPersonsCrossEvaluateOnTheTrainingPersonsFrames) {
+  const auto labels = Labels(2, 50);
+  Split s;
+  std::string err;
+  ASSERT_TRUE(MakeSplit(labels, SplitMode::kUnknown, {}, 3, &s, &err)) << err;
+  EXPECT_EQ(s.test.size(), 50u);
+  EXPECT_EQ(s.cross.size(), 5u);
+  EXPECT_EQ(s.train.size(), 45u);
+  const int32_t test_person = labels[s.test[0]].person_key;
+  for (size_t i : s.train) EXPECT_NE(labels[i].person_key, test_person);
+  for (size_t i : s.cross) EXPECT_NE(labels[i].person_key, test_person);
+}
+
+TEST(Split, NamedTestPersonsAreTheTestSet) {
+  const auto labels = Labels(6, 10);
+  Split s;
+  std::string err;
+  ASSERT_TRUE(MakeSplit(labels, SplitMode::kPersons, {4, 1}, 3, &s, &err)) << err;
+  EXPECT_EQ(s.test_persons, (std::vector<int32_t>{1, 4}));
+  for (size_t i : s.test) EXPECT_TRUE(labels[i].person_key == 1 || labels[i].person_key == 4);
+  EXPECT_EQ(s.test.size(), 20u);
+  EXPECT_EQ(s.cross_persons.size(), 1u);
+  EXPECT_FALSE(MakeSplit(labels, SplitMode::kPersons, {9}, 3, &s, &err));
+  EXPECT_FALSE(MakeSplit(labels, SplitMode::kPersons, {0, 1, 2, 3, 4, 5}, 3, &s, &err));
+  EXPECT_FALSE(MakeSplit(Labels(1, 10), SplitMode::kUnknown, {}, 3, &s, &err));
+}
+
+TEST(PatternCache, RoundTripsAndRefusesAnotherKeyOrACorruptByte) {
+  PatternSet set;
+  set.inputs = 5;
+  PatternLabel l;
+  l.angle_deg[0] = 12.5;
+  l.angle_deg[1] = -3.25;
+  l.angle_deg[2] = 7;
+  l.person = 3;
+  l.lamp = 1;
+  l.frame = 41;
+  l.time_us = 123456789;
+  const uint8_t p1[5] = {1, 2, 3, 4, 5}, p2[5] = {250, 0, 7, 8, 9};
+  set.Add(p1, l);
+  l.frame = 42;
+  set.Add(p2, l);
+  ExtractStats st;
+  st.frames = 10;
+  st.patterns = 2;
+  st.off_true_head = 1;
+  std::vector<uint8_t> file = SerializePatternSet("key A", set, st);
+  PatternSet back;
+  ExtractStats st2;
+  std::string err;
+  ASSERT_TRUE(ParsePatternSet(file, "key A", &back, &st2, &err)) << err;
+  EXPECT_EQ(back.bytes, set.bytes);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back.labels[1].frame, 42);
+  EXPECT_EQ(back.labels[0].angle_deg[1], -3.25);
+  EXPECT_EQ(back.labels[0].lamp, 1);
+  EXPECT_EQ(back.labels[0].time_us, 123456789);
+  EXPECT_EQ(st2.off_true_head, 1);
+  EXPECT_EQ(st2.frames, 10);
+  EXPECT_FALSE(ParsePatternSet(file, "key B", &back, &st2, &err));
+  file[file.size() / 2] ^= 1;
+  EXPECT_FALSE(ParsePatternSet(file, "key A", &back, &st2, &err));
+  file.resize(10);
+  EXPECT_FALSE(ParsePatternSet(file, "key A", &back, &st2, &err));
+}
+
+TEST(Curve, CsvAndPng) {
+  CurveSeries c{"pan", {}, 2};
+  for (int e = 0; e < 5; ++e) c.epochs.push_back(EpochError{e, 0.01 / (e + 1), 0.02 / (e + 1), 20.0 / (e + 1), 25.0 - e});
+  const std::string csv = CurveCsv({c});
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "angle,epoch,train_mse,cross_mse,train_mae_deg,cross_mae_deg,kept");
+  EXPECT_NE(csv.find("pan,2,0.00333333,0.00666667,6.6667,23.0000,1"), std::string::npos) << csv;
+  const std::vector<uint8_t> png = CurvePng({c, c}, "test");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(0, std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8));
+}
+
+}  // namespace
+}  // namespace hpe::train

@@ -1,0 +1,72 @@
+// Float training of one network per angle (thesis 2.5), Eigen, single thread.
+// Exactly the contract of tools/common/float_mlp.h: x_i = byte / 255, hidden
+// sigmoid, output sigmoid, target t = (angle + 90) / 180 (clamped to 0..1);
+// the loss is the mean of (y - t)^2 / 2.
+//
+// Methods:
+//   backprop  error back-propagation, stochastic gradient descent with momentum
+//             on mini-batches (--batch 1 is the thesis' online learning)
+//   rprop     iRprop- on the full batch (Igel and Huesken 2000)
+//   adam      Adam on shuffled mini-batches (Kingma and Ba 2015)
+// Every epoch the cross-evaluation error is measured; the weights of the best
+// cross-evaluation epoch are kept and training stops after `patience` epochs
+// without a better one (appendix A.5's early stopping).
+//
+// Deterministic: weights start uniform in +-sqrt(3 / fan_in) from the
+// engine's PCG32 (own uniform mapping), mini-batches are shuffled by it, and
+// Eigen runs single-threaded with a fixed evaluation order: the same inputs
+// and seed give the same weights bit for bit on one build.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tools/common/float_mlp.h"
+
+namespace hpe::train {
+
+enum class TrainMethod { kBackprop, kRprop, kAdam };
+const char* TrainMethodName(TrainMethod m);
+bool ParseTrainMethod(const std::string& s, TrainMethod* m);
+
+struct TrainOptions {
+  int hidden = 70;          // 1..128
+  int max_epochs = 200;
+  int patience = 25;        // epochs without a better cross-evaluation error
+  TrainMethod method = TrainMethod::kAdam;
+  uint64_t seed = 1;
+  int batch = 32;           // backprop and adam
+  double learning_rate = 0; // 0: the method's default (backprop 0.05, adam 0.001, rprop initial step 0.01)
+  double momentum = 0.9;    // backprop
+};
+
+struct EpochError {
+  int epoch = 0;            // 1-based; epoch 0 = before training
+  double train_mse = 0, cross_mse = 0;          // loss on the 0..1 output
+  double train_mae_deg = 0, cross_mae_deg = 0;  // mean |angle error|, degrees
+};
+
+struct TrainResult {
+  tools::FloatMlp net;      // the best cross-evaluation weights
+  int best_epoch = 0;
+  double best_cross_mae_deg = 0;
+  std::vector<EpochError> curve;
+};
+
+// Columns of `x` are patterns (x_i = byte / 255). The matrices are shared,
+// read only, between the threads that train the angles.
+Eigen::MatrixXf PatternMatrix(const uint8_t* bytes, int inputs, const std::vector<size_t>& rows);
+
+// on_epoch (may be empty) is called after every epoch, from the calling thread.
+TrainResult TrainMlp(const Eigen::MatrixXf& train_x, const std::vector<double>& train_deg,
+                     const Eigen::MatrixXf& cross_x, const std::vector<double>& cross_deg, const TrainOptions& options,
+                     const std::function<void(const EpochError&)>& on_epoch);
+
+// Output angles (degrees) of `net` for every column, in float through Eigen
+// (the trainer's own forward pass).
+std::vector<double> PredictDegrees(const tools::FloatMlp& net, const Eigen::MatrixXf& x);
+
+}  // namespace hpe::train

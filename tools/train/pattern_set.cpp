@@ -1,0 +1,173 @@
+#include "tools/train/pattern_set.h"
+
+#include <cstring>
+
+#include "engine/core/crc32.h"
+
+namespace hpe::train {
+namespace {
+
+constexpr char kMagic[8] = {'H', 'P', 'E', 'T', 'P', 'A', 'T', '1'};
+
+void PutU32(std::vector<uint8_t>* o, uint32_t v) {
+  for (int i = 0; i < 4; ++i) o->push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void PutU64(std::vector<uint8_t>* o, uint64_t v) {
+  for (int i = 0; i < 8; ++i) o->push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+void PutF64(std::vector<uint8_t>* o, double d) {
+  uint64_t v;
+  std::memcpy(&v, &d, 8);
+  PutU64(o, v);
+}
+
+struct Reader {
+  const std::vector<uint8_t>& b;
+  size_t at = 0;
+  bool ok = true;
+  bool Need(size_t n) {
+    if (!ok || b.size() - at < n || at > b.size()) ok = false;
+    return ok;
+  }
+  uint32_t U32() {
+    if (!Need(4)) return 0;
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(b[at + static_cast<size_t>(i)]) << (8 * i);
+    at += 4;
+    return v;
+  }
+  uint64_t U64() {
+    if (!Need(8)) return 0;
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(b[at + static_cast<size_t>(i)]) << (8 * i);
+    at += 8;
+    return v;
+  }
+  double F64() {
+    const uint64_t v = U64();
+    double d;
+    std::memcpy(&d, &v, 8);
+    return d;
+  }
+};
+
+}  // namespace
+
+const char* AngleName(Angle a) {
+  switch (a) {
+    case Angle::kPan: return "pan";
+    case Angle::kTilt: return "tilt";
+    case Angle::kRoll: return "roll";
+  }
+  return "?";
+}
+
+void PatternSet::Add(const uint8_t* p, const PatternLabel& label) {
+  bytes.insert(bytes.end(), p, p + inputs);
+  labels.push_back(label);
+}
+
+bool PatternSet::Append(const PatternSet& other, int32_t dataset, std::string* error) {
+  if (other.size() == 0) return true;
+  if (inputs == 0) inputs = other.inputs;
+  if (other.inputs != inputs) {
+    if (error) *error = "patterns of " + std::to_string(other.inputs) + " inputs cannot join " + std::to_string(inputs);
+    return false;
+  }
+  bytes.insert(bytes.end(), other.bytes.begin(), other.bytes.end());
+  for (PatternLabel l : other.labels) {
+    l.dataset = dataset;
+    labels.push_back(l);
+  }
+  return true;
+}
+
+void ExtractStats::Add(const ExtractStats& o) {
+  frames += o.frames;
+  with_person += o.with_person;
+  heads += o.heads;
+  patterns += o.patterns;
+  off_true_head += o.off_true_head;
+  unchecked += o.unchecked;
+  no_pattern += o.no_pattern;
+  heads_without_person += o.heads_without_person;
+}
+
+std::string ExtractStats::Describe() const {
+  return std::to_string(frames) + " frames, " + std::to_string(with_person) + " with a person, head found in " +
+         std::to_string(heads) + ", " + std::to_string(patterns) + " patterns on the true head; left out: " +
+         std::to_string(off_true_head) + " heads off the true head, " + std::to_string(unchecked) +
+         " without a mask to check, " + std::to_string(no_pattern) + " refused by the pattern builder; " +
+         std::to_string(heads_without_person) + " heads without a person";
+}
+
+std::vector<uint8_t> SerializePatternSet(const std::string& key, const PatternSet& set, const ExtractStats& s) {
+  std::vector<uint8_t> o(kMagic, kMagic + 8);
+  PutU32(&o, static_cast<uint32_t>(key.size()));
+  o.insert(o.end(), key.begin(), key.end());
+  for (int64_t v : {s.frames, s.with_person, s.heads, s.patterns, s.off_true_head, s.unchecked, s.no_pattern,
+                    s.heads_without_person}) {
+    PutU64(&o, static_cast<uint64_t>(v));
+  }
+  PutU32(&o, static_cast<uint32_t>(set.inputs));
+  PutU32(&o, static_cast<uint32_t>(set.size()));
+  for (const PatternLabel& l : set.labels) {
+    for (double a : l.angle_deg) PutF64(&o, a);
+    PutU32(&o, static_cast<uint32_t>(l.person));
+    PutU32(&o, static_cast<uint32_t>(l.lamp));
+    PutU64(&o, static_cast<uint64_t>(l.frame));
+    PutU64(&o, static_cast<uint64_t>(l.time_us));
+  }
+  o.insert(o.end(), set.bytes.begin(), set.bytes.end());
+  PutU32(&o, Crc32(std::span<const uint8_t>(o.data(), o.size())));
+  return o;
+}
+
+bool ParsePatternSet(const std::vector<uint8_t>& file, const std::string& key, PatternSet* set, ExtractStats* stats,
+                     std::string* error) {
+  auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (file.size() < 8 + 4 + 4 || std::memcmp(file.data(), kMagic, 8) != 0) return fail("not a pattern cache");
+  const uint32_t crc = static_cast<uint32_t>(file[file.size() - 4]) | static_cast<uint32_t>(file[file.size() - 3]) << 8 |
+                       static_cast<uint32_t>(file[file.size() - 2]) << 16 |
+                       static_cast<uint32_t>(file[file.size() - 1]) << 24;
+  if (Crc32(std::span<const uint8_t>(file.data(), file.size() - 4)) != crc) return fail("pattern cache CRC mismatch");
+  Reader r{file, 8};
+  const uint32_t klen = r.U32();
+  if (!r.Need(klen)) return fail("pattern cache truncated");
+  if (std::string(file.begin() + static_cast<std::ptrdiff_t>(r.at),
+                  file.begin() + static_cast<std::ptrdiff_t>(r.at + klen)) != key) {
+    return fail("pattern cache made with another engine, pattern or dataset");
+  }
+  r.at += klen;
+  ExtractStats s;
+  for (int64_t* v : {&s.frames, &s.with_person, &s.heads, &s.patterns, &s.off_true_head, &s.unchecked, &s.no_pattern,
+                     &s.heads_without_person}) {
+    *v = static_cast<int64_t>(r.U64());
+  }
+  PatternSet out;
+  out.inputs = static_cast<int32_t>(r.U32());
+  const uint32_t n = r.U32();
+  if (!r.ok || out.inputs <= 0 || out.inputs > 4096) return fail("pattern cache header bad");
+  const size_t per_label = 3 * 8 + 4 + 4 + 8 + 8;
+  if (!r.Need(static_cast<size_t>(n) * per_label)) return fail("pattern cache truncated");
+  out.labels.resize(n);
+  for (PatternLabel& l : out.labels) {
+    for (double& a : l.angle_deg) a = r.F64();
+    l.person = static_cast<int32_t>(r.U32());
+    l.lamp = static_cast<int32_t>(r.U32());
+    l.frame = static_cast<int64_t>(r.U64());
+    l.time_us = static_cast<int64_t>(r.U64());
+  }
+  const size_t nbytes = static_cast<size_t>(n) * static_cast<size_t>(out.inputs);
+  if (!r.Need(nbytes) || file.size() - r.at != nbytes + 4) return fail("pattern cache size wrong");
+  out.bytes.assign(file.begin() + static_cast<std::ptrdiff_t>(r.at),
+                   file.begin() + static_cast<std::ptrdiff_t>(r.at + nbytes));
+  *set = std::move(out);
+  if (stats) *stats = s;
+  return true;
+}
+
+}  // namespace hpe::train
