@@ -13,5 +13,6 @@ int RunCascade(int argc, char** argv);
 int RunDetect(int argc, char** argv);
 int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
 int RunBench(int argc, char** argv);  // host tools only
+int RunTrain(int argc, char** argv);  // host tools only (tools/train)
 
 }  // namespace hpe::tools

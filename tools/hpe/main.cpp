@@ -30,6 +30,8 @@ constexpr Command kCommands[] = {
      hpe::tools::RunSynth},
     {"bench", "the engine against OpenCV (StereoBM, detectMultiScale) in one run: time ratios, quality",
      hpe::tools::RunBench},
+    {"train", "head-pose networks from the engine's own patterns (Eigen) -> int8 model blob",
+     hpe::tools::RunTrain},
 #endif
 };
 

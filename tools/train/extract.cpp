@@ -268,7 +268,7 @@ bool GroundTruthTrack(const std::string& dir, std::vector<TruthFrame>* out, std:
     }
     const bool start = broken || f.person != last_person || f.lighting != last_light || f.time_us <= last_t ||
                        f.time_us - last_t > 500000;
-    out->push_back(TruthFrame{f.time_us, {*f.pan, *f.tilt, *f.roll}, start});
+    out->push_back(TruthFrame{f.time_us, {*f.pan, *f.tilt, *f.roll}, f.person, start});
     broken = false;
     last_person = f.person;
     last_light = f.lighting;

@@ -69,9 +69,10 @@ std::vector<std::string> AssignPersonKeys(const std::vector<std::string>& dirs, 
 // sequences (a new sequence where the person or lighting changes, a frame has
 // no person, or time jumps back or by more than 0.5 s).
 struct TruthFrame {
-  int64_t time_us;
-  double angle_deg[kNumAngles];
-  bool sequence_start;
+  int64_t time_us = 0;
+  double angle_deg[kNumAngles] = {0, 0, 0};
+  int64_t person = -1;  // frames.csv person id
+  bool sequence_start = false;
 };
 bool GroundTruthTrack(const std::string& dir, std::vector<TruthFrame>* out, std::string* error);
 

@@ -147,6 +147,8 @@ bool ParseTrainMethod(const std::string& s, TrainMethod* m) {
   return false;
 }
 
+void FixEigenBlocking() { Eigen::setCpuCacheSizes(32 * 1024, 256 * 1024, 2 * 1024 * 1024); }
+
 MatrixXf PatternMatrix(const uint8_t* bytes, int inputs, const std::vector<size_t>& rows) {
   MatrixXf x(inputs, static_cast<Eigen::Index>(rows.size()));
   for (size_t c = 0; c < rows.size(); ++c) {

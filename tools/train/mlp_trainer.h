@@ -56,6 +56,12 @@ struct TrainResult {
   std::vector<EpochError> curve;
 };
 
+// Eigen chooses its matrix-product blocking (hence the order of float sums)
+// from the CPU's cache sizes; this fixes them (32 KiB, 256 KiB, 2 MiB) so that
+// the weights do not depend on the machine's caches. Call once, before any
+// thread trains.
+void FixEigenBlocking();
+
 // Columns of `x` are patterns (x_i = byte / 255). The matrices are shared,
 // read only, between the threads that train the angles.
 Eigen::MatrixXf PatternMatrix(const uint8_t* bytes, int inputs, const std::vector<size_t>& rows);

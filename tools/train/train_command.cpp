@@ -1,0 +1,455 @@
+// hpe train: patterns from the engine's own pipeline -> one float network per
+// angle (Eigen) -> the int8 model blob, with the float and int8 errors side by
+// side on the test set.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "engine/pose/pattern.h"
+#include "tools/common/cli.h"
+#include "tools/hpe/commands.h"
+#include "tools/train/curve.h"
+#include "tools/train/extract.h"
+#include "tools/train/mlp_trainer.h"
+#include "tools/train/model_export.h"
+#include "tools/train/split.h"
+
+namespace hpe::tools {
+namespace {
+
+using train::Angle;
+
+bool ParseVariant(const std::string& s, pose::PatternVariant* v) {
+  for (pose::PatternVariant c : {pose::PatternVariant::kGrayDepth, pose::PatternVariant::kGray,
+                                 pose::PatternVariant::kDepth}) {
+    if (s == pose::PatternVariantName(c)) {
+      *v = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ParseAngles(const std::string& s, std::vector<Angle>* out) {
+  out->clear();
+  std::stringstream in(s);
+  std::string t;
+  std::set<int> seen;
+  while (std::getline(in, t, ',')) {
+    Angle a;
+    if (t == "pan") a = Angle::kPan;
+    else if (t == "tilt") a = Angle::kTilt;
+    else if (t == "roll") a = Angle::kRoll;
+    else return false;
+    if (!seen.insert(static_cast<int>(a)).second) return false;
+    out->push_back(a);
+  }
+  std::sort(out->begin(), out->end());
+  return !out->empty();
+}
+
+// "3,5" (those ids in every dataset) or "1:3" (dataset 1, person 3; datasets
+// counted from 0 in command-line order).
+bool ParsePersons(const std::string& s, std::vector<std::pair<int, int>>* out) {
+  std::stringstream in(s);
+  std::string t;
+  while (std::getline(in, t, ',')) {
+    int d = -1, p = -1;
+    char* end = nullptr;
+    const size_t colon = t.find(':');
+    if (colon != std::string::npos) {
+      d = static_cast<int>(std::strtol(t.substr(0, colon).c_str(), &end, 10));
+      if (*end != '\0' || colon == 0 || d < 0) return false;
+      t = t.substr(colon + 1);
+    }
+    if (t.empty()) return false;
+    p = static_cast<int>(std::strtol(t.c_str(), &end, 10));
+    if (*end != '\0' || p < 0) return false;
+    out->push_back({d, p});
+  }
+  return !out->empty();
+}
+
+std::string PatternKey(const pose::PatternParams& p, pose::PatternVariant v) {
+  std::ostringstream k;
+  k << pose::PatternVariantName(v) << " grid " << static_cast<int>(p.grid) << " cell " << static_cast<int>(p.cell_rule)
+    << " box_trim " << p.box_trim_per_mille << " depth_trim " << p.depth_trim_per_mille << " span "
+    << p.depth_span_mm << " min " << p.min_samples << " empty " << static_cast<int>(p.empty_depth) << "/"
+    << static_cast<int>(p.empty_gray);
+  return k.str();
+}
+
+struct Scores {
+  double mae = 0, within10 = 0, within20 = 0;  // degrees, fractions
+};
+Scores Score(const std::vector<double>& pred, const std::vector<double>& truth) {
+  Scores s;
+  for (size_t i = 0; i < pred.size(); ++i) {
+    const double e = std::fabs(pred[i] - truth[i]);
+    s.mae += e;
+    s.within10 += e <= 10.0;
+    s.within20 += e <= 20.0;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(pred.size()));
+  s.mae /= n;
+  s.within10 /= n;
+  s.within20 /= n;
+  return s;
+}
+
+std::string Basename(const std::string& p) {
+  std::string s = p;
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  const size_t k = s.rfind('/');
+  return k == std::string::npos ? s : s.substr(k + 1);
+}
+
+}  // namespace
+
+int RunTrain(int argc, char** argv) {
+  std::string dataset0, output, variant_s = "gray+depth", split_s = "unknown", angles_s = "pan,tilt,roll";
+  std::string curve_path, method_s = "adam", cache_dir, cascade_path, report_path;
+  std::vector<std::string> more;
+  int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
+  double learning_rate = 0;
+  bool quiet = false, no_cache = false, depth_only = false;
+  cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
+                 "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
+                 "every frame of each DATASET (hpe synth's format) runs through the engine pipeline as\n"
+                 "`hpe run --source DATASET` does; where its head is on the true head, the head's samples\n"
+                 "become a pattern (engine/pose, 2x24x32 gray+depth or 24x32 gray / depth) labelled with the\n"
+                 "frame's ground truth. One network per angle (inputs -> hidden sigmoid -> sigmoid output,\n"
+                 "(angle + 90) / 180), early stopping on the cross-evaluation set; the int8 model blob carries\n"
+                 "the networks, the Kalman noise fitted on the data and where the model came from. The float\n"
+                 "and the int8 networks' errors on the test set are printed side by side. Same inputs and\n"
+                 "seed give the same blob bytes.");
+  args.Positional("DATASET", "dataset directory (hpe synth -o DIR); more may follow", &dataset0);
+  args.Rest(&more);
+  args.Option("--output", "MODEL.blob", "the int8 model blob (required)", &output);
+  args.Alias("-o", "--output");
+  args.Option("--variant", "V", "pattern: gray+depth (1536 inputs), gray or depth (768) [gray+depth]", &variant_s);
+  args.Option("--hidden", "N", "hidden units [70]", &hidden, 1, 128);
+  args.Option("--split", "S",
+              "known (random 80/10/10 % of the frames), unknown (by person) [unknown], or test persons ID[,ID...] "
+              "(D:ID = person ID of the D-th dataset, from 0)",
+              &split_s);
+  args.Option("--seed", "N", "seed of the split, the initial weights and the mini-batch order [1]", &seed, 0,
+              INT64_MAX);
+  args.Option("--angles", "LIST", "networks to train, from pan,tilt,roll [pan,tilt,roll]", &angles_s);
+  args.Option("--epochs", "N", "at most N epochs per network [200]", &epochs, 1, 100000);
+  args.Option("--patience", "N", "stop after N epochs without a better cross-evaluation error [25]", &patience, 1,
+              100000);
+  args.Option("--method", "M", "adam (mini-batch) | rprop (iRprop-, full batch) | backprop (SGD + momentum) [adam]",
+              &method_s);
+  args.Option("--batch", "N", "mini-batch size for adam and backprop [32]", &batch, 1, 100000);
+  args.Option("--learning-rate", "X", "0 = the method's default (adam 0.001, backprop 0.05, rprop step 0.01)",
+              &learning_rate, 0.0, 10.0);
+  args.Option("--curve", "PNG", "training curve (train and cross-evaluation error per epoch); CSV beside it", &curve_path);
+  args.Option("--report", "CSV", "per-angle test figures (float and int8) as CSV", &report_path);
+  args.Option("--jobs", "N", "threads: datasets extracted in parallel, angles trained in parallel [1]", &jobs, 1, 64);
+  args.Option("--cache-dir", "DIR", "where the extracted patterns are cached [DATASET/.hpe-train-cache]", &cache_dir);
+  args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
+  args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
+  args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
+  args.Flag("--quiet", "no progress bars", &quiet);
+  if (auto rc = args.Parse(argc, argv)) return *rc;
+
+  std::vector<std::string> dirs{dataset0};
+  dirs.insert(dirs.end(), more.begin(), more.end());
+  if (output.empty()) return args.UsageError("-o MODEL.blob is required");
+  pose::PatternVariant variant;
+  if (!ParseVariant(variant_s, &variant)) return args.UsageError("--variant must be gray+depth, gray or depth");
+  std::vector<Angle> angles;
+  if (!ParseAngles(angles_s, &angles)) return args.UsageError("--angles must list pan, tilt and/or roll, once each");
+  train::TrainMethod method;
+  if (!train::ParseTrainMethod(method_s, &method)) return args.UsageError("--method must be adam, rprop or backprop");
+  train::SplitMode split_mode = train::SplitMode::kPersons;
+  std::vector<std::pair<int, int>> test_persons;
+  if (split_s == "known") split_mode = train::SplitMode::kKnown;
+  else if (split_s == "unknown") split_mode = train::SplitMode::kUnknown;
+  else if (!ParsePersons(split_s, &test_persons)) {
+    return args.UsageError("--split must be known, unknown or a list of person ids (ID or D:ID, comma-separated)");
+  }
+  for (const auto& [d, p] : test_persons) {
+    if (d >= static_cast<int>(dirs.size())) return args.UsageError("--split names dataset " + std::to_string(d) +
+                                                                   " but only " + std::to_string(dirs.size()) +
+                                                                   " are given");
+  }
+
+  // 1. Patterns, with the engine's own pipeline and pattern builder.
+  pose::PatternParams pattern_params;
+  pose::PatternBuilder builder;
+  if (builder.Init(pattern_params) != Status::kOk) {
+    std::fprintf(stderr, "hpe train: pattern parameters refused\n");
+    return cli::kExitFailure;
+  }
+  train::ExtractOptions xo;
+  xo.inputs = pose::PatternInputs(variant);
+  xo.pattern_key = PatternKey(pattern_params, variant);
+  xo.cascade_path = cascade_path;
+  xo.depth_only = depth_only;
+  xo.cache_dir = cache_dir;
+  xo.use_cache = !no_cache;
+  const train::PatternFn pattern = [&builder, variant](std::span<const HeadSample> head, std::span<uint8_t> out) {
+    return builder.Build(head, variant, out) == Status::kOk;
+  };
+  std::vector<train::DatasetPatterns> per_dataset;
+  std::string err;
+  if (!train::ExtractDatasets(dirs, xo, pattern, static_cast<int>(jobs), quiet, &per_dataset, &err)) {
+    std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  train::PatternSet all;
+  all.inputs = xo.inputs;
+  train::ExtractStats total;
+  for (size_t d = 0; d < per_dataset.size(); ++d) {
+    const train::DatasetPatterns& dp = per_dataset[d];
+    std::fprintf(stderr, "hpe train: %s: %s%s\n", dirs[d].c_str(), dp.stats.Describe().c_str(),
+                 dp.from_cache ? " (from the cache)" : "");
+    if (!all.Append(dp.set, static_cast<int32_t>(d), &err)) {
+      std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    total.Add(dp.stats);
+  }
+  const std::vector<std::string> person_names = train::AssignPersonKeys(dirs, &all);
+  std::fprintf(stderr, "hpe train: %zu patterns (%s) of %zu persons; poses for %.1f %% of the %lld frames with a person\n",
+               all.size(), variant_s.c_str(), person_names.size(),
+               total.with_person > 0 ? 100.0 * static_cast<double>(total.patterns) / static_cast<double>(total.with_person) : 0.0,
+               static_cast<long long>(total.with_person));
+
+  // 2. Split.
+  std::vector<int32_t> test_keys;
+  for (const auto& [d, p] : test_persons) {
+    bool found = false;
+    for (const train::PatternLabel& l : all.labels) {
+      if (l.person == p && (d < 0 || l.dataset == d)) {
+        if (std::find(test_keys.begin(), test_keys.end(), l.person_key) == test_keys.end()) test_keys.push_back(l.person_key);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::fprintf(stderr, "hpe train: no patterns of test person %s%d\n",
+                   d >= 0 ? (std::to_string(d) + ":").c_str() : "", p);
+      return cli::kExitFailure;
+    }
+  }
+  train::Split split;
+  if (!train::MakeSplit(all.labels, split_mode, test_keys, static_cast<uint64_t>(seed), &split, &err)) {
+    std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  std::fprintf(stderr, "hpe train: split %s: %zu train, %zu cross-evaluation, %zu test patterns\n", split.note.c_str(),
+               split.train.size(), split.cross.size(), split.test.size());
+  for (size_t k = 0; k < person_names.size() && split_mode != train::SplitMode::kKnown; ++k) {
+    const bool te = std::count(split.test_persons.begin(), split.test_persons.end(), static_cast<int32_t>(k)) > 0;
+    const bool cr = std::count(split.cross_persons.begin(), split.cross_persons.end(), static_cast<int32_t>(k)) > 0;
+    std::fprintf(stderr, "hpe train:   person %zu = %s: %s\n", k, person_names[k].c_str(),
+                 te ? "test" : cr ? "cross-evaluation" : "train");
+  }
+
+  // 3. One network per angle, on up to --jobs threads.
+  train::FixEigenBlocking();
+  const Eigen::MatrixXf train_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.train);
+  const Eigen::MatrixXf cross_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.cross);
+  const Eigen::MatrixXf test_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.test);
+  auto degrees = [&](const std::vector<size_t>& idx, Angle a) {
+    std::vector<double> v;
+    v.reserve(idx.size());
+    for (size_t i : idx) v.push_back(all.labels[i].angle_deg[static_cast<int>(a)]);
+    return v;
+  };
+  train::TrainOptions to;
+  to.hidden = static_cast<int>(hidden);
+  to.max_epochs = static_cast<int>(epochs);
+  to.patience = static_cast<int>(patience);
+  to.method = method;
+  to.batch = static_cast<int>(batch);
+  to.learning_rate = learning_rate;
+  std::vector<train::TrainResult> results(angles.size());
+  std::vector<train::EpochError> latest(angles.size());
+  std::vector<int> best_epoch(angles.size(), 0);
+  std::mutex mu;
+  const bool tty = !quiet && isatty(STDERR_FILENO) == 1;
+  int64_t last_draw = 0;
+  auto draw = [&](bool force) {
+    if (!tty) return;
+    const int64_t now = cli::MonotonicMicros();
+    if (!force && now - last_draw < 100000) return;
+    last_draw = now;
+    std::string line = "\rhpe train:";
+    char b[160];
+    for (size_t k = 0; k < angles.size(); ++k) {
+      std::snprintf(b, sizeof b, " %s %d/%lld train %.2f cross %.2f deg |", train::AngleName(angles[k]),
+                    latest[k].epoch, static_cast<long long>(epochs), latest[k].train_mae_deg, latest[k].cross_mae_deg);
+      line += b;
+    }
+    std::fputs(line.c_str(), stderr);
+    std::fflush(stderr);
+  };
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t k = next++; k < angles.size(); k = next++) {
+      train::TrainOptions o = to;
+      // Each angle its own stream of initial weights and batches.
+      o.seed = static_cast<uint64_t>(seed) * 3 + static_cast<uint64_t>(angles[k]) + 1;
+      results[k] = train::TrainMlp(train_x, degrees(split.train, angles[k]), cross_x, degrees(split.cross, angles[k]), o,
+                                   [&, k](const train::EpochError& e) {
+                                     std::lock_guard<std::mutex> g(mu);
+                                     latest[k] = e;
+                                     draw(false);
+                                   });
+    }
+  };
+  {
+    const int n = std::max(1, std::min<int>(static_cast<int>(jobs), static_cast<int>(angles.size())));
+    std::vector<std::thread> threads;
+    for (int t = 1; t < n; ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : threads) t.join();
+    draw(true);
+    if (tty) std::fputc('\n', stderr);
+  }
+  std::vector<train::CurveSeries> curves;
+  for (size_t k = 0; k < angles.size(); ++k) {
+    const train::TrainResult& r = results[k];
+    std::fprintf(stderr, "hpe train: %s: %s, %d hidden, kept epoch %d of %zu: cross-evaluation %.2f deg\n",
+                 train::AngleName(angles[k]), train::TrainMethodName(method), to.hidden, r.best_epoch,
+                 r.curve.size() - 1, r.best_cross_mae_deg);
+    curves.push_back(train::CurveSeries{train::AngleName(angles[k]), r.curve, r.best_epoch});
+  }
+  if (!curve_path.empty()) {
+    const std::vector<uint8_t> png = train::CurvePng(
+        curves, "hpe train " + variant_s + ", " + train::TrainMethodName(method) + ", " + std::to_string(hidden) +
+                    " hidden, split " + split_s + ": mean |error| per epoch");
+    std::string csv_path = curve_path;
+    if (csv_path.size() > 4 && csv_path.substr(csv_path.size() - 4) == ".png") csv_path.resize(csv_path.size() - 4);
+    csv_path += ".csv";
+    const std::string csv = train::CurveCsv(curves);
+    if (png.empty() || !cli::WriteFileAtomic(curve_path, png.data(), png.size(), &err) ||
+        !cli::WriteFileAtomic(csv_path, csv.data(), csv.size(), &err)) {
+      std::fprintf(stderr, "hpe train: cannot write the training curve: %s\n", err.empty() ? "cairo failed" : err.c_str());
+      return cli::kExitFailure;
+    }
+  }
+
+  // 4. Export: int8 blob with the Kalman noise and the provenance.
+  train::ExportInput ex;
+  ex.variant = variant;
+  ex.pattern_params = pattern_params;
+  for (size_t k = 0; k < angles.size(); ++k) {
+    ex.nets[static_cast<int>(angles[k])] = results[k].net;
+    ex.has[static_cast<int>(angles[k])] = true;
+    // Measurement noise: the float network's residuals on the cross-evaluation set.
+    const std::vector<double> pred = train::PredictDegrees(results[k].net, cross_x);
+    const std::vector<double> truth = degrees(split.cross, angles[k]);
+    for (size_t i = 0; i < pred.size(); ++i) ex.residuals[static_cast<int>(angles[k])].push_back(pred[i] - truth[i]);
+  }
+  // Process noise: the ground-truth motion of the training persons' sequences.
+  {
+    std::set<std::pair<int32_t, int64_t>> train_persons;  // (dataset, person id) of the training patterns
+    for (size_t i : split.train) train_persons.insert({all.labels[i].dataset, all.labels[i].person});
+    std::set<int32_t> train_datasets;
+    for (const auto& dp : train_persons) train_datasets.insert(dp.first);
+    for (int32_t d : train_datasets) {
+      std::vector<train::TruthFrame> track;
+      if (!train::GroundTruthTrack(dirs[static_cast<size_t>(d)], &track, &err)) {
+        std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+        return cli::kExitFailure;
+      }
+      bool cut = true;
+      for (train::TruthFrame f : track) {
+        if (!train_persons.count({d, f.person})) {
+          cut = true;
+          continue;
+        }
+        f.sequence_start = f.sequence_start || cut;
+        cut = false;
+        ex.motion.push_back(f);
+      }
+    }
+  }
+  std::string cmdline = "hpe";
+  for (int i = 0; i < argc; ++i) cmdline += std::string(" ") + argv[i];
+  std::string described;
+  for (size_t d = 0; d < dirs.size(); ++d) {
+    described += (d ? "; " : "") + Basename(dirs[d]) + ": " + std::to_string(per_dataset[d].stats.frames) + " frames, " +
+                 std::to_string(per_dataset[d].stats.patterns) + " patterns";
+  }
+  const char* sde = std::getenv("SOURCE_DATE_EPOCH");
+  std::string date = "date not recorded (SOURCE_DATE_EPOCH unset)";
+  if (sde != nullptr && *sde != '\0') {
+    const time_t t = static_cast<time_t>(std::strtoll(sde, nullptr, 10));
+    char b[64];
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", &tm);
+    date = b;
+  }
+  ex.provenance = cmdline + "\ndatasets: " + described + "\nsplit: " + split.note + "\ndate: " + date;
+  train::ExportOutput eo;
+  if (!train::ExportModel(ex, &eo, &err)) {
+    std::fprintf(stderr, "hpe train: export failed: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+
+  // 5. Test set: float against int8 (the engine's own inference on the blob).
+  std::vector<std::vector<double>> int8_deg;
+  std::vector<const uint8_t*> test_patterns;
+  for (size_t i : split.test) test_patterns.push_back(all.pattern(i));
+  if (!train::RunInt8(eo.blob, test_patterns, &int8_deg, &err)) {
+    std::fprintf(stderr, "hpe train: the engine refused the exported model: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  std::string report = "angle,test_frames,float_mae_deg,float_within10,float_within20,int8_mae_deg,int8_within10,"
+                       "int8_within20,int8_vs_float_mean_abs_deg,r_deg2,q_deg2_s3\n";
+  std::printf("%-5s %6s | %-26s | %-26s | %s\n", "angle", "test", "float: mean |err|  <=10  <=20",
+              "int8:  mean |err|  <=10  <=20", "|int8 - float|");
+  bool int8_ok = true;
+  for (size_t k = 0; k < angles.size(); ++k) {
+    const int a = static_cast<int>(angles[k]);
+    const std::vector<double> truth = degrees(split.test, angles[k]);
+    const std::vector<double> fl = train::PredictDegrees(results[k].net, test_x);
+    const std::vector<double>& q = int8_deg[static_cast<size_t>(a)];
+    const Scores sf = Score(fl, truth), sq = Score(q, truth);
+    double diff = 0;
+    for (size_t i = 0; i < fl.size(); ++i) diff += std::fabs(fl[i] - q[i]);
+    diff /= std::max<double>(1.0, static_cast<double>(fl.size()));
+    int8_ok = int8_ok && diff <= 0.3;
+    std::printf("%-5s %6zu |    %6.2f deg   %5.1f%% %5.1f%% |    %6.2f deg   %5.1f%% %5.1f%% | %.3f deg\n",
+                train::AngleName(angles[k]), truth.size(), sf.mae, 100 * sf.within10, 100 * sf.within20, sq.mae,
+                100 * sq.within10, 100 * sq.within20, diff);
+    char line[256];
+    std::snprintf(line, sizeof line, "%s,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", train::AngleName(angles[k]),
+                  truth.size(), sf.mae, sf.within10, sf.within20, sq.mae, sq.within10, sq.within20, diff, eo.r_deg2[a],
+                  eo.q_deg2_s3[a]);
+    report += line;
+  }
+  std::printf("kalman noise:");
+  for (Angle a : angles) {
+    std::printf(" %s r %.2f deg^2, q %.1f deg^2/s^3;", train::AngleName(a), eo.r_deg2[static_cast<int>(a)],
+                eo.q_deg2_s3[static_cast<int>(a)]);
+  }
+  std::printf("\n");
+  if (!report_path.empty() && !cli::WriteFileAtomic(report_path, report.data(), report.size(), &err)) {
+    std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  if (!cli::WriteFileAtomic(output, eo.blob.data(), eo.blob.size(), &err)) {
+    std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+    return cli::kExitFailure;
+  }
+  std::fprintf(stderr, "hpe train: wrote %s (%zu bytes)%s\n", output.c_str(), eo.blob.size(),
+               int8_ok ? "" : "; NOTE: int8 differs from float by more than 0.3 deg on average");
+  return cli::kExitOk;
+}
+
+}  // namespace hpe::tools
