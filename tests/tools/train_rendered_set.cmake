@@ -1,0 +1,53 @@
+# hpe train end to end on a tiny set the test renders itself: patterns from
+# the engine's pipeline, a tiny network per angle, the int8 blob, which
+# `hpe blob info` must accept; the same command again (now from the pattern
+# cache) must give the same blob bytes, and so must a run without the cache.
+#   cmake -DHPE=path/to/hpe -DDIR=out/dir -P train_rendered_set.cmake
+foreach(v HPE DIR)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "train_rendered_set.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${DIR})
+execute_process(COMMAND ${HPE} synth -o ${DIR}/set --frames 10 --persons 3 --size 320x240 --lighting both --seed 2031
+                        --quiet RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hpe synth failed (${rc}): ${err}")
+endif()
+set(train_args train ${DIR}/set --hidden 6 --epochs 15 --seed 4 --quiet)
+foreach(run a b)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SOURCE_DATE_EPOCH ${HPE} ${train_args} -o ${DIR}/${run}.blob
+                          --curve ${DIR}/${run}_curve.png
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "hpe train (${run}) failed (${rc}): ${out}${err}")
+  endif()
+  message(STATUS "hpe train (${run}):\n${err}${out}")
+endforeach()
+if(NOT err MATCHES "from the cache")
+  message(FATAL_ERROR "the second run did not read the pattern cache: ${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=SOURCE_DATE_EPOCH ${HPE} ${train_args} -o ${DIR}/c.blob
+                        --no-cache RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hpe train --no-cache failed (${rc}): ${err}")
+endif()
+foreach(f b.blob c.blob)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/a.blob ${DIR}/${f} RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "same command, same data, same seed: a.blob and ${f} differ")
+  endif()
+endforeach()
+if(NOT out MATCHES "pan .*tilt .*roll ")
+  message(FATAL_ERROR "no per-angle test figures in the output: ${out}")
+endif()
+foreach(f a_curve.png a_curve.csv)
+  if(NOT EXISTS ${DIR}/${f})
+    message(FATAL_ERROR "no ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${HPE} blob info ${DIR}/a.blob RESULT_VARIABLE rc OUTPUT_VARIABLE info ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hpe blob info refused the model (${rc}): ${info}${err}")
+endif()
+message(STATUS "hpe blob info:\n${info}")
