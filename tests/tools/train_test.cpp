@@ -12,7 +12,6 @@
 #include "tools/common/float_mlp.h"
 #include "tools/train/curve.h"
 #include "tools/train/mlp_trainer.h"
-#include "tools/train/model_export.h"
 #include "tools/train/pattern_set.h"
 #include "tools/train/split.h"
 
@@ -279,49 +278,6 @@ TEST(Curve, CsvAndPng) {
   const std::vector<uint8_t> png = CurvePng({c, c}, "test");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(0, std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8));
-}
-
-// Gaussian from the engine's PCG32 (Box-Muller on two uniforms in (0, 1)).
-double Gauss(Pcg32* rng) {
-  const double u1 = (static_cast<double>(rng->NextU32()) + 0.5) / 4294967296.0;
-  const double u2 = (static_cast<double>(rng->NextU32()) + 0.5) / 4294967296.0;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-}
-
-TEST(NoiseFit, RecoversKnownProcessAndMeasurementNoise) {
-  // Constant-velocity motion driven by white acceleration of density q,
-  // simulated exactly (the discrete process noise of A = [1 dt; 0 1]), at
-  // 15 Hz with now and then a dropped frame, in several sequences.
-  const double q = 400.0;  // deg^2/s^3
-  Pcg32 rng(77);
-  std::vector<TruthFrame> motion;
-  int64_t t = 0;
-  for (int seq = 0; seq < 40; ++seq) {
-    double a = 0, v = 0;
-    t += 2000000;
-    for (int k = 0; k < 500; ++k) {
-      const int64_t step = (rng.NextBelow(10) == 0) ? 133333 : 66667;
-      const double dt = static_cast<double>(step) * 1e-6;
-      // Cholesky of q [dt^3/3 dt^2/2; dt^2/2 dt].
-      const double l11 = std::sqrt(q * dt * dt * dt / 3), l21 = q * dt * dt / 2 / l11;
-      const double l22 = std::sqrt(q * dt - l21 * l21);
-      const double g1 = Gauss(&rng), g2 = Gauss(&rng);
-      a += v * dt + l11 * g1;
-      v += l21 * g1 + l22 * g2;
-      t += step;
-      TruthFrame f;
-      f.time_us = t;
-      f.angle_deg[0] = a;
-      f.angle_deg[1] = 2 * a;  // scaled motion: 4 q
-      f.sequence_start = k == 0;
-      motion.push_back(f);
-    }
-  }
-  EXPECT_NEAR(FitProcessNoise(motion, 0), q, 0.05 * q);
-  EXPECT_NEAR(FitProcessNoise(motion, 1), 4 * q, 0.2 * q);
-  std::vector<double> residuals;
-  for (int i = 0; i < 20000; ++i) residuals.push_back(3.0 * Gauss(&rng));
-  EXPECT_NEAR(FitMeasurementVariance(residuals), 9.0, 0.3);
 }
 
 }  // namespace

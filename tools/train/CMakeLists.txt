@@ -17,7 +17,7 @@ if(_hpe_engine_dirty)
   string(APPEND _hpe_engine_rev "+dirty")
 endif()
 add_library(hpe_train STATIC pattern_set.cpp split.cpp mlp_trainer.cpp curve.cpp extract.cpp model_export.cpp)
-target_link_libraries(hpe_train PUBLIC hpe_tools_common hpe_tools_calib hpe_tools_cascade hpe_pipeline hpe_pose Eigen3::Eigen
+target_link_libraries(hpe_train PUBLIC hpe_tools_common hpe_tools_calib hpe_tools_cascade hpe_pipeline hpe_pose hpe_tools_pose Eigen3::Eigen
                       PkgConfig::HPE_CAIRO Threads::Threads)
 target_compile_definitions(hpe_train PRIVATE HPE_TRAIN_ENGINE_VERSION="${_hpe_engine_rev}")
 hpe_host_target(hpe_train)

@@ -254,27 +254,4 @@ std::vector<std::string> AssignPersonKeys(const std::vector<std::string>& dirs, 
   return names;
 }
 
-bool GroundTruthTrack(const std::string& dir, std::vector<TruthFrame>* out, std::string* error) {
-  dataset::Dataset ds;
-  if (!dataset::ReadDataset(dir, &ds, error)) return false;
-  out->clear();
-  bool broken = true;
-  int64_t last_person = -1, last_t = 0;
-  std::string last_light;
-  for (const dataset::FrameRecord& f : ds.frames) {
-    if (f.person < 0 || !f.pan || !f.tilt || !f.roll) {
-      broken = true;
-      continue;
-    }
-    const bool start = broken || f.person != last_person || f.lighting != last_light || f.time_us <= last_t ||
-                       f.time_us - last_t > 500000;
-    out->push_back(TruthFrame{f.time_us, {*f.pan, *f.tilt, *f.roll}, f.person, start});
-    broken = false;
-    last_person = f.person;
-    last_light = f.lighting;
-    last_t = f.time_us;
-  }
-  return true;
-}
-
 }  // namespace hpe::train

@@ -65,15 +65,4 @@ bool ExtractDatasets(const std::vector<std::string>& dirs, const ExtractOptions&
 // returns the keys' descriptions ("DIR person ID").
 std::vector<std::string> AssignPersonKeys(const std::vector<std::string>& dirs, PatternSet* set);
 
-// Frames of a dataset in CSV order with ground-truth angles, cut into
-// sequences (a new sequence where the person or lighting changes, a frame has
-// no person, or time jumps back or by more than 0.5 s).
-struct TruthFrame {
-  int64_t time_us = 0;
-  double angle_deg[kNumAngles] = {0, 0, 0};
-  int64_t person = -1;  // frames.csv person id
-  bool sequence_start = false;
-};
-bool GroundTruthTrack(const std::string& dir, std::vector<TruthFrame>* out, std::string* error);
-
 }  // namespace hpe::train

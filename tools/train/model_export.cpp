@@ -1,47 +1,65 @@
 #include "tools/train/model_export.h"
 
-#include <cmath>
+#include <memory>
+
+#include "engine/pose/pose_model.h"
+#include "tools/common/pose_model.h"
 
 namespace hpe::train {
 
-double FitMeasurementVariance(const std::vector<double>& residuals) {
-  double s = 0;
-  for (double e : residuals) s += e * e;
-  return residuals.empty() ? 0.0 : s / static_cast<double>(residuals.size());
-}
-
-double FitProcessNoise(const std::vector<TruthFrame>& motion, int angle) {
-  double sum = 0;
-  int64_t n = 0;
-  for (size_t i = 2; i < motion.size(); ++i) {
-    if (motion[i].sequence_start || motion[i - 1].sequence_start) continue;
-    const double dt1 = static_cast<double>(motion[i - 1].time_us - motion[i - 2].time_us) * 1e-6;
-    const double dt2 = static_cast<double>(motion[i].time_us - motion[i - 1].time_us) * 1e-6;
-    if (dt1 <= 0 || dt2 <= 0) continue;
-    // Second difference of a piecewise-linear interpolation: slope change.
-    const double a0 = motion[i - 2].angle_deg[angle], a1 = motion[i - 1].angle_deg[angle], a2 = motion[i].angle_deg[angle];
-    const double d2 = (a2 - a1) / dt2 - (a1 - a0) / dt1;  // deg/s
-    // Var(d2) = q (dt1 + dt2) / 3 for white acceleration density q.
-    sum += d2 * d2 / ((dt1 + dt2) / 3.0);
-    ++n;
-  }
-  return n > 0 ? sum / static_cast<double>(n) : 0.0;
-}
-
 bool ExportModel(const ExportInput& in, ExportOutput* out, std::string* error) {
+  tools::PoseModelSpec spec;
+  spec.variant = in.variant;
+  spec.pattern = in.pattern_params;
+  spec.provenance = in.provenance;
+  spec.mean_pattern = in.mean_pattern;
+  // frames.csv writes angles with three decimals: that rounding is noise on the truth.
+  tools::ProcessFitOptions po;
+  po.truth_noise_var_deg2 = 0.001 * 0.001 / 12.0;
   for (int a = 0; a < kNumAngles; ++a) {
     if (!in.has[a]) continue;
-    out->r_deg2[a] = FitMeasurementVariance(in.residuals[a]);
-    out->q_deg2_s3[a] = FitProcessNoise(in.motion, a);
+    spec.networks[a] = in.nets[a];
+    const tools::MeasurementNoise r = tools::EstimateMeasurementNoise(in.residuals[a], tools::VarianceMethod::kSample);
+    const tools::ProcessNoise q = tools::EstimateProcessNoise(in.motion[a], po);
+    const filter::KalmanParams k = tools::ToKalmanParams(q.q_deg2_s3, r.variance_deg2, kResetAfterFrames);
+    spec.noise[a].q_deg2_s3 = k.q_q8 / 256.0;
+    spec.noise[a].r_deg2 = k.r_q8 / 256.0;
+    spec.noise[a].reset_after_frames = k.reset_after_frames;
+    out->q_deg2_s3[a] = spec.noise[a].q_deg2_s3;
+    out->r_deg2[a] = spec.noise[a].r_deg2;
+    out->bias_deg[a] = r.bias_deg;
   }
-  *error = "the int8 exporter (tools/common/pose_model.h, branch pose) is not merged yet";
-  return false;
+  return tools::MakePoseModelBlob(spec, &out->blob, error);
 }
 
-bool RunInt8(const std::vector<uint8_t>&, const std::vector<const uint8_t*>&, std::vector<std::vector<double>>*,
-             std::string* error) {
-  *error = "the engine's PoseModel (branch pose) is not merged yet";
-  return false;
+bool RunInt8(const std::vector<uint8_t>& blob, const std::vector<const uint8_t*>& patterns,
+             std::vector<std::vector<double>>* angles_deg, std::string* error) {
+  auto model = std::make_unique<pose::PoseModel>();
+  Status st = model->Parse(blob);
+  if (st != Status::kOk) {
+    *error = std::string("PoseModel::Parse: ") + StatusName(st);
+    return false;
+  }
+  auto est = std::make_unique<pose::PoseEstimator>();
+  st = est->Init(model.get());
+  if (st != Status::kOk) {
+    *error = std::string("PoseEstimator::Init: ") + StatusName(st);
+    return false;
+  }
+  angles_deg->assign(kNumAngles, {});
+  const size_t n = static_cast<size_t>(model->inputs());
+  for (const uint8_t* p : patterns) {
+    pose::PoseEstimate e;
+    st = est->EstimateFromPattern(std::span<const uint8_t>(p, n), &e);
+    if (st != Status::kOk) {
+      *error = std::string("PoseEstimator: ") + StatusName(st);
+      return false;
+    }
+    for (int a = 0; a < kNumAngles; ++a) {
+      if (e.has[a]) (*angles_deg)[static_cast<size_t>(a)].push_back(e.angle[a].raw() / 256.0);
+    }
+  }
+  return true;
 }
 
 }  // namespace hpe::train

@@ -1,12 +1,16 @@
 // From the trained float networks to the board's model blob, and back through
 // the engine's own int8 inference (so that `hpe train` reports what the board
 // will compute).
-//   ExportModel: Kalman noise per angle (r from the cross-evaluation residuals,
-//                q from the ground-truth motion of the training sequences),
-//                then the int8 blob (engine/pose's host exporter,
-//                tools/common/pose_model.h) with the provenance text.
-//   RunInt8:     parses the blob with the engine (PoseModel) and runs each
-//                network on each pattern (PoseEstimator), in degrees.
+//   ExportModel: Kalman noise per angle with tools/common/kalman_fit.h (r: the
+//                sample variance of the float network's cross-evaluation
+//                residuals; q: the ground-truth motion of the training
+//                persons' sequences), clamped to what engine/filter accepts,
+//                then the int8 blob (tools/common/pose_model.h: quantisation
+//                with the training patterns' mean for bias correction) with
+//                the provenance text.
+//   RunInt8:     parses the blob with the engine (pose::PoseModel) and runs
+//                every network on every pattern (pose::PoseEstimator, the
+//                CPU's fastest kernels, bit-identical to the scalar ones).
 #pragma once
 
 #include <cstdint>
@@ -15,10 +19,14 @@
 
 #include "engine/pose/pattern.h"
 #include "tools/common/float_mlp.h"
-#include "tools/train/extract.h"
+#include "tools/common/kalman_fit.h"
 #include "tools/train/pattern_set.h"
 
 namespace hpe::train {
+
+// Frames without a measurement after which the board's filter restarts (one
+// second at the datasets' 15 frames per second).
+inline constexpr uint32_t kResetAfterFrames = 15;
 
 struct ExportInput {
   pose::PatternVariant variant = pose::PatternVariant::kGrayDepth;
@@ -26,14 +34,16 @@ struct ExportInput {
   tools::FloatMlp nets[kNumAngles];
   bool has[kNumAngles] = {false, false, false};
   std::vector<double> residuals[kNumAngles];  // network minus truth, degrees (cross-evaluation set)
-  std::vector<TruthFrame> motion;             // ground-truth sequences (sequence_start marks each start)
+  std::vector<std::vector<tools::TimedAngle>> motion[kNumAngles];  // ground-truth sequences per angle
+  std::vector<double> mean_pattern;           // per-input mean byte of the training patterns
   std::string provenance;                     // command line, datasets, date
 };
 
 struct ExportOutput {
   std::vector<uint8_t> blob;
-  double r_deg2[kNumAngles] = {0, 0, 0};      // measurement variance
-  double q_deg2_s3[kNumAngles] = {0, 0, 0};   // process noise (white angular acceleration)
+  double r_deg2[kNumAngles] = {0, 0, 0};      // measurement variance, as stored (Q24.8)
+  double q_deg2_s3[kNumAngles] = {0, 0, 0};   // process noise, as stored (Q24.8)
+  double bias_deg[kNumAngles] = {0, 0, 0};    // mean residual (not in the blob)
 };
 
 bool ExportModel(const ExportInput& in, ExportOutput* out, std::string* error);
@@ -42,14 +52,5 @@ bool ExportModel(const ExportInput& in, ExportOutput* out, std::string* error);
 // network for (empty otherwise).
 bool RunInt8(const std::vector<uint8_t>& blob, const std::vector<const uint8_t*>& patterns,
              std::vector<std::vector<double>>* angles_deg, std::string* error);
-
-// The noise fits (also used by the tests): r = mean square of the residuals;
-// q from the ground truth's slope changes over consecutive frames of one
-// sequence: for white acceleration of density q (deg^2/s^3), the change of the
-// mean angular velocity between steps dt1 and dt2 has variance
-// q (dt1 + dt2) / 3 (so the second difference over equal steps dt has
-// variance (2/3) q dt^3).
-double FitMeasurementVariance(const std::vector<double>& residuals);
-double FitProcessNoise(const std::vector<TruthFrame>& motion, int angle);
 
 }  // namespace hpe::train

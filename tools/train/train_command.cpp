@@ -15,6 +15,8 @@
 
 #include "engine/pose/pattern.h"
 #include "tools/common/cli.h"
+#include "tools/common/dataset.h"
+#include "tools/common/kalman_fit.h"
 #include "tools/hpe/commands.h"
 #include "tools/train/curve.h"
 #include "tools/train/extract.h"
@@ -26,6 +28,7 @@ namespace hpe::tools {
 namespace {
 
 using train::Angle;
+using train::kNumAngles;
 
 bool ParseVariant(const std::string& s, pose::PatternVariant* v) {
   for (pose::PatternVariant c : {pose::PatternVariant::kGrayDepth, pose::PatternVariant::kGray,
@@ -353,30 +356,37 @@ int RunTrain(int argc, char** argv) {
     const std::vector<double> truth = degrees(split.cross, angles[k]);
     for (size_t i = 0; i < pred.size(); ++i) ex.residuals[static_cast<int>(angles[k])].push_back(pred[i] - truth[i]);
   }
-  // Process noise: the ground-truth motion of the training persons' sequences.
+  // Process noise: the ground-truth motion of the training persons'
+  // sequences (every frame of theirs, with or without a pattern).
   {
     std::set<std::pair<int32_t, int64_t>> train_persons;  // (dataset, person id) of the training patterns
     for (size_t i : split.train) train_persons.insert({all.labels[i].dataset, all.labels[i].person});
     std::set<int32_t> train_datasets;
     for (const auto& dp : train_persons) train_datasets.insert(dp.first);
     for (int32_t d : train_datasets) {
-      std::vector<train::TruthFrame> track;
-      if (!train::GroundTruthTrack(dirs[static_cast<size_t>(d)], &track, &err)) {
+      dataset::Dataset ds;
+      if (!dataset::ReadDataset(dirs[static_cast<size_t>(d)], &ds, &err)) {
         std::fprintf(stderr, "hpe train: %s\n", err.c_str());
         return cli::kExitFailure;
       }
-      bool cut = true;
-      for (train::TruthFrame f : track) {
-        if (!train_persons.count({d, f.person})) {
-          cut = true;
-          continue;
-        }
-        f.sequence_start = f.sequence_start || cut;
-        cut = false;
-        ex.motion.push_back(f);
+      // Frames of other persons break the sequences.
+      for (dataset::FrameRecord& f : ds.frames) {
+        if (!train_persons.count({d, f.person})) f.person = -1;
+      }
+      const tools::AngleAxis axes[kNumAngles] = {tools::AngleAxis::kPan, tools::AngleAxis::kTilt,
+                                                 tools::AngleAxis::kRoll};
+      for (int a = 0; a < kNumAngles; ++a) {
+        std::vector<std::vector<tools::TimedAngle>> seqs = tools::TruthSequences(ds.frames, axes[a]);
+        ex.motion[a].insert(ex.motion[a].end(), seqs.begin(), seqs.end());
       }
     }
   }
+  ex.mean_pattern.assign(static_cast<size_t>(all.inputs), 0.0);
+  for (size_t i : split.train) {
+    const uint8_t* p = all.pattern(i);
+    for (int k = 0; k < all.inputs; ++k) ex.mean_pattern[static_cast<size_t>(k)] += p[k];
+  }
+  for (double& m : ex.mean_pattern) m /= static_cast<double>(std::max<size_t>(1, split.train.size()));
   std::string cmdline = "hpe";
   for (int i = 0; i < argc; ++i) cmdline += std::string(" ") + argv[i];
   std::string described;
