@@ -424,10 +424,12 @@ int RunTrain(int argc, char** argv) {
   std::printf("%-5s %6s | %-26s | %-26s | %s\n", "angle", "test", "float: mean |err|  <=10  <=20",
               "int8:  mean |err|  <=10  <=20", "|int8 - float|");
   bool int8_ok = true;
+  std::vector<std::vector<double>> float_deg(angles.size());
   for (size_t k = 0; k < angles.size(); ++k) {
     const int a = static_cast<int>(angles[k]);
     const std::vector<double> truth = degrees(split.test, angles[k]);
     const std::vector<double> fl = train::PredictDegrees(results[k].net, test_x);
+    float_deg[k] = fl;
     const std::vector<double>& q = int8_deg[static_cast<size_t>(a)];
     const Scores sf = Score(fl, truth), sq = Score(q, truth);
     double diff = 0;
@@ -442,6 +444,43 @@ int RunTrain(int argc, char** argv) {
                   truth.size(), sf.mae, sf.within10, sf.within20, sq.mae, sq.within10, sq.within20, diff, eo.r_deg2[a],
                   eo.q_deg2_s3[a]);
     report += line;
+  }
+  // Per dataset (a dataset is one scenario): the test persons' frames with a
+  // person, how many gave a pattern (a pose on the true head), and the errors.
+  if (dirs.size() > 1 && split_mode != train::SplitMode::kKnown) {
+    std::set<std::pair<int32_t, int64_t>> test_persons_of;
+    for (size_t i : split.test) test_persons_of.insert({all.labels[i].dataset, all.labels[i].person});
+    for (size_t d = 0; d < dirs.size(); ++d) {
+      std::vector<size_t> rows;  // positions in split.test
+      for (size_t t = 0; t < split.test.size(); ++t) {
+        if (all.labels[split.test[t]].dataset == static_cast<int32_t>(d)) rows.push_back(t);
+      }
+      if (rows.empty()) continue;
+      dataset::Dataset ds;
+      int64_t frames_with_person = 0;
+      if (dataset::ReadDataset(dirs[d], &ds, &err)) {
+        for (const dataset::FrameRecord& f : ds.frames) {
+          frames_with_person += f.person >= 0 && f.pan && test_persons_of.count({static_cast<int32_t>(d), f.person});
+        }
+      }
+      std::printf("%s: test persons' %lld frames with a person, %zu poses on the true head (%.1f %%):",
+                  dirs[d].c_str(), static_cast<long long>(frames_with_person), rows.size(),
+                  frames_with_person > 0 ? 100.0 * static_cast<double>(rows.size()) / static_cast<double>(frames_with_person)
+                                         : 0.0);
+      for (size_t k = 0; k < angles.size(); ++k) {
+        const int a = static_cast<int>(angles[k]);
+        std::vector<double> fl, q, truth;
+        for (size_t t : rows) {
+          fl.push_back(float_deg[k][t]);
+          q.push_back(int8_deg[static_cast<size_t>(a)][t]);
+          truth.push_back(all.labels[split.test[t]].angle_deg[a]);
+        }
+        const Scores sf = Score(fl, truth), sq = Score(q, truth);
+        std::printf(" %s float %.2f deg %.1f/%.1f %%, int8 %.2f deg %.1f/%.1f %%;", train::AngleName(angles[k]), sf.mae,
+                    100 * sf.within10, 100 * sf.within20, sq.mae, 100 * sq.within10, 100 * sq.within20);
+      }
+      std::printf("\n");
+    }
   }
   std::printf("kalman noise:");
   for (Angle a : angles) {
