@@ -9,6 +9,7 @@
 #include <set>
 
 #include "engine/core/prng.h"
+#include "engine/pose/pattern.h"
 #include "tools/common/float_mlp.h"
 #include "tools/train/curve.h"
 #include "tools/train/mlp_trainer.h"
@@ -278,6 +279,66 @@ TEST(Curve, CsvAndPng) {
   const std::vector<uint8_t> png = CurvePng({c, c}, "test");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(0, std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST(PatternSet, MirrorReversesColumnsAndNegatesPanAndRoll) {
+  PatternSet set;
+  set.inputs = 1536;
+  std::vector<uint8_t> p(1536);
+  for (int i = 0; i < 1536; ++i) p[static_cast<size_t>(i)] = static_cast<uint8_t>((i * 7 + i / 768) & 255);
+  PatternLabel l;
+  l.angle_deg[0] = 30;
+  l.angle_deg[1] = -12;
+  l.angle_deg[2] = 5;
+  l.person = 4;
+  set.Add(p.data(), l);
+  AddMirrored(&set);
+  ASSERT_EQ(set.size(), 2u);
+  const uint8_t* m = set.pattern(1);
+  for (int half = 0; half < 2; ++half) {
+    for (int r = 0; r < 32; ++r) {
+      for (int c = 0; c < 24; ++c) {
+        ASSERT_EQ(m[half * 768 + r * 24 + c], p[static_cast<size_t>(half * 768 + r * 24 + 23 - c)]);
+      }
+    }
+  }
+  EXPECT_EQ(set.labels[1].angle_deg[0], -30);
+  EXPECT_EQ(set.labels[1].angle_deg[1], -12);
+  EXPECT_EQ(set.labels[1].angle_deg[2], -5);
+  EXPECT_EQ(set.labels[1].person, 4);
+  AddMirrored(&set);  // mirrored twice = the original
+  EXPECT_EQ(0, std::memcmp(set.pattern(3), p.data(), 1536));
+  const PatternSet gray = SliceInputs(set, 768, 768);
+  EXPECT_EQ(gray.inputs, 768);
+  EXPECT_EQ(0, std::memcmp(gray.pattern(0), p.data() + 768, 768));
+}
+
+// The pattern cache keeps only gray+depth patterns and cuts the gray and
+// depth variants out of them: the builder's own variants must be those halves.
+TEST(PatternSet, GrayAndDepthVariantsAreTheHalvesOfGrayDepth) {
+  pose::PatternBuilder b;
+  ASSERT_EQ(b.Init(pose::PatternParams{}), Status::kOk);
+  Pcg32 rng(99);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<HeadSample> head;
+    const int n = 200 + static_cast<int>(rng.NextBelow(1800));
+    for (int i = 0; i < n; ++i) {
+      HeadSample s;
+      s.x_mm = -90 + static_cast<int32_t>(rng.NextBelow(180));
+      s.y_mm = -120 + static_cast<int32_t>(rng.NextBelow(240));
+      s.z_mm = 1500 + static_cast<int32_t>(rng.NextBelow(150));
+      s.u = static_cast<int16_t>(300 + s.x_mm / 4);
+      s.v = static_cast<int16_t>(200 + s.y_mm / 4);
+      s.gray = static_cast<uint8_t>(rng.NextU32() >> 24);
+      head.push_back(s);
+    }
+    std::vector<uint8_t> both(1536), gray(768), depth(768);
+    ASSERT_EQ(b.Build(head, pose::PatternVariant::kGrayDepth, both), Status::kOk);
+    ASSERT_EQ(b.Build(head, pose::PatternVariant::kGray, gray), Status::kOk);
+    ASSERT_EQ(b.Build(head, pose::PatternVariant::kDepth, depth), Status::kOk);
+    EXPECT_EQ(0, std::memcmp(both.data(), depth.data(), 768)) << "trial " << trial;
+    EXPECT_EQ(0, std::memcmp(both.data() + 768, gray.data(), 768)) << "trial " << trial;
+  }
 }
 
 }  // namespace

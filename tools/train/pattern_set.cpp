@@ -1,5 +1,6 @@
 #include "tools/train/pattern_set.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "engine/core/crc32.h"
@@ -80,6 +81,36 @@ bool PatternSet::Append(const PatternSet& other, int32_t dataset, std::string* e
     labels.push_back(l);
   }
   return true;
+}
+
+PatternSet SliceInputs(const PatternSet& set, int32_t first, int32_t count) {
+  PatternSet out;
+  out.inputs = count;
+  out.labels = set.labels;
+  out.bytes.resize(set.size() * static_cast<size_t>(count));
+  for (size_t i = 0; i < set.size(); ++i) {
+    const uint8_t* p = set.pattern(i) + first;
+    std::copy(p, p + count, out.bytes.begin() + static_cast<std::ptrdiff_t>(i * static_cast<size_t>(count)));
+  }
+  return out;
+}
+
+void AddMirrored(PatternSet* set) {
+  constexpr int kCols = 24, kRows = 32, kCells = kCols * kRows;
+  const size_t n = set->size();
+  std::vector<uint8_t> m(static_cast<size_t>(set->inputs));
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* p = set->pattern(i);
+    for (int b = 0; b + kCells <= set->inputs; b += kCells) {
+      for (int r = 0; r < kRows; ++r) {
+        for (int c = 0; c < kCols; ++c) m[static_cast<size_t>(b + r * kCols + c)] = p[b + r * kCols + (kCols - 1 - c)];
+      }
+    }
+    PatternLabel l = set->labels[i];
+    l.angle_deg[static_cast<int>(Angle::kPan)] = -l.angle_deg[static_cast<int>(Angle::kPan)];
+    l.angle_deg[static_cast<int>(Angle::kRoll)] = -l.angle_deg[static_cast<int>(Angle::kRoll)];
+    set->Add(m.data(), l);
+  }
 }
 
 void ExtractStats::Add(const ExtractStats& o) {

@@ -38,6 +38,17 @@ struct PatternSet {
   bool Append(const PatternSet& other, int32_t dataset, std::string* error);
 };
 
+// Inputs [first, first + count) of every pattern (count > 0, first + count
+// <= set.inputs), labels kept.
+PatternSet SliceInputs(const PatternSet& set, int32_t first, int32_t count);
+
+// Appends the mirror image of every pattern: each block of 768 inputs is a
+// 32-row x 24-column grid (engine/pose/pattern.h), mirrored as column c ->
+// 23 - c; pan and roll are negated, tilt kept (a head turned to image right,
+// mirrored, is turned to image left; README's angle convention). set.inputs
+// must be a multiple of 768.
+void AddMirrored(PatternSet* set);
+
 // What extraction did with a dataset's frames.
 struct ExtractStats {
   int64_t frames = 0;              // frames read

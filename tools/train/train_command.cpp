@@ -123,7 +123,7 @@ int RunTrain(int argc, char** argv) {
   std::vector<std::string> more;
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
   double learning_rate = 0;
-  bool quiet = false, no_cache = false, depth_only = false;
+  bool quiet = false, no_cache = false, depth_only = false, no_mirror = false;
   cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
                  "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
                  "every frame of each DATASET (hpe synth's format) runs through the engine pipeline as\n"
@@ -162,6 +162,7 @@ int RunTrain(int argc, char** argv) {
   args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
+  args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
   args.Flag("--quiet", "no progress bars", &quiet);
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
@@ -195,14 +196,16 @@ int RunTrain(int argc, char** argv) {
     return cli::kExitFailure;
   }
   train::ExtractOptions xo;
-  xo.inputs = pose::PatternInputs(variant);
-  xo.pattern_key = PatternKey(pattern_params, variant);
+  // The cache holds the gray+depth pattern; the gray and depth variants are
+  // its halves (pattern.h's layout), so one extraction serves all three.
+  xo.inputs = pose::PatternInputs(pose::PatternVariant::kGrayDepth);
+  xo.pattern_key = PatternKey(pattern_params, pose::PatternVariant::kGrayDepth);
   xo.cascade_path = cascade_path;
   xo.depth_only = depth_only;
   xo.cache_dir = cache_dir;
   xo.use_cache = !no_cache;
   const train::PatternFn pattern = [&builder, variant](std::span<const HeadSample> head, std::span<uint8_t> out) {
-    return builder.Build(head, variant, out) == Status::kOk;
+    return builder.Build(head, pose::PatternVariant::kGrayDepth, out) == Status::kOk;
   };
   std::vector<train::DatasetPatterns> per_dataset;
   std::string err;
@@ -210,19 +213,25 @@ int RunTrain(int argc, char** argv) {
     std::fprintf(stderr, "hpe train: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  train::PatternSet all;
-  all.inputs = xo.inputs;
+  train::PatternSet full;
+  full.inputs = xo.inputs;
   train::ExtractStats total;
   for (size_t d = 0; d < per_dataset.size(); ++d) {
     const train::DatasetPatterns& dp = per_dataset[d];
     std::fprintf(stderr, "hpe train: %s: %s%s\n", dirs[d].c_str(), dp.stats.Describe().c_str(),
                  dp.from_cache ? " (from the cache)" : "");
-    if (!all.Append(dp.set, static_cast<int32_t>(d), &err)) {
+    if (!full.Append(dp.set, static_cast<int32_t>(d), &err)) {
       std::fprintf(stderr, "hpe train: %s\n", err.c_str());
       return cli::kExitFailure;
     }
     total.Add(dp.stats);
   }
+  // pattern.h's layout: [768 depth][768 gray]; gray-only and depth-only are the halves.
+  train::PatternSet all = variant == pose::PatternVariant::kGrayDepth ? std::move(full)
+                          : variant == pose::PatternVariant::kGray
+                              ? train::SliceInputs(full, pose::kPatternCells, pose::kPatternCells)
+                              : train::SliceInputs(full, 0, pose::kPatternCells);
+  full = train::PatternSet();
   const std::vector<std::string> person_names = train::AssignPersonKeys(dirs, &all);
   std::fprintf(stderr, "hpe train: %zu patterns (%s) of %zu persons; poses for %.1f %% of the %lld frames with a person\n",
                all.size(), variant_s.c_str(), person_names.size(),
@@ -261,7 +270,20 @@ int RunTrain(int argc, char** argv) {
 
   // 3. One network per angle, on up to --jobs threads.
   train::FixEigenBlocking();
-  const Eigen::MatrixXf train_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.train);
+  // Training patterns, and with --mirror (default) their mirror images as
+  // well: columns reversed, pan and roll negated, tilt kept.
+  train::PatternSet train_set;
+  train_set.inputs = all.inputs;
+  for (size_t i : split.train) train_set.Add(all.pattern(i), all.labels[i]);
+  if (!no_mirror) train::AddMirrored(&train_set);
+  std::vector<size_t> train_rows(train_set.size());
+  for (size_t i = 0; i < train_rows.size(); ++i) train_rows[i] = i;
+  const Eigen::MatrixXf train_x = train::PatternMatrix(train_set.bytes.data(), train_set.inputs, train_rows);
+  auto train_degrees = [&](Angle a) {
+    std::vector<double> v;
+    for (const train::PatternLabel& l : train_set.labels) v.push_back(l.angle_deg[static_cast<int>(a)]);
+    return v;
+  };
   const Eigen::MatrixXf cross_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.cross);
   const Eigen::MatrixXf test_x = train::PatternMatrix(all.bytes.data(), all.inputs, split.test);
   auto degrees = [&](const std::vector<size_t>& idx, Angle a) {
@@ -304,7 +326,7 @@ int RunTrain(int argc, char** argv) {
       train::TrainOptions o = to;
       // Each angle its own stream of initial weights and batches.
       o.seed = static_cast<uint64_t>(seed) * 3 + static_cast<uint64_t>(angles[k]) + 1;
-      results[k] = train::TrainMlp(train_x, degrees(split.train, angles[k]), cross_x, degrees(split.cross, angles[k]), o,
+      results[k] = train::TrainMlp(train_x, train_degrees(angles[k]), cross_x, degrees(split.cross, angles[k]), o,
                                    [&, k](const train::EpochError& e) {
                                      std::lock_guard<std::mutex> g(mu);
                                      latest[k] = e;
