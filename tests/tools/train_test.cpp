@@ -149,6 +149,23 @@ TEST(TrainMlp, KeepsTheBestCrossEvaluationEpochAndStopsAfterPatience) {
   EXPECT_NEAR(mae / 200.0, r.best_cross_mae_deg, 1e-3);
 }
 
+TEST(TrainMlp, WeightDecayShrinksTheWeights) {
+  const Synthetic tr = MakeSynthetic(500, 31), cr = MakeSynthetic(100, 32);
+  double norm[2];
+  for (int k = 0; k < 2; ++k) {
+    TrainOptions o;
+    o.hidden = 8;
+    o.max_epochs = 20;
+    o.patience = 20;
+    o.weight_decay = k == 0 ? 0.0 : 0.05;
+    const TrainResult r = TrainMlp(PatternMatrix(tr.bytes.data(), kInputs, All(500)), tr.deg,
+                                   PatternMatrix(cr.bytes.data(), kInputs, All(100)), cr.deg, o, {});
+    norm[k] = 0;
+    for (float w : r.net.w1) norm[k] += static_cast<double>(w) * w;
+  }
+  EXPECT_LT(norm[1], 0.8 * norm[0]);
+}
+
 std::vector<PatternLabel> Labels(int persons, int frames_each) {
   std::vector<PatternLabel> v;
   for (int p = 0; p < persons; ++p) {

@@ -225,12 +225,19 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
   int64_t adam_t = 0;
   const Eigen::Index batch = std::max(1, o.batch);
   MatrixXf xb(inputs, batch);
+  const float wd = static_cast<float>(o.weight_decay);
+  auto decay = [&](VectorXf* grad) {
+    if (wd == 0.0f) return;
+    grad->segment(l.w1(), l.b1()) += wd * net.theta.segment(l.w1(), l.b1());
+    grad->segment(l.w2(), l.hidden) += wd * net.theta.segment(l.w2(), l.hidden);
+  };
   RowVectorXf tb(batch);
   for (int epoch = 1; epoch <= o.max_epochs; ++epoch) {
     if (o.method == TrainMethod::kRprop) {
       // iRprop-: step sizes grow by 1.2 while the gradient keeps its sign,
       // shrink by 0.5 when it flips (and that weight then rests one epoch).
       Gradient(net, train_x, t_train, &g);
+      decay(&g);
       for (Eigen::Index i = 0; i < P; ++i) {
         const float prod = g[i] * s1[i];
         if (prod > 0) {
@@ -253,6 +260,7 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
           tb[k] = t_train[c];
         }
         Gradient(net, xb.leftCols(m), tb.leftCols(m), &g);
+        decay(&g);
         if (o.method == TrainMethod::kBackprop) {
           s1 = static_cast<float>(o.momentum) * s1 - static_cast<float>(lr) * g;
           net.theta += s1;

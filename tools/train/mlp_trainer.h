@@ -41,6 +41,7 @@ struct TrainOptions {
   int batch = 32;           // backprop and adam
   double learning_rate = 0; // 0: the method's default (backprop 0.05, adam 0.001, rprop initial step 0.01)
   double momentum = 0.9;    // backprop
+  double weight_decay = 0;  // L2: adds weight_decay * w to the gradient of every weight (not the biases)
 };
 
 struct EpochError {

@@ -122,7 +122,7 @@ int RunTrain(int argc, char** argv) {
   std::string curve_path, method_s = "adam", cache_dir, cascade_path, report_path;
   std::vector<std::string> more;
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
-  double learning_rate = 0;
+  double learning_rate = 0, weight_decay = 0;
   bool quiet = false, no_cache = false, depth_only = false, no_mirror = false;
   cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
                  "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
@@ -155,7 +155,11 @@ int RunTrain(int argc, char** argv) {
   args.Option("--batch", "N", "mini-batch size for adam and backprop [32]", &batch, 1, 100000);
   args.Option("--learning-rate", "X", "0 = the method's default (adam 0.001, backprop 0.05, rprop step 0.01)",
               &learning_rate, 0.0, 10.0);
+  args.Option("--weight-decay", "X", "L2 weight decay on the weights (not the biases) [0]", &weight_decay, 0.0, 1.0);
   args.Option("--curve", "PNG", "training curve (train and cross-evaluation error per epoch); CSV beside it", &curve_path);
+  std::string predictions_path;
+  args.Option("--predictions", "CSV", "every test pattern: dataset, frame, person, truth, float and int8 angles",
+              &predictions_path);
   args.Option("--report", "CSV", "per-angle test figures (float and int8) as CSV", &report_path);
   args.Option("--jobs", "N", "threads: datasets extracted in parallel, angles trained in parallel [1]", &jobs, 1, 64);
   args.Option("--cache-dir", "DIR", "where the extracted patterns are cached [DATASET/.hpe-train-cache]", &cache_dir);
@@ -299,6 +303,7 @@ int RunTrain(int argc, char** argv) {
   to.method = method;
   to.batch = static_cast<int>(batch);
   to.learning_rate = learning_rate;
+  to.weight_decay = weight_decay;
   std::vector<train::TrainResult> results(angles.size());
   std::vector<train::EpochError> latest(angles.size());
   std::vector<int> best_epoch(angles.size(), 0);
@@ -502,6 +507,30 @@ int RunTrain(int argc, char** argv) {
                     100 * sf.within10, 100 * sf.within20, sq.mae, 100 * sq.within10, 100 * sq.within20);
       }
       std::printf("\n");
+    }
+  }
+  if (!predictions_path.empty()) {
+    std::string csv = "dataset,frame,person,lighting";
+    for (Angle a : angles) {
+      const std::string n = train::AngleName(a);
+      csv += "," + n + "," + n + "_float," + n + "_int8";
+    }
+    csv += "\n";
+    char b[64];
+    for (size_t t = 0; t < split.test.size(); ++t) {
+      const train::PatternLabel& l = all.labels[split.test[t]];
+      csv += dirs[static_cast<size_t>(l.dataset)] + "," + std::to_string(l.frame) + "," + std::to_string(l.person) + "," +
+             (l.lamp ? "lamp" : "daylight");
+      for (size_t k = 0; k < angles.size(); ++k) {
+        const int a = static_cast<int>(angles[k]);
+        std::snprintf(b, sizeof b, ",%.3f,%.3f,%.3f", l.angle_deg[a], float_deg[k][t], int8_deg[static_cast<size_t>(a)][t]);
+        csv += b;
+      }
+      csv += "\n";
+    }
+    if (!cli::WriteFileAtomic(predictions_path, csv.data(), csv.size(), &err)) {
+      std::fprintf(stderr, "hpe train: %s\n", err.c_str());
+      return cli::kExitFailure;
     }
   }
   std::printf("kalman noise:");
