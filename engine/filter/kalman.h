@@ -18,7 +18,7 @@
 //   velocity       Q32 degrees / second (clamped to +-2^20 deg/s)
 //   covariance     Q32: P00 deg^2, P01 deg^2/s, P11 deg^2/s^2
 //   dt             Q32 seconds (RoundedDiv of the microseconds by 10^6)
-//   gains K0, K1   Q30 (K1 in 1/s), by a 64-bit division by S
+//   gains K0, K1   Q30 (K1 in 1/s), from one 64-bit division 2^62 / S
 // With the Params ranges below nothing reaches the int64 limits (2^31 deg^2
 // in Q32): the covariance is bounded by its Riccati steady state while
 // measurements come, and by P00 + P11 T^2 + q T^3 / 3 <= 4.4e8 deg^2 over at
@@ -56,8 +56,10 @@ inline constexpr int64_t kMinGapUs = 1000, kMaxGapUs = 10'000'000;
 
 struct KalmanParams {
   // Spectral density of the white angular acceleration, deg^2/s^3 in Q24.8.
-  // 1 .. 256'000'000 (1/256 .. 10^6 deg^2/s^3). Default 2000 deg^2/s^3.
-  uint32_t q_q8 = 2000u * 256u;
+  // 1 .. 256'000'000 (1/256 .. 10^6 deg^2/s^3). Default 4000 deg^2/s^3: the
+  // pan motion of `hpe synth` (fixations and minimum-jerk shifts at up to
+  // ~250 deg/s) gives 3300..5000 by tools/common/kalman_fit at 15 frames/s.
+  uint32_t q_q8 = 4000u * 256u;
   // Measurement variance (the network's angle error), deg^2 in Q24.8.
   // 1 .. 8'294'400 (1/256 .. 180^2 deg^2). Default 100 deg^2 (10 deg std).
   uint32_t r_q8 = 100u * 256u;
@@ -138,9 +140,14 @@ class PoseFilter {
  public:
   Status Init(const PoseFilterParams& params);
   Status Update(int64_t t_us, AngleQ8 pan, AngleQ8 tilt, AngleQ8 roll);
+  // A model without a roll network: pan and tilt measured, roll predicted
+  // (so roll() forgets after reset_after_frames and stays !valid()).
+  Status UpdatePanTilt(int64_t t_us, AngleQ8 pan, AngleQ8 tilt);
+  // A frame without a pose (no head, or a pose the pipeline refused).
   Status Predict(int64_t t_us);
   void Reset();
 
+  // Pan (and tilt, fed together) have a state.
   bool valid() const { return pan_.valid(); }
   const AngleKalman& pan() const { return pan_; }
   const AngleKalman& tilt() const { return tilt_; }

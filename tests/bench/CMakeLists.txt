@@ -16,3 +16,12 @@ if(Eigen3_FOUND AND HPE_BUILD_BENCHMARKS)
   hpe_host_target(pose_bench)
   set_target_properties(pose_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin OUTPUT_NAME hpe-pose-bench)
 endif()
+
+# The fixed-point Kalman filter against an Eigen float one (prints ratio=).
+find_package(Eigen3 QUIET NO_MODULE)
+if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS AND HPE_HOST_TOOLS AND TARGET Eigen3::Eigen)
+  add_executable(kalman_bench kalman_bench.cpp)
+  target_link_libraries(kalman_bench PRIVATE hpe_filter benchmark::benchmark Eigen3::Eigen)
+  hpe_host_target(kalman_bench)
+  set_target_properties(kalman_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+endif()

@@ -47,6 +47,25 @@ MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
   return out;
 }
 
+double ResidualLag1Correlation(std::span<const std::vector<double>> runs) {
+  double num = 0, den = 0;
+  size_t pairs = 0;
+  for (const std::vector<double>& run : runs) {
+    if (run.size() < 2) continue;
+    double mean = 0;
+    for (double v : run) mean += v;
+    mean /= static_cast<double>(run.size());
+    for (size_t i = 0; i < run.size(); ++i) {
+      den += (run[i] - mean) * (run[i] - mean);
+      if (i > 0) {
+        num += (run[i] - mean) * (run[i - 1] - mean);
+        ++pairs;
+      }
+    }
+  }
+  return pairs >= 2 && den > 0 ? num / den : 0.0;
+}
+
 ProcessNoise EstimateProcessNoise(std::span<const std::vector<TimedAngle>> sequences,
                                   const ProcessFitOptions& options) {
   ProcessNoise out;
@@ -103,6 +122,51 @@ std::vector<std::vector<TimedAngle>> TruthSequences(const std::vector<dataset::F
     cur.push_back({f.time_us, *a});
   }
   flush();
+  return out;
+}
+
+ReplayScore ReplayFilter(const filter::KalmanParams& params, std::span<const std::vector<ReplayFrame>> runs) {
+  ReplayScore score;
+  double raw = 0, filtered = 0;
+  for (const std::vector<ReplayFrame>& run : runs) {
+    filter::AngleKalman k;
+    if (k.Init(params) != Status::kOk) return score;
+    for (const ReplayFrame& f : run) {
+      if (!f.measured) {
+        (void)k.Predict(f.t_us);
+        continue;
+      }
+      const double z = std::clamp(std::round(f.measured_deg * 256.0), -32767.0, 32767.0);
+      (void)k.Update(f.t_us, AngleQ8::FromRaw(static_cast<int16_t>(z)));
+      raw += std::fabs(z / 256.0 - f.truth_deg);
+      filtered += std::fabs(k.angle().raw() / 256.0 - f.truth_deg);
+      ++score.frames;
+    }
+  }
+  if (score.frames > 0) {
+    score.raw_mae_deg = raw / static_cast<double>(score.frames);
+    score.filtered_mae_deg = filtered / static_cast<double>(score.frames);
+  }
+  return score;
+}
+
+TuneResult TuneKalmanParams(std::span<const std::vector<ReplayFrame>> runs, double q0_deg2_s3, double r0_deg2,
+                            uint32_t reset_after_frames) {
+  TuneResult out;
+  out.params = ToKalmanParams(q0_deg2_s3, r0_deg2, reset_after_frames);
+  out.start = ReplayFilter(out.params, runs);
+  out.best = out.start;
+  for (int qe = -3; qe <= 3; ++qe) {
+    for (int re = -3; re <= 5; ++re) {
+      const filter::KalmanParams p =
+          ToKalmanParams(std::ldexp(q0_deg2_s3, qe), std::ldexp(r0_deg2, re), reset_after_frames);
+      const ReplayScore s = ReplayFilter(p, runs);
+      if (s.frames > 0 && s.filtered_mae_deg < out.best.filtered_mae_deg) {
+        out.best = s;
+        out.params = p;
+      }
+    }
+  }
   return out;
 }
 
