@@ -86,7 +86,7 @@ std::string PatternKey(const pose::PatternParams& p, pose::PatternVariant v) {
   k << pose::PatternVariantName(v) << " grid " << static_cast<int>(p.grid) << " cell " << static_cast<int>(p.cell_rule)
     << " box_trim " << p.box_trim_per_mille << " depth_trim " << p.depth_trim_per_mille << " span "
     << p.depth_span_mm << " min " << p.min_samples << " empty " << static_cast<int>(p.empty_depth) << "/"
-    << static_cast<int>(p.empty_gray);
+    << static_cast<int>(p.empty_gray) << " fill_holes " << p.fill_holes;
   return k.str();
 }
 
