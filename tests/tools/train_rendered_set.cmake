@@ -62,4 +62,8 @@ execute_process(COMMAND ${HPE} blob info ${DIR}/a.blob RESULT_VARIABLE rc OUTPUT
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "hpe blob info refused the model (${rc}): ${info}${err}")
 endif()
+if(NOT info MATCHES "pose model: +pattern gray\\+depth \\(1536 inputs\\), networks: pan tilt roll" OR
+   NOT info MATCHES "pan +network: +1536 -> 6 -> 1")
+  message(FATAL_ERROR "hpe blob info does not describe the model as trained: ${info}")
+endif()
 message(STATUS "hpe blob info:\n${info}")
