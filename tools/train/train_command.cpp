@@ -138,30 +138,30 @@ int RunTrain(int argc, char** argv) {
   args.Rest(&more);
   args.Option("--output", "MODEL.blob", "the int8 model blob (required)", &output);
   args.Alias("-o", "--output");
-  args.Option("--variant", "V", "pattern: gray+depth (1536 inputs), gray or depth (768) [gray+depth]", &variant_s);
-  args.Option("--hidden", "N", "hidden units [70]", &hidden, 1, 128);
+  args.Option("--variant", "V", "pattern: gray+depth (1536 inputs), gray or depth (768)", &variant_s);
+  args.Option("--hidden", "N", "hidden units", &hidden, 1, 128);
   args.Option("--split", "S",
-              "known (random 80/10/10 % of the frames), unknown (by person) [unknown], or test persons ID[,ID...] "
+              "known (random 80/10/10 % of the frames), unknown (by person), or test persons ID[,ID...] "
               "(D:ID = person ID of the D-th dataset, from 0)",
               &split_s);
-  args.Option("--seed", "N", "seed of the split, the initial weights and the mini-batch order [1]", &seed, 0,
+  args.Option("--seed", "N", "seed of the split, the initial weights and the mini-batch order", &seed, 0,
               INT64_MAX);
-  args.Option("--angles", "LIST", "networks to train, from pan,tilt,roll [pan,tilt,roll]", &angles_s);
-  args.Option("--epochs", "N", "at most N epochs per network [200]", &epochs, 1, 100000);
-  args.Option("--patience", "N", "stop after N epochs without a better cross-evaluation error [25]", &patience, 1,
+  args.Option("--angles", "LIST", "networks to train, from pan,tilt,roll", &angles_s);
+  args.Option("--epochs", "N", "at most N epochs per network", &epochs, 1, 100000);
+  args.Option("--patience", "N", "stop after N epochs without a better cross-evaluation error", &patience, 1,
               100000);
-  args.Option("--method", "M", "adam (mini-batch) | rprop (iRprop-, full batch) | backprop (SGD + momentum) [adam]",
+  args.Option("--method", "M", "adam (mini-batch) | rprop (iRprop-, full batch) | backprop (SGD + momentum)",
               &method_s);
-  args.Option("--batch", "N", "mini-batch size for adam and backprop [32]", &batch, 1, 100000);
+  args.Option("--batch", "N", "mini-batch size for adam and backprop", &batch, 1, 100000);
   args.Option("--learning-rate", "X", "0 = the method's default (adam 0.001, backprop 0.05, rprop step 0.01)",
               &learning_rate, 0.0, 10.0);
-  args.Option("--weight-decay", "X", "L2 weight decay on the weights (not the biases) [0]", &weight_decay, 0.0, 1.0);
+  args.Option("--weight-decay", "X", "L2 weight decay on the weights (not the biases)", &weight_decay, 0.0, 1.0);
   args.Option("--curve", "PNG", "training curve (train and cross-evaluation error per epoch); CSV beside it", &curve_path);
   std::string predictions_path;
   args.Option("--predictions", "CSV", "every test pattern: dataset, frame, person, truth, float and int8 angles",
               &predictions_path);
   args.Option("--report", "CSV", "per-angle test figures (float and int8) as CSV", &report_path);
-  args.Option("--jobs", "N", "threads: datasets extracted in parallel, angles trained in parallel [1]", &jobs, 1, 64);
+  args.Option("--jobs", "N", "threads: datasets extracted in parallel, angles trained in parallel", &jobs, 1, 64);
   args.Option("--cache-dir", "DIR", "where the extracted patterns are cached [DATASET/.hpe-train-cache]", &cache_dir);
   args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
