@@ -88,3 +88,16 @@ if(HPE_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+
+# hpe_embedded_blob(TARGET FILE SYMBOL): links FILE's bytes into TARGET as
+# `const uint8_t SYMBOL[]` and `const size_t SYMBOL_size` (regenerated when
+# FILE changes).
+function(hpe_embedded_blob target file symbol)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DIN=${file} -DOUT=${out} -DSYMBOL=${symbol}
+            -P ${PROJECT_SOURCE_DIR}/toolchains/cmake/embed_blob.cmake
+    DEPENDS ${file} ${PROJECT_SOURCE_DIR}/toolchains/cmake/embed_blob.cmake
+    COMMENT "Embedding ${file}" VERBATIM)
+  target_sources(${target} PRIVATE ${out})
+endfunction()
