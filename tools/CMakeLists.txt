@@ -1,49 +1,76 @@
-# Host programs (float, heap, exceptions and Eigen allowed). One folder per
-# subcommand of `hpe`; tools/common is shared.
+# Host programs (float, heap, exceptions and Eigen allowed): one program `hpe`
+# with one folder per subcommand, shared code in tools/common and in named
+# library folders under tools/lib. Every folder has its own CMakeLists.txt and
+# uses only the four helpers below. A subcommand folder never includes another
+# subcommand folder's headers (the ctest tools_rules.includes checks it).
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty
                 OUTPUT_VARIABLE HPE_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT HPE_GIT_DESCRIBE)
   set(HPE_GIT_DESCRIBE "unknown")
 endif()
 
-add_library(hpe_tools_common STATIC
-  common/cli.cpp
-  common/image_io.cpp
-  common/dataset.cpp
-  blob/blob_file.cpp
-  info/memory_table.cpp)
-target_link_libraries(hpe_tools_common PUBLIC hpe_core hpe_face)
-target_include_directories(hpe_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(hpe_tools_common PUBLIC
-  HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
-hpe_host_target(hpe_tools_common)
-add_subdirectory(stereo)
+# hpe_tool_library(NAME SOURCES ... [LIBS ...]): a static library of shared host code.
+function(hpe_tool_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_link_libraries(${name} PUBLIC ${ARG_LIBS})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  hpe_host_target(${name})
+endfunction()
+
+# hpe_subcommand(NAME SOURCES ... [LIBS ...]): the subcommand `hpe NAME` as the library
+# hpe_cmd_NAME, linked into `hpe` (and into tests that run it). Its entry point is declared in
+# tools/hpe/commands.h and listed in tools/hpe/main.cpp.
+function(hpe_subcommand name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  hpe_tool_library(hpe_cmd_${name} SOURCES ${ARG_SOURCES} LIBS hpe_tools_common ${ARG_LIBS})
+  target_compile_definitions(hpe_cmd_${name} PRIVATE HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
+  target_link_libraries(hpe PRIVATE hpe_cmd_${name})
+endfunction()
+
+# hpe_tool_program(NAME SOURCES ... [LIBS ...] [SYSTEM_INCLUDES ...]): a host program in bin/
+# beside hpe (helpers that link OpenCV or Google Benchmark, which hpe itself never links).
+function(hpe_tool_program name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;SYSTEM_INCLUDES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  if(ARG_SYSTEM_INCLUDES)
+    target_include_directories(${name} SYSTEM PRIVATE ${ARG_SYSTEM_INCLUDES})
+  endif()
+  target_compile_definitions(${name} PRIVATE HPE_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}"
+    HPE_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  hpe_host_target(${name})
+endfunction()
+
+# hpe_bench_program(NAME ...): bin/hpe-bench-NAME (as hpe_tool_program), run as `hpe bench NAME`
+# (one line in kBenches, tools/bench/bench.cpp).
+function(hpe_bench_program name)
+  hpe_tool_program(hpe-bench-${name} ${ARGN})
+endfunction()
 
 set(HPE_HOST_TOOLS_ON 0)
 if(HPE_HOST_TOOLS)
   set(HPE_HOST_TOOLS_ON 1)
 endif()
 
-add_executable(hpe
-  hpe/main.cpp
-  info/info.cpp
-  blob/blob.cpp
-  run/run.cpp
-  stereo/stereo.cpp)
-target_link_libraries(hpe PRIVATE hpe_tools_common hpe_stereo_tools hpe_hal_board hpe_hal_clock hpe_pipeline)
-target_compile_definitions(hpe PRIVATE
-  HPE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  HPE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  HPE_BOARD_PROFILE_NAME="${HPE_BOARD_PROFILE}"
-  HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
+add_executable(hpe hpe/main.cpp)
+target_compile_definitions(hpe PRIVATE HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
-include(calib/calib.cmake)
+
+# Shared code first (libraries), then the subcommands.
+add_subdirectory(common)
+add_subdirectory(lib/calib)
+add_subdirectory(lib/cascade)
+add_subdirectory(lib/stereo)
+add_subdirectory(info)
+add_subdirectory(blob)
+add_subdirectory(run)
+add_subdirectory(calib)
+add_subdirectory(stereo)
 add_subdirectory(cascade)
 add_subdirectory(detect)
-add_subdirectory(bench_detect)
 if(HPE_HOST_TOOLS)
   add_subdirectory(synth)
-  target_link_libraries(hpe PRIVATE hpe_synth)
-  # hpe bench: hands over to the OpenCV benchmark programs built beside hpe.
-  target_sources(hpe PRIVATE bench/bench.cpp)
+  add_subdirectory(bench)
 endif()

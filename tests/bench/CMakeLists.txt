@@ -1,8 +1,7 @@
-# Benchmark programs (never run by ctest: speed is measured, not asserted).
+# Google Benchmark programs (never run by ctest: speed is measured, not asserted), reachable as
+# `hpe bench NAME` (tools/bench).
 find_package(benchmark QUIET)
-if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS)
-  add_executable(face_bench face_bench.cpp)
-  target_link_libraries(face_bench PRIVATE hpe_face benchmark::benchmark)
-  hpe_host_target(face_bench)
-  set_target_properties(face_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+if(benchmark_FOUND AND HPE_BUILD_BENCHMARKS AND HPE_HOST_TOOLS)
+  # Skin + closing + blobs + head, and the depth silhouette, per frame.
+  hpe_bench_program(face SOURCES face_bench.cpp LIBS hpe_face benchmark::benchmark)
 endif()

@@ -3,9 +3,9 @@
 // synthetic scene with a person, a hand and a wooden panel (whole frame, and
 // the stereo region around the head as while tracking); and of the
 // depth silhouette alone (depth_head.h), as when colour finds no head.
-//   build/host/tests/face_bench [--benchmark_filter=...]
+//   build/host/bin/hpe-bench-face [--benchmark_filter=...]
 // Run under callgrind for instruction counts:
-//   valgrind --tool=callgrind build/host/tests/face_bench --benchmark_filter=640 --benchmark_min_time=0.01
+//   valgrind --tool=callgrind build/host/bin/hpe-bench-face --benchmark_filter=640 --benchmark_min_time=0.01
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -6,7 +6,7 @@
 
 #include "engine/core/crc32.h"
 #include "tests/support/heap_guard.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 namespace hpe {
 namespace {

@@ -10,8 +10,8 @@
 #include "engine/core/blob.h"
 #include "engine/face/cascade.h"
 #include "tests/face/synthetic_cascade.h"
-#include "tools/blob/blob_file.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace hpe::face {
 namespace {

@@ -9,8 +9,8 @@
 
 #include "engine/face/cascade.h"
 #include "tests/face/synthetic_cascade.h"
-#include "tools/cascade/haar_cascade.h"
-#include "tools/cascade/xml_reader.h"
+#include "tools/lib/cascade/haar_cascade.h"
+#include "tools/lib/cascade/xml_reader.h"
 
 namespace hpe::tools {
 namespace {

@@ -11,7 +11,7 @@
 #include "engine/face/detect.h"
 #include "tests/face/synthetic_cascade.h"
 #include "tests/support/heap_guard.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace hpe::face {
 namespace {

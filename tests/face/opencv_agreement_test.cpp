@@ -22,8 +22,8 @@
 #include "engine/face/detect.h"
 #include "engine/face/detect_resize.h"
 #include "tests/support/shared_data.h"
-#include "tools/bench_detect/face_compare.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/common/face_compare.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace hpe::face {
 namespace {

@@ -2,7 +2,7 @@
 #include <vector>
 
 #include "tests/fuzz/fuzz_target.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 std::vector<std::vector<uint8_t>> FuzzSeeds() {
   std::vector<uint8_t> payload(64);

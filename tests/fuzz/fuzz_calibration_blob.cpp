@@ -10,8 +10,8 @@
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/rectify.h"
 #include "tests/fuzz/fuzz_target.h"
-#include "tools/blob/blob_file.h"
-#include "tools/calib/remap.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/calib/remap.h"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include "engine/face/detect.h"
 #include "tests/face/synthetic_cascade.h"
 #include "tests/fuzz/fuzz_target.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Fuzz target for hpe cascade's XML reader and converter
-// (tools/cascade/haar_cascade.h): malformed text is refused with a message,
+// (tools/lib/cascade/haar_cascade.h): malformed text is refused with a message,
 // never a crash, and every cascade it converts is accepted by the engine.
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include "engine/face/cascade.h"
 #include "tests/face/synthetic_cascade.h"
 #include "tests/fuzz/fuzz_target.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace {
 hpe::face::Cascade g_cascade;

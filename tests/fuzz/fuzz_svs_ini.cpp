@@ -1,4 +1,4 @@
-// Fuzz target for the SVS .ini parser (tools/calib/svs_ini.h): any bytes are
+// Fuzz target for the SVS .ini parser (tools/lib/calib/svs_ini.h): any bytes are
 // refused with a message or parsed; a parsed file written back parses to the
 // same values; small parsed files go on through the host map generation.
 #include <cstddef>
@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "tests/fuzz/fuzz_target.h"
-#include "tools/calib/remap.h"
-#include "tools/calib/svs_ini.h"
+#include "tools/lib/calib/remap.h"
+#include "tools/lib/calib/svs_ini.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -21,8 +21,8 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
 #include "tests/support/heap_guard.h"
-#include "tools/calib/calib_file.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/calib/calib_file.h"
+#include "tools/lib/cascade/haar_cascade.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 

@@ -1,5 +1,5 @@
 # Rectification, calibration blob, SVS .ini parser and `hpe calib` (issue 4).
-set(_calib_test_libs hpe_stereo_rectify hpe_tools_calib)
+set(_calib_test_libs hpe_stereo_rectify hpe_tools_calib hpe_cmd_calib)
 set(_calib_test_defs "")
 if(NOT CMAKE_CROSSCOMPILING)
   find_package(OpenCV QUIET COMPONENTS core calib3d)

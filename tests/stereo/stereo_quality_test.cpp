@@ -12,7 +12,7 @@
 #include "engine/core/crc32.h"
 #include "tests/support/golden.h"
 #include "tests/support/shared_data.h"
-#include "tools/stereo/stereo_eval.h"
+#include "tools/lib/stereo/stereo_eval.h"
 
 namespace hpe::stereo {
 namespace {
@@ -23,7 +23,7 @@ StereoMatcher g_m;
 
 // OpenCV 4.6.0 StereoBM on the same pairs, block 9 and disparity range (PREFILTER_XSOBEL, cap 31,
 // texture 0, uniqueness 10, disp12MaxDiff 1, speckle 0; single thread), bad-1.0 nonocc with invalid
-// pixels counted as bad, measured with hpe-stereo-bench 2026-12-13 (tools/stereo/README.md). Every
+// pixels counted as bad, measured with hpe-bench-stereo 2026-12-13 (tools/stereo/README.md). Every
 // engine figure below must be no worse than these.
 constexpr double kStereoBmTsukuba = 0.1263;
 constexpr double kStereoBmVenus = 0.1527;
@@ -32,7 +32,7 @@ constexpr double kStereoBmTeddy = 0.2687;
 // Threshold table version: bump it (and say why here) whenever the figures move.
 //   v1 2026-12-13: uniqueness 10, LrMode::kFull default, census of the raw images.
 //   v2 2026-12-13: defaults uniqueness 5, LrMode::kWinners, census of 3x3-smoothed images
-//                  (hpe-stereo-bench --sweep); thresholds = measured + ~0.002, never above StereoBM.
+//                  (hpe-bench-stereo --sweep); thresholds = measured + ~0.002, never above StereoBM.
 constexpr int kThresholdVersion = 2;
 
 struct Case {

@@ -1,12 +1,12 @@
-// SVS .ini parser and writer (tools/calib/svs_ini.h).
-#include "tools/calib/svs_ini.h"
+// SVS .ini parser and writer (tools/lib/calib/svs_ini.h).
+#include "tools/lib/calib/svs_ini.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "tools/calib/remap.h"
+#include "tools/lib/calib/remap.h"
 
 namespace hpe::calib {
 namespace {

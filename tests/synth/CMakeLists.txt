@@ -1,5 +1,5 @@
 # hpe synth is host-only (float renderer): these tests are not cross-built.
-hpe_test(synth_test SOURCES synth_test.cpp LIBS hpe_synth)
+hpe_test(synth_test SOURCES synth_test.cpp LIBS hpe_cmd_synth)
 
 add_test(NAME hpe.synth_help COMMAND hpe synth --help)
 set_tests_properties(hpe.synth_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe synth.*--seed.*--persons.*--frames")

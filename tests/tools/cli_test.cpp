@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/core/blob.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 namespace hpe::cli {
 namespace {

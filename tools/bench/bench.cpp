@@ -1,7 +1,8 @@
-// hpe bench stereo|detect [options]: the engine against its OpenCV peer,
-// measured in one run. The benchmarks link OpenCV, which the hpe program
-// itself must not, so each is its own program next to hpe (bin/) and this
-// subcommand hands over to it.
+// hpe bench stereo|detect|face [options]: the engine against its peer (OpenCV)
+// or alone (Google Benchmark), measured in one run. The benchmarks link OpenCV
+// or Google Benchmark, which the hpe program itself must not, so each is its
+// own program next to hpe, bin/hpe-bench-NAME, and this subcommand hands over
+// to it. A new bench is one line in kBenches and one hpe_bench_program() in CMake.
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,22 +18,21 @@ namespace hpe::tools {
 namespace {
 
 struct Bench {
-  const char* name;
-  const char* program;
+  const char* name;  // the program is bin/hpe-bench-NAME
   const char* summary;
 };
 
 constexpr Bench kBenches[] = {
-    {"stereo", "hpe-stereo-bench",
-     "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
-    {"detect", "hpe-bench-detect",
-     "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
+    {"stereo", "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
+    {"detect", "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
+    {"face", "skin + closing + blobs + head, and the depth silhouette, per frame (Google Benchmark)"},
 };
 
 void Usage(FILE* out) {
   std::fprintf(out,
                "usage: hpe bench BENCH [options]    (hpe bench BENCH --help for its options)\n\n"
-               "Times the engine against its OpenCV peer in the same run, single thread.\n\nbenches:\n");
+               "Times the engine, single thread: against its OpenCV peer in the same run (stereo,\n"
+               "detect), or alone (face). Each bench is the program bin/hpe-bench-BENCH.\n\nbenches:\n");
   for (const Bench& b : kBenches) std::fprintf(out, "  %-8s %s\n", b.name, b.summary);
 }
 
@@ -50,11 +50,11 @@ int RunBench(int argc, char** argv) {
   }
   for (const Bench& b : kBenches) {
     if (which != b.name) continue;
-    const std::string path = cli::ExecutableDir() + "/" + b.program;
+    const std::string path = cli::ExecutableDir() + "/hpe-bench-" + b.name;
     if (access(path.c_str(), X_OK) != 0) {
       std::fprintf(stderr,
-                   "hpe bench %s: %s is not built (it needs OpenCV: Debian's libopencv-dev, then reconfigure "
-                   "with -DHPE_BUILD_BENCHMARKS=ON)\n",
+                   "hpe bench %s: %s is not built (it needs OpenCV or Google Benchmark: Debian's "
+                   "libopencv-dev, libbenchmark-dev, then reconfigure with -DHPE_BUILD_BENCHMARKS=ON)\n",
                    b.name, path.c_str());
       return cli::kExitFailure;
     }

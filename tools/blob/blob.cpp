@@ -6,7 +6,7 @@
 
 #include "engine/core/blob.h"
 #include "engine/core/crc32.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 

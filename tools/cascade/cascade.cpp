@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "engine/face/cascade.h"
-#include "tools/blob/blob_file.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/cascade/haar_cascade.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 

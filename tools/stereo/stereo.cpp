@@ -11,7 +11,7 @@
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
-#include "tools/stereo/stereo_eval.h"
+#include "tools/lib/stereo/stereo_eval.h"
 
 namespace hpe::tools {
 

@@ -1,35 +1,24 @@
 # hpe synth (host only): software renderer, parametric people, room, sensor
 # model and the dataset writer.
-add_library(hpe_synth STATIC
-  mesh.cpp
-  person.cpp
-  render.cpp
-  world.cpp
-  sensor.cpp
-  dataset.cpp
-  scan.cpp
-  synth_command.cpp)
-target_link_libraries(hpe_synth PUBLIC hpe_tools_common)
 find_package(Threads REQUIRED)
-target_link_libraries(hpe_synth PUBLIC Threads::Threads)
-hpe_host_target(hpe_synth)
+hpe_subcommand(synth
+  SOURCES mesh.cpp person.cpp render.cpp world.cpp sensor.cpp dataset.cpp scan.cpp synth_command.cpp
+  LIBS Threads::Threads)
 # JPEG textures for --texture (Debian libjpeg62-turbo-dev); PPM works without.
 find_package(JPEG QUIET)
 if(JPEG_FOUND)
-  target_link_libraries(hpe_synth PRIVATE JPEG::JPEG)
-  target_compile_definitions(hpe_synth PRIVATE HPE_SYNTH_JPEG=1)
+  target_link_libraries(hpe_cmd_synth PRIVATE JPEG::JPEG)
+  target_compile_definitions(hpe_cmd_synth PRIVATE HPE_SYNTH_JPEG=1)
 else()
-  target_compile_definitions(hpe_synth PRIVATE HPE_SYNTH_JPEG=0)
+  target_compile_definitions(hpe_cmd_synth PRIVATE HPE_SYNTH_JPEG=0)
 endif()
 
 # Haar check (needs OpenCV): detection rate of OpenCV's frontal-face cascade on
 # near-frontal frames of a dataset.
 find_package(OpenCV QUIET COMPONENTS core imgproc objdetect imgcodecs)
 if(OpenCV_FOUND AND HPE_BUILD_BENCHMARKS)
-  add_executable(synth_haar_check haar_check.cpp)
-  target_link_libraries(synth_haar_check PRIVATE hpe_tools_common ${OpenCV_LIBS})
-  target_include_directories(synth_haar_check SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  hpe_host_target(synth_haar_check)
+  hpe_tool_program(synth_haar_check SOURCES haar_check.cpp LIBS hpe_tools_common ${OpenCV_LIBS}
+                   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
 endif()
 
 # The built-in demo sequence (`hpe synth --preset demo`), made at build time

@@ -1,4 +1,4 @@
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 #include <cstdio>
 #include <cstdlib>

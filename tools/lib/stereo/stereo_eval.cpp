@@ -1,4 +1,4 @@
-#include "tools/stereo/stereo_eval.h"
+#include "tools/lib/stereo/stereo_eval.h"
 
 #include <cmath>
 #include <fstream>

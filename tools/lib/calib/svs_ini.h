@@ -92,6 +92,6 @@ bool ReadSvsIni(const std::string& path, SvsIni* out, std::string* error,
 // form, so ParseSvsIni(WriteSvsIni(x)) == x). Unknown keys are not written.
 std::string WriteSvsIni(const SvsIni& ini);
 
-// ExampleSvsIni() (tools/calib/remap.h) makes a realistic file.
+// ExampleSvsIni() (tools/lib/calib/remap.h) makes a realistic file.
 
 }  // namespace hpe::calib

@@ -1,4 +1,4 @@
-#include "tools/cascade/xml_reader.h"
+#include "tools/lib/cascade/xml_reader.h"
 
 #include <cctype>
 #include <cstring>

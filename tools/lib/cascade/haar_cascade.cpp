@@ -1,4 +1,4 @@
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 #include <cerrno>
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include "engine/core/blob.h"
 #include "engine/face/cascade.h"
-#include "tools/blob/blob_file.h"
-#include "tools/cascade/xml_reader.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/cascade/xml_reader.h"
 #include "tools/common/cli.h"
 
 namespace hpe::tools {

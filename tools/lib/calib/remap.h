@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/calib/svs_ini.h"
+#include "tools/lib/calib/svs_ini.h"
 
 namespace hpe::calib {
 

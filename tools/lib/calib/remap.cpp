@@ -1,4 +1,4 @@
-#include "tools/calib/remap.h"
+#include "tools/lib/calib/remap.h"
 
 #include <algorithm>
 #include <cmath>

@@ -19,8 +19,8 @@
 
 #include "engine/face/cascade.h"
 #include "engine/face/detect.h"
-#include "tools/bench_detect/face_compare.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/common/face_compare.h"
+#include "tools/lib/cascade/haar_cascade.h"
 #include "tools/common/cli.h"
 
 namespace {

@@ -1,11 +1,11 @@
-#include "tools/calib/calib_file.h"
+#include "tools/lib/calib/calib_file.h"
 
 #include "engine/core/blob.h"
 #include "engine/core/image_view.h"
 #include "engine/stereo/calibration.h"
-#include "tools/blob/blob_file.h"
-#include "tools/calib/remap.h"
-#include "tools/calib/svs_ini.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/calib/remap.h"
+#include "tools/lib/calib/svs_ini.h"
 #include "tools/common/cli.h"
 
 namespace hpe::calib {

@@ -1,8 +1,8 @@
-// hpe-stereo-bench: the engine's block matcher against OpenCV's StereoBM
+// hpe-bench-stereo: the engine's block matcher against OpenCV's StereoBM
 // (single thread, same images, same block size and disparity range; the
 // engine with its defaults and with StereoBM's post-filter settings).
 //
-//   hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]
+//   hpe-bench-stereo [--data DIR] [--repeat N] [--sweep]
 //
 // 1. Quality on the Middlebury pairs with masks (tsukuba, venus, teddy):
 //    bad-1.0 and bad-2.0 rates on nonocc and all pixels (invalid counts as bad)
@@ -29,7 +29,7 @@
 #include "engine/stereo/remap_kernels.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "tools/common/cli.h"
-#include "tools/stereo/stereo_eval.h"
+#include "tools/lib/stereo/stereo_eval.h"
 
 namespace {
 
@@ -156,7 +156,7 @@ int Sweep(const std::string& data) {
   for (int i = 0; i < 3; ++i) {
     std::string err;
     if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sets[i].name, sets[i].name, &loaded[i], &err)) {
-      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
       return 1;
     }
     cv::Ptr<cv::StereoBM> bm = MakeBm(sets[i].nd);
@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--sweep")) {
       sweep = true;
     } else {
-      std::fprintf(stderr, "usage: hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]\n");
+      std::fprintf(stderr, "usage: hpe-bench-stereo [--data DIR] [--repeat N] [--sweep]\n");
       return std::strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
     StereoSet s;
     std::string err;
     if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sc.name, sc.name, &s, &err)) {
-      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
       return 1;
     }
     auto report = [&](const char* method, const std::vector<int16_t>& d) {
@@ -280,7 +280,7 @@ int main(int argc, char** argv) {
   std::string err;
   if (!hpe::io::ReadPnm(data + "/reindeer_half/left.pgm", &big_l, &err, 1) ||
       !hpe::io::ReadPnm(data + "/reindeer_half/right.pgm", &big_r, &err, 1)) {
-    std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+    std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
     return 1;
   }
   const hpe::io::Image l = Crop(big_l, 640, 480), r = Crop(big_r, 640, 480);

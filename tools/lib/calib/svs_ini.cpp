@@ -1,4 +1,4 @@
-#include "tools/calib/svs_ini.h"
+#include "tools/lib/calib/svs_ini.h"
 
 #include <algorithm>
 #include <charconv>
