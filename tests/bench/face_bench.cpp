@@ -9,6 +9,8 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "engine/face/depth_head.h"
@@ -80,4 +82,22 @@ BENCHMARK(BM_DepthSilhouette)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Google Benchmark's main, plus the -h / --help every `hpe bench` program answers.
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  static char help[] = "--help";
+  for (char*& a : args) {
+    if (std::string(a) == "-h" || std::string(a) == "--help") {
+      std::printf("usage: hpe-bench-face [Google Benchmark options]    (hpe bench face)\n\n"
+                  "Per-frame cost of the face stage's colour-and-depth head finder and of the depth\n"
+                  "silhouette on a synthetic 640x480 / 320x240 scene.\n\n");
+      a = help;
+    }
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -44,3 +44,24 @@ set_tests_properties(engine_rules.refuses_float_and_new_in_sources PROPERTIES
   PASS_REGULAR_EXPRESSION "bad.cpp:3: forbidden header.*bad.cpp:4: floating-point type.*bad.cpp:5: floating-point literal.*bad.cpp:6: heap allocation")
 set_tests_properties(engine_rules.engine_is_clean engine_rules.refuses_float_instructions engine_rules.refuses_heap
   engine_rules.refuses_os_calls engine_rules.refuses_float_and_new_in_sources PROPERTIES LABELS rules)
+
+# The include rule of tools/: no subcommand folder includes another's (shared code lives in
+# tools/common and tools/lib/<name>); tests include tools/common, tools/lib and their own
+# subcommand only. And the check itself refuses the violations in tool_include_violations/.
+set(_tool_check ${PROJECT_SOURCE_DIR}/toolchains/check-tool-includes.sh)
+set(_tool_bad ${CMAKE_CURRENT_SOURCE_DIR}/tool_include_violations)
+add_test(NAME tools_rules.includes COMMAND bash ${_tool_check} ${PROJECT_SOURCE_DIR}/tools)
+set_tests_properties(tools_rules.includes PROPERTIES PASS_REGULAR_EXPRESSION "tool includes: ok")
+add_test(NAME tools_rules.test_includes COMMAND bash ${_tool_check} --tests ${PROJECT_SOURCE_DIR}/tests)
+set_tests_properties(tools_rules.test_includes PROPERTIES PASS_REGULAR_EXPRESSION "tool includes: ok")
+add_test(NAME tools_rules.refuses_cross_includes COMMAND bash ${_tool_check} ${_tool_bad}/tools)
+set_tests_properties(tools_rules.refuses_cross_includes PROPERTIES PASS_REGULAR_EXPRESSION
+  "tools/common/bad.h:1: includes \"tools/lib/x/x.h\".*tools/lib/x/bad.cpp:1: includes \"tools/run/y.h\".*tools/run/bad.cpp:1: includes \"tools/calib/remap.h\"")
+add_test(NAME tools_rules.refuses_cross_includes_in_tests COMMAND bash ${_tool_check} --tests ${_tool_bad}/tests)
+set_tests_properties(tools_rules.refuses_cross_includes_in_tests PROPERTIES PASS_REGULAR_EXPRESSION
+  "tests/face/bad_test.cpp:2: includes \"tools/detect/x.h\"")
+# The fixture's good files must not be reported (only the three bad ones).
+add_test(NAME tools_rules.allows_common_lib_and_commands COMMAND bash ${_tool_check} ${_tool_bad}/tools)
+set_tests_properties(tools_rules.allows_common_lib_and_commands PROPERTIES FAIL_REGULAR_EXPRESSION "good\\.cpp")
+set_tests_properties(tools_rules.includes tools_rules.test_includes tools_rules.refuses_cross_includes
+  tools_rules.refuses_cross_includes_in_tests tools_rules.allows_common_lib_and_commands PROPERTIES LABELS rules)

@@ -15,6 +15,12 @@ else()
   # A board build cannot render the demo: it must say how to get one, and fail.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "no demo sequence at .*hpe synth --preset demo")
 endif()
+# Every subcommand of the command table (and the nested forms) answers -h and --help, exit 0.
+add_test(NAME hpe.every_subcommand_help
+         COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/subcommand_help.cmake)
+set_tests_properties(hpe.every_subcommand_help PROPERTIES PASS_REGULAR_EXPRESSION "subcommands answer -h and --help"
+  LABELS cli)
 add_test(NAME hpe.run_help COMMAND hpe run --help)
 set_tests_properties(hpe.run_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe run")
 add_test(NAME hpe.blob_info_rejects_garbage COMMAND hpe blob info ${PROJECT_SOURCE_DIR}/README.md)

@@ -74,6 +74,131 @@ TEST(Args, NegativeNumbersArePositionals) {
   EXPECT_EQ(x, "-5");
 }
 
+TEST(Args, TypedIntegersAreRangeCheckedInTheirOwnTypes) {
+  int32_t i = 5;
+  uint32_t u = 7;
+  uint64_t seed = 1;
+  Args a("hpe t", "", "");
+  a.Option("--i", "N", "", &i, -10, 10);
+  a.Option("--u", "N", "", &u, 1, 4000000000u);
+  a.Option("--seed", "N", "", &seed, 0, UINT64_MAX);
+  Argv ok({"t", "--i", "-10", "--u=4000000000", "--seed", "18446744073709551615"});
+  EXPECT_EQ(a.Parse(ok.argc(), ok.argv()), std::nullopt);
+  EXPECT_EQ(i, -10);
+  EXPECT_EQ(u, 4000000000u);
+  EXPECT_EQ(seed, UINT64_MAX);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"t", "--i", "11"}, {"t", "--i", "-11"}, {"t", "--i", "3000000000"},
+        {"t", "--u", "0"}, {"t", "--u", "-1"}, {"t", "--u", "4000000001"}, {"t", "--i", "1.5"},
+        {"t", "--seed", "18446744073709551616"}, {"t", "--i"}}) {
+    Argv v(bad);
+    EXPECT_EQ(a.Parse(v.argc(), v.argv()), kExitUsage) << bad[1] << " " << (bad.size() > 2 ? bad[2] : "");
+  }
+  EXPECT_EQ(i, -10);  // a refused value leaves the variable alone
+}
+
+TEST(Args, RealsAreRangeChecked) {
+  double f = 1.1;
+  Args a("hpe t", "", "");
+  a.Option("--f", "F", "", &f, 1.0001, 4.0);
+  for (const char* bad : {"1.0", "4.5", "nan", "inf", "x", "1e999"}) {
+    Argv v({"t", "--f", bad});
+    EXPECT_EQ(a.Parse(v.argc(), v.argv()), kExitUsage) << bad;
+  }
+  Argv ok({"t", "--f", "2.5e0"});
+  EXPECT_EQ(a.Parse(ok.argc(), ok.argv()), std::nullopt);
+  EXPECT_DOUBLE_EQ(f, 2.5);
+}
+
+enum class Cost { kSad, kCensus };
+
+TEST(Args, ChoicesMapWordsToValues) {
+  Cost cost = Cost::kCensus;
+  std::string light = "daylight";
+  Args a("hpe t", "", "");
+  a.Choice("--cost", "matching cost", &cost, {{"sad", Cost::kSad}, {"census", Cost::kCensus}});
+  a.Choice("--lighting", "light", &light, {"daylight", "lamp", "both"});
+  const std::string help = a.Help();
+  EXPECT_NE(help.find("--cost sad|census"), std::string::npos) << help;
+  EXPECT_NE(help.find("[default census]"), std::string::npos) << help;
+  EXPECT_NE(help.find("--lighting daylight|lamp|both"), std::string::npos) << help;
+  Argv ok({"t", "--cost", "sad", "--lighting=both"});
+  EXPECT_EQ(a.Parse(ok.argc(), ok.argv()), std::nullopt);
+  EXPECT_EQ(cost, Cost::kSad);
+  EXPECT_EQ(light, "both");
+  Argv bad({"t", "--cost", "ssd"});
+  EXPECT_EQ(a.Parse(bad.argc(), bad.argv()), kExitUsage);
+  EXPECT_EQ(cost, Cost::kSad);
+}
+
+TEST(Args, RepeatedListsAndSizes) {
+  std::vector<std::string> meshes;
+  std::vector<int32_t> roi;
+  int32_t w = 320, h = 240;
+  std::string last;
+  Args a("hpe t", "", "");
+  a.Repeated("--mesh", "FILE", "", &meshes);
+  a.List("--roi", "x,y,w,h", "", &roi, 4, -100, 1000);
+  a.Size("--size", "image size", &w, &h, 16, 4096);
+  a.Option("--last", "S", "", &last);
+  EXPECT_NE(a.Help().find("--size WxH"), std::string::npos);
+  EXPECT_NE(a.Help().find("[default 320x240]"), std::string::npos);
+  Argv ok({"t", "--mesh", "a.glb", "--roi", "1,-2,30,40", "--mesh=b.glb", "--size", "640x480", "--last", "x",
+           "--last", "y"});
+  EXPECT_EQ(a.Parse(ok.argc(), ok.argv()), std::nullopt);
+  EXPECT_EQ(meshes, (std::vector<std::string>{"a.glb", "b.glb"}));
+  EXPECT_EQ(roi, (std::vector<int32_t>{1, -2, 30, 40}));
+  EXPECT_EQ(w, 640);
+  EXPECT_EQ(h, 480);
+  EXPECT_EQ(last, "y");  // given twice: the last one
+  EXPECT_TRUE(a.Given("--roi"));
+  EXPECT_FALSE(a.Given("--bogus"));
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"t", "--roi", "1,2,3"}, {"t", "--roi", "1,2,3,4,5"}, {"t", "--roi", "1,,3,4"},
+        {"t", "--roi", "1,2,3,1001"}, {"t", "--size", "640"}, {"t", "--size", "8x8"}, {"t", "--size", "640x"},
+        {"t", "--size", "axb"}}) {
+    Argv v(bad);
+    EXPECT_EQ(a.Parse(v.argc(), v.argv()), kExitUsage) << bad[2];
+  }
+  Argv none({"t"});
+  EXPECT_EQ(a.Parse(none.argc(), none.argv()), std::nullopt);
+  EXPECT_FALSE(a.Given("--roi"));
+}
+
+TEST(Args, ShortHelpWinsOverMissingArguments) {
+  std::string x;
+  int64_t n = 1;
+  Args a("hpe t", "X [options]", "does t");
+  a.Positional("X", "the thing", &x);
+  a.Option("--n", "N", "count", &n, 0, 9);
+  for (const char* h : {"-h", "--help"}) {
+    Argv v({"t", h});
+    EXPECT_EQ(a.Parse(v.argc(), v.argv()), kExitOk) << h;
+    Argv after({"t", "x", "--n", "3", h});
+    EXPECT_EQ(a.Parse(after.argc(), after.argv()), kExitOk) << h;
+  }
+  const std::string help = a.Help();
+  EXPECT_EQ(help.rfind("usage: hpe t X [options]\n", 0), 0u) << help;
+  EXPECT_NE(help.find("-h, --help"), std::string::npos);
+  EXPECT_NE(help.find("--n N"), std::string::npos);
+}
+
+TEST(Args, RestAndDoubleDash) {
+  std::string action;
+  std::vector<std::string> rest;
+  Args a("hpe t", "", "");
+  a.Positional("ACTION", "", &action);
+  a.Rest(&rest);
+  Argv v({"t", "info", "a", "--", "-b", "c"});
+  EXPECT_EQ(a.Parse(v.argc(), v.argv()), std::nullopt);
+  EXPECT_EQ(action, "info");
+  EXPECT_EQ(rest, (std::vector<std::string>{"a", "-b", "c"}));
+  Args b("hpe t", "", "");
+  b.Positional("ACTION", "", &action);
+  Argv extra({"t", "info", "extra"});
+  EXPECT_EQ(b.Parse(extra.argc(), extra.argv()), kExitUsage);
+}
+
 TEST(ParseHelpers, SizesAndLists) {
   int w = 0, h = 0;
   EXPECT_TRUE(ParseSize("640x480", &w, &h));

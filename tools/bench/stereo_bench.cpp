@@ -208,20 +208,15 @@ int Sweep(const std::string& data) {
 
 int main(int argc, char** argv) {
   std::string data = std::string(HPE_SOURCE_DIR_FOR_BENCH) + "/../shared/data/stereo";
-  int repeat = 15;
+  int32_t repeat = 15;
   bool sweep = false;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
-      data = argv[++i];
-    } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--sweep")) {
-      sweep = true;
-    } else {
-      std::fprintf(stderr, "usage: hpe-bench-stereo [--data DIR] [--repeat N] [--sweep]\n");
-      return std::strcmp(argv[i], "--help") ? 2 : 0;
-    }
-  }
+  hpe::cli::Args args("hpe-bench-stereo", "[--data DIR] [--repeat N] [--sweep]",
+                      "The engine's block matcher against OpenCV's StereoBM on the Middlebury pairs, one\n"
+                      "thread, in the same run: median times, their ratio, bad-pixel rates. (hpe bench stereo)");
+  args.Option("--data", "DIR", "the Middlebury sets (tsukuba, venus, teddy)", &data);
+  args.Option("--repeat", "N", "timed runs per pair and matcher (median)", &repeat, 1, 10000);
+  args.Flag("--sweep", "bad-pixel rates over costs, LR modes, uniqueness and texture instead", &sweep);
+  if (auto rc = args.Parse(argc, argv)) return *rc;
   cv::setNumThreads(1);
   if (sweep) return Sweep(data);
   std::printf("engine kernels: %s; OpenCV %s, threads %d\n\n", hpe::stereo::kernels::SimdKernels().name,

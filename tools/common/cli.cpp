@@ -2,49 +2,278 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 #include <sstream>
 
 namespace hpe::cli {
 
+// One declared option. `bind` adds it to the CLI11 app of a Parse() call;
+// `commit` (choices, lists, sizes) stores the parsed text into the caller's
+// variable after a successful parse; `range` is the help's "[...]" text.
+struct Args::Opt {
+  std::string name, metavar, help;
+  std::function<CLI::Option*(CLI::App&, const std::string& names)> bind;
+  std::function<void()> commit;
+  std::function<std::string()> range;
+  std::string text;  // the value as given (choices, lists, sizes)
+  bool repeated = false;
+  bool seen = false;
+};
+
+namespace {
+
+template <class T>
+std::string ToText(T v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The whole string as an integer of T's range, or nullopt.
+template <class T>
+std::optional<T> ParseInteger(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  if constexpr (std::is_signed_v<T>) {
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (errno != 0 || *end != '\0' || v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+      return std::nullopt;
+    }
+    return static_cast<T>(v);
+  } else {
+    if (text[0] == '-') return std::nullopt;
+    const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+    if (errno != 0 || *end != '\0' || v > std::numeric_limits<T>::max()) return std::nullopt;
+    return static_cast<T>(v);
+  }
+}
+
+template <class T>
+std::string RangeText(T min, T max) {
+  return ToText(min) + ".." + ToText(max);
+}
+
+// A CLI11 check: "" when `text` is an integer in [min, max], else the reason.
+template <class T>
+CLI::Validator IntegerIn(T min, T max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        const std::optional<T> v = ParseInteger<T>(text);
+        if (!v) return "needs an integer, not '" + text + "'";
+        if (*v < min || *v > max) return "must be in " + RangeText(min, max) + ", not " + text;
+        return std::string();
+      },
+      "");
+}
+
+CLI::Validator RealIn(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || errno == ERANGE || *end != '\0' || !std::isfinite(v)) {
+          return "needs a number, not '" + text + "'";
+        }
+        if (!(v >= min && v <= max)) return "must be in " + RangeText(min, max) + ", not " + text;
+        return std::string();
+      },
+      "");
+}
+
+std::vector<std::string> SplitOn(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t at = s.find(sep, start);
+    parts.push_back(s.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
+}  // namespace
+
 Args::Args(std::string command, std::string synopsis, std::string description)
-    : command_(std::move(command)), synopsis_(std::move(synopsis)), description_(std::move(description)) {
-  opts_.push_back(Opt{"--help", "", "show this help and exit", Opt::kFlag});
+    : command_(std::move(command)), synopsis_(std::move(synopsis)), description_(std::move(description)) {}
+
+Args::~Args() = default;
+
+Args::Opt& Args::Add(const std::string& name, const std::string& metavar, const std::string& help) {
+  opts_.push_back(std::make_unique<Opt>());
+  Opt& o = *opts_.back();
+  o.name = name;
+  o.metavar = metavar;
+  o.help = help;
+  return o;
 }
 
 void Args::Flag(const std::string& name, const std::string& help, bool* out) {
-  Opt o{name, "", help, Opt::kFlag};
-  o.flag = out;
-  opts_.push_back(o);
+  Add(name, "", help).bind = [out](CLI::App& app, const std::string& names) { return app.add_flag(names, *out); };
 }
+
 void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
                   std::string* out) {
-  Opt o{name, metavar, help, Opt::kString};
-  o.str = out;
-  opts_.push_back(o);
+  Opt& o = Add(name, metavar, help);
+  o.bind = [out](CLI::App& app, const std::string& names) { return app.add_option(names, *out); };
+  o.range = [out]() { return out->empty() ? std::string() : "default " + *out; };
 }
+
+namespace {
+
+template <class T>
+void BindInteger(std::function<CLI::Option*(CLI::App&, const std::string&)>* bind,
+                 std::function<std::string()>* range, T* out, T min, T max) {
+  *bind = [out, min, max](CLI::App& app, const std::string& names) {
+    return app.add_option(names, *out)->check(IntegerIn<T>(min, max));
+  };
+  *range = [out, min, max]() { return RangeText(min, max) + ", default " + ToText(*out); };
+}
+
+}  // namespace
+
 void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
                   int64_t* out, int64_t min, int64_t max) {
-  Opt o{name, metavar, help, Opt::kInt};
-  o.i = out;
-  o.imin = min;
-  o.imax = max;
-  opts_.push_back(o);
+  Opt& o = Add(name, metavar, help);
+  BindInteger(&o.bind, &o.range, out, min, max);
+}
+void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
+                  int32_t* out, int32_t min, int32_t max) {
+  Opt& o = Add(name, metavar, help);
+  BindInteger(&o.bind, &o.range, out, min, max);
+}
+void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
+                  uint32_t* out, uint32_t min, uint32_t max) {
+  Opt& o = Add(name, metavar, help);
+  BindInteger(&o.bind, &o.range, out, min, max);
+}
+void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
+                  uint64_t* out, uint64_t min, uint64_t max) {
+  Opt& o = Add(name, metavar, help);
+  BindInteger(&o.bind, &o.range, out, min, max);
 }
 void Args::Option(const std::string& name, const std::string& metavar, const std::string& help,
                   double* out, double min, double max) {
-  Opt o{name, metavar, help, Opt::kReal};
-  o.d = out;
-  o.dmin = min;
-  o.dmax = max;
-  opts_.push_back(o);
+  Opt& o = Add(name, metavar, help);
+  o.bind = [out, min, max](CLI::App& app, const std::string& names) {
+    return app.add_option(names, *out)->check(RealIn(min, max));
+  };
+  o.range = [out, min, max]() { return RangeText(min, max) + ", default " + ToText(*out); };
 }
+
+void Args::ChoiceIndex(const std::string& name, const std::string& help, std::vector<std::string> words,
+                       std::function<void(size_t)> set, std::function<std::string()> current) {
+  std::string metavar;
+  for (const std::string& w : words) metavar += (metavar.empty() ? "" : "|") + w;
+  Opt& o = Add(name, metavar, help);
+  Opt* self = &o;
+  o.bind = [self, words, metavar](CLI::App& app, const std::string& names) {
+    return app.add_option(names, self->text)
+        ->check(CLI::Validator(
+            [words, metavar](std::string& text) -> std::string {
+              for (const std::string& w : words) {
+                if (w == text) return std::string();
+              }
+              return "must be one of " + metavar + ", not '" + text + "'";
+            },
+            ""));
+  };
+  o.commit = [self, words, set]() {
+    for (size_t i = 0; i < words.size(); ++i) {
+      if (words[i] == self->text) set(i);
+    }
+  };
+  o.range = [current]() {
+    const std::string c = current();
+    return c.empty() ? std::string() : "default " + c;
+  };
+}
+
+void Args::Choice(const std::string& name, const std::string& help, std::string* out,
+                  const std::vector<std::string>& choices) {
+  ChoiceIndex(
+      name, help, choices, [out, choices](size_t i) { *out = choices[i]; }, [out]() { return *out; });
+}
+
+void Args::Repeated(const std::string& name, const std::string& metavar, const std::string& help,
+                    std::vector<std::string>* out) {
+  Opt& o = Add(name, metavar, help);
+  o.repeated = true;
+  o.bind = [out](CLI::App& app, const std::string& names) {
+    return app.add_option(names, *out)->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  };
+  o.range = []() { return std::string("repeatable"); };
+}
+
+void Args::List(const std::string& name, const std::string& metavar, const std::string& help,
+                std::vector<int32_t>* out, size_t count, int32_t min, int32_t max) {
+  Opt& o = Add(name, metavar, help);
+  Opt* self = &o;
+  o.bind = [self, count, min, max](CLI::App& app, const std::string& names) {
+    return app.add_option(names, self->text)
+        ->check(CLI::Validator(
+            [count, min, max](std::string& text) -> std::string {
+              const std::vector<std::string> parts = SplitOn(text, ',');
+              if (count != 0 && parts.size() != count) {
+                return "needs " + std::to_string(count) + " comma-separated integers, not '" + text + "'";
+              }
+              for (const std::string& p : parts) {
+                const std::optional<int32_t> v = ParseInteger<int32_t>(p);
+                if (!v) return "needs comma-separated integers, not '" + text + "'";
+                if (*v < min || *v > max) return "each value must be in " + RangeText(min, max) + ", not " + p;
+              }
+              return std::string();
+            },
+            ""));
+  };
+  o.commit = [self, out]() {
+    out->clear();
+    for (const std::string& p : SplitOn(self->text, ',')) out->push_back(*ParseInteger<int32_t>(p));
+  };
+  o.range = [min, max]() { return "each " + RangeText(min, max); };
+}
+
+void Args::Size(const std::string& name, const std::string& help, int32_t* width, int32_t* height, int32_t min,
+                int32_t max) {
+  Opt& o = Add(name, "WxH", help);
+  Opt* self = &o;
+  o.bind = [self, min, max](CLI::App& app, const std::string& names) {
+    return app.add_option(names, self->text)
+        ->check(CLI::Validator(
+            [min, max](std::string& text) -> std::string {
+              const std::vector<std::string> parts = SplitOn(text, 'x');
+              std::optional<int32_t> w, h;
+              if (parts.size() == 2) {
+                w = ParseInteger<int32_t>(parts[0]);
+                h = ParseInteger<int32_t>(parts[1]);
+              }
+              if (!w || !h) return "needs WxH (e.g. 640x480), not '" + text + "'";
+              if (*w < min || *w > max || *h < min || *h > max) {
+                return "each side must be in " + RangeText(min, max) + ", not " + text;
+              }
+              return std::string();
+            },
+            ""));
+  };
+  o.commit = [self, width, height]() {
+    const std::vector<std::string> parts = SplitOn(self->text, 'x');
+    *width = *ParseInteger<int32_t>(parts[0]);
+    *height = *ParseInteger<int32_t>(parts[1]);
+  };
+  o.range = [width, height]() { return "default " + std::to_string(*width) + "x" + std::to_string(*height); };
+}
+
 void Args::Alias(const std::string& alias, const std::string& name) { aliases_.emplace_back(alias, name); }
 void Args::Positional(const std::string& name, const std::string& help, std::string* out, bool required) {
   pos_.push_back(Pos{name, help, out, required});
@@ -52,38 +281,48 @@ void Args::Positional(const std::string& name, const std::string& help, std::str
 void Args::Rest(std::vector<std::string>* out) { rest_ = out; }
 void Args::Epilog(const std::string& text) { epilog_ = text; }
 
-Args::Opt* Args::Find(const std::string& name) {
+const Args::Opt* Args::Find(const std::string& name) const {
   std::string n = name;
   for (const auto& [a, target] : aliases_) {
     if (a == name) n = target;
   }
-  for (auto& o : opts_) {
-    if (o.name == n) return &o;
+  for (const auto& o : opts_) {
+    if (o->name == n) return o.get();
   }
   return nullptr;
+}
+
+bool Args::Given(const std::string& name) const {
+  const Opt* o = Find(name);
+  return o != nullptr && o->seen;
 }
 
 std::string Args::Help() const {
   std::ostringstream s;
   s << "usage: " << command_ << " " << synopsis_ << "\n\n" << description_ << "\n";
+  const auto column = [&s](const std::string& lhs) {
+    s << "  " << lhs << std::string(lhs.size() < 22 ? 22 - lhs.size() : 1, ' ');
+  };
   if (!pos_.empty()) {
     s << "\narguments:\n";
     for (const auto& p : pos_) {
-      s << "  " << p.name << std::string(p.name.size() < 22 ? 22 - p.name.size() : 1, ' ') << p.help
-        << (p.required ? "" : " (optional)") << "\n";
+      column(p.name);
+      s << p.help << (p.required ? "" : " (optional)") << "\n";
     }
   }
   s << "\noptions:\n";
+  column("-h, --help");
+  s << "show this help and exit\n";
   for (const auto& o : opts_) {
-    std::string lhs = o.name;
+    std::string lhs = o->name;
     for (const auto& [a, target] : aliases_) {
-      if (target == o.name) lhs = a + ", " + lhs;
+      if (target == o->name) lhs = a + ", " + lhs;
     }
-    if (!o.metavar.empty()) lhs += " " + o.metavar;
-    s << "  " << lhs << std::string(lhs.size() < 22 ? 22 - lhs.size() : 1, ' ') << o.help;
-    if (o.kind == Opt::kInt && o.i) s << " [" << o.imin << ".." << o.imax << ", default " << *o.i << "]";
-    if (o.kind == Opt::kReal && o.d) s << " [" << o.dmin << ".." << o.dmax << ", default " << *o.d << "]";
-    if (o.kind == Opt::kString && o.str && !o.str->empty()) s << " [default " << *o.str << "]";
+    if (!o->metavar.empty()) lhs += " " + o->metavar;
+    column(lhs);
+    s << o->help;
+    const std::string range = o->range ? o->range() : std::string();
+    if (!range.empty()) s << " [" << range << "]";
     s << "\n";
   }
   if (!epilog_.empty()) s << "\n" << epilog_ << "\n";
@@ -96,79 +335,55 @@ int Args::UsageError(const std::string& message) const {
 }
 
 std::optional<int> Args::Parse(int argc, char** argv) {
-  size_t next_pos = 0;
-  bool only_positional = false;
-  for (int k = 1; k < argc; ++k) {
-    std::string a = argv[k];
-    if (!only_positional && a == "--") {
-      only_positional = true;
-      continue;
+  CLI::App app(description_, command_);
+  app.set_help_flag("-h,--help", "show this help and exit");
+  std::vector<std::pair<Opt*, CLI::Option*>> bound;
+  for (const auto& o : opts_) {
+    o->seen = false;
+    std::string names;
+    for (const auto& [a, target] : aliases_) {
+      if (target == o->name) names += a + ",";
     }
-    if (!only_positional && a.size() > 1 && a[0] == '-' && !(a.size() > 1 && std::isdigit(static_cast<unsigned char>(a[1])))) {
-      std::string name = a, value;
-      bool has_value = false;
-      const size_t eq = a.find('=');
-      if (a.rfind("--", 0) == 0 && eq != std::string::npos) {
-        name = a.substr(0, eq);
-        value = a.substr(eq + 1);
-        has_value = true;
-      }
-      Opt* o = Find(name);
-      if (o == nullptr) return UsageError("unknown option '" + name + "'");
-      if (o->name == "--help") {
-        std::fputs(Help().c_str(), stdout);
-        return kExitOk;
-      }
-      if (o->kind == Opt::kFlag) {
-        if (has_value) return UsageError("option '" + name + "' takes no value");
-        *o->flag = true;
-        continue;
-      }
-      if (!has_value) {
-        if (k + 1 >= argc) return UsageError("option '" + name + "' needs a value " + o->metavar);
-        value = argv[++k];
-      }
-      if (o->kind == Opt::kString) {
-        *o->str = value;
-      } else if (o->kind == Opt::kInt) {
-        char* end = nullptr;
-        errno = 0;
-        const long long v = std::strtoll(value.c_str(), &end, 10);
-        if (errno != 0 || end == value.c_str() || *end != '\0') {
-          return UsageError("option '" + name + "' needs an integer, not '" + value + "'");
-        }
-        if (v < o->imin || v > o->imax) {
-          return UsageError("option '" + name + "' must be in " + std::to_string(o->imin) + ".." +
-                            std::to_string(o->imax) + ", not " + value);
-        }
-        *o->i = v;
-      } else {
-        char* end = nullptr;
-        const double v = std::strtod(value.c_str(), &end);
-        if (end == value.c_str() || *end != '\0') {
-          return UsageError("option '" + name + "' needs a number, not '" + value + "'");
-        }
-        if (!(v >= o->dmin && v <= o->dmax)) {
-          std::ostringstream r;
-          r << "option '" << name << "' must be in " << o->dmin << ".." << o->dmax << ", not " << value;
-          return UsageError(r.str());
-        }
-        *o->d = v;
-      }
-      o->seen = true;
-      continue;
-    }
-    if (next_pos < pos_.size()) {
-      *pos_[next_pos++].out = a;
-    } else if (rest_ != nullptr) {
-      rest_->push_back(a);
-    } else {
-      return UsageError("unexpected argument '" + a + "'");
-    }
+    names += o->name;
+    CLI::Option* opt = o->bind(app, names);
+    if (!o->repeated) opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    bound.emplace_back(o.get(), opt);
   }
-  for (size_t i = next_pos; i < pos_.size(); ++i) {
-    if (pos_[i].required) return UsageError("missing argument " + pos_[i].name);
+  for (const Pos& p : pos_) {
+    CLI::Option* opt = app.add_option(p.name, *p.out);
+    if (p.required) opt->required();
   }
+  std::vector<std::string> rest;
+  if (rest_ != nullptr) app.add_option("ARGS", rest);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(Help().c_str(), stdout);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // An unknown option or a stray argument first (CLI11 checks the required ones before).
+    const std::vector<std::string> extra = app.remaining();
+    if (!extra.empty()) {
+      const std::string& first = extra[0];
+      if (first.size() > 1 && first[0] == '-') return UsageError("unknown option '" + first + "'");
+      return UsageError("unexpected argument '" + first + "'");
+    }
+    // "--n: 1 required INT missing": name the option and its value as the help does.
+    const std::string message = e.what();
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) {
+      for (const auto& [o, opt] : bound) {
+        if (message.rfind(opt->get_name() + ":", 0) == 0 && !o->metavar.empty()) {
+          return UsageError("option '" + o->name + "' needs a value " + o->metavar);
+        }
+      }
+    }
+    return UsageError(message);
+  }
+  for (const auto& [o, opt] : bound) {
+    o->seen = opt->count() > 0;
+    if (o->seen && o->commit) o->commit();
+  }
+  if (rest_ != nullptr) *rest_ = rest;
   return std::nullopt;
 }
 

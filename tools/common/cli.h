@@ -1,9 +1,11 @@
 // Small command-line toolkit shared by every `hpe` subcommand: an argument
-// parser with generated --help, the exit-code convention, a progress bar and
-// whole-file I/O that never leaves a half-written file behind.
+// parser (CLI11) with generated --help, the exit-code convention, a progress
+// bar and whole-file I/O that never leaves a half-written file behind.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,18 +17,54 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
+// A subcommand's command line, parsed by CLI11 (Debian's libcli11-dev). Declare
+// the options, positionals and the rest, then Parse(). Every typed option is
+// converted and range-checked by the parser, so a subcommand receives its
+// values in their own types; a bad value, an unknown option or a missing
+// argument is a usage error (exit 2) naming the option. -h and --help print
+// Help() to stdout (exit 0) whatever else is on the command line. An option
+// given twice keeps the last value (Repeated() keeps them all). The help shows
+// each option's range and its default (the bound variable's value at Parse()).
 class Args {
  public:
   // command: "hpe stereo"; synopsis: "LEFT RIGHT -o DISP.pfm [options]".
   Args(std::string command, std::string synopsis, std::string description);
+  ~Args();
+  Args(const Args&) = delete;
+  Args& operator=(const Args&) = delete;
 
   void Flag(const std::string& name, const std::string& help, bool* out);
   void Option(const std::string& name, const std::string& metavar, const std::string& help,
               std::string* out);
+  // Integers and reals in [min, max] (inclusive).
   void Option(const std::string& name, const std::string& metavar, const std::string& help,
               int64_t* out, int64_t min, int64_t max);
   void Option(const std::string& name, const std::string& metavar, const std::string& help,
+              int32_t* out, int32_t min, int32_t max);
+  void Option(const std::string& name, const std::string& metavar, const std::string& help,
+              uint32_t* out, uint32_t min, uint32_t max);
+  void Option(const std::string& name, const std::string& metavar, const std::string& help,
+              uint64_t* out, uint64_t min, uint64_t max);
+  void Option(const std::string& name, const std::string& metavar, const std::string& help,
               double* out, double min, double max);
+  // One word of a fixed set, e.g. Choice("--cost", "matching cost", &cost,
+  // {{"sad", CostKind::kSad}, {"census", CostKind::kCensus}}). The help lists
+  // the words (metavar "sad|census") and the default (the word of *out).
+  template <class T>
+  void Choice(const std::string& name, const std::string& help, T* out,
+              std::vector<std::pair<std::string, T>> choices);
+  void Choice(const std::string& name, const std::string& help, std::string* out,
+              const std::vector<std::string>& choices);
+  // Every occurrence adds one value: --mesh a.glb --mesh b.glb.
+  void Repeated(const std::string& name, const std::string& metavar, const std::string& help,
+                std::vector<std::string>* out);
+  // Comma-separated integers, each in [min, max]: exactly `count` of them
+  // (--roi x,y,w,h: 4), or one or more when count is 0.
+  void List(const std::string& name, const std::string& metavar, const std::string& help,
+            std::vector<int32_t>* out, size_t count, int32_t min, int32_t max);
+  // "WxH", each side in [min, max].
+  void Size(const std::string& name, const std::string& help, int32_t* width, int32_t* height,
+            int32_t min, int32_t max);
   // Names starting with "-" are accepted as aliases: Alias("-o", "--output").
   void Alias(const std::string& alias, const std::string& name);
   void Positional(const std::string& name, const std::string& help, std::string* out,
@@ -38,35 +76,50 @@ class Args {
   // nullopt: parsed, go on. Otherwise the exit code to return: 0 after
   // --help (printed to stdout), 2 after a usage error (printed to stderr).
   std::optional<int> Parse(int argc, char** argv);
+  // Whether the last Parse() saw the option (by name or alias).
+  bool Given(const std::string& name) const;
   std::string Help() const;
   // Prints "COMMAND: message" and a hint to stderr, returns kExitUsage.
   int UsageError(const std::string& message) const;
 
  private:
-  struct Opt {
-    std::string name, metavar, help;
-    enum Kind { kFlag, kString, kInt, kReal } kind;
-    bool* flag = nullptr;
-    std::string* str = nullptr;
-    int64_t* i = nullptr;
-    double* d = nullptr;
-    int64_t imin = 0, imax = 0;
-    double dmin = 0, dmax = 0;
-    bool seen = false;
-  };
+  struct Opt;
   struct Pos {
     std::string name, help;
     std::string* out;
     bool required;
   };
-  Opt* Find(const std::string& name);
+  // A word of `words` on the command line: set(index of the word).
+  void ChoiceIndex(const std::string& name, const std::string& help, std::vector<std::string> words,
+                   std::function<void(size_t)> set, std::function<std::string()> current);
+  Opt& Add(const std::string& name, const std::string& metavar, const std::string& help);
+  const Opt* Find(const std::string& name) const;
 
   std::string command_, synopsis_, description_, epilog_;
-  std::vector<Opt> opts_;
+  std::vector<std::unique_ptr<Opt>> opts_;
   std::vector<std::pair<std::string, std::string>> aliases_;
   std::vector<Pos> pos_;
   std::vector<std::string>* rest_ = nullptr;
 };
+
+template <class T>
+void Args::Choice(const std::string& name, const std::string& help, T* out,
+                  std::vector<std::pair<std::string, T>> choices) {
+  std::vector<std::string> words;
+  std::vector<T> values;
+  for (auto& [w, v] : choices) {
+    words.push_back(w);
+    values.push_back(v);
+  }
+  ChoiceIndex(
+      name, help, words, [out, values](size_t i) { *out = values[i]; },
+      [out, words, values]() {
+        for (size_t i = 0; i < values.size(); ++i) {
+          if (values[i] == *out) return words[i];
+        }
+        return std::string();
+      });
+}
 
 // "640x480" -> (640, 480).
 bool ParseSize(const std::string& s, int* w, int* h);

@@ -28,7 +28,7 @@ constexpr Command kCommands[] = {
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},
-    {"bench", "the engine against OpenCV (StereoBM, detectMultiScale) in one run: time ratios, quality",
+    {"bench", "benchmarks: stereo, detect (the engine vs OpenCV in one run: time ratios, quality), face",
      hpe::tools::RunBench},
 #endif
 };

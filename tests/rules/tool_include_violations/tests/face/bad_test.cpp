@@ -1,0 +1,2 @@
+#include "tools/lib/cascade/haar_cascade.h"
+#include "tools/detect/x.h"

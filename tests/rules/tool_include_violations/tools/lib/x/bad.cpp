@@ -1,0 +1,2 @@
+#include "tools/run/y.h"
+#include "tools/common/cli.h"

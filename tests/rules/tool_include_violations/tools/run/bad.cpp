@@ -1,0 +1,2 @@
+#include "tools/calib/remap.h"
+#include "tools/common/cli.h"
