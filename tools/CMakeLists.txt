@@ -55,7 +55,6 @@ if(HPE_HOST_TOOLS)
 endif()
 
 add_executable(hpe hpe/main.cpp)
-target_compile_definitions(hpe PRIVATE HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON})
 hpe_host_target(hpe)
 
 # Shared code first (libraries), then the subcommands.
@@ -68,9 +67,13 @@ add_subdirectory(blob)
 add_subdirectory(run)
 add_subdirectory(calib)
 add_subdirectory(stereo)
-add_subdirectory(cascade)
+if(HPE_HAVE_PUGIXML)
+  add_subdirectory(cascade)  # reads XML: not in a board build without pugixml
+endif()
 add_subdirectory(detect)
 if(HPE_HOST_TOOLS)
   add_subdirectory(synth)
   add_subdirectory(bench)
 endif()
+# The command table lists what this build has.
+target_compile_definitions(hpe PRIVATE HPE_HOST_TOOLS_ON=${HPE_HOST_TOOLS_ON} HPE_CASCADE_ON=${HPE_HAVE_PUGIXML})

@@ -19,7 +19,7 @@ endif()
 
 # The two commands as a user runs them (under qemu in the cross builds).
 set(_cv_cascades /usr/share/opencv4/haarcascades)
-if(EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
+if(HPE_HAVE_PUGIXML AND EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
   add_test(NAME hpe.cascade_default COMMAND hpe cascade ${_cv_cascades}/haarcascade_frontalface_default.xml
            -o ${CMAKE_BINARY_DIR}/face/frontalface_default.blob --cpp ${CMAKE_BINARY_DIR}/face/frontalface_default.cpp)
   set_tests_properties(hpe.cascade_default PROPERTIES PASS_REGULAR_EXPRESSION "24x24 window, 25 stages, 2913 trees")
@@ -31,11 +31,17 @@ if(EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
   set_tests_properties(hpe.cascade_refuses_tilted PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(hpe.cascade_default hpe.cascade_alt2 hpe.cascade_refuses_tilted PROPERTIES LABELS cli)
 endif()
-add_test(NAME hpe.cascade_refuses_garbage COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/README.md -o ${CMAKE_BINARY_DIR}/face/x.blob)
+if(HPE_HAVE_PUGIXML)
+  add_test(NAME hpe.cascade_refuses_garbage COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/README.md -o ${CMAKE_BINARY_DIR}/face/x.blob)
+  set_tests_properties(hpe.cascade_refuses_garbage PROPERTIES WILL_FAIL TRUE LABELS cli)
+  add_test(NAME hpe.cascade_refuses_malformed_xml COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/tests/face/malformed_cascade.xml
+           -o ${CMAKE_BINARY_DIR}/face/x.blob)
+  set_tests_properties(hpe.cascade_refuses_malformed_xml PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "malformed_cascade.xml: XML: line 7: Start-end tags mismatch")
+endif()
 add_test(NAME hpe.detect_help COMMAND hpe detect --help)
-set_tests_properties(hpe.cascade_refuses_garbage PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(hpe.detect_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe detect")
-set_tests_properties(hpe.cascade_refuses_garbage hpe.detect_help PROPERTIES LABELS cli)
+set_tests_properties(hpe.detect_help PROPERTIES LABELS cli)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/face)
 
 # hpe detect --skin on a frame of the demo (rendered at build time on the host):

@@ -19,10 +19,9 @@ namespace {
 Cascade g_cascade;
 
 std::vector<uint8_t> SyntheticPayload() {
-  std::vector<uint8_t> blob;
-  std::string err;
-  EXPECT_TRUE(tools::CascadeXmlToBlob(test::SyntheticCascadeNewXml(), &blob, &err)) << err;
-  return std::vector<uint8_t>(blob.begin() + kBlobHeaderBytes, blob.end());
+  const std::vector<uint8_t> blob = test::SyntheticCascadeBlob();
+  EXPECT_FALSE(blob.empty());
+  return blob.size() < kBlobHeaderBytes ? blob : std::vector<uint8_t>(blob.begin() + kBlobHeaderBytes, blob.end());
 }
 
 // Section offsets of the synthetic payload (2 stages, 2 trees, 3 nodes, 5 leaves, 3 features).

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "engine/core/crc32.h"
 #include "engine/face/cascade.h"
 #include "tests/face/synthetic_cascade.h"
 #include "tools/lib/cascade/haar_cascade.h"
@@ -42,6 +44,7 @@ bool ReadText(const std::string& path, std::string* out) {
 }
 
 TEST(CascadeXml, ReaderBasics) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   std::string err;
   auto root = xml::Parse("<?xml version='1.0'?><!-- c --><a x=\"1\"> t&amp;<b/><c>2</c><![CDATA[<z>]]></a>", &err);
   ASSERT_TRUE(root) << err;
@@ -54,20 +57,22 @@ TEST(CascadeXml, ReaderBasics) {
 }
 
 TEST(CascadeXml, ReaderRefusesMalformedWithLine) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   const struct {
-    const char* text;
+    std::string text;
     const char* message;
   } cases[] = {
-      {"<a>\n<b>\n</a>", "line 3: closing tag </a> does not match <b>"},
-      {"<a>\n<b>", "unexpected end of file inside <b>"},
-      {"<a x=1></a>", "not quoted"},
-      {"<a>&bogus;</a>", "unknown entity"},
-      {"<a></a><b></b>", "more than one root"},
-      {"", "no root element"},
-      {"<a><!-- never closed </a>", "unterminated comment"},
-      {"<a x='1' x='2'/>", "duplicate attribute"},
-      {"text<a/>", "text outside the root"},
-      {"<a", "unexpected end of file in the start tag"},
+      {"<a>\n<b>\n</a>", "line 3: Start-end tags mismatch"},
+      {"<a>\n<b>", "line 2: Start-end tags mismatch"},
+      {"<a x=1></a>", "line 1: Error parsing element attribute"},
+      {"<a></a>\n<b></b>", "line 2: more than one root element"},
+      {"", "No document element found"},
+      {"\n\n<a><!-- never closed </a>", "line 3: Error parsing comment"},
+      {"<a x='1'\n x='2'/>", "line 1: duplicate attribute 'x' in <a>"},
+      {"text<a/>", "line 1: text outside the root element"},
+      {"<a/>\ntext", "line 2: text outside the root element"},
+      {"<a", "line 1: Error parsing start element tag"},
+      {std::string("<a>x\0y</a>", 10), "NUL byte"},
   };
   for (const auto& c : cases) {
     std::string err;
@@ -75,18 +80,30 @@ TEST(CascadeXml, ReaderRefusesMalformedWithLine) {
     EXPECT_NE(err.find(c.message), std::string::npos) << c.text << " -> " << err;
   }
   std::string deep;
-  for (int i = 0; i < 100; ++i) deep += "<a>";
+  for (int i = 0; i < 100; ++i) deep += "<a>\n";
+  for (int i = 0; i < 100; ++i) deep += "</a>";
   std::string err;
   EXPECT_FALSE(xml::Parse(deep, &err));
-  EXPECT_NE(err.find("deeper than 64"), std::string::npos) << err;
+  EXPECT_NE(err.find("line 65: elements nested deeper than 64"), std::string::npos) << err;
+  // Unknown entities stay text (pugixml expands only the predefined and numeric ones, never a
+  // DTD's), so the cascade reader refuses them as numbers.
+  auto root = xml::Parse("<!DOCTYPE a [<!ENTITY e 'x'>]><a>&bogus;&e;&#65;</a>", &err);
+  ASSERT_TRUE(root) << err;
+  EXPECT_EQ(root->TrimmedText(), "&bogus;&e;A");
 }
 
 TEST(CascadeXml, OldAndNewLayoutGiveTheSameBlob) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   std::vector<uint8_t> a, b;
   std::string err;
   ASSERT_TRUE(CascadeXmlToBlob(test::SyntheticCascadeNewXml(), &a, &err)) << err;
   ASSERT_TRUE(CascadeXmlToBlob(test::SyntheticCascadeOldXml(), &b, &err)) << err;
   EXPECT_EQ(a, b);
+  EXPECT_EQ(a, test::SyntheticCascadeBlob());  // the model the tests without XML use
+  for (const char* t : {"2.2500003", "2.2499997", "1.0"}) {
+    ASSERT_TRUE(CascadeXmlToBlob(test::SyntheticCascadeNewXml(t), &b, &err)) << err;
+    EXPECT_EQ(b, test::SyntheticCascadeBlob(t)) << t;
+  }
   ASSERT_EQ(face::LoadCascadeBlob(a, &g_cascade), Status::kOk);
   EXPECT_EQ(g_cascade.window_width, 6);
   EXPECT_EQ(g_cascade.stage_count, 2);
@@ -97,6 +114,7 @@ TEST(CascadeXml, OldAndNewLayoutGiveTheSameBlob) {
 }
 
 TEST(CascadeXml, FixedPointValues) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   HaarModel m;
   std::string err;
   ASSERT_TRUE(ParseHaarCascadeXml(test::SyntheticCascadeNewXml(), &m, &err)) << err;
@@ -123,6 +141,7 @@ TEST(CascadeXml, FixedPointValues) {
 }
 
 TEST(CascadeXml, RefusesUnsupportedAndMalformedCascades) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   const std::string good = test::SyntheticCascadeNewXml();
   EXPECT_NE(Error(Replace(good, "<featureType>HAAR", "<featureType>LBP")).find("featureType LBP is not supported"),
             std::string::npos);
@@ -144,7 +163,9 @@ TEST(CascadeXml, RefusesUnsupportedAndMalformedCascades) {
                           "<maxWeakCount>2</maxWeakCount>\n      <stageThreshold>0."))
                 .find("maxWeakCount 2 but 1"),
             std::string::npos);
-  EXPECT_NE(Error(Replace(good, "</stages>", "")).find("does not match"), std::string::npos);
+  EXPECT_NE(Error(Replace(good, "</stages>", "")).find("Start-end tags mismatch"), std::string::npos);
+  EXPECT_NE(Error(Replace(good, "0 -1 0 2.25", "0 -1 0 &bogus;")).find("'&bogus;' is not a number"),
+            std::string::npos);
   EXPECT_NE(Error("<root/>").find("not <opencv_storage>"), std::string::npos);
   EXPECT_NE(Error("<opencv_storage><x/></opencv_storage>").find("neither a new-layout"), std::string::npos);
   const std::string old = test::SyntheticCascadeOldXml();
@@ -156,6 +177,7 @@ TEST(CascadeXml, RefusesUnsupportedAndMalformedCascades) {
 }
 
 TEST(CascadeXml, ScalesFractionalWeights) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   // Weights -0.5 / 1: feature scaled by 2, node threshold scaled by 2.
   const std::string xml_text = Replace(Replace(test::SyntheticCascadeNewXml(), "<_>0 0 6 6 -1.</_><_>3 0 3 6 2.</_>",
                                                "<_>0 0 6 6 -0.5</_><_>3 0 3 6 1.</_>"),
@@ -172,6 +194,7 @@ TEST(CascadeXml, ScalesFractionalWeights) {
 }
 
 TEST(CascadeXml, OpenCvFrontalFaceCascadesConvert) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
   for (const char* name : {"haarcascade_frontalface_default.xml", "haarcascade_frontalface_alt2.xml",
                            "haarcascade_licence_plate_rus_16stages.xml"}) {
     std::string text;
@@ -202,6 +225,54 @@ TEST(CascadeXml, OpenCvFrontalFaceCascadesConvert) {
       EXPECT_EQ(g_cascade.window_height, 16);
     }
   }
+}
+
+// The blobs of Debian's OpenCV cascades (opencv-data 4.6), as the project's own XML reader made
+// them before pugixml replaced it (hpe cascade at 7d4d50c; size and CRC-32 of the whole blob): the
+// reader changed, the bytes must not. The cascades the engine cannot run stay refused, for the
+// same reason.
+TEST(CascadeXml, OpenCvCascadeBlobsKeepTheirBytes) {
+  if (!xml::Available()) GTEST_SKIP() << "this build reads no XML (no pugixml)";
+  const struct {
+    const char* name;
+    size_t size;
+    uint32_t crc;
+  } blobs[] = {
+      {"haarcascade_eye.xml", 37550, 0x6e2ce96eu},
+      {"haarcascade_frontalcatface.xml", 41329, 0xd3071787u},
+      {"haarcascade_frontalface_alt.xml", 74949, 0xd8678ea0u},
+      {"haarcascade_frontalface_alt2.xml", 68263, 0x5e9e5861u},
+      {"haarcascade_frontalface_default.xml", 102203, 0x031fc92au},
+      {"haarcascade_licence_plate_rus_16stages.xml", 3361, 0x37e8dbb8u},
+      {"haarcascade_profileface.xml", 91571, 0xf4f980c6u},
+  };
+  int converted = 0;
+  for (const auto& b : blobs) {
+    std::string text;
+    if (!ReadText(OpenCvCascadePath(b.name), &text)) continue;
+    std::vector<uint8_t> blob;
+    std::string err;
+    ASSERT_TRUE(CascadeXmlToBlob(text, &blob, &err)) << b.name << ": " << err;
+    EXPECT_EQ(blob.size(), b.size) << b.name;
+    EXPECT_EQ(Crc32(std::span<const uint8_t>(blob)), b.crc) << b.name;
+    ++converted;
+  }
+  const struct {
+    const char* name;
+    const char* why;
+  } refused[] = {
+      {"haarcascade_eye_tree_eyeglasses.xml", "feature 0 uses tilted (45 degree) rectangles"},
+      {"haarcascade_frontalcatface_extended.xml", "feature 94 uses tilted (45 degree) rectangles"},
+      {"haarcascade_frontalface_alt_tree.xml", "more than 8192 features"},
+      {"haarcascade_fullbody.xml", "feature 27 uses tilted (45 degree) rectangles"},
+      {"haarcascade_smile.xml", "feature 4 uses tilted (45 degree) rectangles"},
+  };
+  for (const auto& r : refused) {
+    std::string text;
+    if (!ReadText(OpenCvCascadePath(r.name), &text)) continue;
+    EXPECT_NE(Error(text).find(r.why), std::string::npos) << r.name;
+  }
+  if (converted == 0) GTEST_SKIP() << "no OpenCV cascades at " << OpenCvCascadePath("") << " (Debian package opencv-data)";
 }
 
 }  // namespace

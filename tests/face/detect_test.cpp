@@ -25,9 +25,8 @@ FaceDetections g_faces;
 GroupScratch g_scratch;
 
 void LoadSynthetic(const std::string& stump_threshold) {
-  std::vector<uint8_t> blob;
-  std::string err;
-  ASSERT_TRUE(tools::CascadeXmlToBlob(test::SyntheticCascadeNewXml(stump_threshold), &blob, &err)) << err;
+  const std::vector<uint8_t> blob = test::SyntheticCascadeBlob(stump_threshold);
+  ASSERT_FALSE(blob.empty());
   ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
   ASSERT_EQ(g_detector.Init(&g_cascade, DetectParams{}), Status::kOk);
 }

@@ -1,9 +1,18 @@
 // A tiny hand-written Haar cascade (6x6 window, 2 stages, a stump and a
-// two-node tree) in both OpenCV XML layouts, for tests and fuzz seeds. The two
-// layouts describe the same classifier and convert to the same blob.
+// two-node tree) in both OpenCV XML layouts, for tests and fuzz seeds, and as
+// the model those layouts describe (no XML reader needed: the board builds
+// have none). All three convert to the same blob (cascade_xml_test checks it).
 #pragma once
 
+#include <cstdint>
+#include <cstdlib>
 #include <string>
+#include <vector>
+
+#include "engine/core/blob.h"
+#include "engine/face/cascade.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace hpe::test {
 
@@ -81,6 +90,33 @@ inline std::string SyntheticCascadeOldXml(const std::string& stump_threshold = "
       <next>-1</next></_></stages></synthetic>
 </opencv_storage>
 )";
+}
+
+// The same classifier as a model (the stump threshold as strtod reads it).
+inline tools::HaarModel SyntheticCascadeModel(const std::string& stump_threshold = "2.25") {
+  tools::HaarModel m;
+  m.width = m.height = 6;
+  m.layout = "new";
+  using R = tools::HaarModel::Rect;
+  m.features = {{{R{0, 0, 6, 6, -1.0}, R{3, 0, 3, 6, 2.0}}, false},
+                {{R{0, 0, 6, 6, -1.0}, R{0, 3, 6, 3, 2.0}}, false},
+                {{R{0, 0, 6, 6, -1.0}, R{3, 0, 3, 6, 2.0}}, false}};
+  tools::HaarModel::Stage s0;
+  s0.threshold = 0.0;
+  s0.trees.push_back({{{0, -1, 0, std::strtod(stump_threshold.c_str(), nullptr)}}, {-1.0, 1.0}});
+  tools::HaarModel::Stage s1;
+  s1.threshold = 2.0000000298023224e-01;
+  s1.trees.push_back({{{1, 0, 1, 0.1}, {-1, -2, 2, 3.0}}, {0.5, -0.5, 0.25}});
+  m.stages = {s0, s1};
+  return m;
+}
+
+// The model's whole blob (header + payload); empty if the converter refused it.
+inline std::vector<uint8_t> SyntheticCascadeBlob(const std::string& stump_threshold = "2.25") {
+  std::vector<uint8_t> payload;
+  std::string err;
+  if (!tools::ConvertHaarCascade(SyntheticCascadeModel(stump_threshold), &payload, nullptr, &err)) return {};
+  return tools::MakeBlob(BlobKind::kCascade, face::kCascadePayloadVersion, payload);
 }
 
 }  // namespace hpe::test

@@ -26,5 +26,9 @@ hpe_fuzz_target(fuzz_calibration_blob SOURCES fuzz_calibration_blob.cpp
   LIBS hpe_stereo_rectify hpe_tools_calib SMOKE_RUNS 300000)
 hpe_fuzz_target(fuzz_image_io SOURCES fuzz_image_io.cpp LIBS hpe_tools_common SMOKE_RUNS 100000)
 hpe_fuzz_target(fuzz_cascade_blob SOURCES fuzz_cascade_blob.cpp LIBS hpe_face hpe_tools_cascade SMOKE_RUNS 100000)
+# The XML path (pugixml); a board build without it reads no XML. (run-tests.sh finds the fuzz
+# targets by lines starting with hpe_fuzz_target: keep them unindented.)
+if(HPE_HAVE_PUGIXML)
 hpe_fuzz_target(fuzz_cascade_xml SOURCES fuzz_cascade_xml.cpp LIBS hpe_tools_cascade SMOKE_RUNS 30000)
+endif()
 hpe_fuzz_target(fuzz_dataset SOURCES fuzz_dataset.cpp LIBS hpe_tools_common SMOKE_RUNS 30000)

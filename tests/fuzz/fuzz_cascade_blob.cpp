@@ -42,9 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 }
 
 std::vector<std::vector<uint8_t>> FuzzSeeds() {
-  std::vector<uint8_t> blob;
-  std::string err;
-  if (!hpe::tools::CascadeXmlToBlob(hpe::test::SyntheticCascadeNewXml(), &blob, &err)) std::abort();
+  const std::vector<uint8_t> blob = hpe::test::SyntheticCascadeBlob();
+  if (blob.empty()) std::abort();
   const std::vector<uint8_t> payload(blob.begin() + hpe::kBlobHeaderBytes, blob.end());
   return {blob, payload, std::vector<uint8_t>(hpe::face::kCascadeHeaderBytes, 0)};
 }

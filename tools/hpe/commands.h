@@ -9,7 +9,7 @@ int RunBlob(int argc, char** argv);
 int RunRun(int argc, char** argv);
 int RunCalib(int argc, char** argv);
 int RunStereo(int argc, char** argv);
-int RunCascade(int argc, char** argv);
+int RunCascade(int argc, char** argv);  // builds with pugixml (the host)
 int RunDetect(int argc, char** argv);
 int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
 int RunBench(int argc, char** argv);  // host tools only

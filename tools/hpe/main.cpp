@@ -22,7 +22,9 @@ constexpr Command kCommands[] = {
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
     {"calib", "SVS .ini -> calibration blob (rectification tables + geometry); --check a blob", hpe::tools::RunCalib},
+#if HPE_CASCADE_ON
     {"cascade", "convert an OpenCV Haar cascade XML into the engine's integer cascade blob", hpe::tools::RunCascade},
+#endif
     {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
      hpe::tools::RunDetect},
 #if HPE_HOST_TOOLS_ON

@@ -435,6 +435,10 @@ std::string OpenCvCascadePath(const std::string& file_name) {
   return std::string(dir && *dir ? dir : "/usr/share/opencv4/haarcascades") + "/" + file_name;
 }
 
-std::string DefaultFrontalFaceCascadePath() { return OpenCvCascadePath("haarcascade_frontalface_default.xml"); }
+std::string DefaultFrontalFaceCascadePath() {
+  if (xml::Available()) return OpenCvCascadePath("haarcascade_frontalface_default.xml");
+  const char* blob = std::getenv("HPE_CASCADE_BLOB");
+  return blob && *blob ? blob : HPE_DEFAULT_CASCADE_BLOB;
+}
 
 }  // namespace hpe::tools

@@ -64,7 +64,8 @@ struct CascadeConversion {
   size_t trees = 0, nodes = 0;
 };
 
-// Parses an OpenCV Haar cascade XML document. False with *error on failure.
+// Parses an OpenCV Haar cascade XML document. False with *error on failure
+// (always, saying so, in a build without pugixml: see xml_reader.h).
 bool ParseHaarCascadeXml(const std::string& text, HaarModel* out, std::string* error);
 
 // Converts to a cascade payload (BlobKind::kCascade, version 1).
@@ -79,8 +80,12 @@ bool CascadeXmlToBlob(const std::string& text, std::vector<uint8_t>* blob, std::
 // fly), as blob bytes.
 bool LoadCascadeFileAsBlob(const std::string& path, std::vector<uint8_t>* blob, std::string* error);
 
-// OpenCV's frontal-face cascade as Debian's opencv-data installs it
-// ($HPE_OPENCV_CASCADES overrides the directory).
+// The default face cascade. Where XML is read (pugixml, the host): OpenCV's
+// frontal-face cascade as Debian's opencv-data installs it
+// ($HPE_OPENCV_CASCADES overrides the directory). In a board build without
+// pugixml: that cascade as a blob, $HPE_CASCADE_BLOB or the one the host build
+// converts at build time (build/host/cascades/frontalface_default.blob, the
+// same bytes: cascade_xml_test checks the conversion).
 std::string DefaultFrontalFaceCascadePath();
 std::string OpenCvCascadePath(const std::string& file_name);
 

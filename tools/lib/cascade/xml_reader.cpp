@@ -1,7 +1,12 @@
 #include "tools/lib/cascade/xml_reader.h"
 
-#include <cctype>
+#include <algorithm>
+#include <cstddef>
 #include <cstring>
+
+#if HPE_HAVE_PUGIXML
+#include <pugixml.hpp>
+#endif
 
 namespace hpe::tools::xml {
 namespace {
@@ -9,252 +14,75 @@ namespace {
 constexpr int kMaxDepth = 64;
 constexpr size_t kMaxInput = size_t{64} << 20;
 
-bool IsNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == ':'; }
-bool IsNameChar(char c) {
-  return IsNameStart(c) || std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '.';
-}
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
-class Parser {
- public:
-  explicit Parser(const std::string& s) : s_(s) {}
+#if HPE_HAVE_PUGIXML
 
-  std::unique_ptr<Element> Document(std::string* error) {
-    std::unique_ptr<Element> root;
-    while (true) {
-      SkipSpace();
-      if (pos_ >= s_.size()) break;
-      if (Starts("<?")) {
-        if (!SkipPast("?>", "XML declaration")) break;
-      } else if (Starts("<!--")) {
-        if (!SkipPast("-->", "comment")) break;
-      } else if (Starts("<!")) {
-        Fail("DTD declarations are not supported");
-        break;
-      } else if (Peek() == '<') {
-        if (root) {
-          Fail("more than one root element");
-          break;
-        }
-        root = ParseElement(0);
-        if (!root) break;
-      } else {
-        Fail("text outside the root element");
-        break;
-      }
+// Byte offset -> line (1-based), from the offsets of every line's start.
+class Lines {
+ public:
+  explicit Lines(const std::string& text) {
+    starts_.push_back(0);
+    for (size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '\n') starts_.push_back(i + 1);
     }
-    if (err_.empty() && !root) Fail("no root element");
-    if (!err_.empty()) {
-      if (error) *error = err_;
-      return nullptr;
-    }
-    return root;
+  }
+  int At(ptrdiff_t offset) const {
+    if (offset < 0) return 0;
+    const auto it = std::upper_bound(starts_.begin(), starts_.end(), static_cast<size_t>(offset));
+    return static_cast<int>(it - starts_.begin());
   }
 
  private:
-  char Peek() const { return pos_ < s_.size() ? s_[pos_] : '\0'; }
-  bool Starts(const char* p) const { return s_.compare(pos_, std::strlen(p), p) == 0; }
-  void Advance(size_t n) {
-    for (size_t i = 0; i < n && pos_ < s_.size(); ++i) {
-      if (s_[pos_] == '\n') ++line_;
-      ++pos_;
-    }
-  }
-  void SkipSpace() {
-    while (pos_ < s_.size() && IsSpace(s_[pos_])) Advance(1);
-  }
-  void Fail(const std::string& m) {
-    if (err_.empty()) err_ = "line " + std::to_string(line_) + ": " + m;
-  }
-  bool SkipPast(const char* end, const char* what) {
-    const size_t at = s_.find(end, pos_);
-    if (at == std::string::npos) {
-      Fail(std::string("unterminated ") + what);
-      return false;
-    }
-    Advance(at + std::strlen(end) - pos_);
-    return true;
-  }
-  bool Name(std::string* out) {
-    if (!IsNameStart(Peek())) {
-      Fail("expected a name");
-      return false;
-    }
-    const size_t b = pos_;
-    while (pos_ < s_.size() && IsNameChar(s_[pos_])) ++pos_;
-    *out = s_.substr(b, pos_ - b);
-    return true;
-  }
-  // Decodes entities in s_[b, e) and appends to *out.
-  bool Decode(size_t b, size_t e, std::string* out) {
-    for (size_t i = b; i < e; ++i) {
-      const char c = s_[i];
-      if (c != '&') {
-        out->push_back(c);
-        continue;
-      }
-      const size_t semi = s_.find(';', i);
-      if (semi == std::string::npos || semi >= e || semi - i > 10) {
-        Fail("bad character reference");
-        return false;
-      }
-      const std::string ent = s_.substr(i + 1, semi - i - 1);
-      if (ent == "lt") out->push_back('<');
-      else if (ent == "gt") out->push_back('>');
-      else if (ent == "amp") out->push_back('&');
-      else if (ent == "quot") out->push_back('"');
-      else if (ent == "apos") out->push_back('\'');
-      else if (ent.size() > 1 && ent[0] == '#') {
-        long v = 0;
-        bool ok = true;
-        const bool hex = ent[1] == 'x';
-        for (size_t k = hex ? 2 : 1; k < ent.size(); ++k) {
-          const int d = std::isdigit(static_cast<unsigned char>(ent[k]))
-                            ? ent[k] - '0'
-                            : (hex && std::isxdigit(static_cast<unsigned char>(ent[k])))
-                                  ? std::tolower(static_cast<unsigned char>(ent[k])) - 'a' + 10
-                                  : -1;
-          if (d < 0 || v > 0x10ffff) ok = false;
-          v = v * (hex ? 16 : 10) + (d < 0 ? 0 : d);
-        }
-        if (!ok || v <= 0 || v > 127) {
-          Fail("unsupported character reference &" + ent + ";");
-          return false;
-        }
-        out->push_back(static_cast<char>(v));
-      } else {
-        Fail("unknown entity &" + ent + ";");
-        return false;
-      }
-      i = semi;
-    }
-    return true;
-  }
+  std::vector<size_t> starts_;
+};
 
-  std::unique_ptr<Element> ParseElement(int depth) {
+class Builder {
+ public:
+  explicit Builder(const Lines& lines) : lines_(lines) {}
+
+  // The element `node` (and everything below it) as an Element; nullptr and error_ on refusal.
+  std::unique_ptr<Element> Convert(const pugi::xml_node& node, int depth) {
+    const int line = lines_.At(node.offset_debug());
     if (depth >= kMaxDepth) {
-      Fail("elements nested deeper than 64");
+      Fail(line, "elements nested deeper than 64");
       return nullptr;
     }
     auto el = std::make_unique<Element>();
-    el->line = line_;
-    Advance(1);  // '<'
-    if (!Name(&el->name)) return nullptr;
-    // Attributes.
-    while (true) {
-      const bool had_space = IsSpace(Peek());
-      SkipSpace();
-      if (pos_ >= s_.size()) {
-        Fail("unexpected end of file in the start tag <" + el->name + ">");
-        return nullptr;
-      }
-      if (Starts("/>")) {
-        Advance(2);
-        return el;
-      }
-      if (Peek() == '>') {
-        Advance(1);
-        break;
-      }
-      if (!had_space) {
-        Fail("expected white space, '>' or '/>' in <" + el->name + ">");
-        return nullptr;
-      }
-      std::string an;
-      if (!Name(&an)) return nullptr;
-      SkipSpace();
-      if (Peek() != '=') {
-        Fail("attribute '" + an + "' without '='");
-        return nullptr;
-      }
-      Advance(1);
-      SkipSpace();
-      const char q = Peek();
-      if (q != '"' && q != '\'') {
-        Fail("attribute '" + an + "' value not quoted");
-        return nullptr;
-      }
-      Advance(1);
-      const size_t end = s_.find(q, pos_);
-      if (end == std::string::npos) {
-        Fail("unterminated attribute value");
-        return nullptr;
-      }
-      std::string av;
-      if (s_.find('<', pos_) < end) {
-        Fail("'<' inside an attribute value");
-        return nullptr;
-      }
-      if (!Decode(pos_, end, &av)) return nullptr;
-      Advance(end + 1 - pos_);
-      for (const auto& a : el->attributes) {
-        if (a.first == an) {
-          Fail("duplicate attribute '" + an + "'");
+    el->name = node.name();
+    el->line = line;
+    for (const pugi::xml_attribute& a : node.attributes()) {
+      for (const auto& [seen, value] : el->attributes) {
+        if (seen == a.name()) {
+          Fail(line, "duplicate attribute '" + seen + "' in <" + el->name + ">");
           return nullptr;
         }
       }
-      el->attributes.emplace_back(an, av);
+      el->attributes.emplace_back(a.name(), a.value());
     }
-    // Content.
-    while (true) {
-      if (pos_ >= s_.size()) {
-        Fail("unexpected end of file inside <" + el->name + "> (opened on line " + std::to_string(el->line) + ")");
-        return nullptr;
-      }
-      if (Starts("</")) {
-        Advance(2);
-        std::string cn;
-        if (!Name(&cn)) return nullptr;
-        SkipSpace();
-        if (Peek() != '>') {
-          Fail("expected '>' after </" + cn);
-          return nullptr;
-        }
-        Advance(1);
-        if (cn != el->name) {
-          Fail("closing tag </" + cn + "> does not match <" + el->name + "> (opened on line " +
-               std::to_string(el->line) + ")");
-          return nullptr;
-        }
-        return el;
-      }
-      if (Starts("<!--")) {
-        if (!SkipPast("-->", "comment")) return nullptr;
-        continue;
-      }
-      if (Starts("<![CDATA[")) {
-        Advance(9);
-        const size_t end = s_.find("]]>", pos_);
-        if (end == std::string::npos) {
-          Fail("unterminated CDATA section");
-          return nullptr;
-        }
-        el->text.append(s_, pos_, end - pos_);
-        Advance(end + 3 - pos_);
-        continue;
-      }
-      if (Starts("<?")) {
-        if (!SkipPast("?>", "processing instruction")) return nullptr;
-        continue;
-      }
-      if (Peek() == '<') {
-        auto child = ParseElement(depth + 1);
+    for (const pugi::xml_node& c : node.children()) {
+      if (c.type() == pugi::node_element) {
+        auto child = Convert(c, depth + 1);
         if (!child) return nullptr;
         el->children.push_back(std::move(child));
-        continue;
+      } else if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) {
+        el->text += c.value();
       }
-      const size_t lt = s_.find('<', pos_);
-      const size_t end = lt == std::string::npos ? s_.size() : lt;
-      if (!Decode(pos_, end, &el->text)) return nullptr;
-      Advance(end - pos_);
     }
+    return el;
   }
 
-  const std::string& s_;
-  size_t pos_ = 0;
-  int line_ = 1;
-  std::string err_;
+  void Fail(int line, const std::string& m) {
+    if (error_.empty()) error_ = "line " + std::to_string(line) + ": " + m;
+  }
+  const std::string& error() const { return error_; }
+
+ private:
+  const Lines& lines_;
+  std::string error_;
 };
+
+#endif  // HPE_HAVE_PUGIXML
 
 }  // namespace
 
@@ -272,17 +100,70 @@ std::string Element::TrimmedText() const {
   return text.substr(b, e - b);
 }
 
+bool Available() { return HPE_HAVE_PUGIXML != 0; }
+
 std::unique_ptr<Element> Parse(const std::string& text, std::string* error) {
+  std::string local;
+  std::string* err = error != nullptr ? error : &local;
+#if HPE_HAVE_PUGIXML
   if (text.size() > kMaxInput) {
-    if (error) *error = "input larger than 64 MiB";
+    *err = "input larger than 64 MiB";
     return nullptr;
   }
   if (text.find('\0') != std::string::npos) {
-    if (error) *error = "NUL byte in the input (not a text file)";
+    *err = "NUL byte in the input (not a text file)";
     return nullptr;
   }
-  Parser p(text);
-  return p.Document(error);
+  const Lines lines(text);
+  pugi::xml_document doc;
+  // Comments, processing instructions and the DOCTYPE are not kept; entities of a DTD are
+  // never expanded (pugixml knows only the predefined and numeric ones).
+  const pugi::xml_parse_result r =
+      doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
+  if (!r) {
+    *err = "line " + std::to_string(lines.At(r.offset)) + ": " + r.description();
+    return nullptr;
+  }
+  // pugixml drops character data before and after the root element: refuse it here.
+  size_t first = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (first < text.size() && IsSpace(text[first])) ++first;
+  size_t last = text.size();
+  while (last > first && IsSpace(text[last - 1])) --last;
+  if (first < last && text[first] != '<') {
+    *err = "line " + std::to_string(lines.At(static_cast<ptrdiff_t>(first))) + ": text outside the root element";
+    return nullptr;
+  }
+  if (first < last && text[last - 1] != '>') {
+    *err = "line " + std::to_string(lines.At(static_cast<ptrdiff_t>(last - 1))) + ": text outside the root element";
+    return nullptr;
+  }
+  pugi::xml_node root;
+  for (const pugi::xml_node& c : doc.children()) {
+    if (c.type() == pugi::node_element) {
+      if (root) {
+        *err = "line " + std::to_string(lines.At(c.offset_debug())) + ": more than one root element";
+        return nullptr;
+      }
+      root = c;
+    } else if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) {
+      *err = "line " + std::to_string(lines.At(c.offset_debug())) + ": text outside the root element";
+      return nullptr;
+    }
+  }
+  if (!root) {
+    *err = "no root element";
+    return nullptr;
+  }
+  Builder b(lines);
+  auto el = b.Convert(root, 0);
+  if (!el) *err = b.error();
+  return el;
+#else
+  (void)text;
+  *err = "this build reads no XML (built without pugixml, Debian's libpugixml-dev): convert the cascade "
+         "with `hpe cascade IN.xml -o OUT.blob` on the host and use the blob";
+  return nullptr;
+#endif
 }
 
 }  // namespace hpe::tools::xml

@@ -1,7 +1,16 @@
-// A small XML reader for OpenCV's FileStorage files (cascades): elements,
-// attributes, text, comments, the XML declaration, CDATA and the five
-// predefined entities. No DTDs, no namespaces. Malformed input is refused
-// with a message naming the line.
+// The XML of OpenCV's FileStorage files (cascades), read with pugixml
+// (Debian's libpugixml-dev) into a small element tree: elements, attributes,
+// the character data directly inside each element (text and CDATA, the
+// predefined and numeric entities decoded), the line of each start tag.
+// Comments, processing instructions and the DOCTYPE are skipped (no DTD
+// entities are expanded). Malformed input is refused with a message naming
+// the line: pugixml's errors, and also more than one root element, text
+// outside the root, a duplicate attribute, nesting deeper than 64 and input
+// over 64 MiB.
+//
+// Built only where pugixml is found (HPE_HAVE_PUGIXML: the host; the board
+// builds read cascade blobs made on the host): elsewhere Parse() refuses
+// every document, saying so.
 #pragma once
 
 #include <memory>
@@ -22,6 +31,9 @@ struct Element {
   // Text with leading and trailing white space removed.
   std::string TrimmedText() const;
 };
+
+// Whether this build reads XML at all (pugixml found).
+bool Available();
 
 // Parses a whole document; nullptr and *error ("line N: ...") on failure.
 // Limits: nesting depth 64, 64 MiB of input.
