@@ -1,4 +1,12 @@
 hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp)
+# PNG files are read back with libpng's decoder where the build writes PNG.
+find_package(PNG QUIET)
+if(HPE_HAVE_PNG AND PNG_FOUND)
+  target_link_libraries(tools_test PRIVATE PNG::PNG)
+  target_compile_definitions(tools_test PRIVATE HPE_TEST_PNG=1)
+else()
+  target_compile_definitions(tools_test PRIVATE HPE_TEST_PNG=0)
+endif()
 
 # The hpe program itself, as a user runs it (under qemu in the cross builds).
 add_test(NAME hpe.help COMMAND hpe --help)

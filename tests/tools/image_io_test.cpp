@@ -1,5 +1,9 @@
 #include "tools/common/image_io.h"
 
+#if HPE_TEST_PNG
+#include <png.h>
+#endif
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include "tools/common/cli.h"
 
@@ -90,18 +95,63 @@ TEST(Pfm, RefusesMalformedFiles) {
   EXPECT_NE(err.find("truncated"), std::string::npos);
 }
 
-TEST(Png, WritesAValidSignatureAndChunks) {
-  Image img{300, 300, 3, std::vector<uint8_t>(300 * 300 * 3, 0x80)};  // > one stored block
-  const std::string p = ::testing::TempDir() + "/io_test.png";
-  std::string err;
-  ASSERT_TRUE(WritePng(p, img, &err)) << err;
-  std::vector<uint8_t> raw;
-  ASSERT_TRUE(cli::ReadFile(p, &raw, &err));
-  const uint8_t sig[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  ASSERT_GT(raw.size(), 300u * 300 * 3);
-  EXPECT_TRUE(std::equal(sig, sig + 8, raw.begin()));
-  EXPECT_EQ(std::string(raw.end() - 8, raw.end() - 4), "IEND");
+#if HPE_TEST_PNG
+// Decodes with libpng's reader, an independent path from the writer's options.
+bool ReadBack(const std::string& path, int channels, Image* out) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) return false;
+  png.format = channels == 1 ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
+  out->width = static_cast<int>(png.width);
+  out->height = static_cast<int>(png.height);
+  out->channels = channels;
+  out->pixels.assign(PNG_IMAGE_SIZE(png), 0);
+  const bool ok = png_image_finish_read(&png, nullptr, out->pixels.data(), 0, nullptr) != 0;
+  png_image_free(&png);
+  return ok;
+}
+
+TEST(Png, DecodesToTheSamePixels) {
+  uint32_t state = 12345;  // a pattern no filter predicts: every byte value, noise
+  for (const auto& [w, h, c] : {std::tuple{300, 300, 3}, std::tuple{257, 3, 1}, std::tuple{1, 1, 1},
+                                std::tuple{640, 480, 1}}) {
+    Image img{w, h, c, std::vector<uint8_t>(static_cast<size_t>(w) * h * c)};
+    for (size_t i = 0; i < img.pixels.size(); ++i) {
+      state = state * 1664525u + 1013904223u;
+      img.pixels[i] = (i % 3 == 0) ? static_cast<uint8_t>(i) : static_cast<uint8_t>(state >> 24);
+    }
+    const std::string p = ::testing::TempDir() + "/io_test.png";
+    std::string err;
+    ASSERT_TRUE(WritePng(p, img, &err)) << err;
+    std::vector<uint8_t> raw;
+    ASSERT_TRUE(cli::ReadFile(p, &raw, &err));
+    const uint8_t sig[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    ASSERT_GT(raw.size(), 8u);
+    EXPECT_TRUE(std::equal(sig, sig + 8, raw.begin()));
+    Image back;
+    ASSERT_TRUE(ReadBack(p, c, &back)) << w << "x" << h;
+    EXPECT_EQ(back.width, w);
+    EXPECT_EQ(back.height, h);
+    EXPECT_EQ(back.pixels, img.pixels) << w << "x" << h << "x" << c;
+    std::remove(p.c_str());
+  }
+}
+#endif
+
+TEST(Png, RefusesBadImagesAndWritesNothing) {
+  const std::string p = ::testing::TempDir() + "/io_test_bad.png";
   std::remove(p.c_str());
+  std::string err;
+  EXPECT_FALSE(WritePng(p, Image{2, 2, 3, std::vector<uint8_t>(11)}, &err));
+  EXPECT_NE(err.find("bad image"), std::string::npos) << err;
+  EXPECT_FALSE(WritePng(p, Image{2, 2, 2, std::vector<uint8_t>(8)}, &err));
+  EXPECT_FALSE(WritePng(p, Image{0, 2, 1, {}}, &err));
+  std::vector<uint8_t> raw;
+  EXPECT_FALSE(cli::ReadFile(p, &raw, &err));
+  if (!PngAvailable()) {
+    EXPECT_FALSE(WritePng(p, Image{1, 1, 1, {7}}, &err));
+    EXPECT_NE(err.find("built without libpng"), std::string::npos) << err;
+  }
 }
 
 TEST(ColorizeDisparity, InvalidIsBlackNearIsRed) {

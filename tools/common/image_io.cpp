@@ -5,8 +5,11 @@
 #include <cstring>
 #include <limits>
 
-#include "engine/core/crc32.h"
 #include "tools/common/cli.h"
+
+#if HPE_HAVE_PNG
+#include <png.h>
+#endif
 
 namespace hpe::io {
 namespace {
@@ -233,66 +236,40 @@ bool WritePfm(const std::string& path, const FloatImage& img, std::string* error
   return cli::WriteFileAtomic(path, out.data(), out.size(), error);
 }
 
-namespace {
-void PutBe32(std::vector<uint8_t>* v, uint32_t x) {
-  for (int s = 24; s >= 0; s -= 8) v->push_back(static_cast<uint8_t>(x >> s));
-}
-void PngChunk(std::vector<uint8_t>* out, const char* type, const std::vector<uint8_t>& data) {
-  PutBe32(out, static_cast<uint32_t>(data.size()));
-  const size_t start = out->size();
-  out->insert(out->end(), type, type + 4);
-  out->insert(out->end(), data.begin(), data.end());
-  PutBe32(out, Crc32(std::span<const uint8_t>(out->data() + start, out->size() - start)));
-}
-}  // namespace
+bool PngAvailable() { return HPE_HAVE_PNG != 0; }
 
 bool WritePng(const std::string& path, const Image& img, std::string* error) {
   if (img.width <= 0 || img.height <= 0 || (img.channels != 1 && img.channels != 3) ||
       img.pixels.size() != static_cast<size_t>(img.width) * img.height * img.channels) {
     return Fail(error, path + ": bad image (size/channels do not match the pixels)");
   }
-  // Raw scanlines, each prefixed with filter type 0.
-  const size_t row_bytes = static_cast<size_t>(img.width) * img.channels;
-  std::vector<uint8_t> raw;
-  raw.reserve((row_bytes + 1) * img.height);
-  for (int y = 0; y < img.height; ++y) {
-    raw.push_back(0);
-    raw.insert(raw.end(), img.row(y), img.row(y) + row_bytes);
+#if HPE_HAVE_PNG
+  // libpng's simplified API: no setjmp here, errors come back in image.message.
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(img.width);
+  png.height = static_cast<png_uint_32>(img.height);
+  png.format = img.channels == 1 ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
+  png.flags = PNG_IMAGE_FLAG_FAST;  // pictures people look at: speed over size
+  const png_int_32 stride = img.width * img.channels;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&png, nullptr, &size, 0, img.pixels.data(), stride, nullptr)) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    return Fail(error, path + ": libpng: " + why);
   }
-  // zlib stream with stored (uncompressed) deflate blocks of <= 65535 bytes.
-  std::vector<uint8_t> z = {0x78, 0x01};
-  uint32_t a = 1, b = 0;  // Adler-32
-  for (uint8_t c : raw) {
-    a = (a + c) % 65521u;
-    b = (b + a) % 65521u;
+  std::vector<uint8_t> out(size);
+  if (!png_image_write_to_memory(&png, out.data(), &size, 0, img.pixels.data(), stride, nullptr)) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    return Fail(error, path + ": libpng: " + why);
   }
-  size_t pos = 0;
-  do {
-    const size_t n = std::min<size_t>(65535, raw.size() - pos);
-    const bool last = pos + n == raw.size();
-    z.push_back(last ? 1 : 0);
-    z.push_back(static_cast<uint8_t>(n));
-    z.push_back(static_cast<uint8_t>(n >> 8));
-    z.push_back(static_cast<uint8_t>(~n));
-    z.push_back(static_cast<uint8_t>(~n >> 8));
-    z.insert(z.end(), raw.begin() + static_cast<ptrdiff_t>(pos), raw.begin() + static_cast<ptrdiff_t>(pos + n));
-    pos += n;
-  } while (pos < raw.size());
-  PutBe32(&z, (b << 16) | a);
-
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  std::vector<uint8_t> ihdr;
-  PutBe32(&ihdr, static_cast<uint32_t>(img.width));
-  PutBe32(&ihdr, static_cast<uint32_t>(img.height));
-  ihdr.push_back(8);                             // bit depth
-  ihdr.push_back(img.channels == 1 ? 0 : 2);     // gray / truecolour
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  PngChunk(&out, "IHDR", ihdr);
-  PngChunk(&out, "IDAT", z);
-  PngChunk(&out, "IEND", {});
+  out.resize(size);
   return cli::WriteFileAtomic(path, out.data(), out.size(), error);
+#else
+  return Fail(error, path + ": this build writes no PNG (built without libpng, Debian's libpng-dev); "
+                            "PGM/PPM files are written everywhere");
+#endif
 }
 
 void DrawBox(Image* img, int x0, int y0, int w, int h, uint8_t r, uint8_t g, uint8_t b) {

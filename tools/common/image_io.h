@@ -1,5 +1,5 @@
 // Host image files: PGM/PPM (P5/P6, 8-bit and 16-bit), PFM (Middlebury
-// disparity, one channel) and PNG (uncompressed deflate, for pictures people
+// disparity, one channel) and PNG (written with libpng, for pictures people
 // look at). Every reader refuses malformed files with a message and never
 // reads past the file's bytes.
 #pragma once
@@ -59,8 +59,10 @@ bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* 
 // Little-endian "Pf", scale -1.
 bool WritePfm(const std::string& path, const FloatImage& img, std::string* error);
 
-// Gray or RGB PNG (8-bit), stored deflate blocks: no compression library.
+// Gray or RGB PNG (8-bit) through libpng (Debian's libpng-dev), written
+// atomically. A board build without libpng refuses, saying so (PngAvailable()).
 bool WritePng(const std::string& path, const Image& img, std::string* error);
+bool PngAvailable();
 
 // A one-pixel rectangle outline on an RGB image, clipped to it.
 void DrawBox(Image* img, int x, int y, int w, int h, uint8_t r, uint8_t g, uint8_t b);
