@@ -21,9 +21,12 @@
 #include "engine/face/detect.h"
 #include "tools/common/face_compare.h"
 #include "tools/lib/cascade/haar_cascade.h"
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
 
 namespace {
+
+hpe::hal::ClockPosix g_clock;  // the clock of hal/clock, as on the board
 
 hpe::face::Cascade g_cascade;
 hpe::face::FaceDetector g_detector;
@@ -108,16 +111,16 @@ int main(int argc, char** argv) {
     std::vector<double> te, to;
     std::vector<cv::Rect> cv_faces;
     for (int64_t r = 0; r < repeat; ++r) {
-      int64_t t0 = cli::MonotonicMicros();
+      int64_t t0 = g_clock.NowMicros();
       if (g_detector.Detect(view, &g_faces) != Status::kOk) {
         std::fprintf(stderr, "hpe-bench-detect: engine detection failed\n");
         return 1;
       }
-      te.push_back((cli::MonotonicMicros() - t0) / 1000.0);
-      t0 = cli::MonotonicMicros();
+      te.push_back((g_clock.NowMicros() - t0) / 1000.0);
+      t0 = g_clock.NowMicros();
       cvc.detectMultiScale(gray, cv_faces, scale_factor, static_cast<int>(min_neighbors), 0,
                            cv::Size(static_cast<int>(min_size), static_cast<int>(min_size)));
-      to.push_back((cli::MonotonicMicros() - t0) / 1000.0);
+      to.push_back((g_clock.NowMicros() - t0) / 1000.0);
     }
     std::vector<tools::Box> a, b;
     for (const cv::Rect& r : cv_faces) a.push_back({r.x, r.y, r.width, r.height});

@@ -28,10 +28,13 @@
 #include "engine/stereo/rectify.h"
 #include "engine/stereo/remap_kernels.h"
 #include "engine/stereo/stereo_matcher.h"
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
 #include "tools/lib/stereo/stereo_eval.h"
 
 namespace {
+
+hpe::hal::ClockPosix g_clock;  // the clock of hal/clock, as on the board
 
 using hpe::stereo::CostKind;
 using hpe::stereo::kInvalidDisparity;
@@ -108,9 +111,9 @@ template <typename Fn>
 double MedianMs(int n, Fn&& fn) {
   std::vector<double> t;
   for (int i = 0; i < n; ++i) {
-    const int64_t a = hpe::cli::MonotonicMicros();
+    const int64_t a = g_clock.NowMicros();
     fn();
-    t.push_back(static_cast<double>(hpe::cli::MonotonicMicros() - a) / 1000.0);
+    t.push_back(static_cast<double>(g_clock.NowMicros() - a) / 1000.0);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -122,11 +125,11 @@ template <typename A, typename B>
 double PairedRatio(int n, A&& a, B&& b) {
   std::vector<double> r;
   for (int i = 0; i < n; ++i) {
-    const int64_t t0 = hpe::cli::MonotonicMicros();
+    const int64_t t0 = g_clock.NowMicros();
     a();
-    const int64_t t1 = hpe::cli::MonotonicMicros();
+    const int64_t t1 = g_clock.NowMicros();
     b();
-    const int64_t t2 = hpe::cli::MonotonicMicros();
+    const int64_t t2 = g_clock.NowMicros();
     r.push_back(static_cast<double>(t1 - t0) / static_cast<double>(t2 - t1 > 0 ? t2 - t1 : 1));
   }
   std::sort(r.begin(), r.end());

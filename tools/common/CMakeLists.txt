@@ -2,7 +2,7 @@
 # face-box matching).
 hpe_tool_library(hpe_tools_common
   SOURCES cli.cpp image_io.cpp dataset.cpp blob_file.cpp
-  LIBS hpe_core hpe_face)
+  LIBS hpe_core hpe_face hpe_hal_clock)
 target_compile_definitions(hpe_tools_common PUBLIC HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
 # PNG pictures through libpng: required on the host, optional in a board build (which then writes
 # no PNG, saying so).

@@ -1,12 +1,13 @@
 #include "tools/common/cli.h"
 
+#include "hal/clock/clock.h"
+
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -418,11 +419,11 @@ bool ParseIntList(const std::string& s, std::vector<int64_t>* out) {
   return !out->empty();
 }
 
-int64_t MonotonicMicros() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
+int64_t MonotonicMicros() { return hal::ClockPosix().NowMicros(); }
+
+namespace {
+hal::ClockPosix g_progress_clock;
+}  // namespace
 
 std::string ExecutableDir() {
   char buf[4096];
@@ -434,14 +435,14 @@ std::string ExecutableDir() {
 }
 
 Progress::Progress(std::string label, int64_t total)
-    : label_(std::move(label)), total_(total > 0 ? total : 1), start_us_(MonotonicMicros()),
+    : label_(std::move(label)), total_(total > 0 ? total : 1), start_us_(g_progress_clock.NowMicros()),
       tty_(isatty(STDERR_FILENO) == 1) {}
 
 Progress::~Progress() { Finish(); }
 
 void Progress::Update(int64_t done) {
   if (!tty_ || finished_) return;
-  const int64_t now = MonotonicMicros();
+  const int64_t now = g_progress_clock.NowMicros();
   if (done < total_ && now - last_draw_us_ < 100'000) return;
   last_draw_us_ = now;
   if (done > total_) done = total_;

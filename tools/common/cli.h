@@ -149,7 +149,8 @@ class Progress {
 bool ReadFile(const std::string& path, std::vector<uint8_t>* out, std::string* error);
 bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error);
 
-int64_t MonotonicMicros();
+// Replaced by hal::Clock (hal/clock/clock.h): kept for source compatibility only.
+[[deprecated("use hpe::hal::ClockPosix (hal/clock/clock.h)")]] int64_t MonotonicMicros();
 
 // The directory of the running program (/proc/self/exe), "." if unknown: the
 // demo and the benchmark programs live beside it.

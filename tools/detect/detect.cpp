@@ -16,12 +16,15 @@
 #include "engine/stereo/stereo_matcher.h"
 #include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
 namespace {
+
+hpe::hal::ClockPosix g_clock;  // the clock of hal/clock, as on the board
 
 face::Cascade g_cascade;
 face::FaceDetector g_detector;
@@ -245,9 +248,9 @@ int RunDetect(int argc, char** argv) {
   std::vector<double> ms;
   const int64_t runs = repeat > 0 ? repeat : 1;
   for (int64_t i = 0; i < runs; ++i) {
-    const int64_t t0 = cli::MonotonicMicros();
+    const int64_t t0 = g_clock.NowMicros();
     s = g_detector.Detect(view, &faces);
-    ms.push_back(static_cast<double>(cli::MonotonicMicros() - t0) / 1000.0);
+    ms.push_back(static_cast<double>(g_clock.NowMicros() - t0) / 1000.0);
     if (s != Status::kOk) {
       std::fprintf(stderr, "hpe detect: detection failed (%s)\n", StatusName(s));
       return cli::kExitFailure;

@@ -15,6 +15,7 @@
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
+#include "hal/clock/clock.h"
 #include "tools/common/blob_file.h"
 #include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
@@ -28,7 +29,9 @@ namespace {
 
 pipeline::Pipeline g_pipeline;  // ~20 MB of engine state: static, as on the board
 
-int64_t ClockMicros(void*) { return cli::MonotonicMicros(); }
+// The engine's time source: hal::Clock, as the board program uses it (ClockPosix here).
+hal::ClockPosix g_clock;
+int64_t ClockMicros(void* clock) { return static_cast<hal::Clock*>(clock)->NowMicros(); }
 
 bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
 
@@ -249,7 +252,7 @@ int RunRun(int argc, char** argv) {
   cfg.stereo.block_size = static_cast<int32_t>(block);
   cfg.detect.min_neighbors = static_cast<int32_t>(min_neighbors);
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, nullptr);
+  st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, &g_clock);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
                  st == Status::kUnsupported ? " (the colour image must come rectified)" : "");

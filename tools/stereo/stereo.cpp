@@ -8,6 +8,7 @@
 
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/stereo_matcher.h"
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
@@ -16,6 +17,8 @@
 namespace hpe::tools {
 
 namespace {
+
+hpe::hal::ClockPosix g_clock;  // the clock of hal/clock, as on the board
 // 2.5 MB of workspace: static storage, as on the board.
 hpe::stereo::StereoMatcher g_matcher;
 // Reads the calibration blob at path and replaces *first / *second (the
@@ -223,9 +226,9 @@ int RunStereo(int argc, char** argv) {
   const int runs = repeat > 0 ? static_cast<int>(repeat) : 1;
   std::vector<double> ms;
   for (int i = 0; i < runs; ++i) {
-    const int64_t t0 = cli::MonotonicMicros();
+    const int64_t t0 = g_clock.NowMicros();
     const hpe::Status s = g_matcher.Compute(lv, rv, dv, cv, use_roi ? &roi : nullptr);
-    const int64_t t1 = cli::MonotonicMicros();
+    const int64_t t1 = g_clock.NowMicros();
     if (!hpe::Ok(s)) {
       std::fprintf(stderr, "hpe stereo: compute failed: %s\n", hpe::StatusName(s));
       return cli::kExitFailure;

@@ -3,11 +3,17 @@
 #include <filesystem>
 #include <string>
 
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 #include "tools/synth/dataset.h"
 
 namespace hpe::tools {
+namespace {
+
+hal::ClockPosix g_clock;  // the clock of hal/clock
+
+}  // namespace
 
 int RunSynth(int argc, char** argv) {
   std::string out, size = "320x240", lighting = "daylight", scenario = "portrait", preset;
@@ -124,12 +130,12 @@ int RunSynth(int argc, char** argv) {
   }
   std::string error;
   int64_t n = 0;
-  const int64_t t0 = cli::MonotonicMicros();
+  const int64_t t0 = g_clock.NowMicros();
   if (!synth::WriteDataset(o, &error, &n)) {
     std::fprintf(stderr, "hpe synth: %s\n", error.c_str());
     return cli::kExitFailure;
   }
-  const double sec = (cli::MonotonicMicros() - t0) * 1e-6;
+  const double sec = (g_clock.NowMicros() - t0) * 1e-6;
   if (preview >= 0 && (preview >= n || !synth::WritePreview(out, preview, &error))) {
     std::fprintf(stderr, "hpe synth: preview: %s\n", preview >= n ? "no such frame" : error.c_str());
     return cli::kExitFailure;
