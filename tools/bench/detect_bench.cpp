@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   using namespace hpe;
   std::vector<std::string> images;
   std::string cascade_xml = tools::DefaultFrontalFaceCascadePath();
-  int64_t repeat = 5, min_neighbors = 3, min_size = 0;
+  int32_t repeat = 5, min_neighbors = 3, min_size = 0;
   double scale_factor = 1.1;
   cli::Args args("hpe-bench-detect", "[IMAGE ...] [options]",
                  "Engine Viola-Jones vs OpenCV detectMultiScale, single thread, 640x480.");
@@ -89,8 +89,8 @@ int main(int argc, char** argv) {
   }
   face::DetectParams p;
   p.scale_factor_q24 = static_cast<uint32_t>(std::llround(scale_factor * 16777216.0));
-  p.min_neighbors = static_cast<int32_t>(min_neighbors);
-  p.min_width = p.min_height = static_cast<int32_t>(min_size);
+  p.min_neighbors = min_neighbors;
+  p.min_width = p.min_height = min_size;
   if (g_detector.Init(&g_cascade, p) != Status::kOk) {
     std::fprintf(stderr, "hpe-bench-detect: bad parameters\n");
     return 2;
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     const ConstGrayView view(gray.ptr<uint8_t>(), gray.cols, gray.rows, static_cast<int32_t>(gray.step));
     std::vector<double> te, to;
     std::vector<cv::Rect> cv_faces;
-    for (int64_t r = 0; r < repeat; ++r) {
+    for (int32_t r = 0; r < repeat; ++r) {
       int64_t t0 = g_clock.NowMicros();
       if (g_detector.Detect(view, &g_faces) != Status::kOk) {
         std::fprintf(stderr, "hpe-bench-detect: engine detection failed\n");
@@ -118,8 +118,7 @@ int main(int argc, char** argv) {
       }
       te.push_back((g_clock.NowMicros() - t0) / 1000.0);
       t0 = g_clock.NowMicros();
-      cvc.detectMultiScale(gray, cv_faces, scale_factor, static_cast<int>(min_neighbors), 0,
-                           cv::Size(static_cast<int>(min_size), static_cast<int>(min_size)));
+      cvc.detectMultiScale(gray, cv_faces, scale_factor, min_neighbors, 0, cv::Size(min_size, min_size));
       to.push_back((g_clock.NowMicros() - t0) / 1000.0);
     }
     std::vector<tools::Box> a, b;

@@ -25,7 +25,7 @@ bool IsIdentifier(const std::string& s) {
 
 int RunBlob(int argc, char** argv) {
   std::string action, file, output, symbol = "hpe_blob", kind_name;
-  int64_t version = 1;
+  uint32_t version = 1;
   cli::Args args("hpe blob", "ACTION FILE [options]",
                  "Actions:\n"
                  "  info FILE                      parse FILE, print kind, versions, size and CRC\n"

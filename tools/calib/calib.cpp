@@ -132,7 +132,7 @@ int Apply(const std::string& blob_path, const std::string& left_path, const std:
 }  // namespace
 
 int RunCalib(int argc, char** argv) {
-  std::string input, output, cpp, symbol = "hpe_calibration_blob", example, scale_to;
+  std::string input, output, cpp, symbol = "hpe_calibration_blob", example;
   bool swap = false, check = false, apply = false;
   std::vector<std::string> rest;
   cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] [--scale-to WxH]\n"
@@ -153,8 +153,9 @@ int RunCalib(int argc, char** argv) {
             &swap);
   args.Option("--cpp", "FILE", "also write the blob as C++ source to link into the firmware", &cpp);
   args.Option("--symbol", "NAME", "C++ symbol for --cpp", &symbol);
-  args.Option("--scale-to", "WxH",
-              "rescale the calibration to another image size first (e.g. 320x240 from a 640x480 file)", &scale_to);
+  int32_t scale_w = 0, scale_h = 0;
+  args.Size("--scale-to", "rescale the calibration to another image size first (e.g. 320x240 from a 640x480 file)",
+            &scale_w, &scale_h, 1, 16384);
   args.Flag("--check", "parse INPUT as a calibration blob and print its geometry", &check);
   args.Flag("--apply", "rectify LEFT.pgm RIGHT.pgm (the camera's streams) through the blob INPUT", &apply);
   args.Rest(&rest);
@@ -163,10 +164,7 @@ int RunCalib(int argc, char** argv) {
   args.Epilog("exit codes: 0 success, 1 bad input file or write failure, 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
-  int scale_w = 0, scale_h = 0;
-  if (!scale_to.empty() && !cli::ParseSize(scale_to, &scale_w, &scale_h)) {
-    return args.UsageError("--scale-to needs WxH, not '" + scale_to + "'");
-  }
+  const bool scale = args.Given("--scale-to");
   if (!example.empty()) {
     calib::SvsIni ex = calib::ExampleSvsIni();
     if (scale_w > 0 && !calib::ScaleSvsIni(&ex, scale_w, scale_h)) {
@@ -182,14 +180,14 @@ int RunCalib(int argc, char** argv) {
   }
   if (input.empty()) return args.UsageError("missing argument INPUT");
   if (apply) {
-    if (rest.size() != 2 || output.empty() || check || swap || !cpp.empty() || !scale_to.empty()) {
+    if (rest.size() != 2 || output.empty() || check || swap || !cpp.empty() || scale) {
       return args.UsageError("--apply takes BLOB LEFT.pgm RIGHT.pgm -o PREFIX");
     }
     return Apply(input, rest[0], rest[1], output);
   }
   if (!rest.empty()) return args.UsageError("unexpected argument '" + rest[0] + "'");
   if (check) {
-    if (!output.empty() || !cpp.empty() || swap || !scale_to.empty()) {
+    if (!output.empty() || !cpp.empty() || swap || scale) {
       return args.UsageError("--check takes only the blob to check");
     }
     return Check(input);

@@ -272,7 +272,10 @@ void Args::Size(const std::string& name, const std::string& help, int32_t* width
     *width = *ParseInteger<int32_t>(parts[0]);
     *height = *ParseInteger<int32_t>(parts[1]);
   };
-  o.range = [width, height]() { return "default " + std::to_string(*width) + "x" + std::to_string(*height); };
+  o.range = [width, height]() {
+    return *width > 0 && *height > 0 ? "default " + std::to_string(*width) + "x" + std::to_string(*height)
+                                     : std::string();
+  };
 }
 
 void Args::Alias(const std::string& alias, const std::string& name) { aliases_.emplace_back(alias, name); }

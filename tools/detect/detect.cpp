@@ -34,7 +34,7 @@ stereo::Calibration g_calib;
 
 struct SkinOptions {
   std::string prefix, right, colour, calib;
-  int64_t disparities = 64, block = 9;
+  int32_t disparities = 64, block = 9;
 };
 
 // The face stage on one rectified stereo frame: engine disparity, the depth
@@ -76,8 +76,8 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
     return cli::kExitFailure;
   }
   stereo::MatcherParams mp;
-  mp.num_disparities = static_cast<int32_t>(o.disparities);
-  mp.block_size = static_cast<int32_t>(o.block);
+  mp.num_disparities = o.disparities;
+  mp.block_size = o.block;
   st = g_matcher.Init(mp);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe detect: stereo parameters refused (%s)\n", StatusName(st));
@@ -176,7 +176,9 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
 int RunDetect(int argc, char** argv) {
   std::string image_path, out, cascade_path;
   double scale_factor = 1.1;
-  int64_t min_neighbors = 3, min_size = 0, max_size = 0, repeat = 0;
+  int32_t min_size = 0, max_size = 0, repeat = 0;
+  face::DetectParams p;  // the options write into the detector's parameters
+  p.min_neighbors = 3;
   cli::Args args("hpe detect", "IMAGE [-o faces.csv] [options]",
                  "Prints x,y,w,h of every face the engine's integer Viola-Jones cascade finds in a PGM/PPM "
                  "image (colour is converted to gray). Defaults are OpenCV detectMultiScale's.");
@@ -187,7 +189,7 @@ int RunDetect(int argc, char** argv) {
                                        DefaultFrontalFaceCascadePath(),
               &cascade_path);
   args.Option("--scale-factor", "F", "pyramid step (default 1.1)", &scale_factor, 1.0001, 4.0);
-  args.Option("--min-neighbors", "N", "detections a face needs, 0 = raw windows (default 3)", &min_neighbors, 0,
+  args.Option("--min-neighbors", "N", "detections a face needs, 0 = raw windows (default 3)", &p.min_neighbors, 0,
               1000);
   args.Option("--min-size", "PX", "smallest face side (default 0 = the cascade window)", &min_size, 0, 640);
   args.Option("--max-size", "PX", "largest face side (default 0 = the image)", &max_size, 0, 640);
@@ -233,11 +235,9 @@ int RunDetect(int argc, char** argv) {
     std::fprintf(stderr, "hpe detect: %s: cascade refused (%s)\n", cascade_path.c_str(), StatusName(s));
     return cli::kExitFailure;
   }
-  face::DetectParams p;
   p.scale_factor_q24 = static_cast<uint32_t>(std::llround(scale_factor * 16777216.0));
-  p.min_neighbors = static_cast<int32_t>(min_neighbors);
-  p.min_width = p.min_height = static_cast<int32_t>(min_size);
-  p.max_width = p.max_height = static_cast<int32_t>(max_size);
+  p.min_width = p.min_height = min_size;
+  p.max_width = p.max_height = max_size;
   s = g_detector.Init(&g_cascade, p);
   if (s != Status::kOk) {
     std::fprintf(stderr, "hpe detect: bad parameters (%s)\n", StatusName(s));
@@ -246,8 +246,8 @@ int RunDetect(int argc, char** argv) {
   const ConstGrayView view(img.pixels.data(), img.width, img.height);
   static face::FaceDetections faces;
   std::vector<double> ms;
-  const int64_t runs = repeat > 0 ? repeat : 1;
-  for (int64_t i = 0; i < runs; ++i) {
+  const int32_t runs = repeat > 0 ? repeat : 1;
+  for (int32_t i = 0; i < runs; ++i) {
     const int64_t t0 = g_clock.NowMicros();
     s = g_detector.Detect(view, &faces);
     ms.push_back(static_cast<double>(g_clock.NowMicros() - t0) / 1000.0);

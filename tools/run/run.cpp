@@ -160,7 +160,10 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
 
 int RunRun(int argc, char** argv) {
   std::string source = "demo", output, cascade_path, calib_path;
-  int64_t max_frames = 0, disparities = 48, block = 9;
+  int32_t max_frames = 0;
+  pipeline::PipelineConfig cfg;  // the options write into the engine's configuration
+  cfg.stereo.num_disparities = 48;
+  cfg.stereo.block_size = 9;
   bool quiet = false;
   cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv] [options]",
                  "Runs the head-pose engine on a stereo source and prints one line per frame:\n"
@@ -175,11 +178,10 @@ int RunRun(int argc, char** argv) {
               &cascade_path);
   args.Option("--calib", "FILE", "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini]", &calib_path);
   args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
-  args.Option("--disparities", "N", "disparity search range", &disparities, 16, 128);
-  args.Option("--block", "N", "stereo block size (odd)", &block, 5, 21);
-  int64_t min_neighbors = pipeline::PipelineConfig{}.detect.min_neighbors;
+  args.Option("--disparities", "N", "disparity search range", &cfg.stereo.num_disparities, 16, 128);
+  args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
-              &min_neighbors, 1, 100);
+              &cfg.detect.min_neighbors, 1, 100);
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
@@ -189,8 +191,8 @@ int RunRun(int argc, char** argv) {
   bool explain = false;
   args.Flag("--explain", "print each frame's faces, skin blobs (body-model scores) and depth-silhouette verdict to stderr", &explain);
   if (auto rc = args.Parse(argc, argv)) return *rc;
-  if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
-  if (block % 2 == 0) return args.UsageError("--block must be odd");
+  if (cfg.stereo.num_disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (cfg.stereo.block_size % 2 == 0) return args.UsageError("--block must be odd");
 
   std::string err;
   if (source == "usb") {
@@ -247,10 +249,6 @@ int RunRun(int argc, char** argv) {
     return cli::kExitFailure;
   }
 
-  pipeline::PipelineConfig cfg;
-  cfg.stereo.num_disparities = static_cast<int32_t>(disparities);
-  cfg.stereo.block_size = static_cast<int32_t>(block);
-  cfg.detect.min_neighbors = static_cast<int32_t>(min_neighbors);
   cfg.seed_detector = !depth_only;
   st = g_pipeline.Init(cfg, &calib, &cascade, ClockMicros, &g_clock);
   if (st != Status::kOk) {

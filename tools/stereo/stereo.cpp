@@ -80,15 +80,12 @@ int RectifyThroughCalib(const std::string& path, const std::string& prefix, cons
 }  // namespace
 
 int RunStereo(int argc, char** argv) {
-  const hpe::stereo::MatcherParams defaults;  // the engine's defaults are the command's
-  std::string lr_mode = defaults.lr_mode == hpe::stereo::LrMode::kFull ? "full" : "winners";
-  std::string left_path, right_path, output, png, cost = "sad", roi_text, prefilter = "sobel";
-  std::string calib_path, rectified_prefix;
-  int64_t disparities = defaults.num_disparities, block = defaults.block_size, min_disp = defaults.min_disparity;
-  int64_t repeat = 0, texture = defaults.texture_threshold, uniqueness = defaults.uniqueness_ratio;
-  int64_t speckle = defaults.speckle_window, speckle_range = defaults.speckle_range, cap = defaults.prefilter_cap;
-  int64_t lr_max_diff = defaults.lr_max_diff;
-  bool equiangular = defaults.subpixel_equiangular, no_lr = false, no_subpixel = false, reference = false, census_raw = false;
+  // The engine's defaults are the command's: the options write straight into MatcherParams.
+  hpe::stereo::MatcherParams p;
+  std::string left_path, right_path, output, png, calib_path, rectified_prefix;
+  std::vector<int32_t> roi_values;
+  int32_t repeat = 0;
+  bool no_lr = false, no_subpixel = false, census_raw = false;
   cli::Args args("hpe stereo", "LEFT RIGHT -o DISP.pfm [options]",
                  "Disparity of a rectified stereo pair (8-bit PGM/PPM; colour is converted to gray)\n"
                  "with the engine's integer block matcher, or of a raw pair rectified first through\n"
@@ -98,29 +95,29 @@ int RunStereo(int argc, char** argv) {
   args.Positional("RIGHT", "right image, same size", &right_path);
   args.Option("--output", "DISP.pfm", "disparity output (required)", &output);
   args.Alias("-o", "--output");
-  args.Option("--disparities", "N", "number of disparities, multiple of 16", &disparities, 16, 128);
-  args.Option("--min-disparity", "N", "horopter offset: smallest disparity searched", &min_disp,
-              -128, 256);
-  args.Option("--block", "N", "window side, odd", &block, 5, 21);
-  args.Option("--cost", "sad|census", "matching cost", &cost);
+  args.Option("--disparities", "N", "number of disparities, multiple of 16", &p.num_disparities, 16, 128);
+  args.Option("--min-disparity", "N", "horopter offset: smallest disparity searched", &p.min_disparity, -128, 256);
+  args.Option("--block", "N", "window side, odd", &p.block_size, 5, 21);
+  args.Choice("--cost", "matching cost", &p.cost,
+              {{"sad", hpe::stereo::CostKind::kSad}, {"census", hpe::stereo::CostKind::kCensus}});
   args.Flag("--census-raw", "census of the raw images instead of the 3x3-smoothed ones", &census_raw);
-  args.Option("--prefilter", "sobel|log", "prefilter for SAD and texture", &prefilter);
-  args.Option("--prefilter-cap", "N", "prefilter clamp", &cap, 1, 31);
-  args.Option("--texture", "N", "texture threshold, window sum", &texture, 0,
+  args.Choice("--prefilter", "prefilter for SAD and texture", &p.prefilter,
+              {{"sobel", hpe::stereo::PrefilterKind::kSobelX}, {"log", hpe::stereo::PrefilterKind::kLoG}});
+  args.Option("--prefilter-cap", "N", "prefilter clamp", &p.prefilter_cap, 1, 31);
+  args.Option("--texture", "N", "texture threshold, window sum", &p.texture_threshold, 0,
               hpe::stereo::kMaxWindowCost);
-  args.Option("--uniqueness", "PCT", "uniqueness ratio in percent", &uniqueness, 0, 100);
-  args.Option("--speckle", "N", "speckle filter: smallest region kept in pixels", &speckle, 0,
-              65536);
-  args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px",
-              &speckle_range, 0, 2048);
+  args.Option("--uniqueness", "PCT", "uniqueness ratio in percent", &p.uniqueness_ratio, 0, 100);
+  args.Option("--speckle", "N", "speckle filter: smallest region kept in pixels", &p.speckle_window, 0, 65536);
+  args.Option("--speckle-range", "N", "speckle filter: neighbour difference, 1/16 px", &p.speckle_range, 0, 2048);
   args.Flag("--no-lr", "switch the left-right check off", &no_lr);
-  args.Option("--lr", "full|winners",
-              "left-right check: full right-view search, or left winners only", &lr_mode);
-  args.Option("--lr-max-diff", "N", "left-right check: largest difference kept, pixels", &lr_max_diff, 0, 16);
+  args.Choice("--lr", "left-right check: full right-view search, or left winners only", &p.lr_mode,
+              {{"full", hpe::stereo::LrMode::kFull}, {"winners", hpe::stereo::LrMode::kWinners}});
+  args.Option("--lr-max-diff", "N", "left-right check: largest difference kept, pixels", &p.lr_max_diff, 0, 16);
   args.Flag("--no-subpixel", "whole-pixel disparities", &no_subpixel);
-  args.Flag("--equiangular", "equiangular (V) subpixel fit instead of the parabola", &equiangular);
-  args.Flag("--reference", "use the scalar reference kernels instead of the SIMD path", &reference);
-  args.Option("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_text);
+  args.Flag("--equiangular", "equiangular (V) subpixel fit instead of the parabola", &p.subpixel_equiangular);
+  args.Flag("--reference", "use the scalar reference kernels instead of the SIMD path", &p.reference_kernels);
+  args.List("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_values, 4, 0,
+            kMaxImageWidth > kMaxImageHeight ? kMaxImageWidth : kMaxImageHeight);
   args.Option("--calib", "FILE",
               "calibration blob (hpe calib): rectify LEFT, RIGHT (the camera's streams) first "
               "(a rectified-input blob: swap only)",
@@ -133,45 +130,11 @@ int RunStereo(int argc, char** argv) {
   args.Epilog("exit codes: 0 success, 1 failure (files, sizes, calibration blob), 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (output.empty()) return args.UsageError("-o DISP.pfm is required");
-
-  hpe::stereo::MatcherParams p;
-  p.num_disparities = static_cast<int32_t>(disparities);
-  p.min_disparity = static_cast<int32_t>(min_disp);
-  p.block_size = static_cast<int32_t>(block);
-  p.prefilter_cap = static_cast<int32_t>(cap);
-  p.texture_threshold = static_cast<int32_t>(texture);
-  p.uniqueness_ratio = static_cast<int32_t>(uniqueness);
   p.lr_check = !no_lr;
-  p.lr_max_diff = static_cast<int32_t>(lr_max_diff);
   p.census_smooth = !census_raw;
   p.subpixel = !no_subpixel;
-  p.subpixel_equiangular = equiangular;
-  p.speckle_window = static_cast<int32_t>(speckle);
-  p.speckle_range = static_cast<int32_t>(speckle_range);
-  p.reference_kernels = reference;
-  if (cost == "sad") {
-    p.cost = hpe::stereo::CostKind::kSad;
-  } else if (cost == "census") {
-    p.cost = hpe::stereo::CostKind::kCensus;
-  } else {
-    return args.UsageError("--cost must be sad or census, not '" + cost + "'");
-  }
-  if (lr_mode == "full") {
-    p.lr_mode = hpe::stereo::LrMode::kFull;
-  } else if (lr_mode == "winners") {
-    p.lr_mode = hpe::stereo::LrMode::kWinners;
-  } else {
-    return args.UsageError("--lr must be full or winners, not '" + lr_mode + "'");
-  }
-  if (prefilter == "sobel") {
-    p.prefilter = hpe::stereo::PrefilterKind::kSobelX;
-  } else if (prefilter == "log") {
-    p.prefilter = hpe::stereo::PrefilterKind::kLoG;
-  } else {
-    return args.UsageError("--prefilter must be sobel or log, not '" + prefilter + "'");
-  }
-  if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
-  if (block % 2 == 0) return args.UsageError("--block must be odd");
+  if (p.num_disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (p.block_size % 2 == 0) return args.UsageError("--block must be odd");
 
   io::Image left, right;
   std::string error;
@@ -199,16 +162,12 @@ int RunStereo(int argc, char** argv) {
     return cli::kExitFailure;
   }
   hpe::stereo::Rect roi;
-  const bool use_roi = !roi_text.empty();
+  const bool use_roi = args.Given("--roi");
   if (use_roi) {
-    std::vector<int64_t> v;
-    if (!cli::ParseIntList(roi_text, &v) || v.size() != 4) return args.UsageError("--roi wants x,y,w,h");
-    roi = {static_cast<int32_t>(v[0]), static_cast<int32_t>(v[1]), static_cast<int32_t>(v[2]),
-           static_cast<int32_t>(v[3])};
-    if (roi.x < 0 || roi.y < 0 || roi.w <= 0 || roi.h <= 0 || roi.x + roi.w > left.width ||
-        roi.y + roi.h > left.height) {
-      std::fprintf(stderr, "hpe stereo: --roi %s is not inside the %dx%d image\n", roi_text.c_str(), left.width,
-                   left.height);
+    roi = {roi_values[0], roi_values[1], roi_values[2], roi_values[3]};
+    if (roi.w <= 0 || roi.h <= 0 || roi.x + roi.w > left.width || roi.y + roi.h > left.height) {
+      std::fprintf(stderr, "hpe stereo: --roi %d,%d,%d,%d is not inside the %dx%d image\n", roi.x, roi.y, roi.w,
+                   roi.h, left.width, left.height);
       return cli::kExitFailure;
     }
   }
