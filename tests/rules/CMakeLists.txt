@@ -60,8 +60,8 @@ set_tests_properties(tools_rules.refuses_cross_includes PROPERTIES PASS_REGULAR_
 add_test(NAME tools_rules.refuses_cross_includes_in_tests COMMAND bash ${_tool_check} --tests ${_tool_bad}/tests)
 set_tests_properties(tools_rules.refuses_cross_includes_in_tests PROPERTIES PASS_REGULAR_EXPRESSION
   "tests/face/bad_test.cpp:2: includes \"tools/detect/x.h\"")
-# The fixture's good files must not be reported (only the three bad ones).
-add_test(NAME tools_rules.allows_common_lib_and_commands COMMAND bash ${_tool_check} ${_tool_bad}/tools)
-set_tests_properties(tools_rules.allows_common_lib_and_commands PROPERTIES FAIL_REGULAR_EXPRESSION "good\\.cpp")
+# What the rule allows: own folder, tools/common, tools/lib, tools/hpe/commands.h.
+add_test(NAME tools_rules.allows_common_lib_and_commands COMMAND bash ${_tool_check} ${_tool_bad}/allowed/tools)
+set_tests_properties(tools_rules.allows_common_lib_and_commands PROPERTIES PASS_REGULAR_EXPRESSION "tool includes: ok")
 set_tests_properties(tools_rules.includes tools_rules.test_includes tools_rules.refuses_cross_includes
   tools_rules.refuses_cross_includes_in_tests tools_rules.allows_common_lib_and_commands PROPERTIES LABELS rules)

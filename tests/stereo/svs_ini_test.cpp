@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
+#include "engine/core/blob.h"
+#include "engine/core/crc32.h"
+#include "engine/stereo/calibration.h"
+#include "tools/common/blob_file.h"
 #include "tools/lib/calib/remap.h"
 
 namespace hpe::calib {
@@ -139,6 +144,37 @@ std::string DropSection(std::string text, const std::string& header) {
   EXPECT_NE(a, std::string::npos);
   const size_t b = text.find("\n\n", a);
   return text.erase(a, b - a + 2);
+}
+
+// The example rig's calibration blobs (640x480 and scaled to 320x240) and the example .ini text,
+// as hpe calib made them before its geometry moved onto Eigen (7d4d50c; size and CRC-32 of the whole
+// file): the bytes must not change. Recorded on x86-64 (the host that makes blobs).
+TEST(CalibSvsIni, ExampleBlobsKeepTheirBytes) {
+#if defined(__x86_64__)
+  const struct {
+    int width, height;
+    size_t size;
+    uint32_t crc;
+  } cases[] = {{640, 480, 2457656, 0x473f1dbcu}, {320, 240, 614456, 0xa2281758u}};
+  for (const auto& c : cases) {
+    SvsIni ini = ExampleSvsIni();
+    if (c.width != ini.width) {
+      ASSERT_TRUE(ScaleSvsIni(&ini, c.width, c.height));
+    }
+    CalibrationPayload payload;
+    std::string err;
+    ASSERT_TRUE(BuildCalibration(ini, false, 640, 480, &payload, &err)) << err;
+    const std::vector<uint8_t> blob = tools::MakeBlob(BlobKind::kCalibration, stereo::kCalibrationPayloadVersion,
+                                                      EncodeCalibrationPayload(payload));
+    EXPECT_EQ(blob.size(), c.size) << c.width;
+    EXPECT_EQ(Crc32(std::span<const uint8_t>(blob)), c.crc) << c.width;
+  }
+  const std::string text = WriteSvsIni(ExampleSvsIni());
+  EXPECT_EQ(text.size(), 1332u);
+  EXPECT_EQ(Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size())), 0x8efc1d3au);
+#else
+  GTEST_SKIP() << "blob bytes recorded on x86-64";
+#endif
 }
 
 TEST(CalibSvsIni, AcceptsRealisticFile) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 #include "engine/core/byte_io.h"
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/rectify.h"
@@ -11,57 +13,76 @@
 namespace hpe::calib {
 namespace {
 
-using Vec3 = std::array<double, 3>;
+// The geometry in Eigen's types (Debian's libeigen3-dev): transposes, cross
+// products, norms and scaling are Eigen's. What rounds differently in Eigen
+// stays written out in the order it always had, so every calibration blob and
+// `hpe calib --write-example` keep their bytes: the matrix products (Eigen's
+// 3x3 product changed the example's rectification in the 17th digit), the
+// 3x3 inverse (cofactors divided by the determinant, expanded along the first
+// row; Eigen multiplies by 1/det and expands along the first column) and
+// Rodrigues' formula.
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
 
-Mat33 Mul(const Mat33& a, const Mat33& b) {
-  Mat33 r{};
+// r(i, j) = sum over k = 0, 1, 2 of a(i, k) b(k, j), summed in that order.
+Mat3 Mul(const Mat3& a, const Mat3& b) {
+  Mat3 r = Mat3::Zero();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) r[i][j] += a[i][k] * b[k][j];
+      for (int k = 0; k < 3; ++k) r(i, j) += a(i, k) * b(k, j);
   return r;
 }
 
-Mat33 Transpose(const Mat33& a) {
+Vec3 Mul(const Mat3& a, const Vec3& v) {
+  Vec3 r = Vec3::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) r(i) += a(i, k) * v(k);
+  return r;
+}
+
+Mat3 ToEigen(const Mat33& a) {
+  Mat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = a[i][j];
+  return r;
+}
+
+Mat33 FromEigen(const Mat3& a) {
   Mat33 r{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r[i][j] = a[j][i];
+    for (int j = 0; j < 3; ++j) r[i][j] = a(i, j);
   return r;
 }
 
-Vec3 Mul(const Mat33& a, const Vec3& v) {
-  Vec3 r{};
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) r[i] += a[i][k] * v[k];
-  return r;
-}
-
-bool Invert(const Mat33& m, Mat33* inv) {
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+bool Invert(const Mat3& m, Mat3* inv) {
+  const double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+                     m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+                     m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
   if (!std::isfinite(det) || std::fabs(det) < 1e-12) return false;
-  Mat33& r = *inv;
-  r[0][0] = (m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det;
-  r[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
-  r[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
-  r[1][0] = (m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det;
-  r[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
-  r[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
-  r[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det;
-  r[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
-  r[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
+  Mat3& r = *inv;
+  r(0, 0) = (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) / det;
+  r(0, 1) = (m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2)) / det;
+  r(0, 2) = (m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1)) / det;
+  r(1, 0) = (m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2)) / det;
+  r(1, 1) = (m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0)) / det;
+  r(1, 2) = (m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2)) / det;
+  r(2, 0) = (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0)) / det;
+  r(2, 1) = (m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1)) / det;
+  r(2, 2) = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) / det;
   return true;
 }
 
-Mat33 Rodrigues(const Vec3& om) {
-  const double th = std::sqrt(om[0] * om[0] + om[1] * om[1] + om[2] * om[2]);
-  Mat33 r{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-  if (th < 1e-15) return r;
-  const Vec3 k = {om[0] / th, om[1] / th, om[2] / th};
+// R = cos(th) I + (1 - cos(th)) k k^T + sin(th) [k]x, k = om / th.
+Mat3 Rodrigues(const Vec3& om) {
+  const double th = om.norm();
+  if (th < 1e-15) return Mat3::Identity();
+  const Vec3 k = om / th;
   const double c = std::cos(th), s = std::sin(th), t = 1 - c;
-  const Mat33 kx = {{{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}}};
+  Mat3 kx;
+  kx << 0, -k(2), k(1), k(2), 0, -k(0), -k(1), k(0), 0;
+  Mat3 r;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r[i][j] = (i == j ? c : 0) + t * k[i] * k[j] + s * kx[i][j];
+    for (int j = 0; j < 3; ++j) r(i, j) = (i == j ? c : 0) + t * k(i) * k(j) + s * kx(i, j);
   return r;
 }
 
@@ -105,14 +126,14 @@ CameraModel CameraFromSvs(const SvsCamera& c) {
 }
 
 bool RectifiedToSource(const CameraModel& cam, double u, double v, double* sx, double* sy) {
-  const Mat33 p33 = {{{cam.P[0][0], cam.P[0][1], cam.P[0][2]},
-                      {cam.P[1][0], cam.P[1][1], cam.P[1][2]},
-                      {cam.P[2][0], cam.P[2][1], cam.P[2][2]}}};
-  Mat33 pinv;
+  Mat3 p33;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) p33(i, j) = cam.P[i][j];
+  Mat3 pinv;
   if (!Invert(p33, &pinv)) return false;
-  const Vec3 ray = Mul(Transpose(cam.R), Mul(pinv, Vec3{u, v, 1.0}));
-  if (!(ray[2] > 0)) return false;
-  const double x = ray[0] / ray[2], y = ray[1] / ray[2];
+  const Vec3 ray = Mul(Mat3(ToEigen(cam.R).transpose()), Mul(pinv, Vec3(u, v, 1.0)));
+  if (!(ray(2) > 0)) return false;
+  const double x = ray(0) / ray(2), y = ray(1) / ray(2);
   const double x2 = x * x, y2 = y * y, r2 = x2 + y2, xy = x * y;
   const double radial = 1 + r2 * (cam.k1 + r2 * (cam.k2 + r2 * cam.k3));
   const double xd = x * radial + 2 * cam.p1 * xy + cam.p2 * (r2 + 2 * x2);
@@ -256,25 +277,22 @@ std::vector<uint8_t> EncodeCalibrationPayload(const CalibrationPayload& p) {
 }
 
 void RectifyFromExtrinsics(SvsIni* ini) {
-  const Vec3 om = {ini->Rx, ini->Ry, ini->Rz};
-  const Vec3 T = {ini->Tx, ini->Ty, ini->Tz};
-  const Mat33 r_r = Rodrigues({-0.5 * om[0], -0.5 * om[1], -0.5 * om[2]});
+  const Vec3 om(ini->Rx, ini->Ry, ini->Rz);
+  const Vec3 T(ini->Tx, ini->Ty, ini->Tz);
+  const Mat3 r_r = Rodrigues(-0.5 * om);
   const Vec3 t = Mul(r_r, T);
-  const int idx = std::fabs(t[0]) > std::fabs(t[1]) ? 0 : 1;
-  const double c = t[idx];
-  const double nt = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  Vec3 uu = {0, 0, 0};
-  uu[idx] = c > 0 ? 1 : -1;
-  Vec3 ww = {t[1] * uu[2] - t[2] * uu[1], t[2] * uu[0] - t[0] * uu[2], t[0] * uu[1] - t[1] * uu[0]};
-  const double nw = std::sqrt(ww[0] * ww[0] + ww[1] * ww[1] + ww[2] * ww[2]);
-  if (nw > 0 && nt > 0) {
-    const double a = std::acos(std::min(1.0, std::fabs(c) / nt)) / nw;
-    ww = {ww[0] * a, ww[1] * a, ww[2] * a};
-  }
-  const Mat33 wR = Rodrigues(ww);
-  const Mat33 R1 = Mul(wR, Transpose(r_r));
-  const Mat33 R2 = Mul(wR, r_r);
-  const Vec3 t2 = Mul(R2, T);
+  const int idx = std::fabs(t(0)) > std::fabs(t(1)) ? 0 : 1;
+  const double c = t(idx);
+  const double nt = t.norm();
+  Vec3 uu = Vec3::Zero();
+  uu(idx) = c > 0 ? 1 : -1;
+  Vec3 ww = t.cross(uu);
+  const double nw = ww.norm();
+  if (nw > 0 && nt > 0) ww *= std::acos(std::min(1.0, std::fabs(c) / nt)) / nw;
+  const Mat3 wR = Rodrigues(ww);
+  const Mat33 R1 = FromEigen(Mul(wR, Mat3(r_r.transpose())));
+  const Mat33 R2 = FromEigen(Mul(wR, r_r));
+  const Vec3 t2 = Mul(ToEigen(R2), T);
   const double fc = std::min(ini->left.FocalY(), ini->right.FocalY());
   const double cx = 0.5 * (ini->left.Cx + ini->right.Cx);
   const double cy = 0.5 * (ini->left.Cy + ini->right.Cy);
@@ -282,7 +300,7 @@ void RectifyFromExtrinsics(SvsIni* ini) {
   ini->right.rect = R2;
   ini->left.proj = Mat34{{{fc, 0, cx, 0}, {0, fc, cy, 0}, {0, 0, 1, 0}}};
   ini->right.proj = Mat34{{{fc, 0, cx, 0}, {0, fc, cy, 0}, {0, 0, 1, 0}}};
-  ini->right.proj[idx][3] = t2[idx] * fc;
+  ini->right.proj[idx][3] = t2(idx) * fc;
 }
 
 bool ScaleSvsIni(SvsIni* ini, int width, int height) {

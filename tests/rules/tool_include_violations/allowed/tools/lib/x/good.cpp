@@ -1,0 +1,2 @@
+#include "tools/common/cli.h"
+#include "tools/lib/y/y.h"
