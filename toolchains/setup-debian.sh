@@ -28,7 +28,11 @@ fi
 host_pkgs=(
   build-essential cmake ninja-build pkg-config git perl binutils
   libusb-1.0-0-dev libgpiod-dev            # HAL: camera over libusb, GPIO lines
-  libeigen3-dev                            # host training tool
+  libeigen3-dev                            # host float geometry (hpe calib), training tool
+  libcli11-dev                             # host tools: command line (tools/common/cli)
+  libpugixml-dev                           # host tools: OpenCV cascade XML (hpe cascade)
+  libpng-dev                               # host tools: PNG pictures
+  libcairo2-dev                            # host tools: plots
   googletest libgtest-dev libgmock-dev     # tests (built from /usr/src/googletest)
   libbenchmark-dev valgrind                # benchmarks, callgrind instruction counts
   libopencv-dev opencv-data                # host-only comparisons; trained Haar cascades
