@@ -49,6 +49,25 @@ function(hpe_bench_program name)
   hpe_tool_program(hpe-bench-${name} ${ARGN})
 endfunction()
 
+# hpe_host_package(TARGET VAR PACKAGE IMPORTED DEBIAN_PACKAGE WITHOUT): a Debian library of the host
+# side. Found: TARGET links IMPORTED and VAR is 1. Missing: an error where the host tools are built,
+# otherwise (a board build) VAR is 0 and the message says what the build does WITHOUT it. VAR is
+# also a cache entry (for tests and the command table) and a definition of TARGET.
+function(hpe_host_package target var package imported debian without)
+  find_package(${package} QUIET)
+  if(${package}_FOUND)
+    target_link_libraries(${target} PRIVATE ${imported})
+    set(found 1)
+  elseif(HPE_HOST_TOOLS)
+    message(FATAL_ERROR "${package} not found: install Debian's ${debian} (toolchains/setup-debian.sh)")
+  else()
+    message(STATUS "${package} not found: ${without}")
+    set(found 0)
+  endif()
+  set(${var} ${found} CACHE INTERNAL "${package} found")
+  target_compile_definitions(${target} PRIVATE ${var}=${found})
+endfunction()
+
 set(HPE_HOST_TOOLS_ON 0)
 if(HPE_HOST_TOOLS)
   set(HPE_HOST_TOOLS_ON 1)

@@ -6,17 +6,7 @@ hpe_tool_library(hpe_tools_common
 target_compile_definitions(hpe_tools_common PUBLIC HPE_VERSION="${PROJECT_VERSION}+${HPE_GIT_DESCRIBE}")
 # PNG pictures through libpng: required on the host, optional in a board build (which then writes
 # no PNG, saying so).
-find_package(PNG QUIET)
-if(PNG_FOUND)
-  target_link_libraries(hpe_tools_common PRIVATE PNG::PNG)
-  set(HPE_HAVE_PNG 1 CACHE INTERNAL "libpng found: PNG pictures are written")
-elseif(HPE_HOST_TOOLS)
-  message(FATAL_ERROR "libpng not found: install Debian's libpng-dev (toolchains/setup-debian.sh)")
-else()
-  message(STATUS "libpng not found: this build writes no PNG pictures")
-  set(HPE_HAVE_PNG 0 CACHE INTERNAL "libpng found: PNG pictures are written")
-endif()
-target_compile_definitions(hpe_tools_common PRIVATE HPE_HAVE_PNG=${HPE_HAVE_PNG})
+hpe_host_package(hpe_tools_common HPE_HAVE_PNG PNG PNG::PNG libpng-dev "this build writes no PNG pictures")
 # The command line through CLI11 (Debian's libcli11-dev, header-only).
 find_package(CLI11 CONFIG QUIET)
 if(CLI11_FOUND)
