@@ -148,9 +148,9 @@ std::string DropSection(std::string text, const std::string& header) {
 
 // The example rig's calibration blobs (640x480 and scaled to 320x240) and the example .ini text,
 // as hpe calib made them before its geometry moved onto Eigen (7d4d50c; size and CRC-32 of the whole
-// file): the bytes must not change. Recorded on x86-64 (the host that makes blobs).
+// file): the bytes must not change. The blobs are the same on aarch64 (checked under qemu); the .ini
+// text prints doubles to 17 digits, whose last digits differ there (libm): checked on x86-64.
 TEST(CalibSvsIni, ExampleBlobsKeepTheirBytes) {
-#if defined(__x86_64__)
   const struct {
     int width, height;
     size_t size;
@@ -169,11 +169,10 @@ TEST(CalibSvsIni, ExampleBlobsKeepTheirBytes) {
     EXPECT_EQ(blob.size(), c.size) << c.width;
     EXPECT_EQ(Crc32(std::span<const uint8_t>(blob)), c.crc) << c.width;
   }
+#if defined(__x86_64__)
   const std::string text = WriteSvsIni(ExampleSvsIni());
   EXPECT_EQ(text.size(), 1332u);
   EXPECT_EQ(Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size())), 0x8efc1d3au);
-#else
-  GTEST_SKIP() << "blob bytes recorded on x86-64";
 #endif
 }
 

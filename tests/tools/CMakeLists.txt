@@ -24,8 +24,9 @@ else()
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "no demo sequence at .*hpe synth --preset demo")
 endif()
 # Every subcommand of the command table (and the nested forms) answers -h and --help, exit 0.
+string(JOIN " " _hpe_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
 add_test(NAME hpe.every_subcommand_help
-         COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+         COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> "-DEMULATOR=${_hpe_emulator}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/subcommand_help.cmake)
 set_tests_properties(hpe.every_subcommand_help PROPERTIES PASS_REGULAR_EXPRESSION "subcommands answer -h and --help"
   LABELS cli)
