@@ -91,7 +91,7 @@ struct MatcherParams {
   int32_t prefilter_cap = 31;      // [1, 31]: prefiltered values are clamped to +-cap
   int32_t texture_threshold = 0;   // [0, kMaxWindowCost]: window sum of |prefiltered| below it -> invalid
   // Defaults (uniqueness 5, LrMode::kWinners, census_smooth) from the measured sweep
-  // `hpe-stereo-bench --sweep` on the Middlebury pairs (tools/stereo/README.md).
+  // `hpe-bench-stereo --sweep` on the Middlebury pairs (tools/stereo/README.md).
   int32_t uniqueness_ratio = 5;    // [0, 100] percent; 0 = off. Invalid when some cost c more
                                    // than one disparity from the best c1 has c <= c1 + floor(c1 * ratio / 100)
   bool lr_check = true;            // left-right consistency check

@@ -3,12 +3,14 @@
 // synthetic scene with a person, a hand and a wooden panel (whole frame, and
 // the stereo region around the head as while tracking); and of the
 // depth silhouette alone (depth_head.h), as when colour finds no head.
-//   build/host/tests/face_bench [--benchmark_filter=...]
+//   build/host/bin/hpe-bench-face [--benchmark_filter=...]
 // Run under callgrind for instruction counts:
-//   valgrind --tool=callgrind build/host/tests/face_bench --benchmark_filter=640 --benchmark_min_time=0.01
+//   valgrind --tool=callgrind build/host/bin/hpe-bench-face --benchmark_filter=640 --benchmark_min_time=0.01
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "engine/core/arena.h"
@@ -84,4 +86,22 @@ BENCHMARK(BM_DepthSilhouette)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Google Benchmark's main, plus the -h / --help every `hpe bench` program answers.
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  static char help[] = "--help";
+  for (char*& a : args) {
+    if (std::string(a) == "-h" || std::string(a) == "--help") {
+      std::printf("usage: hpe-bench-face [Google Benchmark options]    (hpe bench face)\n\n"
+                  "Per-frame cost of the face stage's colour-and-depth head finder and of the depth\n"
+                  "silhouette on a synthetic 640x480 / 320x240 scene.\n\n");
+      a = help;
+    }
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -157,7 +157,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 // One pass of each filter over the sequence, outside Google Benchmark, for
 // instruction counts:  valgrind --tool=callgrind --toggle-collect='*OnePass*'
-//                      build/host/tests/kalman_bench --one-pass
+//                      build/host/bin/hpe-bench-kalman --one-pass
 static __attribute__((noinline)) int32_t FixedOnePass(const std::vector<Frame>& seq) {
   hpe::filter::AngleKalman k;
   if (k.Init(Params()) != hpe::Status::kOk) return 0;

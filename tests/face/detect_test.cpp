@@ -12,7 +12,7 @@
 #include "engine/face/detect.h"
 #include "tests/face/synthetic_cascade.h"
 #include "tests/support/heap_guard.h"
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 namespace hpe::face {
 namespace {
@@ -26,9 +26,8 @@ FaceDetections g_faces;
 GroupScratch g_scratch;
 
 void LoadSynthetic(const std::string& stump_threshold) {
-  std::vector<uint8_t> blob;
-  std::string err;
-  ASSERT_TRUE(tools::CascadeXmlToBlob(test::SyntheticCascadeNewXml(stump_threshold), &blob, &err)) << err;
+  const std::vector<uint8_t> blob = test::SyntheticCascadeBlob(stump_threshold);
+  ASSERT_FALSE(blob.empty());
   ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
   ASSERT_EQ(g_detector.Init(&g_cascade, DetectParams{}), Status::kOk);
 }

@@ -14,7 +14,7 @@
 #include "engine/pose/pose_model.h"
 #include "tests/fuzz/fuzz_target.h"
 #include "tests/pose/pose_model_seeds.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include "tests/pose/pose_model_seeds.h"
 #include "tests/support/golden.h"
 #include "tests/support/heap_guard.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 #include "tools/common/float_mlp.h"
 #include "tools/common/pose_model.h"
 

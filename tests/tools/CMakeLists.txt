@@ -1,4 +1,12 @@
 hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp)
+# PNG files are read back with libpng's decoder where the build writes PNG.
+find_package(PNG QUIET)
+if(HPE_HAVE_PNG AND PNG_FOUND)
+  target_link_libraries(tools_test PRIVATE PNG::PNG)
+  target_compile_definitions(tools_test PRIVATE HPE_TEST_PNG=1)
+else()
+  target_compile_definitions(tools_test PRIVATE HPE_TEST_PNG=0)
+endif()
 
 # The hpe program itself, as a user runs it (under qemu in the cross builds).
 add_test(NAME hpe.help COMMAND hpe --help)
@@ -15,6 +23,13 @@ else()
   # A board build cannot render the demo: it must say how to get one, and fail.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "no demo sequence at .*hpe synth --preset demo")
 endif()
+# Every subcommand of the command table (and the nested forms) answers -h and --help, exit 0.
+string(JOIN " " _hpe_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+add_test(NAME hpe.every_subcommand_help
+         COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> "-DEMULATOR=${_hpe_emulator}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/subcommand_help.cmake)
+set_tests_properties(hpe.every_subcommand_help PROPERTIES PASS_REGULAR_EXPRESSION "subcommands answer -h and --help"
+  LABELS cli)
 add_test(NAME hpe.run_help COMMAND hpe run --help)
 set_tests_properties(hpe.run_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe run")
 add_test(NAME hpe.blob_info_rejects_garbage COMMAND hpe blob info ${PROJECT_SOURCE_DIR}/README.md)

@@ -1,7 +1,9 @@
-// hpe bench stereo|detect|pose [options]: the engine against its OpenCV (or
-// Eigen) peer, measured in one run. The benchmarks link OpenCV or Eigen, which
-// the hpe program itself must not, so each is its own program next to hpe
-// (bin/) and this subcommand hands over to it.
+// hpe bench stereo|detect|face|pose [options]: the engine against its peer
+// (OpenCV, Eigen) or alone (Google Benchmark), measured in one run. The
+// benchmarks link OpenCV, Eigen or Google Benchmark, which the hpe program
+// itself must not, so each is its own program next to hpe, bin/hpe-bench-NAME,
+// and this subcommand hands over to it. A new bench is one line in kBenches and
+// one hpe_bench_program() in CMake.
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,24 +19,23 @@ namespace hpe::tools {
 namespace {
 
 struct Bench {
-  const char* name;
-  const char* program;
+  const char* name;  // the program is bin/hpe-bench-NAME
   const char* summary;
 };
 
 constexpr Bench kBenches[] = {
-    {"stereo", "hpe-stereo-bench",
-     "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
-    {"detect", "hpe-bench-detect",
-     "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
-    {"pose", "hpe-pose-bench",
-     "engine int8 networks vs an Eigen float forward pass of each shape: time ratio; pattern builder time"},
+    {"stereo", "engine block matcher vs OpenCV StereoBM: time ratio, bad-pixel rates on the Middlebury pairs"},
+    {"detect", "engine Viola-Jones vs OpenCV detectMultiScale: time ratio, detection agreement"},
+    {"face", "skin + closing + blobs + head, and the depth silhouette, per frame (Google Benchmark)"},
+    {"pose", "engine int8 networks vs an Eigen float forward pass of each shape: time ratio; pattern builder time"},
+    {"kalman", "fixed-point Kalman filter vs an Eigen float one: time ratio (Google Benchmark)"},
 };
 
 void Usage(FILE* out) {
   std::fprintf(out,
                "usage: hpe bench BENCH [options]    (hpe bench BENCH --help for its options)\n\n"
-               "Times the engine against its OpenCV or Eigen peer in the same run, single thread.\n\nbenches:\n");
+               "Times the engine, single thread: against its OpenCV or Eigen peer in the same run\n"
+               "(stereo, detect, pose), or alone (face). Each bench is the program bin/hpe-bench-BENCH.\n\nbenches:\n");
   for (const Bench& b : kBenches) std::fprintf(out, "  %-8s %s\n", b.name, b.summary);
 }
 
@@ -52,11 +53,11 @@ int RunBench(int argc, char** argv) {
   }
   for (const Bench& b : kBenches) {
     if (which != b.name) continue;
-    const std::string path = cli::ExecutableDir() + "/" + b.program;
+    const std::string path = cli::ExecutableDir() + "/hpe-bench-" + b.name;
     if (access(path.c_str(), X_OK) != 0) {
       std::fprintf(stderr,
-                   "hpe bench %s: %s is not built (it needs OpenCV or Eigen: Debian's libopencv-dev, "
-                   "libeigen3-dev, then reconfigure with -DHPE_BUILD_BENCHMARKS=ON)\n",
+                   "hpe bench %s: %s is not built (it needs OpenCV, Eigen or Google Benchmark: Debian's "
+                   "libopencv-dev, libeigen3-dev, libbenchmark-dev, then reconfigure with -DHPE_BUILD_BENCHMARKS=ON)\n",
                    b.name, path.c_str());
       return cli::kExitFailure;
     }

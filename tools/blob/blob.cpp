@@ -6,7 +6,7 @@
 
 #include "engine/core/blob.h"
 #include "engine/core/crc32.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 #include "tools/common/cli.h"
 #include "tools/common/pose_model.h"
 #include "tools/hpe/commands.h"
@@ -26,7 +26,7 @@ bool IsIdentifier(const std::string& s) {
 
 int RunBlob(int argc, char** argv) {
   std::string action, file, output, symbol = "hpe_blob", kind_name;
-  int64_t version = 1;
+  uint32_t version = 1;
   cli::Args args("hpe blob", "ACTION FILE [options]",
                  "Actions:\n"
                  "  info FILE                      parse FILE, print kind, versions, size and CRC\n"

@@ -9,7 +9,7 @@
 #include "engine/core/blob.h"
 #include "engine/core/byte_io.h"
 #include "engine/core/status.h"
-#include "tools/blob/blob_file.h"
+#include "tools/common/blob_file.h"
 
 namespace hpe::tools {
 

@@ -22,13 +22,15 @@ constexpr Command kCommands[] = {
     {"blob", "inspect, check, pack a blob, or emit it as C++ source for the firmware",
      hpe::tools::RunBlob},
     {"calib", "SVS .ini -> calibration blob (rectification tables + geometry); --check a blob", hpe::tools::RunCalib},
+#if HPE_CASCADE_ON
     {"cascade", "convert an OpenCV Haar cascade XML into the engine's integer cascade blob", hpe::tools::RunCascade},
+#endif
     {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
      hpe::tools::RunDetect},
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},
-    {"bench", "the engine against OpenCV (StereoBM, detectMultiScale) in one run: time ratios, quality",
+    {"bench", "benchmarks: stereo, detect (the engine vs OpenCV in one run: time ratios, quality), face",
      hpe::tools::RunBench},
     {"train", "head-pose networks from the engine's own patterns (Eigen) -> int8 model blob",
      hpe::tools::RunTrain},

@@ -1,4 +1,4 @@
-#include "tools/cascade/haar_cascade.h"
+#include "tools/lib/cascade/haar_cascade.h"
 
 #include <cerrno>
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include "engine/core/blob.h"
 #include "engine/face/cascade.h"
-#include "tools/blob/blob_file.h"
-#include "tools/cascade/xml_reader.h"
+#include "tools/common/blob_file.h"
+#include "tools/lib/cascade/xml_reader.h"
 #include "tools/common/cli.h"
 
 namespace hpe::tools {
@@ -435,6 +435,10 @@ std::string OpenCvCascadePath(const std::string& file_name) {
   return std::string(dir && *dir ? dir : "/usr/share/opencv4/haarcascades") + "/" + file_name;
 }
 
-std::string DefaultFrontalFaceCascadePath() { return OpenCvCascadePath("haarcascade_frontalface_default.xml"); }
+std::string DefaultFrontalFaceCascadePath() {
+  if (xml::Available()) return OpenCvCascadePath("haarcascade_frontalface_default.xml");
+  const char* blob = std::getenv("HPE_CASCADE_BLOB");
+  return blob && *blob ? blob : HPE_DEFAULT_CASCADE_BLOB;
+}
 
 }  // namespace hpe::tools

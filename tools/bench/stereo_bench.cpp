@@ -1,8 +1,8 @@
-// hpe-stereo-bench: the engine's block matcher against OpenCV's StereoBM
+// hpe-bench-stereo: the engine's block matcher against OpenCV's StereoBM
 // (single thread, same images, same block size and disparity range; the
 // engine with its defaults and with StereoBM's post-filter settings).
 //
-//   hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]
+//   hpe-bench-stereo [--data DIR] [--repeat N] [--sweep]
 //
 // 1. Quality on the Middlebury pairs with masks (tsukuba, venus, teddy):
 //    bad-1.0 and bad-2.0 rates on nonocc and all pixels (invalid counts as bad)
@@ -29,10 +29,13 @@
 #include "engine/stereo/rectify.h"
 #include "engine/stereo/remap_kernels.h"
 #include "engine/stereo/stereo_matcher.h"
+#include "hal/clock/clock.h"
 #include "tools/common/cli.h"
-#include "tools/stereo/stereo_eval.h"
+#include "tools/lib/stereo/stereo_eval.h"
 
 namespace {
+
+hpe::hal::ClockPosix g_clock;  // the clock of hal/clock, as on the board
 
 using hpe::stereo::CostKind;
 using hpe::stereo::kInvalidDisparity;
@@ -109,9 +112,9 @@ template <typename Fn>
 double MedianMs(int n, Fn&& fn) {
   std::vector<double> t;
   for (int i = 0; i < n; ++i) {
-    const int64_t a = hpe::cli::MonotonicMicros();
+    const int64_t a = g_clock.NowMicros();
     fn();
-    t.push_back(static_cast<double>(hpe::cli::MonotonicMicros() - a) / 1000.0);
+    t.push_back(static_cast<double>(g_clock.NowMicros() - a) / 1000.0);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -123,11 +126,11 @@ template <typename A, typename B>
 double PairedRatio(int n, A&& a, B&& b) {
   std::vector<double> r;
   for (int i = 0; i < n; ++i) {
-    const int64_t t0 = hpe::cli::MonotonicMicros();
+    const int64_t t0 = g_clock.NowMicros();
     a();
-    const int64_t t1 = hpe::cli::MonotonicMicros();
+    const int64_t t1 = g_clock.NowMicros();
     b();
-    const int64_t t2 = hpe::cli::MonotonicMicros();
+    const int64_t t2 = g_clock.NowMicros();
     r.push_back(static_cast<double>(t1 - t0) / static_cast<double>(t2 - t1 > 0 ? t2 - t1 : 1));
   }
   std::sort(r.begin(), r.end());
@@ -157,7 +160,7 @@ int Sweep(const std::string& data) {
   for (int i = 0; i < 3; ++i) {
     std::string err;
     if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sets[i].name, sets[i].name, &loaded[i], &err)) {
-      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
       return 1;
     }
     cv::Ptr<cv::StereoBM> bm = MakeBm(sets[i].nd);
@@ -209,20 +212,15 @@ int Sweep(const std::string& data) {
 
 int main(int argc, char** argv) {
   std::string data = std::string(HPE_SOURCE_DIR_FOR_BENCH) + "/../shared/data/stereo";
-  int repeat = 15;
+  int32_t repeat = 15;
   bool sweep = false;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
-      data = argv[++i];
-    } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--sweep")) {
-      sweep = true;
-    } else {
-      std::fprintf(stderr, "usage: hpe-stereo-bench [--data DIR] [--repeat N] [--sweep]\n");
-      return std::strcmp(argv[i], "--help") ? 2 : 0;
-    }
-  }
+  hpe::cli::Args args("hpe-bench-stereo", "[--data DIR] [--repeat N] [--sweep]",
+                      "The engine's block matcher against OpenCV's StereoBM on the Middlebury pairs, one\n"
+                      "thread, in the same run: median times, their ratio, bad-pixel rates. (hpe bench stereo)");
+  args.Option("--data", "DIR", "the Middlebury sets (tsukuba, venus, teddy)", &data);
+  args.Option("--repeat", "N", "timed runs per pair and matcher (median)", &repeat, 1, 10000);
+  args.Flag("--sweep", "bad-pixel rates over costs, LR modes, uniqueness and texture instead", &sweep);
+  if (auto rc = args.Parse(argc, argv)) return *rc;
   cv::setNumThreads(1);
   if (sweep) return Sweep(data);
   std::printf("engine kernels: %s; OpenCV %s, threads %d\n\n", hpe::stereo::kernels::SimdKernels().name,
@@ -248,7 +246,7 @@ int main(int argc, char** argv) {
     StereoSet s;
     std::string err;
     if (!hpe::tools::stereo::LoadStereoSet(data + "/" + sc.name, sc.name, &s, &err)) {
-      std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+      std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
       return 1;
     }
     auto report = [&](const char* method, const std::vector<int16_t>& d) {
@@ -281,7 +279,7 @@ int main(int argc, char** argv) {
   std::string err;
   if (!hpe::io::ReadPnm(data + "/reindeer_half/left.pgm", &big_l, &err, 1) ||
       !hpe::io::ReadPnm(data + "/reindeer_half/right.pgm", &big_r, &err, 1)) {
-    std::fprintf(stderr, "hpe-stereo-bench: %s\n", err.c_str());
+    std::fprintf(stderr, "hpe-bench-stereo: %s\n", err.c_str());
     return 1;
   }
   const hpe::io::Image l = Crop(big_l, 640, 480), r = Crop(big_r, 640, 480);
