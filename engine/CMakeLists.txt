@@ -2,6 +2,7 @@
 # One static library per stage; every library is checked by engine_rules.
 add_subdirectory(core)
 add_subdirectory(stereo)
+add_subdirectory(camera)
 add_subdirectory(face)
 add_subdirectory(filter)
 add_subdirectory(pipeline)

@@ -28,3 +28,4 @@ hpe_fuzz_target(fuzz_image_io SOURCES fuzz_image_io.cpp LIBS hpe_tools_common SM
 hpe_fuzz_target(fuzz_cascade_blob SOURCES fuzz_cascade_blob.cpp LIBS hpe_face hpe_tools_cascade SMOKE_RUNS 100000)
 hpe_fuzz_target(fuzz_cascade_xml SOURCES fuzz_cascade_xml.cpp LIBS hpe_tools_cascade SMOKE_RUNS 30000)
 hpe_fuzz_target(fuzz_dataset SOURCES fuzz_dataset.cpp LIBS hpe_tools_common SMOKE_RUNS 30000)
+hpe_fuzz_target(fuzz_deinterlace SOURCES fuzz_deinterlace.cpp LIBS hpe_camera_decode SMOKE_RUNS 300000)
