@@ -5,3 +5,4 @@ pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 
 add_subdirectory(clock)
 add_subdirectory(board)
+add_subdirectory(camera)

@@ -1,0 +1,26 @@
+# hal/: the camera (payload parser, fake, UVC over libusb against an emulated
+# camera) and GPIO. The emulated-device tests need umockdev and run natively
+# only (under qemu-user libusb discovery never returns; HAL-NOTES section 5).
+
+# hal_test(NAME LABEL SOURCES ... LIBS ...): like hpe_test, with its own label.
+function(hal_test name label)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:hpe_heap_guard>)
+  target_link_libraries(${name} PRIVATE hpe_test_support GTest::gtest_main ${ARG_LIBS})
+  hpe_host_target(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS "${label}" TIMEOUT 120)
+endfunction()
+
+hal_test(hal_camera_test usb SOURCES uvc_payload_test.cpp fake_camera_test.cpp LIBS hpe_hal_camera)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(UMOCKDEV IMPORTED_TARGET umockdev-1.0)
+if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  hal_test(hal_usb_test usb SOURCES usb_camera_test.cpp uvc_emulator.cpp LIBS hpe_hal_camera PkgConfig::UMOCKDEV)
+  # The preload library in the executable itself: no wrapper program needed.
+  target_link_options(hal_usb_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
+else()
+  message(STATUS "umockdev-1.0 not found or cross-compiling: hal_usb_test not built")
+endif()
