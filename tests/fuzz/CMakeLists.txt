@@ -29,3 +29,4 @@ hpe_fuzz_target(fuzz_cascade_blob SOURCES fuzz_cascade_blob.cpp LIBS hpe_face hp
 hpe_fuzz_target(fuzz_cascade_xml SOURCES fuzz_cascade_xml.cpp LIBS hpe_tools_cascade SMOKE_RUNS 30000)
 hpe_fuzz_target(fuzz_dataset SOURCES fuzz_dataset.cpp LIBS hpe_tools_common SMOKE_RUNS 30000)
 hpe_fuzz_target(fuzz_deinterlace SOURCES fuzz_deinterlace.cpp LIBS hpe_camera_decode SMOKE_RUNS 300000)
+hpe_fuzz_target(fuzz_uvc_payload SOURCES fuzz_uvc_payload.cpp LIBS hpe_hal_uvc_payload SMOKE_RUNS 300000)
