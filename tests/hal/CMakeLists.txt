@@ -24,3 +24,12 @@ if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
 else()
   message(STATUS "umockdev-1.0 not found or cross-compiling: hal_usb_test not built")
 endif()
+
+# GPIO: logic and fake everywhere; the emulated gpiochip natively with umockdev.
+if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  hal_test(hal_gpio_test gpio SOURCES gpio_test.cpp gpiochip_emulator.cpp LIBS hpe_hal_gpio PkgConfig::UMOCKDEV)
+  target_compile_definitions(hal_gpio_test PRIVATE HPE_GPIO_TEST_UMOCKDEV=1)
+  target_link_options(hal_gpio_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
+else()
+  hal_test(hal_gpio_test gpio SOURCES gpio_test.cpp LIBS hpe_hal_gpio)
+endif()
