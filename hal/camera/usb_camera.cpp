@@ -372,6 +372,57 @@ CameraStatus UsbCamera::StartStreaming() {
   return CameraStatus::kOk;
 }
 
+CameraStatus UsbCamera::ReadCalibrationText(char* out, size_t cap, size_t* len) {
+  *len = 0;
+  if (!open_) return CameraStatus::kNotOpen;
+  if (handle_ == nullptr) return CameraStatus::kDisconnected;
+  constexpr int kWordsPerRequest = 64;
+  uint8_t buf[kWordsPerRequest * 4];
+  for (size_t word = 0; word * 4 < kMaxCalibrationBytes; word += kWordsPerRequest) {
+    const int r = libusb_control_transfer(handle_, 0xC0, kVendorReadCalibration, static_cast<uint16_t>(word), 0, buf,
+                                          sizeof(buf), kControlTimeoutMs);
+    if (r == LIBUSB_ERROR_PIPE) return word == 0 ? CameraStatus::kUnsupported : CameraStatus::kOk;
+    if (r < 0) return FromLibusb(r);
+    for (int i = 0; i + 4 <= r; i += 4) {
+      const uint32_t w = static_cast<uint32_t>(buf[i]) << 24 | static_cast<uint32_t>(buf[i + 1]) << 16 |
+                         static_cast<uint32_t>(buf[i + 2]) << 8 | buf[i + 3];
+      if (w == 0 || w == 0xffffffffu) return CameraStatus::kOk;
+      for (int k = 0; k < 4; ++k) {
+        const char ch = static_cast<char>(buf[i + k]);
+        if (ch == '\0') return CameraStatus::kOk;  // text ends inside the word
+        if (*len < cap) out[(*len)++] = ch;
+      }
+    }
+    if (r < static_cast<int>(sizeof(buf))) return CameraStatus::kOk;  // short answer: the end
+  }
+  return CameraStatus::kOk;
+}
+
+CameraStatus LoadCalibrationText(UsbCamera* cam, const char* fallback_path, std::string* text, bool* from_device) {
+  text->clear();
+  *from_device = false;
+  if (cam != nullptr) {
+    char buf[UsbCamera::kMaxCalibrationBytes];
+    size_t n = 0;
+    if (cam->ReadCalibrationText(buf, sizeof(buf), &n) == CameraStatus::kOk && n > 0) {
+      text->assign(buf, n);
+      *from_device = true;
+      return CameraStatus::kOk;
+    }
+  }
+  if (fallback_path == nullptr) return CameraStatus::kNoDevice;
+  const int fd = ::open(fallback_path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return CameraStatus::kNoDevice;
+  char buf[4096];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof(buf));
+    if (r <= 0) break;
+    text->append(buf, static_cast<size_t>(r));
+  }
+  ::close(fd);
+  return text->empty() ? CameraStatus::kNoDevice : CameraStatus::kOk;
+}
+
 void UsbCamera::OnDeviceLeft(libusb_device* dev) {
   if (handle_ != nullptr && dev == libusb_get_device(handle_)) disconnected_ = true;
 }

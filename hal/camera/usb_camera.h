@@ -31,6 +31,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "engine/camera/stereo_decode.h"
@@ -102,6 +103,16 @@ class UsbCamera final : public FrameSource {
 
   const UsbCameraStats& stats() const { return stats_; }
 
+  // The SVS calibration text the camera stores (Videre-style: up to 4 KB read
+  // as big-endian 32-bit words until a word 0 or 0xffffffff), through the
+  // vendor request kVendorReadCalibration (bmRequestType 0xC0, wValue = word
+  // index, 64 words a request). Valid after Open. kUnsupported when the
+  // camera stalls the request (it has none: use a file, LoadCalibrationText);
+  // `*len` bytes of text are written to out (not NUL-terminated unless room).
+  static constexpr uint8_t kVendorReadCalibration = 0x5C;
+  static constexpr size_t kMaxCalibrationBytes = 4096;
+  CameraStatus ReadCalibrationText(char* out, size_t cap, size_t* len);
+
   // libusb hotplug entry ("device left"); not for other callers.
   void OnDeviceLeft(libusb_device* dev);
 
@@ -158,5 +169,10 @@ class UsbCamera final : public FrameSource {
   uint64_t delivered_ = 0;
   UsbCameraStats stats_;
 };
+
+// Calibration text from the camera when it has one, else from `fallback_path`
+// (an SVS .ini file; null: none). `*from_device` says which. kNoDevice when
+// neither gives text.
+CameraStatus LoadCalibrationText(UsbCamera* cam, const char* fallback_path, std::string* text, bool* from_device);
 
 }  // namespace hpe::hal

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "tests/hal/uvc_emulator.h"
@@ -351,6 +352,49 @@ TEST(UsbCamera, IsochronousPicksTheAlternateSettingThatFits) {
   EXPECT_EQ(cam.Stop(), CameraStatus::kOk);
   EXPECT_EQ(emu.alt_setting(), 0);
   cam.Close();
+}
+
+TEST(UsbCamera, ReadsTheCalibrationTextFromTheDeviceElseTheFile) {
+  SKIP_WITHOUT_UMOCKDEV();
+  std::string cal = "# SVS Engine v 4.0 Stereo Camera Parameter File\n\n[image]\nwidth 64\nheight 32\n";
+  while (cal.size() < 1500) cal += "[left camera]\nf 512.25\nCx 31.5\n";  // spans several requests
+  {
+    EmulatorConfig ec;
+    ec.width = 64;
+    ec.height = 32;
+    ec.calibration = cal;
+    UvcEmulator emu(ec);
+    ASSERT_TRUE(emu.ok());
+    UsbCamera cam(Config(64, 32));
+    ASSERT_EQ(cam.Open(), CameraStatus::kOk);
+    std::string text;
+    bool from_device = false;
+    ASSERT_EQ(LoadCalibrationText(&cam, nullptr, &text, &from_device), CameraStatus::kOk);
+    EXPECT_TRUE(from_device);
+    EXPECT_EQ(text, cal);
+    cam.Close();
+  }
+  {
+    EmulatorConfig ec;
+    ec.width = 64;
+    ec.height = 32;  // no calibration: the vendor request stalls
+    UvcEmulator emu(ec);
+    ASSERT_TRUE(emu.ok());
+    UsbCamera cam(Config(64, 32));
+    ASSERT_EQ(cam.Open(), CameraStatus::kOk);
+    char buf[16];
+    size_t n = 99;
+    EXPECT_EQ(cam.ReadCalibrationText(buf, sizeof(buf), &n), CameraStatus::kUnsupported);
+    EXPECT_EQ(n, 0u);
+    const std::string path = std::string(HPE_SOURCE_DIR) + "/tests/hal/data/calib_fallback.ini";
+    std::string text;
+    bool from_device = true;
+    ASSERT_EQ(LoadCalibrationText(&cam, path.c_str(), &text, &from_device), CameraStatus::kOk);
+    EXPECT_FALSE(from_device);
+    EXPECT_EQ(text.rfind("# SVS Engine", 0), 0u);
+    EXPECT_EQ(LoadCalibrationText(&cam, "/nonexistent/calib.ini", &text, &from_device), CameraStatus::kNoDevice);
+    cam.Close();
+  }
 }
 
 }  // namespace

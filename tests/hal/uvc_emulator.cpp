@@ -316,6 +316,21 @@ bool UvcEmulator::HandleIoctl(UMockdevIoctlClient* client) {
         if (rt == 0x80 && req == 0x00 && len == 2) {  // GET_STATUS (device)
           buf[8] = buf[9] = 0;
           urb->actual_length = 2;
+        } else if (rt == 0xC0 && req == 0x5C) {  // calibration words, big-endian, zero-padded
+          const std::string& cal = cfg_.calibration;
+          if (cal.empty()) {
+            urb->status = -EPIPE;
+          } else {
+            const size_t from = static_cast<size_t>(buf[2] | buf[3] << 8) * 4;
+            // Stored as big-endian words: the text's bytes in order, 4 a word.
+            int n = 0;
+            for (; n < len; ++n) {
+              const size_t at = from + static_cast<size_t>(n);
+              buf[8 + n] = at < cal.size() ? static_cast<uint8_t>(cal[at]) : 0;
+              if (at >= cal.size() + 4) break;
+            }
+            urb->actual_length = n;
+          }
         } else if (!probe_or_commit || len != ProbeLength(cfg_.bcd_uvc)) {
           urb->status = -EPIPE;
         } else if (rt == 0xA1 && req == 0x81) {

@@ -44,7 +44,8 @@ struct EmulatorConfig {
   uint16_t bcd_uvc = 0x0110;      // 0x0100, 0x0110 or 0x0150 -> probe block 26, 34, 48
   bool isochronous = false;       // else bulk on alternate setting 0
   uint32_t max_payload = 32768;   // dwMaxPayloadTransferSize (bulk); iso: 3072
-  int frame_interval_us = 0;      // 0: as fast as the host takes them; else a frame starts at most this often
+  int frame_interval_us = 0;
+  std::string calibration;        // SVS text served by vendor request 0x5C; empty: the request stalls      // 0: as fast as the host takes them; else a frame starts at most this often
 };
 
 class UvcEmulator {
