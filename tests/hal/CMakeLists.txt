@@ -21,6 +21,11 @@ if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
   hal_test(hal_usb_test usb SOURCES usb_camera_test.cpp uvc_emulator.cpp LIBS hpe_hal_camera PkgConfig::UMOCKDEV)
   # The preload library in the executable itself: no wrapper program needed.
   target_link_options(hal_usb_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
+  if(HPE_HOST_TOOLS)
+    # The renderer's demosaic as the oracle of the Bayer stream test.
+    target_sources(hal_usb_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth/sensor.cpp)
+    target_compile_definitions(hal_usb_test PRIVATE HPE_HAL_TEST_SYNTH=1)
+  endif()
 else()
   message(STATUS "umockdev-1.0 not found or cross-compiling: hal_usb_test not built")
 endif()

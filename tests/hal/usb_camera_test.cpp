@@ -17,6 +17,9 @@
 
 #include "tests/hal/uvc_emulator.h"
 #include "tests/support/heap_guard.h"
+#if defined(HPE_HAL_TEST_SYNTH)
+#include "tools/synth/sensor.h"
+#endif
 
 namespace hpe::hal {
 namespace {
@@ -353,6 +356,70 @@ TEST(UsbCamera, IsochronousPicksTheAlternateSettingThatFits) {
   EXPECT_EQ(emu.alt_setting(), 0);
   cam.Close();
 }
+
+#if defined(HPE_HAL_TEST_SYNTH)
+// Colour heads: each camera's byte is a GRBG mosaic. Frames made the way
+// `hpe synth --raw` writes them (two mosaics interlaced; here in the UVC YUY2
+// byte order) decode to the gray and colour images the renderer writes, bit
+// for bit: its own DemosaicBilinear and RgbToGray are the oracle.
+TEST(UsbCamera, BayerStreamDecodesToTheRenderersImages) {
+  SKIP_WITHOUT_UMOCKDEV();
+  const int w = 96, h = 64;
+  EmulatorConfig ec;
+  ec.width = w;
+  ec.height = h;
+  ec.frame_interval_us = 10000;
+  std::vector<std::vector<uint8_t>> want_l, want_r, want_rgb;
+  uint64_t s = 12345;
+  auto next = [&] {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<uint8_t>(s >> 56);
+  };
+  for (int k = 0; k < 4; ++k) {
+    std::vector<uint8_t> ml(static_cast<size_t>(w) * h), mr(ml.size()), raw(2 * ml.size());
+    for (size_t i = 0; i < ml.size(); ++i) {
+      ml[i] = next();
+      mr[i] = next();
+      raw[2 * i] = ml[i];  // YUY2: even byte = left
+      raw[2 * i + 1] = mr[i];
+    }
+    ec.frames.push_back(raw);
+    std::vector<uint8_t> rgb_l, rgb_r, gl, gr;
+    hpe::synth::DemosaicBilinear(ml.data(), w, h, &rgb_l);
+    hpe::synth::DemosaicBilinear(mr.data(), w, h, &rgb_r);
+    hpe::synth::RgbToGray(rgb_l, &gl);
+    hpe::synth::RgbToGray(rgb_r, &gr);
+    want_l.push_back(gl);
+    want_r.push_back(gr);
+    want_rgb.push_back(rgb_l);
+  }
+  UvcEmulator emu(ec);
+  ASSERT_TRUE(emu.ok());
+  UsbCameraConfig c = Config(w, h);
+  c.bayer_grbg = true;
+  UsbCamera cam(c);
+  ASSERT_EQ(cam.Open(), CameraStatus::kOk);
+  ASSERT_EQ(cam.Start(), CameraStatus::kOk);
+  Images img(w, h);
+  std::vector<Rgb888> colour(static_cast<size_t>(w) * h);
+  int seen[4] = {};
+  for (int i = 0; i < 24; ++i) {
+    StereoFrameBuffers b = img.buffers();
+    b.colour = RgbView(colour.data(), w, h);
+    ASSERT_EQ(cam.Grab(b, 2000, nullptr), CameraStatus::kOk) << i;
+    int match = -1;
+    for (int k = 0; k < 4; ++k)
+      if (img.l == want_l[k]) match = k;
+    ASSERT_GE(match, 0) << "frame " << i << " is none of the rendered ones";
+    EXPECT_EQ(img.r, want_r[match]);
+    const auto* cb = reinterpret_cast<const uint8_t*>(colour.data());
+    EXPECT_TRUE(std::equal(cb, cb + colour.size() * 3, want_rgb[match].begin()));
+    ++seen[match];
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(seen[k], 0) << k;
+  cam.Close();
+}
+#endif
 
 TEST(UsbCamera, ReadsTheCalibrationTextFromTheDeviceElseTheFile) {
   SKIP_WITHOUT_UMOCKDEV();

@@ -243,7 +243,11 @@ size_t UvcEmulator::FillPayload(uint8_t* dst, size_t cap) {
   dst[11] = 0;
   size_t sent = n;
   if (fault == FrameFault::kShort && last) sent = n / 2;
-  for (size_t i = 0; i < sent; ++i) {
+  if (!cfg_.frames.empty()) {
+    const std::vector<uint8_t>& f = cfg_.frames[frame_ % cfg_.frames.size()];
+    std::memcpy(dst + 12, f.data() + offset_, sent);
+  }
+  for (size_t i = 0; cfg_.frames.empty() && i < sent; ++i) {
     const size_t o = offset_ + i;
     const size_t p = o / 2;
     const int x = static_cast<int>(p % static_cast<size_t>(w)), y = static_cast<int>(p / static_cast<size_t>(w));

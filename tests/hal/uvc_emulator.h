@@ -45,6 +45,9 @@ struct EmulatorConfig {
   bool isochronous = false;       // else bulk on alternate setting 0
   uint32_t max_payload = 32768;   // dwMaxPayloadTransferSize (bulk); iso: 3072
   int frame_interval_us = 0;
+  // When not empty: the frames to send (each width * height * 2 bytes, as the
+  // camera's wire bytes), in turn, instead of the EmulatedLeft/Right pair.
+  std::vector<std::vector<uint8_t>> frames;
   std::string calibration;        // SVS text served by vendor request 0x5C; empty: the request stalls      // 0: as fast as the host takes them; else a frame starts at most this often
 };
 
