@@ -51,37 +51,68 @@ bool StereoSizesOk(ConstGrayView raw, GrayView left, GrayView right) {
 }
 
 inline int32_t Luma(int32_t r, int32_t g, int32_t b) {
-  return static_cast<int32_t>(RoundingShiftRight(77 * r + 150 * g + 29 * b, 8));
+  const uint32_t s = 77u * static_cast<uint32_t>(r) + 150u * static_cast<uint32_t>(g) + 29u * static_cast<uint32_t>(b);
+  return static_cast<int32_t>(RoundingShiftRight(static_cast<int64_t>(s), 8));
 }
 
 // GRBG channel of (x, y): 0 = R, 1 = G, 2 = B.
 inline int32_t Channel(int32_t x, int32_t y) { return (y & 1) ? ((x & 1) ? 1 : 2) : ((x & 1) ? 0 : 1); }
 
-// Demosaic of the whole mosaic; sink(x, y, r, g, b) takes each pixel.
-template <typename Sink>
-void DemosaicRows(ConstGrayView m, Sink&& sink) {
+// Sums of bytes are non-negative; passing them as uint32_t lets the compiler
+// drop the negative branch of the rounding rule (same results).
+inline int32_t Half(uint32_t s) { return static_cast<int32_t>(RoundingShiftRight(static_cast<int64_t>(s), 1)); }
+inline int32_t Quarter(uint32_t s) { return static_cast<int32_t>(RoundingShiftRight(static_cast<int64_t>(s), 2)); }
+
+// One pixel anywhere (xl, xr are its mirrored neighbours): the reference rule.
+template <typename Put>
+inline void DemosaicPixel(const uint8_t* ru, const uint8_t* rc, const uint8_t* rd, int32_t x, int32_t xl,
+                          int32_t xr, int32_t y, Put& put) {
+  const int32_t own = Channel(x, y);
+  int32_t out[3];
+  out[own] = rc[x];
+  if (own == 1) {
+    const int32_t hch = Channel(x + 1, y);  // channel of the horizontal neighbours
+    out[hch] = Half(rc[xl] + rc[xr]);
+    out[2 - hch] = Half(ru[x] + rd[x]);
+  } else {
+    out[1] = Quarter(rc[xl] + rc[xr] + ru[x] + rd[x]);
+    out[2 - own] = Quarter(ru[xl] + ru[xr] + rd[xl] + rd[xr]);
+  }
+  put(x, out[0], out[1], out[2]);
+}
+
+// Demosaic row by row; start_row(y) is called before put(x, r, g, b) of each
+// pixel of row y. Interior pixels take the unrolled path (no mirroring, the
+// Bayer phase known), the first and last column the general one.
+template <typename StartRow, typename Put>
+void DemosaicRows(ConstGrayView m, StartRow&& start_row, Put&& put) {
   const int32_t w = m.width();
   const int32_t h = m.height();
   for (int32_t y = 0; y < h; ++y) {
+    start_row(y);
     const uint8_t* rc = m.Row(y);
     const uint8_t* ru = m.Row(y == 0 ? 1 : y - 1);
     const uint8_t* rd = m.Row(y == h - 1 ? h - 2 : y + 1);
-    for (int32_t x = 0; x < w; ++x) {
-      const int32_t xl = x == 0 ? 1 : x - 1;
-      const int32_t xr = x == w - 1 ? w - 2 : x + 1;
-      const int32_t own = Channel(x, y);
-      int32_t out[3];
-      out[own] = rc[x];
-      if (own == 1) {
-        const int32_t hch = Channel(x + 1, y);  // channel of the horizontal neighbours
-        out[hch] = static_cast<int32_t>(RoundingShiftRight(rc[xl] + rc[xr], 1));
-        out[2 - hch] = static_cast<int32_t>(RoundingShiftRight(ru[x] + rd[x], 1));
-      } else {
-        out[1] = static_cast<int32_t>(RoundingShiftRight(rc[xl] + rc[xr] + ru[x] + rd[x], 2));
-        out[2 - own] = static_cast<int32_t>(RoundingShiftRight(ru[xl] + ru[xr] + rd[xl] + rd[xr], 2));
+    DemosaicPixel(ru, rc, rd, 0, 1, 1, y, put);
+    int32_t x = 1;
+    if ((y & 1) == 0) {
+      // G R G R: odd x is R, even x is G with R left and right.
+      for (; x + 2 < w; x += 2) {
+        put(x, rc[x], Quarter(rc[x - 1] + rc[x + 1] + ru[x] + rd[x]),
+            Quarter(ru[x - 1] + ru[x + 1] + rd[x - 1] + rd[x + 1]));
+        const int32_t g = x + 1;
+        put(g, Half(rc[g - 1] + rc[g + 1]), rc[g], Half(ru[g] + rd[g]));
       }
-      sink(x, y, out[0], out[1], out[2]);
+    } else {
+      // B G B G: odd x is G with B left and right, even x is B.
+      for (; x + 2 < w; x += 2) {
+        put(x, Half(ru[x] + rd[x]), rc[x], Half(rc[x - 1] + rc[x + 1]));
+        const int32_t b = x + 1;
+        put(b, Quarter(ru[b - 1] + ru[b + 1] + rd[b - 1] + rd[b + 1]), Quarter(rc[b - 1] + rc[b + 1] + ru[b] + rd[b]),
+            rc[b]);
+      }
     }
+    for (; x < w; ++x) DemosaicPixel(ru, rc, rd, x, x - 1, x == w - 1 ? w - 2 : x + 1, y, put);
   }
 }
 
@@ -126,21 +157,24 @@ Status DecodeStereo(ConstGrayView raw, const StereoDecodeParams& params, GrayVie
 Status DemosaicGrbg(ConstGrayView mosaic, RgbView rgb) {
   if (!mosaic.IsValid() || !rgb.IsValid() || !SameSize(mosaic, rgb)) return Status::kInvalidArgument;
   if (mosaic.width() < 2 || mosaic.height() < 2) return Status::kInvalidArgument;
-  DemosaicRows(mosaic, [&](int32_t x, int32_t y, int32_t r, int32_t g, int32_t b) {
-    Rgb888& p = rgb.At(x, y);
-    p.r = static_cast<uint8_t>(r);
-    p.g = static_cast<uint8_t>(g);
-    p.b = static_cast<uint8_t>(b);
-  });
+  Rgb888* row = nullptr;
+  DemosaicRows(
+      mosaic, [&](int32_t y) { row = rgb.Row(y); },
+      [&](int32_t x, int32_t r, int32_t g, int32_t b) {
+        row[x].r = static_cast<uint8_t>(r);
+        row[x].g = static_cast<uint8_t>(g);
+        row[x].b = static_cast<uint8_t>(b);
+      });
   return Status::kOk;
 }
 
 Status DemosaicGrbgToGray(ConstGrayView mosaic, GrayView gray) {
   if (!mosaic.IsValid() || !gray.IsValid() || !SameSize(mosaic, gray)) return Status::kInvalidArgument;
   if (mosaic.width() < 2 || mosaic.height() < 2) return Status::kInvalidArgument;
-  DemosaicRows(mosaic, [&](int32_t x, int32_t y, int32_t r, int32_t g, int32_t b) {
-    gray.At(x, y) = SaturateCast<uint8_t>(Luma(r, g, b));
-  });
+  uint8_t* row = nullptr;
+  DemosaicRows(
+      mosaic, [&](int32_t y) { row = gray.Row(y); },
+      [&](int32_t x, int32_t r, int32_t g, int32_t b) { row[x] = SaturateCast<uint8_t>(Luma(r, g, b)); });
   return Status::kOk;
 }
 
