@@ -18,7 +18,13 @@ hal_test(hal_camera_test usb SOURCES uvc_payload_test.cpp fake_camera_test.cpp L
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(UMOCKDEV IMPORTED_TARGET umockdev-1.0)
 if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
-  hal_test(hal_usb_test usb SOURCES usb_camera_test.cpp uvc_emulator.cpp LIBS hpe_hal_camera PkgConfig::UMOCKDEV)
+  # The emulated devices, for these tests and for an `hpe run --source usb`
+  # test (link this and -lumockdev-preload as below).
+  add_library(hpe_test_emulated_devices STATIC uvc_emulator.cpp gpiochip_emulator.cpp)
+  target_link_libraries(hpe_test_emulated_devices PUBLIC PkgConfig::UMOCKDEV)
+  target_include_directories(hpe_test_emulated_devices PUBLIC ${PROJECT_SOURCE_DIR})
+  hpe_host_target(hpe_test_emulated_devices)
+  hal_test(hal_usb_test usb SOURCES usb_camera_test.cpp LIBS hpe_hal_camera hpe_test_emulated_devices)
   # The preload library in the executable itself: no wrapper program needed.
   target_link_options(hal_usb_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
   if(HPE_HOST_TOOLS)
@@ -32,7 +38,7 @@ endif()
 
 # GPIO: logic and fake everywhere; the emulated gpiochip natively with umockdev.
 if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
-  hal_test(hal_gpio_test gpio SOURCES gpio_test.cpp gpiochip_emulator.cpp LIBS hpe_hal_gpio PkgConfig::UMOCKDEV)
+  hal_test(hal_gpio_test gpio SOURCES gpio_test.cpp LIBS hpe_hal_gpio hpe_test_emulated_devices)
   target_compile_definitions(hal_gpio_test PRIVATE HPE_GPIO_TEST_UMOCKDEV=1)
   target_link_options(hal_gpio_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
 else()
