@@ -5,3 +5,5 @@ pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
 
 add_subdirectory(clock)
 add_subdirectory(board)
+add_subdirectory(camera)
+add_subdirectory(gpio)

@@ -33,3 +33,5 @@ hpe_fuzz_target(fuzz_cascade_xml SOURCES fuzz_cascade_xml.cpp LIBS hpe_tools_cas
 endif()
 hpe_fuzz_target(fuzz_dataset SOURCES fuzz_dataset.cpp LIBS hpe_tools_common SMOKE_RUNS 30000)
 hpe_fuzz_target(fuzz_pose_model SOURCES fuzz_pose_model.cpp LIBS hpe_pose hpe_tools_pose SMOKE_RUNS 30000)
+hpe_fuzz_target(fuzz_deinterlace SOURCES fuzz_deinterlace.cpp LIBS hpe_camera_decode SMOKE_RUNS 300000)
+hpe_fuzz_target(fuzz_uvc_payload SOURCES fuzz_uvc_payload.cpp LIBS hpe_hal_uvc_payload SMOKE_RUNS 300000)
