@@ -14,4 +14,5 @@ else()
 endif()
 get_filename_component(_build_name ${CMAKE_BINARY_DIR} NAME)
 target_compile_definitions(pipeline_test PRIVATE HPE_DEFAULT_DEMO_DIR="${_reference_dir}/demo"
+  HPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HPE_WRITES_REFERENCE=${_writes} HPE_BUILD_NAME="${_build_name}/${CMAKE_SYSTEM_PROCESSOR}")

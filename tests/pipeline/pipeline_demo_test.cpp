@@ -20,17 +20,19 @@
 #include "engine/core/crc32.h"
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
 #include "tests/support/heap_guard.h"
 #include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
+#include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 
 namespace hpe::pipeline {
 namespace {
 
-Pipeline g_pipeline;  // ~20 MB: static storage, as on the board
+Pipeline g_pipeline;  // 7.4 MB: static storage, as on the board
 stereo::Calibration g_calib;
 face::Cascade g_cascade;
 std::vector<uint8_t> g_calib_blob, g_cascade_blob;
@@ -39,6 +41,8 @@ std::string DemoDir() {
   const char* env = std::getenv("HPE_DEMO_DIR");
   return env != nullptr && env[0] != '\0' ? env : HPE_DEFAULT_DEMO_DIR;
 }
+
+std::string DefaultModelPath() { return std::string(HPE_SOURCE_DIR) + "/tools/train/models/default_pose.blob"; }
 
 struct FrameOut {
   PoseResult r;
@@ -75,7 +79,19 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
   PipelineConfig cfg;  // as hpe run: 48 disparities, the rest the pipeline's defaults
   cfg.stereo.num_disparities = 48;
   cfg.seed_detector = !depth_only;
-  if (g_pipeline.Init(cfg, &g_calib, &g_cascade, nullptr) != Status::kOk) {
+  // The default pose model (tools/train/models), when the tree has one: its
+  // angles and patterns join the hashes.
+  static std::vector<uint8_t> model_blob;
+  static pose::PoseModel model;
+  const pose::PoseModel* model_ptr = nullptr;
+  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
+    if (model.Parse(model_blob) != Status::kOk) {
+      ADD_FAILURE() << "the default model is refused: " << DefaultModelPath();
+      return false;
+    }
+    model_ptr = &model;
+  }
+  if (g_pipeline.Init(cfg, &g_calib, &g_cascade, model_ptr) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
     return false;
   }
@@ -107,12 +123,16 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
                               r.head_box.x, r.head_box.y,
                               r.head_box.w, r.head_box.h, r.mask_pixels, r.head_points, r.head_x_mm,
                               r.head_y_mm, r.head_z_mm, r.confidence, r.faces_detected, r.detector_ran,
-                              r.model_built, r.stereo_roi, r.stereo_pixels, r.detector_roi};
+                              r.model_built, r.stereo_roi, r.stereo_pixels, r.detector_roi,
+                              r.pose_valid, r.filtered_valid, r.has_roll, r.pan_raw.raw(), r.tilt_raw.raw(),
+                              r.roll_raw.raw(), r.pan.raw(), r.tilt.raw(), r.roll.raw(), r.off_axis_deg_q8,
+                              r.looking_at_robot};
     uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
     const ImageView<const int16_t> d = g_pipeline.disparity();
     for (int32_t y = 0; y < d.height(); ++y) {
       h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(d.Row(y)), sizeof(int16_t) * d.width()), h);
     }
+    if (r.pose_valid) h = Crc32(g_pipeline.pattern(), h);
     if (r.head_found) {
       const ConstGrayView m = g_pipeline.head_mask();
       for (int32_t y = 0; y < m.height(); ++y) h = Crc32(std::span<const uint8_t>(m.Row(y), m.width()), h);

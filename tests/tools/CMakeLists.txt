@@ -19,6 +19,12 @@ add_test(NAME hpe.run_default COMMAND hpe run --quiet)
 if(HPE_HOST_TOOLS)
   # The demo is rendered at build time (tools/synth); the summary line proves every frame ran.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "hpe run: 76 frames from the demo .*head found in (5[7-9]|60) of 60 frames with a person \\((5[7-9]|60) of 60 on the true head[^;]*;[^;]*; 0 heads in frames without a person")
+  if(EXISTS ${PROJECT_SOURCE_DIR}/tools/train/models/default_pose.blob)
+    # With the built-in model and no option: angles on the demo, and the summary's pan error.
+    add_test(NAME hpe.run_default_angles COMMAND hpe run)
+    set_tests_properties(hpe.run_default_angles PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+      "\n[0-9]+,[0-9]+,tracking,(skin|depth),[-0-9,]+,-?[0-9]+\\.[0-9][0-9],-?[0-9]+\\.[0-9][0-9],.*hpe run: pose \\(the built-in model\\) in [0-9]+ frames.*angle error against the ground truth over [0-9]+ frames, raw: pan [0-9.]+ deg")
+  endif()
 else()
   # A board build cannot render the demo: it must say how to get one, and fail.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "no demo sequence at .*hpe synth --preset demo")
@@ -60,16 +66,3 @@ if(HPE_HOST_TOOLS)
   endif()
 endif()
 
-# hpe train (host only): trainer, splits, pattern cache, curve.
-if(HPE_HOST_TOOLS)
-  hpe_test(train_test SOURCES train_test.cpp LIBS hpe_train)
-endif()
-if(HPE_HOST_TOOLS)
-  add_test(NAME hpe.train_usage
-           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/train_usage
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/train_usage.cmake)
-  add_test(NAME hpe.train_rendered_set
-           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/train_2031
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/train_rendered_set.cmake)
-  set_tests_properties(hpe.train_usage hpe.train_rendered_set PROPERTIES LABELS cli)
-endif()

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "engine/core/build_info.h"
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
 #include "hal/clock/clock.h"
 #include "tools/common/blob_file.h"
@@ -23,6 +25,12 @@
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
+
+#if HPE_HAVE_DEFAULT_MODEL
+// The default pose model (tools/train/models/default_pose.blob), linked in.
+extern const uint8_t kDefaultPoseModel[];
+extern const size_t kDefaultPoseModel_size;
+#endif
 
 namespace hpe::tools {
 namespace {
@@ -34,6 +42,42 @@ hal::ClockPosix g_clock;
 int64_t ClockMicros(void* clock) { return static_cast<hal::Clock*>(clock)->NowMicros(); }
 
 bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
+
+// Mean absolute angle error and the thesis' direction recognition rates
+// (within 10 and 20 degrees), per angle.
+struct AngleErrors {
+  struct One {
+    int n = 0, within10 = 0, within20 = 0;
+    double sum = 0;
+    void Add(double e) {
+      const double a = std::fabs(e);
+      ++n;
+      sum += a;
+      within10 += a <= 10.0;
+      within20 += a <= 20.0;
+    }
+  };
+  int n = 0;
+  One pan, tilt, roll;
+  void Add(double pan_e, double tilt_e, std::optional<double> roll_e) {
+    ++n;
+    pan.Add(pan_e);
+    tilt.Add(tilt_e);
+    if (roll_e) roll.Add(*roll_e);
+  }
+  static std::string OneText(const char* name, const One& o) {
+    if (o.n == 0) return std::string();
+    char b[128];
+    std::snprintf(b, sizeof b, "%s %.1f deg (%.1f %% within 10, %.1f %% within 20)", name, o.sum / o.n,
+                  100.0 * o.within10 / o.n, 100.0 * o.within20 / o.n);
+    return b;
+  }
+  std::string Text() const {
+    std::string t = OneText("pan", pan) + ", " + OneText("tilt", tilt);
+    if (roll.n > 0) t += ", " + OneText("roll", roll);
+    return t;
+  }
+};
 
 std::string Fmt(const char* f, double v) {
   char b[32];
@@ -100,6 +144,26 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
   if (r.head_found) {
     const bool depth = r.head_source == face::HeadSource::kDepth;
     io::DrawBox(&img, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, 0, 255, depth ? 255 : 0);
+  }
+  // The network's input pattern, 4x, beside the head (or at its left if the
+  // head is near the right edge): each half 24 x 32 cells.
+  const std::span<const uint8_t> pattern = p.pattern();
+  if (r.pose_valid && !pattern.empty()) {
+    constexpr int kScale = 4, kCols = 24, kRows = 32;
+    const int halves = static_cast<int>(pattern.size()) / (kCols * kRows);
+    const int pw = halves * kCols * kScale + (halves - 1) * 4;
+    int x0 = r.head_box.x + r.head_box.w + 8;
+    if (x0 + pw > w) x0 = std::max(0, r.head_box.x - 8 - pw);
+    const int y0 = std::max(0, std::min(r.head_box.y, h - kRows * kScale));
+    for (int half = 0; half < halves; ++half) {
+      for (int y = 0; y < kRows * kScale; ++y) {
+        for (int x = 0; x < kCols * kScale; ++x) {
+          const uint8_t v = pattern[static_cast<size_t>(half * kCols * kRows + (y / kScale) * kCols + x / kScale)];
+          const int px = x0 + half * (kCols * kScale + 4) + x;
+          if (px < w) put(px, y0 + y, v, v, v);  // stays inside the left panel
+        }
+      }
+    }
   }
   char name[64];
   std::snprintf(name, sizeof name, "/frame%04d.png", index);
@@ -168,9 +232,11 @@ int RunRun(int argc, char** argv) {
   cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv] [options]",
                  "Runs the head-pose engine on a stereo source and prints one line per frame:\n"
                  "frame, time, tracking status, head box (pixels), head centre (mm, camera frame),\n"
-                 "confidence, pan/tilt/roll (empty until the pose stage lands), looking-at-robot,\n"
-                 "and the engine's time per frame. With no option it runs on the built-in demo\n"
-                 "sequence. A summary against the dataset's ground truth goes to stderr.");
+                 "confidence, pan/tilt/roll (Kalman-filtered) and their raw network values (degrees:\n"
+                 "pan > 0 face turned toward image right, tilt > 0 looking up, roll > 0 top of the\n"
+                 "head toward image right), looking-at-robot, and the engine's time per frame. With\n"
+                 "no option it runs on the built-in demo sequence with the default model. A summary\n"
+                 "against the dataset's ground truth goes to stderr.");
   args.Option("--source", "SRC", "demo (built-in sequence), a dataset DIR (hpe synth's format), or usb", &source);
   args.Option("--output", "FILE", "also write the per-frame results as CSV", &output);
   args.Alias("-o", "--output");
@@ -186,6 +252,10 @@ int RunRun(int argc, char** argv) {
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
               &pictures);
+  std::string model_path;
+  args.Option("--model", "FILE", "pose model blob (hpe train) [default: the model built into hpe]", &model_path);
+  bool no_pose = false;
+  args.Flag("--no-pose", "find heads only: no pose model, no angles", &no_pose);
   bool depth_only = false;
   args.Flag("--depth-only", "no face detector and no skin model: the head from the depth silhouette alone", &depth_only);
   bool explain = false;
@@ -249,8 +319,39 @@ int RunRun(int argc, char** argv) {
     return cli::kExitFailure;
   }
 
+  // The pose model: a blob parsed by the engine (its weights stay in the
+  // blob's bytes), from --model or the one built into hpe.
+  static std::vector<uint8_t> model_blob;
+  static pose::PoseModel model;
+  const pose::PoseModel* model_ptr = nullptr;
+  std::string model_name;
+  if (!no_pose) {
+    if (!model_path.empty()) {
+      if (!cli::ReadFile(model_path, &model_blob, &err)) {
+        std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+        return cli::kExitFailure;
+      }
+      model_name = model_path;
+    } else {
+#if HPE_HAVE_DEFAULT_MODEL
+      model_blob.assign(kDefaultPoseModel, kDefaultPoseModel + kDefaultPoseModel_size);
+      model_name = "the built-in model";
+#endif
+    }
+    if (!model_blob.empty()) {
+      st = model.Parse(model_blob);
+      if (st != Status::kOk) {
+        std::fprintf(stderr, "hpe run: pose model %s refused: %s\n", model_name.c_str(), StatusName(st));
+        return cli::kExitFailure;
+      }
+      model_ptr = &model;
+    } else {
+      std::fprintf(stderr, "hpe run: this build has no built-in pose model: heads only (--model FILE for angles)\n");
+    }
+  }
+
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &calib, &cascade, nullptr, ClockMicros, &g_clock);
+  st = g_pipeline.Init(cfg, &calib, &cascade, model_ptr, ClockMicros, &g_clock);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
                  st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
@@ -258,8 +359,8 @@ int RunRun(int argc, char** argv) {
   }
 
   const std::string header =
-      "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,looking,"
-      "faces,model,stereo_ms,detect_ms,face_ms,total_ms,on_true_head";
+      "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,"
+      "pan_raw,tilt_raw,roll_raw,looking,faces,model,stereo_ms,detect_ms,face_ms,pose_ms,total_ms,on_true_head";
   std::string csv = header + "\n";
   if (!quiet) std::printf("%s\n", header.c_str());
   const size_t n = max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames), ds.frames.size())
@@ -269,6 +370,8 @@ int RunRun(int argc, char** argv) {
   int by_depth = 0;
   double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
   std::vector<double> frame_ms;
+  AngleErrors raw_err, filtered_err;
+  int with_pose = 0, looking_frames = 0;
   for (size_t i = 0; i < n; ++i) {
     const dataset::FrameRecord& f = ds.frames[i];
     io::Image left, right, colour;
@@ -327,20 +430,34 @@ int RunRun(int argc, char** argv) {
     } else {
       line += ",,,,,,,";
     }
-    if (r.pose_valid) {
-      line += ',';
-      line += Fmt("%.2f", r.pan.raw() / 256.0);
-      line += ',';
-      line += Fmt("%.2f", r.tilt.raw() / 256.0);
-      line += ',';
-      line += Fmt("%.2f", r.roll.raw() / 256.0);
+    const auto deg = [](AngleQ8 a) { return a.raw() / 256.0; };
+    if (r.filtered_valid) {
+      line += "," + Fmt("%.2f", deg(r.pan)) + "," + Fmt("%.2f", deg(r.tilt)) + "," +
+              (r.has_roll ? Fmt("%.2f", deg(r.roll)) : std::string());
     } else {
       line += ",,,";
     }
+    if (r.pose_valid) {
+      line += "," + Fmt("%.2f", deg(r.pan_raw)) + "," + Fmt("%.2f", deg(r.tilt_raw)) + "," +
+              (r.has_roll ? Fmt("%.2f", deg(r.roll_raw)) : std::string());
+    } else {
+      line += ",,,";
+    }
+    if (r.pose_valid) ++with_pose;
+    looking_frames += r.looking_at_robot;
+    // Angle errors on the frames whose head is the person's (on the true head
+    // where a mask says so), raw and filtered on the same frames.
+    if (r.pose_valid && person && f.pan && f.tilt && std::string(truth) != "0") {
+      raw_err.Add(deg(r.pan_raw) - *f.pan, deg(r.tilt_raw) - *f.tilt,
+                  r.has_roll && f.roll ? std::optional<double>(deg(r.roll_raw) - *f.roll) : std::nullopt);
+      filtered_err.Add(deg(r.pan) - *f.pan, deg(r.tilt) - *f.tilt,
+                       r.has_roll && f.roll ? std::optional<double>(deg(r.roll) - *f.roll) : std::nullopt);
+    }
     line += std::string(",") + (r.looking_at_robot ? "1" : "0") + "," +
             (r.detector_ran ? std::to_string(r.faces_detected) : std::string()) + "," + (r.model_built ? "1" : "0") +
-            "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," +
-            Fmt("%.3f", r.detect_us / 1000.0) + "," + Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", ms) + "," + truth;
+            "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," + Fmt("%.3f", r.detect_us / 1000.0) + "," +
+            Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", r.pose_us / 1000.0) + "," + Fmt("%.3f", ms) + "," +
+            truth;
     csv += line + "\n";
     if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(i), g_pipeline, r, &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
@@ -368,7 +485,18 @@ int RunRun(int argc, char** argv) {
                frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
   std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
                tracked, tracked - by_depth, by_depth);
-  std::fprintf(stderr, "hpe run: head pose angles: the pose stage (pattern + MLP + Kalman) is not built yet\n");
+  if (model_ptr == nullptr) {
+    std::fprintf(stderr, "hpe run: no pose model: no angles\n");
+  } else {
+    std::fprintf(stderr, "hpe run: pose (%s) in %d frames, looking at the robot in %d\n", model_name.c_str(),
+                 with_pose, looking_frames);
+    if (raw_err.n > 0) {
+      std::fprintf(stderr, "hpe run: angle error against the ground truth over %d frames, raw: %s\n", raw_err.n,
+                   raw_err.Text().c_str());
+      std::fprintf(stderr, "hpe run: angle error against the ground truth over %d frames, filtered: %s\n",
+                   filtered_err.n, filtered_err.Text().c_str());
+    }
+  }
   (void)total_ms;
   return cli::kExitOk;
 }
