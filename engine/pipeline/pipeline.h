@@ -17,7 +17,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 7.35 MB at 640x480, 3.2 MB at 320x240.
+// total (static_assert in pipeline.cpp): 7 354 248 bytes at 640x480, 3 193 128 at 320x240.
 #pragma once
 
 #include <cstdint>
