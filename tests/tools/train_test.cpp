@@ -330,6 +330,40 @@ TEST(PatternSet, MirrorReversesColumnsAndNegatesPanAndRoll) {
   EXPECT_EQ(0, std::memcmp(gray.pattern(0), p.data() + 768, 768));
 }
 
+// Shift augmentation: four copies moved by 2 cells (left, right, up, down),
+// zeros moved in, labels kept; checked cell by cell against the definition.
+TEST(PatternSet, ShiftedCopiesMoveEachBlockAndFillWithZero) {
+  PatternSet set;
+  set.inputs = 1536;
+  std::vector<uint8_t> p(1536);
+  for (size_t i = 0; i < p.size(); ++i) p[i] = static_cast<uint8_t>(1 + (i * 7) % 250);
+  PatternLabel l;
+  l.angle_deg[0] = 30;
+  l.person = 4;
+  set.Add(p.data(), l);
+  AddShifted(&set, 2);
+  ASSERT_EQ(set.size(), 5u);
+  const int dc[4] = {-2, 2, 0, 0}, dr[4] = {0, 0, -2, 2};
+  for (int k = 0; k < 4; ++k) {
+    const uint8_t* m = set.pattern(static_cast<size_t>(k + 1));
+    for (int half = 0; half < 2; ++half) {
+      for (int r = 0; r < 32; ++r) {
+        for (int c = 0; c < 24; ++c) {
+          const int sr = r - dr[k], sc = c - dc[k];
+          const int want = sr < 0 || sr >= 32 || sc < 0 || sc >= 24 ? 0 : p[static_cast<size_t>(half * 768 + sr * 24 + sc)];
+          ASSERT_EQ(m[half * 768 + r * 24 + c], want) << k << " " << r << " " << c;
+        }
+      }
+    }
+    EXPECT_EQ(set.labels[static_cast<size_t>(k + 1)].angle_deg[0], 30);
+    EXPECT_EQ(set.labels[static_cast<size_t>(k + 1)].person, 4);
+  }
+  // Shift left by 2: column 0 holds the original column 2; the last two columns are empty.
+  EXPECT_EQ(set.pattern(1)[0], p[2]);
+  EXPECT_EQ(set.pattern(1)[23], 0);
+  EXPECT_EQ(0, std::memcmp(set.pattern(0), p.data(), 1536));
+}
+
 // The pattern cache keeps only gray+depth patterns and cuts the gray and
 // depth variants out of them: the builder's own variants must be those halves.
 TEST(PatternSet, GrayAndDepthVariantsAreTheHalvesOfGrayDepth) {

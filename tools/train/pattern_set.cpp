@@ -113,6 +113,29 @@ void AddMirrored(PatternSet* set) {
   }
 }
 
+void AddShifted(PatternSet* set, int cells) {
+  constexpr int kCols = 24, kRows = 32, kCells = kCols * kRows;
+  const size_t n = set->size();
+  const int shifts[4][2] = {{-cells, 0}, {cells, 0}, {0, -cells}, {0, cells}};  // (dc, dr)
+  std::vector<uint8_t> m(static_cast<size_t>(set->inputs));
+  for (size_t i = 0; i < n; ++i) {
+    for (const auto& s : shifts) {
+      const uint8_t* p = set->pattern(i);
+      for (int b = 0; b + kCells <= set->inputs; b += kCells) {
+        for (int r = 0; r < kRows; ++r) {
+          for (int c = 0; c < kCols; ++c) {
+            const int sr = r - s[1], sc = c - s[0];
+            m[static_cast<size_t>(b + r * kCols + c)] =
+                sr >= 0 && sr < kRows && sc >= 0 && sc < kCols ? p[b + sr * kCols + sc] : uint8_t{0};
+          }
+        }
+      }
+      const PatternLabel l = set->labels[i];
+      set->Add(m.data(), l);
+    }
+  }
+}
+
 void ExtractStats::Add(const ExtractStats& o) {
   frames += o.frames;
   with_person += o.with_person;

@@ -49,6 +49,12 @@ PatternSet SliceInputs(const PatternSet& set, int32_t first, int32_t count);
 // must be a multiple of 768.
 void AddMirrored(PatternSet* set);
 
+// Appends four shifted copies of every pattern (augmentation against a box
+// that is a little off): each 32 x 24 block moved by `cells` columns left,
+// right and rows up, down; the cells moved in are 0 (the empty value of the
+// default PatternParams). Labels kept. set.inputs must be a multiple of 768.
+void AddShifted(PatternSet* set, int cells);
+
 // What extraction did with a dataset's frames.
 struct ExtractStats {
   int64_t frames = 0;              // frames read

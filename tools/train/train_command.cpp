@@ -124,6 +124,9 @@ int RunTrain(int argc, char** argv) {
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
   double learning_rate = 0, weight_decay = 0;
   bool quiet = false, no_cache = false, depth_only = false, no_mirror = false;
+  // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
+  std::string grid_s = "mm", cell_rule_s = "mean";
+  int64_t box_trim = 0, depth_trim = 20, shift_augment = 0;
   cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
                  "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
                  "every frame of each DATASET (hpe synth's format) runs through the engine pipeline as\n"
@@ -167,6 +170,16 @@ int RunTrain(int argc, char** argv) {
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
   args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
+  args.Option("--grid", "G", "pattern grid: mm (camera-frame x, y) or px (rectified image u, v)", &grid_s);
+  args.Option("--cell-rule", "R", "pattern cell value: mean or nearest (the sample nearest the cell centre)",
+              &cell_rule_s);
+  args.Option("--box-trim", "N", "per mille of the head samples left outside the pattern box at each end", &box_trim,
+              0, 100);
+  args.Option("--depth-trim", "N", "per mille of the filled cells outside the depth range at each end", &depth_trim, 0,
+              200);
+  args.Option("--shift-augment", "N",
+              "add copies of the training patterns shifted by N cells left, right, up and down (0 = none)",
+              &shift_augment, 0, 3);
   args.Flag("--quiet", "no progress bars", &quiet);
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
@@ -194,6 +207,14 @@ int RunTrain(int argc, char** argv) {
 
   // 1. Patterns, with the engine's own pipeline and pattern builder.
   pose::PatternParams pattern_params;
+  if (grid_s == "mm") pattern_params.grid = pose::PatternGrid::kMillimetres;
+  else if (grid_s == "px") pattern_params.grid = pose::PatternGrid::kPixels;
+  else return args.UsageError("--grid must be mm or px");
+  if (cell_rule_s == "mean") pattern_params.cell_rule = pose::CellRule::kMean;
+  else if (cell_rule_s == "nearest") pattern_params.cell_rule = pose::CellRule::kNearestCentre;
+  else return args.UsageError("--cell-rule must be mean or nearest");
+  pattern_params.box_trim_per_mille = static_cast<int32_t>(box_trim);
+  pattern_params.depth_trim_per_mille = static_cast<int32_t>(depth_trim);
   pose::PatternBuilder builder;
   if (builder.Init(pattern_params) != Status::kOk) {
     std::fprintf(stderr, "hpe train: pattern parameters refused\n");
@@ -280,6 +301,7 @@ int RunTrain(int argc, char** argv) {
   train_set.inputs = all.inputs;
   for (size_t i : split.train) train_set.Add(all.pattern(i), all.labels[i]);
   if (!no_mirror) train::AddMirrored(&train_set);
+  if (shift_augment > 0) train::AddShifted(&train_set, static_cast<int>(shift_augment));
   std::vector<size_t> train_rows(train_set.size());
   for (size_t i = 0; i < train_rows.size(); ++i) train_rows[i] = i;
   const Eigen::MatrixXf train_x = train::PatternMatrix(train_set.bytes.data(), train_set.inputs, train_rows);
