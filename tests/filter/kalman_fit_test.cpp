@@ -74,6 +74,31 @@ TEST(KalmanFit, MeasurementVarianceSampleAndRobust) {
   EXPECT_EQ(EstimateMeasurementNoise(std::vector<double>{3.0}).variance_deg2, 0.0);
 }
 
+TEST(KalmanFit, DifferencedVarianceIsTheWhitePartOnly) {
+  // Ten persons' runs of 300 frames: a per-person bias of N(0, 15^2) that
+  // drifts slowly (a random walk of 0.2 deg per frame) plus white noise of
+  // 5^2. The sample variance counts the bias (~ 250); the differenced one
+  // sees the white part and the drift: 25 + 0.2^2 / 2.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> bias(0.0, 15.0), white(0.0, 5.0), drift(0.0, 0.2);
+  std::vector<double> res;
+  for (int p = 0; p < 10; ++p) {
+    double b = bias(rng);
+    for (int i = 0; i < 300; ++i) {
+      b += drift(rng);
+      res.push_back(b + white(rng));
+    }
+  }
+  const MeasurementNoise d = EstimateMeasurementNoise(res, VarianceMethod::kDifferenced);
+  const MeasurementNoise s = EstimateMeasurementNoise(res, VarianceMethod::kSample);
+  EXPECT_EQ(d.samples, res.size());
+  // Ten person boundaries among 2999 differences add about 10 * 2 * 225 / (2 * 2999) = 1.5.
+  EXPECT_NEAR(d.variance_deg2, 25.0 + 0.02 + 1.5, 2.5);
+  EXPECT_GT(s.variance_deg2, 100.0);
+  EXPECT_EQ(EstimateMeasurementNoise(std::vector<double>{2.0, 2.0, 2.0}, VarianceMethod::kDifferenced).variance_deg2,
+            0.0);
+}
+
 TEST(KalmanFit, ResidualCorrelation) {
   std::mt19937_64 rng(6);
   std::normal_distribution<double> g(0.0, 1.0);

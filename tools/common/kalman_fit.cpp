@@ -29,7 +29,14 @@ MeasurementNoise EstimateMeasurementNoise(std::span<const double> residuals_deg,
     out.bias_deg = e.empty() ? 0.0 : e[0];
     return out;
   }
-  if (method == VarianceMethod::kSample) {
+  if (method == VarianceMethod::kDifferenced) {
+    double mean = 0, ss = 0;
+    for (double v : e) mean += v;
+    mean /= static_cast<double>(e.size());
+    for (size_t i = 1; i < e.size(); ++i) ss += (e[i] - e[i - 1]) * (e[i] - e[i - 1]);
+    out.bias_deg = mean;
+    out.variance_deg2 = ss / (2.0 * static_cast<double>(e.size() - 1));
+  } else if (method == VarianceMethod::kSample) {
     double mean = 0;
     for (double v : e) mean += v;
     mean /= static_cast<double>(e.size());

@@ -34,6 +34,12 @@ enum class VarianceMethod {
   kSample,  // unbiased sample variance about the mean
   kRobust,  // (1.4826 * median absolute deviation from the median)^2: the
             // Gaussian variance, unmoved by a few wild outputs
+  kDifferenced,  // half the mean square of consecutive differences (residuals in
+                 // time order): the frame-to-frame (white) part only. A network's
+                 // error on one person is largely a slowly varying bias, which
+                 // a filter cannot remove; counting it in r only makes the filter
+                 // lag (measured: the demo's filtered pan 11.0 deg against 5.9
+                 // raw with the sample variance).
 };
 
 struct MeasurementNoise {

@@ -19,7 +19,7 @@ bool ExportModel(const ExportInput& in, ExportOutput* out, std::string* error) {
   for (int a = 0; a < kNumAngles; ++a) {
     if (!in.has[a]) continue;
     spec.networks[a] = in.nets[a];
-    const tools::MeasurementNoise r = tools::EstimateMeasurementNoise(in.residuals[a], tools::VarianceMethod::kSample);
+    const tools::MeasurementNoise r = tools::EstimateMeasurementNoise(in.residuals[a], tools::VarianceMethod::kDifferenced);
     const tools::ProcessNoise q = tools::EstimateProcessNoise(in.motion[a], po);
     const filter::KalmanParams k = tools::ToKalmanParams(q.q_deg2_s3, r.variance_deg2, kResetAfterFrames);
     spec.noise[a].q_deg2_s3 = k.q_q8 / 256.0;
