@@ -69,7 +69,8 @@ bool ParsePersons(const std::string& s, std::vector<std::pair<int, int>>* out) {
     char* end = nullptr;
     const size_t colon = t.find(':');
     if (colon != std::string::npos) {
-      d = static_cast<int>(std::strtol(t.substr(0, colon).c_str(), &end, 10));
+      const std::string head = t.substr(0, colon);  // alive while `end` points into it
+      d = static_cast<int>(std::strtol(head.c_str(), &end, 10));
       if (*end != '\0' || colon == 0 || d < 0) return false;
       t = t.substr(colon + 1);
     }
