@@ -111,8 +111,9 @@ constexpr int64_t SatSub64(int64_t a, int64_t b) {
 }
 
 // Signed 64 x 64 -> 128-bit product, then RoundingShiftRight by `shift`
-// (0..126) and saturation to int64. Portable (no __int128: armhf has none).
-constexpr int64_t MulShiftRound64(int64_t a, int64_t b, int shift) {
+// (0..126; larger counts as 126) and saturation to int64. Portable: 32-bit
+// limbs (armhf has no __int128). MulShiftRound64 below is the same function.
+constexpr int64_t MulShiftRound64Portable(int64_t a, int64_t b, int shift) {
   const bool neg = (a < 0) != (b < 0);
   const uint64_t ua = a < 0 ? 0u - static_cast<uint64_t>(a) : static_cast<uint64_t>(a);
   const uint64_t ub = b < 0 ? 0u - static_cast<uint64_t>(b) : static_cast<uint64_t>(b);
@@ -146,6 +147,26 @@ constexpr int64_t MulShiftRound64(int64_t a, int64_t b, int shift) {
   if (hi != 0 || lo > static_cast<uint64_t>(INT64_MAX)) return INT64_MAX;
   return static_cast<int64_t>(lo);
 }
+
+#if defined(__SIZEOF_INT128__)
+// The compiler's 128-bit integers where the target has them (x86-64,
+// aarch64): bit-identical to the portable limbs (exact integer arithmetic;
+// tests/core checks it on edge and random operands).
+constexpr int64_t MulShiftRound64(int64_t a, int64_t b, int shift) {
+  __extension__ typedef __int128 Int128;
+  __extension__ typedef unsigned __int128 Uint128;
+  const Int128 p = static_cast<Int128>(a) * b;
+  const bool neg = p < 0;
+  Uint128 m = neg ? Uint128{0} - static_cast<Uint128>(p) : static_cast<Uint128>(p);
+  if (shift > 126) shift = 126;
+  if (shift > 0) m = (m + (Uint128{1} << (shift - 1))) >> shift;  // half up on the magnitude
+  constexpr Uint128 kTop = Uint128{1} << 63;
+  if (neg) return m >= kTop ? INT64_MIN : -static_cast<int64_t>(m);
+  return m >= kTop ? INT64_MAX : static_cast<int64_t>(m);
+}
+#else
+constexpr int64_t MulShiftRound64(int64_t a, int64_t b, int shift) { return MulShiftRound64Portable(a, b, shift); }
+#endif
 
 // Requantisation as TFLite Micro / CMSIS-NN describe it, with the engine's
 // rounding rule: x * multiplier * 2^(shift - 31), rounded once, saturated to

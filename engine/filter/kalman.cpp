@@ -3,7 +3,6 @@
 #include <bit>
 
 #include "engine/core/rounding.h"
-#include "engine/filter/mul_round.h"
 
 namespace hpe::filter {
 namespace {
@@ -29,11 +28,11 @@ void GainsQ30(int64_t p00, int64_t p01, int64_t s, int64_t* k0, int64_t* k1) {
     s = RoundingShiftRight(s, k);
   }
   const int64_t inv = static_cast<int64_t>((uint64_t{1} << 62) / static_cast<uint64_t>(s));
-  *k0 = MulRound64(p00, inv, 32);
-  *k1 = MulRound64(p01, inv, 32);
+  *k0 = MulShiftRound64(p00, inv, 32);
+  *k1 = MulShiftRound64(p01, inv, 32);
 }
 
-int64_t Mul(int64_t a, int64_t b, int shift) { return MulRound64(a, b, shift); }
+int64_t Mul(int64_t a, int64_t b, int shift) { return MulShiftRound64(a, b, shift); }
 
 }  // namespace
 

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "engine/core/prng.h"
+
 namespace hpe {
 namespace {
 
@@ -142,6 +144,32 @@ TEST(MultiplyByQuantizedMultiplier, MatchesTheDocumentedScale) {
   EXPECT_EQ(MultiplyByQuantizedMultiplier(7, kHalf, 2), 14);    // 7 * 0.5 * 4
   EXPECT_EQ(MultiplyByQuantizedMultiplier(INT32_MAX, INT32_MAX, 30), INT32_MAX);
   EXPECT_EQ(MultiplyByQuantizedMultiplier(INT32_MIN, INT32_MAX, 30), INT32_MIN);
+}
+
+// MulShiftRound64 (128-bit where the target has it) is the portable limb code
+// bit for bit: ties, signs, saturation, random operands of every size.
+TEST(MulShiftRound64, EqualsThePortableLimbs) {
+  const int64_t edge[] = {0, 1, -1, 2, -2, 3, -3, INT64_MAX, INT64_MIN, INT64_MAX - 1, INT64_MIN + 1,
+                          int64_t{1} << 31, -(int64_t{1} << 31), int64_t{1} << 32, int64_t{3} << 61};
+  for (int64_t a : edge) {
+    for (int64_t b : edge) {
+      for (int shift : {0, 1, 2, 24, 30, 32, 62, 63, 64, 100, 126, 127}) {
+        ASSERT_EQ(MulShiftRound64(a, b, shift), MulShiftRound64Portable(a, b, shift)) << a << " " << b << " " << shift;
+      }
+    }
+  }
+  Pcg32 rng(99);
+  for (int i = 0; i < 200'000; ++i) {
+    const int bits_a = static_cast<int>(rng.NextBelow(64)), bits_b = static_cast<int>(rng.NextBelow(64));
+    const uint64_t ua = ((uint64_t{rng.NextU32()} << 32) | rng.NextU32()) >> (63 - bits_a);
+    const uint64_t ub = ((uint64_t{rng.NextU32()} << 32) | rng.NextU32()) >> (63 - bits_b);
+    const int64_t a = static_cast<int64_t>(ua) * (rng.NextBelow(2) ? 1 : -1);
+    const int64_t b = static_cast<int64_t>(ub) * (rng.NextBelow(2) ? 1 : -1);
+    const int shift = 1 + static_cast<int>(rng.NextBelow(126));
+    ASSERT_EQ(MulShiftRound64(a, b, shift), MulShiftRound64Portable(a, b, shift)) << a << " " << b << " " << shift;
+  }
+  EXPECT_EQ(MulShiftRound64(-3, 1, 1), -2);  // -1.5 -> -2: ties away from zero
+  EXPECT_EQ(MulShiftRound64(3, 1, 1), 2);
 }
 
 }  // namespace

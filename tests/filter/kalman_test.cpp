@@ -16,7 +16,6 @@
 #include "engine/core/crc32.h"
 #include "engine/core/prng.h"
 #include "engine/core/rounding.h"
-#include "engine/filter/mul_round.h"
 #include "tests/filter/kalman_reference.h"
 #include "tests/support/heap_guard.h"
 
@@ -147,32 +146,6 @@ KalmanParams TestParams() {
   p.r_q8 = 64u * 256u;  // 8 degrees
   p.reset_after_frames = 15;
   return p;
-}
-
-// The filter's product (128-bit where the target has it) is MulShiftRound64
-// bit for bit: ties, signs, saturation, random operands of every size.
-TEST(MulRound64, EqualsTheCoreMulShiftRound64) {
-  const int64_t edge[] = {0, 1, -1, 2, -2, 3, -3, INT64_MAX, INT64_MIN, INT64_MAX - 1, INT64_MIN + 1,
-                          int64_t{1} << 31, -(int64_t{1} << 31), int64_t{1} << 32, int64_t{3} << 61};
-  for (int64_t a : edge) {
-    for (int64_t b : edge) {
-      for (int shift : {1, 2, 24, 30, 32, 62, 63, 64, 100, 126}) {
-        ASSERT_EQ(MulRound64(a, b, shift), MulShiftRound64(a, b, shift)) << a << " " << b << " " << shift;
-      }
-    }
-  }
-  Pcg32 rng(99);
-  for (int i = 0; i < 200'000; ++i) {
-    const int bits_a = static_cast<int>(rng.NextBelow(64)), bits_b = static_cast<int>(rng.NextBelow(64));
-    const uint64_t ua = ((uint64_t{rng.NextU32()} << 32) | rng.NextU32()) >> (63 - bits_a);
-    const uint64_t ub = ((uint64_t{rng.NextU32()} << 32) | rng.NextU32()) >> (63 - bits_b);
-    const int64_t a = static_cast<int64_t>(ua) * (rng.NextBelow(2) ? 1 : -1);
-    const int64_t b = static_cast<int64_t>(ub) * (rng.NextBelow(2) ? 1 : -1);
-    const int shift = 1 + static_cast<int>(rng.NextBelow(126));
-    ASSERT_EQ(MulRound64(a, b, shift), MulShiftRound64(a, b, shift)) << a << " " << b << " " << shift;
-  }
-  EXPECT_EQ(MulRound64(-3, 1, 1), -2);  // -1.5 -> -2: ties away from zero
-  EXPECT_EQ(MulRound64(3, 1, 1), 2);
 }
 
 TEST(KalmanParams, DefaultsAreValidAndBadValuesRefused) {
