@@ -422,7 +422,6 @@ bool ParseIntList(const std::string& s, std::vector<int64_t>* out) {
   return !out->empty();
 }
 
-int64_t MonotonicMicros() { return hal::ClockPosix().NowMicros(); }
 
 namespace {
 hal::ClockPosix g_progress_clock;
@@ -443,6 +442,11 @@ Progress::Progress(std::string label, int64_t total)
 
 Progress::~Progress() { Finish(); }
 
+void Progress::Update(int64_t done, const std::string& detail) {
+  detail_ = detail;
+  Update(done);
+}
+
 void Progress::Update(int64_t done) {
   if (!tty_ || finished_) return;
   const int64_t now = g_progress_clock.NowMicros();
@@ -453,9 +457,9 @@ void Progress::Update(int64_t done) {
   const int filled = static_cast<int>(done * kWidth / total_);
   const double secs = static_cast<double>(now - start_us_) / 1e6;
   const double eta = done > 0 ? secs * static_cast<double>(total_ - done) / static_cast<double>(done) : 0.0;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %lld/%lld %5.1fs eta %5.1fs", label_.c_str(), filled,
+  std::fprintf(stderr, "\r%s [%.*s%*s] %lld/%lld %5.1fs eta %5.1fs%s", label_.c_str(), filled,
                "==============================", kWidth - filled, "", static_cast<long long>(done),
-               static_cast<long long>(total_), secs, eta);
+               static_cast<long long>(total_), secs, eta, detail_.c_str());
   std::fflush(stderr);
 }
 

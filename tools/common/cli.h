@@ -133,6 +133,8 @@ class Progress {
   Progress(std::string label, int64_t total);
   ~Progress();
   void Update(int64_t done);
+  // The same with a short text after the bar (e.g. the current errors).
+  void Update(int64_t done, const std::string& detail);
   void Finish();
 
  private:
@@ -142,6 +144,7 @@ class Progress {
   int64_t last_draw_us_ = 0;
   bool tty_;
   bool finished_ = false;
+  std::string detail_;
 };
 
 // Whole-file I/O. WriteFileAtomic writes FILE.tmp then renames it over FILE,
@@ -149,8 +152,6 @@ class Progress {
 bool ReadFile(const std::string& path, std::vector<uint8_t>* out, std::string* error);
 bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error);
 
-// Replaced by hal::Clock (hal/clock/clock.h): kept for source compatibility only.
-[[deprecated("use hpe::hal::ClockPosix (hal/clock/clock.h)")]] int64_t MonotonicMicros();
 
 // The directory of the running program (/proc/self/exe), "." if unknown: the
 // demo and the benchmark programs live beside it.

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -331,22 +332,21 @@ int RunTrain(int argc, char** argv) {
   std::vector<train::EpochError> latest(angles.size());
   std::vector<int> best_epoch(angles.size(), 0);
   std::mutex mu;
-  const bool tty = !quiet && isatty(STDERR_FILENO) == 1;
-  int64_t last_draw = 0;
-  auto draw = [&](bool force) {
-    if (!tty) return;
-    const int64_t now = cli::MonotonicMicros();
-    if (!force && now - last_draw < 100000) return;
-    last_draw = now;
-    std::string line = "\rhpe train:";
+  // One bar over every angle's epochs, with each network's current errors.
+  std::optional<cli::Progress> progress;
+  if (!quiet) progress.emplace("hpe train", static_cast<int64_t>(epochs) * static_cast<int64_t>(angles.size()));
+  auto draw = [&] {
+    if (!progress) return;
+    std::string detail;
+    int64_t done = 0;
     char b[160];
     for (size_t k = 0; k < angles.size(); ++k) {
-      std::snprintf(b, sizeof b, " %s %d/%lld train %.2f cross %.2f deg |", train::AngleName(angles[k]),
-                    latest[k].epoch, static_cast<long long>(epochs), latest[k].train_mae_deg, latest[k].cross_mae_deg);
-      line += b;
+      std::snprintf(b, sizeof b, " | %s %d train %.2f cross %.2f deg", train::AngleName(angles[k]), latest[k].epoch,
+                    latest[k].train_mae_deg, latest[k].cross_mae_deg);
+      detail += b;
+      done += latest[k].epoch;
     }
-    std::fputs(line.c_str(), stderr);
-    std::fflush(stderr);
+    progress->Update(done, detail);
   };
   std::atomic<size_t> next{0};
   auto worker = [&] {
@@ -358,7 +358,7 @@ int RunTrain(int argc, char** argv) {
                                    [&, k](const train::EpochError& e) {
                                      std::lock_guard<std::mutex> g(mu);
                                      latest[k] = e;
-                                     draw(false);
+                                     draw();
                                    });
     }
   };
@@ -368,8 +368,7 @@ int RunTrain(int argc, char** argv) {
     for (int t = 1; t < n; ++t) threads.emplace_back(worker);
     worker();
     for (std::thread& t : threads) t.join();
-    draw(true);
-    if (tty) std::fputc('\n', stderr);
+    if (progress) progress->Finish();
   }
   std::vector<train::CurveSeries> curves;
   for (size_t k = 0; k < angles.size(); ++k) {
