@@ -3,7 +3,7 @@
 # build (host-asan, aarch64, armhf) reads that demo and compares
 # (run-tests.sh builds host first). HPE_DEMO_DIR overrides the demo's place.
 hpe_test(pipeline_test SOURCES pipeline_demo_test.cpp
-  LIBS hpe_pipeline hpe_tools_calib hpe_tools_cascade hpe_tools_common)
+  LIBS hpe_pipeline hpe_tools_engine hpe_tools_common)
 set(_reference_dir ${PROJECT_SOURCE_DIR}/build/host)
 cmake_path(COMPARE "${CMAKE_BINARY_DIR}" EQUAL "${_reference_dir}" _is_reference)
 if(_is_reference)

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -23,8 +24,8 @@
 #include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
 #include "tests/support/heap_guard.h"
-#include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
+#include "tools/lib/engine/engine_setup.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
@@ -33,9 +34,7 @@ namespace hpe::pipeline {
 namespace {
 
 Pipeline g_pipeline;  // 7.4 MB: static storage, as on the board
-stereo::Calibration g_calib;
-face::Cascade g_cascade;
-std::vector<uint8_t> g_calib_blob, g_cascade_blob;
+tools::EngineAssets g_assets;  // the demo's calibration and OpenCV's cascade, as hpe run loads them
 
 std::string DemoDir() {
   const char* env = std::getenv("HPE_DEMO_DIR");
@@ -60,24 +59,15 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
     *why = "no demo sequence (" + err + "); set HPE_DEMO_DIR or build the host preset first";
     return false;
   }
-  if (!calib::LoadCalibrationFileAsBlob(ds.calib_ini, &g_calib_blob, &err)) {
+  if (!std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    *why = tools::DefaultFrontalFaceCascadePath() + " is missing (Debian package opencv-data)";
+    return false;
+  }
+  if (!tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) {
     ADD_FAILURE() << err;
     return false;
   }
-  if (stereo::ParseCalibrationBlob(g_calib_blob, &g_calib) != Status::kOk) {
-    ADD_FAILURE() << "demo calibration refused";
-    return false;
-  }
-  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &g_cascade_blob, &err)) {
-    *why = err + " (Debian package opencv-data)";
-    return false;
-  }
-  if (face::LoadCascadeBlob(g_cascade_blob, &g_cascade) != Status::kOk) {
-    ADD_FAILURE() << "cascade refused";
-    return false;
-  }
-  PipelineConfig cfg;  // as hpe run: 48 disparities, the rest the pipeline's defaults
-  cfg.stereo.num_disparities = 48;
+  PipelineConfig cfg = tools::RunPipelineConfig();  // as hpe run
   cfg.seed_detector = !depth_only;
   // The default pose model (tools/train/models), when the tree has one: its
   // angles and patterns join the hashes.
@@ -91,27 +81,23 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
     }
     model_ptr = &model;
   }
-  if (g_pipeline.Init(cfg, &g_calib, &g_cascade, model_ptr) != Status::kOk) {
+  if (g_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, model_ptr) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
     return false;
   }
   for (const dataset::FrameRecord& f : ds.frames) {
-    io::Image left, right, colour;
-    if (!io::ReadPnm(f.left, &left, &err, 1) || !io::ReadPnm(f.right, &right, &err, 1) ||
-        !io::ReadPnm(f.colour, &colour, &err, 3)) {
+    tools::FrameImages im;
+    if (!tools::ReadFrameImages(f, &im, &err)) {
       ADD_FAILURE() << err;
       return false;
     }
+    const io::Image& left = im.left;
     FrameOut fo;
     int64_t allocations = 0;
     Status st;
     {
       test::HeapGuard guard;
-      st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
-                              ConstGrayView(right.pixels.data(), right.width, right.height),
-                              ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
-                                           colour.height),
-                              f.time_us, &fo.r);
+      st = tools::ProcessFrame(&g_pipeline, im, f.time_us, &fo.r);
       allocations = guard.allocations();
     }
     if (st != Status::kOk || allocations != 0) {
@@ -261,26 +247,19 @@ TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
   ASSERT_TRUE(dataset::ReadDataset(DemoDir(), &ds, &err)) << err;
   // No face can pass this depth check, so the skin model never seeds: the
   // depth silhouette tracks the head and the detector scans around it.
-  PipelineConfig cfg;
-  cfg.stereo.num_disparities = 48;
+  PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.face.face_check.min_face_width_mm = 1900;
   cfg.face.face_check.max_face_width_mm = 2000;
-  ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_calib, &g_cascade, nullptr), Status::kOk);
-  ASSERT_EQ(g_full_detector.Init(&g_cascade, cfg.detect), Status::kOk);
+  ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  ASSERT_EQ(g_full_detector.Init(&g_assets.cascade, cfg.detect), Status::kOk);
   int roi_frames = 0, roi_faces = 0, matched = 0, true_faces = 0, true_found = 0;
   for (const dataset::FrameRecord& f : ds.frames) {
     if (f.frame >= 40) break;  // enough: the person faces the camera from frame 8
-    io::Image left, right, colour;
-    ASSERT_TRUE(io::ReadPnm(f.left, &left, &err, 1) && io::ReadPnm(f.right, &right, &err, 1) &&
-                io::ReadPnm(f.colour, &colour, &err, 3))
-        << err;
+    tools::FrameImages im;
+    ASSERT_TRUE(tools::ReadFrameImages(f, &im, &err)) << err;
+    const io::Image& left = im.left;
     PoseResult r;
-    ASSERT_EQ(g_roi_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
-                                     ConstGrayView(right.pixels.data(), right.width, right.height),
-                                     ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()),
-                                                  colour.width, colour.height),
-                                     f.time_us, &r),
-              Status::kOk);
+    ASSERT_EQ(tools::ProcessFrame(&g_roi_pipeline, im, f.time_us, &r), Status::kOk);
     EXPECT_FALSE(r.model_built);
     if (!r.detector_roi) continue;
     EXPECT_TRUE(r.stereo_roi) << f.frame;

@@ -19,8 +19,7 @@
 #include "engine/stereo/calibration.h"
 #include "hal/clock/clock.h"
 #include "tools/common/blob_file.h"
-#include "tools/lib/calib/calib_file.h"
-#include "tools/lib/cascade/haar_cascade.h"
+#include "tools/lib/engine/engine_setup.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
@@ -225,9 +224,7 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
 int RunRun(int argc, char** argv) {
   std::string source = "demo", output, cascade_path, calib_path;
   int32_t max_frames = 0;
-  pipeline::PipelineConfig cfg;  // the options write into the engine's configuration
-  cfg.stereo.num_disparities = 48;
-  cfg.stereo.block_size = 9;
+  pipeline::PipelineConfig cfg = RunPipelineConfig();  // the options write into the engine's configuration
   bool quiet = false;
   cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv] [options]",
                  "Runs the head-pose engine on a stereo source and prints one line per frame:\n"
@@ -296,28 +293,13 @@ int RunRun(int argc, char** argv) {
   }
 
   // Calibration and cascade: blobs, parsed by the engine as on the board.
-  std::vector<uint8_t> calib_blob, cascade_blob;
-  if (!calib::LoadCalibrationFileAsBlob(calib_path.empty() ? ds.calib_ini : calib_path, &calib_blob, &err)) {
+  static EngineAssets assets;  // large, and the pipeline views into it: static
+  if (!LoadEngineAssets(calib_path.empty() ? ds.calib_ini : calib_path, cascade_path, &assets, &err)) {
     std::fprintf(stderr, "hpe run: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  static stereo::Calibration calib;
-  Status st = stereo::ParseCalibrationBlob(calib_blob, &calib);
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "hpe run: calibration refused: %s\n", StatusName(st));
-    return cli::kExitFailure;
-  }
-  if (cascade_path.empty()) cascade_path = DefaultFrontalFaceCascadePath();
-  if (!LoadCascadeFileAsBlob(cascade_path, &cascade_blob, &err)) {
-    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
-    return cli::kExitFailure;
-  }
-  static face::Cascade cascade;
-  st = face::LoadCascadeBlob(cascade_blob, &cascade);
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "hpe run: cascade refused: %s\n", StatusName(st));
-    return cli::kExitFailure;
-  }
+  const stereo::Calibration& calib = assets.calib;
+  Status st = Status::kOk;
 
   // The pose model: a blob parsed by the engine (its weights stay in the
   // blob's bytes), from --model or the one built into hpe.
@@ -351,7 +333,7 @@ int RunRun(int argc, char** argv) {
   }
 
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &calib, &cascade, model_ptr, ClockMicros, &g_clock);
+  st = g_pipeline.Init(cfg, &calib, &assets.cascade, model_ptr, ClockMicros, &g_clock);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
                  st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
@@ -374,20 +356,16 @@ int RunRun(int argc, char** argv) {
   int with_pose = 0, looking_frames = 0;
   for (size_t i = 0; i < n; ++i) {
     const dataset::FrameRecord& f = ds.frames[i];
-    io::Image left, right, colour;
-    if (!io::ReadPnm(f.left, &left, &err, 1) || !io::ReadPnm(f.right, &right, &err, 1) ||
-        !io::ReadPnm(f.colour, &colour, &err, 3)) {
+    FrameImages im;
+    if (!ReadFrameImages(f, &im, &err)) {
       std::fprintf(stderr, "hpe run: frame %lld: %s\n", static_cast<long long>(f.frame), err.c_str());
       return cli::kExitFailure;
     }
+    const io::Image& left = im.left;
     pipeline::PoseResult r;
     face::HeadPrior gate;
     const bool gated = explain && g_pipeline.tracker().Gate(&gate);
-    st = g_pipeline.Process(ConstGrayView(left.pixels.data(), left.width, left.height),
-                            ConstGrayView(right.pixels.data(), right.width, right.height),
-                            ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width,
-                                         colour.height),
-                            f.time_us, &r);
+    st = ProcessFrame(&g_pipeline, im, f.time_us, &r);
     if (st != Status::kOk) {
       std::fprintf(stderr, "hpe run: frame %lld refused: %s (images must have the calibration's size %dx%d)\n",
                    static_cast<long long>(f.frame), StatusName(st), calib.width, calib.height);

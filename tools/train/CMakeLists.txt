@@ -19,7 +19,7 @@ endif()
 # The trainer's pieces as a library (tests link it), the subcommand on top.
 hpe_tool_library(hpe_train
   SOURCES pattern_set.cpp split.cpp mlp_trainer.cpp curve.cpp extract.cpp model_export.cpp
-  LIBS hpe_tools_common hpe_tools_calib hpe_tools_cascade hpe_pipeline hpe_pose hpe_tools_pose Eigen3::Eigen
+  LIBS hpe_tools_common hpe_tools_engine hpe_pipeline hpe_pose hpe_tools_pose Eigen3::Eigen
        PkgConfig::HPE_CAIRO Threads::Threads)
 target_compile_definitions(hpe_train PRIVATE HPE_TRAIN_ENGINE_VERSION="${_hpe_engine_rev}")
 hpe_subcommand(train SOURCES train_command.cpp LIBS hpe_train)

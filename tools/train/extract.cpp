@@ -16,8 +16,7 @@
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
-#include "tools/lib/calib/calib_file.h"
-#include "tools/lib/cascade/haar_cascade.h"
+#include "tools/lib/engine/engine_setup.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
@@ -46,10 +45,10 @@ uint32_t Crc(const std::string& s) {
 // Everything that decides the patterns of this dataset.
 std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std::vector<uint8_t>& frames_csv,
                      const std::vector<uint8_t>& calib, const std::vector<uint8_t>& cascade) {
-  const pipeline::PipelineConfig d;
+  const pipeline::PipelineConfig d = tools::RunPipelineConfig();
   std::ostringstream k;
-  k << "hpe train patterns v1; engine " << EngineVersionKey() << "; pipeline disparities " << o.disparities
-    << " block " << o.block << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
+  k << "hpe train patterns v1; engine " << EngineVersionKey() << "; pipeline disparities " << d.stereo.num_disparities
+    << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
     << Hex32(Crc32(frames_csv)) << "; calibration blob crc " << Hex32(Crc32(calib)) << "; cascade blob crc "
     << Hex32(Crc32(cascade)) << "; dir " << fs::absolute(dir).lexically_normal().string();
@@ -63,12 +62,13 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
   out->dir = dir;
   dataset::Dataset ds;
   if (!dataset::ReadDataset(dir, &ds, error)) return false;
-  std::vector<uint8_t> frames_csv, calib_blob, cascade_blob;
+  std::vector<uint8_t> frames_csv;
   if (!cli::ReadFile((fs::path(dir) / "frames.csv").string(), &frames_csv, error)) return false;
   // Calibration and cascade exactly as hpe run loads them: blobs, parsed by the engine.
-  if (!calib::LoadCalibrationFileAsBlob(ds.calib_ini, &calib_blob, error)) return false;
-  const std::string cascade_path = o.cascade_path.empty() ? tools::DefaultFrontalFaceCascadePath() : o.cascade_path;
-  if (!tools::LoadCascadeFileAsBlob(cascade_path, &cascade_blob, error)) return false;
+  auto assets = std::make_unique<tools::EngineAssets>();
+  if (!tools::LoadEngineAssets(ds.calib_ini, o.cascade_path, assets.get(), error)) return false;
+  const std::vector<uint8_t>& calib_blob = assets->calib_blob;
+  const std::vector<uint8_t>& cascade_blob = assets->cascade_blob;
 
   const std::string key = CacheKey(dir, o, frames_csv, calib_blob, cascade_blob);
   const fs::path cache_dir = o.cache_dir.empty() ? fs::path(dir) / ".hpe-train-cache" : fs::path(o.cache_dir);
@@ -83,24 +83,10 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
     }
   }
 
-  auto calib = std::make_unique<stereo::Calibration>();
-  Status st = stereo::ParseCalibrationBlob(calib_blob, calib.get());
-  if (st != Status::kOk) {
-    *error = dir + ": calibration refused: " + StatusName(st);
-    return false;
-  }
-  auto cascade = std::make_unique<face::Cascade>();
-  st = face::LoadCascadeBlob(cascade_blob, cascade.get());
-  if (st != Status::kOk) {
-    *error = std::string("cascade refused: ") + StatusName(st);
-    return false;
-  }
-  pipeline::PipelineConfig cfg;
-  cfg.stereo.num_disparities = o.disparities;
-  cfg.stereo.block_size = o.block;
+  pipeline::PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.seed_detector = !o.depth_only;
   auto pipe = std::make_unique<pipeline::Pipeline>();
-  st = pipe->Init(cfg, calib.get(), cascade.get(), nullptr, nullptr);
+  Status st = pipe->Init(cfg, &assets->calib, &assets->cascade, nullptr);
   if (st != Status::kOk) {
     *error = dir + ": pipeline refused its configuration: " + StatusName(st);
     return false;
@@ -112,17 +98,14 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
   std::vector<uint8_t> buf(static_cast<size_t>(o.inputs));
   for (size_t i = 0; i < ds.frames.size(); ++i) {
     const dataset::FrameRecord& f = ds.frames[i];
-    io::Image left, right, colour;
-    if (!io::ReadPnm(f.left, &left, error, 1) || !io::ReadPnm(f.right, &right, error, 1) ||
-        !io::ReadPnm(f.colour, &colour, error, 3)) {
+    tools::FrameImages im;
+    if (!tools::ReadFrameImages(f, &im, error)) {
       *error = dir + ": frame " + std::to_string(f.frame) + ": " + *error;
       return false;
     }
+    const io::Image& left = im.left;
     pipeline::PoseResult r;
-    st = pipe->Process(ConstGrayView(left.pixels.data(), left.width, left.height),
-                       ConstGrayView(right.pixels.data(), right.width, right.height),
-                       ConstRgbView(reinterpret_cast<const Rgb888*>(colour.pixels.data()), colour.width, colour.height),
-                       f.time_us, &r);
+    st = tools::ProcessFrame(pipe.get(), im, f.time_us, &r);
     if (st != Status::kOk) {
       *error = dir + ": frame " + std::to_string(f.frame) + " refused: " + StatusName(st);
       return false;

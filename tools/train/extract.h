@@ -34,8 +34,7 @@ struct ExtractOptions {
   int32_t inputs = 0;             // bytes per pattern
   std::string pattern_key;        // describes PatternFn (builder params, variant): part of the cache key
   std::string cascade_path;       // "" = OpenCV's frontalface_default (as hpe run)
-  int32_t disparities = 48, block = 9;  // hpe run's defaults
-  bool depth_only = false;        // hpe run --depth-only
+  bool depth_only = false;        // hpe run --depth-only (otherwise hpe run's RunPipelineConfig)
   std::string cache_dir;          // "" = DIR/.hpe-train-cache
   bool use_cache = true;
 };
