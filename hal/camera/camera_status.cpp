@@ -20,4 +20,9 @@ const char* CameraStatusName(CameraStatus s) {
   return "unknown";
 }
 
+bool BuffersFit(const StereoFrameBuffers& out, StreamFormat f) {
+  return out.left.IsValid() && out.right.IsValid() && out.left.width() == f.width && out.left.height() == f.height &&
+         SameSize(out.left, out.right) && (out.colour.empty() || SameSize(out.colour, out.left));
+}
+
 }  // namespace hpe::hal

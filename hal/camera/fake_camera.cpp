@@ -29,11 +29,7 @@ CameraStatus FakeCamera::Start() {
 CameraStatus FakeCamera::Grab(const StereoFrameBuffers& out, int32_t /*timeout_ms*/, FrameInfo* info) {
   if (!open_) return CameraStatus::kNotOpen;
   if (!started_) return CameraStatus::kNotStarted;
-  const StreamFormat f = cfg_.format;
-  if (!out.left.IsValid() || !out.right.IsValid() || out.left.width() != f.width || out.left.height() != f.height ||
-      !SameSize(out.left, out.right) || (!out.colour.empty() && !SameSize(out.colour, out.left))) {
-    return CameraStatus::kInvalidArgument;
-  }
+  if (!BuffersFit(out, cfg_.format)) return CameraStatus::kInvalidArgument;
   if (cfg_.frame_count != 0 && generated_ >= cfg_.frame_count) return CameraStatus::kEndOfStream;
   if (fault_left_ > 0) {
     --fault_left_;

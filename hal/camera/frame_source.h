@@ -58,6 +58,10 @@ struct StreamFormat {
   int32_t height = 0;
 };
 
+// Grab's check of the caller's buffers, the same for every backend: valid
+// left and right views of the format's size, colour empty or of that size.
+bool BuffersFit(const StereoFrameBuffers& out, StreamFormat f);
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;

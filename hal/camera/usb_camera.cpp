@@ -568,11 +568,7 @@ CameraStatus UsbCamera::Decode(const uint8_t* raw, const StereoFrameBuffers& out
 CameraStatus UsbCamera::Grab(const StereoFrameBuffers& out, int32_t timeout_ms, FrameInfo* info) {
   if (!open_) return CameraStatus::kNotOpen;
   if (!started_) return CameraStatus::kNotStarted;
-  const StreamFormat f = cfg_.format;
-  if (!out.left.IsValid() || !out.right.IsValid() || out.left.width() != f.width || out.left.height() != f.height ||
-      !SameSize(out.left, out.right) || (!out.colour.empty() && !SameSize(out.colour, out.left))) {
-    return CameraStatus::kInvalidArgument;
-  }
+  if (!BuffersFit(out, cfg_.format)) return CameraStatus::kInvalidArgument;
   const int64_t deadline = posix_clock_.NowMicros() + static_cast<int64_t>(timeout_ms > 0 ? timeout_ms : 0) * 1000;
   for (;;) {
     if (disconnected_) {
