@@ -6,9 +6,7 @@
 #   tools/common/                may include tools/common/ only;
 #   tools/hpe/                   (the command table) may include tools/hpe/ only.
 # With --tests, DIR is tests/: tests/<name>/ may include tools/common/, tools/lib/,
-# tools/hpe/commands.h and the subcommand folder of the same name (tests/synth -> tools/synth/);
-# every test may include tools/synth/sensor.h (the renderer's camera model is the oracle of the
-# camera decode).
+# tools/hpe/commands.h and the subcommand folder of the same name (tests/synth -> tools/synth/).
 # Usage: check-tool-includes.sh [--tests] DIR   (prints every violation, exits 1 if any)
 set -euo pipefail
 tests=0
@@ -34,9 +32,8 @@ while IFS= read -r -d '' f; do
     target=$(sed -E 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"tools\/([^"]*)".*/\1/' <<<"$inc")
     ok=0
     if [ "$tests" = 1 ]; then
-      [[ $target == common/* || $target == lib/* || $target == hpe/commands.h || $target == "$top"/* ||
-         $target == synth/sensor.h ]] && ok=1
-      why="tests/$top/ may include tools/common/, tools/lib/, tools/hpe/commands.h, tools/synth/sensor.h and tools/$top/"
+      [[ $target == common/* || $target == lib/* || $target == hpe/commands.h || $target == "$top"/* ]] && ok=1
+      why="tests/$top/ may include tools/common/, tools/lib/, tools/hpe/commands.h and tools/$top/"
     else
       case "$folder" in
         common) [[ $target == common/* ]] && ok=1

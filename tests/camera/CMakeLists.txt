@@ -1,10 +1,7 @@
 # engine/camera: de-interlace, side-by-side, Bayer GRBG demosaic.
-set(_camera_test_sources stereo_decode_test.cpp)
-set(_camera_test_defs "")
+hpe_test(camera_test SOURCES stereo_decode_test.cpp LIBS hpe_camera_decode)
 if(HPE_HOST_TOOLS)
-  # The renderer's own demosaic as a second oracle (host builds only).
-  list(APPEND _camera_test_sources ${PROJECT_SOURCE_DIR}/tools/synth/sensor.cpp)
-  set(_camera_test_defs HPE_CAMERA_TEST_SYNTH=1)
+  # The renderer's own demosaic (tools/lib/sensor) as a second oracle (host builds only).
+  target_link_libraries(camera_test PRIVATE hpe_tools_sensor)
+  target_compile_definitions(camera_test PRIVATE HPE_CAMERA_TEST_SYNTH=1)
 endif()
-hpe_test(camera_test SOURCES ${_camera_test_sources} LIBS hpe_camera_decode)
-target_compile_definitions(camera_test PRIVATE ${_camera_test_defs})

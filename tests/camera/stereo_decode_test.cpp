@@ -10,7 +10,7 @@
 #include "engine/core/prng.h"
 #include "tests/support/heap_guard.h"
 #if defined(HPE_CAMERA_TEST_SYNTH)
-#include "tools/synth/sensor.h"
+#include "tools/lib/sensor/sensor.h"
 #endif
 
 namespace hpe::camera {

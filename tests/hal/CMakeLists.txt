@@ -29,7 +29,7 @@ if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
   target_link_options(hal_usb_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
   if(HPE_HOST_TOOLS)
     # The renderer's demosaic as the oracle of the Bayer stream test.
-    target_sources(hal_usb_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth/sensor.cpp)
+    target_link_libraries(hal_usb_test PRIVATE hpe_tools_sensor)
     target_compile_definitions(hal_usb_test PRIVATE HPE_HAL_TEST_SYNTH=1)
   endif()
 else()

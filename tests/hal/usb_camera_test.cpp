@@ -18,7 +18,7 @@
 #include "tests/hal/uvc_emulator.h"
 #include "tests/support/heap_guard.h"
 #if defined(HPE_HAL_TEST_SYNTH)
-#include "tools/synth/sensor.h"
+#include "tools/lib/sensor/sensor.h"
 #endif
 
 namespace hpe::hal {

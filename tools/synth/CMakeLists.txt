@@ -2,8 +2,8 @@
 # model and the dataset writer.
 find_package(Threads REQUIRED)
 hpe_subcommand(synth
-  SOURCES mesh.cpp person.cpp render.cpp world.cpp sensor.cpp dataset.cpp scan.cpp synth_command.cpp
-  LIBS Threads::Threads)
+  SOURCES mesh.cpp person.cpp render.cpp world.cpp dataset.cpp scan.cpp synth_command.cpp
+  LIBS hpe_tools_sensor Threads::Threads)
 # JPEG textures for --texture (Debian libjpeg62-turbo-dev); PPM works without.
 find_package(JPEG QUIET)
 if(JPEG_FOUND)

@@ -15,7 +15,7 @@
 #include "tools/synth/person.h"
 #include "tools/synth/render.h"
 #include "tools/synth/scan.h"
-#include "tools/synth/sensor.h"
+#include "tools/lib/sensor/sensor.h"
 
 namespace hpe::synth {
 namespace {

@@ -1,4 +1,4 @@
-#include "tools/synth/sensor.h"
+#include "tools/lib/sensor/sensor.h"
 
 #include <cmath>
 #include <mutex>
