@@ -2,7 +2,7 @@
 
 #include "engine/core/int_math.h"
 #include "engine/core/rounding.h"
-#include "engine/filter/angle_math.h"
+#include "engine/core/angle_math.h"
 
 namespace hpe::filter {
 namespace {

@@ -1,4 +1,4 @@
-// engine/filter/angle_math.h and looking.h against double geometry written
+// engine/core/angle_math.h and looking.h against double geometry written
 // here (the face direction of tools/synth HeadRotation), the thesis-free
 // geometry cases of issue 11, hysteresis, minimum frames and flicker.
 #include "engine/filter/looking.h"
@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/filter/angle_math.h"
+#include "engine/core/angle_math.h"
 #include "tests/support/heap_guard.h"
 
 namespace hpe::filter {

@@ -1,4 +1,5 @@
-// Integer trigonometry in degrees for the filter stage (looking.h): sine and
+// Integer trigonometry in degrees (the looking-at-robot decision,
+// engine/filter/looking.h, uses it): sine and
 // cosine of a Q24.8 angle in Q2.30, and atan2 of two integers in Q16.16
 // degrees. Small tables built at compile time by exact integer series (no
 // floating point anywhere, not even in constexpr), then linear
@@ -18,7 +19,7 @@
 #include "engine/core/int_math.h"
 #include "engine/core/rounding.h"
 
-namespace hpe::filter {
+namespace hpe {
 
 // pi in Q2.61 (a fact, rounded to nearest).
 inline constexpr int64_t kPiQ61 = 0x6487ED5110B4611A;
@@ -138,4 +139,4 @@ constexpr int32_t Atan2DegQ16(int64_t y, int64_t x) {
   return static_cast<int32_t>(y < 0 ? -a : a);
 }
 
-}  // namespace hpe::filter
+}  // namespace hpe
