@@ -28,6 +28,11 @@ int32_t SizeMm(const CameraGeometry& g, int32_t pixels, int32_t z_mm) {
   return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(pixels) * z_mm * 16, g.focal_q4));
 }
 
+int32_t PixelsOfMm(const CameraGeometry& g, int32_t mm, int32_t z_mm) {
+  if (z_mm <= 0) return 0;
+  return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(mm) * g.focal_q4, static_cast<int64_t>(z_mm) * 16));
+}
+
 int32_t CameraMm(const CameraGeometry& g, int32_t coord_q4, int32_t principal_q4, int32_t z_mm) {
   return SaturateCast<int32_t>(RoundedDiv(static_cast<int64_t>(coord_q4 - principal_q4) * z_mm, g.focal_q4));
 }

@@ -37,6 +37,9 @@ int32_t DepthMm(const CameraGeometry& g, int32_t disparity_q4);
 int32_t DisparityQ4(const CameraGeometry& g, int32_t z_mm);
 // Real-world size of `pixels` at depth z_mm: millimetres, rounded.
 int32_t SizeMm(const CameraGeometry& g, int32_t pixels, int32_t z_mm);
+// Pixels spanned by mm (may be negative) at depth z_mm, rounded (0 if
+// z_mm <= 0): the inverse of SizeMm.
+int32_t PixelsOfMm(const CameraGeometry& g, int32_t mm, int32_t z_mm);
 // Camera-frame X (or Y) in millimetres of image coordinate coord_q4 (1/16 px)
 // at depth z_mm, against the principal point's coordinate principal_q4
 // (g.cx_q4 or g.cy_q4): (coord - principal) * Z / f, rounded.

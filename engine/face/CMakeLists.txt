@@ -11,6 +11,7 @@ hpe_engine_library(hpe_face SOURCES
   morphology.cpp
   blobs.cpp
   head_model.cpp
+  neck.cpp
   depth_head.cpp
   face_tracker.cpp
   DEPS hpe_core)

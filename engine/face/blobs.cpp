@@ -240,6 +240,74 @@ Status BlobExtractor::MedianDisparity(DisparityView disparity_view, int32_t inde
   return Status::kOk;
 }
 
+Status BlobExtractor::RowProfile(int32_t index, DisparityView disparity_view, std::span<BlobRow> rows) const {
+  const ImageView<const int16_t> disparity = disparity_view.map;
+  if (ws_ == nullptr) return Status::kNotInitialised;
+  if (index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
+  if (!disparity.IsValid() || disparity.width() != width_ || disparity.height() != height_) {
+    return Status::kInvalidArgument;
+  }
+  const Blob& b = last_[static_cast<size_t>(index)];
+  if (rows.size() < static_cast<size_t>(b.h)) return Status::kCapacityExceeded;
+  const uint32_t id = static_cast<uint32_t>(index) + 1;
+  for (int32_t i = 0; i < b.h; ++i) {
+    const int32_t y = b.y + i;
+    BlobRow r;
+    for (int32_t x = b.x; x < b.x + b.w; ++x) {
+      if (LabelAt(x, y) != id) continue;
+      if (r.x1 < r.x0) r.x0 = static_cast<int16_t>(x);
+      r.x1 = static_cast<int16_t>(x);
+    }
+    if (r.x1 >= r.x0) {
+      const int32_t third = (r.x1 - r.x0 + 1) / 3;
+      const int16_t* d = disparity.Row(y);
+      for (int32_t x = r.x0 + third; x <= r.x1 - third; ++x) {
+        const int16_t v = d[x];
+        if (LabelAt(x, y) != id || v == disparity_view.invalid || v < 0) continue;
+        r.disparity_sum_q4 += v;
+        ++r.valid;
+      }
+    }
+    rows[static_cast<size_t>(i)] = r;
+  }
+  return Status::kOk;
+}
+
+Status BlobExtractor::TrimRows(int32_t index, int32_t keep_rows, Blob* blob) {
+  if (ws_ == nullptr) return Status::kNotInitialised;
+  if (blob == nullptr || index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
+  Blob& b = last_[static_cast<size_t>(index)];
+  if (keep_rows < 1 || keep_rows > b.h) return Status::kInvalidArgument;
+  const uint32_t id = static_cast<uint32_t>(index) + 1;
+  int64_t sx = 0, sy = 0;
+  int32_t area = 0, x0 = width_, x1 = -1, y1 = b.y;
+  for (int32_t y = b.y; y < b.y + b.h; ++y) {
+    uint32_t* l = ws_->labels + static_cast<size_t>(y) * static_cast<size_t>(width_);
+    for (int32_t x = b.x; x < b.x + b.w; ++x) {
+      if (l[x] != id) continue;
+      if (y >= b.y + keep_rows) {
+        l[x] = 0;
+        continue;
+      }
+      ++area;
+      sx += x;
+      sy += y;
+      x0 = Min(x0, x);
+      x1 = Max(x1, x);
+      y1 = y;
+    }
+  }
+  if (area == 0) return Status::kInvalidArgument;  // cannot happen: the top row has a pixel
+  b.x = x0;
+  b.w = x1 - x0 + 1;
+  b.h = y1 - b.y + 1;
+  b.area = area;
+  b.cx_q4 = static_cast<int32_t>(RoundedDiv(sx * 16, area));
+  b.cy_q4 = static_cast<int32_t>(RoundedDiv(sy * 16, area));
+  *blob = b;
+  return Status::kOk;
+}
+
 Status BlobExtractor::BlobMask(int32_t index, GrayView out) const {
   if (index < 0 || static_cast<size_t>(index) >= last_.size()) return Status::kOutOfRange;
   if (!out.IsValid() || out.width() != width_ || out.height() != height_) return Status::kInvalidArgument;

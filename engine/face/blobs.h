@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
@@ -32,6 +33,17 @@ struct Blob {
 };
 
 inline constexpr int16_t kNoDisparity = -1;
+
+// One row of a blob's box (BlobExtractor::RowProfile): the columns of its
+// first and last pixel (x0 > x1: no pixel in the row) and the valid
+// disparities (1/16 px) of its pixels in the middle third of [x0, x1] (the
+// chin and the throat in a frontal view, the cheek and the neck in profile).
+struct BlobRow {
+  int16_t x0 = 0, x1 = -1;
+  int16_t valid = 0;
+  int32_t disparity_sum_q4 = 0;
+  int32_t extent() const { return x1 >= x0 ? x1 - x0 + 1 : 0; }
+};
 
 struct BlobParams {
   int32_t min_area = 64;               // pixels; smaller blobs are dropped. 1..(640*480)
@@ -78,6 +90,16 @@ class BlobExtractor {
   // invalid) over the pixels of blob `index` (0-based, from the last
   // Extract()). Sets blob->median_disparity_q4 and valid_disparity_pixels.
   Status MedianDisparity(DisparityView disparity, int32_t index, Blob* blob);
+
+  // rows[i] describes row blob.y + i of blob `index` (rows.size() >= its
+  // height; the rows beyond it are left alone). `disparity` as in
+  // MedianDisparity.
+  Status RowProfile(int32_t index, DisparityView disparity, std::span<BlobRow> rows) const;
+
+  // Keeps the top `keep_rows` rows of blob `index` (1 .. its height): the
+  // pixels below leave it (label 0), and its box, area and centroid are
+  // recomputed into the table and *blob (run MedianDisparity again).
+  Status TrimRows(int32_t index, int32_t keep_rows, Blob* blob);
 
   // 255 on the pixels of blob `index`, 0 elsewhere (out: the mask's size).
   Status BlobMask(int32_t index, GrayView out) const;

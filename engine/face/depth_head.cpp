@@ -12,7 +12,7 @@ Status DepthHeadParams::Validate() const {
     if (s < 0 || s > 256) return Status::kInvalidArgument;
   }
   if (min_cell_share_q8 < 1 || band_mm < 50 || band_mm > 1000 || min_z_mm < 100 || max_z_mm > 20000 ||
-      min_z_mm >= max_z_mm) {
+      min_z_mm >= max_z_mm || unseen_left_px < 0 || unseen_left_px > kMaxImageWidth) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -34,11 +34,6 @@ constexpr int32_t kWholeBins = 129;  // whole-pixel disparities 0..127, 128 = la
 
 // floor(a / b) for b > 0.
 constexpr int32_t FloorDiv(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-
-// Pixels spanned by mm at depth z_mm, rounded (mm may be negative).
-int32_t PixelsOfMm(const CameraGeometry& g, int32_t mm, int32_t z_mm) {
-  return static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(mm) * g.focal_q4, static_cast<int64_t>(z_mm) * 16));
-}
 
 struct Band {
   int32_t lo = 0, hi = 0;  // disparities (1/16 px), inclusive
@@ -163,6 +158,7 @@ Status DepthHeadFinder::Find(DisparityView disparity_view, const HeadPrior* prio
     for (int32_t y = y0; y <= y1; ++y) {
       const int16_t* row = cells_ + y * cw_;
       for (int32_t x = x0; x <= x1; ++x) {
+        if (x * kDepthCellPx + kDepthCellPx / 2 < p.unseen_left_px) continue;  // never matched: no evidence
         ++c.total;
         if (row[x] <= 0) continue;
         ++c.valid;
@@ -206,10 +202,12 @@ Status DepthHeadFinder::Find(DisparityView disparity_view, const HeadPrior* prio
       if (ls > p.max_side_share_q8 || rs > p.max_side_share_q8) continue;
       // Seen background: most of each side's matched cells behind the band
       // (dim light leaves few matches beside a head, but those few agree).
+      // A side in the matcher's unseen border (no cells) is judged by the other.
       auto background = [&](const Counts& c) {
-        return c.valid * 256 >= p.min_side_valid_share_q8 * c.total && c.far * 256 >= p.min_side_far_share_q8 * c.valid;
+        return c.total == 0 ||
+               (c.valid * 256 >= p.min_side_valid_share_q8 * c.total && c.far * 256 >= p.min_side_far_share_q8 * c.valid);
       };
-      if (!background(left) || !background(right)) continue;
+      if (!background(left) || !background(right) || (left.total == 0 && right.total == 0)) continue;
       const Counts body = count(px, py, z, band, -220, 220, 200, 450);
       if (body.total == 0 || body.valid == 0) continue;
       const int32_t body_share = (body.in_band * 256) / body.valid;

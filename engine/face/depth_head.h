@@ -63,6 +63,11 @@ struct DepthHeadParams {
   // Heads considered: beyond 4 m a head is ~7 cells of 8 px at f = 515 px
   // and the depth is too coarse for its shape. 100..20000.
   int32_t min_z_mm = 400, max_z_mm = 4000;
+  // Columns left of this have no disparity by construction (the matcher's
+  // left border: block radius + the largest disparity); cells there are
+  // neither evidence for nor against a silhouette, and a side that lies
+  // wholly there is judged by the other side. Set by the pipeline. 0..max width.
+  int32_t unseen_left_px = 0;
   Status Validate() const;
 };
 

@@ -10,9 +10,12 @@ Status FaceTrackerParams::Validate() const {
   HPE_RETURN_IF_ERROR(head.Validate());
   HPE_RETURN_IF_ERROR(face_check.Validate());
   HPE_RETURN_IF_ERROR(depth_head.Validate());
+  HPE_RETURN_IF_ERROR(neck.Validate());
   if (skin_threshold == 0 || rebuild_after_frames < 1 || rebuild_after_frames > 10000 ||
       seed_box_share_q8 < 64 || seed_box_share_q8 > 256 || head_step_mm < 0 || head_step_mm > 2000 ||
-      max_gate_mm < 1 || max_gate_mm > 20000) {
+      max_gate_mm < 1 || max_gate_mm > 20000 || seed_face_width_mm < 50 || seed_face_width_mm > 500 ||
+      seed_same_face_mm < 0 || seed_same_face_mm > 2000 || seed_min_inside_q8 < 0 || seed_min_inside_q8 > 256 ||
+      seed_max_outside_q8 < 0 || seed_max_outside_q8 > 256) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -51,35 +54,96 @@ void FaceTracker::Reset() {
   width_ = height_ = 0;
 }
 
+void FaceTracker::GrowHead(DisparityView disparity, NeckCut cut, GrayView mask, Blob* blob) const {
+  // The head beyond the face's skin: up to the crown; down to the chin when
+  // the skin ends above it (a beard) where the depth step shows the throat
+  // (after a cut by width or proportion it would take the neck again).
+  const int32_t z = DepthMm(geometry_, blob->median_disparity_q4);
+  (void)ExtendToCrown(disparity, z, geometry_, params_.neck, mask, blob);
+  if (cut == NeckCut::kNone || cut == NeckCut::kChin) {
+    (void)ExtendToChin(disparity, z, geometry_, params_.neck, mask, blob);
+  }
+}
+
+int64_t FaceTracker::SkinPixels(const Rect& box) const {
+  int64_t skin = 0;
+  for (int32_t y = box.y; y < box.y + box.h; ++y) {
+    const uint8_t* m = ws_->map + static_cast<size_t>(y) * static_cast<size_t>(width_);
+    for (int32_t x = box.x; x < box.x + box.w; ++x) skin += m[x] >= params_.skin_threshold;
+  }
+  return skin;
+}
+
 Status FaceTracker::SeedModel(ConstRgbView rgb, DisparityView disparity_view,
                               std::span<const Rect> detections, bool* built) {
   *built = false;
-  // The largest detection that passes the depth check seeds the model.
-  int32_t best = -1, best_area = 0, best_z = 0;
-  for (size_t i = 0; i < detections.size(); ++i) {
+  seed_ = SeedReport{};
+  struct Candidate {
+    int32_t index = -1, z = 0, misfit = 0;
+    bool contained = false;
+  };
+  StaticVector<Candidate, kMaxSeedCandidates> c;
+  for (size_t i = 0; i < detections.size() && !c.full(); ++i) {
     const Rect& b = detections[i];
     if (b.w <= 0 || b.h <= 0 || b.x < 0 || b.y < 0 || b.x > width_ - b.w || b.y > height_ - b.h) continue;
     int32_t z = 0;
-    if (VerifyFaceByDepth(b, disparity_view, geometry_, params_.face_check, &z) != Status::kOk) continue;
-    if (b.w * b.h > best_area) {
-      best_area = b.w * b.h;
-      best = static_cast<int32_t>(i);
-      best_z = z;
+    FaceCheck why = FaceCheck::kNoDepth;
+    if (VerifyFaceByDepth(b, disparity_view, geometry_, params_.face_check, &z, &why) != Status::kOk) {
+      seed_.nearer += why == FaceCheck::kNearerThanRange;
+      continue;
     }
+    const int32_t misfit = SizeMm(geometry_, b.w, z) - params_.seed_face_width_mm;
+    (void)c.PushBack(Candidate{static_cast<int32_t>(i), z, misfit < 0 ? -misfit : misfit, false});
   }
-  if (best < 0) return Status::kOk;
-  const Rect& b = detections[static_cast<size_t>(best)];
-  const int32_t sw = (b.w * params_.seed_box_share_q8) >> 8, sh = (b.h * params_.seed_box_share_q8) >> 8;
-  const Status s = model_.BuildFromBox(rgb, b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, Max(sw, 1), Max(sh, 1));
-  if (s == Status::kNoData) return Status::kOk;  // too small a face to learn from: keep searching
-  HPE_RETURN_IF_ERROR(s);
-  *built = true;
-  // The face's centre seeds the tracking gate (pixel centre 2*x + w over 2, in 1/16 px).
-  last_head_.x_mm = CameraMm(geometry_, 8 * (2 * b.x + b.w - 1), geometry_.cx_q4, best_z);
-  last_head_.y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, best_z);
-  last_head_.z_mm = best_z;
-  have_last_head_ = true;
-  frames_since_head_ = 0;
+  seed_.passed = static_cast<int32_t>(c.size());
+  for (Candidate& a : c) {  // a box around a smaller passing box of the same face
+    const Rect& ba = detections[static_cast<size_t>(a.index)];
+    for (const Candidate& o : c) {
+      const Rect& bo = detections[static_cast<size_t>(o.index)];
+      const int32_t cx2 = 2 * bo.x + bo.w, cy2 = 2 * bo.y + bo.h;
+      const int32_t dz = a.z > o.z ? a.z - o.z : o.z - a.z;
+      if (bo.w < ba.w && cx2 >= 2 * ba.x && cx2 < 2 * (ba.x + ba.w) && cy2 >= 2 * ba.y && cy2 < 2 * (ba.y + ba.h) &&
+          dz <= params_.seed_same_face_mm) {
+        a.contained = true;
+      }
+    }
+    seed_.contained += a.contained;
+  }
+  for (size_t i = 1; i < c.size(); ++i) {  // best fit first; ties keep the detector's order
+    const Candidate v = c[i];
+    size_t j = i;
+    for (; j > 0 && c[j - 1].misfit > v.misfit; --j) c[j] = c[j - 1];
+    c[j] = v;
+  }
+  const Rect all{0, 0, width_, height_};
+  for (const Candidate& cand : c) {
+    if (cand.contained) continue;
+    const Rect& b = detections[static_cast<size_t>(cand.index)];
+    const int32_t sw = (b.w * params_.seed_box_share_q8) >> 8, sh = (b.h * params_.seed_box_share_q8) >> 8;
+    const Rect inner{b.x + (b.w - sw) / 2, b.y + (b.h - sh) / 2, Max(sw, 1), Max(sh, 1)};
+    const Status s = model_.BuildFromBox(rgb, inner.x, inner.y, inner.w, inner.h);
+    if (s == Status::kNoData) continue;  // too small a face to learn from
+    HPE_RETURN_IF_ERROR(s);
+    // The model on its own frame: the face's skin, little of the rest.
+    HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb, View(ws_->map)));
+    const int64_t outside_px = static_cast<int64_t>(width_) * height_ - static_cast<int64_t>(b.w) * b.h;
+    seed_.inside_q8 = static_cast<int32_t>(SkinPixels(inner) * 256 / (static_cast<int64_t>(inner.w) * inner.h));
+    seed_.outside_q8 = outside_px > 0 ? static_cast<int32_t>((SkinPixels(all) - SkinPixels(b)) * 256 / outside_px) : 0;
+    if (seed_.inside_q8 < params_.seed_min_inside_q8 || seed_.outside_q8 > params_.seed_max_outside_q8) {
+      model_.Reset();
+      ++seed_.implausible;
+      continue;
+    }
+    *built = true;
+    seed_.chosen = cand.index;
+    // The face's centre seeds the tracking gate (pixel centre 2*x + w over 2, in 1/16 px).
+    last_head_.x_mm = CameraMm(geometry_, 8 * (2 * b.x + b.w - 1), geometry_.cx_q4, cand.z);
+    last_head_.y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, cand.z);
+    last_head_.z_mm = cand.z;
+    have_last_head_ = true;
+    frames_since_head_ = 0;
+    return Status::kOk;
+  }
   return Status::kOk;
 }
 
@@ -113,9 +177,13 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
   if (!model_.valid()) {
     HPE_RETURN_IF_ERROR(SeedModel(rgb, disparity_view, detections, &r.model_built));
     if (model_.valid()) frames_without_head_ = 0;
+    r.nearer_than_range = seed_.nearer > 0;
   }
   HeadPrior gate;
   const bool gated = Gate(&gate);
+  gated_ = gated;
+  gate_ = gate;
+  head_blob_ = -1;
 
   if (model_.valid()) {
     // The colour work on `region` (or the whole image): sub-views of every
@@ -142,11 +210,25 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     HPE_RETURN_IF_ERROR(blobs_.Extract(closed_a, DisparityView{disp_a, invalid}, &table_));
     for (size_t i = 0; i < table_.size(); ++i) {
       Blob& b = table_[i];
-      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(DisparityView{disp_a, invalid}, static_cast<int32_t>(i), &b));
+      const DisparityView dv{disp_a, invalid};
+      HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(dv, static_cast<int32_t>(i), &b));
+      neck_[i] = NeckDecision{};
+      neck_[i].keep_rows = b.h;
+      if (params_.neck.enabled && b.median_disparity_q4 > 0) {
+        const std::span<BlobRow> rows(ws_->rows, static_cast<size_t>(b.h));
+        HPE_RETURN_IF_ERROR(blobs_.RowProfile(static_cast<int32_t>(i), dv, rows));
+        neck_[i] = FindNeckCut(rows, DepthMm(geometry_, b.median_disparity_q4), geometry_, params_.neck);
+        if (neck_[i].cut != NeckCut::kNone) {
+          HPE_RETURN_IF_ERROR(blobs_.TrimRows(static_cast<int32_t>(i), neck_[i].keep_rows, &b));
+          HPE_RETURN_IF_ERROR(blobs_.MedianDisparity(dv, static_cast<int32_t>(i), &b));
+        }
+      }
       b.x += a.x;
       b.y += a.y;
       b.cx_q4 += 16 * a.x;
       b.cy_q4 += 16 * a.y;
+      skin_[i] = b;
+      if (b.median_disparity_q4 > 0) GrowHead(disparity_view, neck_[i].cut, GrayView(), &b);
     }
     HeadCandidate head;
     const Status sel = SelectHead(table_.span(), geometry_, params_.head, &head, gated ? &gate : nullptr);
@@ -155,12 +237,15 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
       r.source = HeadSource::kSkin;
       r.head = head;
       r.blob = table_[static_cast<size_t>(head.blob_index)];
+      head_blob_ = head.blob_index;
       frames_without_head_ = 0;
       if (region != nullptr) {
         const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
         for (size_t i = 0; i < n; ++i) mask_[i] = 0;
       }
       HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, mask_a));
+      Blob grown = skin_[static_cast<size_t>(head.blob_index)];
+      GrowHead(disparity_view, neck_[static_cast<size_t>(head.blob_index)].cut, View(mask_), &grown);
     } else if (sel == Status::kNoData) {
       if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
     } else {
@@ -188,7 +273,15 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     }
   }
 
+  const int32_t nearest = params_.face_check.nearest_mm;
+  if (r.head_found && nearest > 0 && r.head.distance_mm <= nearest + nearest / 32) r.nearer_than_range = true;
   if (r.head_found) {
+    // The head's centre: middle of its box and columns, behind its surface.
+    const Blob& b = r.blob;
+    r.head.centre_z_mm = r.head.distance_mm + (r.source == HeadSource::kSkin ? params_.head.centre_behind_skin_mm
+                                                                             : params_.head.centre_behind_depth_mm);
+    r.head.centre_x_mm = CameraMm(geometry_, 8 * (2 * b.x + b.w - 1), geometry_.cx_q4, r.head.centre_z_mm);
+    r.head.centre_y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, r.head.centre_z_mm);
     frames_since_head_ = 0;
     last_head_.x_mm = r.head.center_x_mm;
     last_head_.y_mm = r.head.center_y_mm;

@@ -28,6 +28,7 @@
 #include "engine/face/depth_head.h"
 #include "engine/face/head_model.h"
 #include "engine/face/morphology.h"
+#include "engine/face/neck.h"
 #include "engine/face/skin_model.h"
 
 namespace hpe::face {
@@ -38,12 +39,25 @@ struct FaceTrackerParams {
   HeadParams head;
   FaceCheckParams face_check;
   DepthHeadParams depth_head;
+  NeckParams neck;                    // skin blobs cut at the neck (neck.h)
   bool depth_fallback = true;         // the silhouette when colour finds no head
   uint8_t skin_threshold = 128;       // p(skin|x) in Q0.8; 128 = the thesis' ratio > 1. 1..255
   int32_t rebuild_after_frames = 15;  // 1..10000
   // The skin box is the centre of the detection: this share (Q8) of its width
   // and height (the box's corners are background and hair). 64..256.
   int32_t seed_box_share_q8 = 160;
+  // Seed choice: among the detections that pass the depth check (the first
+  // kMaxSeedCandidates), a box that contains the centre of a smaller passing
+  // box within seed_same_face_mm of its depth is the same face too large and
+  // is refused; the others are tried in the order of how well their width
+  // fits seed_face_width_mm (measured Viola-Jones boxes on faces: 130-200 mm
+  // wide). A model is kept only if, on its own image, at least
+  // seed_min_inside_q8 of the skin box and at most seed_max_outside_q8 of
+  // the pixels outside the detection are skin (else the next candidate).
+  int32_t seed_face_width_mm = 165;     // 50..500
+  int32_t seed_same_face_mm = 150;      // 0..2000
+  int32_t seed_min_inside_q8 = 128;     // 50 %. 0..256
+  int32_t seed_max_outside_q8 = 90;     // 35 %. 0..256
   // Tracking gate: a head must lie within head_step_mm x (frames since the
   // last head + 1) of the last head's centre (or of the seeding face), at most
   // max_gate_mm; a skin-coloured poster behind the head cannot take over.
@@ -60,6 +74,18 @@ enum class FaceState : uint8_t { kSearching = 0, kTracking = 1 };
 enum class HeadSource : uint8_t { kNone = 0, kSkin = 1, kDepth = 2 };
 const char* HeadSourceName(HeadSource s);
 
+inline constexpr int32_t kMaxSeedCandidates = 16;
+
+// How the last seeding went (for --explain and tests).
+struct SeedReport {
+  int32_t passed = 0;        // detections through the depth check (up to kMaxSeedCandidates)
+  int32_t nearer = 0;        // detections nearer than the disparity range (FaceCheck::kNearerThanRange)
+  int32_t contained = 0;     // refused: a smaller passing box of the same face inside
+  int32_t implausible = 0;   // models built and dropped by the skin-share check
+  int32_t chosen = -1;       // index into the detections of the seed, -1: none
+  int32_t inside_q8 = 0, outside_q8 = 0;  // skin shares of the last model checked
+};
+
 struct FaceResult {
   FaceState state = FaceState::kSearching;
   bool head_found = false;
@@ -68,6 +94,9 @@ struct FaceResult {
   HeadCandidate head;         // valid when head_found (blob_index -1 from depth)
   Blob blob;                  // the head's blob (box, area, centroid, median disparity)
   int32_t frames_without_head = 0;  // frames since colour last found the head
+  // A detection of this frame is nearer than the disparity range sees, or
+  // the head is at the range's nearest depth.
+  bool nearer_than_range = false;
 };
 
 struct FaceTrackerScratch {
@@ -77,6 +106,7 @@ struct FaceTrackerScratch {
   uint8_t scratch[kImageBytes];
   uint8_t closed[kImageBytes];
   BlobScratch blobs;
+  BlobRow rows[kMaxImageHeight];  // one blob's row profile at a time
 };
 
 class FaceTracker {
@@ -97,6 +127,8 @@ class FaceTracker {
   Status Process(ConstRgbView rgb, DisparityView disparity,
                  std::span<const Rect> detections, FaceResult* out, const Rect* region = nullptr);
 
+  // The parameters in use (as validated at Init).
+  const FaceTrackerParams& params() const { return params_; }
   // True while there is no skin model: run the face detector on this frame.
   bool NeedsDetections() const { return !model_.valid(); }
   // 255 on the head's pixels of the last frame with a head (its size).
@@ -105,10 +137,23 @@ class FaceTracker {
   // closed binary mask.
   ConstGrayView probability_map() const { return ConstGrayView(ws_->map, width_, height_); }
   ConstGrayView skin_mask() const { return ConstGrayView(ws_->closed, width_, height_); }
-  // The blobs of the last frame (largest first, median disparity set).
+  // The blobs of the last frame (largest first before the neck cut; median
+  // disparity set, cut at the neck, box and area grown to the head's crown
+  // and chin: the box the body model scores) and what the cut decided.
   std::span<const Blob> blobs() const { return table_.span(); }
+  const NeckDecision& neck(size_t blob) const { return neck_[blob]; }
   const SkinModel& skin_model() const { return model_; }
   const DepthHeadFinder& depth_head() const { return depth_; }
+  // The last frame that tried to seed a model (detections given, no model).
+  const SeedReport& seed_report() const { return seed_; }
+  // The blob the last Process() took as the head (-1: none, or from depth).
+  int32_t head_blob() const { return head_blob_; }
+  // The gate the last Process() applied (false: none).
+  bool last_gate(HeadPrior* gate) const {
+    if (!gated_) return false;
+    *gate = gate_;
+    return true;
+  }
   // The gate the next head must lie in; false while there is none (no head
   // for rebuild_after_frames frames, or the gate is off).
   bool Gate(HeadPrior* gate) const;
@@ -135,7 +180,17 @@ class FaceTracker {
   SkinModel model_;
   BlobExtractor blobs_;
   DepthHeadFinder depth_;
+  void GrowHead(DisparityView disparity, NeckCut cut, GrayView mask, Blob* blob) const;
+  // Pixels of `box` whose probability map value is skin.
+  int64_t SkinPixels(const Rect& box) const;
+
   StaticVector<Blob, kMaxBlobs> table_;
+  NeckDecision neck_[kMaxBlobs];
+  Blob skin_[kMaxBlobs];  // the blobs before GrowHead (image coordinates)
+  SeedReport seed_;
+  bool gated_ = false;
+  HeadPrior gate_;
+  int32_t head_blob_ = -1;
   Scratch* ws_ = nullptr;  // borrowed from Init's caller
   uint8_t mask_[kImageBytes] = {};
 };

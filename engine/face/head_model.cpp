@@ -10,7 +10,9 @@ Status HeadParams::Validate() const {
   for (const Gaussian* g : gs) {
     if (g->sigma <= 0 || g->mean <= 0 || g->mean > 10'000'000) return Status::kInvalidArgument;
   }
-  if (max_center_y_mm < -5000 || max_center_y_mm > 5000 || max_cost_q16 <= 0 || max_cost_gated_q16 < max_cost_q16) {
+  if (max_center_y_mm < -5000 || max_center_y_mm > 5000 || max_cost_q16 <= 0 || max_cost_gated_q16 < max_cost_q16 ||
+      centre_behind_skin_mm < 0 || centre_behind_skin_mm > 300 || centre_behind_depth_mm < 0 ||
+      centre_behind_depth_mm > 300) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -18,6 +20,10 @@ Status HeadParams::Validate() const {
 
 Status FaceCheckParams::Validate() const {
   if (min_face_width_mm <= 0 || max_face_width_mm <= min_face_width_mm || max_face_width_mm > 2000) {
+    return Status::kInvalidArgument;
+  }
+  if (nearest_mm < 0 || nearest_mm > 20000 || typical_face_width_mm < min_face_width_mm ||
+      typical_face_width_mm > max_face_width_mm) {
     return Status::kInvalidArgument;
   }
   if (max_body_depth_mm <= 0 || min_body_share_q8 < 0 || min_body_share_q8 > 256 || min_body_valid_share_q8 < 0 ||
@@ -140,6 +146,7 @@ const char* FaceCheckName(FaceCheck c) {
     case FaceCheck::kWrongSize: return "not a face's size";
     case FaceCheck::kNoBody: return "no body below";
     case FaceCheck::kNotTop: return "not the top of a silhouette";
+    case FaceCheck::kNearerThanRange: return "nearer than the disparity range";
   }
   return "unknown";
 }
@@ -154,11 +161,23 @@ Status VerifyFaceByDepth(const Rect& box, DisparityView disparity_view,
   if (!disparity.IsValid() || box.w <= 0 || box.h <= 0 || distance_mm == nullptr) return Status::kInvalidArgument;
   // Inner half of the face box: the face itself, not the background at its corners.
   const DepthStats face = WindowMedian(disparity, invalid, box.x + box.w / 4, box.y + box.h / 4, box.w / 2, box.h / 2);
-  if (face.total == 0 || face.valid * 256 < p.min_valid_share_q8 * face.total) return Status::kNoData;
+  // A face whose size puts it nearer than the range sees has no measured
+  // depth: say so rather than "no depth" or "not a face's size".
+  // (Its disparities are then missing, or wrapped to the range's end.)
+  const bool nearer = p.nearest_mm > 0 && SizeMm(g, box.w, p.nearest_mm) > p.typical_face_width_mm &&
+                      (face.valid * 256 < p.min_valid_share_q8 * face.total ||
+                       DepthMm(g, face.median_q4) <= p.nearest_mm + p.nearest_mm / 8);
+  if (face.total == 0 || face.valid * 256 < p.min_valid_share_q8 * face.total) {
+    if (nearer) verdict = FaceCheck::kNearerThanRange;
+    return Status::kNoData;
+  }
   verdict = FaceCheck::kWrongSize;
   const int32_t z = DepthMm(g, face.median_q4);
   const int32_t width_mm = SizeMm(g, box.w, z);
-  if (width_mm < p.min_face_width_mm || width_mm > p.max_face_width_mm) return Status::kNoData;
+  if (width_mm < p.min_face_width_mm || width_mm > p.max_face_width_mm) {
+    if (nearer) verdict = FaceCheck::kNearerThanRange;
+    return Status::kNoData;
+  }
   verdict = FaceCheck::kNoBody;
   // Body: below the face, disparities whose depth is within max_body_depth_mm.
   const int32_t bx = box.x - box.w / 2, by = box.y + box.h + box.h / 4, bw = 2 * box.w, bh = 2 * box.h;

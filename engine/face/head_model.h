@@ -53,6 +53,12 @@ struct HeadParams {
   // that evidence allows a worse fit (a head half in shadow, hair or collar
   // taken for skin under warm light). >= max_cost_q16.
   int32_t max_cost_gated_q16 = 9 << 16;
+  // The head's centre lies this far behind the median depth of what is seen
+  // of it: the face and hair of a skin head, the whole silhouette's front of
+  // a depth head (measured on the training renders, not on the test sets).
+  // 0..300 mm.
+  int32_t centre_behind_skin_mm = 60;
+  int32_t centre_behind_depth_mm = 30;
   Status Validate() const;
 };
 
@@ -65,6 +71,10 @@ struct HeadCandidate {
   int32_t center_x_mm = 0, center_y_mm = 0;     // of the blob centroid at Z
   int32_t cost_q16 = 0;
   uint8_t confidence = 0;                       // 255 * exp(-cost)
+  // The head's centre (camera frame, mm), set by the tracker once the head
+  // is chosen: the middle of the head's box (crown to chin) and of its
+  // columns, centre_behind_*_mm behind the visible surface's median depth.
+  int32_t centre_x_mm = 0, centre_y_mm = 0, centre_z_mm = 0;
 };
 
 // The per-frame functions below (ScoreBlob, SelectHead, VerifyFaceByDepth)
@@ -95,7 +105,8 @@ Status SelectHead(std::span<const Blob> blobs, const CameraGeometry& g, const He
                   HeadCandidate* best, const HeadPrior* prior = nullptr);
 
 struct FaceCheckParams {
-  int32_t min_face_width_mm = 100, max_face_width_mm = 320;
+  // A face's width: the Viola-Jones boxes of faces measure 130-200 mm.
+  int32_t min_face_width_mm = 100, max_face_width_mm = 250;
   // The body below the face: in a box 2 face widths wide and 2 face heights
   // high under the face, at least min_body_valid_share_q8 (Q8) of the pixels
   // have a disparity, and at least min_body_share_q8 of those lie within
@@ -109,6 +120,13 @@ struct FaceCheckParams {
   // wide) at most this share (Q8) may lie at the face's depth: the face must
   // be the top of a silhouette.
   int32_t max_above_share_q8 = 128;  // 50 %
+  // The nearest depth the disparity range sees (mm; 0 = not known): a box
+  // that fails the check, would be wider than a typical face at that depth
+  // and has no valid depth or one within 1/8 of nearest_mm is a face nearer
+  // than the range (kNearerThanRange), whose disparity is not measured. nearest_mm is set by the pipeline from its
+  // matcher's range. 0..20000; typical: min..max_face_width_mm.
+  int32_t nearest_mm = 0;
+  int32_t typical_face_width_mm = 165;
   Status Validate() const;
 };
 
@@ -119,6 +137,7 @@ enum class FaceCheck : uint8_t {
   kWrongSize,   // its width in millimetres is not a face's
   kNoBody,      // nothing person-like at its depth below it
   kNotTop,      // what is above it is at its depth (a face on a wall or a poster)
+  kNearerThanRange,  // its size puts it nearer than the disparity range sees
 };
 const char* FaceCheckName(FaceCheck c);
 

@@ -25,7 +25,7 @@ constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
     {"face.detect", face::FaceDetector::PersistentBytes(), face::FaceDetector::ScratchBytes(),
      "compiled cascade | pyramid level, integral + squared integral, candidates, grouping"},
     {"face.track", face::FaceTracker::PersistentBytes(), face::FaceTracker::ScratchBytes(),
-     "skin model, head mask, silhouette cells, blob table | probability map, closing, blob labels"},
+     "skin model, head mask, silhouette cells, blob table, neck cuts | probability map, closing, blob labels, row profile"},
     {"pose", sizeof(pose::PoseEstimator) + sizeof(filter::PoseFilter) + sizeof(filter::LookingDetector), 0,
      "pattern, network view, Kalman states, looking flag (the weights stay in the model blob)"},
     {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px)"},
@@ -66,6 +66,7 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(face.Validate());
   if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
+  if (near_mm < 100 || near_mm > 20000 || far_mm <= near_mm || far_mm > 20000) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(looking.Validate());
   if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000) {
     return Status::kInvalidArgument;
@@ -94,15 +95,22 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
                       void* clock_context) {
   if (calibration == nullptr || cascade == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(config.Validate());
+  PipelineConfig cfg = config;
   if (!calibration->rectified_input) return Status::kUnsupported;  // colour rectification not built yet
   if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
     return Status::kCapacityExceeded;
   }
   geometry_ = stereo::GeometryOf(*calibration);
+  if (cfg.range_from_calibration) {
+    HPE_RETURN_IF_ERROR(stereo::RangeForDepths(geometry_, cfg.near_mm, cfg.far_mm, &cfg.stereo));
+  }
+  cfg.face.face_check.nearest_mm = stereo::NearestDepthMm(geometry_, cfg.stereo);
+  cfg.face.depth_head.unseen_left_px =
+      Max(0, cfg.stereo.block_size / 2 + cfg.stereo.min_disparity + cfg.stereo.num_disparities - 1);
   HPE_RETURN_IF_ERROR(depth_.Init(geometry_));
-  HPE_RETURN_IF_ERROR(matcher_.Init(config.stereo, &arena_.stereo));
-  HPE_RETURN_IF_ERROR(detector_.Init(cascade, config.detect, &arena_.detect));
-  HPE_RETURN_IF_ERROR(tracker_.Init(config.face, geometry_, &arena_.track));
+  HPE_RETURN_IF_ERROR(matcher_.Init(cfg.stereo, &arena_.stereo));
+  HPE_RETURN_IF_ERROR(detector_.Init(cascade, cfg.detect, &arena_.detect));
+  HPE_RETURN_IF_ERROR(tracker_.Init(cfg.face, geometry_, &arena_.track));
   if (model != nullptr) {
     HPE_RETURN_IF_ERROR(estimator_.Init(model));
     filter::PoseFilterParams fp;
@@ -114,7 +122,7 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   }
   HPE_RETURN_IF_ERROR(looking_.Init(config.looking));
   model_ = model;
-  config_ = config;
+  config_ = cfg;
   calib_ = calibration;
   clock_ = clock;
   clock_context_ = clock_context;
@@ -234,15 +242,16 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   const int64_t t4 = Now();
 
   r.model_built = fr.model_built;
+  r.nearer_than_range = fr.nearer_than_range;
   if (fr.head_found) {
     r.status = TrackStatus::kTracking;
     r.head_found = true;
     r.head_source = fr.source;
     r.head_box = Rect{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};  // the blob's box
     r.mask_pixels = fr.blob.area;
-    r.head_x_mm = fr.head.center_x_mm;
-    r.head_y_mm = fr.head.center_y_mm;
-    r.head_z_mm = fr.head.distance_mm;
+    r.head_x_mm = fr.head.centre_x_mm;
+    r.head_y_mm = fr.head.centre_y_mm;
+    r.head_z_mm = fr.head.centre_z_mm;
     r.confidence = fr.head.confidence;
     CollectHeadPoints(r.head_box, r.mask_pixels);
     r.head_points = num_points_;

@@ -17,7 +17,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 7 354 248 bytes at 640x480, 3 193 128 at 320x240.
+// total (static_assert in pipeline.cpp): 7 357 888 bytes at 640x480, 3 196 768 at 320x240.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,15 @@ namespace hpe::pipeline {
 
 struct PipelineConfig {
   stereo::MatcherParams stereo;
+  // The working distance: with range_from_calibration, Init replaces the
+  // matcher's min_disparity and num_disparities by the range that sees
+  // near_mm .. far_mm with the calibration's camera (stereo::RangeForDepths:
+  // 0..47 px, people from 0.99 m, for f = 515 px, B = 90 mm; 0.6 m would be
+  // 0..79 px, which today costs head finding at the image's left edge and
+  // with noisy ceilings: see tools/run/README.md). false: stereo's range as
+  // given. 100..20000 mm.
+  bool range_from_calibration = true;
+  int32_t near_mm = 1000, far_mm = 4000;
   // The seed detector: faces from 24 px, and 2 neighbours instead of
   // OpenCV's 3, since every detection must also pass the depth check before
   // it seeds the skin model (measured on 4 rendered sets, 1920 frames with a
@@ -91,7 +100,9 @@ struct PoseResult {
   Rect head_box;     // pixels, rectified left image
   int32_t mask_pixels = 0;    // area of the head mask
   int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())
-  int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;  // camera frame (x right, y down, z forward)
+  // The head's centre, camera frame (x right, y down, z forward), mm: the middle
+  // of the head box, behind the visible surface (face::HeadCandidate::centre_*).
+  int32_t head_x_mm = 0, head_y_mm = 0, head_z_mm = 0;
   uint8_t confidence = 0;     // body-model fit, Q0.8
   // Pose stage. Angles in Q8.8 degrees, the README's convention (pan > 0:
   // face turned toward image right; tilt > 0: looking up; roll > 0: top of
@@ -112,6 +123,10 @@ struct PoseResult {
   bool detector_roi = false;      // on the tracked head's region only
   bool model_built = false;       // a fresh skin model this frame
   bool stereo_roi = false;        // stereo ran on a region only
+  // A face was detected nearer than the disparity range sees (its size says
+  // so; the depth check cannot measure it), or the head's disparity is at
+  // the range's end: step back, or a wider range (near_mm).
+  bool nearer_than_range = false;
   int32_t stereo_pixels = 0;      // pixels whose disparity was computed
   // Per-stage time in microseconds from the clock given to Init (0 without).
   int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, pose_us = 0, total_us = 0;
@@ -174,6 +189,8 @@ class Pipeline {
   std::span<const uint8_t> pattern() const { return estimator_.pattern(); }
   const pose::PoseModel* model() const { return model_; }
   const face::FaceDetections& detections() const { return detections_; }
+  // The matcher's parameters in use (the range derived at Init).
+  const stereo::MatcherParams& stereo_params() const { return config_.stereo; }
   const CameraGeometry& geometry() const { return geometry_; }
 
  private:

@@ -61,6 +61,25 @@ constexpr LogKernel kLog = MakeLogKernel();
 
 }  // namespace
 
+Status RangeForDepths(const CameraGeometry& g, int32_t near_mm, int32_t far_mm, MatcherParams* p) {
+  if (p == nullptr || near_mm < 100 || far_mm <= near_mm) return Status::kInvalidArgument;
+  HPE_RETURN_IF_ERROR(g.Validate());
+  // d(z) in pixels = focal_q4 * baseline_um / (16 * 1000 * z).
+  const int64_t fb = static_cast<int64_t>(g.focal_q4) * g.baseline_um;
+  const int64_t near_den = int64_t{16000} * near_mm, far_den = int64_t{16000} * far_mm;
+  const int64_t d_near = (fb + near_den - 1) / near_den, d_far = fb / far_den;
+  const int64_t num = (d_near - d_far + 1 + 15) / 16 * 16;
+  const int64_t lowest = d_near + 1 - num;
+  if (num > kMaxDisparities || lowest > 256) return Status::kOutOfRange;
+  p->num_disparities = static_cast<int32_t>(num < 16 ? 16 : num);
+  p->min_disparity = static_cast<int32_t>(lowest > 0 ? lowest : 0);
+  return Status::kOk;
+}
+
+int32_t NearestDepthMm(const CameraGeometry& g, const MatcherParams& p) {
+  return DepthMm(g, (p.min_disparity + p.num_disparities - 1) * kDisparityOne);
+}
+
 Status ValidateParams(const MatcherParams& p) {
   if (p.num_disparities < 16 || p.num_disparities > kMaxDisparities || p.num_disparities % 16 != 0) {
     return Status::kInvalidArgument;

@@ -109,6 +109,16 @@ struct MatcherParams {
 // Checks every field against its documented range.
 Status ValidateParams(const MatcherParams& p);
 
+// The search range that sees depths near_mm .. far_mm (100 <= near < far) of
+// camera g: num_disparities the smallest multiple of 16 spanning
+// [floor(d(far)), ceil(d(near))] (d(z) = f B / z in pixels), min_disparity
+// as low as that allows (0 when it fits, so the background beyond far_mm
+// still matches). kOutOfRange when the span needs more than kMaxDisparities
+// (p unchanged). Only the two range fields of p are written.
+Status RangeForDepths(const CameraGeometry& g, int32_t near_mm, int32_t far_mm, MatcherParams* p);
+// The nearest depth a search range sees (mm, rounded): d = min + num - 1.
+int32_t NearestDepthMm(const CameraGeometry& g, const MatcherParams& p);
+
 // The matcher's per-frame working memory (prefiltered pair, census rings,
 // column sums, row buffers, speckle queue) at this build's capacity. Nothing
 // in it survives a Compute() call: the pipeline lends it from its scratch

@@ -1,5 +1,6 @@
 hpe_test(face_skin_test SOURCES skin_blob_test.cpp LIBS hpe_face)
 hpe_test(face_depth_test SOURCES depth_head_test.cpp LIBS hpe_face)
+hpe_test(face_neck_test SOURCES neck_test.cpp LIBS hpe_face)
 hpe_test(face_test SOURCES
   cascade_blob_test.cpp
   cascade_xml_test.cpp
@@ -45,14 +46,16 @@ set_tests_properties(hpe.detect_help PROPERTIES LABELS cli)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/face)
 
 # hpe detect --skin on a frame of the demo (rendered at build time on the host):
-# the frontal face at 2.3 m passes the depth check and its head is found there.
+# the frontal face at 2.3 m passes the depth check and its head is found there,
+# cut at the neck: the rendered head mask's box is 302,174,37x46 (crown to
+# chin), the head box must be within a few pixels of it.
 if(HPE_HOST_TOOLS AND EXISTS ${_cv_cascades}/haarcascade_frontalface_default.xml)
   set(_demo ${CMAKE_BINARY_DIR}/demo)
   add_test(NAME hpe.detect_skin_demo_frame
            COMMAND hpe detect ${_demo}/left/000012.pgm --skin ${CMAKE_BINARY_DIR}/face/demo12
                    --right ${_demo}/right/000012.pgm --colour ${_demo}/colour/000012.ppm --calib ${_demo}/calib.ini)
   set_tests_properties(hpe.detect_skin_demo_frame PROPERTIES
-    PASS_REGULAR_EXPRESSION "depth check passed at 22[0-9][0-9] mm.*head [0-9]+,1[67][0-9],3[0-9],6[0-9] at 2[23][0-9][0-9] mm.*wrote .*demo12_head.png"
+    PASS_REGULAR_EXPRESSION "depth check passed at 22[0-9][0-9] mm.*head 30[0-9],17[0-9],3[5-9],4[3-9] at 2[23][0-9][0-9] mm.*wrote .*demo12_head.png"
     LABELS cli)
   add_test(NAME hpe.detect_skin_needs_right_and_calib COMMAND hpe detect ${_demo}/left/000012.pgm --skin ${CMAKE_BINARY_DIR}/face/x)
   set_tests_properties(hpe.detect_skin_needs_right_and_calib PROPERTIES

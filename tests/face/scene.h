@@ -17,7 +17,8 @@ struct Scene {
   int kW = 320, kH = 240, k = 1;  // size and scale (1 = 320x240, 2 = 640x480)
   std::vector<Rgb888> rgb;
   std::vector<int16_t> disp;
-  Rect head;  // true head box (skin part)
+  Rect head;       // true head box (skin part)
+  Rect head_full;  // the whole head: crown (hair) to chin
   RgbView rgb_view() { return RgbView(rgb.data(), kW, kH); }
   ImageView<const int16_t> disp_view() const { return ImageView<const int16_t>(disp.data(), kW, kH); }
   DisparityView disparity() const { return DisparityView{disp_view(), -1}; }
@@ -34,6 +35,15 @@ struct SceneOptions {
   int head_cx = 160, head_cy = 80;  // at 320x240
   int z_mm = 1500;
   int scale = 1;  // 2: 640x480
+  // What real people have (issue 16): a bare neck this long (mm) between the
+  // chin and the shirt, a V of skin in an open collar, a beard over the lower
+  // quarter of the face, the neck in the shirt's colour (a turtleneck), no
+  // hair (bald).
+  int neck_mm = 4;
+  bool open_collar = false;
+  bool beard = false;
+  bool turtleneck = false;
+  bool bald = false;
 };
 
 inline int16_t DispQ4(int z_mm, int k = 1) { return static_cast<int16_t>((400 * 16 * k * 90'000) / (z_mm * 1000)); }
@@ -70,14 +80,23 @@ inline Scene MakeScene(const SceneOptions& in) {
   const int f = 400 * k;
   const int hw = 200 * f / z, hh = 260 * f / z;  // head size in px
   if (o.person) {
-    // Torso: 0.45 m wide, from the chin down, shirt green.
+    // Torso: 0.45 m wide, from the neck down, shirt green.
     const int tw = 450 * f / z;
-    for (int y = o.head_cy + hh / 2 + 4 * f / z; y < s.kH; ++y) {
-      for (int x = o.head_cx - tw / 2; x < o.head_cx + tw / 2; ++x) set(x, y, Rgb888{40, 120, 60}, z + 100);
+    const int torso_y = o.head_cy + hh / 2 + o.neck_mm * f / z;
+    const Rgb888 shirt{40, 120, 60}, neck_skin{150, 100, 80};
+    for (int y = torso_y; y < s.kH; ++y) {
+      for (int x = o.head_cx - tw / 2; x < o.head_cx + tw / 2; ++x) set(x, y, shirt, z + 100);
+    }
+    if (o.open_collar) {  // a V of skin 140 mm wide at the top and 150 mm deep
+      const int depth = 150 * f / z, half = 70 * f / z;
+      for (int y = torso_y; y < torso_y + depth && y < s.kH; ++y) {
+        const int hwv = half * (torso_y + depth - y) / depth;
+        for (int x = o.head_cx - hwv; x <= o.head_cx + hwv; ++x) set(x, y, neck_skin, z + 90);
+      }
     }
     // Neck.
-    for (int y = o.head_cy + hh / 2 - 2; y < o.head_cy + hh / 2 + 4 * f / z; ++y) {
-      for (int x = o.head_cx - hw / 5; x < o.head_cx + hw / 5; ++x) set(x, y, Rgb888{150, 100, 80}, z + 50);
+    for (int y = o.head_cy + hh / 2 - 2; y < torso_y; ++y) {
+      for (int x = o.head_cx - hw / 5; x < o.head_cx + hw / 5; ++x) set(x, y, o.turtleneck ? shirt : neck_skin, z + 50);
     }
     // Head: skin ellipse with small texture, dark hair on the top fifth.
     for (int y = o.head_cy - hh / 2; y <= o.head_cy + hh / 2; ++y) {
@@ -85,7 +104,7 @@ inline Scene MakeScene(const SceneOptions& in) {
         const int dx = x - o.head_cx, dy = y - o.head_cy;
         if (4 * dx * dx * hh * hh + 4 * dy * dy * hw * hw > hw * hw * hh * hh) continue;
         const uint8_t t = static_cast<uint8_t>((x * 3 + y * 5) & 7);
-        if (y < o.head_cy - hh / 2 + hh / 5) {
+        if ((!o.bald && y < o.head_cy - hh / 2 + hh / 5) || (o.beard && y > o.head_cy + hh / 4)) {
           set(x, y, Rgb888{40, 30, 25}, z);
         } else {
           set(x, y, Rgb888{static_cast<uint8_t>(200 + t), static_cast<uint8_t>(140 + t), static_cast<uint8_t>(115 + t)}, z);
@@ -93,6 +112,7 @@ inline Scene MakeScene(const SceneOptions& in) {
       }
     }
     s.head = Rect{o.head_cx - hw / 2, o.head_cy - hh / 2 + hh / 5, hw + 1, hh - hh / 5 + 1};
+    s.head_full = Rect{o.head_cx - hw / 2, o.head_cy - hh / 2, hw + 1, hh + 1};
   }
   if (o.hand) {  // a hand 9 x 10 cm at 1 m, beside the person
     for (int y = 130 * k; y < (130 + 40) * k; ++y) {

@@ -223,7 +223,11 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
     ++checked;
     EXPECT_GT(f.r.head_points, 100) << f.r.frame;  // a head of 40x60 px and more
     EXPECT_LE(f.r.head_points, Pipeline::kMaxHeadPoints);
-    EXPECT_NEAR(f.median_point_z, f.r.head_z_mm, 60) << f.r.frame;
+    // head_z_mm is the head's centre, behind the surface the points sample.
+    const face::HeadParams hp;
+    const int32_t behind =
+        f.r.head_source == face::HeadSource::kSkin ? hp.centre_behind_skin_mm : hp.centre_behind_depth_mm;
+    EXPECT_NEAR(f.median_point_z, f.r.head_z_mm - behind, 60) << f.r.frame;
   }
   EXPECT_GT(checked, 110);
 }
@@ -250,6 +254,7 @@ TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
   PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.face.face_check.min_face_width_mm = 1900;
   cfg.face.face_check.max_face_width_mm = 2000;
+  cfg.face.face_check.typical_face_width_mm = 1950;
   ASSERT_EQ(g_roi_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
   ASSERT_EQ(g_full_detector.Init(&g_assets.cascade, cfg.detect), Status::kOk);
   int roi_frames = 0, roi_faces = 0, matched = 0, true_faces = 0, true_found = 0;

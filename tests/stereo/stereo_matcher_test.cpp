@@ -373,3 +373,36 @@ TEST(StereoMatcher, TooNarrowImageIsAllInvalid) {
 
 }  // namespace
 }  // namespace hpe::stereo
+
+namespace hpe::stereo {
+namespace {
+
+TEST(RangeForDepths, CoversTheWorkingDistanceWithTheFewestDisparities) {
+  const CameraGeometry g{515 * 16, 90'000, 320 * 16, 240 * 16};  // f = 515 px, B = 90 mm
+  MatcherParams p;
+  // 0.6 to 4 m: d from 11.6 to 77.25 px, so 0..79 (hpe run's default).
+  ASSERT_EQ(RangeForDepths(g, 600, 4000, &p), Status::kOk);
+  EXPECT_EQ(p.min_disparity, 0);
+  EXPECT_EQ(p.num_disparities, 80);
+  EXPECT_EQ(NearestDepthMm(g, p), 587);  // 515 * 90 / 79
+  EXPECT_EQ(ValidateParams(p), Status::kOk);
+  // 1 to 3 m: 15.45..46.35 px fits 48 from 0.
+  ASSERT_EQ(RangeForDepths(g, 1000, 3000, &p), Status::kOk);
+  EXPECT_EQ(p.min_disparity, 0);
+  EXPECT_EQ(p.num_disparities, 48);
+  // 0.5 to 0.7 m: 66.2..92.7 px, 32 disparities from the horopter offset 62.
+  ASSERT_EQ(RangeForDepths(g, 500, 700, &p), Status::kOk);
+  EXPECT_EQ(p.min_disparity, 62);
+  EXPECT_EQ(p.num_disparities, 32);
+  EXPECT_LE(p.min_disparity, 515 * 90 / 700);
+  EXPECT_GE(p.min_disparity + p.num_disparities - 1, (515 * 90 + 499) / 500);
+  // 0.3 m needs 155 px: more than the matcher searches; p unchanged.
+  const MatcherParams before = p;
+  EXPECT_EQ(RangeForDepths(g, 300, 4000, &p), Status::kOutOfRange);
+  EXPECT_EQ(p.num_disparities, before.num_disparities);
+  EXPECT_EQ(RangeForDepths(g, 4000, 600, &p), Status::kInvalidArgument);
+  EXPECT_EQ(RangeForDepths(CameraGeometry{}, 600, 4000, &p), Status::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace hpe::stereo

@@ -171,10 +171,11 @@ bool WriteFramePictures(const std::string& dir, int index, const pipeline::Pipel
 
 // One line per skin blob: box, area, depth, real size, body-model cost and
 // whether the head selection took it or why not.
-// `gate`: the tracker's gate before the frame (nullptr: none); Gate() after
-// Process() is already the next frame's.
+// `gate`: the gate the tracker applied in this frame (nullptr: none); Gate()
+// after Process() is already the next frame's.
 void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::PoseResult& r,
-                  const face::FaceTrackerParams& fp, const face::HeadPrior* gate) {
+                  const face::HeadPrior* gate) {
+  const face::FaceTrackerParams& fp = p.tracker().params();  // as the pipeline set them up
   const face::HeadParams& hp = fp.head;
   if (r.detector_ran) {
     for (int32_t i = 0; i < p.detections().count; ++i) {
@@ -187,6 +188,20 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
                    face::FaceCheckName(why));
       if (why == face::FaceCheck::kPassed) std::fprintf(stderr, " at %d mm", z);
       std::fprintf(stderr, "\n");
+    }
+    const face::SeedReport& seed = p.tracker().seed_report();
+    if (seed.passed > 0) {
+      std::fprintf(stderr,
+                   "frame %lld seed: %d faces passed the depth check, %d refused around a smaller one, %d models "
+                   "dropped as implausible; ",
+                   frame, seed.passed, seed.contained, seed.implausible);
+      if (seed.chosen >= 0) {
+        std::fprintf(stderr, "face %d seeded the skin model (skin in its box %.0f %%, in the rest of the frame %.0f %%)\n",
+                     seed.chosen, seed.inside_q8 * 100 / 256.0, seed.outside_q8 * 100 / 256.0);
+      } else {
+        std::fprintf(stderr, "no model (last checked: skin in its box %.0f %%, in the rest %.0f %%)\n",
+                     seed.inside_q8 * 100 / 256.0, seed.outside_q8 * 100 / 256.0);
+      }
     }
   }
   const face::DepthHeadFinder& depth = p.tracker().depth_head();
@@ -210,11 +225,19 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
     const bool outside = gate != nullptr && !face::InsideGate(c, *gate);
     const char* verdict = c.cost_q16 > (gate != nullptr ? hp.max_cost_gated_q16 : hp.max_cost_q16) ? "cost too high"
                           : c.center_y_mm > hp.max_center_y_mm ? "too low"
-                          : outside ? "outside the tracking gate" : "candidate";
+                          : outside                                ? "outside the tracking gate"
+                          : static_cast<int32_t>(i) == p.tracker().head_blob() ? "the head"
+                                                                               : "a worse fit than the head";
+    const face::NeckDecision& neck = p.tracker().neck(i);
+    char cut[96] = "";
+    if (neck.cut != face::NeckCut::kNone) {
+      std::snprintf(cut, sizeof cut, ", cut at the neck (%s, %d rows kept, chin step %d mm)",
+                    face::NeckCutName(neck.cut), neck.keep_rows, neck.step_mm);
+    }
     std::fprintf(stderr,
-                 "frame %lld blob %zu box %d,%d,%dx%d area %d: z %d mm, %dx%d mm, %d mm2, ratio %.2f, "
+                 "frame %lld blob %zu box %d,%d,%dx%d area %d%s: z %d mm, %dx%d mm, %d mm2, ratio %.2f, "
                  "centre y %d mm, cost %.2f: %s\n",
-                 frame, i, b.x, b.y, b.w, b.h, b.area, c.distance_mm, c.width_mm, c.height_mm, c.area_mm2,
+                 frame, i, b.x, b.y, b.w, b.h, b.area, cut, c.distance_mm, c.width_mm, c.height_mm, c.area_mm2,
                  c.ratio_q8 / 256.0, c.center_y_mm, c.cost_q16 / 65536.0, verdict);
   }
 }
@@ -241,7 +264,13 @@ int RunRun(int argc, char** argv) {
               &cascade_path);
   args.Option("--calib", "FILE", "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini]", &calib_path);
   args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
-  args.Option("--disparities", "N", "disparity search range", &cfg.stereo.num_disparities, 16, 128);
+  int32_t disparities = 0;
+  args.Option("--disparities", "N",
+              "disparity search range from 0 (multiple of 16) instead of the range --near-mm/--far-mm need",
+              &disparities, 0, 128);
+  args.Option("--near-mm", "MM", "nearest person distance to see (sets the disparity range with the calibration)",
+              &cfg.near_mm, 100, 20000);
+  args.Option("--far-mm", "MM", "farthest person distance to see", &cfg.far_mm, 200, 20000);
   args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
@@ -258,7 +287,13 @@ int RunRun(int argc, char** argv) {
   bool explain = false;
   args.Flag("--explain", "print each frame's faces, skin blobs (body-model scores) and depth-silhouette verdict to stderr", &explain);
   if (auto rc = args.Parse(argc, argv)) return *rc;
-  if (cfg.stereo.num_disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (disparities > 0) {
+    cfg.range_from_calibration = false;
+    cfg.stereo.num_disparities = disparities;
+    cfg.stereo.min_disparity = 0;
+  }
+  if (cfg.far_mm <= cfg.near_mm) return args.UsageError("--far-mm must be larger than --near-mm");
   if (cfg.stereo.block_size % 2 == 0) return args.UsageError("--block must be odd");
 
   std::string err;
@@ -335,10 +370,19 @@ int RunRun(int argc, char** argv) {
   cfg.seed_detector = !depth_only;
   st = g_pipeline.Init(cfg, &calib, &assets.cascade, model_ptr, ClockMicros, &g_clock);
   if (st != Status::kOk) {
+    if (st == Status::kOutOfRange) {
+      std::fprintf(stderr,
+                   "hpe run: people from %d to %d mm need more than 128 disparities with this calibration: "
+                   "raise --near-mm\n",
+                   cfg.near_mm, cfg.far_mm);
+      return cli::kExitFailure;
+    }
     std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
                  st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
     return cli::kExitFailure;
   }
+  const stereo::MatcherParams& used = g_pipeline.stereo_params();
+  const int32_t nearest_mm = stereo::NearestDepthMm(g_pipeline.geometry(), used);
 
   const std::string header =
       "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,"
@@ -349,7 +393,7 @@ int RunRun(int argc, char** argv) {
                                   : ds.frames.size();
   cli::Progress progress("hpe run", static_cast<int64_t>(n));
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
-  int by_depth = 0;
+  int by_depth = 0, nearer_frames = 0;
   double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
   std::vector<double> frame_ms;
   AngleErrors raw_err, filtered_err;
@@ -363,14 +407,13 @@ int RunRun(int argc, char** argv) {
     }
     const io::Image& left = im.left;
     pipeline::PoseResult r;
-    face::HeadPrior gate;
-    const bool gated = explain && g_pipeline.tracker().Gate(&gate);
     st = ProcessFrame(&g_pipeline, im, f.time_us, &r);
     if (st != Status::kOk) {
       std::fprintf(stderr, "hpe run: frame %lld refused: %s (images must have the calibration's size %dx%d)\n",
                    static_cast<long long>(f.frame), StatusName(st), calib.width, calib.height);
       return cli::kExitFailure;
     }
+    nearer_frames += r.nearer_than_range;
     const bool person = f.person >= 0 && f.z_mm.has_value();
     const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
     with_person += person;
@@ -442,7 +485,11 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     if (!quiet) std::printf("%s\n", line.c_str());
-    if (explain) ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, cfg.face, gated ? &gate : nullptr);
+    if (explain) {
+      face::HeadPrior gate;  // the gate this frame's head selection applied
+      const bool gated = g_pipeline.tracker().last_gate(&gate);
+      ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, gated ? &gate : nullptr);
+    }
     progress.Update(static_cast<int64_t>(i + 1));
   }
   progress.Finish();
@@ -463,6 +510,15 @@ int RunRun(int argc, char** argv) {
                frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
   std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
                tracked, tracked - by_depth, by_depth);
+  std::fprintf(stderr, "hpe run: disparities %d..%d px: people seen from %d mm%s\n", used.min_disparity,
+               used.min_disparity + used.num_disparities - 1, nearest_mm,
+               cfg.range_from_calibration ? "" : " (--disparities)");
+  if (nearer_frames > 0) {
+    std::fprintf(stderr,
+                 "hpe run: in %d frames a face or head was nearer than the disparity range sees (%d mm): "
+                 "the person must step back, or pass a smaller --near-mm\n",
+                 nearer_frames, nearest_mm);
+  }
   if (model_ptr == nullptr) {
     std::fprintf(stderr, "hpe run: no pose model: no angles\n");
   } else {

@@ -47,7 +47,8 @@ std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std:
                      const std::vector<uint8_t>& calib, const std::vector<uint8_t>& cascade) {
   const pipeline::PipelineConfig d = tools::RunPipelineConfig();
   std::ostringstream k;
-  k << "hpe train patterns v1; engine " << EngineVersionKey() << "; pipeline disparities " << d.stereo.num_disparities
+  k << "hpe train patterns v1; engine " << EngineVersionKey() << "; pipeline disparities " << d.stereo.num_disparities << " from calibration " << d.range_from_calibration
+    << " " << d.near_mm << ".." << d.far_mm
     << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
     << Hex32(Crc32(frames_csv)) << "; calibration blob crc " << Hex32(Crc32(calib)) << "; cascade blob crc "

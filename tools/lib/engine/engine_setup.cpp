@@ -7,8 +7,7 @@ namespace hpe::tools {
 
 pipeline::PipelineConfig RunPipelineConfig() {
   pipeline::PipelineConfig cfg;
-  cfg.stereo.num_disparities = 48;
-  cfg.stereo.block_size = 9;
+  cfg.stereo.block_size = 9;  // the range: from the calibration, 0.6 to 4 m (PipelineConfig)
   return cfg;
 }
 

@@ -16,8 +16,9 @@
 
 namespace hpe::tools {
 
-// hpe run's engine configuration: 48 disparities, 9x9 blocks, the pipeline's
-// defaults otherwise. hpe train extracts its patterns with the same, so the
+// hpe run's engine configuration: 9x9 blocks, the pipeline's defaults
+// otherwise (the disparity range for people from 0.6 to 4 m, from the
+// calibration). hpe train extracts its patterns with the same, so the
 // networks learn what the board sees.
 pipeline::PipelineConfig RunPipelineConfig();
 
