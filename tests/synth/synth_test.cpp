@@ -520,8 +520,8 @@ TEST(Synth, MotionHistogramsAndSmoothness) {
         ++bins[std::min(5, static_cast<int>((m[i].pan + 90.0f) / 30.0f))];
         central += std::fabs(m[i].pan) < 30.0f;
         if (i > 0) max_step = std::max<double>(max_step, std::fabs(m[i].pan - m[i - 1].pan));
-        EXPECT_GT(m[i].pivot.z, 900.0f);
-        EXPECT_LT(m[i].pivot.z, 3100.0f);
+        EXPECT_GT(m[i].pivot.z(), 900.0f);
+        EXPECT_LT(m[i].pivot.z(), 3100.0f);
       }
     }
     const double n = 18000;
@@ -545,7 +545,7 @@ TEST(Synth, DistinctPersonsFromOneSeed) {
   for (int i = 0; i < 20; ++i) {
     const PersonParams p = RandomPerson(3, i);
     char key[128];
-    std::snprintf(key, sizeof(key), "%.1f %.1f %.2f %s", p.half_width, p.nose_length, p.skin.x, p.Describe().c_str());
+    std::snprintf(key, sizeof(key), "%.1f %.1f %.2f %s", p.half_width, p.nose_length, p.skin.x(), p.Describe().c_str());
     ++seen[key];
   }
   EXPECT_EQ(seen.size(), 20u);

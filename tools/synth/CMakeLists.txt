@@ -1,9 +1,10 @@
 # hpe synth (host only): software renderer, parametric people, room, sensor
 # model and the dataset writer.
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 hpe_subcommand(synth
   SOURCES mesh.cpp person.cpp render.cpp world.cpp dataset.cpp scan.cpp synth_command.cpp
-  LIBS hpe_tools_sensor Threads::Threads)
+  LIBS hpe_tools_sensor Threads::Threads Eigen3::Eigen)
 # JPEG textures for --texture (Debian libjpeg62-turbo-dev); PPM works without.
 find_package(JPEG QUIET)
 if(JPEG_FOUND)

@@ -54,8 +54,9 @@ CalibInfo MakeCalib(const SynthOptions& o) {
     r.cy = c.cy + (k == 0 ? -1.5f : 2.0f) * s;
     r.k1 = k == 0 ? -0.16f : -0.15f;
     r.k2 = k == 0 ? 0.15f : 0.14f;
-    r.rect = k == 0 ? RotX(Rad(0.15f)) * RotZ(Rad(0.1f)) : RotX(Rad(-0.3f)) * RotY(Rad(0.1f)) * RotZ(Rad(-0.15f));
-    if (!o.distort) r = RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3()};
+    r.rect = k == 0 ? Mat3(RotX(Rad(0.15f)) * RotZ(Rad(0.1f)))
+                    : Mat3(RotX(Rad(-0.3f)) * RotY(Rad(0.1f)) * RotZ(Rad(-0.15f)));
+    if (!o.distort) r = RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3::Identity()};
   }
   return c;
 }
@@ -70,17 +71,17 @@ void RawToRectified(const CalibInfo& c, int cam, float u, float v, float* ur, fl
     y = yd / k;
   }
   const Vec3 q = r.rect * Vec3(x, y, 1);
-  *ur = c.f * q.x / q.z + c.cx;
-  *vr = c.f * q.y / q.z + c.cy;
+  *ur = c.f * q.x() / q.z() + c.cx;
+  *vr = c.f * q.y() / q.z() + c.cy;
 }
 
 void RectifiedToRaw(const CalibInfo& c, int cam, float ur, float vr, float* u, float* v) {
   const RawCamera& r = c.raw[cam];
-  Vec3 p = r.rect.Transposed() * Vec3((ur - c.cx) / c.f, (vr - c.cy) / c.f, 1);
-  p = p * (1.0f / p.z);
-  const float r2 = p.x * p.x + p.y * p.y, k = 1 + r.k1 * r2 + r.k2 * r2 * r2;
-  *u = r.f * p.x * k + r.cx;
-  *v = r.f * p.y * k + r.cy;
+  Vec3 p = r.rect.transpose() * Vec3((ur - c.cx) / c.f, (vr - c.cy) / c.f, 1);
+  p = p * (1.0f / p.z());
+  const float r2 = p.x() * p.x() + p.y() * p.y(), k = 1 + r.k1 * r2 + r.k2 * r2 * r2;
+  *u = r.f * p.x() * k + r.cx;
+  *v = r.f * p.y() * k + r.cy;
 }
 
 std::string CalibIni(const CalibInfo& c) {
@@ -101,17 +102,17 @@ std::string CalibIni(const CalibInfo& c) {
        "specklesize 100\nndisp 64\ndpp 16\noffx 0\noffy 0\nframe 1.000000\n\n";
   {
     // Right camera relative to the left (raw frames): rotation Rr^T Rl, small angles.
-    const Mat3 rel = c.distorted ? c.raw[1].rect.Transposed() * c.raw[0].rect : Mat3();
-    const Vec3 t = c.distorted ? c.raw[0].rect.Transposed() * Vec3(-c.baseline, 0, 0) : Vec3(-c.baseline, 0, 0);
-    std::snprintf(buf, sizeof(buf), "[external]\nTx %.6f\nTy %.6f\nTz %.6f\nRx %.6f\nRy %.6f\nRz %.6f\n\n", t.x, t.y,
-                  t.z, 0.5 * (rel.m[2][1] - rel.m[1][2]), 0.5 * (rel.m[0][2] - rel.m[2][0]),
-                  0.5 * (rel.m[1][0] - rel.m[0][1]));
+    const Mat3 rel = c.distorted ? Mat3(c.raw[1].rect.transpose() * c.raw[0].rect) : Mat3::Identity();
+    const Vec3 t = c.distorted ? Vec3(c.raw[0].rect.transpose() * Vec3(-c.baseline, 0, 0)) : Vec3(-c.baseline, 0, 0);
+    std::snprintf(buf, sizeof(buf), "[external]\nTx %.6f\nTy %.6f\nTz %.6f\nRx %.6f\nRy %.6f\nRz %.6f\n\n", t.x(),
+                  t.y(), t.z(), 0.5 * (rel(2, 1) - rel(1, 2)), 0.5 * (rel(0, 2) - rel(2, 0)),
+                  0.5 * (rel(1, 0) - rel(0, 1)));
   }
   s += buf;
   for (int cam = 0; cam < 2; ++cam) {
     const double p03 = cam == 0 ? 0.0 : -c.f * c.baseline;
     const double dpx = 0.006 * 640.0 / c.width;
-    const RawCamera r = c.distorted ? c.raw[cam] : RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3()};
+    const RawCamera r = c.distorted ? c.raw[cam] : RawCamera{c.f, c.cx, c.cy, 0, 0, Mat3::Identity()};
     const Mat3& R = r.rect;
     std::snprintf(buf, sizeof(buf),
                   "[%s camera]\npwidth %d\npheight %d\ndpx %.6f\ndpy %.6f\nsx 1.000000\nCx %.6f\nCy %.6f\n"
@@ -120,8 +121,8 @@ std::string CalibIni(const CalibInfo& c) {
                   "proj\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n  %.6e %.6e %.6e %.6e\n"
                   "rect\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n  %.6e %.6e %.6e\n\n",
                   cam == 0 ? "left" : "right", c.width, c.height, dpx, dpx, r.cx, r.cy, r.f, r.f, r.k1, r.k2, c.f, 0.0,
-                  c.cx, p03, 0.0, c.f, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0, R.m[0][0], R.m[0][1], R.m[0][2], R.m[1][0],
-                  R.m[1][1], R.m[1][2], R.m[2][0], R.m[2][1], R.m[2][2]);
+                  c.cx, p03, 0.0, c.f, c.cy, 0.0, 0.0, 0.0, 1.0, 0.0, R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
+                  R(1, 2), R(2, 0), R(2, 1), R(2, 2));
     s += buf;
   }
   s += "[global]\nGTx 0.000000\nGTy 0.000000\nGTz 0.000000\nGRx 0.000000\nGRy 0.000000\nGRz 0.000000\n";
@@ -383,8 +384,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       char row[512];
       char pose[160] = ",,,,,,-1";
       if (present) {
-        std::snprintf(pose, sizeof(pose), "%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d", m.pan, m.tilt, m.roll, head_t.x,
-                      head_t.y, head_t.z, people[sq.person]->params.id);
+        std::snprintf(pose, sizeof(pose), "%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%d", m.pan, m.tilt, m.roll, head_t.x(),
+                      head_t.y(), head_t.z(), people[sq.person]->params.id);
       }
       char yaw[32] = "";
       if (present) std::snprintf(yaw, sizeof(yaw), "%.3f", m.body_yaw);
@@ -424,10 +425,10 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
                   "%d,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,"
                   "%.2f,%.2f,%.2f\n",
                   p.params.id, p.params.Describe().c_str(), p.params.half_width, p.params.half_height,
-                  p.params.half_depth_front, p.params.nose_length, p.params.eye_x, p.params.eye_y, p.params.skin.x,
-                  p.params.skin.y, p.params.skin.z, p.nose_tip.x, p.nose_tip.y, p.nose_tip.z, p.ear_left.x,
-                  p.ear_left.y, p.ear_left.z, p.ear_right.x, p.ear_right.y, p.ear_right.z, p.pivot.x, p.pivot.y,
-                  p.pivot.z);
+                  p.params.half_depth_front, p.params.nose_length, p.params.eye_x, p.params.eye_y, p.params.skin.x(),
+                  p.params.skin.y(), p.params.skin.z(), p.nose_tip.x(), p.nose_tip.y(), p.nose_tip.z(),
+                  p.ear_left.x(), p.ear_left.y(), p.ear_left.z(), p.ear_right.x(), p.ear_right.y(), p.ear_right.z(),
+                  p.pivot.x(), p.pivot.y(), p.pivot.z());
     persons += row;
   }
   const std::string ini = CalibIni(calib);

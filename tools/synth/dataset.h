@@ -57,7 +57,7 @@ struct SynthOptions {
 // OpenCV k1/k2) and the rectifying rotation rect (q_rectified = rect * p_raw).
 struct RawCamera {
   float f = 0, cx = 0, cy = 0, k1 = 0, k2 = 0;
-  Mat3 rect;
+  Mat3 rect = Mat3::Identity();
 };
 
 struct CalibInfo {

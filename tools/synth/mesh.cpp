@@ -11,17 +11,17 @@ void Mesh::Append(const Mesh& other) {
 }
 
 void Mesh::RecomputeNormals() {
-  for (Vertex& v : vertices) v.normal = Vec3(0, 0, 0);
+  for (Vertex& v : vertices) v.normal = Vec3::Zero();
   for (size_t t = 0; t + 2 < indices.size(); t += 3) {
     Vertex& a = vertices[indices[t]];
     Vertex& b = vertices[indices[t + 1]];
     Vertex& c = vertices[indices[t + 2]];
-    const Vec3 n = Cross(b.pos - a.pos, c.pos - a.pos);  // area-weighted
+    const Vec3 n = (b.pos - a.pos).cross(c.pos - a.pos);  // area-weighted
     a.normal += n;
     b.normal += n;
     c.normal += n;
   }
-  for (Vertex& v : vertices) v.normal = Normalize(v.normal);
+  for (Vertex& v : vertices) v.normal = v.normal.normalized();
 }
 
 Mesh GridSurface(int nu, int nv, bool wrap_u, const std::function<Vec3(float, float)>& f) {
@@ -59,8 +59,8 @@ Mesh Superellipsoid(const Vec3& c, const Vec3& r, float e_vertical, float e_hori
   Mesh m = GridSurface(nu, nv, true, [&](float u, float v) {
     const float lon = u * 2 * kPi, lat = (0.5f - v) * kPi;  // v = 0: top (-y)
     const float cl = spow(std::cos(lat), e_vertical), sl = spow(std::sin(lat), e_vertical);
-    return Vec3(c.x + r.x * cl * spow(std::sin(lon), e_horizontal), c.y - r.y * sl,
-                c.z - r.z * cl * spow(std::cos(lon), e_horizontal));
+    return Vec3(c.x() + r.x() * cl * spow(std::sin(lon), e_horizontal), c.y() - r.y() * sl,
+                c.z() - r.z() * cl * spow(std::cos(lon), e_horizontal));
   });
   return m;
 }
@@ -84,25 +84,26 @@ Mesh Quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int n, int
       const uint32_t p = j * (n + 1) + i;
       m.indices.insert(m.indices.end(), {p, p + 1, p + n + 2, p, p + n + 2, p + n + 1});
     }
-  const Vec3 nrm = Normalize(Cross(b - a, d - a));
+  const Vec3 nrm = (b - a).cross(d - a).normalized();
   for (Vertex& v : m.vertices) v.normal = nrm;
   return m;
 }
 
 Mesh Box(const Vec3& lo, const Vec3& hi) {
   Mesh m;
-  const Vec3 p[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                     {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const Vec3 p[8] = {{lo.x(), lo.y(), lo.z()}, {hi.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), lo.z()},
+                     {lo.x(), hi.y(), lo.z()}, {lo.x(), lo.y(), hi.z()}, {hi.x(), lo.y(), hi.z()},
+                     {hi.x(), hi.y(), hi.z()}, {lo.x(), hi.y(), hi.z()}};
   const int faces[6][4] = {{0, 1, 2, 3}, {5, 4, 7, 6}, {4, 0, 3, 7}, {1, 5, 6, 2}, {4, 5, 1, 0}, {3, 2, 6, 7}};
   for (const auto& f : faces) m.Append(Quad(p[f[0]], p[f[1]], p[f[2]], p[f[3]], 1, 1));
   return m;
 }
 
 Mesh Cylinder(const Vec3& p0, const Vec3& p1, float r0, float r1, int segments) {
-  const Vec3 axis = Normalize(p1 - p0);
-  const Vec3 helper = std::fabs(axis.y) < 0.9f ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
-  const Vec3 e1 = Normalize(Cross(axis, helper)), e2 = Cross(axis, e1);
-  Mesh m = GridSurface(segments, 3, true, [&](float u, float v) {
+  const Vec3 axis = (p1 - p0).normalized();
+  const Vec3 helper = std::fabs(axis.y()) < 0.9f ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+  const Vec3 e1 = axis.cross(helper).normalized(), e2 = axis.cross(e1);
+  Mesh m = GridSurface(segments, 3, true, [&](float u, float v) -> Vec3 {
     const float a = u * 2 * kPi;
     const Vec3 radial = e1 * std::cos(a) + e2 * std::sin(a);
     if (v < 0.34f) return p0 + radial * (r0 * (v < 0.1f ? 0.0f : 1.0f));

@@ -34,9 +34,9 @@ enum class Material : uint8_t {
 };
 
 struct Vertex {
-  Vec3 pos;     // object frame
-  Vec3 normal;  // object frame, unit
-  Vec3 tex;     // solid-texture coordinate (mm, object frame, fixed to the surface)
+  Vec3 pos = Vec3::Zero();     // object frame
+  Vec3 normal = Vec3::Zero();  // object frame, unit
+  Vec3 tex = Vec3::Zero();     // solid-texture coordinate (mm, object frame, fixed to the surface)
   float u = 0, v = 0;  // surface parameters (the head's longitude/latitude)
 };
 

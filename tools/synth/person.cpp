@@ -15,8 +15,8 @@ inline float Gauss2(float dx, float sx, float dy, float sy) {
 // Base skull point for surface parameters (u, v): u = 0.5 faces the camera
 // (longitude 0), v = 0 is the crown. X, Y: the point's face-plane position.
 struct HeadBase {
-  Vec3 pos;     // before facial features and hair
-  Vec3 radial;  // unit direction from the centre
+  Vec3 pos = Vec3::Zero();     // before facial features and hair
+  Vec3 radial = Vec3::Zero();  // unit direction from the centre
   float lon_deg;
   float front;  // 1 on the face, 0 at the sides and back
 };
@@ -79,12 +79,12 @@ float HairCover(const PersonParams& p, const HeadBase& b) {
   else if (L < 80) hl = Lerp(front, side, Smooth(35, 80, L));
   else if (L < 110) hl = side;
   else hl = Lerp(side, back, Smooth(110, 170, L));
-  return 1.0f - Smooth(hl - 5.0f, hl + 5.0f, b.pos.y);
+  return 1.0f - Smooth(hl - 5.0f, hl + 5.0f, b.pos.y());
 }
 
 float BeardCover(const PersonParams& p, const HeadBase& b) {
   if (!p.beard && !p.moustache) return 0.0f;
-  const float X = b.pos.x, Y = b.pos.y, mouth = MouthY(p);
+  const float X = b.pos.x(), Y = b.pos.y(), mouth = MouthY(p);
   float c = 0;
   if (p.moustache) c = std::max(c, Gauss2(X, 16.0f, Y - (mouth - 9.0f), 3.5f) > 0.4f ? 1.0f : 0.0f);
   if (p.beard) {
@@ -99,7 +99,8 @@ Vec3 SkinAt(const PersonParams& p, float X, float Y, float front, const Vec3& te
   const float ax = std::fabs(X);
   Vec3 c = p.skin * (1.0f + 0.05f * Fbm(tex, 9.0f, 2, footprint, p.texture_seed));
   // Cheek redness, slightly darker under the jaw.
-  c = Mix(c, c * Vec3(1.1f, 0.85f, 0.85f), 0.5f * Gauss2(ax - 40.0f, 15.0f, Y - (p.eye_y + 30.0f), 12.0f) * front);
+  c = Mix(c, c.cwiseProduct(Vec3(1.1f, 0.85f, 0.85f)),
+          0.5f * Gauss2(ax - 40.0f, 15.0f, Y - (p.eye_y + 30.0f), 12.0f) * front);
   if (front <= 0.01f) return c;
   // Eye sockets darker (soft), then the eye: sclera, iris, pupil, upper lash line.
   const float ex = (ax - p.eye_x) / 12.5f, ey = (Y - p.eye_y) / 5.0f;
@@ -133,7 +134,7 @@ Vec3 SkinAt(const PersonParams& p, float X, float Y, float front, const Vec3& te
 
 Vec3 HairAt(const PersonParams& p, const Vec3& tex, float footprint) {
   // Strands: noise stretched along y.
-  const Vec3 q(tex.x * 3.0f, tex.y * 0.6f, tex.z * 3.0f);
+  const Vec3 q(tex.x() * 3.0f, tex.y() * 0.6f, tex.z() * 3.0f);
   return p.hair * (1.0f + 0.35f * Fbm(q, 24.0f, 3, footprint * 3.0f, p.texture_seed + 7));
 }
 
@@ -179,7 +180,7 @@ PersonParams RandomPerson(uint64_t seed, int id) {
   p.hair = hairs[r.Int(6)] * r.Uniform(0.85f, 1.15f);
   const Vec3 irises[] = {{0.08f, 0.04f, 0.02f}, {0.12f, 0.15f, 0.2f}, {0.1f, 0.12f, 0.06f}};
   p.iris = irises[r.Int(3)];
-  p.lips = Mix(p.skin * Vec3(0.95f, 0.55f, 0.55f), Vec3(0.35f, 0.1f, 0.1f), r.Uniform(0.0f, 0.3f));
+  p.lips = Mix(p.skin.cwiseProduct(Vec3(0.95f, 0.55f, 0.55f)), Vec3(0.35f, 0.1f, 0.1f), r.Uniform(0.0f, 0.3f));
   const float hs = r.Uniform();
   p.hair_style = hs < 0.08f ? HairStyle::kBald : hs < 0.5f ? HairStyle::kShort : hs < 0.75f ? HairStyle::kMedium
                                                                                          : HairStyle::kLong;
@@ -215,7 +216,7 @@ Person BuildPerson(const PersonParams& p) {
   Mesh skin = GridSurface(128, 90, false, [&p](float u, float v) {
     const HeadBase b = BaseHeadPoint(p, u, v);
     Vec3 pos = b.pos;
-    pos.z -= FaceRelief(p, b.pos.x, b.pos.y) * b.front;
+    pos.z() -= FaceRelief(p, b.pos.x(), b.pos.y()) * b.front;
     pos = pos + b.radial * (p.hair_thickness * HairCover(p, b) + 4.0f * BeardCover(p, b));
     return pos;
   });
@@ -226,14 +227,16 @@ Person BuildPerson(const PersonParams& p) {
   const Mesh& s = person.head.front();
   float best = 1e9f;
   for (const Vertex& v : s.vertices)
-    if (std::fabs(v.pos.x) < 6 && v.pos.y > p.eye_y + 15 && v.pos.y < p.eye_y + 50 && v.pos.z < best) {
-      best = v.pos.z;
+    if (std::fabs(v.pos.x()) < 6 && v.pos.y() > p.eye_y + 15 && v.pos.y() < p.eye_y + 50 && v.pos.z() < best) {
+      best = v.pos.z();
       person.nose_tip = v.pos;
     }
   float eye_z = 1e9f, front_z = 1e9f;
   for (const Vertex& v : s.vertices) {
-    if (std::fabs(std::fabs(v.pos.x) - p.eye_x) < 4 && std::fabs(v.pos.y - p.eye_y) < 4) eye_z = std::min(eye_z, v.pos.z);
-    if (std::fabs(v.pos.x) < p.eye_x + 24 && std::fabs(v.pos.y - p.eye_y) < 12) front_z = std::min(front_z, v.pos.z);
+    if (std::fabs(std::fabs(v.pos.x()) - p.eye_x) < 4 && std::fabs(v.pos.y() - p.eye_y) < 4)
+      eye_z = std::min(eye_z, v.pos.z());
+    if (std::fabs(v.pos.x()) < p.eye_x + 24 && std::fabs(v.pos.y() - p.eye_y) < 12)
+      front_z = std::min(front_z, v.pos.z());
   }
   person.eye_left = Vec3(p.eye_x, p.eye_y, eye_z);
   person.eye_right = Vec3(-p.eye_x, p.eye_y, eye_z);
@@ -312,7 +315,7 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
     case Material::kSkin: {
       const HeadBase b = BaseHeadPoint(p, u, v);
       const float hair = HairCover(p, b), beard = BeardCover(p, b);
-      Vec3 c = SkinAt(p, b.pos.x, b.pos.y, b.front, tex, footprint);
+      Vec3 c = SkinAt(p, b.pos.x(), b.pos.y(), b.front, tex, footprint);
       if (beard > 0) c = Mix(c, HairAt(p, tex, footprint) * 0.9f, beard);
       if (hair > 0) c = Mix(c, HairAt(p, tex, footprint), hair);
       return c;
@@ -329,7 +332,7 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
       if (p.scan == nullptr) return p.skin;
       // The scan's texture with this person's skin tone (ratio to the scan's mean skin).
       const Vec3 t = p.scan->Sample(u, v), mean = p.scan->mean;
-      return t * Vec3(p.skin.x / mean.x, p.skin.y / mean.y, p.skin.z / mean.z);
+      return t.cwiseProduct(p.skin.cwiseQuotient(mean));
     }
     case Material::kShirt: {
       const float weave = 0.08f * Fbm(tex, 14.0f, 2, footprint, p.texture_seed + 3);
@@ -343,9 +346,9 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
         return Lerp(0.5f, Smooth(0.5f - w, 0.5f + w, ph), fade);
       };
       Vec3 c = p.shirt;
-      if (p.shirt_pattern == 1) c = Mix(p.shirt, p.shirt2, stripe(tex.y, 40.0f));
+      if (p.shirt_pattern == 1) c = Mix(p.shirt, p.shirt2, stripe(tex.y(), 40.0f));
       if (p.shirt_pattern == 2) {
-        const float a = stripe(tex.y, 50.0f), b2 = stripe(tex.x, 50.0f);
+        const float a = stripe(tex.y(), 50.0f), b2 = stripe(tex.x(), 50.0f);
         c = Mix(p.shirt, Mix(p.shirt, p.shirt2, 0.6f), a + b2 - 2.0f * a * b2);
       }
       return c * (1.0f + weave + folds);

@@ -65,9 +65,10 @@ struct Person {
   // Neck, torso, arms, legs: object 2, body frame (origin = neck pivot, y down,
   // facing -z), standing and seated.
   std::vector<Mesh> body, body_seated;
-  Vec3 pivot;  // neck pivot in the head frame
+  Vec3 pivot = Vec3::Zero();  // neck pivot in the head frame
   // Landmarks in the head frame.
-  Vec3 nose_tip, ear_left, ear_right, eye_left, eye_right;
+  Vec3 nose_tip = Vec3::Zero(), ear_left = Vec3::Zero(), ear_right = Vec3::Zero();
+  Vec3 eye_left = Vec3::Zero(), eye_right = Vec3::Zero();
 };
 
 Person BuildPerson(const PersonParams& p);

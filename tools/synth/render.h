@@ -17,8 +17,8 @@ namespace hpe::synth {
 struct Camera {
   int width = 320, height = 240;
   float f = 257.5f, cx = 160, cy = 120;
-  Mat3 rotation;  // world -> camera
-  Vec3 position;
+  Mat3 rotation = Mat3::Identity();  // world -> camera
+  Vec3 position = Vec3::Zero();
 };
 
 struct Lighting {
@@ -26,7 +26,7 @@ struct Lighting {
   Vec3 sun_dir{0, -1, 0};                                // unit, toward the light
   Vec3 sun{0, 0, 0};
   bool lamp = false;
-  Vec3 lamp_pos, lamp_target, lamp_colour;
+  Vec3 lamp_pos = Vec3::Zero(), lamp_target = Vec3::Zero(), lamp_colour = Vec3::Zero();
   float lamp_ref = 700;  // distance (mm) at which the lamp gives lamp_colour
   bool shadows = true;
   Vec3 window{1.5f, 1.6f, 1.8f};  // radiance of the window pane
@@ -35,8 +35,8 @@ struct Lighting {
 // One mesh placed in the world: p_world = rotation * p + translation.
 struct Instance {
   const Mesh* mesh = nullptr;
-  Mat3 rotation;
-  Vec3 translation;
+  Mat3 rotation = Mat3::Identity();
+  Vec3 translation = Vec3::Zero();
   const PersonParams* person = nullptr;  // albedo from the person's materials
   uint32_t seed = 0;                     // texture seed for room materials
 };
@@ -58,7 +58,7 @@ class Renderer {
 
  private:
   struct XVertex {
-    Vec3 pos, normal, tex;
+    Vec3 pos = Vec3::Zero(), normal = Vec3::Zero(), tex = Vec3::Zero();
     float u, v;
   };
   struct XTri {

@@ -296,33 +296,33 @@ bool LoadTexture(const std::string& path, ScanTexture* out, std::string* error) 
   out->rgb.resize(static_cast<size_t>(img.width) * img.height * 3);
   float lut[256];
   for (int i = 0; i < 256; ++i) lut[i] = std::pow(i / 255.0f, 2.2f);
-  Vec3 sum;
+  Vec3 sum = Vec3::Zero();
   double n = 0;
   for (size_t i = 0; i < out->rgb.size() / 3; ++i) {
     const Vec3 c(lut[img.pixels[3 * i]], lut[img.pixels[3 * i + 1]], lut[img.pixels[3 * i + 2]]);
-    out->rgb[3 * i] = c.x;
-    out->rgb[3 * i + 1] = c.y;
-    out->rgb[3 * i + 2] = c.z;
-    const float y = 0.3f * c.x + 0.59f * c.y + 0.11f * c.z;
-    if (y > 0.05f && y < 0.9f && c.x > c.z) {  // skin-like texels
+    out->rgb[3 * i] = c.x();
+    out->rgb[3 * i + 1] = c.y();
+    out->rgb[3 * i + 2] = c.z();
+    const float y = 0.3f * c.x() + 0.59f * c.y() + 0.11f * c.z();
+    if (y > 0.05f && y < 0.9f && c.x() > c.z()) {  // skin-like texels
       sum += c;
       n += 1;
     }
   }
-  out->mean = n > 0 ? sum * static_cast<float>(1.0 / n) : Vec3(0.5f, 0.4f, 0.3f);
+  out->mean = n > 0 ? Vec3(sum * static_cast<float>(1.0 / n)) : Vec3(0.5f, 0.4f, 0.3f);
   return true;
 }
 
 ScanHead MakeScanHead(const ScanMesh& scan, float mm_per_unit, const Vec3& scale) {
   ScanHead h;
   float top = -1e30f;
-  for (const Vec3& p : scan.positions) top = std::max(top, p.y);
+  for (const Vec3& p : scan.positions) top = std::max(top, p.y());
   const float yc = top - 112.0f / mm_per_unit;
   float zmin = 1e30f, zmax = -1e30f;
   for (const Vec3& p : scan.positions)
-    if (std::fabs(p.y - yc) < 0.3f && std::fabs(p.x) < 0.6f) {
-      zmin = std::min(zmin, p.z);
-      zmax = std::max(zmax, p.z);
+    if (std::fabs(p.y() - yc) < 0.3f && std::fabs(p.x()) < 0.6f) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
     }
   const float zc = 0.5f * (zmin + zmax);
   std::vector<int> remap(scan.positions.size(), -1);
@@ -330,8 +330,9 @@ ScanHead MakeScanHead(const ScanMesh& scan, float mm_per_unit, const Vec3& scale
   for (size_t i = 0; i < scan.positions.size(); ++i) {
     const Vec3& p = scan.positions[i];
     // Y up, face +Z  ->  y down, face -z (a rotation of 180 degrees about x).
-    const Vec3 q(p.x * mm_per_unit * scale.x, -(p.y - yc) * mm_per_unit * scale.y, -(p.z - zc) * mm_per_unit * scale.z);
-    if (q.y > 150.0f) continue;  // below the neck: the body takes over
+    const Vec3 q(p.x() * mm_per_unit * scale.x(), -(p.y() - yc) * mm_per_unit * scale.y(),
+                 -(p.z() - zc) * mm_per_unit * scale.z());
+    if (q.y() > 150.0f) continue;  // below the neck: the body takes over
     remap[i] = static_cast<int>(m.vertices.size());
     Vertex v;
     v.pos = v.tex = q;
@@ -349,10 +350,11 @@ ScanHead MakeScanHead(const ScanMesh& scan, float mm_per_unit, const Vec3& scale
   m.object = 1;
   float best = 1e30f, el = -1e30f, er = 1e30f;
   for (const Vertex& v : m.vertices) {
-    if (v.pos.z < best && std::fabs(v.pos.x) < 10 && v.pos.y > -40 && v.pos.y < 60) best = v.pos.z, h.nose_tip = v.pos;
-    if (v.pos.y > -25 && v.pos.y < 35 && v.pos.z > -30) {
-      if (v.pos.x > el) el = v.pos.x, h.ear_left = v.pos;
-      if (v.pos.x < er) er = v.pos.x, h.ear_right = v.pos;
+    if (v.pos.z() < best && std::fabs(v.pos.x()) < 10 && v.pos.y() > -40 && v.pos.y() < 60)
+      best = v.pos.z(), h.nose_tip = v.pos;
+    if (v.pos.y() > -25 && v.pos.y() < 35 && v.pos.z() > -30) {
+      if (v.pos.x() > el) el = v.pos.x(), h.ear_left = v.pos;
+      if (v.pos.x() < er) er = v.pos.x(), h.ear_right = v.pos;
     }
   }
   return h;

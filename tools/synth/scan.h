@@ -13,7 +13,7 @@ namespace hpe::synth {
 struct ScanTexture {
   int width = 0, height = 0;
   std::vector<float> rgb;  // linear, 3 per texel, row 0 = top of the image
-  Vec3 mean;               // mean linear colour of the skin texels
+  Vec3 mean = Vec3::Zero();  // mean linear colour of the skin texels
   // Bilinear lookup; row = (1 - v) * height (the OpenGL / three.js convention).
   Vec3 Sample(float u, float v) const;
 };
@@ -35,7 +35,7 @@ bool JpegSupported();
 // below the neck. Landmarks come out in the same frame.
 struct ScanHead {
   Mesh mesh;
-  Vec3 nose_tip, ear_left, ear_right;
+  Vec3 nose_tip = Vec3::Zero(), ear_left = Vec3::Zero(), ear_right = Vec3::Zero();
 };
 ScanHead MakeScanHead(const ScanMesh& scan, float head_height_mm, const Vec3& scale);
 

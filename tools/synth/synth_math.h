@@ -1,9 +1,13 @@
-// Small float maths for the synthetic renderer (host only): vectors, 3x3
-// rotations, a seeded PRNG and band-limited value noise for solid textures.
+// Small float maths for the synthetic renderer (host only): Eigen's float
+// vector and 3x3 matrix, the rotations of the angle convention, a seeded PRNG
+// and band-limited value noise for solid textures.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace hpe::synth {
 
@@ -17,65 +21,34 @@ inline float Smooth(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-struct Vec3 {
-  float x = 0, y = 0, z = 0;
-  constexpr Vec3() = default;
-  constexpr Vec3(float ax, float ay, float az) : x(ax), y(ay), z(az) {}
-  Vec3 operator+(const Vec3& o) const { return {x + o.x, y + o.y, z + o.z}; }
-  Vec3 operator-(const Vec3& o) const { return {x - o.x, y - o.y, z - o.z}; }
-  Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
-  Vec3 operator*(const Vec3& o) const { return {x * o.x, y * o.y, z * o.z}; }
-  Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  Vec3 operator-() const { return {-x, -y, -z}; }
-};
-inline float Dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline float Length(const Vec3& a) { return std::sqrt(Dot(a, a)); }
-inline Vec3 Normalize(const Vec3& a) {
-  const float l = Length(a);
-  return l > 1e-12f ? a * (1.0f / l) : Vec3(0, 0, 1);
-}
+using Vec3 = Eigen::Vector3f;
+using Mat3 = Eigen::Matrix3f;
+
 inline Vec3 Mix(const Vec3& a, const Vec3& b, float t) { return a + (b - a) * t; }
 
-// Row-major 3x3 matrix.
-struct Mat3 {
-  float m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  Vec3 operator*(const Vec3& v) const {
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-  }
-  Mat3 operator*(const Mat3& o) const {
-    Mat3 r;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) r.m[i][j] = m[i][0] * o.m[0][j] + m[i][1] * o.m[1][j] + m[i][2] * o.m[2][j];
-    return r;
-  }
-  Mat3 Transposed() const {
-    Mat3 r;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) r.m[i][j] = m[j][i];
-    return r;
-  }
-};
 // Right-handed rotations about the camera axes (x right, y down, z forward).
 inline Mat3 RotX(float a) {
-  Mat3 r;
   const float c = std::cos(a), s = std::sin(a);
-  r.m[1][1] = c; r.m[1][2] = -s; r.m[2][1] = s; r.m[2][2] = c;
+  Mat3 r;
+  r << 1, 0, 0,
+       0, c, -s,
+       0, s, c;
   return r;
 }
 inline Mat3 RotY(float a) {
-  Mat3 r;
   const float c = std::cos(a), s = std::sin(a);
-  r.m[0][0] = c; r.m[0][2] = s; r.m[2][0] = -s; r.m[2][2] = c;
+  Mat3 r;
+  r << c, 0, s,
+       0, 1, 0,
+       -s, 0, c;
   return r;
 }
 inline Mat3 RotZ(float a) {
-  Mat3 r;
   const float c = std::cos(a), s = std::sin(a);
-  r.m[0][0] = c; r.m[0][1] = -s; r.m[1][0] = s; r.m[1][1] = c;
+  Mat3 r;
+  r << c, -s, 0,
+       s, c, 0,
+       0, 0, 1;
   return r;
 }
 
@@ -157,7 +130,7 @@ inline float Fbm(const Vec3& p, float wavelength, int octaves, float footprint, 
     const float fade = Clamp((wl / footprint - 3.0f) / 3.0f, 0.0f, 1.0f);
     if (fade <= 0) break;
     const float inv = 1.0f / wl;
-    sum += amp * fade * ValueNoise(p.x * inv, p.y * inv, p.z * inv, seed + o * 101u);
+    sum += amp * fade * ValueNoise(p.x() * inv, p.y() * inv, p.z() * inv, seed + o * 101u);
     norm += amp;
     amp *= 0.55f;
     wl *= 0.5f;

@@ -111,7 +111,7 @@ Lighting MakeLighting(LightingKind kind, const Vec3& pivot, uint64_t seed, float
     const float k = r.Uniform(0.85f, 1.15f);
     l.sky = Vec3(0.72f, 0.76f, 0.84f) * k;
     l.ground = Vec3(0.42f, 0.41f, 0.39f) * k;
-    l.sun_dir = Normalize(Vec3(-1.0f, -0.45f, r.Uniform(-0.3f, 0.3f)));
+    l.sun_dir = Vec3(-1.0f, -0.45f, r.Uniform(-0.3f, 0.3f)).normalized();
     l.sun = Vec3(0.3f, 0.31f, 0.34f) * k;
     l.window = Vec3(2.4f, 2.5f, 2.7f);
     *base_exposure = 1.25f / k;
@@ -124,7 +124,7 @@ Lighting MakeLighting(LightingKind kind, const Vec3& pivot, uint64_t seed, float
     l.lamp_pos = pivot + Vec3(side * r.Uniform(600, 900), r.Uniform(-350, -150), r.Uniform(-350, -150));
     l.lamp_target = pivot + Vec3(0, -80, 0);
     l.lamp_colour = Vec3(1.55f, 1.0f, 0.5f);
-    l.lamp_ref = Length(l.lamp_target - l.lamp_pos);
+    l.lamp_ref = (l.lamp_target - l.lamp_pos).norm();
     l.window = Vec3(0.05f, 0.06f, 0.1f);
     *base_exposure = 0.62f;
   }
@@ -140,15 +140,10 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
 
   // Head angles: fixations and minimum-jerk gaze shifts (pan, tilt, roll together).
   auto target = [&](float prev_pan) {
-    Vec3 t;
-    if (robot) {
-      t = Vec3(r.Uniform(-90, 90), r.Uniform(-cfg.tilt_range, cfg.tilt_range), r.Uniform(-20, 20));
-    } else {
-      t = Vec3(Clamp(r.Gauss() * 35.0f, -90, 90), Clamp(r.Gauss() * 14.0f - 2.0f, -60, 60),
-               Clamp(r.Gauss() * 7.0f, -30, 30));
-    }
     (void)prev_pan;
-    return t;
+    if (robot) return Vec3(r.Uniform(-90, 90), r.Uniform(-cfg.tilt_range, cfg.tilt_range), r.Uniform(-20, 20));
+    return Vec3(Clamp(r.Gauss() * 35.0f, -90, 90), Clamp(r.Gauss() * 14.0f - 2.0f, -60, 60),
+                Clamp(r.Gauss() * 7.0f, -30, 30));
   };
   if (cfg.scenario == Scenario::kDemo) {
     // Scripted: left, right, up, down, while walking closer.
@@ -186,17 +181,17 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
         seg_len = r.Uniform(0.25f, 1.6f);  // fixation
       } else {
         moving = true;
-        to = target(from.x);
-        const float amp = std::max(std::fabs(to.x - from.x), std::fabs(to.y - from.y));
+        to = target(from.x());
+        const float amp = std::max(std::fabs(to.x() - from.x()), std::fabs(to.y() - from.y()));
         seg_len = 0.3f + amp / r.Uniform(80.0f, 160.0f);  // peak speed <= ~250 deg/s
       }
     }
     cur = moving ? Mix(from, to, MinJerk(seg_t / seg_len)) : to;
     const float t = i * dt;
     MotionSample& m = out[i];
-    m.pan = Clamp(cur.x + 0.6f * std::sin(2.1f * t + ph1), -90, 90);
-    m.tilt = Clamp(cur.y + 0.5f * std::sin(1.7f * t + ph2), -90, 90);
-    m.roll = Clamp(cur.z + 0.4f * std::sin(1.3f * t + ph3), -45, 45);
+    m.pan = Clamp(cur.x() + 0.6f * std::sin(2.1f * t + ph1), -90, 90);
+    m.tilt = Clamp(cur.y() + 0.5f * std::sin(1.7f * t + ph2), -90, 90);
+    m.roll = Clamp(cur.z() + 0.4f * std::sin(1.3f * t + ph3), -45, 45);
   }
 
   // Position: seated and swaying (portrait) or walking between waypoints (robot).
@@ -227,14 +222,15 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
         walking = !walking;
         if (walking) {
           b = waypoint();
-          len = std::max(0.8f, Length(b - a) / r.Uniform(500, 1000));
+          len = std::max(0.8f, (b - a).norm() / r.Uniform(500, 1000));
         } else {
           len = r.Uniform(0.5f, 3.0f);
         }
       }
       const Vec3 p = walking ? Mix(a, b, MinJerk(t_seg / len)) : b;
       if (walking) step_phase += dt * 2.0f * kPi * 1.8f;
-      out[i].pivot = Vec3(p.x, cfg.camera_height - person.standing_pivot_height - (walking ? 12.0f * std::fabs(std::sin(step_phase)) : 0.0f), p.z);
+      const float bob = walking ? 12.0f * std::fabs(std::sin(step_phase)) : 0.0f;
+      out[i].pivot = Vec3(p.x(), cfg.camera_height - person.standing_pivot_height - bob, p.z());
       out[i].seated = false;
     }
   }

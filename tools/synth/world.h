@@ -26,7 +26,7 @@ Room BuildRoom(uint64_t seed, float camera_height);
 // One frame of a person's motion.
 struct MotionSample {
   float pan = 0, tilt = 0, roll = 0;  // degrees, the project's convention (synth_math.h)
-  Vec3 pivot;                         // neck pivot, left camera frame (mm)
+  Vec3 pivot = Vec3::Zero();          // neck pivot, left camera frame (mm)
   float body_yaw = 0;                 // degrees, same sign as pan
   bool seated = true;
   float exposure = 1;                 // relative exposure (auto-exposure drift)
