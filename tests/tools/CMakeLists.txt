@@ -47,13 +47,20 @@ if(HPE_HOST_TOOLS)
   # Issue 5's must-show on sequences the tests render themselves (seeds used
   # nowhere else): random pan in +-90 and tilt in +-60 degrees (the robot
   # scenario), daylight and the warm lamp, the room empty before and after.
+  # Under the sanitizers (10-20x slower) the same recipe with 16 frames per
+  # sequence instead of 40: the CI's time budget.
+  if(HPE_SANITIZE)
+    set(_rendered_frames 16)
+  else()
+    set(_rendered_frames 40)
+  endif()
   add_test(NAME hpe.run_rendered_robot_set
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/robot_2027
-                   "-DSYNTH=--scenario robot --persons 2 --frames 40 --empty 8 --size 640x480 --lighting both --seed 2027"
+                   "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 2027"
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   add_test(NAME hpe.run_rendered_portrait_set
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/portrait_2028
-                   "-DSYNTH=--scenario portrait --persons 2 --frames 40 --empty 8 --size 640x480 --lighting both --seed 2028"
+                   "-DSYNTH=--scenario portrait --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 2028"
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_robot_set hpe.run_rendered_portrait_set PROPERTIES LABELS cli)
   add_test(NAME hpe.bench_help COMMAND hpe bench --help)
