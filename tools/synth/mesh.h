@@ -30,6 +30,7 @@ enum class Material : uint8_t {
   kDistractorSkin,  // a second person's hand: skin-coloured clutter
   kMetal,
   kScan,  // a real head scan's colour texture (ScanTexture)
+  kHat,   // cap or beanie (Person); u < 0 marks a cap's brim
   kCount
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace hpe::synth {
 namespace {
@@ -138,6 +139,73 @@ Vec3 HairAt(const PersonParams& p, const Vec3& tex, float footprint) {
   return p.hair * (1.0f + 0.35f * Fbm(q, 24.0f, 3, footprint * 3.0f, p.texture_seed + 7));
 }
 
+// Height (head frame y) of a hat's lower edge at longitude lon_deg (0 = front).
+float HatEdgeY(const PersonParams& p, float lon_deg) {
+  const bool cap = p.hat == Hat::kCap;
+  const float front = p.eye_y - (cap ? 38.0f : 30.0f), side = p.eye_y - (cap ? 32.0f : 29.0f);
+  const float back = cap ? -8.0f : 18.0f;
+  if (lon_deg < 35) return front;
+  if (lon_deg < 80) return Lerp(front, side, Smooth(35, 80, lon_deg));
+  if (lon_deg < 110) return side;
+  return Lerp(side, back, Smooth(110, 170, lon_deg));
+}
+
+// Surface parameter v of the skull at head-frame height y (BaseHeadPoint: y = -H cos(pi v)).
+float SkullV(const PersonParams& p, float y) { return std::acos(Clamp(-y / p.half_height, -1.0f, 1.0f)) / kPi; }
+
+// The head surface (skin, relief, hair shell) moved out along the radial by `lift`.
+Vec3 HeadSurface(const PersonParams& p, float u, float v, float lift) {
+  const HeadBase b = BaseHeadPoint(p, u, v);
+  Vec3 pos = b.pos;
+  pos.z() -= FaceRelief(p, b.pos.x(), b.pos.y()) * b.front;
+  return pos + b.radial * (p.hair_thickness * HairCover(p, b) + lift);
+}
+
+// Front (-z) surface of the torso superellipsoid of BuildPerson at body-frame
+// (x, y); +inf where (x, y) is outside its silhouette.
+float TorsoFrontZ(const PersonParams& p, float x, float y) {
+  const float a = p.shoulder_width * 0.5f, s = (y - 370.0f) / 265.0f;
+  if (std::fabs(s) >= 1) return std::numeric_limits<float>::infinity();
+  const float scale = std::pow(1.0f - std::pow(std::fabs(s), 2.5f), 0.4f);  // e_vertical 5
+  const float xs = std::fabs(x) / (a * scale);
+  if (xs >= 1) return std::numeric_limits<float>::infinity();
+  return 10.0f - 115.0f * scale * std::pow(1.0f - std::pow(xs, 1.3f), 1.0f / 1.3f);  // e_horizontal 2.6
+}
+
+// A cloth colour: random hue, saturation and value.
+Vec3 RandomColour(Rng* r) {
+  const float h = r->Uniform(0, 6), s = r->Uniform(0.1f, 0.85f), v = r->Uniform(0.08f, 0.75f);
+  const int i = static_cast<int>(h) % 6;
+  const float f = h - std::floor(h), a = v * (1 - s), b = v * (1 - s * f), c = v * (1 - s * (1 - f));
+  const Vec3 table[6] = {{v, c, a}, {b, v, a}, {a, v, c}, {a, b, v}, {c, a, v}, {v, a, b}};
+  return table[i];
+}
+
+// The new attributes of PeopleKind::kReal, from their own stream: every value is
+// drawn whether it is used or not, so one attribute never shifts another.
+void AddRealAttributes(uint64_t seed, int id, PersonParams* p) {
+  Rng r(HashMix(HashMix(seed, static_cast<uint64_t>(id)), 0x4EA1BE0Bull));
+  p->kind = PeopleKind::kReal;
+  const float collar = r.Uniform();
+  p->collar = collar < 0.40f ? Collar::kRound : collar < 0.75f ? Collar::kOpenV : Collar::kTurtleneck;
+  p->collar_width = r.Uniform(120, 160);
+  p->collar_depth = r.Uniform(120, 180);
+  p->short_sleeves = r.Chance(0.4f);
+  p->skin_shirt = r.Chance(0.2f);
+  const Vec3 tint(r.Uniform(0.93f, 1.07f), r.Uniform(0.93f, 1.07f), r.Uniform(0.93f, 1.07f));
+  const float shade = r.Uniform(0.85f, 1.1f);
+  if (p->skin_shirt) p->shirt = p->skin.cwiseProduct(tint) * shade;
+  const float hat = r.Uniform();
+  p->hat = hat < 0.75f ? Hat::kNone : hat < 0.90f ? Hat::kCap : Hat::kBeanie;
+  p->hat_colour = RandomColour(&r);
+  p->hair_front = r.Chance(0.5f) && p->hair_style == HairStyle::kLong;
+  // Beards 15 % -> 30 %: P(beard) = 0.15 + 0.85 * 0.15 / 0.85.
+  if (r.Chance(0.15f / 0.85f) && !p->beard) {
+    p->beard = true;
+    p->moustache = false;
+  }
+}
+
 Mesh Colour(Mesh m, Material mat) {
   m.material = mat;
   m.object = 1;
@@ -151,10 +219,16 @@ std::string PersonParams::Describe() const {
   char buf[256];
   std::snprintf(buf, sizeof(buf), "%s%s%s%s%s", kStyles[static_cast<int>(hair_style)], fringe ? "+fringe" : "",
                 covers_ears ? "+ears" : "", glasses ? " glasses" : "", beard ? " beard" : (moustache ? " moustache" : ""));
-  return buf;
+  std::string d = buf;  // the classic attributes only, as before; then the new ones where set
+  if (hair_front) d += " hair-front";
+  if (hat != Hat::kNone) d += hat == Hat::kCap ? " cap" : " beanie";
+  if (collar != Collar::kRound) d += collar == Collar::kOpenV ? " v-neck" : " turtleneck";
+  if (short_sleeves) d += " short-sleeves";
+  if (skin_shirt) d += " skin-shirt";
+  return d;
 }
 
-PersonParams RandomPerson(uint64_t seed, int id) {
+PersonParams RandomPerson(uint64_t seed, int id, PeopleKind kind) {
   Rng r(HashMix(seed, 0x5E550000ull + static_cast<uint64_t>(id)));
   PersonParams p;
   p.id = id;
@@ -191,21 +265,15 @@ PersonParams RandomPerson(uint64_t seed, int id) {
   p.glasses = r.Chance(0.25f);
   p.beard = r.Chance(0.15f);
   p.moustache = !p.beard && r.Chance(0.12f);
-  auto colour = [&r]() {
-    const float h = r.Uniform(0, 6), s = r.Uniform(0.1f, 0.85f), v = r.Uniform(0.08f, 0.75f);
-    const int i = static_cast<int>(h) % 6;
-    const float f = h - std::floor(h), a = v * (1 - s), b = v * (1 - s * f), c = v * (1 - s * (1 - f));
-    const Vec3 table[6] = {{v, c, a}, {b, v, a}, {a, v, c}, {a, b, v}, {c, a, v}, {v, a, b}};
-    return table[i];
-  };
-  p.shirt = colour();
-  p.shirt2 = colour();
+  p.shirt = RandomColour(&r);
+  p.shirt2 = RandomColour(&r);
   p.shirt_pattern = r.Int(3);
   p.trousers = Vec3(0.06f, 0.07f, 0.1f) * r.Uniform(0.6f, 2.5f);
   p.glasses_colour = r.Chance(0.5f) ? Vec3(0.03f, 0.03f, 0.03f) : Vec3(0.25f, 0.12f, 0.05f);
   p.shoulder_width = r.Uniform(380, 460);
   p.standing_pivot_height = r.Uniform(1450, 1630);
   p.texture_seed = static_cast<uint32_t>(r.Next());
+  if (kind == PeopleKind::kReal) AddRealAttributes(seed, id, &p);
   return p;
 }
 
@@ -238,6 +306,9 @@ Person BuildPerson(const PersonParams& p) {
     if (std::fabs(v.pos.x()) < p.eye_x + 24 && std::fabs(v.pos.y() - p.eye_y) < 12)
       front_z = std::min(front_z, v.pos.z());
   }
+  float chin = 0;  // lowest point of the chin (head frame y)
+  for (const Vertex& v : s.vertices)
+    if (std::fabs(v.pos.x()) < 20 && v.pos.z() < -30) chin = std::max(chin, v.pos.y());
   person.eye_left = Vec3(p.eye_x, p.eye_y, eye_z);
   person.eye_right = Vec3(-p.eye_x, p.eye_y, eye_z);
 
@@ -261,6 +332,59 @@ Person BuildPerson(const PersonParams& p) {
     for (Vertex& v : back.vertices) v.tex = v.pos;
     person.head.push_back(Colour(back, Material::kHair));
   }
+  person.pivot = Vec3(0, p.half_height * 0.72f, 18);
+
+  // Long hair in front of the shoulders: a flat lock on each side, from the
+  // temple past the jaw onto the chest, resting on the torso (neutral pose).
+  if (p.hair_style == HairStyle::kLong && p.hair_front) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const float hx = p.half_width;
+      const Vec3 p0(sgn * hx * 0.8f, -20, 8), p1(sgn * (hx + 14), 150, -40);
+      Vec3 p2(sgn * (hx + 22), person.pivot.y() + 220, 0);
+      p2.z() = TorsoFrontZ(p, p2.x(), 220) + person.pivot.z() - 16.0f;  // 5 mm off the chest
+      Mesh lock = GridSurface(16, 24, true, [&](float u, float v) {
+        const Vec3 c = p0 * ((1 - v) * (1 - v)) + p1 * (2 * v * (1 - v)) + p2 * (v * v);
+        const float end = std::sqrt(Clamp(v / 0.06f, 0, 1) * Clamp((1 - v) / 0.12f, 0, 1) *
+                                    (2 - Clamp((1 - v) / 0.12f, 0, 1)));
+        const float w = Lerp(26, 36, v) * end, t = Lerp(16, 10, v) * end;
+        const float a = 2 * kPi * u;
+        return Vec3(c.x() + w * std::cos(a), c.y(), c.z() + t * std::sin(a));
+      });
+      for (Vertex& v : lock.vertices) v.tex = v.pos;
+      person.head.push_back(Colour(lock, Material::kHair));
+    }
+  }
+
+  // Hats sit on the hair shell above the hairline; the last rows tuck the rim
+  // into the head so no gap shows from below. A cap has a visor.
+  if (p.hat != Hat::kNone) {
+    const bool cap = p.hat == Hat::kCap;
+    Mesh hat = GridSurface(64, 28, true, [&](float u, float v) {
+      const float lon = std::fabs(Deg((u - 0.5f) * 2.0f * kPi));
+      const float edge = SkullV(p, HatEdgeY(p, lon)), t = std::min(1.0f, v / 0.93f);
+      const float crown = cap ? 5.0f + 3.0f * (1 - t) : 8.0f + 14.0f * (1 - t) * (1 - t);
+      const float cuff = cap ? 0.0f : 3.0f * Smooth(0.62f, 0.66f, t);
+      const float lift = v <= 0.93f ? crown + cuff : Lerp(crown + cuff, -3.0f, (v - 0.93f) / 0.07f);
+      return HeadSurface(p, u, edge * t, lift);
+    });
+    for (Vertex& v : hat.vertices) v.tex = v.pos;
+    person.head.push_back(Colour(hat, Material::kHat));
+    if (cap) {
+      const float edge_v = SkullV(p, HatEdgeY(p, 0));
+      Mesh brim = GridSurface(20, 6, false, [&](float u, float v) -> Vec3 {
+        const float lon = (u - 0.5f) * Rad(120.0f);
+        const Vec3 base = HeadSurface(p, 0.5f + lon / (2 * kPi), edge_v, 5.0f);
+        const float len = 70.0f * std::pow(std::max(0.0f, std::cos(lon * 1.45f)), 0.6f);
+        const Vec3 out(std::sin(lon), 0, -std::cos(lon));
+        return base + out * (len * v) + Vec3(0, 10.0f * v * v, 0);
+      });
+      for (Vertex& v : brim.vertices) {
+        v.tex = v.pos;
+        v.u = -1;
+      }
+      person.head.push_back(Colour(brim, Material::kHat));
+    }
+  }
 
   // Glasses: two rims, a bridge, two temples.
   if (p.glasses) {
@@ -279,7 +403,6 @@ Person BuildPerson(const PersonParams& p) {
     for (Vertex& v : g.vertices) v.tex = v.pos;
     person.head.push_back(Colour(g, Material::kGlasses));
   }
-  person.pivot = Vec3(0, p.half_height * 0.72f, 18);
 
   // Body, in the body frame (origin at the neck pivot).
   auto add = [](std::vector<Mesh>* parts, Mesh m, Material mat) {
@@ -292,13 +415,51 @@ Person BuildPerson(const PersonParams& p) {
   std::vector<Mesh> upper;
   add(&upper, Cylinder(Vec3(0, -40, -5), Vec3(0, 130, 8), 50, 56, 20), Material::kNeck);
   add(&upper, Superellipsoid(Vec3(0, 370, 10), Vec3(sw * 0.5f, 265, 115), 5.0f, 2.6f, 32, 16), Material::kShirt);
-  for (int sgn = -1; sgn <= 1; sgn += 2) {
-    add(&upper, Cylinder(Vec3(sgn * (sw * 0.5f - 28), 175, 10), Vec3(sgn * (sw * 0.5f + 5), 700, 30), 46, 36, 14),
+  if (p.collar == Collar::kTurtleneck) {
+    // Shirt material over the neck from the torso up to 15 mm below the chin,
+    // with a folded roll at the top.
+    const float top = chin + 15.0f - person.pivot.y();
+    auto neck_z = [](float y) { return -5.0f + 13.0f * (y + 40.0f) / 170.0f; };
+    auto neck_r = [](float y) { return 50.0f + 6.0f * (y + 40.0f) / 170.0f; };
+    add(&upper, Cylinder(Vec3(0, top, neck_z(top)), Vec3(0, 135, neck_z(135)), neck_r(top) + 6, neck_r(135) + 9, 20),
         Material::kShirt);
-    add(&upper, Superellipsoid(Vec3(sgn * (sw * 0.5f + 8), 765, 38), Vec3(24, 55, 38), 2.0f, 2.0f, 12, 8), Material::kEar);
+    add(&upper, Cylinder(Vec3(0, top - 1, neck_z(top)), Vec3(0, top + 24, neck_z(top + 24)), neck_r(top) + 11,
+                         neck_r(top + 24) + 11, 20),
+        Material::kShirt);
   }
   person.body = upper;
   person.body_seated = upper;
+  for (int sgn = -1; sgn <= 1; sgn += 2) {
+    const Vec3 shoulder(sgn * (sw * 0.5f - 28), 175, 10);
+    if (p.kind == PeopleKind::kClassic) {  // arms straight down, close to the torso
+      for (std::vector<Mesh>* parts : {&person.body, &person.body_seated}) {
+        add(parts, Cylinder(shoulder, Vec3(sgn * (sw * 0.5f + 5), 700, 30), 46, 36, 14), Material::kShirt);
+        add(parts, Superellipsoid(Vec3(sgn * (sw * 0.5f + 8), 765, 38), Vec3(24, 55, 38), 2.0f, 2.0f, 12, 8),
+            Material::kEar);
+      }
+      continue;
+    }
+    // Real people: standing, the arms hang a little away from the torso; seated, the
+    // forearms rest forward on the thighs. Short sleeves end halfway to the elbow.
+    for (int seated = 0; seated <= 1; ++seated) {
+      std::vector<Mesh>* parts = seated ? &person.body_seated : &person.body;
+      const Vec3 elbow = seated ? Vec3(sgn * (sw * 0.5f + 14), 440, 28) : Vec3(sgn * (sw * 0.5f + 22), 440, 22);
+      const Vec3 wrist = seated ? Vec3(sgn * 135.0f, 505, -290) : Vec3(sgn * (sw * 0.5f + 40), 690, 30);
+      const Vec3 hand = seated ? Vec3(sgn * 128.0f, 515, -350) : Vec3(sgn * (sw * 0.5f + 44), 755, 36);
+      const Material fore = p.short_sleeves ? Material::kEar : Material::kShirt;
+      if (p.short_sleeves) {
+        const Vec3 end = Mix(shoulder, elbow, 0.5f), dir = (elbow - shoulder).normalized();
+        add(parts, Cylinder(shoulder, end, 48, 46, 14), Material::kShirt);
+        add(parts, Cylinder(end - dir * 20.0f, elbow, 38, 36, 14), Material::kEar);
+      } else {
+        add(parts, Cylinder(shoulder, elbow, 46, 41, 14), Material::kShirt);
+      }
+      add(parts, Superellipsoid(elbow, Vec3(39, 39, 39), 2.0f, 2.0f, 12, 8), fore);
+      add(parts, Cylinder(elbow, wrist, p.short_sleeves ? 36 : 40, p.short_sleeves ? 31 : 35, 14), fore);
+      add(parts, Superellipsoid(hand, seated ? Vec3(40, 22, 55) : Vec3(24, 55, 38), 2.0f, 2.0f, 12, 8),
+          Material::kEar);
+    }
+  }
   for (int sgn = -1; sgn <= 1; sgn += 2) {
     add(&person.body, Cylinder(Vec3(sgn * 95, 600, 10), Vec3(sgn * 100, p.standing_pivot_height + 20, 25), 72, 52, 14),
         Material::kTrousers);
@@ -328,6 +489,20 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
       return HairAt(p, tex, footprint);
     case Material::kGlasses:
       return p.glasses_colour;
+    case Material::kHat: {
+      Vec3 c = p.hat_colour * (1.0f + 0.06f * Fbm(tex, 8.0f, 2, footprint, p.texture_seed + 11));
+      if (u < -0.5f) return c * 0.9f;  // the cap's visor
+      if (p.hat == Hat::kCap) {
+        // Six panels: darker seams.
+        const float seam = std::fabs(u * 6.0f - std::round(u * 6.0f)) * 2.0f * kPi * 85.0f / 6.0f;  // mm
+        if (v < 0.9f) c = c * (1.0f - 0.35f * (1.0f - Smooth(0.6f, 0.6f + footprint, seam)));
+        return c;
+      }
+      // Knit ribs around the head (band-limited like the shirt stripes); darker cuff.
+      const float period = 7.0f, fade = Clamp((period / footprint - 3.0f) / 2.0f, 0.0f, 1.0f);
+      c = c * (1.0f + 0.18f * fade * std::sin(2.0f * kPi * u * 80.0f));
+      return v > 0.61f ? c * 0.8f : c;
+    }
     case Material::kScan: {
       if (p.scan == nullptr) return p.skin;
       // The scan's texture with this person's skin tone (ratio to the scan's mean skin).
@@ -345,6 +520,14 @@ Vec3 HeadAlbedo(const PersonParams& p, Material m, float u, float v, const Vec3&
         const float fade = Clamp((period / footprint - 3.0f) / 2.0f, 0.0f, 1.0f);
         return Lerp(0.5f, Smooth(0.5f - w, 0.5f + w, ph), fade);
       };
+      if (p.collar == Collar::kOpenV && tex.z() < 2.0f) {
+        // Open collar: skin in a V from the neck down the chest (body frame).
+        const float top = 100.0f, depth = p.collar_depth, half = 0.5f * p.collar_width;
+        const float d = tex.y() < top ? half - std::fabs(tex.x()) : half * (1 - (tex.y() - top) / depth) - std::fabs(tex.x());
+        if (d > 0 && tex.y() < top + depth)
+          return d < 5.0f ? p.shirt * 0.7f * (1.0f + weave)  // the hem
+                          : p.skin * 0.92f * (1.0f + 0.05f * Fbm(tex, 9.0f, 2, footprint, p.texture_seed));
+      }
       Vec3 c = p.shirt;
       if (p.shirt_pattern == 1) c = Mix(p.shirt, p.shirt2, stripe(tex.y(), 40.0f));
       if (p.shirt_pattern == 2) {

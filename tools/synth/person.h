@@ -19,6 +19,14 @@ namespace hpe::synth {
 struct ScanTexture;
 
 enum class HairStyle : uint8_t { kBald, kShort, kMedium, kLong };
+enum class Collar : uint8_t { kRound, kOpenV, kTurtleneck };
+enum class Hat : uint8_t { kNone, kCap, kBeanie };
+
+// classic: the people of the first datasets (their bytes never change). real:
+// the same persons plus what real people have (open collars, turtlenecks, short
+// sleeves, skin-coloured shirts, hats, long hair in front of the shoulders,
+// more beards), drawn from a second Rng so the classic draws stay as they were.
+enum class PeopleKind : uint8_t { kClassic, kReal };
 
 struct PersonParams {
   int id = 0;
@@ -47,6 +55,15 @@ struct PersonParams {
   int shirt_pattern = 0;  // 0 plain, 1 stripes, 2 checks
   Vec3 trousers{0.1f, 0.1f, 0.15f};
   Vec3 glasses_colour{0.05f, 0.05f, 0.05f};
+  // PeopleKind::kReal only (the defaults are the classic person).
+  PeopleKind kind = PeopleKind::kClassic;  // real: also arms away from the torso / forearms forward when seated
+  Collar collar = Collar::kRound;
+  float collar_width = 140, collar_depth = 150;  // open V: width at the top, depth (mm)
+  bool short_sleeves = false;  // skin from halfway down the upper arm
+  bool skin_shirt = false;     // shirt colour near the skin tone
+  Hat hat = Hat::kNone;
+  Vec3 hat_colour{0.1f, 0.1f, 0.3f};
+  bool hair_front = false;  // long hair hanging in front of the shoulders
   float shoulder_width = 420;
   float standing_pivot_height = 1550;  // neck pivot above the floor when standing (mm)
   uint32_t texture_seed = 1;
@@ -55,14 +72,15 @@ struct PersonParams {
   std::string Describe() const;
 };
 
-// Many distinct persons from one seed (id mixes into the seed).
-PersonParams RandomPerson(uint64_t seed, int id);
+// Many distinct persons from one seed (id mixes into the seed). kReal draws the
+// classic person first, then the new attributes from their own Rng.
+PersonParams RandomPerson(uint64_t seed, int id, PeopleKind kind = PeopleKind::kClassic);
 
 struct Person {
   PersonParams params;
-  // Skin + hair (+ beard) surface, ears, glasses, long hair: object 1, head frame.
+  // Skin + hair (+ beard) surface, ears, glasses, long hair, hat: object 1, head frame.
   std::vector<Mesh> head;
-  // Neck, torso, arms, legs: object 2, body frame (origin = neck pivot, y down,
+  // Neck, torso (open collar painted on it), turtleneck, arms, legs: object 2, body frame (origin = neck pivot, y down,
   // facing -z), standing and seated.
   std::vector<Mesh> body, body_seated;
   Vec3 pivot = Vec3::Zero();  // neck pivot in the head frame
