@@ -161,7 +161,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
     cli::WriteFileAtomic((fs::path(o.out_dir) / "ATTRIBUTION.txt").string(), note.data(), note.size(), &err);
   }
   for (int p = 0; p < o.persons; ++p) {
-    PersonParams pp = RandomPerson(o.seed, o.first_person + p);
+    PersonParams pp = RandomPerson(o.seed, o.first_person + p, o.people);
     if (scen == Scenario::kDemo) {
       pp.hair_style = HairStyle::kShort;
       pp.hair_thickness = 8;
@@ -170,7 +170,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
     if (use_scan) {
       pp.scan = &scan_tex;
       pp.hair_style = HairStyle::kBald;
-      pp.glasses = pp.beard = pp.moustache = pp.fringe = pp.covers_ears = false;
+      pp.glasses = pp.beard = pp.moustache = pp.fringe = pp.covers_ears = pp.hair_front = false;
+      pp.hat = Hat::kNone;
     }
     auto person = std::make_unique<Person>(BuildPerson(pp));
     if (use_scan) {
@@ -199,6 +200,12 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       mc.camera_height = cam_h;
       mc.half_fov_tan = calib.width * 0.5f / calib.f;
       mc.tilt_range = o.tilt_range;
+      mc.distance_min = o.distance_min;
+      mc.distance_max = o.distance_max;
+      if (o.distance_max <= 0 && o.people == PeopleKind::kReal && scen == Scenario::kPortrait) {
+        mc.distance_min = 600;
+        mc.distance_max = 1300;
+      }
       const uint64_t sseed =
           HashMix(HashMix(o.seed, static_cast<uint64_t>(o.first_person + p)), static_cast<uint64_t>(lk) + 1);
       s.motion = MakeMotion(mc, people[p]->params, sseed);
@@ -417,19 +424,31 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   std::string persons =
       "person,description,half_width,half_height,half_depth_front,nose_length,eye_x,eye_y,skin_r,skin_g,skin_b,"
       "nose_x,nose_y,nose_z,ear_left_x,ear_left_y,ear_left_z,ear_right_x,ear_right_y,ear_right_z,pivot_x,pivot_y,"
-      "pivot_z\n";
+      "pivot_z";
+  // The new attributes' columns only for real people: classic persons.csv keeps its bytes.
+  const bool real = o.people == PeopleKind::kReal;
+  persons += real ? ",collar,sleeves,hat,hair_front,shirt_skin\n" : "\n";
   for (const auto& pp : people) {
     const Person& p = *pp;
     char row[768];
     std::snprintf(row, sizeof(row),
                   "%d,%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,"
-                  "%.2f,%.2f,%.2f\n",
+                  "%.2f,%.2f,%.2f",
                   p.params.id, p.params.Describe().c_str(), p.params.half_width, p.params.half_height,
                   p.params.half_depth_front, p.params.nose_length, p.params.eye_x, p.params.eye_y, p.params.skin.x(),
                   p.params.skin.y(), p.params.skin.z(), p.nose_tip.x(), p.nose_tip.y(), p.nose_tip.z(),
                   p.ear_left.x(), p.ear_left.y(), p.ear_left.z(), p.ear_right.x(), p.ear_right.y(), p.ear_right.z(),
                   p.pivot.x(), p.pivot.y(), p.pivot.z());
     persons += row;
+    if (real) {
+      static const char* kCollars[] = {"round", "v", "turtleneck"};
+      static const char* kHats[] = {"none", "cap", "beanie"};
+      std::snprintf(row, sizeof(row), ",%s,%s,%s,%d,%d", kCollars[static_cast<int>(p.params.collar)],
+                    p.params.short_sleeves ? "short" : "long", kHats[static_cast<int>(p.params.hat)],
+                    p.params.hair_front ? 1 : 0, p.params.skin_shirt ? 1 : 0);
+      persons += row;
+    }
+    persons += "\n";
   }
   const std::string ini = CalibIni(calib);
   std::string err;
@@ -486,13 +505,15 @@ bool WritePreview(const std::string& dir, int64_t frame, std::string* error) {
 }
 
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
-                        std::string* error, const std::string& mesh_path, const std::string& texture_path) {
+                        std::string* error, const std::string& mesh_path, const std::string& texture_path,
+                        PeopleKind people) {
   ScanMesh scan;
   ScanTexture scan_tex;
   if (!mesh_path.empty() && (!LoadGlb(mesh_path, &scan, error) || !LoadTexture(texture_path, &scan_tex, error)))
     return false;
   const float poses[][3] = {{0, 0, 0}, {45, 0, 0}, {-45, 0, 0}, {90, 0, 0}, {0, 30, 0}, {0, -30, 0}, {0, 0, 20}};
-  const int np = 7;
+  const bool real = people == PeopleKind::kReal;
+  const int np = real ? 8 : 7;  // real: + the frontal upper body
   const Room room = BuildRoom(seed, CameraHeight(Scenario::kPortrait));
   io::Image sheet;
   sheet.width = tile * np;
@@ -505,10 +526,12 @@ bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, Lig
   SensorModel sensor;
   sensor.noise = false;  // pictures for people: no sensor noise
   for (int p = 0; p < persons; ++p) {
-    PersonParams pp = RandomPerson(seed, p);
+    PersonParams pp = RandomPerson(seed, p, people);
     if (!mesh_path.empty()) {
       pp.scan = &scan_tex;
       pp.hair_style = HairStyle::kBald;
+      pp.hair_front = false;
+      pp.hat = Hat::kNone;
     }
     Person person = BuildPerson(pp);
     if (!mesh_path.empty()) {
@@ -517,11 +540,15 @@ bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, Lig
       person.head.clear();
       person.head.push_back(std::move(sh.mesh));
     }
-    const Vec3 centre(0, 0, 800);
+    // The frontal head centre: classic tiles show the head (300 mm wide at 800 mm), real
+    // tiles the head, neck and collar (520 mm) and the last one the upper body (1000 mm).
+    const Vec3 head_centre(0, real ? -95.0f : 0.0f, 800);
     float base_exposure = 1;
-    const Lighting light = MakeLighting(lighting, centre + Vec3(0, 80, 0), HashMix(seed, p), &base_exposure);
+    const Lighting light = MakeLighting(lighting, head_centre + Vec3(0, 80, 0), HashMix(seed, p), &base_exposure);
     for (int k = 0; k < np; ++k) {
-      const Mat3 rh = HeadRotation(poses[k][0], poses[k][1], poses[k][2]);
+      const bool body = k == 7;
+      const Vec3 centre = body ? Vec3(0, -300, 800) : head_centre;
+      const Mat3 rh = body ? HeadRotation(0, 0, 0) : HeadRotation(poses[k][0], poses[k][1], poses[k][2]);
       const Vec3 pivot = centre + person.pivot;  // the frontal head centre stays at `centre`
       std::vector<Instance> scene;
       for (size_t i = 0; i < room.meshes.size(); ++i) {
@@ -547,7 +574,7 @@ bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, Lig
       }
       std::vector<Camera> cams(1);
       cams[0].width = cams[0].height = tile;
-      cams[0].f = tile * 800.0f / 300.0f;
+      cams[0].f = !real ? tile * 800.0f / 300.0f : tile * 800.0f / (body ? 1000.0f : 520.0f);
       cams[0].cx = cams[0].cy = tile * 0.5f;
       renderer.Render(scene, light, cams, &views);
       CaptureBayer(sensor, views[0].rgb.data(), tile, tile, base_exposure, HashMix(seed, p * 16 + k), &mosaic);

@@ -37,6 +37,12 @@ struct SynthOptions {
   std::vector<LightingKind> lightings{LightingKind::kDaylight};
   Scenario scenario = Scenario::kPortrait;
   float tilt_range = 60;
+  // classic: today's people (bytes unchanged); real: open collars, turtlenecks, short
+  // sleeves, skin-coloured shirts, hats, hair in front of the shoulders, more beards.
+  PeopleKind people = PeopleKind::kClassic;
+  // Neck pivot distance range (mm) for portrait and robot; 0, 0: the scenario's
+  // default (portrait 1300-2200, robot 1100-3000; portrait with real people 600-1300).
+  float distance_min = 0, distance_max = 0;
   int jobs = 1;
   bool mask = true;
   bool noise = true;
@@ -82,10 +88,13 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
 bool WritePreview(const std::string& dir, int64_t frame, std::string* error);
 
 // A contact sheet of close-ups (persons x poses: frontal, pan +-45, pan 90,
-// tilt +30, tilt -30, roll 20) under `lighting`, written as PNG.
+// tilt +30, tilt -30, roll 20) under `lighting`, written as PNG. PeopleKind::kReal
+// frames the tiles wider (head, neck and collar; 160 px) and adds an eighth
+// column, the frontal upper body (shirt, sleeves, arms, hair in front).
 // With mesh_path/texture_path set, the heads are the real scan (written only
 // outside the repository: the scan's licence needs attribution).
 bool WritePortraitSheet(const std::string& path, uint64_t seed, int persons, LightingKind lighting, int tile,
-                        std::string* error, const std::string& mesh_path = "", const std::string& texture_path = "");
+                        std::string* error, const std::string& mesh_path = "", const std::string& texture_path = "",
+                        PeopleKind people = PeopleKind::kClassic);
 
 }  // namespace hpe::synth

@@ -44,6 +44,12 @@ int RunSynth(int argc, char** argv) {
               &o.scenario, {{"portrait", synth::Scenario::kPortrait}, {"robot", synth::Scenario::kRobot}});
   args.Choice("--preset", "demo: 640x480, 8 frames of the room, 60 of one person turning left, right, up, down, "
               "walking closer, 8 of the room", &preset, {"demo"});
+  args.Choice("--people", "classic (the first datasets' people, unchanged) or real (also open V collars, "
+              "turtlenecks, short sleeves, skin-coloured shirts, caps, beanies, long hair in front of the shoulders, "
+              "30 % beards)", &o.people, {{"classic", synth::PeopleKind::kClassic}, {"real", synth::PeopleKind::kReal}});
+  std::string distance;
+  args.Option("--distance", "MIN:MAX", "portrait and robot: neck distance from the camera in mm (default portrait "
+              "1300:2200, with --people real 600:1300; robot 1100:3000)", &distance);
   args.Option("--jobs", "N", "worker threads", &o.jobs, 1, 64);
   args.Option("--baseline", "MM", "stereo baseline in mm", &baseline, 10, 1000);
   args.Option("--focal", "PX", "focal length in pixels (0: 515 at 640 wide, scaled)", &focal, 0, 10000);
@@ -71,13 +77,23 @@ int RunSynth(int argc, char** argv) {
   const std::string& out = o.out_dir;
   if (out.empty()) return args.UsageError("missing -o DIR");
 
+  if (!distance.empty()) {
+    double lo = 0, hi = 0;
+    char tail = 0;
+    if (std::sscanf(distance.c_str(), "%lf:%lf%c", &lo, &hi, &tail) != 2 || !(lo >= 300) || !(hi > lo) ||
+        !(hi <= 10000))
+      return args.UsageError("--distance wants MIN:MAX in mm, 300 <= MIN < MAX <= 10000");
+    o.distance_min = static_cast<float>(lo);
+    o.distance_max = static_cast<float>(hi);
+  }
   if (portraits > 0) {  // the contact sheets only
     std::string err;
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     for (auto lk : {synth::LightingKind::kDaylight, synth::LightingKind::kLamp}) {
       const std::string path = out + (lk == synth::LightingKind::kLamp ? "/portraits_lamp.png" : "/portraits_daylight.png");
-      if (!synth::WritePortraitSheet(path, o.seed, portraits, lk, 128, &err, o.mesh_path, o.texture_path)) {
+      const int tile = o.people == synth::PeopleKind::kReal ? 160 : 128;
+      if (!synth::WritePortraitSheet(path, o.seed, portraits, lk, tile, &err, o.mesh_path, o.texture_path, o.people)) {
         std::fprintf(stderr, "hpe synth: %s\n", err.c_str());
         return cli::kExitFailure;
       }

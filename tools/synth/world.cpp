@@ -196,17 +196,24 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
 
   // Position: seated and swaying (portrait) or walking between waypoints (robot).
   if (!robot) {
-    const float z0 = r.Uniform(1300, 2200), x0 = r.Uniform(-0.12f, 0.12f) * z0;
-    const float seated_h = person.standing_pivot_height - r.Uniform(420, 480);
+    // With a distance range the sway stays inside it.
+    const bool range = cfg.distance_max > 0;
+    const float sway = range ? std::min(30.0f, 0.5f * (cfg.distance_max - cfg.distance_min)) : 30.0f;
+    const float z0 = range ? r.Uniform(cfg.distance_min + sway, cfg.distance_max - sway) : r.Uniform(1300, 2200);
+    const float x0 = r.Uniform(-0.12f, 0.12f) * z0;
+    float seated_h = person.standing_pivot_height - r.Uniform(420, 480);
+    // Near the camera (a distance range) a short person sits higher, so that the chin
+    // (about 45 mm below the pivot, 100 mm nearer) stays inside 85 % of the half height.
+    if (range) seated_h = std::max(seated_h, cfg.camera_height + 45.0f - 0.85f * 0.75f * cfg.half_fov_tan * (z0 - 100));
     for (int i = 0; i < n; ++i) {
       const float t = i * dt;
       out[i].pivot = Vec3(x0 + 25.0f * std::sin(0.37f * t + ph1), cfg.camera_height - seated_h + 8.0f * std::sin(0.5f * t),
-                          z0 + 30.0f * std::sin(0.23f * t + ph2));
+                          z0 + sway * std::sin(0.23f * t + ph2));
       out[i].seated = true;
     }
   } else {
     auto waypoint = [&]() {
-      const float z = r.Uniform(1100, 3000);
+      const float z = cfg.distance_max > 0 ? r.Uniform(cfg.distance_min, cfg.distance_max) : r.Uniform(1100, 3000);
       const float xm = std::max(0.0f, z * cfg.half_fov_tan * 0.75f - 250.0f);
       return Vec3(r.Uniform(-xm, xm), 0, z);
     };

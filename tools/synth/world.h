@@ -39,6 +39,9 @@ struct MotionConfig {
   float camera_height = 1200;
   float half_fov_tan = 0.62f;  // (width / 2) / f
   float tilt_range = 60;       // robot: uniform tilt in +-tilt_range
+  // Neck pivot distance from the camera (z, mm) for portrait and robot; 0, 0:
+  // the scenario's own range (portrait 1300-2200, robot 1100-3000).
+  float distance_min = 0, distance_max = 0;
 };
 
 std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams& person, uint64_t seed);
