@@ -4,9 +4,11 @@
 
 #include <cstdlib>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -549,6 +551,249 @@ TEST(Synth, DistinctPersonsFromOneSeed) {
     ++seen[key];
   }
   EXPECT_EQ(seen.size(), 20u);
+}
+
+// --people real: the new attributes, their geometry against the ground truth,
+// and --distance.
+SynthOptions RealOptions(const std::string& name, PeopleKind people) {
+  SynthOptions o;
+  o.out_dir = TempDir(name);
+  o.seed = 4;
+  o.persons = 8;
+  o.frames = 8;
+  o.fps = 2;
+  o.people = people;
+  o.distance_min = 650;
+  o.distance_max = 800;
+  o.noise = false;  // daylight, no noise: classic and real differ only where the person does
+  o.progress = false;
+  return o;
+}
+
+// The same persons as classic and as real people, frame by frame.
+const std::pair<std::string, std::string>& ClassicAndReal() {
+  static const std::pair<std::string, std::string> dirs = [] {
+    std::string d[2];
+    for (int k = 0; k < 2; ++k) {
+      const SynthOptions o = RealOptions(k == 0 ? "classic_pair" : "real_pair", k == 0 ? PeopleKind::kClassic
+                                                                                        : PeopleKind::kReal);
+      std::string err;
+      EXPECT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+      d[k] = o.out_dir;
+    }
+    return std::make_pair(d[0], d[1]);
+  }();
+  return dirs;
+}
+
+TEST(SynthRealPeople, SameCommandGivesTheSameBytes) {
+  std::string dirs[2];
+  for (int k = 0; k < 2; ++k) {
+    SynthOptions o = RealOptions("real_det" + std::to_string(k), PeopleKind::kReal);
+    o.persons = 3;
+    o.frames = 2;
+    o.noise = true;
+    o.jobs = k + 1;
+    std::string err;
+    ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+    dirs[k] = o.out_dir;
+  }
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dirs[0])) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), dirs[0]);
+    EXPECT_TRUE(Slurp(e.path().string()) == Slurp((fs::path(dirs[1]) / rel).string())) << rel;
+    ++files;
+  }
+  EXPECT_EQ(files, 3 + 6 * 5);
+}
+
+TEST(SynthRealPeople, PersonsCsvListsEveryNewAttribute) {
+  SynthOptions o = RealOptions("real_persons", PeopleKind::kReal);
+  o.persons = 30;
+  o.frames = 1;
+  std::string err;
+  ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+  const Csv c = ReadCsv(o.out_dir + "/persons.csv");
+  ASSERT_EQ(c.rows.size(), 30u);
+  std::map<std::string, int> seen;
+  int beards = 0;
+  for (size_t r = 0; r < c.rows.size(); ++r) {
+    ASSERT_EQ(c.rows[r].size(), c.header.size());
+    for (const char* col : {"collar", "sleeves", "hat", "hair_front", "shirt_skin"})
+      ++seen[std::string(col) + "=" + c.at(r, col)];
+    beards += c.at(r, "description").find("beard") != std::string::npos;
+  }
+  for (const char* v : {"collar=round", "collar=v", "collar=turtleneck", "sleeves=long", "sleeves=short", "hat=none",
+                        "hat=cap", "hat=beanie", "hair_front=1", "shirt_skin=1"})
+    EXPECT_GT(seen[v], 0) << v;
+  EXPECT_GT(beards, 0);
+  std::printf("  30 real persons:");
+  for (const auto& [k, n] : seen) std::printf(" %s:%d", k.c_str(), n);
+  std::printf(" beard:%d\n", beards);
+  // Classic persons.csv keeps its columns (and bytes).
+  o.out_dir = TempDir("classic_persons");
+  o.people = PeopleKind::kClassic;
+  ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+  EXPECT_EQ(ReadCsv(o.out_dir + "/persons.csv").col.count("collar"), 0u);
+}
+
+// A near-frontal frame of the first person matching `want` (persons.csv of the real set).
+struct Frontal {
+  size_t row = 0, person_row = 0;
+  bool found = false;
+};
+Frontal FindFrontal(const Csv& frames, const Csv& persons, const std::function<bool(size_t)>& want) {
+  Frontal f;
+  for (size_t r = 0; r < frames.rows.size() && !f.found; ++r) {
+    if (std::fabs(frames.num(r, "pan")) > 15 || std::fabs(frames.num(r, "tilt")) > 15 ||
+        std::fabs(frames.num(r, "roll")) > 12)
+      continue;
+    for (size_t p = 0; p < persons.rows.size(); ++p)
+      if (persons.num(p, "person") == frames.num(r, "person") && want(p)) {
+        f = {r, p, true};
+        break;
+      }
+  }
+  return f;
+}
+
+// Projection of a point beside the head centre (camera axes, mm) of frame r.
+void Project(const Csv& c, size_t r, double dx, double dy, int* px, int* py) {
+  SynthOptions o;
+  const CalibInfo cal = MakeCalib(o);
+  const double x = c.num(r, "x_mm") + dx, y = c.num(r, "y_mm") + dy, z = c.num(r, "z_mm");
+  *px = static_cast<int>(std::lround(cal.f * x / z + cal.cx));
+  *py = static_cast<int>(std::lround(cal.f * y / z + cal.cy));
+}
+
+TEST(SynthRealPeople, OpenCollarShowsSkinOutsideTheHeadMask) {
+  const auto& [classic, real] = ClassicAndReal();
+  const Csv frames = ReadCsv(real + "/frames.csv"), persons = ReadCsv(real + "/persons.csv");
+  const Frontal f = FindFrontal(frames, persons, [&](size_t p) {
+    return persons.at(p, "collar") == "v" && persons.at(p, "hat") == "none" && persons.at(p, "hair_front") == "0" &&
+           persons.at(p, "shirt_skin") == "0";
+  });
+  ASSERT_TRUE(f.found) << "no near-frontal frame of an open-collar person";
+  io::Image colour[2], mask[2];
+  std::string err;
+  for (int k = 0; k < 2; ++k) {
+    const std::string& dir = k == 0 ? classic : real;
+    ASSERT_TRUE(io::ReadPnm(dir + "/" + frames.at(f.row, "colour"), &colour[k], &err, 3)) << err;
+    ASSERT_TRUE(io::ReadPnm(dir + "/" + frames.at(f.row, "mask"), &mask[k], &err, 1)) << err;
+  }
+  // Skin reference: the real frame's cheeks (head mask, between the eyes and the mouth).
+  const double h = persons.num(f.person_row, "half_height");
+  auto chroma = [](const uint8_t* p, double* cr, double* cg) {
+    const double s = p[0] + p[1] + p[2] + 1e-9;
+    *cr = p[0] / s;
+    *cg = p[1] / s;
+  };
+  std::vector<double> rs, gs;
+  for (int side = -1; side <= 1; side += 2) {
+    int x0, y0, x1, y1;
+    Project(frames, f.row, side * 25, 15, &x0, &y0);
+    Project(frames, f.row, side * 45, 45, &x1, &y1);
+    for (int y = std::min(y0, y1); y <= std::max(y0, y1); ++y)
+      for (int x = std::min(x0, x1); x <= std::max(x0, x1); ++x)
+        if (mask[1].row(y)[x]) {
+          double cr, cg;
+          chroma(colour[1].row(y) + 3 * x, &cr, &cg);
+          rs.push_back(cr);
+          gs.push_back(cg);
+        }
+  }
+  ASSERT_GT(rs.size(), 10u);
+  std::nth_element(rs.begin(), rs.begin() + rs.size() / 2, rs.end());
+  std::nth_element(gs.begin(), gs.begin() + gs.size() / 2, gs.end());
+  const double skin_r = rs[rs.size() / 2], skin_g = gs[gs.size() / 2];
+  auto skin_like = [&](const uint8_t* p) {
+    double cr, cg;
+    chroma(p, &cr, &cg);
+    return std::fabs(cr - skin_r) < 0.03 && std::fabs(cg - skin_g) < 0.03 && p[0] + p[1] + p[2] > 60;
+  };
+  // Below the chin, within 60 mm of the head's axis, down to 260 mm.
+  int x0, y0, x1, y1;
+  Project(frames, f.row, -60, h + 10, &x0, &y0);
+  Project(frames, f.row, 60, h + 260, &x1, &y1);
+  int skin[2] = {0, 0}, new_skin_in_mask = 0, region = 0;
+  for (int y = std::max(0, y0); y <= std::min(y1, colour[1].height - 1); ++y)
+    for (int x = std::max(0, x0); x <= std::min(x1, colour[1].width - 1); ++x) {
+      ++region;
+      const bool s0 = skin_like(colour[0].row(y) + 3 * x), s1 = skin_like(colour[1].row(y) + 3 * x);
+      skin[0] += s0 && !mask[0].row(y)[x];
+      skin[1] += s1 && !mask[1].row(y)[x];
+      new_skin_in_mask += s1 && !s0 && mask[1].row(y)[x];
+    }
+  std::printf("  person %s frame %s: below the chin (%d px) skin outside the head mask: round collar %d, open collar %d; "
+              "new skin inside the mask %d\n", frames.at(f.row, "person").c_str(), frames.at(f.row, "frame").c_str(),
+              region, skin[0], skin[1], new_skin_in_mask);
+  EXPECT_GT(skin[1], skin[0] + region / 10) << "the open collar should add skin below the chin";
+  EXPECT_EQ(new_skin_in_mask, 0) << "the collar's skin is body, not head";
+}
+
+TEST(SynthRealPeople, HatIsInsideTheHeadMask) {
+  const auto& [classic, real] = ClassicAndReal();
+  const Csv frames = ReadCsv(real + "/frames.csv"), persons = ReadCsv(real + "/persons.csv");
+  const Frontal f = FindFrontal(frames, persons, [&](size_t p) { return persons.at(p, "hat") != "none"; });
+  ASSERT_TRUE(f.found) << "no near-frontal frame of a person with a hat";
+  io::Image colour[2], mask;
+  std::string err;
+  for (int k = 0; k < 2; ++k)
+    ASSERT_TRUE(io::ReadPnm((k == 0 ? classic : real) + "/" + frames.at(f.row, "colour"), &colour[k], &err, 3)) << err;
+  ASSERT_TRUE(io::ReadPnm(real + "/" + frames.at(f.row, "mask"), &mask, &err, 1)) << err;
+  // Above the eyes only the hat differs (daylight has no cast shadows, no noise).
+  const double w = persons.num(f.person_row, "half_width"), h = persons.num(f.person_row, "half_height");
+  int x0, y0, x1, y1;
+  Project(frames, f.row, -(w + 80), -(h + 90), &x0, &y0);
+  Project(frames, f.row, w + 80, persons.num(f.person_row, "eye_y") - 25, &x1, &y1);
+  int changed = 0, inside = 0;
+  for (int y = std::max(0, y0); y <= y1; ++y)
+    for (int x = std::max(0, x0); x <= std::min(x1, mask.width - 1); ++x) {
+      const uint8_t* a = colour[0].row(y) + 3 * x;
+      const uint8_t* b = colour[1].row(y) + 3 * x;
+      if (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]) < 12) continue;
+      ++changed;
+      // Demosaicing spreads colour by a pixel: within one pixel of the mask counts as inside.
+      bool near = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = std::clamp(y + dy, 0, mask.height - 1), xx = std::clamp(x + dx, 0, mask.width - 1);
+          near = near || mask.row(yy)[xx] != 0;
+        }
+      inside += near;
+    }
+  std::printf("  person %s (%s) frame %s: %d hat pixels, %d inside the head mask (+1 px)\n",
+              frames.at(f.row, "person").c_str(), persons.at(f.person_row, "hat").c_str(),
+              frames.at(f.row, "frame").c_str(), changed, inside);
+  EXPECT_GT(changed, 150);
+  EXPECT_GE(inside, changed * 0.995) << "hat pixels outside the head mask";
+}
+
+TEST(SynthRealPeople, DistanceRangeHoldsInEveryFrame) {
+  for (Scenario sc : {Scenario::kPortrait, Scenario::kRobot}) {
+    SynthOptions o = RealOptions(sc == Scenario::kRobot ? "dist_robot" : "dist_portrait", PeopleKind::kReal);
+    o.scenario = sc;
+    o.persons = 3;
+    o.frames = 10;
+    o.fps = 4;
+    o.distance_min = 600;
+    o.distance_max = 700;
+    o.mask = false;
+    std::string err;
+    ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
+    const Csv c = ReadCsv(o.out_dir + "/frames.csv");
+    ASSERT_EQ(c.rows.size(), 30u);
+    double lo = 1e9, hi = 0;
+    for (size_t r = 0; r < c.rows.size(); ++r) {
+      lo = std::min(lo, c.num(r, "z_mm"));
+      hi = std::max(hi, c.num(r, "z_mm"));
+      EXPECT_GE(c.num(r, "z_mm"), 600 - 130) << r;
+      EXPECT_LE(c.num(r, "z_mm"), 700 + 130) << r;
+    }
+    std::printf("  %s --distance 600:700: head z %.0f..%.0f mm\n", sc == Scenario::kRobot ? "robot" : "portrait", lo,
+                hi);
+  }
 }
 
 }  // namespace
