@@ -105,6 +105,7 @@ namespace {
 struct DepthStats {
   int32_t valid = 0, total = 0;
   int32_t median_q4 = 0;
+  int32_t agree = 0;  // valid samples within one whole pixel of the median's
 };
 
 // Median valid disparity of a window (clipped to the image), 129-bin
@@ -131,6 +132,7 @@ DepthStats WindowMedian(ImageView<const int16_t> d, int16_t invalid, int32_t x0,
     acc += static_cast<int32_t>(hist[b]);
     if (acc * 2 >= s.valid) {
       s.median_q4 = b * 16 + 8;
+      s.agree = static_cast<int32_t>(hist[b] + (b > 0 ? hist[b - 1] : 0) + (b < 128 ? hist[b + 1] : 0));
       break;
     }
   }
@@ -163,9 +165,10 @@ Status VerifyFaceByDepth(const Rect& box, DisparityView disparity_view,
   const DepthStats face = WindowMedian(disparity, invalid, box.x + box.w / 4, box.y + box.h / 4, box.w / 2, box.h / 2);
   // A face whose size puts it nearer than the range sees has no measured
   // depth: say so rather than "no depth" or "not a face's size".
-  // (Its disparities are then missing, or wrapped to the range's end.)
+  // (Its disparities are then missing or scattered: a wall or a poster far
+  // away matches consistently.)
   const bool nearer = p.nearest_mm > 0 && SizeMm(g, box.w, p.nearest_mm) > p.typical_face_width_mm &&
-                      (face.valid * 256 < p.min_valid_share_q8 * face.total ||
+                      (face.valid * 256 < p.min_valid_share_q8 * face.total || face.agree * 2 < face.valid ||
                        DepthMm(g, face.median_q4) <= p.nearest_mm + p.nearest_mm / 8);
   if (face.total == 0 || face.valid * 256 < p.min_valid_share_q8 * face.total) {
     if (nearer) verdict = FaceCheck::kNearerThanRange;

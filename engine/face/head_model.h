@@ -122,8 +122,10 @@ struct FaceCheckParams {
   int32_t max_above_share_q8 = 128;  // 50 %
   // The nearest depth the disparity range sees (mm; 0 = not known): a box
   // that fails the check, would be wider than a typical face at that depth
-  // and has no valid depth or one within 1/8 of nearest_mm is a face nearer
-  // than the range (kNearerThanRange), whose disparity is not measured. nearest_mm is set by the pipeline from its
+  // and has no valid depth, scattered disparities (less than half of them
+  // within a pixel of their median) or a depth within 1/8 of nearest_mm is a
+  // face nearer than the range (kNearerThanRange), whose disparity is not
+  // measured. nearest_mm is set by the pipeline from its
   // matcher's range. 0..20000; typical: min..max_face_width_mm.
   int32_t nearest_mm = 0;
   int32_t typical_face_width_mm = 165;

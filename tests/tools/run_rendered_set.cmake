@@ -2,6 +2,8 @@
 # unless the head is on the true head (ground-truth mask) in at least MIN_PCT
 # percent of the frames with a person and no head is reported without one.
 #   cmake -DHPE=path/to/hpe -DDIR=out/dir -DSYNTH="--scenario robot ..." -DMIN_PCT=95 -P run_rendered_set.cmake
+# Optional: -DRUN="--near-mm 500" (options of hpe run), -DEXPECT_NEARER=1 (the
+# summary must report faces nearer than the disparity range).
 foreach(v HPE DIR SYNTH MIN_PCT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run_rendered_set.cmake: -D${v}=... is required")
@@ -13,17 +15,27 @@ execute_process(COMMAND ${HPE} synth -o ${DIR} ${_synth} --quiet RESULT_VARIABLE
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "hpe synth failed (${rc}): ${err}")
 endif()
-execute_process(COMMAND ${HPE} run --source ${DIR} --quiet RESULT_VARIABLE rc ERROR_VARIABLE summary OUTPUT_VARIABLE out)
+separate_arguments(_run UNIX_COMMAND "${RUN}")
+execute_process(COMMAND ${HPE} run --source ${DIR} --quiet ${_run} RESULT_VARIABLE rc ERROR_VARIABLE summary
+                OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "hpe run failed (${rc}): ${summary}")
 endif()
 message(STATUS "hpe synth ${SYNTH}\n${summary}")
-if(NOT summary MATCHES "head found in ([0-9]+) of ([0-9]+) frames with a person \\(([0-9]+) of [0-9]+ on the true head")
+if(EXPECT_NEARER AND NOT summary MATCHES "in [0-9]+ frames a face or head was nearer than the disparity range")
+  message(FATAL_ERROR "the summary does not report the faces nearer than the disparity range")
+endif()
+if(summary MATCHES "head found in ([0-9]+) of ([0-9]+) frames with a person \\(([0-9]+) of [0-9]+ on the true head")
+  set(_found ${CMAKE_MATCH_1})
+  set(_with_person ${CMAKE_MATCH_2})
+  set(_on_head ${CMAKE_MATCH_3})
+elseif(summary MATCHES "head found in (0) of ([0-9]+) frames with a person;")
+  set(_found 0)
+  set(_with_person ${CMAKE_MATCH_2})
+  set(_on_head 0)
+else()
   message(FATAL_ERROR "no summary line with ground truth in the output of hpe run")
 endif()
-set(_found ${CMAKE_MATCH_1})
-set(_with_person ${CMAKE_MATCH_2})
-set(_on_head ${CMAKE_MATCH_3})
 if(NOT summary MATCHES "; ([0-9]+) heads in frames without a person")
   message(FATAL_ERROR "no count of heads in frames without a person")
 endif()
