@@ -101,8 +101,8 @@ inline Scene MakeScene(const SceneOptions& in) {
     // Head: skin ellipse with small texture, dark hair on the top fifth.
     for (int y = o.head_cy - hh / 2; y <= o.head_cy + hh / 2; ++y) {
       for (int x = o.head_cx - hw / 2; x <= o.head_cx + hw / 2; ++x) {
-        const int dx = x - o.head_cx, dy = y - o.head_cy;
-        if (4 * dx * dx * hh * hh + 4 * dy * dy * hw * hw > hw * hw * hh * hh) continue;
+        const int64_t dx = x - o.head_cx, dy = y - o.head_cy, a = hw, b = hh;  // near heads overflow int
+        if (4 * dx * dx * b * b + 4 * dy * dy * a * a > a * a * b * b) continue;
         const uint8_t t = static_cast<uint8_t>((x * 3 + y * 5) & 7);
         if ((!o.bald && y < o.head_cy - hh / 2 + hh / 5) || (o.beard && y > o.head_cy + hh / 4)) {
           set(x, y, Rgb888{40, 30, 25}, z);
