@@ -47,13 +47,9 @@ if(HPE_HOST_TOOLS)
   # Issue 5's must-show on sequences the tests render themselves (seeds used
   # nowhere else): random pan in +-90 and tilt in +-60 degrees (the robot
   # scenario), daylight and the warm lamp, the room empty before and after.
-  # Under the sanitizers (10-20x slower) the same recipe with 16 frames per
-  # sequence instead of 40: the CI's time budget.
-  if(HPE_SANITIZE)
-    set(_rendered_frames 16)
-  else()
-    set(_rendered_frames 40)
-  endif()
+  # (Host only: the host-asan test preset leaves these whole-dataset runs out,
+  # for the CI's time budget; the pipeline runs under the sanitizers on the demo.)
+  set(_rendered_frames 40)
   add_test(NAME hpe.run_rendered_robot_set
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/robot_2027
                    "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 2027"
