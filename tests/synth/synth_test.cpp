@@ -463,6 +463,21 @@ std::vector<uint8_t> Slurp(const std::string& p) {
   return v;
 }
 
+// Compares every file of dataset `a` with the same file of `b`; returns how
+// many there were.
+int ExpectSameFiles(const std::string& a, const std::string& b) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), a);
+    const std::vector<uint8_t> x = Slurp(e.path().string()), y = Slurp((fs::path(b) / rel).string());
+    EXPECT_FALSE(x.empty()) << rel;
+    EXPECT_TRUE(x == y) << rel << " differs between two runs with the same seed";
+    ++files;
+  }
+  return files;
+}
+
 TEST(Synth, SameSeedGivesTheSameBytes) {
   std::string dirs[2];
   for (int k = 0; k < 2; ++k) {
@@ -479,16 +494,7 @@ TEST(Synth, SameSeedGivesTheSameBytes) {
     ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
     dirs[k] = o.out_dir;
   }
-  int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(dirs[0])) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = fs::relative(e.path(), dirs[0]);
-    const std::vector<uint8_t> a = Slurp(e.path().string()), b = Slurp((fs::path(dirs[1]) / rel).string());
-    EXPECT_FALSE(a.empty()) << rel;
-    EXPECT_TRUE(a == b) << rel << " differs between two runs with the same seed";
-    ++files;
-  }
-  EXPECT_EQ(files, 3 + 12 * 6);
+  EXPECT_EQ(ExpectSameFiles(dirs[0], dirs[1]), 3 + 12 * 6);
   EXPECT_EQ(Slurp(dirs[0] + "/raw/000000.raw").size(), 320u * 240u * 2u);
   // A different seed gives different pictures.
   SynthOptions o;
@@ -598,14 +604,7 @@ TEST(SynthRealPeople, SameCommandGivesTheSameBytes) {
     ASSERT_TRUE(WriteDataset(o, &err, nullptr)) << err;
     dirs[k] = o.out_dir;
   }
-  int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(dirs[0])) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = fs::relative(e.path(), dirs[0]);
-    EXPECT_TRUE(Slurp(e.path().string()) == Slurp((fs::path(dirs[1]) / rel).string())) << rel;
-    ++files;
-  }
-  EXPECT_EQ(files, 3 + 6 * 5);
+  EXPECT_EQ(ExpectSameFiles(dirs[0], dirs[1]), 3 + 6 * 5);
 }
 
 TEST(SynthRealPeople, PersonsCsvListsEveryNewAttribute) {
