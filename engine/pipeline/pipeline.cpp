@@ -16,7 +16,8 @@ const char* TrackStatusName(TrackStatus s) {
 namespace {
 
 constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
-constexpr size_t kFrameBytes = 2 * kImageBytes + sizeof(int16_t) * kImageBytes;  // rectified pair, disparity
+// Rectified pair, disparity, rectified colour.
+constexpr size_t kFrameBytes = 2 * kImageBytes + sizeof(int16_t) * kImageBytes + sizeof(Rgb888) * kImageBytes;
 constexpr size_t kHeadPointBytes = sizeof(HeadSample) * Pipeline::kMaxHeadPoints;
 
 constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
@@ -28,7 +29,7 @@ constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
      "skin model, head mask, silhouette cells, blob table, neck cuts | probability map, closing, blob labels, row profile"},
     {"pose", sizeof(pose::PoseEstimator) + sizeof(filter::PoseFilter) + sizeof(filter::LookingDetector), 0,
      "pattern, network view, Kalman states, looking flag (the weights stay in the model blob)"},
-    {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px)"},
+    {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px), rectified colour"},
     {"head points", kHeadPointBytes + stereo::DepthTable::kBytes, 0, "the head's samples (mm, pixel, gray), depth per disparity"},
     {"arena", Pipeline::kArenaBytes, 0, "the scratch column above, one stage after the other: the largest"},
 };
@@ -96,7 +97,6 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (calibration == nullptr || cascade == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(config.Validate());
   PipelineConfig cfg = config;
-  if (!calibration->rectified_input) return Status::kUnsupported;  // colour rectification not built yet
   if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
     return Status::kCapacityExceeded;
   }
@@ -194,6 +194,11 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
 
   const GrayView left(left_, width_, height_), right(right_, width_, height_);
   HPE_RETURN_IF_ERROR(stereo::RectifyStereo(*calib_, first, second, left, right));
+  if (!calib_->rectified_input) {
+    const RgbView rectified(colour_, width_, height_);
+    HPE_RETURN_IF_ERROR(stereo::RectifyColour(*calib_, colour, rectified));
+    colour = ConstRgbView(rectified);
+  }
   const int64_t t1 = Now();
 
   const ImageView<int16_t> disp(disparity_, width_, height_);

@@ -17,7 +17,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 7 357 888 bytes at 640x480, 3 196 768 at 320x240.
+// total (static_assert in pipeline.cpp): 8 279 488 bytes at 640x480, 3 427 168 at 320x240.
 #pragma once
 
 #include <cstdint>
@@ -158,14 +158,16 @@ class Pipeline {
 
   // calibration, cascade and model must outlive the pipeline (they view
   // into their blobs). model: a parsed pose model, or null for a pipeline
-  // that finds heads only (pose_valid stays false). The colour image must be
-  // rectified already (rectified-input calibrations): kUnsupported otherwise.
+  // that finds heads only (pose_valid stays false). A calibration with remap
+  // tables takes the camera's raw frames (gray and colour rectified here); a
+  // rectified-input one takes frames rectified already.
   Status Init(const PipelineConfig& config, const stereo::Calibration* calibration, const face::Cascade* cascade,
               const pose::PoseModel* model, NowMicrosFn clock = nullptr, void* clock_context = nullptr);
 
   // One frame. first/second: the camera's two gray streams in driver order
   // (the calibration's swap flag decides which is left); colour: the left
-  // camera's colour image. All of the calibration's size.
+  // camera's colour image (unrectified when the calibration has tables, like
+  // the gray ones). All of the calibration's size.
   Status Process(ConstGrayView first, ConstGrayView second, ConstRgbView colour, int64_t timestamp_us,
                  PoseResult* out);
 
@@ -228,6 +230,9 @@ class Pipeline {
   uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   uint8_t right_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   int16_t disparity_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
+  // The rectified colour image, for calibrations with remap tables (raw
+  // camera frames); rectified input is used where it is.
+  Rgb888 colour_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
 };
 
 }  // namespace hpe::pipeline

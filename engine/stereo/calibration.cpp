@@ -111,6 +111,21 @@ Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGray
   return RectifyOne(calib, calib.right, in_right, out_right);
 }
 
+Status RectifyColour(const Calibration& calib, ConstRgbView in_left, RgbView out_left) {
+  const auto fits = [&](int32_t w, int32_t h, bool valid) { return valid && w == calib.width && h == calib.height; };
+  if (!fits(in_left.width(), in_left.height(), in_left.IsValid()) ||
+      !fits(out_left.width(), out_left.height(), out_left.IsValid())) {
+    return Status::kInvalidArgument;
+  }
+  if (!calib.rectified_input) return RemapBilinearRgb(in_left, calib.left, out_left);
+  for (int32_t y = 0; y < calib.height; ++y) {
+    const Rgb888* s = in_left.Row(y);
+    Rgb888* d = out_left.Row(y);
+    for (int32_t x = 0; x < calib.width; ++x) d[x] = s[x];
+  }
+  return Status::kOk;
+}
+
 CameraGeometry GeometryOf(const Calibration& calibration) {
   CameraGeometry g;
   g.focal_q4 = RoundingShiftRight32(calibration.focal_q16, 12);  // Q16.16 -> 1/16 px

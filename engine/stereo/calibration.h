@@ -104,4 +104,10 @@ Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out);
 Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGrayView in_second,
                      GrayView out_left, GrayView out_right);
 
+// Rectifies the left camera's colour image through the left table (the
+// camera the colour comes from is the rectified left one, after the swap);
+// rectified input is copied. Both views of the calibration's size
+// (kInvalidArgument otherwise).
+Status RectifyColour(const Calibration& calib, ConstRgbView in_left, RgbView out_left);
+
 }  // namespace hpe::stereo

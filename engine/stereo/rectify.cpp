@@ -52,6 +52,50 @@ Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
   return Status::kOk;
 }
 
+Status RemapBilinearRgb(ConstRgbView src, const RemapTable& table, RgbView dst) {
+  if (!src.IsValid() || !dst.IsValid()) return Status::kInvalidArgument;
+  if (src.width() > kMaxImageWidth || src.height() > kMaxImageHeight || dst.width() > kMaxImageWidth ||
+      dst.height() > kMaxImageHeight) {
+    return Status::kCapacityExceeded;
+  }
+  if (!table.IsValid() || table.width != dst.width() || table.height != dst.height()) {
+    return Status::kInvalidArgument;
+  }
+  const int32_t w = src.width();
+  const int32_t h = src.height();
+  const uint32_t max_sx = static_cast<uint32_t>(w - 1) << kRemapFracBits;
+  const uint32_t max_sy = static_cast<uint32_t>(h - 1) << kRemapFracBits;
+  constexpr int32_t kFracMask = kRemapOne - 1;
+  constexpr int32_t kShift = 2 * kRemapFracBits;
+  const uint8_t* entry = table.bytes.data();
+  for (int32_t y = 0; y < dst.height(); ++y) {
+    Rgb888* out = dst.Row(y);
+    for (int32_t x = 0; x < dst.width(); ++x, entry += kRemapEntryBytes) {
+      const int32_t sx = LoadI16(entry);
+      const int32_t sy = LoadI16(entry + 2);
+      if (static_cast<uint32_t>(sx) > max_sx || static_cast<uint32_t>(sy) > max_sy) {
+        out[x] = Rgb888{0, 0, 0};
+        continue;
+      }
+      const int32_t x0 = sx >> kRemapFracBits;
+      const int32_t y0 = sy >> kRemapFracBits;
+      const int32_t fx = sx & kFracMask;
+      const int32_t fy = sy & kFracMask;
+      const int32_t x1 = x0 + (x0 < w - 1 ? 1 : 0);
+      const int32_t y1 = y0 + (y0 < h - 1 ? 1 : 0);
+      const Rgb888* r0 = src.Row(y0);
+      const Rgb888* r1 = src.Row(y1);
+      const auto sample = [&](uint8_t Rgb888::*c) {
+        const int32_t top = r0[x0].*c * (kRemapOne - fx) + r0[x1].*c * fx;     // Q.5
+        const int32_t bottom = r1[x0].*c * (kRemapOne - fx) + r1[x1].*c * fx;  // Q.5
+        return static_cast<uint8_t>(RoundingShiftRight32(top * (kRemapOne - fy) + bottom * fy, kShift));
+      };
+      out[x] = Rgb888{sample(&Rgb888::r), sample(&Rgb888::g), sample(&Rgb888::b)};
+    }
+  }
+  return Status::kOk;
+}
+
 namespace remap {
 namespace scalar {
 

@@ -75,4 +75,12 @@ struct RemapTable {
 // src and dst must not overlap (not checked). No heap, no float.
 Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst);
 
+// The same rule on an interleaved RGB image, each channel sampled as
+// RemapBilinear samples a gray plane (same weights, same rounding, border 0):
+// splitting src into planes, remapping each and interleaving them gives the
+// same bytes (tests/stereo/rectify_test.cpp). Scalar only: colour is remapped
+// once per frame for the skin model, a third of the gray pair's work per
+// channel. Same checks as RemapBilinear.
+Status RemapBilinearRgb(ConstRgbView src, const RemapTable& table, RgbView dst);
+
 }  // namespace hpe::stereo

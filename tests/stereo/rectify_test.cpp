@@ -185,6 +185,51 @@ TEST(CalibRectify, WithDistortionMatchesTheFloatReferenceWithinOneGrayLevel) {
               static_cast<long long>(border_skipped));
 }
 
+// The colour remap: each channel is the gray remap of that channel's plane
+// (same weights, rounding, border), on the example camera's distortion table
+// and with entries outside, on the edges and at every fraction.
+TEST(CalibRectify, ColourRemapIsTheGrayRemapOfEachChannel) {
+  const calib::SvsIni ini = calib::ExampleSvsIni();
+  const int w = ini.width, h = ini.height;
+  const calib::FloatMap m = calib::MakeFloatMap(calib::CameraFromSvs(ini.left), w, h);
+  std::vector<uint8_t> table = calib::QuantizeMap(m);
+  Pcg32 rng(77);
+  for (int i = 0; i < 2000; ++i) {  // random entries, many outside or on the last row/column
+    const size_t at = rng.NextU32() % (static_cast<size_t>(w) * h);
+    PutEntry(&table, at, static_cast<int16_t>(static_cast<int>(rng.NextU32() % (32 * (w + 64))) - 32 * 32),
+             static_cast<int16_t>(static_cast<int>(rng.NextU32() % (32 * (h + 64))) - 32 * 32));
+  }
+  PutEntry(&table, 0, kRemapOutside, 0);
+  std::vector<uint8_t> planes[3];
+  std::vector<Rgb888> src(static_cast<size_t>(w) * h);
+  for (int c = 0; c < 3; ++c) planes[c] = RandomImage(w, h, 100 + c);
+  for (size_t i = 0; i < src.size(); ++i) src[i] = Rgb888{planes[0][i], planes[1][i], planes[2][i]};
+  std::vector<Rgb888> dst(src.size());
+  const RemapTable t{table, w, h};
+  {
+    test::HeapGuard guard;
+    ASSERT_EQ(RemapBilinearRgb(ConstRgbView(src.data(), w, h), t, RgbView(dst.data(), w, h)), Status::kOk);
+    EXPECT_EQ(guard.allocations(), 0);
+  }
+  int64_t mismatches = 0, zeros = 0;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<uint8_t> ref(planes[c].size());
+    ASSERT_EQ(RemapBilinear(ConstGrayView(planes[c].data(), w, h), t, GrayView(ref.data(), w, h)), Status::kOk);
+    for (size_t i = 0; i < ref.size(); ++i) {
+      const uint8_t v = c == 0 ? dst[i].r : c == 1 ? dst[i].g : dst[i].b;
+      mismatches += v != ref[i];
+      zeros += c == 0 && v == 0;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(dst[0], (Rgb888{0, 0, 0}));
+  EXPECT_GT(zeros, 100);  // the distorted corners and the random outside entries
+  // Bad arguments, checked once.
+  EXPECT_EQ(RemapBilinearRgb(ConstRgbView(src.data(), w, h), RemapTable{table, w, h - 1}, RgbView(dst.data(), w, h)),
+            Status::kInvalidArgument);
+  EXPECT_EQ(RemapBilinearRgb(ConstRgbView(), t, RgbView(dst.data(), w, h)), Status::kInvalidArgument);
+}
+
 TEST(CalibRectify, RealImagesIntegerRemapAgreesWithFloatRemap) {
   // Real textures (sharp edges): the Q11.5 coordinates move a sample by at
   // most 1/64 px, so the error can exceed 1 gray level only at steep edges.
@@ -554,6 +599,26 @@ TEST(CalibBlob, RectifyStereoAppliesBothTablesWithoutHeap) {
   EXPECT_EQ(ol, a);
   EXPECT_EQ(orr[0], 0);  // the right table's (0, 0) entry is "outside"
   EXPECT_TRUE(std::equal(orr.begin() + 1, orr.end(), b.begin() + 1));
+}
+
+TEST(CalibBlob, RectifyColourUsesTheLeftTableAndCopiesRectifiedInput) {
+  const std::vector<uint8_t> a = RandomImage(16 * 3, 12, 9);
+  std::vector<Rgb888> src(16 * 12), out(16 * 12);
+  for (size_t i = 0; i < src.size(); ++i) src[i] = Rgb888{a[3 * i], a[3 * i + 1], a[3 * i + 2]};
+  for (const bool rectified : {false, true}) {
+    calib::CalibrationPayload p = SmallPayload(16, 12, rectified);
+    if (!rectified) PutEntry(&p.left_table, 5, kRemapOutside, kRemapOutside);
+    const std::vector<uint8_t> payload = calib::EncodeCalibrationPayload(p);
+    Calibration c;
+    ASSERT_EQ(ParseCalibrationPayload(payload, &c), Status::kOk);
+    ASSERT_EQ(RectifyColour(c, ConstRgbView(src.data(), 16, 12), RgbView(out.data(), 16, 12)), Status::kOk);
+    for (size_t i = 0; i < src.size(); ++i) {
+      const Rgb888 want = !rectified && i == 5 ? Rgb888{0, 0, 0} : src[i];
+      EXPECT_EQ(out[i], want) << i << (rectified ? " rectified" : "");
+    }
+    EXPECT_EQ(RectifyColour(c, ConstRgbView(src.data(), 15, 12), RgbView(out.data(), 16, 12)),
+              Status::kInvalidArgument);
+  }
 }
 
 TEST(CalibBlob, NoHeapInTheFullSizeRemap) {
