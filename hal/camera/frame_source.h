@@ -1,5 +1,6 @@
-// One interface for every stereo frame source (USB camera, fake; dataset
-// replay and the demo belong here too once the integrator moves them).
+// One interface for every stereo frame source: the USB camera (usb_camera.h),
+// recordings (replay_camera.h: a dataset directory, the built-in demo) and a
+// fake for tests (fake_camera.h).
 //
 // Life cycle: Open -> Start -> Grab ... -> Stop -> Close. Open and Start may
 // allocate (device lists, transfers, frame buffers); Grab never does: it
@@ -46,7 +47,9 @@ struct StereoFrameBuffers {
 
 struct FrameInfo {
   uint64_t frame_number = 0;     // counts delivered frames from 0, across reconnects
-  int64_t timestamp_us = 0;      // host monotonic time (hal/clock) when the frame completed
+  int64_t record_index = -1;     // replay: the frame's index in the recording; -1 live
+  int64_t timestamp_us = 0;      // live: host monotonic time (hal/clock) when the frame completed;
+                                 // replay: the recorded time
   bool has_device_pts = false;
   uint32_t device_pts = 0;       // the payload header's PTS (device clock), when present
   uint64_t dropped_frames = 0;   // total frames lost so far (incomplete, corrupt, overrun)

@@ -44,3 +44,15 @@ if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING)
 else()
   hal_test(hal_gpio_test gpio SOURCES gpio_test.cpp LIBS hpe_hal_gpio)
 endif()
+
+# `hpe run` on the emulated devices (run_devices_test.cpp): the USB camera
+# streaming rendered raw frames with an unplug and replug, and the GPIO lines.
+if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING AND HPE_HOST_TOOLS)
+  foreach(_dev usb gpio)
+    hal_test(hal_run_${_dev}_test ${_dev} SOURCES run_devices_test.cpp
+             LIBS hpe_cmd_run hpe_cmd_synth hpe_test_emulated_devices)
+    string(TOUPPER ${_dev} _DEV)
+    target_compile_definitions(hal_run_${_dev}_test PRIVATE HPE_RUN_TEST_${_DEV}=1)
+    target_link_options(hal_run_${_dev}_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)
+  endforeach()
+endif()

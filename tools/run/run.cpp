@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <span>
@@ -17,7 +19,10 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
+#include "hal/camera/replay_camera.h"
+#include "hal/camera/usb_camera.h"
 #include "hal/clock/clock.h"
+#include "hal/gpio/gpio.h"
 #include "tools/common/blob_file.h"
 #include "tools/lib/engine/engine_setup.h"
 #include "tools/common/cli.h"
@@ -242,6 +247,48 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
   }
 }
 
+// SIGINT / SIGTERM end a live run between frames (the summary and the CSV
+// are still written); Grab's timeout bounds the wait.
+volatile std::sig_atomic_t g_stop = 0;
+void OnStopSignal(int) { g_stop = 1; }
+
+// "usb" or "usb:VID:PID" (hex). False when it is neither.
+bool ParseUsbSource(const std::string& s, uint16_t* vid, uint16_t* pid) {
+  if (s == "usb") return true;
+  unsigned v = 0, p = 0;
+  char tail = 0;
+  if (s.rfind("usb:", 0) != 0 || std::sscanf(s.c_str() + 4, "%4x:%4x%c", &v, &p, &tail) != 2) return false;
+  if (s.size() != 13) return false;  // exactly four hex digits each
+  *vid = static_cast<uint16_t>(v);
+  *pid = static_cast<uint16_t>(p);
+  return true;
+}
+
+hal::TrackStatus IndicatorTrack(pipeline::TrackStatus s) {
+  switch (s) {
+    case pipeline::TrackStatus::kNoPerson: return hal::TrackStatus::kNoPerson;
+    case pipeline::TrackStatus::kSearching: return hal::TrackStatus::kSearching;
+    case pipeline::TrackStatus::kTracking: return hal::TrackStatus::kTracking;
+  }
+  return hal::TrackStatus::kNoPerson;
+}
+
+// The camera's calibration: the SVS text it stores (vendor request), read
+// once after Open.
+bool ReadDeviceCalibration(hal::UsbCamera* cam, std::vector<uint8_t>* bytes, std::string* error) {
+  std::vector<char> text(hal::UsbCamera::kMaxCalibrationBytes);
+  size_t len = 0;
+  const hal::CameraStatus s = cam->ReadCalibrationText(text.data(), text.size(), &len);
+  if (s != hal::CameraStatus::kOk || len == 0) {
+    *error = std::string("the camera offers no stored calibration (") +
+             (s == hal::CameraStatus::kOk ? "empty" : hal::CameraStatusName(s)) +
+             "): pass --calib FILE (an SVS .ini or a blob from hpe calib)";
+    return false;
+  }
+  bytes->assign(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(len));
+  return true;
+}
+
 }  // namespace
 
 int RunRun(int argc, char** argv) {
@@ -249,21 +296,27 @@ int RunRun(int argc, char** argv) {
   int32_t max_frames = 0;
   pipeline::PipelineConfig cfg = RunPipelineConfig();  // the options write into the engine's configuration
   bool quiet = false;
-  cli::Args args("hpe run", "[--source demo|DIR|usb] [-o poses.csv] [options]",
+  cli::Args args("hpe run", "[--source demo|DIR|usb[:VID:PID]] [-o poses.csv] [options]",
                  "Runs the head-pose engine on a stereo source and prints one line per frame:\n"
                  "frame, time, tracking status, head box (pixels), head centre (mm, camera frame),\n"
                  "confidence, pan/tilt/roll (Kalman-filtered) and their raw network values (degrees:\n"
                  "pan > 0 face turned toward image right, tilt > 0 looking up, roll > 0 top of the\n"
                  "head toward image right), looking-at-robot, and the engine's time per frame. With\n"
                  "no option it runs on the built-in demo sequence with the default model. A summary\n"
-                 "against the dataset's ground truth goes to stderr.");
-  args.Option("--source", "SRC", "demo (built-in sequence), a dataset DIR (hpe synth's format), or usb", &source);
+                 "(against the dataset's ground truth where there is one) goes to stderr. From the USB\n"
+                 "camera it runs until --frames or Ctrl-C, and rides out timeouts and unplugging.");
+  args.Option("--source", "SRC",
+              "demo (built-in sequence), a dataset DIR (hpe synth's format, rectified or raw), or the USB stereo "
+              "camera: usb (the built-in list, then any UVC camera) or usb:VID:PID (hex)",
+              &source);
   args.Option("--output", "FILE", "also write the per-frame results as CSV", &output);
   args.Alias("-o", "--output");
   args.Option("--cascade", "FILE", "face cascade blob (hpe cascade) or OpenCV XML [default: OpenCV's frontalface_default]",
               &cascade_path);
-  args.Option("--calib", "FILE", "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini]", &calib_path);
-  args.Option("--frames", "N", "stop after N frames (0 = all)", &max_frames, 0, 100000000);
+  args.Option("--calib", "FILE",
+              "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini; usb: the camera's own]",
+              &calib_path);
+  args.Option("--frames", "N", "stop after N frames (0 = all; usb: until Ctrl-C)", &max_frames, 0, 100000000);
   int32_t disparities = 0;
   args.Option("--disparities", "N",
               "disparity search range from 0 (multiple of 16) instead of the range --near-mm/--far-mm need",
@@ -286,6 +339,31 @@ int RunRun(int argc, char** argv) {
   args.Flag("--depth-only", "no face detector and no skin model: the head from the depth silhouette alone", &depth_only);
   bool explain = false;
   args.Flag("--explain", "print each frame's faces, skin blobs (body-model scores) and depth-silhouette verdict to stderr", &explain);
+  // The USB camera (hal/camera/usb_camera.h).
+  bool usb_swap = false, usb_bayer = false;
+  std::string usb_device, usb_size = "640x480";
+  int32_t grab_timeout_ms = 1000;
+  args.Flag("--usb-swap", "usb: exchange the two cameras (after the byte order the stream's format implies)", &usb_swap);
+  args.Flag("--usb-bayer", "usb: each camera's bytes are a GRBG mosaic (a colour head): demosaic to colour and gray",
+            &usb_bayer);
+  args.Option("--usb-device", "PATH",
+              "usb: open this usbfs node (/dev/bus/usb/BBB/DDD) without device discovery (qemu-user, containers)",
+              &usb_device);
+  args.Option("--usb-size", "WxH", "usb: frame size to ask for when the calibration comes from the camera", &usb_size);
+  args.Option("--grab-timeout-ms", "MS", "usb: longest wait for a frame before saying so (and waiting on)",
+              &grab_timeout_ms, 10, 60000);
+  // GPIO outputs (hal/gpio): requested once here, written only when they change.
+  std::string gpio_chip;
+  int32_t looking_line = -1, led_line = -1;
+  bool gpio_active_low = false;
+  args.Option("--gpio-chip", "CHIP", "GPIO chip of the output lines (/dev/gpiochipN or gpiochipN)", &gpio_chip);
+  args.Option("--looking-line", "N",
+              "line that is high while the person looks at the robot (with hysteresis; the tracking flag without "
+              "a pose model)",
+              &looking_line, -1, 4095);
+  args.Option("--led-line", "N", "status LED line: off without a person, slow blink while searching, on while tracking",
+              &led_line, -1, 4095);
+  args.Flag("--gpio-active-low", "the lines are active low", &gpio_active_low);
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (disparities > 0) {
@@ -295,43 +373,137 @@ int RunRun(int argc, char** argv) {
   }
   if (cfg.far_mm <= cfg.near_mm) return args.UsageError("--far-mm must be larger than --near-mm");
   if (cfg.stereo.block_size % 2 == 0) return args.UsageError("--block must be odd");
-
-  std::string err;
-  if (source == "usb") {
-    std::fprintf(stderr,
-                 "hpe run: the USB camera backend (hal/camera over libusb) is not built yet; "
-                 "use --source DIR with a recorded or rendered dataset\n");
-    return cli::kExitFailure;
+  if (gpio_chip.empty() && (looking_line >= 0 || led_line >= 0)) {
+    return args.UsageError("--looking-line and --led-line need --gpio-chip");
   }
-  std::string dir = source;
-  if (source == "demo") {
-    dir = cli::ExecutableDir() + "/../demo";
-    if (!FileExists(dir + "/frames.csv")) {
-#if HPE_HOST_TOOLS_ON
-      std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
-      std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet";
-      char* sargv[] = {a0.data(), a1.data(), a2.data(), a3.data(), dir.data(), a5.data()};
-      if (RunSynth(6, sargv) != 0) return cli::kExitFailure;
-#else
-      std::fprintf(stderr,
-                   "hpe run: no demo sequence at %s; this board build cannot render it: run\n"
-                   "  hpe synth --preset demo -o DIR   on the host, copy DIR over and pass --source DIR\n",
-                   dir.c_str());
-      return cli::kExitFailure;
-#endif
+  if (!gpio_chip.empty() && looking_line < 0 && led_line < 0) {
+    return args.UsageError("--gpio-chip needs --looking-line and/or --led-line");
+  }
+  if (!gpio_chip.empty() && looking_line == led_line) {
+    return args.UsageError("--looking-line and --led-line must be different lines");
+  }
+  const bool usb = source.rfind("usb", 0) == 0 && !FileExists(source + "/frames.csv");
+  uint16_t usb_vid = 0, usb_pid = 0;
+  if (usb && !ParseUsbSource(source, &usb_vid, &usb_pid)) {
+    return args.UsageError("--source " + source + ": the USB camera is usb or usb:VID:PID (four hex digits each)");
+  }
+  int usb_w = 0, usb_h = 0;
+  {
+    char tail = 0;
+    if (std::sscanf(usb_size.c_str(), "%dx%d%c", &usb_w, &usb_h, &tail) != 2 || usb_w <= 0 || usb_h <= 0 ||
+        usb_w > kMaxImageWidth || usb_h > kMaxImageHeight) {
+      return args.UsageError("--usb-size must be WxH within " + std::to_string(kMaxImageWidth) + "x" +
+                             std::to_string(kMaxImageHeight));
     }
   }
-  dataset::Dataset ds;
-  if (!dataset::ReadDataset(dir, &ds, &err)) {
-    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
-    return cli::kExitFailure;
+  if (!pictures.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(pictures, ec);
+    if (ec) {
+      std::fprintf(stderr, "hpe run: cannot make --pictures %s: %s\n", pictures.c_str(), ec.message().c_str());
+      return cli::kExitFailure;
+    }
   }
 
+  std::string err;
   // Calibration and cascade: blobs, parsed by the engine as on the board.
   static EngineAssets assets;  // large, and the pipeline views into it: static
-  if (!LoadEngineAssets(calib_path.empty() ? ds.calib_ini : calib_path, cascade_path, &assets, &err)) {
-    std::fprintf(stderr, "hpe run: %s\n", err.c_str());
-    return cli::kExitFailure;
+  static dataset::Dataset ds;
+  std::unique_ptr<hal::UsbCamera> usb_cam;
+  std::unique_ptr<DatasetReader> reader;
+  std::unique_ptr<hal::FrameSource> replay;
+  hal::FrameSource* cam = nullptr;
+  std::string dir = source, source_name;
+  if (usb) {
+    hal::UsbCameraConfig uc;
+    uc.vendor_id = usb_vid;
+    uc.product_id = usb_pid;
+    uc.swap_left_right = usb_swap;
+    uc.bayer_grbg = usb_bayer;
+    uc.no_device_discovery = !usb_device.empty();
+    uc.device_path = usb_device.empty() ? nullptr : usb_device.c_str();
+    uc.clock = &g_clock;
+    uc.format = {usb_w, usb_h};
+    if (!calib_path.empty()) {
+      if (!LoadEngineAssets(calib_path, cascade_path, &assets, &err)) {
+        std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+        return cli::kExitFailure;
+      }
+      uc.format = {assets.calib.width, assets.calib.height};
+    }
+    usb_cam = std::make_unique<hal::UsbCamera>(uc);
+    hal::CameraStatus cs = usb_cam->Open();
+    if (cs != hal::CameraStatus::kOk) {
+      std::fprintf(stderr, "hpe run: the USB camera%s cannot be opened: %s%s\n",
+                   usb_vid != 0 ? (" " + source.substr(4)).c_str() : "", hal::CameraStatusName(cs),
+                   cs == hal::CameraStatus::kAccessDenied ? " (permissions? a udev rule or the plugdev group)"
+                   : cs == hal::CameraStatus::kNoDevice   ? " (plugged in? lsusb lists it?)"
+                   : cs == hal::CameraStatus::kUnsupported ? " (no uncompressed YUY2/UYVY format of this size)"
+                                                           : "");
+      return cli::kExitFailure;
+    }
+    if (calib_path.empty()) {
+      std::vector<uint8_t> text;
+      if (!ReadDeviceCalibration(usb_cam.get(), &text, &err) ||
+          !LoadEngineAssets(text, "the camera's calibration", cascade_path, &assets, &err)) {
+        std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+        return cli::kExitFailure;
+      }
+      if (assets.calib.width != usb_w || assets.calib.height != usb_h) {
+        std::fprintf(stderr, "hpe run: the camera's calibration is for %dx%d, the stream is %dx%d: pass --usb-size %dx%d\n",
+                     assets.calib.width, assets.calib.height, usb_w, usb_h, assets.calib.width, assets.calib.height);
+        return cli::kExitFailure;
+      }
+      std::fprintf(stderr, "hpe run: calibration read from the camera\n");
+    }
+    if (!usb_bayer && !depth_only) {
+      std::fprintf(stderr,
+                   "hpe run: the camera sends gray only: heads from the depth silhouette alone (--usb-bayer for a "
+                   "colour head)\n");
+      depth_only = true;
+    }
+    cam = usb_cam.get();
+    source_name = "the USB camera";
+  } else {
+    if (source == "demo") {
+      dir = cli::ExecutableDir() + "/../demo";
+      if (!FileExists(dir + "/frames.csv")) {
+#if HPE_HOST_TOOLS_ON
+        std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
+        std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet";
+        char* sargv[] = {a0.data(), a1.data(), a2.data(), a3.data(), dir.data(), a5.data()};
+        if (RunSynth(6, sargv) != 0) return cli::kExitFailure;
+#else
+        std::fprintf(stderr,
+                     "hpe run: no demo sequence at %s; this board build cannot render it: run\n"
+                     "  hpe synth --preset demo -o DIR   on the host, copy DIR over and pass --source DIR\n",
+                     dir.c_str());
+        return cli::kExitFailure;
+#endif
+      }
+    }
+    if (!dataset::ReadDataset(dir, &ds, &err)) {
+      std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (!LoadEngineAssets(calib_path.empty() ? ds.calib_ini : calib_path, cascade_path, &assets, &err)) {
+      std::fprintf(stderr, "hpe run: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (ds.frames.empty()) {
+      std::fprintf(stderr, "hpe run: %s has no frames\n", dir.c_str());
+      return cli::kExitFailure;
+    }
+    reader = std::make_unique<DatasetReader>(&ds, hal::StreamFormat{assets.calib.width, assets.calib.height});
+    hal::ReplayConfig rc;
+    rc.reader = reader.get();
+    replay = std::make_unique<hal::ReplayCamera>(rc);
+    cam = replay.get();
+    if (cam->Open() != hal::CameraStatus::kOk) {
+      std::fprintf(stderr, "hpe run: %s cannot be replayed\n", dir.c_str());
+      return cli::kExitFailure;
+    }
+    source_name = source == "demo" ? "the demo" : dir;
   }
   const stereo::Calibration& calib = assets.calib;
   Status st = Status::kOk;
@@ -377,44 +549,117 @@ int RunRun(int argc, char** argv) {
                    cfg.near_mm, cfg.far_mm);
       return cli::kExitFailure;
     }
-    std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s%s\n", StatusName(st),
-                 st == Status::kUnsupported ? " (the colour image must come rectified)" : "");
+    std::fprintf(stderr, "hpe run: pipeline refused its configuration: %s\n", StatusName(st));
     return cli::kExitFailure;
   }
   const stereo::MatcherParams& used = g_pipeline.stereo_params();
   const int32_t nearest_mm = stereo::NearestDepthMm(g_pipeline.geometry(), used);
+
+  // GPIO: both lines requested now, never per frame.
+  hal::GpiodOutputs gpio;
+  std::optional<hal::IndicatorDriver> indicator;
+  if (!gpio_chip.empty()) {
+    hal::GpioConfig gc;
+    gc.chip = gpio_chip.c_str();
+    gc.looking_line = looking_line;
+    gc.led_line = led_line;
+    gc.active_low = gpio_active_low;
+    const hal::GpioStatus gs = gpio.Open(gc);
+    if (gs != hal::GpioStatus::kOk) {
+      std::fprintf(stderr, "hpe run: GPIO %s lines %d/%d: %s\n", gpio_chip.c_str(), looking_line, led_line,
+                   hal::GpioStatusName(gs));
+      return cli::kExitFailure;
+    }
+    indicator.emplace(&gpio, hal::IndicatorParams{});
+  }
+
+  // The frame buffers Grab fills: allocated once.
+  const int w = calib.width, h = calib.height;
+  std::vector<uint8_t> left_px(static_cast<size_t>(w) * h), right_px(left_px.size());
+  std::vector<Rgb888> colour_px(left_px.size());
+  const bool source_has_colour = !usb || usb_bayer;
+  const hal::StereoFrameBuffers buffers{GrayView(left_px.data(), w, h), GrayView(right_px.data(), w, h),
+                                        source_has_colour ? RgbView(colour_px.data(), w, h) : RgbView()};
+  hal::CameraStatus cs = cam->Start();
+  if (cs != hal::CameraStatus::kOk) {
+    std::fprintf(stderr, "hpe run: %s does not start streaming: %s\n", source_name.c_str(), hal::CameraStatusName(cs));
+    return cli::kExitFailure;
+  }
+  g_stop = 0;
+  if (usb) {
+    std::signal(SIGINT, OnStopSignal);
+    std::signal(SIGTERM, OnStopSignal);
+  }
 
   const std::string header =
       "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,"
       "pan_raw,tilt_raw,roll_raw,looking,faces,model,stereo_ms,detect_ms,face_ms,pose_ms,total_ms,on_true_head";
   std::string csv = header + "\n";
   if (!quiet) std::printf("%s\n", header.c_str());
-  const size_t n = max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames), ds.frames.size())
-                                  : ds.frames.size();
-  cli::Progress progress("hpe run", static_cast<int64_t>(n));
+  const int64_t total = usb ? max_frames
+                            : static_cast<int64_t>(max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames),
+                                                                                     ds.frames.size())
+                                                                  : ds.frames.size());
+  cli::Progress progress("hpe run", total);
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
   int by_depth = 0, nearer_frames = 0;
-  double err_x = 0, err_y = 0, err_z = 0, total_ms = 0;
+  double err_x = 0, err_y = 0, err_z = 0;
   std::vector<double> frame_ms;
   AngleErrors raw_err, filtered_err;
   int with_pose = 0, looking_frames = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const dataset::FrameRecord& f = ds.frames[i];
-    FrameImages im;
-    if (!ReadFrameImages(f, &im, &err)) {
-      std::fprintf(stderr, "hpe run: frame %lld: %s\n", static_cast<long long>(f.frame), err.c_str());
+  int64_t n = 0, timeouts = 0, unplugs = 0, io_errors = 0;
+  hal::FrameInfo info;
+  bool waiting = false, gone = false;
+  while (g_stop == 0 && (total == 0 || n < total)) {
+    cs = cam->Grab(buffers, grab_timeout_ms, &info);
+    if (cs == hal::CameraStatus::kEndOfStream) break;
+    if (cs == hal::CameraStatus::kTimeout) {
+      ++timeouts;
+      if (!waiting) std::fprintf(stderr, "hpe run: no frame for %d ms; waiting for the camera\n", grab_timeout_ms);
+      waiting = true;
+      continue;
+    }
+    if (cs == hal::CameraStatus::kDisconnected) {
+      if (!gone) {
+        ++unplugs;
+        std::fprintf(stderr, "hpe run: the camera is gone (unplugged?); waiting for it to come back\n");
+      }
+      gone = true;
+      continue;
+    }
+    if (cs == hal::CameraStatus::kIoError && usb) {
+      if (++io_errors <= 10) std::fprintf(stderr, "hpe run: camera transfer error; going on\n");
+      continue;
+    }
+    if (cs != hal::CameraStatus::kOk) {
+      std::fprintf(stderr, "hpe run: %s: %s%s%s\n", source_name.c_str(), hal::CameraStatusName(cs),
+                   reader && !reader->last_error().empty() ? ": " : "", reader ? reader->last_error().c_str() : "");
       return cli::kExitFailure;
     }
-    const io::Image& left = im.left;
+    if (gone) {
+      std::fprintf(stderr, "hpe run: the camera is back (reconnect %u); streaming again\n", info.reconnects);
+      gone = false;
+    }
+    if (waiting) {
+      std::fprintf(stderr, "hpe run: frames again after %lld timeouts\n", static_cast<long long>(timeouts));
+      waiting = false;
+    }
+    if (!source_has_colour) {  // the pipeline's colour input, unused without the skin model
+      for (size_t i = 0; i < left_px.size(); ++i) colour_px[i] = Rgb888{left_px[i], left_px[i], left_px[i]};
+    }
+    const dataset::FrameRecord* f =
+        info.record_index >= 0 ? &ds.frames[static_cast<size_t>(info.record_index)] : nullptr;
+    const long long frame_no = f ? static_cast<long long>(f->frame) : static_cast<long long>(info.frame_number);
     pipeline::PoseResult r;
-    st = ProcessFrame(&g_pipeline, im, f.time_us, &r);
+    st = g_pipeline.Process(ConstGrayView(left_px.data(), w, h), ConstGrayView(right_px.data(), w, h),
+                            ConstRgbView(colour_px.data(), w, h), info.timestamp_us, &r);
     if (st != Status::kOk) {
-      std::fprintf(stderr, "hpe run: frame %lld refused: %s (images must have the calibration's size %dx%d)\n",
-                   static_cast<long long>(f.frame), StatusName(st), calib.width, calib.height);
+      std::fprintf(stderr, "hpe run: frame %lld refused: %s\n", frame_no, StatusName(st));
       return cli::kExitFailure;
     }
+    ++n;
     nearer_frames += r.nearer_than_range;
-    const bool person = f.person >= 0 && f.z_mm.has_value();
+    const bool person = f != nullptr && f->person >= 0 && f->z_mm.has_value();
     const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
     with_person += person;
     if (r.head_found) {
@@ -424,24 +669,34 @@ int RunRun(int argc, char** argv) {
         ++tracked_with_person;
         bool on = false;
         std::string mask_err;
-        if (dataset::OnTrueHead(f, left.width, left.height, r.head_box.x + r.head_box.w / 2,
-                                r.head_box.y + r.head_box.h / 2, &on, &mask_err)) {
+        if (dataset::OnTrueHead(*f, w, h, r.head_box.x + r.head_box.w / 2, r.head_box.y + r.head_box.h / 2, &on,
+                                &mask_err)) {
           ++checked;
           truth = on ? "1" : "0";
           on_head += on;
         }
-        err_x += std::fabs(r.head_x_mm - *f.x_mm);
-        err_y += std::fabs(r.head_y_mm - *f.y_mm);
-        err_z += std::fabs(r.head_z_mm - *f.z_mm);
-      } else {
+        err_x += std::fabs(r.head_x_mm - *f->x_mm);
+        err_y += std::fabs(r.head_y_mm - *f->y_mm);
+        err_z += std::fabs(r.head_z_mm - *f->z_mm);
+      } else if (f != nullptr) {
         ++false_heads;
         truth = "0";
       }
     }
+    if (indicator) {
+      hal::IndicatorInput in;
+      in.looking = model_ptr != nullptr ? r.looking_at_robot : r.status == pipeline::TrackStatus::kTracking;
+      in.track = IndicatorTrack(r.status);
+      in.time_us = info.timestamp_us;
+      const hal::GpioStatus gs = indicator->Update(in);
+      if (gs != hal::GpioStatus::kOk) {
+        std::fprintf(stderr, "hpe run: GPIO write failed: %s\n", hal::GpioStatusName(gs));
+        return cli::kExitFailure;
+      }
+    }
     const double ms = r.total_us / 1000.0;
-    total_ms += ms;
     frame_ms.push_back(ms);
-    std::string line = std::to_string(f.frame) + "," + std::to_string(f.time_us) + "," +
+    std::string line = std::to_string(frame_no) + "," + std::to_string(info.timestamp_us) + "," +
                        pipeline::TrackStatusName(r.status) + "," +
                        (r.head_found ? face::HeadSourceName(r.head_source) : "") + ",";
     if (r.head_found) {
@@ -468,11 +723,11 @@ int RunRun(int argc, char** argv) {
     looking_frames += r.looking_at_robot;
     // Angle errors on the frames whose head is the person's (on the true head
     // where a mask says so), raw and filtered on the same frames.
-    if (r.pose_valid && person && f.pan && f.tilt && std::string(truth) != "0") {
-      raw_err.Add(deg(r.pan_raw) - *f.pan, deg(r.tilt_raw) - *f.tilt,
-                  r.has_roll && f.roll ? std::optional<double>(deg(r.roll_raw) - *f.roll) : std::nullopt);
-      filtered_err.Add(deg(r.pan) - *f.pan, deg(r.tilt) - *f.tilt,
-                       r.has_roll && f.roll ? std::optional<double>(deg(r.roll) - *f.roll) : std::nullopt);
+    if (r.pose_valid && person && f->pan && f->tilt && std::string(truth) != "0") {
+      raw_err.Add(deg(r.pan_raw) - *f->pan, deg(r.tilt_raw) - *f->tilt,
+                  r.has_roll && f->roll ? std::optional<double>(deg(r.roll_raw) - *f->roll) : std::nullopt);
+      filtered_err.Add(deg(r.pan) - *f->pan, deg(r.tilt) - *f->tilt,
+                       r.has_roll && f->roll ? std::optional<double>(deg(r.roll) - *f->roll) : std::nullopt);
     }
     line += std::string(",") + (r.looking_at_robot ? "1" : "0") + "," +
             (r.detector_ran ? std::to_string(r.faces_detected) : std::string()) + "," + (r.model_built ? "1" : "0") +
@@ -480,34 +735,55 @@ int RunRun(int argc, char** argv) {
             Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", r.pose_us / 1000.0) + "," + Fmt("%.3f", ms) + "," +
             truth;
     csv += line + "\n";
-    if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(i), g_pipeline, r, &err)) {
+    if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(n - 1), g_pipeline, r, &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
       return cli::kExitFailure;
     }
-    if (!quiet) std::printf("%s\n", line.c_str());
+    if (!quiet) {
+      std::printf("%s\n", line.c_str());
+      if (usb) std::fflush(stdout);
+    }
     if (explain) {
       face::HeadPrior gate;  // the gate this frame's head selection applied
       const bool gated = g_pipeline.tracker().last_gate(&gate);
-      ExplainBlobs(static_cast<long long>(f.frame), g_pipeline, r, gated ? &gate : nullptr);
+      ExplainBlobs(frame_no, g_pipeline, r, gated ? &gate : nullptr);
     }
-    progress.Update(static_cast<int64_t>(i + 1));
+    progress.Update(n);
   }
   progress.Finish();
+  cam->Stop();
+  cam->Close();
+  if (usb) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
   if (!output.empty() && !cli::WriteFileAtomic(output, csv.data(), csv.size(), &err)) {
     std::fprintf(stderr, "hpe run: %s\n", err.c_str());
     return cli::kExitFailure;
   }
   std::sort(frame_ms.begin(), frame_ms.end());
-  std::fprintf(stderr, "hpe run: %zu frames from %s (%dx%d, %s): head found in %d of %d frames with a person",
-               n, source == "demo" ? "the demo" : dir.c_str(), calib.width, calib.height, kArchName,
-               tracked_with_person, with_person);
-  if (checked > 0) std::fprintf(stderr, " (%d of %d on the true head by the ground-truth masks)", on_head, checked);
-  if (tracked_with_person > 0) {
-    std::fprintf(stderr, "; mean |error| of the head centre x %.0f, y %.0f, z %.0f mm",
-                 err_x / tracked_with_person, err_y / tracked_with_person, err_z / tracked_with_person);
+  std::fprintf(stderr, "hpe run: %lld frames from %s (%dx%d, %s): ", static_cast<long long>(n), source_name.c_str(),
+               w, h, kArchName);
+  if (usb) {
+    std::fprintf(stderr, "head found in %d", tracked);
+  } else {
+    std::fprintf(stderr, "head found in %d of %d frames with a person", tracked_with_person, with_person);
+    if (checked > 0) std::fprintf(stderr, " (%d of %d on the true head by the ground-truth masks)", on_head, checked);
+    if (tracked_with_person > 0) {
+      std::fprintf(stderr, "; mean |error| of the head centre x %.0f, y %.0f, z %.0f mm",
+                   err_x / tracked_with_person, err_y / tracked_with_person, err_z / tracked_with_person);
+    }
+    std::fprintf(stderr, "; %d heads in frames without a person", false_heads);
   }
-  std::fprintf(stderr, "; %d heads in frames without a person; engine %.2f ms/frame median\n", false_heads,
-               frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
+  std::fprintf(stderr, "; engine %.2f ms/frame median\n", frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
+  if (usb) {
+    std::fprintf(stderr,
+                 "hpe run: camera: %llu frames dropped (incomplete or corrupt), %lld timeouts, %lld unplugged, %u "
+                 "reconnects, %lld transfer errors%s\n",
+                 static_cast<unsigned long long>(info.dropped_frames), static_cast<long long>(timeouts),
+                 static_cast<long long>(unplugs), info.reconnects, static_cast<long long>(io_errors),
+                 g_stop != 0 ? "; stopped by a signal" : "");
+  }
   std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
                tracked, tracked - by_depth, by_depth);
   std::fprintf(stderr, "hpe run: disparities %d..%d px: people seen from %d mm%s\n", used.min_disparity,
@@ -518,6 +794,11 @@ int RunRun(int argc, char** argv) {
                  "hpe run: in %d frames a face or head was nearer than the disparity range sees (%d mm): "
                  "the person must step back, or pass a smaller --near-mm\n",
                  nearer_frames, nearest_mm);
+  }
+  if (indicator) {
+    std::fprintf(stderr, "hpe run: GPIO %s: looking line %d %s, LED line %d %s at the end\n", gpio_chip.c_str(),
+                 looking_line, indicator->last().looking_line ? "on" : "off", led_line,
+                 indicator->last().led ? "on" : "off");
   }
   if (model_ptr == nullptr) {
     std::fprintf(stderr, "hpe run: no pose model: no angles\n");
@@ -531,7 +812,6 @@ int RunRun(int argc, char** argv) {
                    filtered_err.n, filtered_err.Text().c_str());
     }
   }
-  (void)total_ms;
   return cli::kExitOk;
 }
 

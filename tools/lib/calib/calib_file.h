@@ -13,4 +13,9 @@ namespace hpe::calib {
 // engine's ParseCalibrationBlob). False with a message naming the file.
 bool LoadCalibrationFileAsBlob(const std::string& path, std::vector<uint8_t>* blob, std::string* error);
 
+// The same from the bytes of a file or of a device's stored calibration (a
+// blob, or SVS .ini text); `name` says where they came from in messages.
+bool CalibrationBytesAsBlob(const std::vector<uint8_t>& bytes, const std::string& name, std::vector<uint8_t>* blob,
+                            std::string* error);
+
 }  // namespace hpe::calib

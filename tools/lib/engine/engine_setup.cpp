@@ -11,22 +11,40 @@ pipeline::PipelineConfig RunPipelineConfig() {
   return cfg;
 }
 
-bool LoadEngineAssets(const std::string& calib_path, const std::string& cascade_path, EngineAssets* out,
-                      std::string* error) {
-  if (!calib::LoadCalibrationFileAsBlob(calib_path, &out->calib_blob, error)) return false;
-  Status st = stereo::ParseCalibrationBlob(out->calib_blob, &out->calib);
+namespace {
+
+bool ParseCalibrationAsset(const std::string& name, EngineAssets* out, std::string* error) {
+  const Status st = stereo::ParseCalibrationBlob(out->calib_blob, &out->calib);
   if (st != Status::kOk) {
-    *error = calib_path + ": calibration refused: " + StatusName(st);
+    *error = name + ": calibration refused: " + StatusName(st);
     return false;
   }
+  return true;
+}
+
+bool LoadCascadeAsset(const std::string& cascade_path, EngineAssets* out, std::string* error) {
   const std::string cascade = cascade_path.empty() ? DefaultFrontalFaceCascadePath() : cascade_path;
   if (!LoadCascadeFileAsBlob(cascade, &out->cascade_blob, error)) return false;
-  st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);
+  const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);
   if (st != Status::kOk) {
     *error = cascade + ": cascade refused: " + StatusName(st);
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool LoadEngineAssets(const std::string& calib_path, const std::string& cascade_path, EngineAssets* out,
+                      std::string* error) {
+  return calib::LoadCalibrationFileAsBlob(calib_path, &out->calib_blob, error) &&
+         ParseCalibrationAsset(calib_path, out, error) && LoadCascadeAsset(cascade_path, out, error);
+}
+
+bool LoadEngineAssets(const std::vector<uint8_t>& calib_bytes, const std::string& calib_name,
+                      const std::string& cascade_path, EngineAssets* out, std::string* error) {
+  return calib::CalibrationBytesAsBlob(calib_bytes, calib_name, &out->calib_blob, error) &&
+         ParseCalibrationAsset(calib_name, out, error) && LoadCascadeAsset(cascade_path, out, error);
 }
 
 bool ReadFrameImages(const dataset::FrameRecord& f, FrameImages* out, std::string* error) {
@@ -40,6 +58,37 @@ Status ProcessFrame(pipeline::Pipeline* p, const FrameImages& im, int64_t time_u
                     ConstRgbView(reinterpret_cast<const Rgb888*>(im.colour.pixels.data()), im.colour.width,
                                  im.colour.height),
                     time_us, out);
+}
+
+hal::CameraStatus DatasetReader::Read(uint64_t index, const hal::StereoFrameBuffers& out, int64_t* time_us) {
+  if (index >= ds_->frames.size()) return hal::CameraStatus::kInvalidArgument;
+  const dataset::FrameRecord& f = ds_->frames[index];
+  error_.clear();
+  if (!ReadFrameImages(f, &images_, &error_)) {
+    error_ = "frame " + std::to_string(f.frame) + ": " + error_;
+    return hal::CameraStatus::kIoError;
+  }
+  const FrameImages& im = images_;
+  const auto fits = [&](const io::Image& i) { return i.width == format_.width && i.height == format_.height; };
+  if (!fits(im.left) || !fits(im.right) || !fits(im.colour)) {
+    error_ = "frame " + std::to_string(f.frame) + ": images of " + std::to_string(im.left.width) + "x" +
+             std::to_string(im.left.height) + ", the calibration is for " + std::to_string(format_.width) + "x" +
+             std::to_string(format_.height);
+    return hal::CameraStatus::kInvalidArgument;
+  }
+  for (int32_t y = 0; y < format_.height; ++y) {
+    const size_t row = static_cast<size_t>(y) * format_.width;
+    for (int32_t x = 0; x < format_.width; ++x) {
+      out.left.At(x, y) = im.left.pixels[row + x];
+      out.right.At(x, y) = im.right.pixels[row + x];
+      if (!out.colour.empty()) {
+        const uint8_t* c = &im.colour.pixels[3 * (row + x)];
+        out.colour.At(x, y) = Rgb888{c[0], c[1], c[2]};
+      }
+    }
+  }
+  *time_us = f.time_us;
+  return hal::CameraStatus::kOk;
 }
 
 }  // namespace hpe::tools

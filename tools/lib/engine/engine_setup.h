@@ -11,6 +11,7 @@
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
+#include "hal/camera/replay_camera.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 
@@ -36,6 +37,10 @@ struct EngineAssets {
 // naming what failed.
 bool LoadEngineAssets(const std::string& calib_path, const std::string& cascade_path, EngineAssets* out,
                       std::string* error);
+// The same with the calibration's bytes (a blob or SVS text, such as a
+// camera's stored calibration); calib_name names them in messages.
+bool LoadEngineAssets(const std::vector<uint8_t>& calib_bytes, const std::string& calib_name,
+                      const std::string& cascade_path, EngineAssets* out, std::string* error);
 
 // One frame of a dataset: the two gray images and the left colour image.
 struct FrameImages {
@@ -43,5 +48,23 @@ struct FrameImages {
 };
 bool ReadFrameImages(const dataset::FrameRecord& f, FrameImages* out, std::string* error);
 Status ProcessFrame(pipeline::Pipeline* p, const FrameImages& im, int64_t time_us, pipeline::PoseResult* out);
+
+// A dataset as a recording for hal::ReplayCamera: frame i is the dataset's
+// i-th row (its images decoded, checked against the format). The dataset
+// must outlive the reader. last_error() says why the last Read failed.
+class DatasetReader final : public hal::FrameReader {
+ public:
+  DatasetReader(const dataset::Dataset* ds, hal::StreamFormat format) : ds_(ds), format_(format) {}
+  hal::StreamFormat format() const override { return format_; }
+  uint64_t count() const override { return ds_->frames.size(); }
+  hal::CameraStatus Read(uint64_t index, const hal::StereoFrameBuffers& out, int64_t* time_us) override;
+  const std::string& last_error() const { return error_; }
+
+ private:
+  const dataset::Dataset* ds_;
+  hal::StreamFormat format_;
+  FrameImages images_;  // decoded files, reused from frame to frame
+  std::string error_;
+};
 
 }  // namespace hpe::tools

@@ -1,0 +1,272 @@
+// `hpe run` on the board's devices, emulated in-process with umockdev:
+//   - usb: the UVC stereo camera (uvc_emulator.h) streaming frames that
+//     `hpe synth --distort --raw` rendered (raw, unrectified, Bayer, IIDC byte
+//     order), its calibration read from the camera; unplugged and replugged
+//     in the middle of the run;
+//   - gpio: the looking line and the status LED on the emulated gpiochip
+//     (gpiochip_emulator.h), driven frame by frame from a dataset replay.
+// One executable per device (the CTest label), built from this file with
+// HPE_RUN_TEST_USB or HPE_RUN_TEST_GPIO. Skips where umockdev cannot run.
+#include <gtest/gtest.h>
+#include <umockdev.h>
+
+#include <dlfcn.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tools/common/dataset.h"
+#include "tools/common/image_io.h"
+#include "tools/hpe/commands.h"
+#if defined(HPE_RUN_TEST_USB)
+#include "tests/hal/uvc_emulator.h"
+#else
+#include "tests/hal/gpiochip_emulator.h"
+#endif
+
+namespace hpe {
+namespace {
+
+bool UmockdevActive() {
+  if (umockdev_in_mock_environment()) return true;
+  void* h = dlopen("libumockdev-preload.so.0", RTLD_NOW | RTLD_NOLOAD);
+  if (h == nullptr) return false;
+  dlclose(h);
+  return true;
+}
+
+int Hpe(int (*cmd)(int, char**), std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  return cmd(static_cast<int>(argv.size()), argv.data());
+}
+
+// A small rendered sequence: one person seated 1.2 to 1.6 m away, 8 frames
+// (with `empty` frames of the room alone before and after).
+std::string RenderSet(const std::string& name, bool distort_raw, int empty = 0) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("hpe_run_devices_" + name)).string();
+  std::filesystem::remove_all(dir);
+  std::vector<std::string> a = {"synth", "-o", dir, "--scenario", "portrait", "--persons", "1", "--frames", "8",
+                                "--size", "640x480", "--distance", "1200:1600", "--seed", "7201", "--quiet"};
+  a.push_back("--empty");
+  a.push_back(std::to_string(empty));
+  if (distort_raw) {
+    a.push_back("--distort");
+    a.push_back("--raw");
+  }
+  EXPECT_EQ(Hpe(tools::RunSynth, a), 0);
+  return dir;
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream in(line);
+  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.push_back("");
+  return f;
+}
+
+#if defined(HPE_RUN_TEST_USB)
+
+std::vector<uint8_t> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug) {
+  if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
+  const std::string dir = RenderSet("usb", true);
+  dataset::Dataset ds;
+  std::string err;
+  ASSERT_TRUE(dataset::ReadDataset(dir, &ds, &err)) << err;
+  test::EmulatorConfig ec;
+  ec.width = 640;
+  ec.height = 480;
+  ec.frame_interval_us = 40000;
+  // The rendered raw frames are IIDC-ordered (byte 2i right, 2i+1 left); the
+  // emulated camera calls its format YUY2 (left on 2i): --usb-swap.
+  for (const dataset::FrameRecord& f : ds.frames) {
+    ec.frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
+    ASSERT_EQ(ec.frames.back().size(), 640u * 480u * 2u);
+  }
+  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);
+  ec.calibration.assign(ini.begin(), ini.end());
+  test::UvcEmulator emu(ec);
+  ASSERT_TRUE(emu.ok());
+
+  std::atomic<bool> done{false};
+  std::thread plug([&] {
+    while (!done && emu.frames_started() < 14) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (done) return;
+    emu.Unplug();
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    emu.Replug();
+  });
+  const std::string csv = dir + "/usb.csv";
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const int rc = Hpe(tools::RunRun, {"run", "--source", "usb:1209:4850", "--usb-swap", "--usb-bayer", "--frames", "30",
+                              "--grab-timeout-ms", "300", "-o", csv});
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string log = testing::internal::GetCapturedStderr();
+  done = true;
+  plug.join();
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("calibration read from the camera"), std::string::npos) << log;
+  EXPECT_NE(log.find("the camera is gone"), std::string::npos) << log;
+  EXPECT_NE(log.find("the camera is back (reconnect 1)"), std::string::npos) << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("30 frames from the USB camera \\(640x480")) ) << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("1 unplugged, 1 reconnects"))) << log;
+
+  // Per-frame lines as for the demo: the header, then 30 frames.
+  const std::vector<std::string> lines = Lines(out);
+  ASSERT_EQ(lines.size(), 31u) << out;
+  EXPECT_EQ(lines[0].rfind("frame,time_us,status,source,head_x", 0), 0u);
+  // The head: found in nearly every frame (the person is in every one), on
+  // the person's head: inside the union of the true head boxes of the
+  // rendered frames (the stream cycles through them).
+  int x0 = 640, y0 = 480, x1 = 0, y1 = 0;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    io::Image m;
+    ASSERT_TRUE(io::ReadPnm(f.mask, &m, &err, 1)) << err;
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x)
+        if (m.pixels[static_cast<size_t>(y) * m.width + x] >= 128) {
+          x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        }
+  }
+  int found = 0, on_head = 0;
+  int64_t last_time = -1;
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> f = Fields(lines[i]);
+    ASSERT_GE(f.size(), 27u) << lines[i];
+    EXPECT_EQ(f[0], std::to_string(i - 1));  // live frames are numbered as delivered
+    const int64_t t = std::stoll(f[1]);
+    EXPECT_GT(t, last_time);
+    last_time = t;
+    if (f[4].empty()) continue;
+    ++found;
+    const int cx = std::stoi(f[4]) + std::stoi(f[6]) / 2, cy = std::stoi(f[5]) + std::stoi(f[7]) / 2;
+    on_head += cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1;
+  }
+  std::printf("[ usb run: head found in %d of 30 frames, %d on the true head ]\n%s", found, on_head, log.c_str());
+  EXPECT_GE(found, 27);
+  EXPECT_EQ(on_head, found);
+  EXPECT_TRUE(std::filesystem::exists(csv));
+}
+
+TEST(RunUsb, ClearErrorsWithoutACameraOrACalibration) {
+  if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
+  {
+    test::EmulatorConfig ec;  // no stored calibration: the vendor request stalls
+    ec.width = 640;
+    ec.height = 480;
+    test::UvcEmulator emu(ec);
+    ASSERT_TRUE(emu.ok());
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(Hpe(tools::RunRun, {"run", "--source", "usb:1209:4850", "--frames", "3"}), 1);
+    const std::string log = testing::internal::GetCapturedStderr();
+    EXPECT_NE(log.find("the camera offers no stored calibration"), std::string::npos) << log;
+    EXPECT_NE(log.find("pass --calib FILE"), std::string::npos) << log;
+  }
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--source", "usb:1209:4851", "--frames", "3"}), 1);  // another product id
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("cannot be opened: no_device"), std::string::npos) << log;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--source", "usb:12:4850"}), 2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("usb:VID:PID"), std::string::npos);
+}
+
+#else  // HPE_RUN_TEST_GPIO
+
+TEST(RunGpio, LookingLineAndLedFollowTheRunOnTheEmulatedChip) {
+  if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated gpiochip cannot run";
+  // The room alone for 10 frames (0.67 s) before and after the person.
+  const std::string dir = RenderSet("gpio", false, 10);
+  test::GpioChipEmulator chip;
+  ASSERT_TRUE(chip.ok());
+  const std::string csv = dir + "/gpio.csv";
+  testing::internal::CaptureStderr();
+  // No pose model: the looking line follows the tracking flag.
+  const int rc = Hpe(tools::RunRun, {"run", "--source", dir, "--quiet", "--no-pose", "--gpio-chip", "/dev/gpiochip0",
+                                     "--looking-line", "3", "--led-line", "6", "-o", csv});
+  const std::string log = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(rc, 0) << log;
+  // Requested once at start-up, by hpe.
+  EXPECT_EQ(chip.requests(3), 1);
+  EXPECT_EQ(chip.requests(6), 1);
+  EXPECT_EQ(chip.consumer(3), "hpe");
+  // The outputs the run implies, replayed from the CSV through the
+  // hysteresis rules: the LED is on while tracking (off without a person);
+  // the looking line is on once looking held for 200 ms, off after 500 ms
+  // without.
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  bool line_on = false, raw = false, first = true;
+  int64_t since = 0;
+  std::string status, last_status;
+  int changes = 0;
+  bool led = false;
+  int64_t searching_since = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = Fields(line);
+    const int64_t t = std::stoll(f[1]);
+    const bool looking = f[2] == "tracking";
+    status = f[2];
+    if (status == "searching" && last_status != "searching") searching_since = t;
+    last_status = status;
+    led = status == "tracking" || (status == "searching" && (t - searching_since) % 1000000 < 500000);
+    if (first || looking != raw) {
+      raw = looking;
+      since = t;
+      first = false;
+    }
+    const bool next = raw ? (t - since >= 200000 ? true : line_on) : (t - since >= 500000 ? false : line_on);
+    changes += next != line_on;
+    line_on = next;
+  }
+  std::printf("[ gpio run: looking line %d changes, %s at the end; LED %s (last status %s) ]\n", changes,
+              line_on ? "on" : "off", led ? "on" : "off", status.c_str());
+  EXPECT_EQ(changes, 2);  // on while the person is tracked, off 0.5 s after they left
+  EXPECT_EQ(chip.value(3), line_on);
+  EXPECT_EQ(chip.value(6), led);
+  EXPECT_EQ(chip.writes(3), 1 + changes);  // the first write, then one per change
+  EXPECT_NE(log.find("GPIO /dev/gpiochip0: looking line 3"), std::string::npos) << log;
+  // A busy line is a clear error before any frame.
+  chip.MarkBusy(3);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--source", dir, "--quiet", "--gpio-chip", "/dev/gpiochip0", "--looking-line", "3"}),
+            1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("busy"), std::string::npos);
+}
+
+TEST(RunGpio, GpioOptionsAreCheckedBeforeAnyDeviceIsTouched) {
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--looking-line", "3"}), 2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("need --gpio-chip"), std::string::npos);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--gpio-chip", "/dev/gpiochip0", "--looking-line", "2", "--led-line", "2"}), 2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("different lines"), std::string::npos);
+}
+
+#endif
+
+}  // namespace
+}  // namespace hpe
