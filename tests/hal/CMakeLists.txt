@@ -13,7 +13,7 @@ function(hal_test name label)
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS "${label}" TIMEOUT 120)
 endfunction()
 
-hal_test(hal_camera_test usb SOURCES uvc_payload_test.cpp fake_camera_test.cpp LIBS hpe_hal_camera)
+hal_test(hal_camera_test usb SOURCES uvc_payload_test.cpp fake_camera_test.cpp replay_camera_test.cpp LIBS hpe_hal_camera)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(UMOCKDEV IMPORTED_TARGET umockdev-1.0)
