@@ -104,7 +104,7 @@ TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug)
     ec.frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
     ASSERT_EQ(ec.frames.back().size(), 640u * 480u * 2u);
   }
-  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);
+  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);  // raw: with the remap tables' distortion
   ec.calibration.assign(ini.begin(), ini.end());
   test::UvcEmulator emu(ec);
   ASSERT_TRUE(emu.ok());
@@ -168,6 +168,30 @@ TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug)
   EXPECT_GE(found, 27);
   EXPECT_EQ(on_head, found);
   EXPECT_TRUE(std::filesystem::exists(csv));
+}
+
+// `hpe calib usb:VID:PID` converts the text the camera stores exactly as
+// `hpe calib FILE` converts the same text from a file.
+TEST(RunUsb, CalibFromTheCameraEqualsCalibFromTheFile) {
+  if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
+  const std::string dir = RenderSet("calib", true);
+  test::EmulatorConfig ec;
+  ec.width = 640;
+  ec.height = 480;
+  const std::vector<uint8_t> ini = ReadBytes(dir + "/calib.ini");
+  ec.calibration.assign(ini.begin(), ini.end());
+  test::UvcEmulator emu(ec);
+  ASSERT_TRUE(emu.ok());
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(Hpe(tools::RunCalib, {"calib", "usb:1209:4850", "-o", dir + "/camera.blob", "--save-text",
+                                  dir + "/camera.ini"}),
+            0);
+  ASSERT_EQ(Hpe(tools::RunCalib, {"calib", dir + "/calib.ini", "-o", dir + "/file.blob"}), 0);
+  testing::internal::GetCapturedStdout();
+  EXPECT_EQ(ReadBytes(dir + "/camera.ini"), ini);
+  const std::vector<uint8_t> from_camera = ReadBytes(dir + "/camera.blob");
+  EXPECT_GT(from_camera.size(), 2u * 4 * 640 * 480);  // raw camera: two remap tables
+  EXPECT_EQ(from_camera, ReadBytes(dir + "/file.blob"));
 }
 
 TEST(RunUsb, ClearErrorsWithoutACameraOrACalibration) {

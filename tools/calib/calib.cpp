@@ -1,4 +1,6 @@
 // hpe calib: SVS .ini -> calibration blob (geometry + Q11.5 remap tables).
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "tools/lib/calib/remap.h"
 #include "tools/lib/calib/svs_ini.h"
 #include "tools/common/cli.h"
+#include "tools/lib/engine/engine_setup.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 
@@ -135,7 +138,7 @@ int RunCalib(int argc, char** argv) {
   std::string input, output, cpp, symbol = "hpe_calibration_blob", example;
   bool swap = false, check = false, apply = false;
   std::vector<std::string> rest;
-  cli::Args args("hpe calib", "IN.ini -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] [--scale-to WxH]\n"
+  cli::Args args("hpe calib", "IN.ini|usb[:VID:PID] -o OUT.blob [--left-right-swap] [--cpp OUT.cpp] [--scale-to WxH]\n"
                  "       hpe calib --check BLOB\n"
                  "       hpe calib --apply BLOB LEFT.pgm RIGHT.pgm -o PREFIX",
                  "Reads an SVS calibration file (.ini) and writes the engine's calibration blob:\n"
@@ -143,8 +146,14 @@ int RunCalib(int argc, char** argv) {
                  "one Q11.5 remap table per camera for integer bilinear rectification (none when\n"
                  "the file says 'rectified 1'). With --check, parses a blob as the engine does\n"
                  "and prints its geometry. With --apply, rectifies a stereo pair through a blob\n"
-                 "with the engine (PREFIX-left.pgm, PREFIX-right.pgm).");
-  args.Positional("INPUT", "the SVS .ini (or the blob, with --check)", &input, false);
+                 "with the engine (PREFIX-left.pgm, PREFIX-right.pgm). INPUT usb or usb:VID:PID\n"
+                 "reads the SVS text the stereo camera stores (as hpe run --source usb does).");
+  args.Positional("INPUT", "the SVS .ini, or usb[:VID:PID] for the camera's own (or the blob, with --check)", &input,
+                  false);
+  std::string save_text;
+  int32_t usb_w = 640, usb_h = 480;
+  args.Option("--save-text", "FILE", "with INPUT usb: also keep the camera's SVS text in FILE", &save_text);
+  args.Size("--usb-size", "with INPUT usb: the frame size to open the camera with", &usb_w, &usb_h, 1, 16384);
   args.Option("--output", "FILE", "the calibration blob to write", &output);
   args.Alias("-o", "--output");
   args.Flag("--left-right-swap",
@@ -197,7 +206,39 @@ int RunCalib(int argc, char** argv) {
   calib::SvsIni ini;
   std::string err;
   std::vector<std::string> warnings;
-  if (!calib::ReadSvsIni(input, &ini, &err, &warnings)) {
+  uint16_t vid = 0, pid = 0;
+  const bool from_camera = input.rfind("usb", 0) == 0 && access(input.c_str(), F_OK) != 0;
+  if (from_camera) {
+    if (!ParseUsbSource(input, &vid, &pid)) return args.UsageError(input + ": the camera is usb or usb:VID:PID");
+    hal::UsbCameraConfig uc;
+    uc.vendor_id = vid;
+    uc.product_id = pid;
+    uc.format = {usb_w, usb_h};
+    hal::UsbCamera cam(uc);
+    const hal::CameraStatus cs = cam.Open();
+    if (cs != hal::CameraStatus::kOk) {
+      std::fprintf(stderr, "hpe calib: the USB camera cannot be opened: %s\n", hal::CameraStatusName(cs));
+      return cli::kExitFailure;
+    }
+    std::vector<uint8_t> text;
+    const bool got = ReadCameraCalibration(&cam, &text, &err);
+    cam.Close();
+    if (!got) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (!save_text.empty() && !cli::WriteFileAtomic(save_text, text.data(), text.size(), &err)) {
+      std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    if (!calib::ParseSvsIni(std::string(text.begin(), text.end()), &ini, &err, &warnings)) {
+      std::fprintf(stderr, "hpe calib: the camera's calibration: %s\n", err.c_str());
+      return cli::kExitFailure;
+    }
+    input = "the camera's calibration";
+  } else if (!save_text.empty() || args.Given("--usb-size")) {
+    return args.UsageError("--save-text and --usb-size are for INPUT usb");
+  } else if (!calib::ReadSvsIni(input, &ini, &err, &warnings)) {
     std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
     return cli::kExitFailure;
   }

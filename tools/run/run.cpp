@@ -252,18 +252,6 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
 volatile std::sig_atomic_t g_stop = 0;
 void OnStopSignal(int) { g_stop = 1; }
 
-// "usb" or "usb:VID:PID" (hex). False when it is neither.
-bool ParseUsbSource(const std::string& s, uint16_t* vid, uint16_t* pid) {
-  if (s == "usb") return true;
-  unsigned v = 0, p = 0;
-  char tail = 0;
-  if (s.rfind("usb:", 0) != 0 || std::sscanf(s.c_str() + 4, "%4x:%4x%c", &v, &p, &tail) != 2) return false;
-  if (s.size() != 13) return false;  // exactly four hex digits each
-  *vid = static_cast<uint16_t>(v);
-  *pid = static_cast<uint16_t>(p);
-  return true;
-}
-
 hal::TrackStatus IndicatorTrack(pipeline::TrackStatus s) {
   switch (s) {
     case pipeline::TrackStatus::kNoPerson: return hal::TrackStatus::kNoPerson;
@@ -271,22 +259,6 @@ hal::TrackStatus IndicatorTrack(pipeline::TrackStatus s) {
     case pipeline::TrackStatus::kTracking: return hal::TrackStatus::kTracking;
   }
   return hal::TrackStatus::kNoPerson;
-}
-
-// The camera's calibration: the SVS text it stores (vendor request), read
-// once after Open.
-bool ReadDeviceCalibration(hal::UsbCamera* cam, std::vector<uint8_t>* bytes, std::string* error) {
-  std::vector<char> text(hal::UsbCamera::kMaxCalibrationBytes);
-  size_t len = 0;
-  const hal::CameraStatus s = cam->ReadCalibrationText(text.data(), text.size(), &len);
-  if (s != hal::CameraStatus::kOk || len == 0) {
-    *error = std::string("the camera offers no stored calibration (") +
-             (s == hal::CameraStatus::kOk ? "empty" : hal::CameraStatusName(s)) +
-             "): pass --calib FILE (an SVS .ini or a blob from hpe calib)";
-    return false;
-  }
-  bytes->assign(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(len));
-  return true;
 }
 
 }  // namespace
@@ -444,7 +416,7 @@ int RunRun(int argc, char** argv) {
     }
     if (calib_path.empty()) {
       std::vector<uint8_t> text;
-      if (!ReadDeviceCalibration(usb_cam.get(), &text, &err) ||
+      if (!ReadCameraCalibration(usb_cam.get(), &text, &err) ||
           !LoadEngineAssets(text, "the camera's calibration", cascade_path, &assets, &err)) {
         std::fprintf(stderr, "hpe run: %s\n", err.c_str());
         return cli::kExitFailure;

@@ -91,4 +91,38 @@ hal::CameraStatus DatasetReader::Read(uint64_t index, const hal::StereoFrameBuff
   return hal::CameraStatus::kOk;
 }
 
+bool ParseUsbSource(const std::string& s, uint16_t* vid, uint16_t* pid) {
+  if (s == "usb") {
+    *vid = *pid = 0;
+    return true;
+  }
+  if (s.size() != 13 || s.rfind("usb:", 0) != 0 || s[8] != ':') return false;
+  const auto hex4 = [&](size_t at, uint16_t* out) {
+    unsigned v = 0;
+    for (size_t i = at; i < at + 4; ++i) {
+      const char c = s[i];
+      const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+      if (d < 0) return false;
+      v = v * 16 + static_cast<unsigned>(d);
+    }
+    *out = static_cast<uint16_t>(v);
+    return true;
+  };
+  return hex4(4, vid) && hex4(9, pid);
+}
+
+bool ReadCameraCalibration(hal::UsbCamera* cam, std::vector<uint8_t>* text, std::string* error) {
+  std::vector<char> buf(hal::UsbCamera::kMaxCalibrationBytes);
+  size_t len = 0;
+  const hal::CameraStatus s = cam->ReadCalibrationText(buf.data(), buf.size(), &len);
+  if (s != hal::CameraStatus::kOk || len == 0) {
+    *error = std::string("the camera offers no stored calibration (") +
+             (s == hal::CameraStatus::kOk ? "empty" : hal::CameraStatusName(s)) +
+             "): pass --calib FILE (an SVS .ini or a blob from hpe calib)";
+    return false;
+  }
+  text->assign(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(len));
+  return true;
+}
+
 }  // namespace hpe::tools

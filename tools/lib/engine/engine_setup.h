@@ -12,6 +12,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
 #include "hal/camera/replay_camera.h"
+#include "hal/camera/usb_camera.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 
@@ -66,5 +67,13 @@ class DatasetReader final : public hal::FrameReader {
   FrameImages images_;  // decoded files, reused from frame to frame
   std::string error_;
 };
+
+// "usb" (the built-in list, then any UVC camera: vid = pid = 0) or
+// "usb:VID:PID" (four hex digits each). False when it is neither.
+bool ParseUsbSource(const std::string& s, uint16_t* vid, uint16_t* pid);
+
+// The SVS text an opened camera stores (UsbCamera::ReadCalibrationText).
+// False with a message naming --calib when it has none.
+bool ReadCameraCalibration(hal::UsbCamera* cam, std::vector<uint8_t>* text, std::string* error);
 
 }  // namespace hpe::tools
