@@ -51,6 +51,7 @@ void FaceTracker::Reset() {
   frames_without_head_ = 0;
   frames_since_head_ = 0;
   have_last_head_ = false;
+  gate_from_seed_ = false;
   width_ = height_ = 0;
 }
 
@@ -141,6 +142,7 @@ Status FaceTracker::SeedModel(ConstRgbView rgb, DisparityView disparity_view,
     last_head_.y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, cand.z);
     last_head_.z_mm = cand.z;
     have_last_head_ = true;
+    gate_from_seed_ = true;
     frames_since_head_ = 0;
     return Status::kOk;
   }
@@ -262,7 +264,10 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
   if (!r.head_found && params_.depth_fallback) {
     HeadCandidate head;
     Blob blob;
-    const Status s = depth_.Find(disparity_view, gated ? &gate : nullptr, View(mask_), &blob, &head);
+    // A gate that only a seed face set (no head confirmed it) does not
+    // restrict the silhouette: a false face must not hide the person.
+    const bool depth_gated = gated && !gate_from_seed_;
+    const Status s = depth_.Find(disparity_view, depth_gated ? &gate : nullptr, View(mask_), &blob, &head);
     if (s == Status::kOk) {
       r.head_found = true;
       r.source = HeadSource::kDepth;
@@ -287,6 +292,7 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     last_head_.y_mm = r.head.center_y_mm;
     last_head_.z_mm = r.head.distance_mm;
     have_last_head_ = true;
+    gate_from_seed_ = false;
   } else if (++frames_since_head_ >= params_.rebuild_after_frames) {
     have_last_head_ = false;  // lost: the next head may be anywhere
   }

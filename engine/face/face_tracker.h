@@ -63,6 +63,8 @@ struct FaceTrackerParams {
   // max_gate_mm; a skin-coloured poster behind the head cannot take over.
   // head_step_mm = 0 turns the gate off. 0..2000, max_gate_mm 1..20000.
   // The gate is dropped after rebuild_after_frames frames without a head.
+  // The depth silhouette is gated only by a head found, not by the seeding
+  // face alone (a false face far away must not hide the person).
   int32_t head_step_mm = 200;
   int32_t max_gate_mm = 600;
   Status Validate() const;
@@ -176,6 +178,7 @@ class FaceTracker {
   int32_t frames_without_head_ = 0;  // by colour: counts to the model's rebuild
   int32_t frames_since_head_ = 0;    // by either: widens the gate
   bool have_last_head_ = false;
+  bool gate_from_seed_ = false;      // the gate is the seed face's, no head found since
   HeadPrior last_head_;  // centre of the last head (radius unused)
   SkinModel model_;
   BlobExtractor blobs_;

@@ -358,6 +358,55 @@ TEST(FaceTracker, DepthSilhouetteStandsInUntilAFaceSeedsTheSkinModel) {
   EXPECT_EQ(r.state, FaceState::kSearching);
 }
 
+// A false face (a skin-coloured poster 4 m away) seeds the skin model and
+// the tracking gate; the person who then walks in at 1.5 m is outside that
+// gate and the poster's colour model. The depth silhouette is not held to a
+// gate that only the seed set, so it finds the person; once their head is
+// found, the gate is theirs and does hold the silhouette.
+TEST(FaceTracker, AFalseSeedFaceDoesNotGateTheDepthSilhouette) {
+  ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  o.panel = true;  // 180,120,80 at 10..110 x 20..80, 4 m away
+  o.person = false;
+  test::Scene room = MakeScene(o);
+  const Rect poster_face{50, 40, 20, 20};  // 200 mm wide at 4 m: a plausible face size
+  // No match above it (a plain wall): the "face" is the top of a silhouette,
+  // so it passes the depth check, as the bookshelf face of seed 6061 did.
+  const auto blank_above = [](test::Scene* sc) {
+    for (int y = 0; y < 36; ++y)
+      for (int x = 40; x < 80; ++x) sc->disp[static_cast<size_t>(y) * sc->kW + x] = -1;
+  };
+  blank_above(&room);
+  FaceResult r;
+  ASSERT_EQ(g_tracker.Process(room.rgb_view(), room.disparity(), std::span<const Rect>(&poster_face, 1), &r),
+            Status::kOk);
+  const SeedReport& seed = g_tracker.seed_report();
+  ASSERT_TRUE(r.model_built) << "passed " << seed.passed << " implausible " << seed.implausible << " inside "
+                             << seed.inside_q8 << " outside " << seed.outside_q8;
+  EXPECT_FALSE(r.head_found);
+  HeadPrior gate;
+  ASSERT_TRUE(g_tracker.Gate(&gate));
+  EXPECT_GT(gate.z_mm, 3500);  // at the wall
+  o.person = true;
+  o.head_cx = 220;
+  test::Scene person = MakeScene(o);
+  blank_above(&person);
+  ASSERT_EQ(g_tracker.Process(person.rgb_view(), person.disparity(), {}, &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kDepth);
+  EXPECT_NEAR(r.head.distance_mm, 1500, 30);
+  EXPECT_NEAR(r.blob.x + r.blob.w / 2, 220, 4);
+  ASSERT_TRUE(g_tracker.Gate(&gate));
+  EXPECT_NEAR(gate.z_mm, 1500, 30);  // the person's head gates now
+  // A second person 1 m to the side is outside the person's gate: the
+  // silhouette stays with the tracked head.
+  o.head_cx = 80;
+  o.panel = false;
+  test::Scene moved = MakeScene(o);
+  ASSERT_EQ(g_tracker.Process(moved.rgb_view(), moved.disparity(), {}, &r), Status::kOk);
+  EXPECT_FALSE(r.head_found && r.source == HeadSource::kDepth && r.blob.x + r.blob.w / 2 < 120);
+}
+
 TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   FaceTrackerParams p;
   p.depth_fallback = false;
