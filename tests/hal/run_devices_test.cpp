@@ -273,6 +273,17 @@ TEST(RunGpio, LookingLineAndLedFollowTheRunOnTheEmulatedChip) {
   EXPECT_EQ(chip.value(6), led);
   EXPECT_EQ(chip.writes(3), 1 + changes);  // the first write, then one per change
   EXPECT_NE(log.find("GPIO /dev/gpiochip0: looking line 3"), std::string::npos) << log;
+  // The same lines from a board file (hpe run --board).
+  const std::string board = dir + "/board.txt";
+  {
+    std::ofstream f(board);
+    f << "# test robot\ngpio_chip = /dev/gpiochip0\nlooking_line = 3\nled_line = 6\n";
+  }
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Hpe(tools::RunRun, {"run", "--source", dir, "--quiet", "--no-pose", "--frames", "3", "--board", board}), 0);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("GPIO /dev/gpiochip0: looking line 3"), std::string::npos);
+  EXPECT_EQ(chip.requests(3), 2);
+  EXPECT_EQ(chip.requests(6), 2);
   // A busy line is a clear error before any frame.
   chip.MarkBusy(3);
   testing::internal::CaptureStderr();

@@ -1,4 +1,4 @@
-hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp)
+hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp board_file_test.cpp LIBS hpe_tools_board)
 # PNG files are read back with libpng's decoder where the build writes PNG.
 find_package(PNG QUIET)
 if(HPE_HAVE_PNG AND PNG_FOUND)
@@ -60,14 +60,13 @@ if(HPE_HOST_TOOLS)
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_robot_set hpe.run_rendered_portrait_set PROPERTIES LABELS cli)
   # Issue 12: raw frames (lens distortion, vertical misalignment) rectified by
-  # the pipeline through the calibration's tables. On this seed's distorted
-  # rendering one person's 14-frame sequence is lost (a false face seeds the
-  # skin model; the depth silhouette then fails); undistorted it is 160 of 160.
-  # Over seeds 6061, 6063, 6064: distorted 466 of 480, undistorted 478 of 480.
+  # the pipeline through the calibration's tables. Seed 6061 is the hardest of
+  # the three measured (README "The robot's devices"): 155 of 160 on the true
+  # head distorted, 160 undistorted.
   add_test(NAME hpe.run_rendered_distorted_set
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/distorted_6061
                    "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 6061 --distort"
-                   -DMIN_PCT=90 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
+                   -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_distorted_set PROPERTIES LABELS cli)
   # Issue 16: real people (open collars, short sleeves, hats) seated with the
   # head 0.6 m from the camera, the face about 0.5 m: with the default range

@@ -29,6 +29,7 @@
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
+#include "tools/lib/board/board_file.h"
 
 #if HPE_HAVE_DEFAULT_MODEL
 // The default pose model (tools/train/models/default_pose.blob), linked in.
@@ -215,7 +216,9 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
                  frame, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, r.head_z_mm,
                  depth.last_score_q8() / 256.0);
   } else if (!r.head_found && fp.depth_fallback) {
-    std::fprintf(stderr, "frame %lld depth silhouette: %s\n", frame, face::DepthHeadCheckName(depth.last_check()));
+    std::fprintf(stderr, "frame %lld depth silhouette: %s (best template score %.2f%s)\n", frame,
+                 face::DepthHeadCheckName(depth.last_check()), depth.last_score_q8() / 256.0,
+                 gate != nullptr ? ", inside the tracking gate" : "");
   }
   if (!p.tracker().skin_model().valid() && !r.model_built) return;  // no skin model: no blobs this frame
   const std::span<const face::Blob> blobs = p.tracker().blobs();
@@ -336,7 +339,33 @@ int RunRun(int argc, char** argv) {
   args.Option("--led-line", "N", "status LED line: off without a person, slow blink while searching, on while tracking",
               &led_line, -1, 4095);
   args.Flag("--gpio-active-low", "the lines are active low", &gpio_active_low);
+  std::string board_path;
+  args.Option("--board", "FILE",
+              "board file: the camera and GPIO lines as key = value lines (source, usb_swap, usb_bayer, usb_device, "
+              "gpio_chip, looking_line, led_line, active_low); options given here win",
+              &board_path);
   if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (!board_path.empty()) {
+    std::vector<uint8_t> bytes;
+    std::string berr;
+    BoardFile board;
+    if (!cli::ReadFile(board_path, &bytes, &berr) ||
+        !ParseBoardFile(std::string(bytes.begin(), bytes.end()), board_path, &board, &berr)) {
+      std::fprintf(stderr, "hpe run: %s\n", berr.c_str());
+      return cli::kExitFailure;
+    }
+    const auto take = [&](const char* option, auto& from, auto* to) {
+      if (from && !args.Given(option)) *to = *from;
+    };
+    take("--source", board.source, &source);
+    take("--usb-swap", board.usb_swap, &usb_swap);
+    take("--usb-bayer", board.usb_bayer, &usb_bayer);
+    take("--usb-device", board.usb_device, &usb_device);
+    take("--gpio-chip", board.gpio_chip, &gpio_chip);
+    take("--looking-line", board.looking_line, &looking_line);
+    take("--led-line", board.led_line, &led_line);
+    take("--gpio-active-low", board.active_low, &gpio_active_low);
+  }
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (disparities > 0) {
     cfg.range_from_calibration = false;
