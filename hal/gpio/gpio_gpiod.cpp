@@ -3,6 +3,7 @@
 #include <gpiod.h>
 
 #include <cerrno>
+#include <cstdio>
 
 #include "hal/gpio/gpio.h"
 
@@ -60,7 +61,13 @@ GpioStatus GpiodOutputs::Open(const GpioConfig& cfg) {
   }
   return GpioStatus::kOk;
 #else
-  gpiod_chip* chip = gpiod_chip_open(cfg.chip);
+  // v2 opens paths only: a name ("gpiochip0") is the node of that name in /dev.
+  char path[64];
+  if (cfg.chip[0] != '/') {
+    const int n = std::snprintf(path, sizeof path, "/dev/%s", cfg.chip);
+    if (n <= 0 || static_cast<size_t>(n) >= sizeof path) return GpioStatus::kInvalidArgument;
+  }
+  gpiod_chip* chip = gpiod_chip_open(cfg.chip[0] == '/' ? cfg.chip : path);
   if (chip == nullptr) return GpioStatus::kNoChip;
   chip_ = chip;
   for (int i = 0; i < 2; ++i) {
