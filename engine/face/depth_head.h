@@ -94,6 +94,8 @@ class DepthHeadFinder {
   Status Find(DisparityView disparity, const HeadPrior* prior, GrayView mask, Blob* blob, HeadCandidate* out);
 
   DepthHeadCheck last_check() const { return check_; }
+  // A new disparity range's unmatched left columns (clamped to 0..kMaxImageWidth).
+  void set_unseen_left_px(int32_t px) { p_.unseen_left_px = px < 0 ? 0 : px > kMaxImageWidth ? kMaxImageWidth : px; }
   // Template score of the best silhouette of the last Find() (Q8, may be < 0).
   int32_t last_score_q8() const { return score_; }
 

@@ -46,6 +46,12 @@ Status FaceTracker::Init(const FaceTrackerParams& params, const CameraGeometry& 
   return Status::kOk;
 }
 
+void FaceTracker::SetRange(int32_t nearest_mm, int32_t unseen_left_px) {
+  params_.face_check.nearest_mm = nearest_mm;
+  params_.depth_head.unseen_left_px = unseen_left_px;
+  depth_.set_unseen_left_px(unseen_left_px);
+}
+
 void FaceTracker::Reset() {
   model_.Reset();
   frames_without_head_ = 0;

@@ -160,6 +160,10 @@ class FaceTracker {
   // for rebuild_after_frames frames, or the gate is off).
   bool Gate(HeadPrior* gate) const;
   void Reset();
+  // The disparity range changed (the pipeline's near-range fallback): the
+  // nearest depth it sees (face_check.nearest_mm) and the image columns on
+  // the left it never matches (depth_head.unseen_left_px). Keeps the state.
+  void SetRange(int32_t nearest_mm, int32_t unseen_left_px);
 
   static constexpr size_t kImageBytes = Scratch::kImageBytes;
   // Memory plan (pipeline.h).

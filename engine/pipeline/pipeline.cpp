@@ -68,6 +68,10 @@ Status PipelineConfig::Validate() const {
   if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
   if (near_mm < 100 || near_mm > 20000 || far_mm <= near_mm || far_mm > 20000) return Status::kInvalidArgument;
+  if (near_fallback_mm != 0 && (near_fallback_mm < 100 || near_fallback_mm >= near_mm)) return Status::kInvalidArgument;
+  if (narrow_after_frames < 1 || narrow_after_frames > 10000 || widen_after_frames < 1 || widen_after_frames > 10000) {
+    return Status::kInvalidArgument;
+  }
   HPE_RETURN_IF_ERROR(looking.Validate());
   if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000) {
     return Status::kInvalidArgument;
@@ -104,6 +108,15 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (cfg.range_from_calibration) {
     HPE_RETURN_IF_ERROR(stereo::RangeForDepths(geometry_, cfg.near_mm, cfg.far_mm, &cfg.stereo));
   }
+  has_near_range_ = false;
+  if (cfg.range_from_calibration && cfg.near_fallback_mm > 0) {
+    near_stereo_ = cfg.stereo;
+    has_near_range_ = stereo::RangeForDepths(geometry_, cfg.near_fallback_mm, cfg.far_mm, &near_stereo_) == Status::kOk;
+  }
+  normal_nearest_mm_ = stereo::NearestDepthMm(geometry_, cfg.stereo);
+  near_nearest_mm_ = has_near_range_ ? stereo::NearestDepthMm(geometry_, near_stereo_) : normal_nearest_mm_;
+  wide_ = false;
+  beyond_frames_ = lost_frames_ = 0;
   cfg.face.face_check.nearest_mm = stereo::NearestDepthMm(geometry_, cfg.stereo);
   cfg.face.depth_head.unseen_left_px =
       Max(0, cfg.stereo.block_size / 2 + cfg.stereo.min_disparity + cfg.stereo.num_disparities - 1);
@@ -130,6 +143,7 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   height_ = calibration->height;
   frame_ = 0;
   have_last_head_ = false;
+  if (has_near_range_) HPE_RETURN_IF_ERROR(UseRange(true));  // searching: nobody tracked yet
   initialised_ = true;
   return Status::kOk;
 }
@@ -188,6 +202,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   if (out == nullptr) return Status::kInvalidArgument;
   if (!colour.IsValid() || colour.width() != width_ || colour.height() != height_) return Status::kInvalidArgument;
   PoseResult r;
+  r.wide_range = wide_;
   r.frame = frame_++;
   r.timestamp_us = timestamp_us;
   const int64_t t0 = Now();
@@ -268,6 +283,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     have_last_head_ = false;
   }
   HPE_RETURN_IF_ERROR(EstimatePose(&r));
+  UpdateRange(r);
   const int64_t t5 = Now();
 
   r.rectify_us = static_cast<int32_t>(t1 - t0);
@@ -277,6 +293,29 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   r.pose_us = static_cast<int32_t>(t5 - t4);
   r.total_us = static_cast<int32_t>(t5 - t0);
   *out = r;
+  return Status::kOk;
+}
+
+void Pipeline::UpdateRange(const PoseResult& r) {
+  if (!has_near_range_) return;
+  const bool near = r.nearer_than_range || (r.head_found && r.head_z_mm <= config_.near_mm + config_.near_mm / 8);
+  lost_frames_ = r.head_found ? 0 : lost_frames_ + 1;
+  beyond_frames_ = r.head_found && !near ? beyond_frames_ + 1 : 0;
+  // The ranges were checked at Init: switching cannot fail.
+  if (wide_ && beyond_frames_ >= config_.narrow_after_frames) {
+    (void)UseRange(false);
+  } else if (!wide_ && (near || lost_frames_ >= config_.widen_after_frames)) {
+    (void)UseRange(true);
+  }
+}
+
+Status Pipeline::UseRange(bool wide) {
+  const stereo::MatcherParams& p = wide ? near_stereo_ : config_.stereo;
+  HPE_RETURN_IF_ERROR(matcher_.Init(p, &arena_.stereo));
+  const int32_t nearest = wide ? near_nearest_mm_ : normal_nearest_mm_;
+  tracker_.SetRange(nearest, Max(0, p.block_size / 2 + p.min_disparity + p.num_disparities - 1));
+  wide_ = wide;
+  beyond_frames_ = lost_frames_ = 0;
   return Status::kOk;
 }
 

@@ -46,11 +46,23 @@ struct PipelineConfig {
   // matcher's min_disparity and num_disparities by the range that sees
   // near_mm .. far_mm with the calibration's camera (stereo::RangeForDepths:
   // 0..47 px, people from 0.99 m, for f = 515 px, B = 90 mm; 0.6 m would be
-  // 0..79 px, which today costs head finding at the image's left edge and
-  // with noisy ceilings: see tools/run/README.md). false: stereo's range as
+  // 0..79 px, which costs head finding at the image's left edge and with
+  // noisy ceilings when searched all the time). false: stereo's range as
   // given. 100..20000 mm.
   bool range_from_calibration = true;
   int32_t near_mm = 1000, far_mm = 4000;
+  // Near people: while no head is tracked (and when a face or head is
+  // nearer than the range sees, PoseResult::nearer_than_range) the search
+  // uses the wider range near_fallback_mm .. far_mm (0..95 px at 0.5 m for
+  // the camera above); once the head has been beyond near_mm + 1/8 for
+  // narrow_after_frames frames, the normal range, whose depth silhouette is
+  // more robust, until the head is nearer again or lost for
+  // widen_after_frames frames. 0 = off (also when the wider range would need
+  // more than 128 disparities, or with range_from_calibration false).
+  // 0 or 100..near_mm - 1; 1..10000 frames.
+  int32_t near_fallback_mm = 500;
+  int32_t narrow_after_frames = 3;
+  int32_t widen_after_frames = 2;
   // The seed detector: faces from 24 px, and 2 neighbours instead of
   // OpenCV's 3, since every detection must also pass the depth check before
   // it seeds the skin model (measured on 4 rendered sets, 1920 frames with a
@@ -127,6 +139,8 @@ struct PoseResult {
   // so; the depth check cannot measure it), or the head's disparity is at
   // the range's end: step back, or a wider range (near_mm).
   bool nearer_than_range = false;
+  // This frame searched the wider near range (near_fallback_mm).
+  bool wide_range = false;
   int32_t stereo_pixels = 0;      // pixels whose disparity was computed
   // Per-stage time in microseconds from the clock given to Init (0 without).
   int32_t rectify_us = 0, stereo_us = 0, detect_us = 0, face_us = 0, pose_us = 0, total_us = 0;
@@ -191,8 +205,11 @@ class Pipeline {
   std::span<const uint8_t> pattern() const { return estimator_.pattern(); }
   const pose::PoseModel* model() const { return model_; }
   const face::FaceDetections& detections() const { return detections_; }
-  // The matcher's parameters in use (the range derived at Init).
+  // The matcher's parameters of the normal range (derived at Init), and of
+  // the wider near range (valid when has_near_range()).
   const stereo::MatcherParams& stereo_params() const { return config_.stereo; }
+  bool has_near_range() const { return has_near_range_; }
+  const stereo::MatcherParams& near_stereo_params() const { return near_stereo_; }
   const CameraGeometry& geometry() const { return geometry_; }
 
  private:
@@ -215,6 +232,14 @@ class Pipeline {
   uint32_t frame_ = 0;
   bool have_last_head_ = false;
   Rect last_head_;
+  // The near-range fallback (PipelineConfig::near_fallback_mm).
+  Status UseRange(bool wide);
+  void UpdateRange(const PoseResult& r);
+  bool has_near_range_ = false;
+  bool wide_ = false;
+  int32_t beyond_frames_ = 0, lost_frames_ = 0;
+  stereo::MatcherParams near_stereo_;
+  int32_t normal_nearest_mm_ = 0, near_nearest_mm_ = 0;
 
   ScratchArena arena_;
   stereo::StereoMatcher matcher_;

@@ -69,17 +69,29 @@ if(HPE_HOST_TOOLS)
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_distorted_set PROPERTIES LABELS cli)
   # Issue 16: real people (open collars, short sleeves, hats) seated with the
-  # head 0.6 m from the camera, the face about 0.5 m: with the default range
-  # (people from 1 m) they are reported as nearer than it; with --near-mm 500
-  # their heads are found.
+  # head 0.6 m from the camera, the face about 0.5 m: found with the defaults
+  # (the search uses the wider range while nobody is tracked), and with
+  # --near-mm 500; without the wider range they are reported as nearer than
+  # the range. With the head 0.4 m away they are nearer than even the wider
+  # range, and reported so.
   set(_near_synth "--scenario portrait --people real --distance 600:650 --persons 2 --frames 10 --empty 2 --size 640x480 --seed 4243")
-  add_test(NAME hpe.run_near_person_reported
+  add_test(NAME hpe.run_near_person_found
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/near_4243a
-                   "-DSYNTH=${_near_synth}" -DMIN_PCT=0 -DEXPECT_NEARER=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
+                   "-DSYNTH=${_near_synth}" -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
+  add_test(NAME hpe.run_near_person_reported_without_the_wider_range
+           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/near_4243c
+                   "-DSYNTH=${_near_synth}" -DMIN_PCT=0 -DEXPECT_NEARER=1 "-DRUN=--near-fallback-mm 0"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   add_test(NAME hpe.run_near_person_found_with_near_mm
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/near_4243b
                    "-DSYNTH=${_near_synth}" -DMIN_PCT=95 "-DRUN=--near-mm 500" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
-  set_tests_properties(hpe.run_near_person_reported hpe.run_near_person_found_with_near_mm PROPERTIES LABELS cli)
+  add_test(NAME hpe.run_near_person_beyond_the_range_reported
+           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/near_4251
+                   "-DSYNTH=--scenario portrait --people real --distance 380:420 --persons 2 --frames 10 --empty 2 --size 640x480 --seed 4251"
+                   -DMIN_PCT=0 -DEXPECT_NEARER=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
+  set_tests_properties(hpe.run_near_person_found hpe.run_near_person_reported_without_the_wider_range
+                       hpe.run_near_person_found_with_near_mm hpe.run_near_person_beyond_the_range_reported
+                       PROPERTIES LABELS cli)
   add_test(NAME hpe.bench_help COMMAND hpe bench --help)
   set_tests_properties(hpe.bench_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe bench BENCH.*stereo.*detect" LABELS cli)
   add_test(NAME hpe.bench_unknown COMMAND hpe bench frobnicate)

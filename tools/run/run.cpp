@@ -299,6 +299,9 @@ int RunRun(int argc, char** argv) {
   args.Option("--near-mm", "MM", "nearest person distance to see (sets the disparity range with the calibration)",
               &cfg.near_mm, 100, 20000);
   args.Option("--far-mm", "MM", "farthest person distance to see", &cfg.far_mm, 200, 20000);
+  args.Option("--near-fallback-mm", "MM",
+              "a face nearer than --near-mm widens the search to people from MM until they step back (0 = never)",
+              &cfg.near_fallback_mm, 0, 20000);
   args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
@@ -373,6 +376,13 @@ int RunRun(int argc, char** argv) {
     cfg.stereo.min_disparity = 0;
   }
   if (cfg.far_mm <= cfg.near_mm) return args.UsageError("--far-mm must be larger than --near-mm");
+  if (cfg.near_fallback_mm >= cfg.near_mm) {
+    if (args.Given("--near-fallback-mm")) return args.UsageError("--near-fallback-mm must be below --near-mm");
+    cfg.near_fallback_mm = 0;  // --near-mm itself reaches as near: nothing to fall back to
+  }
+  if (cfg.near_fallback_mm != 0 && cfg.near_fallback_mm < 100) {
+    return args.UsageError("--near-fallback-mm must be 0 or at least 100");
+  }
   if (cfg.stereo.block_size % 2 == 0) return args.UsageError("--block must be odd");
   if (gpio_chip.empty() && (looking_line >= 0 || led_line >= 0)) {
     return args.UsageError("--looking-line and --led-line need --gpio-chip");
@@ -603,7 +613,7 @@ int RunRun(int argc, char** argv) {
                                                                   : ds.frames.size());
   cli::Progress progress("hpe run", total);
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
-  int by_depth = 0, nearer_frames = 0;
+  int by_depth = 0, nearer_frames = 0, wide_frames = 0;
   double err_x = 0, err_y = 0, err_z = 0;
   std::vector<double> frame_ms;
   AngleErrors raw_err, filtered_err;
@@ -660,6 +670,7 @@ int RunRun(int argc, char** argv) {
     }
     ++n;
     nearer_frames += r.nearer_than_range;
+    wide_frames += r.wide_range;
     const bool person = f != nullptr && f->person >= 0 && f->z_mm.has_value();
     const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
     with_person += person;
@@ -790,11 +801,22 @@ int RunRun(int argc, char** argv) {
   std::fprintf(stderr, "hpe run: disparities %d..%d px: people seen from %d mm%s\n", used.min_disparity,
                used.min_disparity + used.num_disparities - 1, nearest_mm,
                cfg.range_from_calibration ? "" : " (--disparities)");
+  const int32_t nearest_wide_mm =
+      g_pipeline.has_near_range() ? stereo::NearestDepthMm(g_pipeline.geometry(), g_pipeline.near_stereo_params()) : 0;
+  if (wide_frames > 0) {
+    const stereo::MatcherParams& wp = g_pipeline.near_stereo_params();
+    std::fprintf(stderr,
+                 "hpe run: %d frames searched the wider range %d..%d px (people from %d mm): nobody tracked yet, "
+                 "or the head nearer than %d mm\n",
+                 wide_frames, wp.min_disparity, wp.min_disparity + wp.num_disparities - 1, nearest_wide_mm,
+                 cfg.near_mm + cfg.near_mm / 8);
+  }
   if (nearer_frames > 0) {
     std::fprintf(stderr,
                  "hpe run: in %d frames a face or head was nearer than the disparity range sees (%d mm): "
-                 "the person must step back, or pass a smaller --near-mm\n",
-                 nearer_frames, nearest_mm);
+                 "the person must step back%s\n",
+                 nearer_frames, g_pipeline.has_near_range() ? nearest_wide_mm : nearest_mm,
+                 g_pipeline.has_near_range() ? ", or pass a smaller --near-fallback-mm" : ", or pass a smaller --near-mm");
   }
   if (indicator) {
     std::fprintf(stderr, "hpe run: GPIO %s: looking line %d %s, LED line %d %s at the end\n", gpio_chip.c_str(),
