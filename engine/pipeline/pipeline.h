@@ -45,10 +45,10 @@ struct PipelineConfig {
   // The working distance: with range_from_calibration, Init replaces the
   // matcher's min_disparity and num_disparities by the range that sees
   // near_mm .. far_mm with the calibration's camera (stereo::RangeForDepths:
-  // 0..47 px, people from 0.99 m, for f = 515 px, B = 90 mm; 0.6 m would be
-  // 0..79 px, which costs head finding at the image's left edge and with
-  // noisy ceilings when searched all the time). false: stereo's range as
-  // given. 100..20000 mm.
+  // 0..47 px, people from 0.99 m, for f = 515 px, B = 90 mm; searched all
+  // the time, 0.6 m (0..79 px) costs head finding at the image's left edge
+  // and with noisy ceilings, hence the switch below). false: stereo's range
+  // as given (no switch). 100..20000 mm.
   bool range_from_calibration = true;
   int32_t near_mm = 1000, far_mm = 4000;
   // Near people: while no head is tracked (and when a face or head is
