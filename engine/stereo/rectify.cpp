@@ -32,7 +32,11 @@ int16_t RemapTable::SourceY(int32_t x, int32_t y) const {
                  2);
 }
 
-Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
+namespace {
+
+// The checks RemapBilinear and RemapBilinearRgb make once per call.
+template <typename Src, typename Dst>
+Status CheckRemap(const Src& src, const RemapTable& table, const Dst& dst) {
   if (!src.IsValid() || !dst.IsValid()) return Status::kInvalidArgument;
   if (src.width() > kMaxImageWidth || src.height() > kMaxImageHeight || dst.width() > kMaxImageWidth ||
       dst.height() > kMaxImageHeight) {
@@ -41,6 +45,13 @@ Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
   if (!table.IsValid() || table.width != dst.width() || table.height != dst.height()) {
     return Status::kInvalidArgument;
   }
+  return Status::kOk;
+}
+
+}  // namespace
+
+Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
+  HPE_RETURN_IF_ERROR(CheckRemap(src, table, dst));
   const int32_t stride = src.stride_bytes();
   const remap::RemapRowFn row =
       remap::SimdRowApplies(src.width(), stride) ? remap::SimdRemapRow() : remap::ScalarRemapRow();
@@ -53,14 +64,7 @@ Status RemapBilinear(ConstGrayView src, const RemapTable& table, GrayView dst) {
 }
 
 Status RemapBilinearRgb(ConstRgbView src, const RemapTable& table, RgbView dst) {
-  if (!src.IsValid() || !dst.IsValid()) return Status::kInvalidArgument;
-  if (src.width() > kMaxImageWidth || src.height() > kMaxImageHeight || dst.width() > kMaxImageWidth ||
-      dst.height() > kMaxImageHeight) {
-    return Status::kCapacityExceeded;
-  }
-  if (!table.IsValid() || table.width != dst.width() || table.height != dst.height()) {
-    return Status::kInvalidArgument;
-  }
+  HPE_RETURN_IF_ERROR(CheckRemap(src, table, dst));
   const int32_t w = src.width();
   const int32_t h = src.height();
   const uint32_t max_sx = static_cast<uint32_t>(w - 1) << kRemapFracBits;

@@ -2,16 +2,14 @@
 // fake outputs, and GpiodOutputs (libgpiod v1) against an emulated gpiochip.
 #include "hal/gpio/gpio.h"
 
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <memory>
 
 #include "tests/support/heap_guard.h"
 #if defined(HPE_GPIO_TEST_UMOCKDEV)
-#include <umockdev.h>
-
 #include "tests/hal/gpiochip_emulator.h"
+#include "tests/hal/umockdev_active.h"
 #endif
 
 namespace hpe::hal {
@@ -88,13 +86,7 @@ TEST(IndicatorDriver, WritesOnlyChangesToTheFakeAndNeverAllocates) {
 }
 
 #if defined(HPE_GPIO_TEST_UMOCKDEV)
-bool UmockdevActive() {
-  if (umockdev_in_mock_environment()) return true;
-  void* h = dlopen("libumockdev-preload.so.0", RTLD_NOW | RTLD_NOLOAD);
-  if (h == nullptr) return false;
-  dlclose(h);
-  return true;
-}
+using test::UmockdevActive;
 #define SKIP_WITHOUT_UMOCKDEV() \
   if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated gpiochip cannot run"
 

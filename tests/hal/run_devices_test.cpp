@@ -8,9 +8,6 @@
 // One executable per device (the CTest label), built from this file with
 // HPE_RUN_TEST_USB or HPE_RUN_TEST_GPIO. Skips where umockdev cannot run.
 #include <gtest/gtest.h>
-#include <umockdev.h>
-
-#include <dlfcn.h>
 
 #include <atomic>
 #include <chrono>
@@ -23,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/hal/umockdev_active.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
@@ -35,13 +33,7 @@
 namespace hpe {
 namespace {
 
-bool UmockdevActive() {
-  if (umockdev_in_mock_environment()) return true;
-  void* h = dlopen("libumockdev-preload.so.0", RTLD_NOW | RTLD_NOLOAD);
-  if (h == nullptr) return false;
-  dlclose(h);
-  return true;
-}
+using test::UmockdevActive;
 
 int Hpe(int (*cmd)(int, char**), std::vector<std::string> args) {
   std::vector<char*> argv;

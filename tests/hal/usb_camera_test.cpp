@@ -4,9 +4,6 @@
 #include "hal/camera/usb_camera.h"
 
 #include <gtest/gtest.h>
-#include <umockdev.h>
-
-#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/hal/umockdev_active.h"
 #include "tests/hal/uvc_emulator.h"
 #include "tests/support/heap_guard.h"
 #if defined(HPE_HAL_TEST_SYNTH)
@@ -30,15 +28,7 @@ using test::EmulatorConfig;
 using test::FrameFault;
 using test::UvcEmulator;
 
-// The preload is active when it is loaded into this process: linked in (as
-// CMake does here) or through LD_PRELOAD (umockdev-wrapper).
-bool UmockdevActive() {
-  if (umockdev_in_mock_environment()) return true;
-  void* h = dlopen("libumockdev-preload.so.0", RTLD_NOW | RTLD_NOLOAD);
-  if (h == nullptr) return false;
-  dlclose(h);
-  return true;
-}
+using test::UmockdevActive;
 
 #define SKIP_WITHOUT_UMOCKDEV()                                                                        \
   do {                                                                                                 \
