@@ -41,15 +41,16 @@ int Hpe(int (*cmd)(int, char**), std::vector<std::string> args) {
   return cmd(static_cast<int>(argv.size()), argv.data());
 }
 
-// A small rendered sequence: one person seated 1.2 to 1.6 m away, 8 frames
-// (with `empty` frames of the room alone before and after).
-std::string RenderSet(const std::string& name, bool distort_raw, int empty = 0) {
+// A small rendered sequence: one person seated 1.2 to 1.6 m away, `frames`
+// frames (with `empty` frames of the room alone before and after), at
+// `size` (the GPIO test's scenes are small: it is slow under ASan).
+std::string RenderSet(const std::string& name, bool distort_raw, int empty = 0, int frames = 8,
+                      const std::string& size = "640x480") {
   const std::string dir = (std::filesystem::temp_directory_path() / ("hpe_run_devices_" + name)).string();
   std::filesystem::remove_all(dir);
-  std::vector<std::string> a = {"synth", "-o", dir, "--scenario", "portrait", "--persons", "1", "--frames", "8",
-                                "--size", "640x480", "--distance", "1200:1600", "--seed", "7201", "--quiet"};
-  a.push_back("--empty");
-  a.push_back(std::to_string(empty));
+  std::vector<std::string> a = {"synth",   "-o",  dir,  "--scenario", "portrait", "--persons", "1",
+                                "--frames", std::to_string(frames), "--size", size, "--distance", "1200:1600",
+                                "--seed",   "7201", "--quiet", "--empty", std::to_string(empty)};
   if (distort_raw) {
     a.push_back("--distort");
     a.push_back("--raw");
@@ -166,7 +167,7 @@ TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug)
 // `hpe calib FILE` converts the same text from a file.
 TEST(RunUsb, CalibFromTheCameraEqualsCalibFromTheFile) {
   if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
-  const std::string dir = RenderSet("calib", true);
+  const std::string dir = RenderSet("calib", true, 0, 1);  // for its calib.ini
   test::EmulatorConfig ec;
   ec.width = 640;
   ec.height = 480;
@@ -213,8 +214,8 @@ TEST(RunUsb, ClearErrorsWithoutACameraOrACalibration) {
 
 TEST(RunGpio, LookingLineAndLedFollowTheRunOnTheEmulatedChip) {
   if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated gpiochip cannot run";
-  // The room alone for 10 frames (0.67 s) before and after the person.
-  const std::string dir = RenderSet("gpio", false, 10);
+  // The room alone for 9 frames (0.6 s) before and after the person, at 320x240.
+  const std::string dir = RenderSet("gpio", false, 9, 6, "320x240");
   test::GpioChipEmulator chip;
   ASSERT_TRUE(chip.ok());
   const std::string csv = dir + "/gpio.csv";
