@@ -22,7 +22,8 @@ Status FaceCheckParams::Validate() const {
   if (min_face_width_mm <= 0 || max_face_width_mm <= min_face_width_mm || max_face_width_mm > 2000) {
     return Status::kInvalidArgument;
   }
-  if (nearest_mm < 0 || nearest_mm > 20000 || typical_face_width_mm < min_face_width_mm ||
+  if (nearest_mm < 0 || nearest_mm > 20000 || farthest_mm < 0 || farthest_mm > 20000 ||
+      typical_face_width_mm < min_face_width_mm ||
       typical_face_width_mm > max_face_width_mm) {
     return Status::kInvalidArgument;
   }
@@ -149,6 +150,7 @@ const char* FaceCheckName(FaceCheck c) {
     case FaceCheck::kNoBody: return "no body below";
     case FaceCheck::kNotTop: return "not the top of a silhouette";
     case FaceCheck::kNearerThanRange: return "nearer than the disparity range";
+    case FaceCheck::kBeyondRange: return "beyond the farthest person distance";
   }
   return "unknown";
 }
@@ -179,6 +181,10 @@ Status VerifyFaceByDepth(const Rect& box, DisparityView disparity_view,
   const int32_t width_mm = SizeMm(g, box.w, z);
   if (width_mm < p.min_face_width_mm || width_mm > p.max_face_width_mm) {
     if (nearer) verdict = FaceCheck::kNearerThanRange;
+    return Status::kNoData;
+  }
+  if (p.farthest_mm > 0 && z > p.farthest_mm + p.farthest_mm / 8) {
+    verdict = FaceCheck::kBeyondRange;
     return Status::kNoData;
   }
   verdict = FaceCheck::kNoBody;

@@ -128,6 +128,10 @@ struct FaceCheckParams {
   // measured. nearest_mm is set by the pipeline from its
   // matcher's range. 0..20000; typical: min..max_face_width_mm.
   int32_t nearest_mm = 0;
+  // The farthest person distance looked for (mm; 0 = no limit): a face
+  // deeper than farthest_mm + farthest_mm / 8 fails (kBeyondRange). Set by the
+  // pipeline from its far_mm. 0..20000.
+  int32_t farthest_mm = 0;
   int32_t typical_face_width_mm = 165;
   Status Validate() const;
 };
@@ -140,6 +144,7 @@ enum class FaceCheck : uint8_t {
   kNoBody,      // nothing person-like at its depth below it
   kNotTop,      // what is above it is at its depth (a face on a wall or a poster)
   kNearerThanRange,  // its size puts it nearer than the disparity range sees
+  kBeyondRange,      // deeper than the farthest person distance looked for
 };
 const char* FaceCheckName(FaceCheck c);
 

@@ -118,6 +118,9 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   wide_ = false;
   beyond_frames_ = lost_frames_ = 0;
   cfg.face.face_check.nearest_mm = stereo::NearestDepthMm(geometry_, cfg.stereo);
+  // A face beyond the working distance is no person to track (a face-like
+  // pattern on a far shelf passed the other checks and seeded the skin model).
+  if (cfg.range_from_calibration) cfg.face.face_check.farthest_mm = cfg.far_mm;
   cfg.face.depth_head.unseen_left_px =
       Max(0, cfg.stereo.block_size / 2 + cfg.stereo.min_disparity + cfg.stereo.num_disparities - 1);
   HPE_RETURN_IF_ERROR(depth_.Init(geometry_));

@@ -481,6 +481,35 @@ TEST(VerifyFaceByDepth, KeepsAPersonRefusesAPosterAndAWrongSize) {
   EXPECT_EQ(why, FaceCheck::kNoDepth);
 }
 
+// A face beyond the farthest person distance (with its 1/8 margin) fails,
+// one inside it passes; 0 means no limit.
+TEST(VerifyFaceByDepth, AFaceBeyondTheFarthestPersonDistanceFails) {
+  for (int z_true : {1600, 2200}) {
+    test::SceneOptions o;
+    o.z_mm = z_true;
+    test::Scene s = MakeScene(o);
+    const CameraGeometry g = test::Scene::Geometry();
+    int32_t z = 0;
+    FaceCheck why = FaceCheck::kNoDepth;
+    FaceCheckParams p;
+    ASSERT_EQ(VerifyFaceByDepth(s.head, s.disparity(), g, p, &z, &why), Status::kOk) << z_true;
+    p.farthest_mm = 1800;  // deepest accepted: 2025 mm
+    const Status st = VerifyFaceByDepth(s.head, s.disparity(), g, p, &z, &why);
+    if (z_true == 1600) {
+      EXPECT_EQ(st, Status::kOk);
+      EXPECT_EQ(why, FaceCheck::kPassed);
+    } else {
+      EXPECT_NEAR(z, z_true, 60);
+      EXPECT_EQ(st, Status::kNoData);
+      EXPECT_EQ(why, FaceCheck::kBeyondRange);
+      EXPECT_STREQ(FaceCheckName(why), "beyond the farthest person distance");
+    }
+  }
+  FaceCheckParams bad;
+  bad.farthest_mm = -1;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidArgument);
+}
+
 TEST(VerifyFaceByDepth, PlainClothingWithFewMatchesIsStillABody) {
   const test::Scene s = MakeScene(test::SceneOptions{});
   const CameraGeometry g = test::Scene::Geometry();

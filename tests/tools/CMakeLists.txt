@@ -60,12 +60,12 @@ if(HPE_HOST_TOOLS)
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_robot_set hpe.run_rendered_portrait_set PROPERTIES LABELS cli)
   # Issue 12: raw frames (lens distortion, vertical misalignment) rectified by
-  # the pipeline through the calibration's tables. Seed 6061 is the hardest of
-  # the three measured (README "The robot's devices"): 155 of 160 on the true
-  # head distorted, 160 undistorted.
+  # the pipeline through the calibration's tables. Seed 6071 was used for
+  # nothing else (the far-face refusal was found on seed 6061): 160 of 160 on
+  # the true head both distorted and undistorted (README "The robot's devices").
   add_test(NAME hpe.run_rendered_distorted_set
-           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/distorted_6061
-                   "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 6061 --distort"
+           COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/distorted_6071
+                   "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 6071 --distort"
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_distorted_set PROPERTIES LABELS cli)
   # Issue 16: real people (open collars, short sleeves, hats) seated with the
