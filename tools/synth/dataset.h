@@ -37,6 +37,7 @@ struct SynthOptions {
   std::vector<LightingKind> lightings{LightingKind::kDaylight};
   Scenario scenario = Scenario::kPortrait;
   float tilt_range = 60;
+  bool gaze_targets = false;  // robot: look at targets around the room (MotionConfig::gaze_targets)
   // classic: today's people (bytes unchanged); real: open collars, turtlenecks, short
   // sleeves, skin-coloured shirts, hats, hair in front of the shoulders, more beards.
   PeopleKind people = PeopleKind::kClassic;

@@ -55,6 +55,12 @@ int RunSynth(int argc, char** argv) {
   args.Option("--focal", "PX", "focal length in pixels (0: 515 at 640 wide, scaled)", &focal, 0, 10000);
   args.Option("--fps", "HZ", "frame rate for time_us", &fps, 1, 240);
   args.Option("--tilt-range", "DEG", "robot scenario: tilt uniform in +-DEG", &tilt_range, 0, 90);
+  std::string gaze = "uniform";
+  args.Option("--gaze", "G",
+              "robot scenario: uniform (pan +-90, tilt +-DEG, roll +-20, uniform) or targets (looking at targets "
+              "around the room as in the thesis' robot scenario: pan +-90 uniform, tilt toward targets 0.4-2.4 m "
+              "high, roll N(0, 6 deg))",
+              &gaze);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
   int64_t preview = -1;
   args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
@@ -105,6 +111,8 @@ int RunSynth(int argc, char** argv) {
   o.focal = static_cast<float>(focal);
   o.fps = static_cast<float>(fps);
   o.tilt_range = static_cast<float>(tilt_range);
+  if (gaze != "uniform" && gaze != "targets") return args.UsageError("--gaze must be uniform or targets");
+  o.gaze_targets = gaze == "targets";
   o.mask = !no_mask;
   o.noise = !no_noise;
   o.progress = !quiet;

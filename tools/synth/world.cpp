@@ -141,6 +141,12 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
   // Head angles: fixations and minimum-jerk gaze shifts (pan, tilt, roll together).
   auto target = [&](float prev_pan) {
     (void)prev_pan;
+    if (robot && cfg.gaze_targets) {
+      const float eye = person.standing_pivot_height + 90.0f;  // the eyes are about 90 mm above the neck pivot
+      const float pan = r.Uniform(-90, 90);
+      const float tilt = std::atan2(r.Uniform(400, 2400) - eye, r.Uniform(1200, 4000)) * 57.29578f;
+      return Vec3(pan, tilt, Clamp(r.Gauss() * 6.0f, -25, 25));
+    }
     if (robot) return Vec3(r.Uniform(-90, 90), r.Uniform(-cfg.tilt_range, cfg.tilt_range), r.Uniform(-20, 20));
     return Vec3(Clamp(r.Gauss() * 35.0f, -90, 90), Clamp(r.Gauss() * 14.0f - 2.0f, -60, 60),
                 Clamp(r.Gauss() * 7.0f, -30, 30));

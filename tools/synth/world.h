@@ -39,6 +39,11 @@ struct MotionConfig {
   float camera_height = 1200;
   float half_fov_tan = 0.62f;  // (width / 2) / f
   float tilt_range = 60;       // robot: uniform tilt in +-tilt_range
+  // robot: instead, the person looks at targets spread around the room (the
+  // thesis' robot scenario, 3.3: pointing at targets, head turned to them):
+  // pan uniform in +-90, tilt toward a target 0.4-2.4 m above the floor and
+  // 1.2-4 m away from the eyes, roll N(0, 6 deg). tilt_range is then unused.
+  bool gaze_targets = false;
   // Neck pivot distance from the camera (z, mm) for portrait and robot; 0, 0:
   // the scenario's own range (portrait 1300-2200, robot 1100-3000).
   float distance_min = 0, distance_max = 0;
