@@ -174,7 +174,18 @@ Rect Pipeline::DetectRegion() const {
   return GrownInside(h, m, m, width_, height_);
 }
 
-void Pipeline::CollectHeadPoints(const Rect& box, int32_t area) {
+void Pipeline::CollectHeadPoints(const Rect& head, int32_t area, int32_t head_z_mm) {
+  const pose::SampleRegion region = model_ != nullptr ? model_->sample_region() : config_.samples;
+  const bool band = region == pose::SampleRegion::kHeadBand;
+  Rect box = head;
+  int32_t z_lo = 0, z_hi = -1;  // empty band: the mask alone
+  if (band) {
+    const int32_t x0 = Max(0, head.x - head.w / 4), x1 = Min(width_, head.x + head.w + head.w / 4);
+    box = Rect{x0, head.y, x1 - x0, head.h};
+    area = box.w * box.h;
+    z_lo = head_z_mm - pose::kBandNearMm;
+    z_hi = head_z_mm + pose::kBandFarMm;
+  }
   point_step_ = 1;
   while (area / (point_step_ * point_step_) > kMaxHeadPoints) ++point_step_;
   num_points_ = 0;
@@ -186,8 +197,9 @@ void Pipeline::CollectHeadPoints(const Rect& box, int32_t area) {
     const int16_t* dr = d.Row(y);
     const uint8_t* g = gray.Row(y);
     for (int32_t x = box.x; x < box.x + box.w && num_points_ < kMaxHeadPoints; x += point_step_) {
-      if (m[x] == 0 || dr[x] <= 0) continue;  // kInvalidDisparity is negative
+      if (dr[x] <= 0) continue;  // kInvalidDisparity is negative
       const int32_t z = depth_.DepthMm(dr[x]);
+      if (m[x] == 0 && (z < z_lo || z > z_hi)) continue;
       HeadSample& p = points_[num_points_++];
       p.z_mm = z;
       p.x_mm = CameraMm(geometry_, 16 * x, geometry_.cx_q4, z);
@@ -276,7 +288,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.head_y_mm = fr.head.centre_y_mm;
     r.head_z_mm = fr.head.centre_z_mm;
     r.confidence = fr.head.confidence;
-    CollectHeadPoints(r.head_box, r.mask_pixels);
+    CollectHeadPoints(r.head_box, r.mask_pixels, r.head_z_mm);
     r.head_points = num_points_;
     last_head_ = r.head_box;
     have_last_head_ = true;
@@ -327,7 +339,8 @@ Status Pipeline::EstimatePose(PoseResult* r) {
   bool measured = false;
   if (r->head_found) {
     pose::PoseEstimate e;
-    const Status s = estimator_.Estimate(head_points(), &e);
+    const pose::PointMm centre{r->head_x_mm, r->head_y_mm, r->head_z_mm};
+    const Status s = estimator_.Estimate(head_points(), &e, nullptr, &centre);
     if (s == Status::kOk) {
       measured = true;
       r->pose_valid = true;

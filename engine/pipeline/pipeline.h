@@ -92,6 +92,10 @@ struct PipelineConfig {
   // Looking at the robot: the filtered face direction within this cone of
   // the line from the head to the camera (filter/looking.h).
   filter::LookingParams looking;
+  // The head's samples (head_points(), the pose pattern's input) without a
+  // pose model, e.g. when `hpe train` extracts patterns; with a model, the
+  // model's own rule (pose::PoseModel::sample_region()) is used instead.
+  pose::SampleRegion samples = pose::SampleRegion::kHeadMask;
   Status Validate() const;
 };
 
@@ -191,9 +195,10 @@ class Pipeline {
   ConstGrayView rectified_left() const { return ConstGrayView(left_, width_, height_); }
   ConstGrayView head_mask() const { return tracker_.head_mask(); }
   // The head's samples of the last frame with a head (3D point in mm, camera
-  // frame, pixel and gray value of the rectified left image): the mask's
-  // pixels with a valid disparity, on a grid of head_point_step() pixels
-  // chosen so that at most kMaxHeadPoints fit. Empty without a head.
+  // frame, pixel and gray value of the rectified left image): the pixels of
+  // the sample region (pose::SampleRegion: the model's, or config.samples
+  // without a model) with a valid disparity, on a grid of head_point_step()
+  // pixels chosen so that at most kMaxHeadPoints fit. Empty without a head.
   std::span<const HeadSample> head_points() const {
     return std::span<const HeadSample>(points_, static_cast<size_t>(num_points_));
   }
@@ -216,7 +221,7 @@ class Pipeline {
   int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
   Rect StereoRegion() const;
   Rect DetectRegion() const;
-  void CollectHeadPoints(const Rect& box, int32_t area);
+  void CollectHeadPoints(const Rect& box, int32_t area, int32_t head_z_mm);
   // The pose stage of one frame: networks on the head, the filter, the
   // looking decision (no-op without a model).
   Status EstimatePose(PoseResult* r);

@@ -204,6 +204,37 @@ Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v,
     }
     filled += holes;
   }
+  // 3c. Spans: in each row, then in each column, the empty cells between two
+  // filled cells take the linear interpolation of those two.
+  if (params_.fill_spans) {
+    int32_t spans = 0;
+    for (int32_t pass = 0; pass < 2; ++pass) {
+      const int32_t lines = pass == 0 ? kPatternRows : kPatternCols;
+      const int32_t len = pass == 0 ? kPatternCols : kPatternRows;
+      const int32_t step = pass == 0 ? 1 : kPatternCols;
+      for (int32_t line = 0; line < lines; ++line) {
+        const int32_t first = pass == 0 ? line * kPatternCols : line;
+        int32_t prev = -1;  // position along the line of the last filled cell
+        for (int32_t k = 0; k < len; ++k) {
+          const int32_t i = first + k * step;
+          if (cells[i].count == 0) continue;
+          if (prev >= 0 && k - prev > 1) {
+            const int32_t a = first + prev * step, gap = k - prev;
+            for (int32_t j = 1; j < gap; ++j) {
+              const int32_t e = first + (prev + j) * step;
+              zs[e] = zs[a] + static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(zs[i] - zs[a]) * j, gap));
+              grays[e] = static_cast<uint8_t>(grays[a] + RoundedDiv((grays[i] - grays[a]) * j, gap));
+              cells[e].count = 1;
+              ++spans;
+            }
+          }
+          prev = k;
+        }
+      }
+    }
+    holes += spans;
+    filled += spans;
+  }
 
   // 4. Depth range over the filled cells.
   int32_t z_near = z_min, z_far = z_max;

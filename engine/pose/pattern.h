@@ -31,6 +31,12 @@
 //     mean depth and gray of its filled 4-neighbours (2 to 4 of them) and
 //     counts as filled from then on. It closes the one-cell holes and stripes
 //     left by missing disparities and by a sampling step as wide as a cell.
+//  3c. Spans (fill_spans): in each row, then in each column (on the rows'
+//     result), every run of empty cells between two filled cells a and b,
+//     g cells apart, takes v_j = v_a + round((v_b - v_a) j / g), j = 1..g-1,
+//     for depth and gray, and counts as filled: the holes a mask or missing
+//     disparities leave inside the head, which would otherwise read as the
+//     darkest gray and the farthest depth.
 //  4. Depth (thesis 2.4.3), near = bright: over the filled cells' depths z,
 //     z_near = the k-th smallest, k = floor(filled * depth_trim_per_mille /
 //     1000), z_far = the k-th largest (depth_span_mm > 0: z_far = z_near +
@@ -107,6 +113,7 @@ struct PatternParams {
   uint8_t empty_depth = 0;            // value of an empty cell's depth (0 = farther than the head)
   uint8_t empty_gray = 0;             // value of an empty cell's gray
   bool fill_holes = true;             // step 3b
+  bool fill_spans = false;            // step 3c
 };
 
 // Checks every field's range: kOk or kInvalidArgument.
@@ -115,7 +122,7 @@ Status ValidatePatternParams(const PatternParams& p);
 struct PatternStats {
   int32_t samples = 0;       // valid samples inside the box (used for the cells)
   int32_t filled_cells = 0;  // cells with a value (a sample, or a filled hole): 1..768
-  int32_t filled_holes = 0;  // of these, holes filled by step 3b
+  int32_t filled_holes = 0;  // of these, holes filled by steps 3b and 3c
   int32_t z_min_mm = 0;      // z_near: depth mapped to 255
   int32_t z_max_mm = 0;      // z_far: depth mapped to 0
   int32_t box_x_lo = 0, box_x_hi = 0;  // the bounding box, inclusive, in the grid's units (mm or px)

@@ -2,7 +2,10 @@
 #include "engine/pose/pose_model.h"
 
 #include "engine/core/blob.h"
+#include "engine/core/angle_math.h"
 #include "engine/core/byte_io.h"
+#include "engine/core/int_math.h"
+#include "engine/core/rounding.h"
 
 namespace hpe::pose {
 
@@ -74,8 +77,11 @@ Status PoseModel::Parse(std::span<const uint8_t> blob) {
   const uint16_t provenance_bytes = r.U16();
   const uint16_t flags = r.U16();
   if (!r.ok()) return Status::kMalformed;
-  if ((flags & ~1u) != 0) return Status::kMalformed;
+  if ((flags & ~15u) != 0) return Status::kMalformed;
   pp.fill_holes = (flags & 1u) != 0;
+  pp.fill_spans = (flags & 8u) != 0;
+  m.line_of_sight_ = (flags & 2u) != 0;
+  m.region_ = (flags & 4u) != 0 ? SampleRegion::kHeadBand : SampleRegion::kHeadMask;
   if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) return Status::kMalformed;
   m.variant_ = static_cast<PatternVariant>(variant);
   if (networks == 0 || (networks & ~7u) != 0) return Status::kMalformed;
@@ -117,7 +123,21 @@ Status PoseEstimator::Init(const PoseModel* model, const kernels::MlpKernelSet& 
   return Status::kOk;
 }
 
-Status PoseEstimator::EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out) const {
+LineOfSight LineOfSightOf(const PointMm& p) {
+  LineOfSight l{AngleQ8::FromRaw(0), AngleQ8::FromRaw(0)};
+  if (p.z_mm <= 0) return l;
+  const int64_t x = p.x_mm, z = p.z_mm;
+  // sqrt(x^2 + z^2) in 1/16 mm (x^2 + z^2 < 2^53, times 2^8 < 2^61).
+  const int64_t ground_q4 = static_cast<int64_t>(IsqrtRound64(static_cast<uint64_t>(x * x + z * z) << 8));
+  // |atan2| <= 90 deg here (z > 0, ground > 0): the Q8 values fit int16.
+  l.pan = AngleQ8::FromRaw(static_cast<int16_t>(RoundingShiftRight(int64_t{Atan2DegQ16(x, z)}, 8)));
+  l.tilt = AngleQ8::FromRaw(
+      static_cast<int16_t>(RoundingShiftRight(int64_t{Atan2DegQ16(-16 * int64_t{p.y_mm}, ground_q4)}, 8)));
+  return l;
+}
+
+Status PoseEstimator::EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out,
+                                          const PointMm* centre) const {
   if (model_ == nullptr) return Status::kNotInitialised;
   if (out == nullptr) return Status::kInvalidArgument;
   if (pattern.size() < static_cast<size_t>(model_->inputs())) return Status::kCapacityExceeded;
@@ -128,18 +148,29 @@ Status PoseEstimator::EstimateFromPattern(std::span<const uint8_t> pattern, Pose
     HPE_RETURN_IF_ERROR(RunMlp(model_->network(angle), pattern, *kernels_, &e.output_q15[a], &e.angle[a]));
     e.has[a] = true;
   }
+  if (model_->line_of_sight()) {
+    if (centre != nullptr) {
+      const LineOfSight l = LineOfSightOf(*centre);
+      const int32_t pan = static_cast<int32_t>(PoseAngle::kPan), tilt = static_cast<int32_t>(PoseAngle::kTilt);
+      e.angle[pan] = AngleQ8::FromRaw(SaturateCast<int16_t>(int32_t{e.angle[pan].raw()} - l.pan.raw()));
+      e.angle[tilt] = AngleQ8::FromRaw(SaturateCast<int16_t>(int32_t{e.angle[tilt].raw()} - l.tilt.raw()));
+    } else {
+      e.relative = true;
+    }
+  }
   *out = e;
   return Status::kOk;
 }
 
-Status PoseEstimator::Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats) {
+Status PoseEstimator::Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats,
+                               const PointMm* centre) {
   if (model_ == nullptr) return Status::kNotInitialised;
   if (out == nullptr) return Status::kInvalidArgument;
   const std::span<uint8_t> buf(pattern_, static_cast<size_t>(model_->inputs()));
   pattern_size_ = 0;
   HPE_RETURN_IF_ERROR(builder_.Build(head, model_->variant(), buf, stats));
   pattern_size_ = model_->inputs();
-  return EstimateFromPattern(buf, out);
+  return EstimateFromPattern(buf, out, centre);
 }
 
 }  // namespace hpe::pose

@@ -16,7 +16,9 @@
 //    14    1 empty_depth                            }
 //    15    1 empty_gray                             }
 //    16    2 provenance_bytes    <= kMaxProvenanceBytes
-//    18    2 pattern flags       bit 0 fill_holes; bits 1..15 zero
+//    18    2 flags               bit 0 fill_holes; bit 1 line of sight; bit 2 the
+//                                head band (SampleRegion, below); bit 3
+//                                fill_spans; bits 4..15 zero
 //    20      then per network present, in the order pan, tilt, roll:
 //          2 hidden              [1, kMaxHidden]
 //          2 reserved            0
@@ -38,6 +40,17 @@
 //      then provenance_bytes of text (training command, dataset, date; UTF-8, no NUL byte)
 //   and nothing after it.
 // The filter fields are carried, not interpreted, here: engine/filter checks them.
+//
+// Line of sight (flag bit 1): the pan and tilt networks were trained on the
+// angles relative to the line from the camera to the head's centre (what the
+// head's pattern shows: a head at image right looking parallel to the optical
+// axis shows the camera its right cheek, like a head turned by the line's
+// angle). Estimate then subtracts LineOfSightOf(centre) to give the camera-frame
+// angles of the README's convention. Without the bit the networks' outputs are
+// camera-frame angles already. Roll is never corrected.
+//
+// Samples (flag bit 2, SampleRegion): which of the head's pixels the pipeline
+// gives the pattern builder (engine/pipeline's head_points()).
 //
 // Parse refuses, leaving the model as it was: container errors as ParseBlob
 // reports them (kind must be kMlp, payload version 1); kCapacityExceeded for
@@ -73,6 +86,35 @@ inline constexpr size_t kPoseNetworkFixedBytes = 32;  // bytes of a network befo
 // "pan", "tilt", "roll" ("?" otherwise). Never null.
 const char* PoseAngleName(PoseAngle a);
 
+// The head's pixels a pattern is built from.
+enum class SampleRegion : uint8_t {
+  // The tracker's head mask: the skin blob (grown to the crown), or the
+  // depth silhouette's head, whichever found the head.
+  kHeadMask = 0,
+  // The mask's pixels and, in the head's box widened by a quarter of its
+  // width on each side, every pixel whose depth lies from kBandNearMm in
+  // front of the head's centre depth to kBandFarMm behind it: the hair and
+  // the back of the head as well, whichever cue found the head.
+  kHeadBand = 1,
+};
+inline constexpr int32_t kBandNearMm = 160, kBandFarMm = 100;
+
+// A point in the camera frame (mm; x toward image right, y down, z forward).
+struct PointMm {
+  int32_t x_mm = 0, y_mm = 0, z_mm = 0;
+};
+
+// The direction of the line from the camera to `p` in the angle convention:
+// pan = atan2(x, z), tilt = atan2(-y, sqrt(x^2 + z^2)) (AngleQ8, rounded to
+// nearest; both 0 for z <= 0). A face at p turned by (pan, tilt) relative to
+// the camera frame looks like one turned by (pan + los.pan, tilt + los.tilt)
+// at the image centre; a face looking into the camera has (-los.pan, -los.tilt).
+// |x|, |y|, |z| < 2^26.
+struct LineOfSight {
+  AngleQ8 pan, tilt;
+};
+LineOfSight LineOfSightOf(const PointMm& p);
+
 struct FilterNoise {
   uint32_t q_q8 = 0;               // deg^2/s^3, Q24.8
   uint32_t r_q8 = 0;               // deg^2, Q24.8
@@ -91,12 +133,18 @@ class PoseModel {
   bool has(PoseAngle a) const { return has_[static_cast<int32_t>(a) % kPoseAngles]; }
   const QuantisedMlp& network(PoseAngle a) const { return nets_[static_cast<int32_t>(a) % kPoseAngles]; }
   const FilterNoise& noise(PoseAngle a) const { return noise_[static_cast<int32_t>(a) % kPoseAngles]; }
+  // Pan and tilt networks trained relative to the line of sight (flag bit 1).
+  bool line_of_sight() const { return line_of_sight_; }
+  // The pixels the networks' patterns were built from (flag bit 2).
+  SampleRegion sample_region() const { return region_; }
   std::span<const uint8_t> provenance() const { return provenance_; }
 
  private:
   bool parsed_ = false;
   PatternVariant variant_ = PatternVariant::kGrayDepth;
   PatternParams pattern_;
+  bool line_of_sight_ = false;
+  SampleRegion region_ = SampleRegion::kHeadMask;
   bool has_[kPoseAngles] = {};
   QuantisedMlp nets_[kPoseAngles];
   FilterNoise noise_[kPoseAngles];
@@ -106,7 +154,10 @@ class PoseModel {
 // One frame's raw network outputs.
 struct PoseEstimate {
   bool has[kPoseAngles] = {};         // the model has this angle's network
-  AngleQ8 angle[kPoseAngles] = {};    // pan, tilt, roll (Q8.8 degrees, README's convention)
+  // pan, tilt, roll (Q8.8 degrees, README's convention): the camera frame's,
+  // or with `relative` the pan and tilt relative to the line of sight.
+  AngleQ8 angle[kPoseAngles] = {};
+  bool relative = false;              // a line-of-sight model run without a head centre
   int32_t output_q15[kPoseAngles] = {};  // the networks' outputs, 0..32768
 };
 
@@ -119,13 +170,18 @@ class PoseEstimator {
   Status Init(const PoseModel* model, const kernels::MlpKernelSet& k);
 
   // Runs every network of the model on a pattern of the model's variant
-  // (pattern.size() >= model inputs, else kCapacityExceeded).
-  Status EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out) const;
+  // (pattern.size() >= model inputs, else kCapacityExceeded). For a
+  // line-of-sight model, `centre` (the head's centre) turns pan and tilt into
+  // camera-frame angles: angle - LineOfSightOf(*centre), saturated to AngleQ8;
+  // without it they stay relative (out->relative).
+  Status EstimateFromPattern(std::span<const uint8_t> pattern, PoseEstimate* out,
+                             const PointMm* centre = nullptr) const;
 
   // Builds the model's pattern from the head's samples (PatternBuilder with
   // the model's PatternParams; its statuses, e.g. kNoData) into the
-  // estimator's own buffer (pattern()), then runs the networks.
-  Status Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats = nullptr);
+  // estimator's own buffer (pattern()), then runs the networks as above.
+  Status Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats = nullptr,
+                  const PointMm* centre = nullptr);
 
   // The pattern of the last successful Estimate (empty before).
   std::span<const uint8_t> pattern() const { return {pattern_, static_cast<size_t>(pattern_size_)}; }

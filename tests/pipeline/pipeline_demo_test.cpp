@@ -232,6 +232,52 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
   EXPECT_GT(checked, 110);
 }
 
+// Without a model the pipeline samples the head as PipelineConfig::samples
+// says. The head band: every mask pixel with a disparity as before, plus the
+// pixels beside it (the head box widened by a quarter of its width each side)
+// whose depth is in the band around the head's centre; on the demo's frames
+// with a head, at least as many samples beyond the mask as the mask rule finds
+// (which finds none), checked point by point against the rule.
+Pipeline g_band_pipeline;
+
+TEST(PipelineDemo, HeadBandSamplesAddThePixelsAtTheHeadsDepthBesideTheMask) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    GTEST_SKIP() << "no demo sequence or cascade";
+  }
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  PipelineConfig cfg = tools::RunPipelineConfig();
+  cfg.samples = pose::SampleRegion::kHeadBand;
+  ASSERT_EQ(g_band_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  int heads = 0, with_extra = 0;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    tools::FrameImages im;
+    ASSERT_TRUE(tools::ReadFrameImages(f, &im, &err)) << err;
+    PoseResult r;
+    ASSERT_EQ(tools::ProcessFrame(&g_band_pipeline, im, f.time_us, &r), Status::kOk);
+    if (!r.head_found) continue;
+    ++heads;
+    const ConstGrayView mask = g_band_pipeline.head_mask();
+    const Rect& b = r.head_box;
+    const int32_t x0 = std::max(0, b.x - b.w / 4), x1 = std::min(mask.width(), b.x + b.w + b.w / 4);
+    int extra = 0;
+    for (const HeadSample& p : g_band_pipeline.head_points()) {
+      ASSERT_GE(p.u, x0);
+      ASSERT_LT(p.u, x1);
+      ASSERT_GE(p.v, b.y);
+      ASSERT_LT(p.v, b.y + b.h);
+      if (mask.Row(p.v)[p.u] != 0) continue;
+      ++extra;
+      EXPECT_GE(p.z_mm, r.head_z_mm - pose::kBandNearMm) << f.frame;
+      EXPECT_LE(p.z_mm, r.head_z_mm + pose::kBandFarMm) << f.frame;
+    }
+    with_extra += extra > 0;
+  }
+  EXPECT_GT(heads, 50);
+  EXPECT_GT(with_extra * 10, heads * 9) << with_extra << " of " << heads << " heads sampled beside the mask";
+}
+
 Pipeline g_roi_pipeline;
 WithScratch<face::FaceDetector> g_full_detector;
 face::FaceDetections g_full;

@@ -102,6 +102,31 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
       }
     }
   }
+  if (p.fill_spans) {
+    // Rows, then columns: between filled cells a (at j = 0) and b (at j = g),
+    // v_j = v_a + (v_b - v_a) j / g, rounded half away from zero.
+    auto round_away = [](double x) { return x < 0 ? -std::floor(-x + 0.5) : std::floor(x + 0.5); };
+    for (int pass = 0; pass < 2; ++pass) {
+      const int lines = pass == 0 ? 32 : 24, len = pass == 0 ? 24 : 32;
+      for (int line = 0; line < lines; ++line) {
+        auto cell = [&](int at) { return pass == 0 ? line * 24 + at : at * 24 + line; };
+        int prev = -1;
+        for (int t = 0; t < len; ++t) {
+          if (!full[cell(t)]) continue;
+          if (prev >= 0 && t - prev > 1) {
+            const int a = cell(prev), b = cell(t), g = t - prev;
+            for (int j = 1; j < g; ++j) {
+              sz[cell(prev + j)] = sz[a] + round_away((sz[b] - sz[a]) * j / g);
+              sg[cell(prev + j)] = sg[a] + round_away((sg[b] - sg[a]) * j / g);
+              full[cell(prev + j)] = 1;
+              ++holes;
+            }
+          }
+          prev = t;
+        }
+      }
+    }
+  }
   std::vector<double> cz, cg;
   for (int i = 0; i < 768; ++i) {
     if (!full[i]) continue;
@@ -381,6 +406,7 @@ TEST(Pattern, MatchesTheDoubleReferenceOnRandomClouds) {
     p.empty_depth = static_cast<uint8_t>(rng.NextBelow(256));
     p.empty_gray = static_cast<uint8_t>(rng.NextBelow(256));
     p.fill_holes = rng.NextBelow(4) != 0;
+    p.fill_spans = rng.NextBelow(2) != 0;
     const PatternBuilder b = Builder(p);
     const PatternVariant v = static_cast<PatternVariant>(rng.NextBelow(3));
     const int n = trial < 20 ? static_cast<int>(rng.NextInRange(1, 8)) : static_cast<int>(rng.NextInRange(1, 2048));

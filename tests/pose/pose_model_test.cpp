@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -176,7 +177,10 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(10, {0xd1, 0x07}), Status::kMalformed);  // depth span 2001
   EXPECT_EQ(with(12, {0, 0}), Status::kMalformed);      // min samples 0
   EXPECT_EQ(with(16, {0x01, 0x08}), Status::kCapacityExceeded);  // provenance 2049 bytes
-  EXPECT_EQ(with(18, {2}), Status::kMalformed);         // an unknown pattern flag
+  EXPECT_EQ(with(18, {16}), Status::kMalformed);        // an unknown flag
+  EXPECT_EQ(with(18, {15}), Status::kOk);               // every flag
+  EXPECT_EQ(with(18, {7}), Status::kOk);                // the head band
+  EXPECT_EQ(with(18, {3}), Status::kOk);                // line of sight
   EXPECT_EQ(with(19, {0x80}), Status::kMalformed);
   EXPECT_EQ(with(18, {0}), Status::kOk);                // fill_holes off
   EXPECT_EQ(with(net, {0, 0}), Status::kMalformed);     // hidden 0
@@ -285,6 +289,70 @@ TEST(PoseEstimator, RunsEveryNetworkOfTheModel) {
             Status::kCapacityExceeded);
   EXPECT_EQ(e.Estimate(std::span<const HeadSample>(head.data(), 5), &out2), Status::kNoData);
   EXPECT_EQ(e.pattern().size(), 0u);
+}
+
+TEST(LineOfSight, AgreesWithTheFloatGeometry) {
+  // The oracle: atan2 in double on the same integers.
+  double worst = 0;
+  for (int32_t z : {300, 1000, 2345, 4000, 65535}) {
+    for (int32_t x = -3000; x <= 3000; x += 125) {
+      for (int32_t y : {-2000, -333, 0, 17, 900, 2500}) {
+        const LineOfSight l = LineOfSightOf(PointMm{x, y, z});
+        const double pan = std::atan2(x, z) * 180 / 3.14159265358979323846;
+        const double tilt = std::atan2(-y, std::hypot(x, z)) * 180 / 3.14159265358979323846;
+        worst = std::max({worst, std::abs(l.pan.raw() / 256.0 - pan), std::abs(l.tilt.raw() / 256.0 - tilt)});
+        // Mirror symmetry, exactly: the trainer's mirrored patterns rely on it.
+        EXPECT_EQ(LineOfSightOf(PointMm{-x, y, z}).pan.raw(), -l.pan.raw());
+      }
+    }
+  }
+  EXPECT_LE(worst, 0.5 / 256 + 0.001);  // rounding to 1/256 deg plus the table's error
+  // On the axis, behind the camera, at the camera: nothing to correct.
+  EXPECT_EQ(LineOfSightOf(PointMm{0, 0, 1500}).pan.raw(), 0);
+  EXPECT_EQ(LineOfSightOf(PointMm{500, -500, 0}).pan.raw(), 0);
+  EXPECT_EQ(LineOfSightOf(PointMm{500, -500, -10}).tilt.raw(), 0);
+  // A head to the image right and above: the line turns right and up.
+  const LineOfSight l = LineOfSightOf(PointMm{1000, -1000, 1000});
+  EXPECT_EQ(l.pan.raw(), 45 * 256);
+  EXPECT_NEAR(l.tilt.raw() / 256.0, std::atan(1 / std::sqrt(2.0)) * 180 / 3.14159265358979323846, 0.003);
+}
+
+TEST(PoseEstimator, ALineOfSightModelSubtractsTheHeadsDirection) {
+  tools::PoseModelSpec spec = Spec(PatternVariant::kGray, 5, 7);
+  spec.line_of_sight = true;
+  const std::vector<uint8_t> blob = Blob(spec);
+  PoseModel m, plain;
+  ASSERT_EQ(m.Parse(blob), Status::kOk);
+  ASSERT_EQ(plain.Parse(Blob(Spec(PatternVariant::kGray, 5, 7))), Status::kOk);
+  EXPECT_TRUE(m.line_of_sight());
+  EXPECT_FALSE(plain.line_of_sight());
+  EXPECT_NE(tools::DescribePoseModel(blob).find("relative to the line of sight"), std::string::npos);
+  PoseEstimator e, p;
+  ASSERT_EQ(e.Init(&m), Status::kOk);
+  ASSERT_EQ(p.Init(&plain), Status::kOk);
+  Pcg32 rng(91);
+  std::vector<uint8_t> pattern(768);
+  for (uint8_t& b : pattern) b = static_cast<uint8_t>(rng.NextBelow(256));
+  PoseEstimate rel, cam, base, base_centre;
+  ASSERT_EQ(e.EstimateFromPattern(pattern, &rel), Status::kOk);
+  const PointMm centre{-640, 210, 1800};
+  ASSERT_EQ(e.EstimateFromPattern(pattern, &cam, &centre), Status::kOk);
+  ASSERT_EQ(p.EstimateFromPattern(pattern, &base), Status::kOk);
+  ASSERT_EQ(p.EstimateFromPattern(pattern, &base_centre, &centre), Status::kOk);
+  EXPECT_TRUE(rel.relative);
+  EXPECT_FALSE(cam.relative);
+  const LineOfSight l = LineOfSightOf(centre);
+  EXPECT_LT(l.pan.raw(), -19 * 256);  // about -19.6 deg: a head well to the left
+  EXPECT_EQ(cam.angle[0].raw(), rel.angle[0].raw() - l.pan.raw());
+  EXPECT_EQ(cam.angle[1].raw(), rel.angle[1].raw() - l.tilt.raw());
+  EXPECT_EQ(cam.angle[2].raw(), rel.angle[2].raw());  // roll is never corrected
+  EXPECT_EQ(cam.output_q15[0], rel.output_q15[0]);
+  // Same networks (same seeds), no flag: the centre changes nothing.
+  EXPECT_FALSE(base.relative);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(base.angle[a].raw(), rel.angle[a].raw());
+    EXPECT_EQ(base_centre.angle[a].raw(), base.angle[a].raw());
+  }
 }
 
 TEST(PoseModelBlob, DescribesAModelInWords) {

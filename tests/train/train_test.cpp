@@ -55,9 +55,12 @@ struct Trained {
   TrainResult r;
   double test_mae;
 };
-Trained TrainSynthetic(TrainMethod m, int epochs, uint64_t seed = 7) {
+Trained TrainSynthetic(TrainMethod m, int epochs, uint64_t seed = 7, double input_dropout = 0,
+                       double hidden_dropout = 0) {
   const Synthetic tr = MakeSynthetic(2000, 1), cr = MakeSynthetic(300, 2), te = MakeSynthetic(300, 3);
   TrainOptions o;
+  o.input_dropout = input_dropout;
+  o.hidden_dropout = hidden_dropout;
   o.hidden = 8;
   o.max_epochs = epochs;
   o.patience = epochs;
@@ -89,6 +92,25 @@ TEST(TrainMlp, RpropAndBackpropLearnItToo) {
   const Trained bp = TrainSynthetic(TrainMethod::kBackprop, 60);
   std::printf("backprop: test mean |error| %.3f deg\n", bp.test_mae);
   EXPECT_LT(bp.test_mae, 3.0) << "backprop";
+}
+
+// Dropout is a training-time noise only: the network still learns the
+// function (the oracle forward pass, without dropout, on new patterns), runs
+// stay deterministic, and the weights differ from a run without it.
+TEST(TrainMlp, DropoutStillLearnsAndStaysDeterministic) {
+  // The target hangs on three single inputs and the net has 8 hidden units,
+  // so dropout costs accuracy here (measured: 0.83 deg without, 2.95 with
+  // hidden 0.2, 1.67 with input 0.02, 5.6 with input 0.1, where one of the
+  // three is gone in 27 % of the steps); it must still learn.
+  const Trained h = TrainSynthetic(TrainMethod::kAdam, 60, 7, 0, 0.2), in = TrainSynthetic(TrainMethod::kAdam, 60, 7, 0.02, 0);
+  std::printf("adam with hidden dropout 0.2: %.3f deg, input dropout 0.02: %.3f deg\n", h.test_mae, in.test_mae);
+  EXPECT_LT(h.test_mae, 4.0);
+  EXPECT_LT(in.test_mae, 2.5);
+  const Trained b = TrainSynthetic(TrainMethod::kAdam, 3, 7, 0.1, 0.2), c = TrainSynthetic(TrainMethod::kAdam, 3, 7, 0.1, 0.2);
+  EXPECT_EQ(b.r.net.w1, c.r.net.w1);
+  EXPECT_NE(b.r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7).r.net.w1);
+  EXPECT_NE(b.r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7, 0.1, 0).r.net.w1);
+  EXPECT_NE(TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0.2).r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7).r.net.w1);
 }
 
 TEST(TrainMlp, EigenForwardPassAgreesWithTheDoubleOracle) {
@@ -259,6 +281,9 @@ TEST(PatternCache, RoundTripsAndRefusesAnotherKeyOrACorruptByte) {
   l.lamp = 1;
   l.frame = 41;
   l.time_us = 123456789;
+  l.head_mm[0] = -812;
+  l.head_mm[1] = 95;
+  l.head_mm[2] = 2417;
   const uint8_t p1[5] = {1, 2, 3, 4, 5}, p2[5] = {250, 0, 7, 8, 9};
   set.Add(p1, l);
   l.frame = 42;
@@ -278,6 +303,9 @@ TEST(PatternCache, RoundTripsAndRefusesAnotherKeyOrACorruptByte) {
   EXPECT_EQ(back.labels[0].angle_deg[1], -3.25);
   EXPECT_EQ(back.labels[0].lamp, 1);
   EXPECT_EQ(back.labels[0].time_us, 123456789);
+  EXPECT_EQ(back.labels[1].head_mm[0], -812);
+  EXPECT_EQ(back.labels[1].head_mm[1], 95);
+  EXPECT_EQ(back.labels[1].head_mm[2], 2417);
   EXPECT_EQ(st2.off_true_head, 1);
   EXPECT_EQ(st2.frames, 10);
   EXPECT_FALSE(ParsePatternSet(file, "key B", &back, &st2, &err));
@@ -308,6 +336,9 @@ TEST(PatternSet, MirrorReversesColumnsAndNegatesPanAndRoll) {
   l.angle_deg[1] = -12;
   l.angle_deg[2] = 5;
   l.person = 4;
+  l.head_mm[0] = 400;
+  l.head_mm[1] = -90;
+  l.head_mm[2] = 1800;
   set.Add(p.data(), l);
   AddMirrored(&set);
   ASSERT_EQ(set.size(), 2u);
@@ -323,11 +354,41 @@ TEST(PatternSet, MirrorReversesColumnsAndNegatesPanAndRoll) {
   EXPECT_EQ(set.labels[1].angle_deg[1], -12);
   EXPECT_EQ(set.labels[1].angle_deg[2], -5);
   EXPECT_EQ(set.labels[1].person, 4);
+  EXPECT_EQ(set.labels[1].head_mm[0], -400);  // the mirrored head is on the other side
+  EXPECT_EQ(set.labels[1].head_mm[1], -90);
+  EXPECT_EQ(set.labels[1].head_mm[2], 1800);
   AddMirrored(&set);  // mirrored twice = the original
   EXPECT_EQ(0, std::memcmp(set.pattern(3), p.data(), 1536));
   const PatternSet gray = SliceInputs(set, 768, 768);
   EXPECT_EQ(gray.inputs, 768);
   EXPECT_EQ(0, std::memcmp(gray.pattern(0), p.data() + 768, 768));
+}
+
+// The labels relative to the line of sight: the engine's own LineOfSightOf
+// added to pan and tilt; a mirrored head relative to its line of sight is the
+// mirror image of the original's relative angles.
+TEST(PatternSet, LineOfSightLabelsAddTheHeadsDirection) {
+  PatternSet set;
+  set.inputs = 768;
+  std::vector<uint8_t> p(768, 9);
+  PatternLabel l;
+  l.angle_deg[0] = 10;
+  l.angle_deg[1] = -5;
+  l.angle_deg[2] = 3;
+  l.head_mm[0] = 700;   // image right
+  l.head_mm[1] = -300;  // above the axis
+  l.head_mm[2] = 2000;
+  set.Add(p.data(), l);
+  AddMirrored(&set);
+  ToLineOfSight(&set);
+  const double pan = std::atan2(700.0, 2000.0) * 180 / 3.14159265358979323846;
+  const double tilt = std::atan2(300.0, std::hypot(700.0, 2000.0)) * 180 / 3.14159265358979323846;
+  EXPECT_NEAR(set.labels[0].angle_deg[0], 10 + pan, 0.003);
+  EXPECT_NEAR(set.labels[0].angle_deg[1], -5 + tilt, 0.003);
+  EXPECT_EQ(set.labels[0].angle_deg[2], 3);
+  EXPECT_EQ(set.labels[1].angle_deg[0], -set.labels[0].angle_deg[0]);
+  EXPECT_EQ(set.labels[1].angle_deg[1], set.labels[0].angle_deg[1]);
+  EXPECT_EQ(set.labels[1].angle_deg[2], -3);
 }
 
 // Shift augmentation: four copies moved by 2 cells (left, right, up, down),

@@ -71,6 +71,8 @@ struct PoseModelSpec {
   PoseFilterNoise noise[pose::kPoseAngles];
   std::string provenance;           // training command, dataset description, date (<= 2048 bytes, no NUL)
   std::vector<double> mean_pattern;  // see QuantiseMlp
+  bool line_of_sight = false;        // pan and tilt trained relative to the line of sight (pose_model.h flag bit 1)
+  pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // flag bit 2
 };
 
 // The whole blob (header + payload v1). False with *error on a bad spec

@@ -50,6 +50,7 @@ std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std:
   k << "hpe train patterns v1; engine " << EngineVersionKey() << "; pipeline disparities " << d.stereo.num_disparities << " from calibration " << d.range_from_calibration
     << " " << d.near_mm << ".." << d.far_mm
     << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
+    << (o.samples == pose::SampleRegion::kHeadBand ? " samples band" : "")
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
     << Hex32(Crc32(frames_csv)) << "; calibration blob crc " << Hex32(Crc32(calib)) << "; cascade blob crc "
     << Hex32(Crc32(cascade)) << "; dir " << fs::absolute(dir).lexically_normal().string();
@@ -86,6 +87,7 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
 
   pipeline::PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.seed_detector = !o.depth_only;
+  cfg.samples = o.samples;
   auto pipe = std::make_unique<pipeline::Pipeline>();
   Status st = pipe->Init(cfg, &assets->calib, &assets->cascade, nullptr);
   if (st != Status::kOk) {
@@ -135,6 +137,9 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
         l.lamp = f.lighting == "lamp" ? 1 : 0;
         l.frame = f.frame;
         l.time_us = f.time_us;
+        l.head_mm[0] = r.head_x_mm;
+        l.head_mm[1] = r.head_y_mm;
+        l.head_mm[2] = r.head_z_mm;
         set.Add(buf.data(), l);
         ++s.patterns;
       }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "engine/core/geometry.h"
+#include "engine/pose/pose_model.h"
 #include "tools/train/pattern_set.h"
 
 namespace hpe::train {
@@ -35,6 +36,7 @@ struct ExtractOptions {
   std::string pattern_key;        // describes PatternFn (builder params, variant): part of the cache key
   std::string cascade_path;       // "" = OpenCV's frontalface_default (as hpe run)
   bool depth_only = false;        // hpe run --depth-only (otherwise hpe run's RunPipelineConfig)
+  pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pipeline's head samples (PipelineConfig::samples)
   std::string cache_dir;          // "" = DIR/.hpe-train-cache
   bool use_cache = true;
 };

@@ -45,12 +45,20 @@ void Forward(const Net& net, const Eigen::Ref<const MatrixXf>& x, MatrixXf* h, R
   *y = Sigmoid(z.array()).matrix();
 }
 
-// Loss and gradient over the columns of x (targets t), mean over them.
+// Loss and gradient over the columns of x (targets t), mean over them. With
+// `keep` (hidden x columns, each 0 or 1 / (1 - p)), the hidden activations are
+// multiplied by it (inverted dropout: the network is used without it).
 double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen::Ref<const RowVectorXf>& t,
-                VectorXf* g) {
+                VectorXf* g, const MatrixXf* keep = nullptr) {
   MatrixXf h;
   RowVectorXf y;
   Forward(net, x, &h, &y);
+  if (keep != nullptr) {
+    h.array() *= keep->leftCols(x.cols()).array();
+    RowVectorXf z = net.W2().transpose() * h;
+    z.array() += net.B2();
+    y = Sigmoid(z.array()).matrix();
+  }
   const float m = static_cast<float>(x.cols());
   const RowVectorXf e = y - t;
   const double loss = 0.5 * static_cast<double>(e.squaredNorm()) / static_cast<double>(m);
@@ -59,7 +67,15 @@ double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen
   g->resize(l.size());
   g->segment(l.w2(), l.hidden) = h * dz.transpose();
   (*g)[l.b2()] = dz.sum();
-  const MatrixXf da = ((net.W2() * dz).array() * h.array() * (1.0f - h.array())).matrix();
+  MatrixXf da;
+  if (keep != nullptr) {
+    // h here is keep * s(a): d/da = keep * s (1 - s), with s = h / keep where keep > 0.
+    const ArrayXXf k = keep->leftCols(x.cols()).array();
+    const ArrayXXf sa = (k > 0).select(h.array() / k, 0.0f);
+    da = ((net.W2() * dz).array() * k * sa * (1.0f - sa)).matrix();
+  } else {
+    da = ((net.W2() * dz).array() * h.array() * (1.0f - h.array())).matrix();
+  }
   Eigen::Map<MatrixXf>(g->data() + l.w1(), l.hidden, l.inputs).noalias() = da * x.transpose();
   g->segment(l.b1(), l.hidden) = da.rowwise().sum();
   return loss;
@@ -232,6 +248,14 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
     grad->segment(l.w2(), l.hidden) += wd * net.theta.segment(l.w2(), l.hidden);
   };
   RowVectorXf tb(batch);
+  // Dropout (adam and backprop): inputs set to 0 (an empty cell) and hidden
+  // units silenced at random, the rest scaled by 1 / (1 - p); its own PCG32
+  // stream, so the runs stay deterministic.
+  Pcg32 drop_rng(o.seed, 0xd20bu);
+  const float pin = static_cast<float>(o.input_dropout), phid = static_cast<float>(o.hidden_dropout);
+  const uint32_t in_cut = static_cast<uint32_t>(static_cast<double>(pin) * 4294967296.0);
+  const uint32_t hid_cut = static_cast<uint32_t>(static_cast<double>(phid) * 4294967296.0);
+  MatrixXf keep(o.hidden, batch);
   for (int epoch = 1; epoch <= o.max_epochs; ++epoch) {
     if (o.method == TrainMethod::kRprop) {
       // iRprop-: step sizes grow by 1.2 while the gradient keeps its sign,
@@ -259,7 +283,19 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
           xb.col(k) = train_x.col(c);
           tb[k] = t_train[c];
         }
-        Gradient(net, xb.leftCols(m), tb.leftCols(m), &g);
+        if (pin > 0) {
+          const float scale = 1.0f / (1.0f - pin);
+          for (Eigen::Index k = 0; k < m; ++k) {
+            for (Eigen::Index i = 0; i < inputs; ++i) xb(i, k) = drop_rng.NextU32() < in_cut ? 0.0f : xb(i, k) * scale;
+          }
+        }
+        if (phid > 0) {
+          const float scale = 1.0f / (1.0f - phid);
+          for (Eigen::Index k = 0; k < m; ++k) {
+            for (Eigen::Index j = 0; j < o.hidden; ++j) keep(j, k) = drop_rng.NextU32() < hid_cut ? 0.0f : scale;
+          }
+        }
+        Gradient(net, xb.leftCols(m), tb.leftCols(m), &g, phid > 0 ? &keep : nullptr);
         decay(&g);
         if (o.method == TrainMethod::kBackprop) {
           s1 = static_cast<float>(o.momentum) * s1 - static_cast<float>(lr) * g;

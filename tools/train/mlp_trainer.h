@@ -42,6 +42,8 @@ struct TrainOptions {
   double learning_rate = 0; // 0: the method's default (backprop 0.05, adam 0.001, rprop initial step 0.01)
   double momentum = 0.9;    // backprop
   double weight_decay = 0;  // L2: adds weight_decay * w to the gradient of every weight (not the biases)
+  double input_dropout = 0;   // [0, 0.9) adam and backprop: share of inputs set to 0 per pattern and step
+  double hidden_dropout = 0;  // [0, 0.9) adam and backprop: share of hidden units silenced per pattern and step
 };
 
 struct EpochError {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/pose/pattern.h"
+#include "engine/pose/pose_model.h"
 #include "tools/common/float_mlp.h"
 #include "tools/common/kalman_fit.h"
 #include "tools/train/pattern_set.h"
@@ -37,6 +38,8 @@ struct ExportInput {
   std::vector<std::vector<tools::TimedAngle>> motion[kNumAngles];  // ground-truth sequences per angle
   std::vector<double> mean_pattern;           // per-input mean byte of the training patterns
   std::string provenance;                     // command line, datasets, date
+  bool line_of_sight = false;                 // the labels were relative to the line of sight (ToLineOfSight)
+  pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pixels the patterns were built from
 };
 
 struct ExportOutput {

@@ -4,11 +4,12 @@
 #include <cstring>
 
 #include "engine/core/crc32.h"
+#include "engine/pose/pose_model.h"
 
 namespace hpe::train {
 namespace {
 
-constexpr char kMagic[8] = {'H', 'P', 'E', 'T', 'P', 'A', 'T', '1'};
+constexpr char kMagic[8] = {'H', 'P', 'E', 'T', 'P', 'A', 'T', '2'};
 
 void PutU32(std::vector<uint8_t>* o, uint32_t v) {
   for (int i = 0; i < 4; ++i) o->push_back(static_cast<uint8_t>(v >> (8 * i)));
@@ -109,7 +110,16 @@ void AddMirrored(PatternSet* set) {
     PatternLabel l = set->labels[i];
     l.angle_deg[static_cast<int>(Angle::kPan)] = -l.angle_deg[static_cast<int>(Angle::kPan)];
     l.angle_deg[static_cast<int>(Angle::kRoll)] = -l.angle_deg[static_cast<int>(Angle::kRoll)];
+    l.head_mm[0] = -l.head_mm[0];
     set->Add(m.data(), l);
+  }
+}
+
+void ToLineOfSight(PatternSet* set) {
+  for (PatternLabel& l : set->labels) {
+    const pose::LineOfSight los = pose::LineOfSightOf(pose::PointMm{l.head_mm[0], l.head_mm[1], l.head_mm[2]});
+    l.angle_deg[static_cast<int>(Angle::kPan)] += los.pan.raw() / 256.0;
+    l.angle_deg[static_cast<int>(Angle::kTilt)] += los.tilt.raw() / 256.0;
   }
 }
 
@@ -171,6 +181,7 @@ std::vector<uint8_t> SerializePatternSet(const std::string& key, const PatternSe
     PutU32(&o, static_cast<uint32_t>(l.lamp));
     PutU64(&o, static_cast<uint64_t>(l.frame));
     PutU64(&o, static_cast<uint64_t>(l.time_us));
+    for (int32_t v : l.head_mm) PutU32(&o, static_cast<uint32_t>(v));
   }
   o.insert(o.end(), set.bytes.begin(), set.bytes.end());
   PutU32(&o, Crc32(std::span<const uint8_t>(o.data(), o.size())));
@@ -205,7 +216,7 @@ bool ParsePatternSet(const std::vector<uint8_t>& file, const std::string& key, P
   out.inputs = static_cast<int32_t>(r.U32());
   const uint32_t n = r.U32();
   if (!r.ok || out.inputs <= 0 || out.inputs > 4096) return fail("pattern cache header bad");
-  const size_t per_label = 3 * 8 + 4 + 4 + 8 + 8;
+  const size_t per_label = 3 * 8 + 4 + 4 + 8 + 8 + 3 * 4;
   if (!r.Need(static_cast<size_t>(n) * per_label)) return fail("pattern cache truncated");
   out.labels.resize(n);
   for (PatternLabel& l : out.labels) {
@@ -214,6 +225,7 @@ bool ParsePatternSet(const std::vector<uint8_t>& file, const std::string& key, P
     l.lamp = static_cast<int32_t>(r.U32());
     l.frame = static_cast<int64_t>(r.U64());
     l.time_us = static_cast<int64_t>(r.U64());
+    for (int32_t& v : l.head_mm) v = static_cast<int32_t>(r.U32());
   }
   const size_t nbytes = static_cast<size_t>(n) * static_cast<size_t>(out.inputs);
   if (!r.Need(nbytes) || file.size() - r.at != nbytes + 4) return fail("pattern cache size wrong");

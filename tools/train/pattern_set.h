@@ -24,7 +24,9 @@ struct PatternLabel {
   int32_t lamp = 0;        // lighting: 0 daylight (or unknown), 1 lamp
   int64_t frame = 0;       // frames.csv frame number
   int64_t time_us = 0;
+  int32_t head_mm[3] = {0, 0, 0};  // the engine's head centre x, y, z (camera frame, mm; PoseResult)
 };
+
 
 struct PatternSet {
   int32_t inputs = 0;            // bytes per pattern (1536 or 768)
@@ -38,13 +40,18 @@ struct PatternSet {
   bool Append(const PatternSet& other, int32_t dataset, std::string* error);
 };
 
+// Turns each label's pan and tilt into the angles relative to the line of
+// sight to the engine's head centre (pose::LineOfSightOf, the engine's own
+// integer rule): what a line-of-sight model's networks learn and output.
+void ToLineOfSight(PatternSet* set);
+
 // Inputs [first, first + count) of every pattern (count > 0, first + count
 // <= set.inputs), labels kept.
 PatternSet SliceInputs(const PatternSet& set, int32_t first, int32_t count);
 
 // Appends the mirror image of every pattern: each block of 768 inputs is a
 // 32-row x 24-column grid (engine/pose/pattern.h), mirrored as column c ->
-// 23 - c; pan and roll are negated, tilt kept (a head turned to image right,
+// 23 - c; pan, roll and the head centre's x are negated, tilt kept (a head turned to image right,
 // mirrored, is turned to image left; README's angle convention). set.inputs
 // must be a multiple of 768.
 void AddMirrored(PatternSet* set);

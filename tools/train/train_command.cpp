@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "engine/pose/pattern.h"
+#include "engine/pose/pose_model.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/kalman_fit.h"
@@ -88,7 +89,7 @@ std::string PatternKey(const pose::PatternParams& p, pose::PatternVariant v) {
   k << pose::PatternVariantName(v) << " grid " << static_cast<int>(p.grid) << " cell " << static_cast<int>(p.cell_rule)
     << " box_trim " << p.box_trim_per_mille << " depth_trim " << p.depth_trim_per_mille << " span "
     << p.depth_span_mm << " min " << p.min_samples << " empty " << static_cast<int>(p.empty_depth) << "/"
-    << static_cast<int>(p.empty_gray) << " fill_holes " << p.fill_holes;
+    << static_cast<int>(p.empty_gray) << " fill_holes " << p.fill_holes << (p.fill_spans ? " fill_spans" : "");
   return k.str();
 }
 
@@ -124,8 +125,9 @@ int RunTrain(int argc, char** argv) {
   std::string curve_path, method_s = "adam", cache_dir, cascade_path, report_path;
   std::vector<std::string> more;
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
-  double learning_rate = 0, weight_decay = 0;
-  bool quiet = false, no_cache = false, depth_only = false, no_mirror = false;
+  double learning_rate = 0, weight_decay = 0, input_dropout = 0, hidden_dropout = 0;
+  bool quiet = false, no_cache = false, depth_only = false, no_mirror = false, camera_frame = false,
+       fill_spans = false;
   // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
   std::string grid_s = "mm", cell_rule_s = "mean";
   int64_t box_trim = 0, depth_trim = 20, shift_augment = 0;
@@ -161,6 +163,10 @@ int RunTrain(int argc, char** argv) {
   args.Option("--learning-rate", "X", "0 = the method's default (adam 0.001, backprop 0.05, rprop step 0.01)",
               &learning_rate, 0.0, 10.0);
   args.Option("--weight-decay", "X", "L2 weight decay on the weights (not the biases)", &weight_decay, 0.0, 1.0);
+  args.Option("--input-dropout", "X", "adam, backprop: share of the inputs emptied at random in each step", &input_dropout,
+              0.0, 0.9);
+  args.Option("--hidden-dropout", "X", "adam, backprop: share of the hidden units silenced at random in each step",
+              &hidden_dropout, 0.0, 0.9);
   args.Option("--curve", "PNG", "training curve (train and cross-evaluation error per epoch); CSV beside it", &curve_path);
   std::string predictions_path;
   args.Option("--predictions", "CSV", "every test pattern: dataset, frame, person, truth, float and int8 angles",
@@ -172,6 +178,16 @@ int RunTrain(int argc, char** argv) {
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
   args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
+  args.Flag("--camera-frame",
+            "train pan and tilt in the camera frame, not relative to the line of sight to the head (the default)",
+            &camera_frame);
+  std::string samples_s = "mask";
+  args.Option("--samples", "S",
+              "the head's pixels the patterns are built from: mask (the tracker's head mask) or band (also the pixels "
+              "at the head's depth beside it: hair, the back of the head)",
+              &samples_s);
+  args.Flag("--fill-spans", "fill the empty cells between filled cells of a pattern row or column (pattern.h 3c)",
+            &fill_spans);
   args.Option("--grid", "G", "pattern grid: mm (camera-frame x, y) or px (rectified image u, v)", &grid_s);
   args.Option("--cell-rule", "R", "pattern cell value: mean or nearest (the sample nearest the cell centre)",
               &cell_rule_s);
@@ -217,12 +233,16 @@ int RunTrain(int argc, char** argv) {
   else return args.UsageError("--cell-rule must be mean or nearest");
   pattern_params.box_trim_per_mille = static_cast<int32_t>(box_trim);
   pattern_params.depth_trim_per_mille = static_cast<int32_t>(depth_trim);
+  pattern_params.fill_spans = fill_spans;
   pose::PatternBuilder builder;
   if (builder.Init(pattern_params) != Status::kOk) {
     std::fprintf(stderr, "hpe train: pattern parameters refused\n");
     return cli::kExitFailure;
   }
   train::ExtractOptions xo;
+  if (samples_s == "mask") xo.samples = pose::SampleRegion::kHeadMask;
+  else if (samples_s == "band") xo.samples = pose::SampleRegion::kHeadBand;
+  else return args.UsageError("--samples must be mask or band");
   // The cache holds the gray+depth pattern; the gray and depth variants are
   // its halves (pattern.h's layout), so one extraction serves all three.
   xo.inputs = pose::PatternInputs(pose::PatternVariant::kGrayDepth);
@@ -259,6 +279,10 @@ int RunTrain(int argc, char** argv) {
                               ? train::SliceInputs(full, pose::kPatternCells, pose::kPatternCells)
                               : train::SliceInputs(full, 0, pose::kPatternCells);
   full = train::PatternSet();
+  // A head beside the optical axis shows the camera the side of its face:
+  // the networks learn the angles relative to the line of sight, and the
+  // engine subtracts the head's direction (engine/pose/pose_model.h).
+  if (!camera_frame) train::ToLineOfSight(&all);
   const std::vector<std::string> person_names = train::AssignPersonKeys(dirs, &all);
   std::fprintf(stderr, "hpe train: %zu patterns (%s) of %zu persons; poses for %.1f %% of the %lld frames with a person\n",
                all.size(), variant_s.c_str(), person_names.size(),
@@ -328,6 +352,8 @@ int RunTrain(int argc, char** argv) {
   to.batch = static_cast<int>(batch);
   to.learning_rate = learning_rate;
   to.weight_decay = weight_decay;
+  to.input_dropout = input_dropout;
+  to.hidden_dropout = hidden_dropout;
   std::vector<train::TrainResult> results(angles.size());
   std::vector<train::EpochError> latest(angles.size());
   std::vector<int> best_epoch(angles.size(), 0);
@@ -397,6 +423,8 @@ int RunTrain(int argc, char** argv) {
   train::ExportInput ex;
   ex.variant = variant;
   ex.pattern_params = pattern_params;
+  ex.line_of_sight = !camera_frame;
+  ex.samples = xo.samples;
   for (size_t k = 0; k < angles.size(); ++k) {
     ex.nets[static_cast<int>(angles[k])] = results[k].net;
     ex.has[static_cast<int>(angles[k])] = true;
@@ -543,9 +571,16 @@ int RunTrain(int argc, char** argv) {
       const train::PatternLabel& l = all.labels[split.test[t]];
       csv += dirs[static_cast<size_t>(l.dataset)] + "," + std::to_string(l.frame) + "," + std::to_string(l.person) + "," +
              (l.lamp ? "lamp" : "daylight");
+      // In the camera frame, as frames.csv has them.
+      const pose::LineOfSight los = pose::LineOfSightOf(pose::PointMm{l.head_mm[0], l.head_mm[1], l.head_mm[2]});
       for (size_t k = 0; k < angles.size(); ++k) {
         const int a = static_cast<int>(angles[k]);
-        std::snprintf(b, sizeof b, ",%.3f,%.3f,%.3f", l.angle_deg[a], float_deg[k][t], int8_deg[static_cast<size_t>(a)][t]);
+        const double off = camera_frame                          ? 0.0
+                           : angles[k] == train::Angle::kPan  ? los.pan.raw() / 256.0
+                           : angles[k] == train::Angle::kTilt ? los.tilt.raw() / 256.0
+                                                              : 0.0;
+        std::snprintf(b, sizeof b, ",%.3f,%.3f,%.3f", l.angle_deg[a] - off, float_deg[k][t] - off,
+                      int8_deg[static_cast<size_t>(a)][t] - off);
         csv += b;
       }
       csv += "\n";
