@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -226,6 +232,83 @@ TEST(Files, AtomicWriteThenRead) {
   EXPECT_NE(err.find("cannot open"), std::string::npos);
   EXPECT_FALSE(WriteFileAtomic("/nonexistent-dir/x", blob.data(), blob.size(), &err));
   std::remove(path.c_str());
+}
+
+// Inputs that are not regular files, or too large, are refused before any
+// allocation, with the path in the message (issue 13: a directory used to
+// abort with std::bad_alloc).
+TEST(Files, ReadRefusesDirectoriesDevicesFifosAndHugeFiles) {
+  const std::string dir = ::testing::TempDir() + "/hpe_cli_read";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::vector<uint8_t> back{7};
+  std::string err;
+  EXPECT_FALSE(ReadFile(dir, &back, &err));
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+  EXPECT_NE(err.find(dir), std::string::npos) << err;
+  EXPECT_FALSE(ReadFile("/dev/zero", &back, &err));
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+  const std::string fifo = dir + "/fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // O_RDONLY on a FIFO without a writer would block: a writer end is open.
+  const int w = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(w, 0);
+  EXPECT_FALSE(ReadFile(fifo, &back, &err));
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+  ::close(w);
+  const std::string huge = dir + "/sparse";
+  { std::ofstream(huge) << ""; }
+  std::filesystem::resize_file(huge, (kMaxInputFileBytes + 1));  // sparse: no disk used
+  EXPECT_FALSE(ReadFile(huge, &back, &err));
+  EXPECT_NE(err.find("more than an input may be"), std::string::npos) << err;
+  EXPECT_EQ(back, std::vector<uint8_t>{7});  // untouched
+  std::filesystem::remove_all(dir);
+}
+
+// Outputs: a symbolic link is followed (its target replaced), a device is
+// written in place and stays a device, a regular file keeps its permissions,
+// and a failed write leaves the old file and no temporary behind.
+TEST(Files, AtomicWriteFollowsLinksKeepsDevicesAndPermissions) {
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "/hpe_cli_write";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string err;
+  const std::vector<uint8_t> a{1, 2, 3}, b{4, 5, 6, 7};
+  const std::string target = dir + "/target.bin", link = dir + "/link.bin";
+  ASSERT_TRUE(WriteFileAtomic(target, a.data(), a.size(), &err)) << err;
+  fs::create_symlink("target.bin", link);
+  ASSERT_TRUE(WriteFileAtomic(link, b.data(), b.size(), &err)) << err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  std::vector<uint8_t> back;
+  ASSERT_TRUE(ReadFile(target, &back, &err)) << err;
+  EXPECT_EQ(back, b);
+  // A read-only file is replaced by a read-only file.
+  fs::permissions(target, fs::perms::owner_read | fs::perms::group_read);
+  ASSERT_TRUE(WriteFileAtomic(target, a.data(), a.size(), &err)) << err;
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::group_read);
+  // Devices: /dev/null swallows the bytes, /dev/full fails; both stay devices.
+  EXPECT_TRUE(WriteFileAtomic("/dev/null", a.data(), a.size(), &err)) << err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  if (fs::exists("/dev/full")) {
+    EXPECT_FALSE(WriteFileAtomic("/dev/full", a.data(), a.size(), &err));
+    EXPECT_NE(err.find("space"), std::string::npos) << err;
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  }
+  // A directory is refused; a link loop too.
+  EXPECT_FALSE(WriteFileAtomic(dir, a.data(), a.size(), &err));
+  EXPECT_NE(err.find("directory"), std::string::npos) << err;
+  fs::create_symlink("loop2", dir + "/loop1");
+  fs::create_symlink("loop1", dir + "/loop2");
+  EXPECT_FALSE(WriteFileAtomic(dir + "/loop1", a.data(), a.size(), &err));
+  // Nothing but the files made here is left (no temporaries).
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 4);  // target, link, loop1, loop2
+  fs::remove_all(dir);
 }
 
 TEST(BlobToCpp, EmitsALinkableArray) {

@@ -2,6 +2,8 @@
 
 #include "hal/clock/clock.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -471,39 +473,118 @@ void Progress::Finish() {
 }
 
 bool ReadFile(const std::string& path, std::vector<uint8_t>* out, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = "cannot open '" + path + "': " + std::strerror(errno);
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
     return false;
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return fail("cannot open '" + path + "': " + std::strerror(errno));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st{};
+  if (::fstat(fd, &st) != 0) return fail("cannot read '" + path + "': " + std::strerror(errno));
+  // Checked on the opened file, before any allocation.
+  if (S_ISDIR(st.st_mode)) return fail("'" + path + "' is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) return fail("'" + path + "' is not a regular file (a device, FIFO or socket)");
+  if (st.st_size < 0 || static_cast<uint64_t>(st.st_size) > kMaxInputFileBytes) {
+    return fail("'" + path + "' is " + std::to_string(static_cast<long long>(st.st_size)) +
+                " bytes, more than an input may be (" + std::to_string(kMaxInputFileBytes >> 20) + " MiB)");
   }
-  f.seekg(0, std::ios::end);
-  const std::streamoff n = f.tellg();
-  if (n < 0) {
-    if (error) *error = "cannot read '" + path + "'";
-    return false;
-  }
-  f.seekg(0);
-  out->resize(static_cast<size_t>(n));
-  if (n > 0 && !f.read(reinterpret_cast<char*>(out->data()), n)) {
-    if (error) *error = "cannot read '" + path + "'";
-    return false;
+  out->resize(static_cast<size_t>(st.st_size));
+  size_t got = 0;
+  while (got < out->size()) {
+    const ssize_t n = ::read(fd, out->data() + got, out->size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return fail("cannot read '" + path + "': " + std::strerror(errno));
+    if (n == 0) return fail("cannot read '" + path + "': it became shorter while being read");
+    got += static_cast<size_t>(n);
   }
   return true;
 }
 
-bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    if (error) *error = "cannot write '" + path + "': " + std::strerror(errno);
-    return false;
+namespace {
+
+bool WriteAll(int fd, const void* data, size_t size) {
+  const uint8_t* p = static_cast<const uint8_t*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<size_t>(n);
   }
-  const bool ok = (size == 0 || std::fwrite(data, 1, size, f) == size);
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    if (error) *error = "cannot write '" + path + "': " + std::strerror(errno);
-    std::remove(tmp.c_str());
+  return true;
+}
+
+// The file a path names after following symbolic links (the path itself if
+// it does not exist yet); false for a dangling or looping link.
+bool FinalTarget(const std::string& path, std::string* target) {
+  std::string p = path;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st{};
+    if (::lstat(p.c_str(), &st) != 0) {
+      *target = p;
+      return errno == ENOENT;
+    }
+    if (!S_ISLNK(st.st_mode)) {
+      *target = p;
+      return true;
+    }
+    std::vector<char> buf(static_cast<size_t>(st.st_size > 0 ? st.st_size : 4096) + 1);
+    const ssize_t n = ::readlink(p.c_str(), buf.data(), buf.size() - 1);
+    if (n < 0) return false;
+    const std::string link(buf.data(), static_cast<size_t>(n));
+    if (!link.empty() && link[0] == '/') {
+      p = link;
+    } else {
+      const size_t slash = p.rfind('/');
+      p = (slash == std::string::npos ? std::string() : p.substr(0, slash + 1)) + link;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error, bool sync) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = "cannot write '" + path + "': " + why;
     return false;
+  };
+  std::string target;
+  if (!FinalTarget(path, &target)) return fail("a loop of symbolic links");
+  struct stat st{};
+  const bool exists = ::stat(target.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode)) return fail("it is a directory");
+  if (exists && !S_ISREG(st.st_mode)) {
+    // A device or a FIFO is written in place (never replaced by a file).
+    const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) return fail(std::strerror(errno));
+    const bool ok = WriteAll(fd, data, size);
+    const int e = errno;
+    ::close(fd);
+    return ok ? true : fail(std::strerror(e));
+  }
+  // A regular file (or a new one): a temporary beside it, synced, then
+  // renamed over it, with the old file's permissions.
+  const std::string tmp = target + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  const mode_t mode = exists ? (st.st_mode & 07777) : 0666;
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  if (fd < 0 && errno == EEXIST && ::unlink(tmp.c_str()) == 0) {  // left by a crashed run of the same pid
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  }
+  if (fd < 0) return fail(std::strerror(errno));
+  bool ok = WriteAll(fd, data, size);
+  int e = errno;
+  if (ok && exists && ::fchmod(fd, mode) != 0) ok = false, e = errno;  // not narrowed by the umask
+  if (ok && sync && ::fsync(fd) != 0) ok = false, e = errno;
+  if (::close(fd) != 0 && ok) ok = false, e = errno;
+  if (ok && ::rename(tmp.c_str(), target.c_str()) != 0) ok = false, e = errno;
+  if (!ok) {
+    ::unlink(tmp.c_str());
+    return fail(std::strerror(e));
   }
   return true;
 }

@@ -147,10 +147,20 @@ class Progress {
   std::string detail_;
 };
 
-// Whole-file I/O. WriteFileAtomic writes FILE.tmp then renames it over FILE,
-// so a failure never leaves a truncated output.
+// Whole-file I/O.
+// ReadFile refuses, before allocating, a path that is not a regular file (a
+// directory, a device, a FIFO) and a file larger than kMaxInputFileBytes,
+// with a message naming the path.
+// WriteFileAtomic follows symbolic links to the file they name; a regular
+// file (or a new one) is written to a temporary beside it, synced and renamed
+// over it with the old file's permissions, so a failure leaves the old file
+// as it was; a device or a FIFO is written in place, never replaced.
+// sync = false skips the fsync before the rename (still atomic for the
+// process, not across a power cut): for the thousands of frame images a
+// dataset or --pictures writes.
+inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;  // 1 GiB
 bool ReadFile(const std::string& path, std::vector<uint8_t>* out, std::string* error);
-bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error);
+bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error, bool sync = true);
 
 
 // The directory of the running program (/proc/self/exe), "." if unknown: the

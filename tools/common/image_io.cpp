@@ -167,7 +167,7 @@ bool WritePnm(const std::string& path, const Image& img, std::string* error) {
                      std::to_string(img.height) + "\n255\n";
   std::vector<uint8_t> out(head.begin(), head.end());
   out.insert(out.end(), img.pixels.begin(), img.pixels.end());
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error);
+  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 }
 
 bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* error) {
@@ -233,7 +233,7 @@ bool WritePfm(const std::string& path, const FloatImage& img, std::string* error
       for (int b = 0; b < 4; ++b) out.push_back(static_cast<uint8_t>(u >> (8 * b)));
     }
   }
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error);
+  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 }
 
 bool PngAvailable() { return HPE_HAVE_PNG != 0; }
@@ -265,7 +265,7 @@ bool WritePng(const std::string& path, const Image& img, std::string* error) {
     return Fail(error, path + ": libpng: " + why);
   }
   out.resize(size);
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error);
+  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 #else
   return Fail(error, path + ": this build writes no PNG (built without libpng, Debian's libpng-dev); "
                             "PGM/PPM files are written everywhere");

@@ -382,7 +382,8 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       if (ok && o.raw) {
         std::snprintf(name, sizeof(name), "raw/%06lld.raw", static_cast<long long>(g));
         files[5] = name;
-        ok = cli::WriteFileAtomic((fs::path(o.out_dir) / name).string(), interlaced.data(), interlaced.size(), &err);
+        ok = cli::WriteFileAtomic((fs::path(o.out_dir) / name).string(), interlaced.data(), interlaced.size(), &err,
+                                  /*sync=*/false);
       }
       if (!ok) {
         std::lock_guard<std::mutex> lock(mu);
