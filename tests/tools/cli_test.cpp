@@ -311,6 +311,47 @@ TEST(Files, AtomicWriteFollowsLinksKeepsDevicesAndPermissions) {
   fs::remove_all(dir);
 }
 
+// All or none: a second output that cannot be written leaves the first
+// target as it was and no temporary behind; a committed set replaces both.
+TEST(Files, OutputSetWritesEveryOutputOrNone) {
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "/hpe_cli_set";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string err;
+  const std::vector<uint8_t> old{9, 9}, a{1, 2, 3}, b{4};
+  ASSERT_TRUE(WriteFileAtomic(dir + "/a.bin", old.data(), old.size(), &err)) << err;
+  {
+    OutputSet set;
+    ASSERT_TRUE(set.Add(dir + "/a.bin", a, &err)) << err;
+    EXPECT_FALSE(set.Add(dir + "/missing/b.bin", b, &err));
+    EXPECT_NE(err.find("missing/b.bin"), std::string::npos) << err;
+    EXPECT_FALSE(CheckOutputPath(dir + "/missing/b.bin", &err));
+    EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
+    EXPECT_FALSE(CheckOutputPath(dir, &err));
+    EXPECT_TRUE(CheckOutputPath(dir + "/new.bin", &err)) << err;
+  }  // destroyed without Commit
+  std::vector<uint8_t> back;
+  ASSERT_TRUE(ReadFile(dir + "/a.bin", &back, &err)) << err;
+  EXPECT_EQ(back, old);
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 1);
+  OutputSet set;
+  ASSERT_TRUE(set.Add(dir + "/a.bin", a, &err)) << err;
+  ASSERT_TRUE(set.Add(dir + "/b.bin", b, &err)) << err;
+  EXPECT_FALSE(fs::exists(dir + "/b.bin"));  // nothing before Commit
+  ASSERT_TRUE(set.Commit(&err)) << err;
+  ASSERT_TRUE(ReadFile(dir + "/a.bin", &back, &err)) << err;
+  EXPECT_EQ(back, a);
+  ASSERT_TRUE(ReadFile(dir + "/b.bin", &back, &err)) << err;
+  EXPECT_EQ(back, b);
+  fs::remove_all(dir);
+}
+
 TEST(BlobToCpp, EmitsALinkableArray) {
   const std::string src = tools::BlobToCpp({0x48, 0x50, 0xff}, "my_blob", "x.blob");
   EXPECT_NE(src.find("alignas(8) extern const uint8_t my_blob[3] = {"), std::string::npos);

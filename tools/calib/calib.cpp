@@ -206,6 +206,7 @@ int RunCalib(int argc, char** argv) {
   calib::SvsIni ini;
   std::string err;
   std::vector<std::string> warnings;
+  cli::OutputSet outputs;  // -o, --cpp, --save-text: all or none
   uint16_t vid = 0, pid = 0;
   const bool from_camera = input.rfind("usb", 0) == 0 && access(input.c_str(), F_OK) != 0;
   if (from_camera) {
@@ -227,7 +228,7 @@ int RunCalib(int argc, char** argv) {
       std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
       return cli::kExitFailure;
     }
-    if (!save_text.empty() && !cli::WriteFileAtomic(save_text, text.data(), text.size(), &err)) {
+    if (!save_text.empty() && !outputs.Add(save_text, text, &err)) {
       std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
       return cli::kExitFailure;
     }
@@ -263,16 +264,20 @@ int RunCalib(int argc, char** argv) {
     std::fprintf(stderr, "hpe calib: internal error: the engine refuses the blob: %s\n", StatusName(st));
     return cli::kExitFailure;
   }
-  if (!cli::WriteFileAtomic(output, blob.data(), blob.size(), &err)) {
+  if (!outputs.Add(output, blob, &err)) {
     std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
     return cli::kExitFailure;
   }
   if (!cpp.empty()) {
     const std::string src = BlobToCpp(blob, symbol, input);
-    if (!cli::WriteFileAtomic(cpp, src.data(), src.size(), &err)) {
+    if (!outputs.Add(cpp, std::vector<uint8_t>(src.begin(), src.end()), &err)) {
       std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
       return cli::kExitFailure;
     }
+  }
+  if (!outputs.Commit(&err)) {  // every output or none
+    std::fprintf(stderr, "hpe calib: %s\n", err.c_str());
+    return cli::kExitFailure;
   }
   std::printf("wrote:            %s (%zu bytes, crc32 0x%08x)\n", output.c_str(), blob.size(),
               Crc32(std::span<const uint8_t>(bytes)));

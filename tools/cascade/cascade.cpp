@@ -45,16 +45,21 @@ int RunCascade(int argc, char** argv) {
                  StatusName(s));
     return cli::kExitFailure;
   }
-  if (!out.empty() && !cli::WriteFileAtomic(out, blob.data(), blob.size(), &err)) {
+  cli::OutputSet outputs;  // -o and --cpp: both or neither
+  if (!out.empty() && !outputs.Add(out, blob, &err)) {
     std::fprintf(stderr, "hpe cascade: %s\n", err.c_str());
     return cli::kExitFailure;
   }
   if (!cpp.empty()) {
     const std::string src = BlobToCpp(blob, symbol, in);
-    if (!cli::WriteFileAtomic(cpp, src.data(), src.size(), &err)) {
+    if (!outputs.Add(cpp, std::vector<uint8_t>(src.begin(), src.end()), &err)) {
       std::fprintf(stderr, "hpe cascade: %s\n", err.c_str());
       return cli::kExitFailure;
     }
+  }
+  if (!outputs.Commit(&err)) {
+    std::fprintf(stderr, "hpe cascade: %s\n", err.c_str());
+    return cli::kExitFailure;
   }
   std::printf("cascade: %dx%d window, %d stages, %zu trees, %zu nodes, %d features, %s%s\n",
               check.window_width, check.window_height, check.stage_count, info.trees, info.nodes,

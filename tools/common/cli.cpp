@@ -548,32 +548,47 @@ bool FinalTarget(const std::string& path, std::string* target) {
 
 }  // namespace
 
-bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error, bool sync) {
+namespace {
+
+// One output on its way: a regular file's bytes already in a synced
+// temporary beside the target (renamed by Finish), or a device's bytes kept
+// until Finish writes them in place.
+struct Staged {
+  std::string path, target, tmp;
+  bool device = false;
+  std::vector<uint8_t> device_bytes;
+};
+
+bool Stage(const std::string& path, const void* data, size_t size, bool sync, Staged* out, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = "cannot write '" + path + "': " + why;
     return false;
   };
-  std::string target;
-  if (!FinalTarget(path, &target)) return fail("a loop of symbolic links");
+  Staged s;
+  s.path = path;
+  if (!FinalTarget(path, &s.target)) return fail("a loop of symbolic links");
   struct stat st{};
-  const bool exists = ::stat(target.c_str(), &st) == 0;
+  const bool exists = ::stat(s.target.c_str(), &st) == 0;
   if (exists && S_ISDIR(st.st_mode)) return fail("it is a directory");
   if (exists && !S_ISREG(st.st_mode)) {
-    // A device or a FIFO is written in place (never replaced by a file).
-    const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
-    if (fd < 0) return fail(std::strerror(errno));
-    const bool ok = WriteAll(fd, data, size);
-    const int e = errno;
-    ::close(fd);
-    return ok ? true : fail(std::strerror(e));
+    // A device or a FIFO is written in place (never replaced by a file); it
+    // must open for writing now.
+    const int fd = ::open(s.target.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0 && errno != ENXIO) return fail(std::strerror(errno));  // ENXIO: a FIFO nobody reads yet
+    if (fd >= 0) ::close(fd);
+    s.device = true;
+    const uint8_t* p = static_cast<const uint8_t*>(data);
+    s.device_bytes.assign(p, p + size);
+    *out = std::move(s);
+    return true;
   }
-  // A regular file (or a new one): a temporary beside it, synced, then
-  // renamed over it, with the old file's permissions.
-  const std::string tmp = target + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
+  // A regular file (or a new one): a temporary beside it with the old file's
+  // permissions, synced.
+  s.tmp = s.target + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
   const mode_t mode = exists ? (st.st_mode & 07777) : 0666;
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
-  if (fd < 0 && errno == EEXIST && ::unlink(tmp.c_str()) == 0) {  // left by a crashed run of the same pid
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  int fd = ::open(s.tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  if (fd < 0 && errno == EEXIST && ::unlink(s.tmp.c_str()) == 0) {  // left by a crashed run of the same pid
+    fd = ::open(s.tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
   }
   if (fd < 0) return fail(std::strerror(errno));
   bool ok = WriteAll(fd, data, size);
@@ -581,12 +596,89 @@ bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std
   if (ok && exists && ::fchmod(fd, mode) != 0) ok = false, e = errno;  // not narrowed by the umask
   if (ok && sync && ::fsync(fd) != 0) ok = false, e = errno;
   if (::close(fd) != 0 && ok) ok = false, e = errno;
-  if (ok && ::rename(tmp.c_str(), target.c_str()) != 0) ok = false, e = errno;
   if (!ok) {
-    ::unlink(tmp.c_str());
+    ::unlink(s.tmp.c_str());
     return fail(std::strerror(e));
   }
+  *out = std::move(s);
   return true;
+}
+
+bool Finish(Staged* s, std::string* error) {
+  if (s->device) {
+    const int fd = ::open(s->target.c_str(), O_WRONLY | O_CLOEXEC);
+    bool ok = fd >= 0 && WriteAll(fd, s->device_bytes.data(), s->device_bytes.size());
+    const int e = errno;
+    if (fd >= 0) ::close(fd);
+    if (!ok && error) *error = "cannot write '" + s->path + "': " + std::strerror(e);
+    return ok;
+  }
+  if (::rename(s->tmp.c_str(), s->target.c_str()) != 0) {
+    if (error) *error = "cannot write '" + s->path + "': " + std::strerror(errno);
+    ::unlink(s->tmp.c_str());
+    return false;
+  }
+  s->tmp.clear();
+  return true;
+}
+
+}  // namespace
+
+bool CheckOutputPath(const std::string& path, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = "cannot write '" + path + "': " + why;
+    return false;
+  };
+  std::string target;
+  if (!FinalTarget(path, &target)) return fail("a loop of symbolic links");
+  struct stat st{};
+  if (::stat(target.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) return fail("it is a directory");
+    if (!S_ISREG(st.st_mode)) return true;  // a device or a FIFO: written in place
+  }
+  const size_t slash = target.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : target.substr(0, slash);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return fail("its directory '" + dir + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0) return fail("its directory '" + dir + "' is not writable");
+  return true;
+}
+
+bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error, bool sync) {
+  Staged s;
+  return Stage(path, data, size, sync, &s, error) && Finish(&s, error);
+}
+
+struct OutputSet::Impl {
+  std::vector<Staged> staged;
+};
+
+OutputSet::OutputSet() : impl_(std::make_unique<Impl>()) {}
+
+OutputSet::~OutputSet() {
+  for (const Staged& s : impl_->staged) {
+    if (!s.tmp.empty()) ::unlink(s.tmp.c_str());
+  }
+}
+
+bool OutputSet::Add(const std::string& path, std::vector<uint8_t> bytes, std::string* error, bool sync) {
+  Staged s;
+  if (!Stage(path, bytes.data(), bytes.size(), sync, &s, error)) return false;
+  impl_->staged.push_back(std::move(s));
+  return true;
+}
+
+bool OutputSet::Commit(std::string* error) {
+  bool ok = true;
+  for (Staged& s : impl_->staged) {
+    if (ok) {
+      ok = Finish(&s, error);
+    } else if (!s.tmp.empty()) {
+      ::unlink(s.tmp.c_str());
+      s.tmp.clear();
+    }
+  }
+  impl_->staged.clear();
+  return ok;
 }
 
 }  // namespace hpe::cli

@@ -162,6 +162,30 @@ inline constexpr uint64_t kMaxInputFileBytes = uint64_t{1} << 30;  // 1 GiB
 bool ReadFile(const std::string& path, std::vector<uint8_t>* out, std::string* error);
 bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std::string* error, bool sync = true);
 
+// Before long work: false (and why) if `path` cannot be an output: a
+// directory, a link loop, or a new file in a directory that is missing or
+// not writable.
+bool CheckOutputPath(const std::string& path, std::string* error);
+
+// The outputs of one command, all or none: Add writes each to its temporary
+// (as WriteFileAtomic; a device is only checked to open) and fails at once
+// if it cannot; Commit renames them all (and writes the devices). A set
+// destroyed without Commit removes its temporaries and changes nothing, so a
+// command that fails before Commit has written nothing.
+class OutputSet {
+ public:
+  OutputSet();
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+  bool Add(const std::string& path, std::vector<uint8_t> bytes, std::string* error, bool sync = true);
+  bool Commit(std::string* error);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 
 // The directory of the running program (/proc/self/exe), "." if unknown: the
 // demo and the benchmark programs live beside it.

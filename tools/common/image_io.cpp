@@ -158,7 +158,7 @@ bool ReadPgm16(const std::string& path, Image16* out, std::string* error) {
   return true;
 }
 
-bool WritePnm(const std::string& path, const Image& img, std::string* error) {
+bool EncodePnm(const std::string& path, const Image& img, std::vector<uint8_t>* bytes, std::string* error) {
   if (img.width <= 0 || img.height <= 0 || (img.channels != 1 && img.channels != 3) ||
       img.pixels.size() != static_cast<size_t>(img.width) * img.height * img.channels) {
     return Fail(error, path + ": bad image (size/channels do not match the pixels)");
@@ -167,7 +167,14 @@ bool WritePnm(const std::string& path, const Image& img, std::string* error) {
                      std::to_string(img.height) + "\n255\n";
   std::vector<uint8_t> out(head.begin(), head.end());
   out.insert(out.end(), img.pixels.begin(), img.pixels.end());
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
+  *bytes = std::move(out);
+  return true;
+}
+
+bool WritePnm(const std::string& path, const Image& img, std::string* error) {
+  std::vector<uint8_t> out;
+  return EncodePnm(path, img, &out, error) &&
+         cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 }
 
 bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* error) {
@@ -218,7 +225,7 @@ bool ReadPfm(const std::string& path, FloatImage* out, std::string* error) {
   return true;
 }
 
-bool WritePfm(const std::string& path, const FloatImage& img, std::string* error) {
+bool EncodePfm(const std::string& path, const FloatImage& img, std::vector<uint8_t>* bytes, std::string* error) {
   if (img.width <= 0 || img.height <= 0 || img.data.size() != static_cast<size_t>(img.width) * img.height) {
     return Fail(error, path + ": bad float image");
   }
@@ -233,12 +240,19 @@ bool WritePfm(const std::string& path, const FloatImage& img, std::string* error
       for (int b = 0; b < 4; ++b) out.push_back(static_cast<uint8_t>(u >> (8 * b)));
     }
   }
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
+  *bytes = std::move(out);
+  return true;
+}
+
+bool WritePfm(const std::string& path, const FloatImage& img, std::string* error) {
+  std::vector<uint8_t> out;
+  return EncodePfm(path, img, &out, error) &&
+         cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 }
 
 bool PngAvailable() { return HPE_HAVE_PNG != 0; }
 
-bool WritePng(const std::string& path, const Image& img, std::string* error) {
+bool EncodePng(const std::string& path, const Image& img, std::vector<uint8_t>* bytes, std::string* error) {
   if (img.width <= 0 || img.height <= 0 || (img.channels != 1 && img.channels != 3) ||
       img.pixels.size() != static_cast<size_t>(img.width) * img.height * img.channels) {
     return Fail(error, path + ": bad image (size/channels do not match the pixels)");
@@ -265,11 +279,19 @@ bool WritePng(const std::string& path, const Image& img, std::string* error) {
     return Fail(error, path + ": libpng: " + why);
   }
   out.resize(size);
-  return cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
+  *bytes = std::move(out);
+  return true;
 #else
+  (void)bytes;
   return Fail(error, path + ": this build writes no PNG (built without libpng, Debian's libpng-dev); "
                             "PGM/PPM files are written everywhere");
 #endif
+}
+
+bool WritePng(const std::string& path, const Image& img, std::string* error) {
+  std::vector<uint8_t> out;
+  return EncodePng(path, img, &out, error) &&
+         cli::WriteFileAtomic(path, out.data(), out.size(), error, /*sync=*/false);  // frame images: many
 }
 
 void DrawBox(Image* img, int x0, int y0, int w, int h, uint8_t r, uint8_t g, uint8_t b) {

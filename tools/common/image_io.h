@@ -51,6 +51,9 @@ bool DecodePnm(const std::vector<uint8_t>& bytes, Image* out, std::string* error
 bool ReadPgm16(const std::string& path, Image16* out, std::string* error);
 // P5 for 1 channel, P6 for 3; written atomically.
 bool WritePnm(const std::string& path, const Image& img, std::string* error);
+// The file bytes Write* would write (path only names the image in errors):
+// for cli::OutputSet, which writes several outputs all or none.
+bool EncodePnm(const std::string& path, const Image& img, std::vector<uint8_t>* bytes, std::string* error);
 
 // "Pf" (one channel) or "PF" (three channels: refused); scale sign gives the
 // byte order (negative = little-endian).
@@ -58,10 +61,12 @@ bool ReadPfm(const std::string& path, FloatImage* out, std::string* error);
 bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* error);
 // Little-endian "Pf", scale -1.
 bool WritePfm(const std::string& path, const FloatImage& img, std::string* error);
+bool EncodePfm(const std::string& path, const FloatImage& img, std::vector<uint8_t>* bytes, std::string* error);
 
 // Gray or RGB PNG (8-bit) through libpng (Debian's libpng-dev), written
 // atomically. A board build without libpng refuses, saying so (PngAvailable()).
 bool WritePng(const std::string& path, const Image& img, std::string* error);
+bool EncodePng(const std::string& path, const Image& img, std::vector<uint8_t>* bytes, std::string* error);
 bool PngAvailable();
 
 // A one-pixel rectangle outline on an RGB image, clipped to it.

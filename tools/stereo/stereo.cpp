@@ -201,16 +201,24 @@ int RunStereo(int argc, char** argv) {
     std::fprintf(stderr, "stereo_ms=%.3f\n", median);
   }
   const io::FloatImage f = stereo::DisparityToFloat(disp, w, h, hpe::stereo::kInvalidDisparity);
-  if (!io::WritePfm(output, f, &error)) {
+  // Both outputs or neither.
+  cli::OutputSet outputs;
+  std::vector<uint8_t> bytes;
+  if (!io::EncodePfm(output, f, &bytes, &error) || !outputs.Add(output, std::move(bytes), &error)) {
     std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
     return cli::kExitFailure;
   }
   if (!png.empty()) {
     const float max_d = static_cast<float>(p.min_disparity + p.num_disparities);
-    if (!io::WritePng(png, io::ColorizeDisparity(f, max_d), &error)) {
+    if (!io::EncodePng(png, io::ColorizeDisparity(f, max_d), &bytes, &error) ||
+        !outputs.Add(png, std::move(bytes), &error)) {
       std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
       return cli::kExitFailure;
     }
+  }
+  if (!outputs.Commit(&error)) {
+    std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
+    return cli::kExitFailure;
   }
   return cli::kExitOk;
 }

@@ -204,6 +204,16 @@ int RunTrain(int argc, char** argv) {
   std::vector<std::string> dirs{dataset0};
   dirs.insert(dirs.end(), more.begin(), more.end());
   if (output.empty()) return args.UsageError("-o MODEL.blob is required");
+  // Every output is checked before the minutes of work, and written at the
+  // end all together or not at all.
+  cli::OutputSet outputs;
+  for (const std::string* path : {&output, &curve_path, &report_path, &predictions_path}) {
+    std::string why;
+    if (!path->empty() && !cli::CheckOutputPath(*path, &why)) {
+      std::fprintf(stderr, "hpe train: %s\n", why.c_str());
+      return cli::kExitFailure;
+    }
+  }
   pose::PatternVariant variant;
   if (!ParseVariant(variant_s, &variant)) return args.UsageError("--variant must be gray+depth, gray or depth");
   std::vector<Angle> angles;
@@ -412,8 +422,8 @@ int RunTrain(int argc, char** argv) {
     if (csv_path.size() > 4 && csv_path.substr(csv_path.size() - 4) == ".png") csv_path.resize(csv_path.size() - 4);
     csv_path += ".csv";
     const std::string csv = train::CurveCsv(curves);
-    if (png.empty() || !cli::WriteFileAtomic(curve_path, png.data(), png.size(), &err) ||
-        !cli::WriteFileAtomic(csv_path, csv.data(), csv.size(), &err)) {
+    if (png.empty() || !outputs.Add(curve_path, png, &err) ||
+        !outputs.Add(csv_path, std::vector<uint8_t>(csv.begin(), csv.end()), &err)) {
       std::fprintf(stderr, "hpe train: cannot write the training curve: %s\n", err.empty() ? "cairo failed" : err.c_str());
       return cli::kExitFailure;
     }
@@ -585,7 +595,7 @@ int RunTrain(int argc, char** argv) {
       }
       csv += "\n";
     }
-    if (!cli::WriteFileAtomic(predictions_path, csv.data(), csv.size(), &err)) {
+    if (!outputs.Add(predictions_path, std::vector<uint8_t>(csv.begin(), csv.end()), &err)) {
       std::fprintf(stderr, "hpe train: %s\n", err.c_str());
       return cli::kExitFailure;
     }
@@ -596,11 +606,11 @@ int RunTrain(int argc, char** argv) {
                 eo.q_deg2_s3[static_cast<int>(a)]);
   }
   std::printf("\n");
-  if (!report_path.empty() && !cli::WriteFileAtomic(report_path, report.data(), report.size(), &err)) {
+  if (!report_path.empty() && !outputs.Add(report_path, std::vector<uint8_t>(report.begin(), report.end()), &err)) {
     std::fprintf(stderr, "hpe train: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  if (!cli::WriteFileAtomic(output, eo.blob.data(), eo.blob.size(), &err)) {
+  if (!outputs.Add(output, eo.blob, &err) || !outputs.Commit(&err)) {
     std::fprintf(stderr, "hpe train: %s\n", err.c_str());
     return cli::kExitFailure;
   }
