@@ -39,11 +39,14 @@ inline constexpr int32_t kMaxFaceCandidates = 8192;
 inline constexpr int32_t kMaxFaces = 1024;
 // 1.1 in Q8.24 (OpenCV's default scale factor), rounded.
 inline constexpr uint32_t kDefaultScaleFactorQ24 = 18454938u;
-inline constexpr uint32_t kMinScaleFactorQ24 = (1u << 24) + 1u;  // > 1.0
+// >= 1.01: the scans of all scales cost about 1 / (1 - f^-2) full-resolution
+// scans (about 50 at 1.01, 5.8 at 1.1); a factor nearer 1 makes the work per
+// image unbounded in practice (1.0001: about 5000 scans, minutes per image).
+inline constexpr uint32_t kMinScaleFactorQ24 = 16944988u;  // 1.01 in Q8.24, rounded to nearest
 inline constexpr uint32_t kMaxScaleFactorQ24 = 4u << 24;         // <= 4.0
 
 struct DetectParams {
-  uint32_t scale_factor_q24 = kDefaultScaleFactorQ24;  // (1.0, 4.0] in Q8.24
+  uint32_t scale_factor_q24 = kDefaultScaleFactorQ24;  // [1.01, 4.0] in Q8.24
   int32_t min_neighbors = 3;                            // 0..1000; 0 = no grouping
   int32_t min_width = 0, min_height = 0;                // pixels, 0..kMaxImageWidth/Height; 0 = none
   int32_t max_width = 0, max_height = 0;                // pixels; 0 = the image size

@@ -2,6 +2,8 @@
 // node comparisons as literals, grouping rules, parameters, no heap.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -125,6 +127,14 @@ TEST(CascadeDetect, ParamsValidatedAtInit) {
   p = DetectParams{};
   p.scale_factor_q24 = (4u << 24) + 1;
   EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  // Below 1.01 the work per image has no practical bound (issue 13: 1.0001
+  // ran for minutes): refused; 1.01 itself is accepted.
+  p.scale_factor_q24 = static_cast<uint32_t>(1.0001 * 16777216.0);
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  p.scale_factor_q24 = kMinScaleFactorQ24 - 1;
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);
+  p.scale_factor_q24 = static_cast<uint32_t>(std::llround(1.01 * 16777216.0));
+  EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
   p = DetectParams{};
   p.min_neighbors = -1;
   EXPECT_EQ(g_detector.Init(&g_cascade, p), Status::kInvalidArgument);

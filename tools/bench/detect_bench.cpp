@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   args.Rest(&images);
   args.Option("--cascade", "FILE.xml", "OpenCV cascade XML (default frontalface_default)", &cascade_xml);
   args.Option("--repeat", "N", "timed runs per image and detector (median)", &repeat, 1, 1000);
-  args.Option("--scale-factor", "F", "pyramid step", &scale_factor, 1.0001, 4.0);
+  args.Option("--scale-factor", "F", "pyramid step (1.01..4)", &scale_factor, 1.01, 4.0);
   args.Option("--min-neighbors", "N", "grouping threshold", &min_neighbors, 0, 1000);
   args.Option("--min-size", "PX", "smallest face side", &min_size, 0, 640);
   if (auto rc = args.Parse(argc, argv)) return *rc;

@@ -189,7 +189,7 @@ int RunDetect(int argc, char** argv) {
   args.Option("--cascade", "FILE", "cascade blob (hpe cascade) or OpenCV XML; default " +
                                        DefaultFrontalFaceCascadePath(),
               &cascade_path);
-  args.Option("--scale-factor", "F", "pyramid step (default 1.1)", &scale_factor, 1.0001, 4.0);
+  args.Option("--scale-factor", "F", "pyramid step (default 1.1; from 1.01: the work grows as 1 / (1 - F^-2))", &scale_factor, 1.01, 4.0);
   args.Option("--min-neighbors", "N", "detections a face needs, 0 = raw windows (default 3)", &p.min_neighbors, 0,
               1000);
   args.Option("--min-size", "PX", "smallest face side (default 0 = the cascade window)", &min_size, 0, 640);
