@@ -17,6 +17,8 @@
 
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
+#include "tools/common/dataset.h"
+#include "tools/hpe/commands.h"
 #include "tests/support/shared_data.h"
 #include "tools/synth/dataset.h"
 #include "tools/synth/scan.h"
@@ -793,6 +795,40 @@ TEST(SynthRealPeople, DistanceRangeHoldsInEveryFrame) {
     std::printf("  %s --distance 600:700: head z %.0f..%.0f mm\n", sc == Scenario::kRobot ? "robot" : "portrait", lo,
                 hi);
   }
+}
+
+
+// hpe synth -o into a directory that holds a dataset refuses (old frames
+// would mix with the new ones) unless --force, which deletes the dataset's
+// files first; a --preview frame past the end is refused before rendering.
+int Synth(std::vector<std::string> a) {
+  a.insert(a.begin(), "synth");
+  std::vector<char*> argv;
+  for (std::string& s : a) argv.push_back(s.data());
+  return tools::RunSynth(static_cast<int>(argv.size()), argv.data());
+}
+
+TEST(SynthCommand, RefusesAnOldDatasetWithoutForceAndAPreviewPastTheEnd) {
+  const std::string dir = TempDir("cmd");
+  const std::vector<std::string> base = {"-o", dir, "--persons", "1", "--frames", "3", "--quiet"};
+  std::vector<std::string> a = base;
+  a.insert(a.end(), {"--preview", "3"});  // frames 0..2
+  EXPECT_EQ(Synth(a), 1);
+  EXPECT_FALSE(fs::exists(dir));
+  ASSERT_EQ(Synth(base), 0);
+  const auto stamp = fs::last_write_time(fs::path(dir) / "frames.csv");
+  { std::ofstream(fs::path(dir) / "left" / "999999.pgm") << "old"; }  // a frame of an older, longer dataset
+  a = base;
+  a[3] = "2";  // a second person: another dataset
+  EXPECT_EQ(Synth(a), 1);
+  EXPECT_EQ(fs::last_write_time(fs::path(dir) / "frames.csv"), stamp);
+  a.push_back("--force");
+  ASSERT_EQ(Synth(a), 0);
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "left" / "999999.pgm"));
+  dataset::Dataset ds;
+  std::string err;
+  ASSERT_TRUE(dataset::ReadDataset(dir, &ds, &err)) << err;
+  EXPECT_EQ(ds.frames.size(), 6u);
 }
 
 }  // namespace

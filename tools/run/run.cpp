@@ -481,9 +481,10 @@ int RunRun(int argc, char** argv) {
       if (!FileExists(dir + "/frames.csv")) {
 #if HPE_HOST_TOOLS_ON
         std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
-        std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet";
-        char* sargv[] = {a0.data(), a1.data(), a2.data(), a3.data(), dir.data(), a5.data()};
-        if (RunSynth(6, sargv) != 0) return cli::kExitFailure;
+        // --force: a half-written demo (no frames.csv) is replaced.
+        std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet", a6 = "--force";
+        char* sargv[] = {a0.data(), a1.data(), a2.data(), a3.data(), dir.data(), a5.data(), a6.data()};
+        if (RunSynth(7, sargv) != 0) return cli::kExitFailure;
 #else
         std::fprintf(stderr,
                      "hpe run: no demo sequence at %s; this board build cannot render it: run\n"

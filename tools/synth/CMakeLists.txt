@@ -25,7 +25,7 @@ endif()
 # The built-in demo sequence (`hpe synth --preset demo`), made at build time
 # from the project's own parametric assets: build/<preset>/demo.
 add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/demo/frames.csv
-  COMMAND hpe synth --preset demo -o ${CMAKE_BINARY_DIR}/demo --quiet
+  COMMAND hpe synth --preset demo -o ${CMAKE_BINARY_DIR}/demo --quiet --force
   DEPENDS hpe
   COMMENT "hpe synth --preset demo -> ${CMAKE_BINARY_DIR}/demo")
 add_custom_target(synth_demo ALL DEPENDS ${CMAKE_BINARY_DIR}/demo/frames.csv)

@@ -21,7 +21,7 @@ int RunSynth(int argc, char** argv) {
   synth::SynthOptions o;
   std::string preset;
   double baseline = 90, focal = 0, fps = 15, tilt_range = 60;
-  bool no_mask = false, no_noise = false, quiet = false;
+  bool no_mask = false, no_noise = false, quiet = false, force = false;
   cli::Args args("hpe synth", "-o DIR [options]",
                  "Renders synthetic stereo sequences of parametric people in a textured room, with exact\n"
                  "head pose, head position, disparity and head mask, into a dataset directory.");
@@ -62,6 +62,7 @@ int RunSynth(int argc, char** argv) {
               "high, roll N(0, 6 deg))",
               &gaze);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
+  args.Flag("--force", "DIR may hold an old dataset: its frames, CSVs and calibrations are deleted first", &force);
   int64_t preview = -1;
   args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
               -1, INT64_MAX);
@@ -127,6 +128,40 @@ int RunSynth(int argc, char** argv) {
     o.lightings = {synth::LightingKind::kDaylight};
   } else if (!((o.width == 320 && o.height == 240) || (o.width == 640 && o.height == 480))) {
     return args.UsageError("--size must be 320x240 or 640x480");
+  }
+  // Checked before the rendering: the preview's frame, and a directory that
+  // already holds frames (an old dataset's would mix with the new ones).
+  const int64_t expected = static_cast<int64_t>(o.persons) * static_cast<int64_t>(o.lightings.size()) *
+                           (o.frames + 2 * static_cast<int64_t>(o.empty_frames));
+  if (preview >= expected) {
+    std::fprintf(stderr, "hpe synth: --preview %lld: the dataset has frames 0..%lld\n", static_cast<long long>(preview),
+                 static_cast<long long>(expected - 1));
+    return cli::kExitFailure;
+  }
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      std::fprintf(stderr, "hpe synth: '%s' exists and is not a directory\n", out.c_str());
+      return cli::kExitFailure;
+    }
+    if (fs::is_directory(out, ec) && !fs::is_empty(out, ec)) {
+      if (!force) {
+        std::fprintf(stderr,
+                     "hpe synth: '%s' is not empty: an old dataset's frames would mix with the new ones; give a new "
+                     "or empty directory, or --force to delete the dataset files in it\n",
+                     out.c_str());
+        return cli::kExitFailure;
+      }
+      for (const char* e : {"left", "right", "colour", "disparity", "mask", "raw", "frames.csv", "persons.csv",
+                            "calib.ini", "calib_rectified.ini", "ATTRIBUTION.txt", "preview.png", ".hpe-train-cache"}) {
+        fs::remove_all(fs::path(out) / e, ec);
+        if (ec) {
+          std::fprintf(stderr, "hpe synth: cannot delete %s: %s\n", (fs::path(out) / e).c_str(), ec.message().c_str());
+          return cli::kExitFailure;
+        }
+      }
+    }
   }
   std::string error;
   int64_t n = 0;
