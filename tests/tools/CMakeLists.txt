@@ -68,6 +68,12 @@ if(HPE_HOST_TOOLS)
                    "-DSYNTH=--scenario robot --persons 2 --frames ${_rendered_frames} --empty 8 --size 640x480 --lighting both --seed 6071 --distort"
                    -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)
   set_tests_properties(hpe.run_rendered_distorted_set PROPERTIES LABELS cli)
+  # Issue 13: the bad-input campaign (non-regular and huge inputs, outputs all
+  # or none, devices, links, unbounded work, contradictions, synth's old
+  # datasets, library exceptions): each case's exit status and message.
+  add_test(NAME hpe.bad_inputs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:hpe> ${CMAKE_BINARY_DIR}/demo)
+  set_tests_properties(hpe.bad_inputs PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "bad inputs: [0-9]+ cases, 0 failed")
   # Issue 16: real people (open collars, short sleeves, hats) seated with the
   # head 0.6 m from the camera, the face about 0.5 m: found with the defaults
   # (the search uses the wider range while nobody is tracked), and with

@@ -40,7 +40,8 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int BenchMain(int argc, char** argv) {
   using namespace hpe;
   std::vector<std::string> images;
   std::string cascade_xml = tools::DefaultFrontalFaceCascadePath();
@@ -144,3 +145,6 @@ int main(int argc, char** argv) {
               ref ? 100.0 * matched / ref : 100.0, extra, ref ? 100.0 * extra / ref : 0.0);
   return 0;
 }
+}  // namespace
+
+int main(int argc, char** argv) { return hpe::cli::GuardedMain("hpe-bench-detect", BenchMain, argc, argv); }

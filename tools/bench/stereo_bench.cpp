@@ -210,7 +210,8 @@ int Sweep(const std::string& data) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int BenchMain(int argc, char** argv) {
   std::string data = std::string(HPE_SOURCE_DIR_FOR_BENCH) + "/../shared/data/stereo";
   int32_t repeat = 15;
   bool sweep = false;
@@ -362,3 +363,6 @@ int main(int argc, char** argv) {
               rect == rect_ref ? "yes" : "NO");
   return 0;
 }
+}  // namespace
+
+int main(int argc, char** argv) { return hpe::cli::GuardedMain("hpe-bench-stereo", BenchMain, argc, argv); }

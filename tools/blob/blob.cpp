@@ -1,5 +1,4 @@
 // hpe blob: inspect / check / pack blobs, emit them as C++ for the firmware.
-#include <cctype>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,17 +11,6 @@
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
-namespace {
-
-bool IsIdentifier(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
-  for (char c : s) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 int RunBlob(int argc, char** argv) {
   std::string action, file, output, symbol = "hpe_blob", kind_name;
@@ -84,7 +72,7 @@ int RunBlob(int argc, char** argv) {
     return cli::kExitOk;
   }
   if (output.empty()) return args.UsageError("cpp needs -o OUT.cpp");
-  if (!IsIdentifier(symbol)) return args.UsageError("--symbol must be a C identifier");
+  if (!IsCIdentifier(symbol)) return args.UsageError("--symbol must be a C identifier (not a keyword): " + symbol);
   const std::vector<uint8_t> blob(bytes.begin(), bytes.begin() + static_cast<ptrdiff_t>(view.total_bytes));
   const std::string src = BlobToCpp(blob, symbol, file);
   if (!cli::WriteFileAtomic(output, src.data(), src.size(), &err)) {

@@ -172,6 +172,7 @@ int RunCalib(int argc, char** argv) {
               "write a realistic 640x480 SVS .ini (f 515 px, baseline 89 mm) to FILE and exit", &example);
   args.Epilog("exit codes: 0 success, 1 bad input file or write failure, 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (!IsCIdentifier(symbol)) return args.UsageError("--symbol must be a C identifier (not a keyword): " + symbol);
 
   const bool scale = args.Given("--scale-to");
   if (!example.empty()) {

@@ -23,6 +23,7 @@ int RunCascade(int argc, char** argv) {
   args.Option("--cpp", "OUT.cpp", "also write the blob as C++ source for the firmware", &cpp);
   args.Option("--symbol", "NAME", "C++ symbol of --cpp (default kCascadeBlob)", &symbol);
   if (auto rc = args.Parse(argc, argv)) return *rc;
+  if (!IsCIdentifier(symbol)) return args.UsageError("--symbol must be a C identifier (not a keyword): " + symbol);
   if (out.empty() && cpp.empty()) return args.UsageError("give -o OUT.blob and/or --cpp OUT.cpp");
 
   std::vector<uint8_t> bytes;

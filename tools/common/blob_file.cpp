@@ -1,5 +1,6 @@
 #include "tools/common/blob_file.h"
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -26,6 +27,27 @@ bool WriteBlobFile(const std::string& path, BlobKind kind, uint16_t payload_vers
     return false;
   }
   return cli::WriteFileAtomic(path, blob.data(), blob.size(), error);
+}
+
+bool IsCIdentifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  static const char* const kKeywords[] = {
+      "alignas", "alignof", "and", "asm", "auto", "bool", "break", "case", "catch", "char", "class", "const",
+      "constexpr", "const_cast", "continue", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else",
+      "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
+      "mutable", "namespace", "new", "noexcept", "not", "nullptr", "operator", "or", "private", "protected", "public",
+      "register", "reinterpret_cast", "return", "short", "signed", "sizeof", "static", "static_assert",
+      "static_cast", "struct", "switch", "template", "this", "throw", "true", "try", "typedef", "typeid", "typename",
+      "union", "unsigned", "using", "virtual", "void", "volatile", "while", "xor", "char8_t", "char16_t", "char32_t",
+      "concept", "consteval", "constinit", "co_await", "co_return", "co_yield", "requires", "thread_local",
+      "wchar_t", "restrict", "_Bool"};
+  for (const char* k : kKeywords) {
+    if (s == k) return false;
+  }
+  return true;
 }
 
 std::string BlobToCpp(const std::vector<uint8_t>& blob, const std::string& symbol, const std::string& origin) {

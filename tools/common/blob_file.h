@@ -21,6 +21,10 @@ bool WriteBlobFile(const std::string& path, BlobKind kind, uint16_t payload_vers
 //   alignas(8) extern const uint8_t SYMBOL[] = {...}; extern const size_t SYMBOL_size = N;
 std::string BlobToCpp(const std::vector<uint8_t>& blob, const std::string& symbol, const std::string& origin);
 
+// A name BlobToCpp may use: a C/C++ identifier ([A-Za-z_][A-Za-z0-9_]*), not
+// a keyword of either, and SYMBOL_size not one either.
+bool IsCIdentifier(const std::string& symbol);
+
 // Parses a kind name ("mlp") or number; false if unknown.
 bool ParseBlobKind(const std::string& s, BlobKind* kind);
 

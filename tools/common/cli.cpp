@@ -624,6 +624,19 @@ bool Finish(Staged* s, std::string* error) {
 
 }  // namespace
 
+int GuardedMain(const char* program, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: out of memory\n", program);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: an unknown exception stopped the command\n", program);
+  }
+  return kExitFailure;
+}
+
 bool CheckOutputPath(const std::string& path, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = "cannot write '" + path + "': " + why;

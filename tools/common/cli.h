@@ -187,6 +187,11 @@ class OutputSet {
 };
 
 
+// Runs a program's body and turns an exception that escaped it (a library's:
+// OpenCV, CLI11, the standard library's bad_alloc) into a message naming the
+// program and exit status 1, so that no command ends by std::terminate.
+int GuardedMain(const char* program, int (*body)(int, char**), int argc, char** argv);
+
 // The directory of the running program (/proc/self/exe), "." if unknown: the
 // demo and the benchmark programs live beside it.
 std::string ExecutableDir();

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 
 namespace {
@@ -48,7 +49,8 @@ void PrintUsage(FILE* out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int HpeMain(int argc, char** argv) {
   if (argc < 2) {
     PrintUsage(stderr);
     return 2;
@@ -69,3 +71,6 @@ int main(int argc, char** argv) {
   PrintUsage(stderr);
   return 2;
 }
+}  // namespace
+
+int main(int argc, char** argv) { return hpe::cli::GuardedMain("hpe", HpeMain, argc, argv); }

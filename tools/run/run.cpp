@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -477,9 +478,24 @@ int RunRun(int argc, char** argv) {
     source_name = "the USB camera";
   } else {
     if (source == "demo") {
-      dir = cli::ExecutableDir() + "/../demo";
+      // The build tree's demo (built beside bin/), else the user's cache
+      // ($XDG_CACHE_HOME/hpe/demo, ~/.cache/hpe/demo): never a system
+      // directory beside an installed binary.
+      const std::string beside = cli::ExecutableDir() + "/../demo";
+      std::string cache;
+      if (const char* x = std::getenv("XDG_CACHE_HOME"); x != nullptr && x[0] == '/') {
+        cache = std::string(x) + "/hpe/demo";
+      } else if (const char* h = std::getenv("HOME"); h != nullptr && h[0] == '/') {
+        cache = std::string(h) + "/.cache/hpe/demo";
+      }
+      dir = FileExists(beside + "/frames.csv") || cache.empty() ? beside : cache;
       if (!FileExists(dir + "/frames.csv")) {
 #if HPE_HOST_TOOLS_ON
+        if (cache.empty()) {
+          std::fprintf(stderr, "hpe run: no demo sequence at %s, and no cache directory (HOME, XDG_CACHE_HOME) to "
+                               "render it into: hpe synth --preset demo -o DIR, then --source DIR\n", beside.c_str());
+          return cli::kExitFailure;
+        }
         std::fprintf(stderr, "hpe run: rendering the demo sequence into %s (hpe synth --preset demo)\n", dir.c_str());
         // --force: a half-written demo (no frames.csv) is replaced.
         std::string a0 = "synth", a1 = "--preset", a2 = "demo", a3 = "-o", a5 = "--quiet", a6 = "--force";
@@ -493,6 +509,8 @@ int RunRun(int argc, char** argv) {
         return cli::kExitFailure;
 #endif
       }
+    } else if (source.empty()) {
+      return args.UsageError("--source must name demo, a dataset directory or usb");
     }
     if (!dataset::ReadDataset(dir, &ds, &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());

@@ -1,0 +1,101 @@
+#!/bin/bash
+# Issue 13's bad-input campaign, kept as a test: every case must end with the
+# expected exit status (1 failure, 2 bad usage) and a message naming the
+# problem, never by a signal (std::terminate is 134) or a hang (60 s each),
+# and a failing command must leave its outputs as they were.
+#   bash bad_inputs.sh HPE DEMO_DIR
+set -u
+HPE=$1
+DEMO=$2
+W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
+fails=0
+cases=0
+
+# expect STATUS "MESSAGE PART" -- COMMAND...
+expect() {
+  local want=$1 part=$2
+  shift 3
+  cases=$((cases + 1))
+  local err rc
+  err=$(timeout 60 "$@" 2>&1 >/dev/null)
+  rc=$?
+  if [ "$rc" -ne "$want" ] || [[ "$err" != *"$part"* ]]; then
+    echo "FAIL: $* -> exit $rc (want $want), message: ${err:0:300} (want '$part')"
+    fails=$((fails + 1))
+  fi
+}
+check() {  # check "WHAT" CONDITION...
+  local what=$1
+  shift
+  cases=$((cases + 1))
+  if ! "$@"; then
+    echo "FAIL: $what"
+    fails=$((fails + 1))
+  fi
+}
+
+L=$DEMO/left/000012.pgm
+R=$DEMO/right/000012.pgm
+INI=$DEMO/calib.ini
+mkdir -p "$W/dir" "$W/out"
+
+# Inputs that are not regular files, or too large.
+expect 1 "is a directory" -- "$HPE" stereo "$W/dir" "$W/dir" -o "$W/out/x.pfm"
+expect 1 "is a directory" -- "$HPE" blob info "$W/dir"
+expect 1 "is a directory" -- "$HPE" detect "$W/dir"
+expect 1 "is a directory" -- "$HPE" cascade "$W/dir" -o "$W/out/c.blob"
+expect 1 "is a directory" -- "$HPE" calib "$W/dir" -o "$W/out/c.blob"
+expect 1 "is a directory" -- "$HPE" run --source "$DEMO" --calib "$W/dir" --frames 1 --quiet
+expect 1 "is a directory" -- "$HPE" run --source "$DEMO" --cascade "$W/dir" --frames 1 --quiet
+expect 1 "not a regular file" -- "$HPE" blob info /dev/zero
+truncate -s 2G "$W/huge.blob"
+expect 1 "more than an input may be" -- "$HPE" blob info "$W/huge.blob"
+mkdir -p "$W/ds"
+cp "$INI" "$W/ds/calib.ini"
+mkdir "$W/ds/frames.csv"
+expect 1 "is a directory" -- "$HPE" run --source "$W/ds" --quiet
+
+# Outputs: all or none, devices stay devices, links are followed.
+expect 1 "/nonexistent/p.png" -- "$HPE" stereo "$L" "$R" -o "$W/out/a.pfm" --png /nonexistent/p.png
+check "stereo wrote a.pfm although --png failed" test ! -e "$W/out/a.pfm"
+expect 1 "/nonexistent/z.cpp" -- "$HPE" calib "$INI" -o "$W/out/z.blob" --cpp /nonexistent/z.cpp
+check "calib wrote z.blob although --cpp failed" test ! -e "$W/out/z.blob"
+if [ -e /dev/full ]; then
+  expect 1 "space" -- "$HPE" stereo "$L" "$R" -o /dev/full
+  check "/dev/full is no longer a character device" test -c /dev/full
+fi
+"$HPE" calib "$INI" -o "$W/out/target.blob" >/dev/null
+ln -s target.blob "$W/out/link.blob"
+chmod 0444 "$W/out/target.blob"
+"$HPE" calib "$INI" -o "$W/out/link.blob" >/dev/null
+check "the output symlink was replaced instead of followed" test -L "$W/out/link.blob"
+check "the read-only output lost its mode" test "$(stat -c %a "$W/out/target.blob")" = 444
+check "a temporary was left behind" test "$(ls -A "$W/out" | wc -l)" -eq 2
+expect 1 "does not exist" -- "$HPE" train "$DEMO" -o /nonexistent/m.blob
+
+# Unbounded work and contradictions.
+expect 2 "1.01" -- "$HPE" detect "$L" --scale-factor 1.0001
+expect 2 "C identifier" -- "$HPE" calib "$INI" -o "$W/out/s.blob" --cpp "$W/out/s.cpp" --symbol 123abc
+expect 2 "C identifier" -- "$HPE" cascade /usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml \
+  --cpp "$W/out/s.cpp" --symbol int
+check "calib wrote outputs on a usage error" test ! -e "$W/out/s.blob"
+expect 2 "--source" -- "$HPE" run --source ""
+
+# hpe synth: an old dataset is not mixed into, a preview past the end is
+# refused before rendering.
+"$HPE" synth -o "$W/set" --persons 1 --frames 2 --quiet
+expect 1 "not empty" -- "$HPE" synth -o "$W/set" --persons 1 --frames 3 --quiet
+check "synth rewrote the old dataset" test "$(wc -l < "$W/set/frames.csv")" -eq 3
+expect 1 "frames 0..1" -- "$HPE" synth -o "$W/new" --persons 1 --frames 2 --preview 5 --quiet
+check "synth wrote a dataset before refusing --preview" test ! -e "$W/new"
+
+# A library's exception ends in a message, not std::terminate.
+BENCH=$(dirname "$HPE")/hpe-bench-detect
+if [ -x "$BENCH" ]; then
+  "$HPE" cascade /usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml -o "$W/out/f.blob" >/dev/null
+  expect 1 "hpe-bench-detect:" -- "$BENCH" "$L" --cascade "$W/out/f.blob" --repeat 1
+fi
+
+echo "bad inputs: $cases cases, $fails failed"
+[ "$fails" -eq 0 ]
