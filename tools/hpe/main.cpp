@@ -1,9 +1,10 @@
 // hpe: one program, one subcommand per tools/ folder (DESIGN.md section 7).
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <string>
 
-#include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 
 namespace {
@@ -73,4 +74,18 @@ int HpeMain(int argc, char** argv) {
 }
 }  // namespace
 
-int main(int argc, char** argv) { return hpe::cli::GuardedMain("hpe", HpeMain, argc, argv); }
+// No command ends by std::terminate: an exception that escaped one (a
+// library's) becomes a message and exit status 1 (as cli::GuardedMain does
+// for the bench programs; tools/hpe/ includes only tools/hpe/).
+int main(int argc, char** argv) {
+  try {
+    return HpeMain(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "hpe: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hpe: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "hpe: an unknown exception stopped the command\n");
+  }
+  return 1;
+}
