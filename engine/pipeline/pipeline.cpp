@@ -174,17 +174,26 @@ Rect Pipeline::DetectRegion() const {
   return GrownInside(h, m, m, width_, height_);
 }
 
-void Pipeline::CollectHeadPoints(const Rect& head, int32_t area, int32_t head_z_mm) {
+void Pipeline::CollectHeadPoints(const Rect& head, int32_t area, const pose::PointMm& centre) {
   const pose::SampleRegion region = model_ != nullptr ? model_->sample_region() : config_.samples;
   const bool band = region == pose::SampleRegion::kHeadBand;
   Rect box = head;
   int32_t z_lo = 0, z_hi = -1;  // empty band: the mask alone
   if (band) {
-    const int32_t x0 = Max(0, head.x - head.w / 4), x1 = Min(width_, head.x + head.w + head.w / 4);
-    box = Rect{x0, head.y, x1 - x0, head.h};
+    // The head box widened by a quarter each side, joined with the 260 x 340
+    // mm window on the head's centre (a centred-window pattern's 240 x 320
+    // with a margin), both inside the image.
+    const int32_t z = centre.z_mm;
+    const int32_t uc = geometry_.cx_q4 / 16 + PixelsOfMm(geometry_, centre.x_mm, z);
+    const int32_t vc = geometry_.cy_q4 / 16 + PixelsOfMm(geometry_, centre.y_mm, z);
+    const int32_t hw = PixelsOfMm(geometry_, 130, z), hh = PixelsOfMm(geometry_, 170, z);
+    const int32_t x0 = Max(0, Min(head.x - head.w / 4, uc - hw));
+    const int32_t x1 = Min(width_, Max(head.x + head.w + head.w / 4, uc + hw));
+    const int32_t y0 = Max(0, Min(head.y, vc - hh)), y1 = Min(height_, Max(head.y + head.h, vc + hh));
+    box = Rect{x0, y0, Max(0, x1 - x0), Max(0, y1 - y0)};
     area = box.w * box.h;
-    z_lo = head_z_mm - pose::kBandNearMm;
-    z_hi = head_z_mm + pose::kBandFarMm;
+    z_lo = z - pose::kBandNearMm;
+    z_hi = z + pose::kBandFarMm;
   }
   point_step_ = 1;
   while (area / (point_step_ * point_step_) > kMaxHeadPoints) ++point_step_;
@@ -288,7 +297,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.head_y_mm = fr.head.centre_y_mm;
     r.head_z_mm = fr.head.centre_z_mm;
     r.confidence = fr.head.confidence;
-    CollectHeadPoints(r.head_box, r.mask_pixels, r.head_z_mm);
+    CollectHeadPoints(r.head_box, r.mask_pixels, pose::PointMm{r.head_x_mm, r.head_y_mm, r.head_z_mm});
     r.head_points = num_points_;
     last_head_ = r.head_box;
     have_last_head_ = true;

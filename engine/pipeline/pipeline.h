@@ -221,7 +221,7 @@ class Pipeline {
   int64_t Now() const { return clock_ ? clock_(clock_context_) : 0; }
   Rect StereoRegion() const;
   Rect DetectRegion() const;
-  void CollectHeadPoints(const Rect& box, int32_t area, int32_t head_z_mm);
+  void CollectHeadPoints(const Rect& box, int32_t area, const pose::PointMm& centre);
   // The pose stage of one frame: networks on the head, the filter, the
   // looking decision (no-op without a model).
   Status EstimatePose(PoseResult* r);

@@ -77,6 +77,7 @@ Status ValidatePatternParams(const PatternParams& p) {
   if (p.depth_trim_per_mille < 0 || p.depth_trim_per_mille > 200) return Status::kInvalidArgument;
   if (p.depth_span_mm < 0 || p.depth_span_mm > 2000) return Status::kInvalidArgument;
   if (p.min_samples < 1 || p.min_samples > kMaxPatternSamples) return Status::kInvalidArgument;
+  if (p.centred_window && p.grid != PatternGrid::kMillimetres) return Status::kInvalidArgument;
   return Status::kOk;
 }
 
@@ -89,11 +90,12 @@ Status PatternBuilder::Init(const PatternParams& p) {
 }
 
 Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v, std::span<uint8_t> out,
-                             PatternStats* stats) const {
+                             PatternStats* stats, const PointMm* centre) const {
   if (!initialised_) return Status::kNotInitialised;
   if (!ValidPatternVariant(v)) return Status::kInvalidArgument;
   if (out.size() < static_cast<size_t>(PatternInputs(v))) return Status::kCapacityExceeded;
   if (head.size() > static_cast<size_t>(kMaxPatternSamples)) return Status::kCapacityExceeded;
+  if (params_.centred_window && centre == nullptr) return Status::kInvalidArgument;
   if (head.empty()) return Status::kNoData;
   const PatternGrid grid = params_.grid;
   const int32_t n = static_cast<int32_t>(head.size());
@@ -112,7 +114,12 @@ Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v,
   }
   if (valid < params_.min_samples) return Status::kNoData;
   int32_t x_lo = x_min, x_hi = x_max, y_lo = y_min, y_hi = y_max;
-  if (params_.box_trim_per_mille > 0) {
+  if (params_.centred_window) {
+    x_lo = centre->x_mm - 120;
+    x_hi = centre->x_mm + 119;
+    y_lo = centre->y_mm - 160;
+    y_hi = centre->y_mm + 159;
+  } else if (params_.box_trim_per_mille > 0) {
     const int64_t k = static_cast<int64_t>(valid) * params_.box_trim_per_mille / 1000;
     auto get_x = [&](int32_t i, int32_t* out_v) {
       int32_t y = 0;
@@ -173,7 +180,9 @@ Status PatternBuilder::Build(std::span<const HeadSample> head, PatternVariant v,
     z_min = zs[i] < z_min ? zs[i] : z_min;
     z_max = zs[i] > z_max ? zs[i] : z_max;
   }
-  // used >= 1 (the box encloses at least the k-th smallest sample), so filled >= 1.
+  // Without the window, used >= 1 (the box encloses at least the k-th
+  // smallest sample), so filled >= 1; the window may miss the samples.
+  if (params_.centred_window && used < params_.min_samples) return Status::kNoData;
 
   // 3b. Holes: one pass on the occupancy before the pass.
   int32_t holes = 0;

@@ -69,6 +69,11 @@ namespace hpe::pose {
 
 enum class PatternVariant : uint8_t { kGrayDepth = 0, kGray = 1, kDepth = 2 };
 
+// A point in the camera frame (mm; x toward image right, y down, z forward).
+struct PointMm {
+  int32_t x_mm = 0, y_mm = 0, z_mm = 0;
+};
+
 inline constexpr int32_t kPatternCols = 24, kPatternRows = 32, kPatternCells = 768, kMaxPatternInputs = 1536;
 static_assert(kPatternCols * kPatternRows == kPatternCells && 2 * kPatternCells == kMaxPatternInputs);
 
@@ -114,6 +119,12 @@ struct PatternParams {
   uint8_t empty_gray = 0;             // value of an empty cell's gray
   bool fill_holes = true;             // step 3b
   bool fill_spans = false;            // step 3c
+  // Step 2 instead: the box is the fixed 240 x 320 mm window centred on the
+  // head's centre (given to Build): x in [cx - 120, cx + 119], y in
+  // [cy - 160, cy + 159], so every cell is 1 cm whatever the mask's extent
+  // (needs grid kMillimetres; box_trim is not used). Fewer than min_samples
+  // samples inside the window: kNoData.
+  bool centred_window = false;
 };
 
 // Checks every field's range: kOk or kInvalidArgument.
@@ -142,8 +153,10 @@ class PatternBuilder {
   // a variant); kCapacityExceeded (out.size() < PatternInputs(v), or more than
   // kMaxPatternSamples samples); kNoData (an empty span, or fewer than
   // min_samples valid samples). On failure out and *stats are unchanged. No heap.
+  // `centre` (the head's centre) is needed with centred_window
+  // (kInvalidArgument without it) and not used otherwise.
   Status Build(std::span<const HeadSample> head, PatternVariant v, std::span<uint8_t> out,
-               PatternStats* stats = nullptr) const;
+               PatternStats* stats = nullptr, const PointMm* centre = nullptr) const;
 
   const PatternParams& params() const { return params_; }
 

@@ -77,9 +77,10 @@ Status PoseModel::Parse(std::span<const uint8_t> blob) {
   const uint16_t provenance_bytes = r.U16();
   const uint16_t flags = r.U16();
   if (!r.ok()) return Status::kMalformed;
-  if ((flags & ~15u) != 0) return Status::kMalformed;
+  if ((flags & ~31u) != 0) return Status::kMalformed;
   pp.fill_holes = (flags & 1u) != 0;
   pp.fill_spans = (flags & 8u) != 0;
+  pp.centred_window = (flags & 16u) != 0;
   m.line_of_sight_ = (flags & 2u) != 0;
   m.region_ = (flags & 4u) != 0 ? SampleRegion::kHeadBand : SampleRegion::kHeadMask;
   if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) return Status::kMalformed;
@@ -168,7 +169,7 @@ Status PoseEstimator::Estimate(std::span<const HeadSample> head, PoseEstimate* o
   if (out == nullptr) return Status::kInvalidArgument;
   const std::span<uint8_t> buf(pattern_, static_cast<size_t>(model_->inputs()));
   pattern_size_ = 0;
-  HPE_RETURN_IF_ERROR(builder_.Build(head, model_->variant(), buf, stats));
+  HPE_RETURN_IF_ERROR(builder_.Build(head, model_->variant(), buf, stats, centre));
   pattern_size_ = model_->inputs();
   return EstimateFromPattern(buf, out, centre);
 }

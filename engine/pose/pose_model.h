@@ -18,7 +18,8 @@
 //    16    2 provenance_bytes    <= kMaxProvenanceBytes
 //    18    2 flags               bit 0 fill_holes; bit 1 line of sight; bit 2 the
 //                                head band (SampleRegion, below); bit 3
-//                                fill_spans; bits 4..15 zero
+//                                fill_spans; bit 4 centred_window; bits
+//                                5..15 zero
 //    20      then per network present, in the order pan, tilt, roll:
 //          2 hidden              [1, kMaxHidden]
 //          2 reserved            0
@@ -92,17 +93,13 @@ enum class SampleRegion : uint8_t {
   // depth silhouette's head, whichever found the head.
   kHeadMask = 0,
   // The mask's pixels and, in the head's box widened by a quarter of its
-  // width on each side, every pixel whose depth lies from kBandNearMm in
-  // front of the head's centre depth to kBandFarMm behind it: the hair and
-  // the back of the head as well, whichever cue found the head.
+  // width on each side joined with the 260 x 340 mm window on the head's
+  // centre, every pixel whose depth lies from kBandNearMm in front of the
+  // head's centre depth to kBandFarMm behind it: the hair and the back of
+  // the head as well, whichever cue found the head.
   kHeadBand = 1,
 };
 inline constexpr int32_t kBandNearMm = 160, kBandFarMm = 100;
-
-// A point in the camera frame (mm; x toward image right, y down, z forward).
-struct PointMm {
-  int32_t x_mm = 0, y_mm = 0, z_mm = 0;
-};
 
 // The direction of the line from the camera to `p` in the angle convention:
 // pan = atan2(x, z), tilt = atan2(-y, sqrt(x^2 + z^2)) (AngleQ8, rounded to
@@ -178,7 +175,8 @@ class PoseEstimator {
                              const PointMm* centre = nullptr) const;
 
   // Builds the model's pattern from the head's samples (PatternBuilder with
-  // the model's PatternParams; its statuses, e.g. kNoData) into the
+  // the model's PatternParams and `centre`; its statuses, e.g. kNoData, and
+  // kInvalidArgument for a centred-window model without a centre) into the
   // estimator's own buffer (pattern()), then runs the networks as above.
   Status Estimate(std::span<const HeadSample> head, PoseEstimate* out, PatternStats* stats = nullptr,
                   const PointMm* centre = nullptr);

@@ -23,6 +23,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
+#include "tests/support/golden.h"
 #include "tests/support/heap_guard.h"
 #include "tools/lib/cascade/haar_cascade.h"
 #include "tools/lib/engine/engine_setup.h"
@@ -46,6 +47,7 @@ std::string DefaultModelPath() { return std::string(HPE_SOURCE_DIR) + "/tools/tr
 struct FrameOut {
   PoseResult r;
   uint32_t hash = 0;
+  uint32_t input_crc = 0;  // the frame's left and right images as read
   bool person = false;
   bool on_head = false;  // head box centre inside the ground-truth mask's box
   int32_t median_point_z = 0;
@@ -93,6 +95,7 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
     }
     const io::Image& left = im.left;
     FrameOut fo;
+    fo.input_crc = Crc32(std::span<const uint8_t>(im.left.pixels), Crc32(std::span<const uint8_t>(im.right.pixels)));
     int64_t allocations = 0;
     Status st;
     {
@@ -234,8 +237,9 @@ TEST(PipelineDemo, HeadPointsLieAtTheHeadsDistance) {
 
 // Without a model the pipeline samples the head as PipelineConfig::samples
 // says. The head band: every mask pixel with a disparity as before, plus the
-// pixels beside it (the head box widened by a quarter of its width each side)
-// whose depth is in the band around the head's centre; on the demo's frames
+// pixels beside it (the head box widened by a quarter of its width each side,
+// joined with the window on the head's centre) whose depth is in the band
+// around the head's centre; on the demo's frames
 // with a head, at least as many samples beyond the mask as the mask rule finds
 // (which finds none), checked point by point against the rule.
 Pipeline g_band_pipeline;
@@ -260,13 +264,21 @@ TEST(PipelineDemo, HeadBandSamplesAddThePixelsAtTheHeadsDepthBesideTheMask) {
     ++heads;
     const ConstGrayView mask = g_band_pipeline.head_mask();
     const Rect& b = r.head_box;
-    const int32_t x0 = std::max(0, b.x - b.w / 4), x1 = std::min(mask.width(), b.x + b.w + b.w / 4);
+    // The head box widened by a quarter each side, joined with the 260 x 340
+    // mm window on the head's centre.
+    const CameraGeometry& g = g_band_pipeline.geometry();
+    const int32_t z = r.head_z_mm;
+    const int32_t uc = g.cx_q4 / 16 + PixelsOfMm(g, r.head_x_mm, z), vc = g.cy_q4 / 16 + PixelsOfMm(g, r.head_y_mm, z);
+    const int32_t hw = PixelsOfMm(g, 130, z), hh = PixelsOfMm(g, 170, z);
+    const int32_t x0 = std::max(0, std::min(b.x - b.w / 4, uc - hw));
+    const int32_t x1 = std::min(mask.width(), std::max(b.x + b.w + b.w / 4, uc + hw));
+    const int32_t y0 = std::max(0, std::min(b.y, vc - hh)), y1 = std::min(mask.height(), std::max(b.y + b.h, vc + hh));
     int extra = 0;
     for (const HeadSample& p : g_band_pipeline.head_points()) {
       ASSERT_GE(p.u, x0);
       ASSERT_LT(p.u, x1);
-      ASSERT_GE(p.v, b.y);
-      ASSERT_LT(p.v, b.y + b.h);
+      ASSERT_GE(p.v, y0);
+      ASSERT_LT(p.v, y1);
       if (mask.Row(p.v)[p.u] != 0) continue;
       ++extra;
       EXPECT_GE(p.z_mm, r.head_z_mm - pose::kBandNearMm) << f.frame;
@@ -346,40 +358,27 @@ TEST(PipelineDemo, DetectorOnTheTrackedHeadsRegionFindsTheWholeFramesFaces) {
   EXPECT_GE(matched * 100, 80 * roi_faces) << matched << " of " << roi_faces;
 }
 
-std::string HashesPath() { return DemoDir() + "/engine_hashes.txt"; }
-
+// Against a committed golden (tests/data/golden/pipeline/demo_engine_hashes),
+// in every build, host included, so that a change on every architecture at
+// once fails too: the demo's input images (76 CRCs: a renderer change shows
+// here first), then each frame's engine output hash (boxes, disparity, head
+// mask and points, pattern, raw and filtered angles) of the default run and
+// of the depth-only run. Regenerate after an intended change with
+// HPE_GOLDEN_RECORD=1 ctest --preset host -R SameOutputHashes.
 TEST(PipelineDemo, SameOutputHashesOnEveryArchitecture) {
   std::string why;
   const std::vector<FrameOut>* colour = Demo(false, &why);
   if (colour == nullptr) GTEST_SKIP() << why << " [looked at " << DemoDir() << "]";
   const std::vector<FrameOut>* depth = Demo(true, &why);
   ASSERT_NE(depth, nullptr) << why;
-  std::vector<FrameOut> all = *colour;  // the default run's frames, then the depth-only run's
-  all.insert(all.end(), depth->begin(), depth->end());
-  const std::vector<FrameOut>* frames = &all;
-  std::string text = std::string("# engine output hash per demo frame; written by ") + HPE_BUILD_NAME + "\n";
-  for (const FrameOut& f : *frames) text += std::to_string(f.hash) + "\n";
-  if (HPE_WRITES_REFERENCE) {
-    // The reference build: what it writes, the other builds must reproduce.
-    EXPECT_EQ(frames->size(), 2 * 76u);
-    std::ofstream out(HashesPath(), std::ios::binary | std::ios::trunc);
-    out << text;
-    ASSERT_TRUE(out.good()) << "cannot write " << HashesPath();
-    return;
-  }
-  std::ifstream in(HashesPath(), std::ios::binary);
-  if (!in) GTEST_SKIP() << "no reference hashes at " << HashesPath() << ": run the host preset's tests first";
-  std::string header, line;
-  std::getline(in, header);
-  size_t i = 0, mismatches = 0;
-  while (std::getline(in, line) && i < frames->size()) {
-    if (std::stoull(line) != (*frames)[i].hash && mismatches++ < 5) {
-      ADD_FAILURE() << "frame " << i << ": hash " << (*frames)[i].hash << ", reference (" << header << ") " << line;
-    }
-    ++i;
-  }
-  EXPECT_EQ(i, frames->size()) << "the reference has " << i << " frames";
-  EXPECT_EQ(mismatches, 0u);
+  ASSERT_EQ(colour->size(), 76u);
+  ASSERT_EQ(depth->size(), 76u);
+  std::vector<int64_t> values;
+  for (const FrameOut& f : *colour) values.push_back(f.input_crc);
+  for (const FrameOut& f : *colour) values.push_back(f.hash);
+  for (const FrameOut& f : *depth) values.push_back(f.hash);
+  EXPECT_TRUE(test::MatchesGolden("pipeline/demo_engine_hashes", values,
+                                  std::string("tests/pipeline/pipeline_demo_test.cpp, ") + HPE_BUILD_NAME));
 }
 
 }  // namespace

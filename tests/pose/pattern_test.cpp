@@ -36,7 +36,7 @@ PatternBuilder Builder(const PatternParams& p) {
 // ---- the plain double reference of pattern.h's rule -------------------------
 
 std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const PatternParams& p, PatternVariant v,
-                               PatternStats* st) {
+                               PatternStats* st, const PointMm* centre = nullptr) {
   struct P {
     double x, y;
     double z, g;
@@ -58,7 +58,10 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
   std::sort(ys.begin(), ys.end());
   const size_t n = pts.size();
   const size_t k = size_t(std::floor(double(n) * p.box_trim_per_mille / 1000.0));
-  const double xlo = xs[k], xhi = xs[n - 1 - k], ylo = ys[k], yhi = ys[n - 1 - k];
+  double xlo = xs[k], xhi = xs[n - 1 - k], ylo = ys[k], yhi = ys[n - 1 - k];
+  if (p.centred_window) {  // the 240 x 320 mm window on the centre
+    xlo = centre->x_mm - 120.0, xhi = centre->x_mm + 119.0, ylo = centre->y_mm - 160.0, yhi = centre->y_mm + 159.0;
+  }
   const double w = xhi - xlo + 1, h = yhi - ylo + 1;
   std::vector<double> sz(768, 0), sg(768, 0), cnt(768, 0), best(768, 1e300);
   int used = 0;
@@ -76,6 +79,7 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
       if (d < best[i]) best[i] = d, sz[i] = q.z, sg[i] = q.g, cnt[i] = 1;
     }
   }
+  if (p.centred_window && used < p.min_samples) return {};
   std::vector<int> full(768, 0);
   for (int i = 0; i < 768; ++i) {
     if (cnt[i] == 0) continue;
@@ -407,18 +411,22 @@ TEST(Pattern, MatchesTheDoubleReferenceOnRandomClouds) {
     p.empty_gray = static_cast<uint8_t>(rng.NextBelow(256));
     p.fill_holes = rng.NextBelow(4) != 0;
     p.fill_spans = rng.NextBelow(2) != 0;
+    p.centred_window = p.grid == PatternGrid::kMillimetres && rng.NextBelow(3) == 0;
     const PatternBuilder b = Builder(p);
     const PatternVariant v = static_cast<PatternVariant>(rng.NextBelow(3));
     const int n = trial < 20 ? static_cast<int>(rng.NextInRange(1, 8)) : static_cast<int>(rng.NextInRange(1, 2048));
     const std::vector<HeadSample> head = RandomHead(rng, n, trial % 3 == 0);
+    // A centre near the cloud's (its first sample), up to 60 mm off.
+    const PointMm centre{head[0].x_mm == INT32_MAX || head[0].x_mm == INT32_MIN ? 0 : head[0].x_mm + rng.NextInRange(-60, 60),
+                         head[0].y_mm + rng.NextInRange(-60, 60), head[0].z_mm};
     PatternStats want_st;
-    const std::vector<uint8_t> want = Reference(head, p, v, &want_st);
+    const std::vector<uint8_t> want = Reference(head, p, v, &want_st, &centre);
     // The output span sits between guard bytes that must stay untouched.
     const size_t size = static_cast<size_t>(PatternInputs(v));
     std::vector<uint8_t> buf(size + 64, 0x5A);
     std::span<uint8_t> out(buf.data() + 32, size);
     PatternStats st;
-    const Status s = b.Build(head, v, out, &st);
+    const Status s = b.Build(head, v, out, &st, &centre);
     for (size_t i = 0; i < 32; ++i) {
       ASSERT_EQ(buf[i], 0x5A);
       ASSERT_EQ(buf[32 + size + i], 0x5A);

@@ -177,8 +177,17 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(10, {0xd1, 0x07}), Status::kMalformed);  // depth span 2001
   EXPECT_EQ(with(12, {0, 0}), Status::kMalformed);      // min samples 0
   EXPECT_EQ(with(16, {0x01, 0x08}), Status::kCapacityExceeded);  // provenance 2049 bytes
-  EXPECT_EQ(with(18, {16}), Status::kMalformed);        // an unknown flag
-  EXPECT_EQ(with(18, {15}), Status::kOk);               // every flag
+  EXPECT_EQ(with(18, {32}), Status::kMalformed);        // an unknown flag
+  EXPECT_EQ(with(18, {15}), Status::kOk);               // every flag but the centred window
+  EXPECT_EQ(with(4, {1}), Status::kOk);                 // the pixel grid
+  {
+    std::vector<uint8_t> p = good;
+    p[4] = 1;                                           // the pixel grid
+    p[18] = 16;                                         // with a centred window: refused
+    EXPECT_EQ(ParseOf(Wrap(p)), Status::kMalformed);
+    p[4] = 0;
+    EXPECT_EQ(ParseOf(Wrap(p)), Status::kOk);
+  }
   EXPECT_EQ(with(18, {7}), Status::kOk);                // the head band
   EXPECT_EQ(with(18, {3}), Status::kOk);                // line of sight
   EXPECT_EQ(with(19, {0x80}), Status::kMalformed);

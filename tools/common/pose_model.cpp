@@ -173,7 +173,7 @@ bool MakePoseModelBlob(const PoseModelSpec& spec, std::vector<uint8_t>* blob, st
   w.U16(static_cast<uint16_t>(spec.provenance.size()));
   w.U16(static_cast<uint16_t>((pp.fill_holes ? 1u : 0u) | (spec.line_of_sight ? 2u : 0u) |
                               (spec.samples == pose::SampleRegion::kHeadBand ? 4u : 0u) |
-                              (pp.fill_spans ? 8u : 0u)));
+                              (pp.fill_spans ? 8u : 0u) | (pp.centred_window ? 16u : 0u)));
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     if (!spec.networks[a]) continue;
     const pose::QuantisedMlp& n = q[a].net;
@@ -219,11 +219,12 @@ std::string DescribePoseModel(std::span<const uint8_t> blob) {
   const pose::PatternParams& p = m.pattern_params();
   std::snprintf(buf, sizeof buf,
                 "pattern:          cells in %s, %s per cell, box trim %d per mille, depth trim %d per mille, "
-                "depth span %s, at least %d samples, one-cell holes %s, spans %s, empty cells depth %d gray %d\n",
+                "depth span %s, at least %d samples, one-cell holes %s, spans %s, empty cells depth %d gray %d%s\n",
                 p.grid == pose::PatternGrid::kPixels ? "pixels" : "millimetres",
                 p.cell_rule == pose::CellRule::kMean ? "mean" : "sample nearest the centre", p.box_trim_per_mille,
                 p.depth_trim_per_mille, p.depth_span_mm == 0 ? "the head's own" : (std::to_string(p.depth_span_mm) + " mm").c_str(),
-                p.min_samples, p.fill_holes ? "filled" : "kept", p.fill_spans ? "filled" : "kept", p.empty_depth, p.empty_gray);
+                p.min_samples, p.fill_holes ? "filled" : "kept", p.fill_spans ? "filled" : "kept", p.empty_depth, p.empty_gray,
+                p.centred_window ? ", box: the 240 x 320 mm window on the head's centre" : "");
   s += buf;
   s += m.line_of_sight() ? "angles:           pan and tilt relative to the line of sight from the camera to the head "
                            "(the head's direction is subtracted)\n"

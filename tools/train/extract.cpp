@@ -126,7 +126,8 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
         ++s.unchecked;
       } else if (!on) {
         ++s.off_true_head;
-      } else if (!pattern(pipe->head_points(), std::span<uint8_t>(buf))) {
+      } else if (!pattern(pipe->head_points(), pose::PointMm{r.head_x_mm, r.head_y_mm, r.head_z_mm},
+                         std::span<uint8_t>(buf))) {
         ++s.no_pattern;
       } else {
         PatternLabel l;

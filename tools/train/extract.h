@@ -29,7 +29,9 @@ namespace hpe::train {
 // Builds one pattern of `inputs` bytes from a head's samples; false = no
 // pattern for this head. Called from several threads at once: must not
 // change shared state.
-using PatternFn = std::function<bool(std::span<const HeadSample> head, std::span<uint8_t> out)>;
+// centre: the engine's head centre (PoseResult head_x/y/z_mm), for a centred-window pattern.
+using PatternFn =
+    std::function<bool(std::span<const HeadSample> head, const pose::PointMm& centre, std::span<uint8_t> out)>;
 
 struct ExtractOptions {
   int32_t inputs = 0;             // bytes per pattern

@@ -89,7 +89,8 @@ std::string PatternKey(const pose::PatternParams& p, pose::PatternVariant v) {
   k << pose::PatternVariantName(v) << " grid " << static_cast<int>(p.grid) << " cell " << static_cast<int>(p.cell_rule)
     << " box_trim " << p.box_trim_per_mille << " depth_trim " << p.depth_trim_per_mille << " span "
     << p.depth_span_mm << " min " << p.min_samples << " empty " << static_cast<int>(p.empty_depth) << "/"
-    << static_cast<int>(p.empty_gray) << " fill_holes " << p.fill_holes << (p.fill_spans ? " fill_spans" : "");
+    << static_cast<int>(p.empty_gray) << " fill_holes " << p.fill_holes << (p.fill_spans ? " fill_spans" : "")
+    << (p.centred_window ? " centred_window" : "");
   return k.str();
 }
 
@@ -127,7 +128,7 @@ int RunTrain(int argc, char** argv) {
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
   double learning_rate = 0, weight_decay = 0, input_dropout = 0, hidden_dropout = 0;
   bool quiet = false, no_cache = false, depth_only = false, no_mirror = false, camera_frame = false,
-       fill_spans = false;
+       fill_spans = false, centred_window = false;
   // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
   std::string grid_s = "mm", cell_rule_s = "mean";
   int64_t box_trim = 0, depth_trim = 20, shift_augment = 0;
@@ -188,6 +189,9 @@ int RunTrain(int argc, char** argv) {
               &samples_s);
   args.Flag("--fill-spans", "fill the empty cells between filled cells of a pattern row or column (pattern.h 3c)",
             &fill_spans);
+  args.Flag("--centred-window",
+            "the pattern box is the 240 x 320 mm window on the engine's head centre, not the samples' extent (grid mm)",
+            &centred_window);
   args.Option("--grid", "G", "pattern grid: mm (camera-frame x, y) or px (rectified image u, v)", &grid_s);
   args.Option("--cell-rule", "R", "pattern cell value: mean or nearest (the sample nearest the cell centre)",
               &cell_rule_s);
@@ -244,6 +248,10 @@ int RunTrain(int argc, char** argv) {
   pattern_params.box_trim_per_mille = static_cast<int32_t>(box_trim);
   pattern_params.depth_trim_per_mille = static_cast<int32_t>(depth_trim);
   pattern_params.fill_spans = fill_spans;
+  pattern_params.centred_window = centred_window;
+  if (centred_window && pattern_params.grid != pose::PatternGrid::kMillimetres) {
+    return args.UsageError("--centred-window needs --grid mm");
+  }
   pose::PatternBuilder builder;
   if (builder.Init(pattern_params) != Status::kOk) {
     std::fprintf(stderr, "hpe train: pattern parameters refused\n");
@@ -261,8 +269,9 @@ int RunTrain(int argc, char** argv) {
   xo.depth_only = depth_only;
   xo.cache_dir = cache_dir;
   xo.use_cache = !no_cache;
-  const train::PatternFn pattern = [&builder, variant](std::span<const HeadSample> head, std::span<uint8_t> out) {
-    return builder.Build(head, pose::PatternVariant::kGrayDepth, out) == Status::kOk;
+  const train::PatternFn pattern = [&builder](std::span<const HeadSample> head, const pose::PointMm& centre,
+                                             std::span<uint8_t> out) {
+    return builder.Build(head, pose::PatternVariant::kGrayDepth, out, nullptr, &centre) == Status::kOk;
   };
   std::vector<train::DatasetPatterns> per_dataset;
   std::string err;
