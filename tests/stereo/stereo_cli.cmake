@@ -6,7 +6,7 @@ if(HPE_HOST_TOOLS)
   set(_sc ${CMAKE_BINARY_DIR}/tests/stereo_cli)
   set(_sc_left ${_sc}/left/000000.pgm)
   set(_sc_right ${_sc}/right/000000.pgm)
-  add_test(NAME hpe.stereo_calib_pair COMMAND hpe synth --output ${_sc} --persons 1 --frames 1 --size 320x240
+  add_test(NAME hpe.stereo_calib_pair COMMAND hpe synth --output ${_sc} --force --persons 1 --frames 1 --size 320x240
            --lighting daylight --distort --no-noise --quiet --jobs 1)
   # The blobs: raw (remap tables), rectified input, rectified input with swapped streams; and the
   # pair rectified by `hpe calib --apply`.
