@@ -330,9 +330,10 @@ TEST(PoseEstimator, ALineOfSightModelSubtractsTheHeadsDirection) {
   tools::PoseModelSpec spec = Spec(PatternVariant::kGray, 5, 7);
   spec.line_of_sight = true;
   const std::vector<uint8_t> blob = Blob(spec);
+  const std::vector<uint8_t> plain_blob = Blob(Spec(PatternVariant::kGray, 5, 7));  // a model points into its blob
   PoseModel m, plain;
   ASSERT_EQ(m.Parse(blob), Status::kOk);
-  ASSERT_EQ(plain.Parse(Blob(Spec(PatternVariant::kGray, 5, 7))), Status::kOk);
+  ASSERT_EQ(plain.Parse(plain_blob), Status::kOk);
   EXPECT_TRUE(m.line_of_sight());
   EXPECT_FALSE(plain.line_of_sight());
   EXPECT_NE(tools::DescribePoseModel(blob).find("relative to the line of sight"), std::string::npos);
