@@ -36,8 +36,17 @@ void Run(std::span<const uint8_t> data) {
     head[i].v = static_cast<int16_t>(i / 8);
     head[i].gray = pattern[i];
   }
-  const hpe::Status s = g_estimator.Estimate(head, &out);
+  // The head's centre: a centred-window model needs it (and a line-of-sight
+  // model then gives camera-frame angles).
+  const hpe::pose::PointMm centre{70, 87, 1032};
+  const hpe::Status s = g_estimator.Estimate(head, &out, nullptr, &centre);
   if (s != hpe::Status::kOk && s != hpe::Status::kNoData) std::abort();
+  // Without the centre only a centred-window model refuses, as documented.
+  const hpe::Status s2 = g_estimator.Estimate(head, &out);
+  if (s2 != hpe::Status::kOk && s2 != hpe::Status::kNoData &&
+      !(s2 == hpe::Status::kInvalidArgument && g_model.pattern_params().centred_window)) {
+    std::abort();
+  }
   for (int a = 0; a < hpe::pose::kPoseAngles; ++a) {
     if (out.output_q15[a] < 0 || out.output_q15[a] > 32768) std::abort();
     if (out.has[a] != g_model.has(static_cast<hpe::pose::PoseAngle>(a))) std::abort();
