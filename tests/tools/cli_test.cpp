@@ -234,6 +234,16 @@ TEST(Files, AtomicWriteThenRead) {
   std::remove(path.c_str());
 }
 
+// Entries in a directory (no temporary may be left behind).
+int Entries(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
 // Inputs that are not regular files, or too large, are refused before any
 // allocation, with the path in the message (issue 13: a directory used to
 // abort with std::bad_alloc).
@@ -302,12 +312,7 @@ TEST(Files, AtomicWriteFollowsLinksKeepsDevicesAndPermissions) {
   fs::create_symlink("loop1", dir + "/loop2");
   EXPECT_FALSE(WriteFileAtomic(dir + "/loop1", a.data(), a.size(), &err));
   // Nothing but the files made here is left (no temporaries).
-  int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    (void)e;
-    ++entries;
-  }
-  EXPECT_EQ(entries, 4);  // target, link, loop1, loop2
+  EXPECT_EQ(Entries(dir), 4);  // target, link, loop1, loop2
   fs::remove_all(dir);
 }
 
@@ -334,12 +339,7 @@ TEST(Files, OutputSetWritesEveryOutputOrNone) {
   std::vector<uint8_t> back;
   ASSERT_TRUE(ReadFile(dir + "/a.bin", &back, &err)) << err;
   EXPECT_EQ(back, old);
-  int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    (void)e;
-    ++entries;
-  }
-  EXPECT_EQ(entries, 1);
+  EXPECT_EQ(Entries(dir), 1);
   OutputSet set;
   ASSERT_TRUE(set.Add(dir + "/a.bin", a, &err)) << err;
   ASSERT_TRUE(set.Add(dir + "/b.bin", b, &err)) << err;

@@ -129,10 +129,41 @@ std::string CalibIni(const CalibInfo& c) {
   return s;
 }
 
+namespace {
+
+// What a dataset directory holds (WriteDataset, WritePreview, hpe train's cache).
+constexpr const char* kFrameDirs[] = {"left", "right", "colour", "disparity", "mask", "raw"};
+constexpr const char* kDatasetFiles[] = {"frames.csv", "persons.csv", "calib.ini", "calib_rectified.ini",
+                                         "ATTRIBUTION.txt", "preview.png", ".hpe-train-cache"};
+
+}  // namespace
+
+bool ClearDataset(const std::string& dir, std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  auto remove = [&](const char* e) {
+    fs::remove_all(fs::path(dir) / e, ec);
+    if (ec) *error = "cannot delete " + (fs::path(dir) / e).string() + ": " + ec.message();
+    return !ec;
+  };
+  for (const char* e : kFrameDirs) {
+    if (!remove(e)) return false;
+  }
+  for (const char* e : kDatasetFiles) {
+    if (!remove(e)) return false;
+  }
+  return true;
+}
+
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  for (const char* sub : {"", "left", "right", "colour", "disparity", "mask", "raw"}) {
+  fs::create_directories(o.out_dir, ec);
+  if (ec) {
+    *error = "cannot create " + o.out_dir + ": " + ec.message();
+    return false;
+  }
+  for (const char* sub : kFrameDirs) {
     if (!o.mask && std::string(sub) == "mask") continue;
     if (!o.raw && std::string(sub) == "raw") continue;
     fs::create_directories(fs::path(o.out_dir) / sub, ec);

@@ -84,6 +84,11 @@ void RectifiedToRaw(const CalibInfo& c, int cam, float ur, float vr, float* u, f
 // Writes the dataset; returns false with a message on failure. frames_done: total frames.
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done);
 
+// Deletes what WriteDataset, WritePreview and hpe train's cache put into
+// `dir` (frame directories, CSVs, calibrations, preview, cache), nothing else:
+// hpe synth --force.
+bool ClearDataset(const std::string& dir, std::string* error);
+
 // DIR/preview.png for one frame of a written dataset: left | right on top,
 // colourised ground-truth disparity | left colour below.
 bool WritePreview(const std::string& dir, int64_t frame, std::string* error);

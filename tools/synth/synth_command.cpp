@@ -153,13 +153,10 @@ int RunSynth(int argc, char** argv) {
                      out.c_str());
         return cli::kExitFailure;
       }
-      for (const char* e : {"left", "right", "colour", "disparity", "mask", "raw", "frames.csv", "persons.csv",
-                            "calib.ini", "calib_rectified.ini", "ATTRIBUTION.txt", "preview.png", ".hpe-train-cache"}) {
-        fs::remove_all(fs::path(out) / e, ec);
-        if (ec) {
-          std::fprintf(stderr, "hpe synth: cannot delete %s: %s\n", (fs::path(out) / e).c_str(), ec.message().c_str());
-          return cli::kExitFailure;
-        }
+      std::string why;
+      if (!synth::ClearDataset(out, &why)) {
+        std::fprintf(stderr, "hpe synth: %s\n", why.c_str());
+        return cli::kExitFailure;
       }
     }
   }
