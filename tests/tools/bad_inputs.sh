@@ -3,6 +3,7 @@
 # expected exit status (1 failure, 2 bad usage) and a message naming the
 # problem, never by a signal (std::terminate is 134) or a hang (60 s each),
 # and a failing command must leave its outputs as they were.
+# (LIMIT=S before expect: a longer bound for a case that renders.)
 #   bash bad_inputs.sh HPE DEMO_DIR
 set -u
 HPE=$1
@@ -18,7 +19,7 @@ expect() {
   shift 3
   cases=$((cases + 1))
   local err rc
-  err=$(timeout 60 "$@" 2>&1 >/dev/null)
+  err=$(timeout "${LIMIT:-60}" "$@" 2>&1 >/dev/null)
   rc=$?
   if [ "$rc" -ne "$want" ] || [[ "$err" != *"$part"* ]]; then
     echo "FAIL: $* -> exit $rc (want $want), message: ${err:0:300} (want '$part')"
@@ -89,6 +90,15 @@ expect 1 "not empty" -- "$HPE" synth -o "$W/set" --persons 1 --frames 3 --quiet
 check "synth rewrote the old dataset" test "$(wc -l < "$W/set/frames.csv")" -eq 3
 expect 1 "frames 0..1" -- "$HPE" synth -o "$W/new" --persons 1 --frames 2 --preview 5 --quiet
 check "synth wrote a dataset before refusing --preview" test ! -e "$W/new"
+
+# An installed hpe (no build tree's demo beside it) renders its demo into the
+# user's cache, never beside its binary.
+mkdir -p "$W/inst/bin" "$W/home"
+cp "$HPE" "$W/inst/bin/hpe"
+LIMIT=600 expect 0 "rendering the demo sequence into $W/home/.cache/hpe/demo" -- \
+  env HOME="$W/home" XDG_CACHE_HOME= "$W/inst/bin/hpe" run --frames 1 --no-pose --quiet
+check "the demo was not rendered into the cache" test -f "$W/home/.cache/hpe/demo/frames.csv"
+check "the demo was rendered beside the binary" test ! -e "$W/inst/demo"
 
 # A library's exception ends in a message, not std::terminate.
 BENCH=$(dirname "$HPE")/hpe-bench-detect
