@@ -9,6 +9,7 @@ hpe_engine_library(hpe_pose SOURCES
   mlp_kernels_avx2.cpp
   mlp_kernels_neon.cpp
   pose_model.cpp
+  model_self_test.cpp
   DEPS hpe_core)
 # The scalar reference stays scalar (the twin the SIMD kernels are checked
 # against, and what the benchmark compares with).

@@ -50,7 +50,9 @@ endif()
 if(UMOCKDEV_FOUND AND NOT CMAKE_CROSSCOMPILING AND HPE_HOST_TOOLS)
   foreach(_dev usb gpio)
     hal_test(hal_run_${_dev}_test ${_dev} SOURCES run_devices_test.cpp
-             LIBS hpe_cmd_run hpe_cmd_synth hpe_cmd_calib hpe_test_emulated_devices)
+             LIBS hpe_cmd_run hpe_cmd_synth hpe_cmd_calib hpe_cmd_install hpe_tools_slots hpe_test_emulated_devices)
+    target_compile_definitions(hal_run_${_dev}_test PRIVATE HPE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      HPE_TEST_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/tools/train/models/default_pose.blob")
     string(TOUPPER ${_dev} _DEV)
     target_compile_definitions(hal_run_${_dev}_test PRIVATE HPE_RUN_TEST_${_DEV}=1)
     target_link_options(hal_run_${_dev}_test PRIVATE -Wl,--no-as-needed -lumockdev-preload -Wl,--as-needed)

@@ -25,7 +25,11 @@
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 #if defined(HPE_RUN_TEST_USB)
+#include <signal.h>
+#include <unistd.h>
+
 #include "tests/hal/uvc_emulator.h"
+#include "tools/lib/slots/slots.h"
 #else
 #include "tests/hal/gpiochip_emulator.h"
 #endif
@@ -59,7 +63,7 @@ std::string RenderSet(const std::string& name, bool distort_raw, int empty = 0, 
   return dir;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
+[[maybe_unused]] std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) out.push_back(l);
@@ -161,6 +165,97 @@ TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug)
   EXPECT_GE(found, 27);
   EXPECT_EQ(on_head, found);
   EXPECT_TRUE(std::filesystem::exists(csv));
+}
+
+// The service's own command line (toolchains/package/hpe.service's
+// ExecStart, with the packaged hpe.conf) against the emulated camera: it
+// starts, logs one status line a second, reloads on SIGHUP (a good model in
+// the slot: taken; a broken one: refused, the run goes on), and stops cleanly
+// on SIGTERM with its summary.
+TEST(RunUsb, TheServiceStartsReloadsOnSighupAndStopsOnSigterm) {
+  if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
+  const std::string dir = RenderSet("service", true);
+  dataset::Dataset ds;
+  std::string err;
+  ASSERT_TRUE(dataset::ReadDataset(dir, &ds, &err)) << err;
+  test::EmulatorConfig ec;
+  ec.width = 640;
+  ec.height = 480;
+  ec.frame_interval_us = 40000;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    ec.frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
+  }
+  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);
+  ec.calibration.assign(ini.begin(), ini.end());
+  test::UvcEmulator emu(ec);
+  ASSERT_TRUE(emu.ok());
+
+  // ExecStart, word by word, with the repository's hpe.conf for /etc/hpe/hpe.conf.
+  const std::string pkg = std::string(HPE_TEST_SOURCE_DIR) + "/toolchains/package";
+  std::ifstream unit(pkg + "/hpe.service");
+  std::string line, exec;
+  while (std::getline(unit, line)) {
+    if (line.rfind("ExecStart=", 0) == 0) exec = line.substr(10);
+  }
+  ASSERT_EQ(exec.rfind("/usr/bin/hpe run ", 0), 0u) << exec;
+  std::vector<std::string> args;
+  std::istringstream words(exec.substr(std::string("/usr/bin/hpe ").size()));
+  for (std::string w; words >> w;) args.push_back(w == "/etc/hpe/hpe.conf" ? pkg + "/hpe.conf" : w);
+  // The board: this camera's byte order and colour head; the slots in a temporary state directory.
+  const std::string state = dir + "/state";
+  for (const char* a : {"--usb-swap", "--usb-bayer"}) args.push_back(a);
+  args.push_back("--state-dir");
+  args.push_back(state);
+  args.push_back("--grab-timeout-ms");
+  args.push_back("300");
+
+  std::atomic<bool> done{false};
+  std::thread operator_thread([&] {
+    const auto wait_frames = [&](uint64_t n) {
+      while (!done && emu.frames_started() < n) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    };
+    std::string slot, e;
+    wait_frames(30);
+    if (done) return;
+    (void)tools::slots::Install(state + "/model", ReadBytes(HPE_TEST_DEFAULT_MODEL), nullptr, &slot, &e);
+    kill(getpid(), SIGHUP);
+    wait_frames(50);
+    std::vector<uint8_t> broken = ReadBytes(HPE_TEST_DEFAULT_MODEL);
+    broken[broken.size() / 2] ^= 1;  // a bad CRC, in the slot without hpe install's check
+    (void)tools::slots::Install(state + "/model", broken, nullptr, &slot, &e);
+    kill(getpid(), SIGHUP);
+    wait_frames(80);
+    kill(getpid(), SIGTERM);
+  });
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const int rc = Hpe(tools::RunRun, args);
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string log = testing::internal::GetCapturedStderr();
+  done = true;
+  operator_thread.join();
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_EQ(out, "") << "--quiet: nothing per frame";
+  EXPECT_NE(log.find("calibration read from the camera"), std::string::npos) << log;
+  EXPECT_NE(log.find("hpe run: reloaded: calibration the camera's calibration, cascade the default cascade, pose model " +
+                     state + "/model/current"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("hpe run: reload refused, running on the previous files: pose model " + state +
+                     "/model/current refused: blob_bad_crc"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("1 reloads (SIGHUP), 1 refused"), std::string::npos) << log;
+  EXPECT_NE(log.find("; stopped by a signal"), std::string::npos) << log;
+  // One status line a second (status_every = 1 in hpe.conf): the run lasts
+  // about 80 frames of 40 ms.
+  int status_lines = 0;
+  for (const std::string& l : Lines(log)) status_lines += l.rfind("hpe run: status: ", 0) == 0;
+  EXPECT_GE(status_lines, 2) << log;
+  EXPECT_LE(status_lines, 5) << log;
+  EXPECT_TRUE(std::regex_search(log, std::regex("hpe run: status: [0-9]+ frames, [0-9.]+ fps, (tracking|searching|no_person)")))
+      << log;
+  std::printf("%s", log.c_str());
 }
 
 // `hpe calib usb:VID:PID` converts the text the camera stores exactly as

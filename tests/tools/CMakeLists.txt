@@ -1,4 +1,9 @@
-hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp board_file_test.cpp LIBS hpe_tools_board)
+hpe_test(tools_test SOURCES cli_test.cpp image_io_test.cpp dataset_test.cpp board_file_test.cpp install_test.cpp
+         LIBS hpe_tools_board hpe_tools_slots hpe_cmd_install)
+target_compile_definitions(tools_test PRIVATE
+  HPE_TEST_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/tools/train/models/default_pose.blob"
+  HPE_TEST_EXAMPLE_INI="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/fuzz_svs_ini/example_640x480.ini"
+  HPE_TEST_UNDER_QEMU=$<BOOL:${CMAKE_CROSSCOMPILING}>)
 # PNG files are read back with libpng's decoder where the build writes PNG.
 find_package(PNG QUIET)
 if(HPE_HAVE_PNG AND PNG_FOUND)

@@ -19,7 +19,17 @@ TEST(BoardFile, ReadsEveryKeyWithCommentsAndBlanks) {
       "gpio_chip = gpiochip0\n"
       "looking_line = 17\n"
       "led_line = 4095\n"
-      "active_low = 1\n";
+      "active_low = 1\n"
+      "usb_size = 320x240\n"
+      "grab_timeout_ms = 2500\n"
+      "calib = /var/lib/hpe/calib/current\n"
+      "model = /usr/share/hpe/default_pose.blob\n"
+      "cascade = /usr/share/hpe/frontalface_default.blob\n"
+      "state_dir = /var/lib/hpe\n"
+      "near_mm = 800\n"
+      "far_mm = 3500\n"
+      "min_neighbors = 3\n"
+      "status_every = 1\n";
   BoardFile b;
   std::string err;
   ASSERT_TRUE(ParseBoardFile(text, "board.txt", &b, &err)) << err;
@@ -31,6 +41,16 @@ TEST(BoardFile, ReadsEveryKeyWithCommentsAndBlanks) {
   EXPECT_EQ(*b.looking_line, 17);
   EXPECT_EQ(*b.led_line, 4095);
   EXPECT_TRUE(*b.active_low);
+  EXPECT_EQ(*b.usb_size, "320x240");
+  EXPECT_EQ(*b.grab_timeout_ms, 2500);
+  EXPECT_EQ(*b.calib, "/var/lib/hpe/calib/current");
+  EXPECT_EQ(*b.model, "/usr/share/hpe/default_pose.blob");
+  EXPECT_EQ(*b.cascade, "/usr/share/hpe/frontalface_default.blob");
+  EXPECT_EQ(*b.state_dir, "/var/lib/hpe");
+  EXPECT_EQ(*b.near_mm, 800);
+  EXPECT_EQ(*b.far_mm, 3500);
+  EXPECT_EQ(*b.min_neighbors, 3);
+  EXPECT_EQ(*b.status_every, 1);
   BoardFile empty;
   ASSERT_TRUE(ParseBoardFile("# nothing\n\n", "b", &empty, &err));
   EXPECT_FALSE(empty.source || empty.gpio_chip || empty.looking_line || empty.usb_swap);
@@ -51,6 +71,11 @@ TEST(BoardFile, RefusesMalformedLinesNamingTheLine) {
       {"source = /data/set\n", "line 1: source must be usb or usb:VID:PID"},
       {"gpio_chip =\n", "line 1: gpio_chip has no value"},
       {"looking_line = 99999999999999999999\n", "line 1: looking_line must be a line offset"},
+      {"near_mm = 50\n", "line 1: near_mm must be a distance in mm 100..20000, not '50'"},
+      {"status_every = 1.5\n", "line 1: status_every must be seconds 0..3600, not '1.5'"},
+      {"usb_size = 640\n", "line 1: usb_size must be WxH"},
+      {"usb_size = 0x480\n", "line 1: usb_size must be WxH"},
+      {"model =   # none\n", "line 1: model has no value"},
   };
   for (const auto& c : cases) {
     BoardFile b;

@@ -11,6 +11,7 @@ int RunCalib(int argc, char** argv);
 int RunStereo(int argc, char** argv);
 int RunCascade(int argc, char** argv);  // builds with pugixml (the host)
 int RunDetect(int argc, char** argv);
+int RunInstall(int argc, char** argv);
 int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
 int RunBench(int argc, char** argv);  // host tools only
 int RunTrain(int argc, char** argv);  // host tools only (tools/train)

@@ -29,6 +29,8 @@ constexpr Command kCommands[] = {
 #endif
     {"detect", "faces (x,y,w,h) found by the engine's fixed-point Viola-Jones in a PGM/PPM image",
      hpe::tools::RunDetect},
+    {"install", "a model, calibration or cascade into an A/B slot on the board, checked first; --rollback",
+     hpe::tools::RunInstall},
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},

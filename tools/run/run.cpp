@@ -31,6 +31,7 @@
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 #include "tools/lib/board/board_file.h"
+#include "tools/lib/slots/slots.h"
 
 #if HPE_HAVE_DEFAULT_MODEL
 // The default pose model (tools/train/models/default_pose.blob), linked in.
@@ -251,10 +252,109 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
   }
 }
 
-// SIGINT / SIGTERM end a live run between frames (the summary and the CSV
-// are still written); Grab's timeout bounds the wait.
-volatile std::sig_atomic_t g_stop = 0;
+// SIGINT / SIGTERM end a run between frames (the summary and the CSV are
+// still written); Grab's timeout bounds the wait. SIGHUP reloads the model,
+// calibration and cascade between frames.
+volatile std::sig_atomic_t g_stop = 0, g_reload = 0;
 void OnStopSignal(int) { g_stop = 1; }
+void OnReloadSignal(int) { g_reload = 1; }
+
+// The files the engine runs on: an explicit path (option or configuration
+// file), else hpe install's current slot under the state directory, else the
+// default (the dataset's or the camera's calibration, the built-in model, the
+// default cascade). Resolved again on every reload: `hpe install` may have
+// switched a slot.
+struct AssetPaths {
+  std::string calib, model, cascade;
+};
+AssetPaths ResolveAssetPaths(const AssetPaths& given, const std::string& state_dir) {
+  AssetPaths p = given;
+  const auto slot = [&](std::string* path, const char* kind) {
+    if (!path->empty() || state_dir.empty()) return;
+    const std::string dir = state_dir + "/" + kind;
+    if (!slots::CurrentSlot(dir).empty()) *path = dir + "/current";
+  };
+  slot(&p.calib, "calib");
+  slot(&p.model, "model");
+  slot(&p.cascade, "cascade");
+  return p;
+}
+
+// One loaded set: the blobs and what the engine parsed from them (which view
+// into the blobs). hpe run keeps two, the running one and the one a reload
+// fills; a failed reload leaves the running one untouched.
+struct LoadedAssets {
+  EngineAssets engine;
+  std::vector<uint8_t> model_blob;
+  pose::PoseModel model;
+  bool has_model = false;
+  std::string calib_name, model_name, cascade_name;
+};
+
+// Loads `paths` into *out. calib empty: the camera's stored text (cam), else
+// fallback_calib (the dataset's calib.ini). model empty: the built-in model
+// (with_pose false: none).
+bool LoadAssets(const AssetPaths& paths, hal::UsbCamera* cam, const std::string& fallback_calib, bool with_pose,
+                LoadedAssets* out, std::string* error) {
+  out->has_model = false;
+  out->model_blob.clear();
+  if (!paths.calib.empty() || cam == nullptr) {
+    out->calib_name = paths.calib.empty() ? fallback_calib : paths.calib;
+    if (!LoadEngineAssets(out->calib_name, paths.cascade, &out->engine, error)) return false;
+  } else {
+    std::vector<uint8_t> text;
+    out->calib_name = "the camera's calibration";
+    if (!ReadCameraCalibration(cam, &text, error) ||
+        !LoadEngineAssets(text, out->calib_name, paths.cascade, &out->engine, error)) {
+      return false;
+    }
+  }
+  out->cascade_name = paths.cascade.empty() ? "the default cascade" : paths.cascade;
+  if (!with_pose) return true;
+  if (!paths.model.empty()) {
+    if (!cli::ReadFile(paths.model, &out->model_blob, error)) return false;
+    out->model_name = paths.model;
+  } else {
+#if HPE_HAVE_DEFAULT_MODEL
+    out->model_blob.assign(kDefaultPoseModel, kDefaultPoseModel + kDefaultPoseModel_size);
+    out->model_name = "the built-in model";
+#endif
+  }
+  if (out->model_blob.empty()) return true;
+  const Status st = out->model.Parse(out->model_blob);
+  if (st != Status::kOk) {
+    *error = "pose model " + out->model_name + " refused: " + StatusName(st);
+    return false;
+  }
+  out->has_model = true;
+  return true;
+}
+
+// Frame times for the summary's median, in 10 us bins up to 10 s (the last
+// bin holds everything slower): a long live run keeps no per-frame list.
+class FrameTimes {
+ public:
+  FrameTimes() : bins_(kBins, 0) {}
+  void Add(double ms) {
+    const double b = ms * 100.0;
+    ++bins_[b <= 0 ? 0 : b >= kBins - 1 ? kBins - 1 : static_cast<size_t>(b + 0.5)];
+    ++n_;
+  }
+  double Median() const {
+    if (n_ == 0) return 0.0;
+    uint64_t seen = 0;
+    for (size_t i = 0; i < kBins; ++i) {
+      seen += bins_[i];
+      if (seen > n_ / 2) return static_cast<double>(i) / 100.0;
+    }
+    return static_cast<double>(kBins - 1) / 100.0;
+  }
+
+ private:
+  static constexpr size_t kBins = 1000001;
+  std::vector<uint32_t> bins_;
+  uint64_t n_ = 0;
+};
 
 hal::TrackStatus IndicatorTrack(pipeline::TrackStatus s) {
   switch (s) {
@@ -343,11 +443,24 @@ int RunRun(int argc, char** argv) {
   args.Option("--led-line", "N", "status LED line: off without a person, slow blink while searching, on while tracking",
               &led_line, -1, 4095);
   args.Flag("--gpio-active-low", "the lines are active low", &gpio_active_low);
+  std::string state_dir;
+  args.Option("--state-dir", "DIR",
+              "hpe install's slots: DIR/{model,calib,cascade}/current where --model, --calib, --cascade are not given "
+              "(the package's configuration: /var/lib/hpe)",
+              &state_dir);
+  int32_t status_every = 0;
+  args.Option("--status-every", "S",
+              "one status line to stderr every S seconds (frames, rate, tracking, head, angles, camera counters; "
+              "for a service's journal with --quiet); 0 = none",
+              &status_every, 0, 3600);
   std::string board_path;
-  args.Option("--board", "FILE",
-              "board file: the camera and GPIO lines as key = value lines (source, usb_swap, usb_bayer, usb_device, "
-              "gpio_chip, looking_line, led_line, active_low); options given here win",
+  args.Option("--config", "FILE",
+              "configuration file (/etc/hpe/hpe.conf): key = value lines naming the options above without their "
+              "dashes (source, usb_swap, usb_bayer, usb_device, usb_size, grab_timeout_ms, gpio_chip, looking_line, "
+              "led_line, active_low, calib, model, cascade, state_dir, near_mm, far_mm, min_neighbors, "
+              "status_every); options given here win",
               &board_path);
+  args.Alias("--board", "--config");
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (!board_path.empty()) {
     std::vector<uint8_t> bytes;
@@ -369,6 +482,19 @@ int RunRun(int argc, char** argv) {
     take("--looking-line", board.looking_line, &looking_line);
     take("--led-line", board.led_line, &led_line);
     take("--gpio-active-low", board.active_low, &gpio_active_low);
+    take("--usb-size", board.usb_size, &usb_size);
+    take("--grab-timeout-ms", board.grab_timeout_ms, &grab_timeout_ms);
+    take("--calib", board.calib, &calib_path);
+    take("--model", board.model, &model_path);
+    take("--cascade", board.cascade, &cascade_path);
+    take("--state-dir", board.state_dir, &state_dir);
+    take("--near-mm", board.near_mm, &cfg.near_mm);
+    take("--far-mm", board.far_mm, &cfg.far_mm);
+    take("--min-neighbors", board.min_neighbors, &cfg.detect.min_neighbors);
+    take("--status-every", board.status_every, &status_every);
+  }
+  if (no_pose && !model_path.empty() && args.Given("--model")) {
+    return args.UsageError("--no-pose and --model contradict each other");
   }
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (disparities > 0) {
@@ -418,8 +544,13 @@ int RunRun(int argc, char** argv) {
   }
 
   std::string err;
-  // Calibration and cascade: blobs, parsed by the engine as on the board.
-  static EngineAssets assets;  // large, and the pipeline views into it: static
+  // Calibration, cascade and pose model: blobs, parsed by the engine as on
+  // the board. Two sets (the running one and a reload's), large, and the
+  // pipeline views into them: static.
+  static LoadedAssets loaded[2];
+  int active = 0;
+  const AssetPaths given{calib_path, model_path, cascade_path};
+  AssetPaths paths = ResolveAssetPaths(given, state_dir);
   static dataset::Dataset ds;
   std::unique_ptr<hal::UsbCamera> usb_cam;
   std::unique_ptr<DatasetReader> reader;
@@ -436,12 +567,12 @@ int RunRun(int argc, char** argv) {
     uc.device_path = usb_device.empty() ? nullptr : usb_device.c_str();
     uc.clock = &g_clock;
     uc.format = {usb_w, usb_h};
-    if (!calib_path.empty()) {
-      if (!LoadEngineAssets(calib_path, cascade_path, &assets, &err)) {
+    if (!paths.calib.empty()) {
+      if (!LoadAssets(paths, nullptr, "", !no_pose, &loaded[active], &err)) {
         std::fprintf(stderr, "hpe run: %s\n", err.c_str());
         return cli::kExitFailure;
       }
-      uc.format = {assets.calib.width, assets.calib.height};
+      uc.format = {loaded[active].engine.calib.width, loaded[active].engine.calib.height};
     }
     usb_cam = std::make_unique<hal::UsbCamera>(uc);
     hal::CameraStatus cs = usb_cam->Open();
@@ -454,16 +585,15 @@ int RunRun(int argc, char** argv) {
                                                            : "");
       return cli::kExitFailure;
     }
-    if (calib_path.empty()) {
-      std::vector<uint8_t> text;
-      if (!ReadCameraCalibration(usb_cam.get(), &text, &err) ||
-          !LoadEngineAssets(text, "the camera's calibration", cascade_path, &assets, &err)) {
+    if (paths.calib.empty()) {
+      if (!LoadAssets(paths, usb_cam.get(), "", !no_pose, &loaded[active], &err)) {
         std::fprintf(stderr, "hpe run: %s\n", err.c_str());
         return cli::kExitFailure;
       }
-      if (assets.calib.width != usb_w || assets.calib.height != usb_h) {
+      const stereo::Calibration& cc = loaded[active].engine.calib;
+      if (cc.width != usb_w || cc.height != usb_h) {
         std::fprintf(stderr, "hpe run: the camera's calibration is for %dx%d, the stream is %dx%d: pass --usb-size %dx%d\n",
-                     assets.calib.width, assets.calib.height, usb_w, usb_h, assets.calib.width, assets.calib.height);
+                     cc.width, cc.height, usb_w, usb_h, cc.width, cc.height);
         return cli::kExitFailure;
       }
       std::fprintf(stderr, "hpe run: calibration read from the camera\n");
@@ -516,7 +646,7 @@ int RunRun(int argc, char** argv) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
       return cli::kExitFailure;
     }
-    if (!LoadEngineAssets(calib_path.empty() ? ds.calib_ini : calib_path, cascade_path, &assets, &err)) {
+    if (!LoadAssets(paths, nullptr, ds.calib_ini, !no_pose, &loaded[active], &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
       return cli::kExitFailure;
     }
@@ -524,7 +654,8 @@ int RunRun(int argc, char** argv) {
       std::fprintf(stderr, "hpe run: %s has no frames\n", dir.c_str());
       return cli::kExitFailure;
     }
-    reader = std::make_unique<DatasetReader>(&ds, hal::StreamFormat{assets.calib.width, assets.calib.height});
+    reader = std::make_unique<DatasetReader>(
+        &ds, hal::StreamFormat{loaded[active].engine.calib.width, loaded[active].engine.calib.height});
     hal::ReplayConfig rc;
     rc.reader = reader.get();
     replay = std::make_unique<hal::ReplayCamera>(rc);
@@ -535,42 +666,14 @@ int RunRun(int argc, char** argv) {
     }
     source_name = source == "demo" ? "the demo" : dir;
   }
-  const stereo::Calibration& calib = assets.calib;
   Status st = Status::kOk;
-
-  // The pose model: a blob parsed by the engine (its weights stay in the
-  // blob's bytes), from --model or the one built into hpe.
-  static std::vector<uint8_t> model_blob;
-  static pose::PoseModel model;
-  const pose::PoseModel* model_ptr = nullptr;
-  std::string model_name;
-  if (!no_pose) {
-    if (!model_path.empty()) {
-      if (!cli::ReadFile(model_path, &model_blob, &err)) {
-        std::fprintf(stderr, "hpe run: %s\n", err.c_str());
-        return cli::kExitFailure;
-      }
-      model_name = model_path;
-    } else {
-#if HPE_HAVE_DEFAULT_MODEL
-      model_blob.assign(kDefaultPoseModel, kDefaultPoseModel + kDefaultPoseModel_size);
-      model_name = "the built-in model";
-#endif
-    }
-    if (!model_blob.empty()) {
-      st = model.Parse(model_blob);
-      if (st != Status::kOk) {
-        std::fprintf(stderr, "hpe run: pose model %s refused: %s\n", model_name.c_str(), StatusName(st));
-        return cli::kExitFailure;
-      }
-      model_ptr = &model;
-    } else {
-      std::fprintf(stderr, "hpe run: this build has no built-in pose model: heads only (--model FILE for angles)\n");
-    }
+  const pose::PoseModel* model_ptr = loaded[active].has_model ? &loaded[active].model : nullptr;
+  if (!no_pose && model_ptr == nullptr) {
+    std::fprintf(stderr, "hpe run: this build has no built-in pose model: heads only (--model FILE for angles)\n");
   }
-
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &calib, &assets.cascade, model_ptr, ClockMicros, &g_clock);
+  st = g_pipeline.Init(cfg, &loaded[active].engine.calib, &loaded[active].engine.cascade, model_ptr, ClockMicros,
+                       &g_clock);
   if (st != Status::kOk) {
     if (st == Status::kOutOfRange) {
       std::fprintf(stderr,
@@ -604,7 +707,7 @@ int RunRun(int argc, char** argv) {
   }
 
   // The frame buffers Grab fills: allocated once.
-  const int w = calib.width, h = calib.height;
+  const int w = loaded[active].engine.calib.width, h = loaded[active].engine.calib.height;
   std::vector<uint8_t> left_px(static_cast<size_t>(w) * h), right_px(left_px.size());
   std::vector<Rgb888> colour_px(left_px.size());
   const bool source_has_colour = !usb || usb_bayer;
@@ -616,15 +719,55 @@ int RunRun(int argc, char** argv) {
     return cli::kExitFailure;
   }
   g_stop = 0;
-  if (usb) {
-    std::signal(SIGINT, OnStopSignal);
-    std::signal(SIGTERM, OnStopSignal);
-  }
+  g_reload = 0;
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  std::signal(SIGHUP, OnReloadSignal);
+  int reloads = 0, reloads_refused = 0;
+  // SIGHUP: the files resolved again and loaded into the spare set; the
+  // pipeline restarts on it (tracking starts over). Anything refused: the
+  // running set stays, and so does the pipeline's state.
+  const auto reload = [&]() {
+    g_reload = 0;
+    const int spare = 1 - active;
+    const AssetPaths next = ResolveAssetPaths(given, state_dir);
+    std::string why;
+    bool ok = LoadAssets(next, usb ? usb_cam.get() : nullptr, ds.calib_ini, !no_pose, &loaded[spare], &why);
+    if (ok && (loaded[spare].engine.calib.width != w || loaded[spare].engine.calib.height != h)) {
+      why = loaded[spare].calib_name + " is for " + std::to_string(loaded[spare].engine.calib.width) + "x" +
+            std::to_string(loaded[spare].engine.calib.height) + ", the stream is " + std::to_string(w) + "x" +
+            std::to_string(h);
+      ok = false;
+    }
+    const pose::PoseModel* next_model = loaded[spare].has_model ? &loaded[spare].model : nullptr;
+    if (ok) {
+      const Status s = g_pipeline.Init(cfg, &loaded[spare].engine.calib, &loaded[spare].engine.cascade, next_model,
+                                       ClockMicros, &g_clock);
+      if (s != Status::kOk) {
+        why = std::string("the pipeline refused the new files: ") + StatusName(s);
+        ok = false;
+        (void)g_pipeline.Init(cfg, &loaded[active].engine.calib, &loaded[active].engine.cascade, model_ptr,
+                              ClockMicros, &g_clock);  // accepted before: accepted again
+      }
+    }
+    if (!ok) {
+      ++reloads_refused;
+      std::fprintf(stderr, "hpe run: reload refused, running on the previous files: %s\n", why.c_str());
+      return;
+    }
+    active = spare;
+    model_ptr = next_model;
+    paths = next;
+    ++reloads;
+    std::fprintf(stderr, "hpe run: reloaded: calibration %s, cascade %s, %s\n", loaded[active].calib_name.c_str(),
+                 loaded[active].cascade_name.c_str(),
+                 model_ptr != nullptr ? ("pose model " + loaded[active].model_name).c_str() : "no pose model");
+  };
 
   const std::string header =
       "frame,time_us,status,source,head_x,head_y,head_w,head_h,x_mm,y_mm,z_mm,confidence,pan,tilt,roll,"
       "pan_raw,tilt_raw,roll_raw,looking,faces,model,stereo_ms,detect_ms,face_ms,pose_ms,total_ms,on_true_head";
-  std::string csv = header + "\n";
+  std::string csv = output.empty() ? std::string() : header + "\n";  // a live run without -o keeps nothing
   if (!quiet) std::printf("%s\n", header.c_str());
   const int64_t total = usb ? max_frames
                             : static_cast<int64_t>(max_frames > 0 ? std::min<size_t>(static_cast<size_t>(max_frames),
@@ -634,13 +777,37 @@ int RunRun(int argc, char** argv) {
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
   int by_depth = 0, nearer_frames = 0, wide_frames = 0;
   double err_x = 0, err_y = 0, err_z = 0;
-  std::vector<double> frame_ms;
+  FrameTimes frame_ms;
+  const int64_t status_us = static_cast<int64_t>(status_every) * 1000000;
+  int64_t status_at = g_clock.NowMicros() + status_us;
+  int64_t status_frames = 0;
+  pipeline::PoseResult last;
   AngleErrors raw_err, filtered_err;
   int with_pose = 0, looking_frames = 0;
   int64_t n = 0, timeouts = 0, unplugs = 0, io_errors = 0;
   hal::FrameInfo info;
   bool waiting = false, gone = false;
   while (g_stop == 0 && (total == 0 || n < total)) {
+    if (g_reload != 0) reload();
+    if (status_us > 0 && g_clock.NowMicros() >= status_at) {
+      const int64_t now = g_clock.NowMicros();
+      std::string head = "no head";
+      if (last.head_found) {
+        head = "head at " + std::to_string(last.head_x_mm) + "," + std::to_string(last.head_y_mm) + "," +
+               std::to_string(last.head_z_mm) + " mm";
+        if (last.filtered_valid) {
+          head += Fmt(", pan %.1f", last.pan.raw() / 256.0) + Fmt(" tilt %.1f", last.tilt.raw() / 256.0) +
+                  (last.looking_at_robot ? ", looking" : ", not looking");
+        }
+      }
+      std::fprintf(stderr, "hpe run: status: %lld frames, %.1f fps, %s, %s; %lld timeouts, %lld unplugged, %u reconnects\n",
+                   static_cast<long long>(n),
+                   status_frames * 1e6 / static_cast<double>(std::max<int64_t>(1, now - status_at + status_us)),
+                   pipeline::TrackStatusName(last.status), head.c_str(), static_cast<long long>(timeouts),
+                   static_cast<long long>(unplugs), info.reconnects);
+      status_at = now + status_us;
+      status_frames = 0;
+    }
     cs = cam->Grab(buffers, grab_timeout_ms, &info);
     if (cs == hal::CameraStatus::kEndOfStream) break;
     if (cs == hal::CameraStatus::kTimeout) {
@@ -688,6 +855,8 @@ int RunRun(int argc, char** argv) {
       return cli::kExitFailure;
     }
     ++n;
+    ++status_frames;
+    last = r;
     nearer_frames += r.nearer_than_range;
     wide_frames += r.wide_range;
     const bool person = f != nullptr && f->person >= 0 && f->z_mm.has_value();
@@ -726,7 +895,7 @@ int RunRun(int argc, char** argv) {
       }
     }
     const double ms = r.total_us / 1000.0;
-    frame_ms.push_back(ms);
+    frame_ms.Add(ms);
     std::string line = std::to_string(frame_no) + "," + std::to_string(info.timestamp_us) + "," +
                        pipeline::TrackStatusName(r.status) + "," +
                        (r.head_found ? face::HeadSourceName(r.head_source) : "") + ",";
@@ -765,7 +934,7 @@ int RunRun(int argc, char** argv) {
             "," + Fmt("%.3f", r.stereo_us / 1000.0) + "," + Fmt("%.3f", r.detect_us / 1000.0) + "," +
             Fmt("%.3f", r.face_us / 1000.0) + "," + Fmt("%.3f", r.pose_us / 1000.0) + "," + Fmt("%.3f", ms) + "," +
             truth;
-    csv += line + "\n";
+    if (!output.empty()) csv += line + "\n";
     if (!pictures.empty() && !WriteFramePictures(pictures, static_cast<int>(n - 1), g_pipeline, r, &err)) {
       std::fprintf(stderr, "hpe run: %s\n", err.c_str());
       return cli::kExitFailure;
@@ -784,15 +953,13 @@ int RunRun(int argc, char** argv) {
   progress.Finish();
   cam->Stop();
   cam->Close();
-  if (usb) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGHUP, SIG_DFL);
   if (!output.empty() && !cli::WriteFileAtomic(output, csv.data(), csv.size(), &err)) {
     std::fprintf(stderr, "hpe run: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  std::sort(frame_ms.begin(), frame_ms.end());
   std::fprintf(stderr, "hpe run: %lld frames from %s (%dx%d, %s): ", static_cast<long long>(n), source_name.c_str(),
                w, h, kArchName);
   if (usb) {
@@ -806,7 +973,7 @@ int RunRun(int argc, char** argv) {
     }
     std::fprintf(stderr, "; %d heads in frames without a person", false_heads);
   }
-  std::fprintf(stderr, "; engine %.2f ms/frame median\n", frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
+  std::fprintf(stderr, "; engine %.2f ms/frame median\n", frame_ms.Median());
   if (usb) {
     std::fprintf(stderr,
                  "hpe run: camera: %llu frames dropped (incomplete or corrupt), %lld timeouts, %lld unplugged, %u "
@@ -814,6 +981,9 @@ int RunRun(int argc, char** argv) {
                  static_cast<unsigned long long>(info.dropped_frames), static_cast<long long>(timeouts),
                  static_cast<long long>(unplugs), info.reconnects, static_cast<long long>(io_errors),
                  g_stop != 0 ? "; stopped by a signal" : "");
+  }
+  if (reloads + reloads_refused > 0) {
+    std::fprintf(stderr, "hpe run: %d reloads (SIGHUP), %d refused\n", reloads, reloads_refused);
   }
   std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
                tracked, tracked - by_depth, by_depth);
@@ -845,7 +1015,8 @@ int RunRun(int argc, char** argv) {
   if (model_ptr == nullptr) {
     std::fprintf(stderr, "hpe run: no pose model: no angles\n");
   } else {
-    std::fprintf(stderr, "hpe run: pose (%s) in %d frames, looking at the robot in %d\n", model_name.c_str(),
+    std::fprintf(stderr, "hpe run: pose (%s) in %d frames, looking at the robot in %d\n",
+                 loaded[active].model_name.c_str(),
                  with_pose, looking_frames);
     if (raw_err.n > 0) {
       std::fprintf(stderr, "hpe run: angle error against the ground truth over %d frames, raw: %s\n", raw_err.n,

@@ -21,11 +21,42 @@ bool ParseBool(const std::string& v, bool* out) {
   return false;
 }
 
-bool ParseLine(const std::string& v, int* out) {
-  if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos) return false;
+bool ParseInt(const std::string& v, int lo, int hi, int* out) {
+  if (v.empty() || v.size() > 6 || v.find_first_not_of("0123456789") != std::string::npos) return false;
   *out = std::stoi(v);
-  return *out <= 4095;
+  return *out >= lo && *out <= hi;
 }
+
+bool ParseSize(const std::string& v) {
+  const size_t x = v.find('x');
+  int w = 0, h = 0;
+  return x != std::string::npos && ParseInt(v.substr(0, x), 1, 4096, &w) && ParseInt(v.substr(x + 1), 1, 4096, &h);
+}
+
+struct IntKey {
+  const char* key;
+  const char* what;
+  int lo, hi;
+  std::optional<int> BoardFile::*field;
+};
+constexpr IntKey kIntKeys[] = {
+    {"looking_line", "a line offset", 0, 4095, &BoardFile::looking_line},
+    {"led_line", "a line offset", 0, 4095, &BoardFile::led_line},
+    {"grab_timeout_ms", "milliseconds", 10, 60000, &BoardFile::grab_timeout_ms},
+    {"near_mm", "a distance in mm", 100, 20000, &BoardFile::near_mm},
+    {"far_mm", "a distance in mm", 200, 20000, &BoardFile::far_mm},
+    {"min_neighbors", "an integer", 1, 100, &BoardFile::min_neighbors},
+    {"status_every", "seconds", 0, 3600, &BoardFile::status_every},
+};
+
+struct PathKey {
+  const char* key;
+  std::optional<std::string> BoardFile::*field;
+};
+constexpr PathKey kPathKeys[] = {
+    {"usb_device", &BoardFile::usb_device}, {"gpio_chip", &BoardFile::gpio_chip}, {"calib", &BoardFile::calib},
+    {"model", &BoardFile::model},           {"cascade", &BoardFile::cascade},     {"state_dir", &BoardFile::state_dir},
+};
 
 }  // namespace
 
@@ -49,21 +80,32 @@ bool ParseBoardFile(const std::string& text, const std::string& name, BoardFile*
     const std::string key = Trim(line.substr(0, eq)), value = Trim(line.substr(eq + 1));
     if (value.empty()) return fail(key + " has no value");
     if (!seen.insert(key).second) return fail(key + " is given twice");
-    bool flag = false;
-    int line_no = 0;
+    bool flag = false, known = false;
+    for (const IntKey& k : kIntKeys) {
+      if (key != k.key) continue;
+      int v = 0;
+      if (!ParseInt(value, k.lo, k.hi, &v)) {
+        return fail(key + " must be " + k.what + " " + std::to_string(k.lo) + ".." + std::to_string(k.hi) + ", not '" +
+                    value + "'");
+      }
+      b.*k.field = v;
+      known = true;
+    }
+    for (const PathKey& k : kPathKeys) {
+      if (key != k.key) continue;
+      b.*k.field = value;
+      known = true;
+    }
+    if (known) continue;
     if (key == "source") {
       if (value.rfind("usb", 0) != 0) return fail("source must be usb or usb:VID:PID");
       b.source = value;
-    } else if (key == "usb_device") {
-      b.usb_device = value;
-    } else if (key == "gpio_chip") {
-      b.gpio_chip = value;
+    } else if (key == "usb_size") {
+      if (!ParseSize(value)) return fail("usb_size must be WxH (1..4096 each), not '" + value + "'");
+      b.usb_size = value;
     } else if (key == "usb_swap" || key == "usb_bayer" || key == "active_low") {
       if (!ParseBool(value, &flag)) return fail(key + " must be 0 or 1, not '" + value + "'");
       (key == "usb_swap" ? b.usb_swap : key == "usb_bayer" ? b.usb_bayer : b.active_low) = flag;
-    } else if (key == "looking_line" || key == "led_line") {
-      if (!ParseLine(value, &line_no)) return fail(key + " must be a line offset 0..4095, not '" + value + "'");
-      (key == "looking_line" ? b.looking_line : b.led_line) = line_no;
     } else {
       return fail("unknown key '" + key + "'");
     }

@@ -1,5 +1,7 @@
 #include "tools/lib/cascade/haar_cascade.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -438,7 +440,10 @@ std::string OpenCvCascadePath(const std::string& file_name) {
 std::string DefaultFrontalFaceCascadePath() {
   if (xml::Available()) return OpenCvCascadePath("haarcascade_frontalface_default.xml");
   const char* blob = std::getenv("HPE_CASCADE_BLOB");
-  return blob && *blob ? blob : HPE_DEFAULT_CASCADE_BLOB;
+  if (blob && *blob) return blob;
+  const std::string installed = cli::ExecutableDir() + "/../share/hpe/frontalface_default.blob";
+  if (access(installed.c_str(), R_OK) == 0) return installed;
+  return HPE_DEFAULT_CASCADE_BLOB;
 }
 
 }  // namespace hpe::tools

@@ -83,9 +83,11 @@ bool LoadCascadeFileAsBlob(const std::string& path, std::vector<uint8_t>* blob, 
 // The default face cascade. Where XML is read (pugixml, the host): OpenCV's
 // frontal-face cascade as Debian's opencv-data installs it
 // ($HPE_OPENCV_CASCADES overrides the directory). In a board build without
-// pugixml: that cascade as a blob, $HPE_CASCADE_BLOB or the one the host build
-// converts at build time (build/host/cascades/frontalface_default.blob, the
-// same bytes: cascade_xml_test checks the conversion).
+// pugixml: that cascade as a blob, $HPE_CASCADE_BLOB, else the installed one
+// (BINDIR/../share/hpe/frontalface_default.blob, as the board package puts
+// it), else the one the host build converts at build time
+// (build/host/cascades/frontalface_default.blob, the same bytes:
+// cascade_xml_test checks the conversion).
 std::string DefaultFrontalFaceCascadePath();
 std::string OpenCvCascadePath(const std::string& file_name);
 
