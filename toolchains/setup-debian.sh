@@ -38,6 +38,7 @@ host_pkgs=(
   libopencv-dev opencv-data                # host-only comparisons; trained Haar cascades
   umockdev libumockdev-dev                 # USB device emulation for HAL tests
   clang libclang-rt-14-dev                 # libFuzzer targets (fuzz preset)
+  lintian systemd                          # board packages: lintian, systemd-analyze verify
 )
 cross_pkgs=(
   crossbuild-essential-arm64 crossbuild-essential-armhf qemu-user
