@@ -330,7 +330,7 @@ bool LoadAssets(const AssetPaths& paths, hal::UsbCamera* cam, const std::string&
   return true;
 }
 
-// Frame times for the summary's median, in 10 us bins up to 10 s (the last
+// Frame times for the summary's median, in 10 us bins up to 2 s (the last
 // bin holds everything slower): a long live run keeps no per-frame list.
 class FrameTimes {
  public:
@@ -351,7 +351,7 @@ class FrameTimes {
   }
 
  private:
-  static constexpr size_t kBins = 1000001;
+  static constexpr size_t kBins = 200001;
   std::vector<uint32_t> bins_;
   uint64_t n_ = 0;
 };
@@ -550,7 +550,7 @@ int RunRun(int argc, char** argv) {
   static LoadedAssets loaded[2];
   int active = 0;
   const AssetPaths given{calib_path, model_path, cascade_path};
-  AssetPaths paths = ResolveAssetPaths(given, state_dir);
+  const AssetPaths paths = ResolveAssetPaths(given, state_dir);
   static dataset::Dataset ds;
   std::unique_ptr<hal::UsbCamera> usb_cam;
   std::unique_ptr<DatasetReader> reader;
@@ -757,7 +757,6 @@ int RunRun(int argc, char** argv) {
     }
     active = spare;
     model_ptr = next_model;
-    paths = next;
     ++reloads;
     std::fprintf(stderr, "hpe run: reloaded: calibration %s, cascade %s, %s\n", loaded[active].calib_name.c_str(),
                  loaded[active].cascade_name.c_str(),
