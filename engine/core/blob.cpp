@@ -42,6 +42,12 @@ Status ParseBlob(std::span<const uint8_t> bytes, BlobKind expected_kind, uint16_
   return Status::kOk;
 }
 
+Status ParseWholeBlob(std::span<const uint8_t> bytes, BlobKind expected_kind, uint16_t expected_version,
+                      BlobView* out) {
+  HPE_RETURN_IF_ERROR(ParseBlob(bytes, expected_kind, expected_version, out));
+  return out->total_bytes == bytes.size() ? Status::kOk : Status::kBlobTrailingBytes;
+}
+
 Status WriteBlobHeader(BlobKind kind, uint16_t payload_version, std::span<const uint8_t> payload,
                        std::span<uint8_t> header_out) {
   if (header_out.size() < kBlobHeaderBytes || kind == BlobKind::kAny ||

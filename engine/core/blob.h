@@ -25,7 +25,8 @@
 //   CRC-32 of the payload                      -> kBlobBadCrc
 // It reads only inside the given span. Bytes after the payload are left to the
 // caller (BlobView::total_bytes says where the blob ends), so blobs can be
-// concatenated into one bundle.
+// concatenated into one bundle; ParseWholeBlob, which every kind's parser
+// uses on its file, refuses them (kBlobTrailingBytes, after the checks above).
 #pragma once
 
 #include <cstddef>
@@ -65,6 +66,9 @@ struct BlobView {
 // `bytes`; on failure *out is left unchanged.
 Status ParseBlob(std::span<const uint8_t> bytes, BlobKind expected_kind, uint16_t expected_version,
                  BlobView* out);
+// ParseBlob, then kBlobTrailingBytes if the span holds more than the blob.
+Status ParseWholeBlob(std::span<const uint8_t> bytes, BlobKind expected_kind, uint16_t expected_version,
+                      BlobView* out);
 
 // Writes the 24-byte header for `payload` into header_out (size >= 24).
 Status WriteBlobHeader(BlobKind kind, uint16_t payload_version, std::span<const uint8_t> payload,

@@ -19,6 +19,7 @@ const char* StatusName(Status s) {
     case Status::kMalformed: return "malformed";
     case Status::kUnsupported: return "unsupported";
     case Status::kNoData: return "no_data";
+    case Status::kBlobTrailingBytes: return "blob_trailing_bytes";
   }
   return "unknown_status";
 }

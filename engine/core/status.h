@@ -24,6 +24,7 @@ enum class [[nodiscard]] Status : uint8_t {
   kMalformed,          // a payload whose content does not parse (bad counts, offsets, values)
   kUnsupported,        // valid input this build cannot handle (e.g. a format not compiled in)
   kNoData,             // nothing to process (empty input, no detection)
+  kBlobTrailingBytes,  // bytes after the blob where one whole blob was expected (ParseWholeBlob)
 };
 
 // Stable lower_snake name of a status, for logs and CLI messages. Never null.

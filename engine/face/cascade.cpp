@@ -154,7 +154,7 @@ Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
 Status LoadCascadeBlob(std::span<const uint8_t> blob, Cascade* out) {
   if (out == nullptr) return Status::kInvalidArgument;
   BlobView v;
-  HPE_RETURN_IF_ERROR(ParseBlob(blob, BlobKind::kCascade, kCascadePayloadVersion, &v));
+  HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kCascade, kCascadePayloadVersion, &v));
   return ParseCascadePayload(v.payload, out);
 }
 

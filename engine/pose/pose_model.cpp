@@ -60,7 +60,7 @@ Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNois
 
 Status PoseModel::Parse(std::span<const uint8_t> blob) {
   BlobView view;
-  HPE_RETURN_IF_ERROR(ParseBlob(blob, BlobKind::kMlp, kPoseModelPayloadVersion, &view));
+  HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kMlp, kPoseModelPayloadVersion, &view));
   ByteReader r(view.payload);
   PoseModel m;
   const uint8_t variant = r.U8();

@@ -95,7 +95,7 @@ Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* ou
 Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out) {
   if (out == nullptr) return Status::kInvalidArgument;
   BlobView view;
-  HPE_RETURN_IF_ERROR(ParseBlob(blob, BlobKind::kCalibration, kCalibrationPayloadVersion, &view));
+  HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kCalibration, kCalibrationPayloadVersion, &view));
   return ParseCalibrationPayload(view.payload, out);
 }
 

@@ -141,6 +141,21 @@ TEST(Blob, TrailingBytesAreLeftToTheCaller) {
   EXPECT_EQ(v2.payload.size(), 8u);
 }
 
+// A file that should hold one blob refuses bytes after it (the kinds'
+// parsers use ParseWholeBlob); ParseBlob leaves them to the caller (bundles).
+TEST(Blob, AWholeBlobHasNoTrailingBytes) {
+  std::vector<uint8_t> b = Good();
+  BlobView v;
+  ASSERT_EQ(ParseWholeBlob(b, BlobKind::kMlp, 3, &v), Status::kOk);
+  b.push_back(0);
+  EXPECT_EQ(ParseBlob(b, BlobKind::kMlp, 3, &v), Status::kOk);
+  EXPECT_EQ(v.total_bytes, b.size() - 1);
+  EXPECT_EQ(ParseWholeBlob(b, BlobKind::kMlp, 3, &v), Status::kBlobTrailingBytes);
+  b[30] ^= 1;  // the container's own checks come first
+  EXPECT_EQ(ParseWholeBlob(b, BlobKind::kMlp, 3, &v), Status::kBlobBadCrc);
+  EXPECT_STREQ(StatusName(Status::kBlobTrailingBytes), "blob_trailing_bytes");
+}
+
 TEST(Blob, WriterRefusesBadArguments) {
   uint8_t header[24];
   const uint8_t p[1] = {0};

@@ -164,6 +164,8 @@ TEST(CascadeXml, RefusesUnsupportedAndMalformedCascades) {
                 .find("maxWeakCount 2 but 1"),
             std::string::npos);
   EXPECT_NE(Error(Replace(good, "</stages>", "")).find("Start-end tags mismatch"), std::string::npos);
+  EXPECT_NE(Error(Replace(good, "<stageNum>2</stageNum>", "<stageNum>3</stageNum>")).find("stageNum 3 but 2 stages"),
+            std::string::npos);
   EXPECT_NE(Error(Replace(good, "0 -1 0 2.25", "0 -1 0 &bogus;")).find("'&bogus;' is not a number"),
             std::string::npos);
   EXPECT_NE(Error("<root/>").find("not <opencv_storage>"), std::string::npos);

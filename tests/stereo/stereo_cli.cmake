@@ -29,7 +29,8 @@ if(HPE_HOST_TOOLS)
     "applied\;${_sc}/applied-left.pgm\;${_sc}/applied-right.pgm"
     "uncalibrated\;${_sc_left}\;${_sc_right}"
     "calib_rect\;${_sc_left}\;${_sc_right}\;--calib\;${_sc}/rect.blob"
-    "calib_swap\;${_sc_right}\;${_sc_left}\;--calib\;${_sc}/swap.blob")
+    "calib_swap\;${_sc_right}\;${_sc_left}\;--calib\;${_sc}/swap.blob"
+    "calib_ini\;${_sc_left}\;${_sc_right}\;--calib\;${_sc}/calib.ini")
   set(_sc_run_tests "")
   foreach(run IN LISTS _sc_runs)
     list(GET run 0 name)
@@ -44,6 +45,8 @@ if(HPE_HOST_TOOLS)
   add_test(NAME hpe.stereo_calib_equals_apply_left COMMAND ${_sc_cmp} ${_sc}/stereo-left.pgm ${_sc}/applied-left.pgm)
   add_test(NAME hpe.stereo_calib_equals_apply_right COMMAND ${_sc_cmp} ${_sc}/stereo-right.pgm ${_sc}/applied-right.pgm)
   add_test(NAME hpe.stereo_calib_equals_apply_disparity COMMAND ${_sc_cmp} ${_sc}/calib_raw.pfm ${_sc}/applied.pfm)
+  # An SVS .ini is taken as hpe calib converts it: the same disparity as through its blob.
+  add_test(NAME hpe.stereo_calib_ini_equals_blob COMMAND ${_sc_cmp} ${_sc}/calib_ini.pfm ${_sc}/calib_raw.pfm)
   # The remap changes the result (the raw pair is distorted and misaligned) ...
   add_test(NAME hpe.stereo_calib_remaps COMMAND ${_sc_cmp} ${_sc}/calib_raw.pfm ${_sc}/uncalibrated.pfm)
   set_tests_properties(hpe.stereo_calib_remaps PROPERTIES WILL_FAIL TRUE)
@@ -51,7 +54,7 @@ if(HPE_HOST_TOOLS)
   add_test(NAME hpe.stereo_calib_rectified_input_is_no_remap COMMAND ${_sc_cmp} ${_sc}/calib_rect.pfm ${_sc}/uncalibrated.pfm)
   add_test(NAME hpe.stereo_calib_swap COMMAND ${_sc_cmp} ${_sc}/calib_swap.pfm ${_sc}/uncalibrated.pfm)
   set(_sc_cmp_tests hpe.stereo_calib_equals_apply_left hpe.stereo_calib_equals_apply_right
-    hpe.stereo_calib_equals_apply_disparity hpe.stereo_calib_remaps hpe.stereo_calib_rectified_input_is_no_remap
+    hpe.stereo_calib_equals_apply_disparity hpe.stereo_calib_ini_equals_blob hpe.stereo_calib_remaps hpe.stereo_calib_rectified_input_is_no_remap
     hpe.stereo_calib_swap)
   set_tests_properties(${_sc_cmp_tests} PROPERTIES FIXTURES_REQUIRED stereo_cli_disp)
 
@@ -59,7 +62,7 @@ if(HPE_HOST_TOOLS)
   add_test(NAME hpe.stereo_calib_rejects_garbage COMMAND hpe stereo ${_sc_left} ${_sc_right}
            --calib ${PROJECT_SOURCE_DIR}/README.md -o ${_sc}/garbage.pfm)
   set_tests_properties(hpe.stereo_calib_rejects_garbage PROPERTIES FIXTURES_REQUIRED stereo_cli_pair
-    PASS_REGULAR_EXPRESSION "README.md is not a valid calibration blob for this build.*blob_bad_magic")
+    PASS_REGULAR_EXPRESSION "README.md: line 1: not an SVS calibration file")
   add_test(NAME hpe.stereo_calib_rejects_size_mismatch COMMAND hpe stereo ${_sc_left} ${_sc_right}
            --calib ${CMAKE_BINARY_DIR}/tests/calib_example.blob -o ${_sc}/mismatch.pfm)
   set_tests_properties(hpe.stereo_calib_rejects_size_mismatch PROPERTIES FIXTURES_REQUIRED "stereo_cli_pair;calib_blob"

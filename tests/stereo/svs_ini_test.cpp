@@ -176,6 +176,21 @@ TEST(CalibSvsIni, ExampleBlobsKeepTheirBytes) {
 #endif
 }
 
+// A calibration whose rectified view comes mostly from outside the camera's
+// image (a radial distortion far too large) is refused with its numbers; the
+// example camera's maps come from inside (issue 13: senseless calibrations).
+TEST(CalibSvsIni, RefusesMapsThatLeaveTheImage) {
+  SvsIni ini = ExampleSvsIni();
+  CalibrationPayload payload;
+  std::string err;
+  ASSERT_TRUE(BuildCalibration(ini, false, 640, 480, &payload, &err)) << err;
+  ini.left.kappa1 = 40.0;
+  EXPECT_FALSE(BuildCalibration(ini, false, 640, 480, &payload, &err));
+  EXPECT_NE(err.find("the left rectified image comes only"), std::string::npos) << err;
+  EXPECT_NE(err.find("kappa1 40"), std::string::npos) << err;
+  EXPECT_NE(err.find("not a calibration of this camera"), std::string::npos) << err;
+}
+
 TEST(CalibSvsIni, AcceptsRealisticFile) {
   SvsIni ini;
   std::string err;

@@ -100,6 +100,32 @@ LIMIT=600 expect 0 "rendering the demo sequence into $W/home/.cache/hpe/demo" --
 check "the demo was not rendered into the cache" test -f "$W/home/.cache/hpe/demo/frames.csv"
 check "the demo was rendered beside the binary" test ! -e "$W/inst/demo"
 
+# Blobs the engine would refuse: bytes after the blob, a payload version or a
+# kind this build does not read (hpe blob info says so and fails); a PGM
+# sample above its maxval; an absurd number in frames.csv.
+"$HPE" calib "$INI" -o "$W/out/good.blob" >/dev/null
+cp "$W/out/good.blob" "$W/out/trailing.blob" && printf 'x' >>"$W/out/trailing.blob"
+expect 1 "1 trailing bytes after the blob" -- "$HPE" blob info "$W/out/trailing.blob"
+expect 1 "blob_trailing_bytes" -- "$HPE" run --source "$DEMO" --calib "$W/out/trailing.blob" --frames 1 --quiet
+printf 'payload' >"$W/out/payload.bin"
+"$HPE" blob pack "$W/out/payload.bin" --kind mlp --version 2 -o "$W/out/v2.blob"
+expect 1 "mlp payload version 2: this build reads version 1" -- "$HPE" blob info "$W/out/v2.blob"
+cp "$W/out/v2.blob" "$W/out/kind99.blob" && printf '\x63\x00' | dd of="$W/out/kind99.blob" bs=1 seek=6 conv=notrunc 2>/dev/null
+expect 1 "kind 99 is not one this build knows" -- "$HPE" blob info "$W/out/kind99.blob"
+printf 'P5\n2 1\n1\n\x00\x02' >"$W/maxval1.pgm"
+# Contradictory options are usage errors.
+expect 2 "--min-size 100 is larger than --max-size 50" -- "$HPE" detect "$L" --min-size 100 --max-size 50
+expect 2 "--lr and --no-lr contradict each other" -- "$HPE" stereo "$L" "$R" -o "$W/out/lr.pfm" --lr full --no-lr
+expect 2 "--no-pose and --model contradict each other" -- "$HPE" run --no-pose --model "$W/out/good.blob" --quiet
+printf '\x1b[2J\x07garbage' >"$W/escape.pgm"
+expect 1 "magic '\\x1b[2J\\x07g" -- "$HPE" detect "$W/escape.pgm"
+expect 1 "sample 2 above the maxval 1 at pixel 1,0" -- "$HPE" detect "$W/maxval1.pgm"
+mkdir -p "$W/absurd"
+cp "$INI" "$W/absurd/calib.ini"
+cp "$L" "$W/absurd/l.pgm" && cp "$R" "$W/absurd/r.pgm" && cp "$DEMO/colour/000012.ppm" "$W/absurd/c.ppm"
+printf 'frame,time_us,left,right,colour,z_mm\n0,0,l.pgm,r.pgm,c.ppm,1e300\n' >"$W/absurd/frames.csv"
+expect 1 "'z_mm' is 1e+300, outside -1000000..1000000" -- "$HPE" run --source "$W/absurd" --quiet
+
 # A library's exception ends in a message, not std::terminate.
 BENCH=$(dirname "$HPE")/hpe-bench-detect
 if [ -x "$BENCH" ]; then

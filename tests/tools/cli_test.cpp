@@ -359,5 +359,13 @@ TEST(BlobToCpp, EmitsALinkableArray) {
   EXPECT_NE(src.find("extern const size_t my_blob_size = 3;"), std::string::npos);
 }
 
+// Bytes from a bad file reach a message escaped and cut, never raw.
+TEST(Printable, EscapesControlAndHighBytesAndCuts) {
+  EXPECT_EQ(Printable("P5"), "P5");
+  EXPECT_EQ(Printable(std::string("a\x01\n\xff", 4)), "a\\x01\\x0a\\xff");
+  EXPECT_EQ(Printable(std::string(50, 'z'), 8), "zzzzzzzz...");
+  EXPECT_EQ(Printable(std::string("\0b", 2)), "\\x00b");
+}
+
 }  // namespace
 }  // namespace hpe::cli

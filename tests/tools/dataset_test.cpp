@@ -83,6 +83,8 @@ TEST(FramesCsv, RefusesMalformedFilesWithTheLine) {
       {"pan not a number", h + ",pan\n" + row + ",left\n", "'pan' is not a number"},
       {"pan not finite", h + ",pan\n" + row + ",nan\n", "'pan' is not a number"},
       {"z infinite", h + ",z_mm\n" + row + ",inf\n", "'z_mm' is not a number"},
+      {"z absurd", h + ",z_mm\n" + row + ",1e300\n", "'z_mm' is 1e+300, outside -1000000..1000000"},
+      {"pan beyond a turn", h + ",pan\n" + row + ",181\n", "'pan' is 181, outside -180..180"},
       {"trailing junk", h + ",tilt\n" + row + ",1.5x\n", "'tilt' is not a number"},
       {"person not an integer", h + ",person\n" + row + ",1.5\n", "'person' is not an integer"},
   };

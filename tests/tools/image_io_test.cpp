@@ -44,6 +44,30 @@ TEST(Pnm, CommentsAndMaxvalInHeader) {
   EXPECT_EQ(img.pixels, (std::vector<uint8_t>{7, 8}));
 }
 
+// maxval below 255: scaled to 0..255 (a 1-bit PGM is black and white, not 0
+// and 1); samples above maxval refused, naming the pixel.
+TEST(Pnm, SmallMaxvalIsScaledAndSamplesAboveItRefused) {
+  Image img;
+  std::string err;
+  ASSERT_TRUE(DecodePnm(Bytes(std::string("P5\n3 1\n1\n\x00\x01\x01", 12)), &img, &err)) << err;
+  EXPECT_EQ(img.pixels, (std::vector<uint8_t>{0, 255, 255}));
+  ASSERT_TRUE(DecodePnm(Bytes(std::string("P5\n4 1\n100\n\x00\x19\x32\x64", 15)), &img, &err)) << err;
+  EXPECT_EQ(img.pixels, (std::vector<uint8_t>{0, 64, 128, 255}));  // round(25 * 2.55) = 64, round(50 * 2.55) = 128
+  EXPECT_FALSE(DecodePnm(Bytes(std::string("P5\n2 1\n1\n\x00\x02", 11)), &img, &err));
+  EXPECT_NE(err.find("sample 2 above the maxval 1 at pixel 1,0"), std::string::npos) << err;
+  const std::string p = ::testing::TempDir() + "/io_test16.pgm";
+  const std::string above("P5\n2 1\n1000\n\x03\xe8\x03\xe9", 16);  // 1000, 1001
+  ASSERT_TRUE(cli::WriteFileAtomic(p, above.data(), above.size(), &err)) << err;
+  Image16 d;
+  EXPECT_FALSE(ReadPgm16(p, &d, &err));
+  EXPECT_NE(err.find("sample 1001 above the maxval 1000 at pixel 1,0"), std::string::npos) << err;
+  const std::string ok("P5\n2 1\n1000\n\x03\xe8\x00\x07", 16);
+  ASSERT_TRUE(cli::WriteFileAtomic(p, ok.data(), ok.size(), &err)) << err;
+  ASSERT_TRUE(ReadPgm16(p, &d, &err)) << err;
+  EXPECT_EQ(d.pixels, (std::vector<uint16_t>{1000, 7}));  // data: not scaled
+  std::remove(p.c_str());
+}
+
 TEST(Pnm, RefusesMalformedFiles) {
   Image img;
   std::string err;

@@ -128,6 +128,8 @@ TEST_F(InstallTest, RefusesBadBlobsAndKeepsTheCurrentSlot) {
   std::vector<uint8_t> truncated(model_.begin(), model_.begin() + static_cast<std::ptrdiff_t>(model_.size() / 3));
   std::vector<uint8_t> wrong_version = model_;
   wrong_version[8] = 2;  // payload_version 2: not what this build reads
+  std::vector<uint8_t> trailing = model_;
+  trailing.push_back('\n');
   std::vector<uint8_t> wrong_kind = model_;
   wrong_kind[6] = 1;  // kind 1: a calibration
   // A model whose pan network ignores its input: w1 of the first network zeroed.
@@ -144,6 +146,7 @@ TEST_F(InstallTest, RefusesBadBlobsAndKeepsTheCurrentSlot) {
       {"corrupt", corrupt, "blob_bad_crc"},
       {"truncated", truncated, "blob_truncated"},
       {"wrong version", wrong_version, "blob_bad_version"},
+      {"trailing bytes", trailing, "blob_trailing_bytes"},
       {"wrong kind", wrong_kind, "blob_bad_kind"},
       {"deaf network", deaf, "self-test: the same output for every pattern"},
   };

@@ -5,12 +5,33 @@
 
 #include "engine/core/blob.h"
 #include "engine/core/crc32.h"
+#include "engine/face/cascade.h"
+#include "engine/pose/pose_model.h"
+#include "engine/stereo/calibration.h"
 #include "tools/common/blob_file.h"
 #include "tools/common/cli.h"
 #include "tools/common/pose_model.h"
 #include "tools/hpe/commands.h"
 
 namespace hpe::tools {
+namespace {
+
+// The payload version this build's parser of `kind` reads; 0: no engine
+// parser checks one (kalman, skin_model, test_vector); -1: not a kind.
+int PayloadVersionThisBuildReads(BlobKind kind) {
+  switch (kind) {
+    case BlobKind::kCalibration: return stereo::kCalibrationPayloadVersion;
+    case BlobKind::kCascade: return face::kCascadePayloadVersion;
+    case BlobKind::kMlp: return pose::kPoseModelPayloadVersion;
+    case BlobKind::kKalman:
+    case BlobKind::kSkinModel:
+    case BlobKind::kTestVector: return 0;
+    case BlobKind::kAny: break;
+  }
+  return -1;
+}
+
+}  // namespace
 
 int RunBlob(int argc, char** argv) {
   std::string action, file, output, symbol = "hpe_blob", kind_name;
@@ -18,7 +39,10 @@ int RunBlob(int argc, char** argv) {
   cli::Args args("hpe blob", "ACTION FILE [options]",
                  "Actions:\n"
                  "  info FILE                      parse FILE, print kind, versions, size and CRC\n"
-                 "                                 (exit 1 with the parser's status if malformed)\n"
+                 "                                 (exit 1 with the parser's status if malformed, and\n"
+                 "                                 after the facts if the engine would refuse it: an\n"
+                 "                                 unknown kind, a payload version it does not read,\n"
+                 "                                 bytes after the blob)\n"
                  "  cpp FILE -o OUT.cpp [--symbol NAME]\n"
                  "                                 emit the blob as a C++ array to link into the firmware\n"
                  "  pack PAYLOAD -o OUT --kind KIND [--version N]\n"
@@ -68,6 +92,21 @@ int RunBlob(int argc, char** argv) {
     }
     if (view.kind == BlobKind::kMlp) {
       std::fputs(DescribePoseModel(std::span<const uint8_t>(bytes.data(), view.total_bytes)).c_str(), stdout);
+    }
+    // What the engine would refuse, after the facts above.
+    const int reads = PayloadVersionThisBuildReads(view.kind);
+    std::string verdict;
+    if (reads < 0) {
+      verdict = "kind " + std::to_string(static_cast<unsigned>(view.kind)) + " is not one this build knows";
+    } else if (reads > 0 && view.payload_version != reads) {
+      verdict = std::string(BlobKindName(view.kind)) + " payload version " + std::to_string(view.payload_version) +
+                ": this build reads version " + std::to_string(reads);
+    } else if (view.total_bytes != bytes.size()) {
+      verdict = std::to_string(bytes.size() - view.total_bytes) + " trailing bytes after the blob";
+    }
+    if (!verdict.empty()) {
+      std::fprintf(stderr, "hpe blob: %s: the engine refuses it: %s\n", file.c_str(), verdict.c_str());
+      return cli::kExitFailure;
     }
     return cli::kExitOk;
   }

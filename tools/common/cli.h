@@ -196,4 +196,8 @@ int GuardedMain(const char* program, int (*body)(int, char**), int argc, char** 
 // demo and the benchmark programs live beside it.
 std::string ExecutableDir();
 
+// Text from a file, fit for a message: at most `max` bytes, bytes outside
+// printable ASCII as \xHH, "..." when cut.
+std::string Printable(const std::string& text, size_t max = 40);
+
 }  // namespace hpe::cli

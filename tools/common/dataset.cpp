@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -100,18 +101,26 @@ bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector
       }
       (name[0] == 'd' ? r.disparity : r.mask) = prefix + v;
     }
-    const auto opt = [&](const char* name, std::optional<double>* dst) -> bool {
+    // Angles in degrees within +-180, positions in mm within +-1 km.
+    const auto opt = [&](const char* name, std::optional<double>* dst, double limit) -> bool {
       if (!col.count(name) || f[col[name]].empty()) return true;
       double v = 0;
       if (!ParseNumber(f[col[name]], &v)) {
         *error = where + "'" + name + "' is not a number";
         return false;
       }
+      if (!(v >= -limit && v <= limit)) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.6g", v);
+        *error = where + "'" + name + "' is " + b + ", outside -" + std::to_string(static_cast<int>(limit)) + ".." +
+                 std::to_string(static_cast<int>(limit));
+        return false;
+      }
       *dst = v;
       return true;
     };
-    if (!opt("pan", &r.pan) || !opt("tilt", &r.tilt) || !opt("roll", &r.roll) || !opt("x_mm", &r.x_mm) ||
-        !opt("y_mm", &r.y_mm) || !opt("z_mm", &r.z_mm)) {
+    if (!opt("pan", &r.pan, 180) || !opt("tilt", &r.tilt, 180) || !opt("roll", &r.roll, 180) ||
+        !opt("x_mm", &r.x_mm, 1e6) || !opt("y_mm", &r.y_mm, 1e6) || !opt("z_mm", &r.z_mm, 1e6)) {
       return false;
     }
     if (col.count("person") && !f[col["person"]].empty() && !ParseInt(f[col["person"]], &r.person)) {

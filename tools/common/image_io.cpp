@@ -83,7 +83,7 @@ bool ParsePnmHeader(const std::vector<uint8_t>& bytes, PnmHeader* h, std::string
   } else if (magic == "P6") {
     h->channels = 3;
   } else {
-    return Fail(error, "not a binary PGM/PPM (magic '" + magic.substr(0, 8) + "', want P5 or P6)");
+    return Fail(error, "not a binary PGM/PPM (magic '" + cli::Printable(magic, 8) + "', want P5 or P6)");
   }
   if (!s.Int(&h->width, 1, kMaxFileImageSide) || !s.Int(&h->height, 1, kMaxFileImageSide)) {
     return Fail(error, "bad PNM size (want 1.." + std::to_string(kMaxFileImageSide) + " per side)");
@@ -112,6 +112,21 @@ bool DecodePnm(const std::vector<uint8_t>& bytes, Image* out, std::string* error
   if (want_channels == 3 && h.channels == 1) return Fail(error, "gray PGM where a colour PPM was expected");
   const size_t n = static_cast<size_t>(h.width) * static_cast<size_t>(h.height);
   const uint8_t* src = bytes.data() + h.data_offset;
+  // maxval below 255: samples above it are refused, the rest scaled to 0..255.
+  std::vector<uint8_t> scaled;
+  if (h.maxval < 255) {
+    scaled.resize(n * h.channels);
+    const uint32_t m = static_cast<uint32_t>(h.maxval);
+    for (size_t i = 0; i < scaled.size(); ++i) {
+      if (src[i] > m) {
+        const size_t px = i / h.channels;
+        return Fail(error, "sample " + std::to_string(src[i]) + " above the maxval " + std::to_string(m) +
+                               " at pixel " + std::to_string(px % h.width) + "," + std::to_string(px / h.width));
+      }
+      scaled[i] = static_cast<uint8_t>((src[i] * 255u + m / 2) / m);
+    }
+    src = scaled.data();
+  }
   Image img;
   img.width = static_cast<int>(h.width);
   img.height = static_cast<int>(h.height);
@@ -153,6 +168,12 @@ bool ReadPgm16(const std::string& path, Image16* out, std::string* error) {
   img.pixels.resize(n);
   for (size_t i = 0; i < n; ++i) {
     img.pixels[i] = h.maxval > 255 ? static_cast<uint16_t>((src[2 * i] << 8) | src[2 * i + 1]) : src[i];
+    if (img.pixels[i] > h.maxval) {
+      return Fail(error, WithPath(path, "sample " + std::to_string(img.pixels[i]) + " above the maxval " +
+                                            std::to_string(h.maxval) + " at pixel " +
+                                            std::to_string(i % static_cast<size_t>(h.width)) + "," +
+                                            std::to_string(i / static_cast<size_t>(h.width))));
+    }
   }
   *out = std::move(img);
   return true;
@@ -182,7 +203,7 @@ bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* 
   std::string magic, w, h, scale;
   if (!s.Token(&magic)) return Fail(error, "empty file or no PFM magic");
   if (magic == "PF") return Fail(error, "3-channel PFM where a 1-channel (Pf) disparity was expected");
-  if (magic != "Pf") return Fail(error, "not a PFM (magic '" + magic.substr(0, 8) + "', want Pf)");
+  if (magic != "Pf") return Fail(error, "not a PFM (magic '" + cli::Printable(magic, 8) + "', want Pf)");
   long width = 0, height = 0;
   if (!s.Int(&width, 1, kMaxFileImageSide) || !s.Int(&height, 1, kMaxFileImageSide)) {
     return Fail(error, "bad PFM size");
@@ -191,7 +212,7 @@ bool DecodePfm(const std::vector<uint8_t>& bytes, FloatImage* out, std::string* 
   char* end = nullptr;
   const double sc = std::strtod(scale.c_str(), &end);
   if (end == scale.c_str() || *end != '\0' || sc == 0.0 || !std::isfinite(sc)) {
-    return Fail(error, "bad PFM scale '" + scale + "'");
+    return Fail(error, "bad PFM scale '" + cli::Printable(scale) + "'");
   }
   if (!s.EndOfHeader()) return Fail(error, "PFM header not followed by one whitespace byte");
   const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height);

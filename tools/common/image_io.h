@@ -42,12 +42,15 @@ struct FloatImage {
 // Largest image the readers accept (refuses nonsense sizes before allocating).
 inline constexpr int kMaxFileImageSide = 16384;
 
-// P5 or P6 with maxval <= 255. A P6 read as gray (want_channels = 1) is
-// converted with the integer luma rule Y = (77 R + 150 G + 29 B + 128) >> 8;
-// want_channels = 0 keeps the file's channels.
+// P5 or P6 with maxval <= 255. Samples are scaled to 0..255 when maxval is
+// below 255 (round(v 255 / maxval)); a sample above maxval is refused. A P6
+// read as gray (want_channels = 1) is converted with the integer luma rule
+// Y = (77 R + 150 G + 29 B + 128) >> 8; want_channels = 0 keeps the file's
+// channels.
 bool ReadPnm(const std::string& path, Image* out, std::string* error, int want_channels = 0);
 bool DecodePnm(const std::vector<uint8_t>& bytes, Image* out, std::string* error, int want_channels = 0);
-// P5 with any maxval (8-bit values are returned as they are).
+// P5 with any maxval: the samples as they are (data such as disparities,
+// not scaled); a sample above maxval is refused.
 bool ReadPgm16(const std::string& path, Image16* out, std::string* error);
 // P5 for 1 channel, P6 for 3; written atomically.
 bool WritePnm(const std::string& path, const Image& img, std::string* error);

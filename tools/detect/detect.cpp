@@ -213,6 +213,10 @@ int RunDetect(int argc, char** argv) {
     return args.UsageError("--right, --colour and --calib go with --skin");
   }
   if (skin.disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
+  if (min_size > 0 && max_size > 0 && min_size > max_size) {
+    return args.UsageError("--min-size " + std::to_string(min_size) + " is larger than --max-size " +
+                           std::to_string(max_size));
+  }
 
   io::Image img;
   std::string err;

@@ -13,6 +13,7 @@
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
+#include "tools/lib/calib/calib_file.h"
 #include "tools/lib/stereo/stereo_eval.h"
 
 namespace hpe::tools {
@@ -29,7 +30,8 @@ int RectifyThroughCalib(const std::string& path, const std::string& prefix, cons
                         const std::string& second_path, io::Image* first, io::Image* second) {
   std::vector<uint8_t> bytes;
   std::string error;
-  if (!cli::ReadFile(path, &bytes, &error)) {
+  // A blob, or SVS .ini text converted as hpe calib does (as run and detect take it).
+  if (!hpe::calib::LoadCalibrationFileAsBlob(path, &bytes, &error)) {
     std::fprintf(stderr, "hpe stereo: %s\n", error.c_str());
     return cli::kExitFailure;
   }
@@ -120,8 +122,8 @@ int RunStereo(int argc, char** argv) {
   args.List("--roi", "x,y,w,h", "compute only inside this rectangle (others are +inf)", &roi_values, 4, 0,
             kMaxImageWidth > kMaxImageHeight ? kMaxImageWidth : kMaxImageHeight);
   args.Option("--calib", "FILE",
-              "calibration blob (hpe calib): rectify LEFT, RIGHT (the camera's streams) first "
-              "(a rectified-input blob: swap only)",
+              "calibration blob (hpe calib) or SVS .ini: rectify LEFT, RIGHT (the camera's streams) first "
+              "(a rectified-input calibration: swap only)",
               &calib_path);
   args.Option("--write-rectified", "PREFIX", "with --calib: also write the rectified pair as PREFIX-left.pgm, "
               "PREFIX-right.pgm", &rectified_prefix);
@@ -131,6 +133,7 @@ int RunStereo(int argc, char** argv) {
   args.Epilog("exit codes: 0 success, 1 failure (files, sizes, calibration blob), 2 bad usage");
   if (auto rc = args.Parse(argc, argv)) return *rc;
   if (output.empty()) return args.UsageError("-o DISP.pfm is required");
+  if (no_lr && args.Given("--lr")) return args.UsageError("--lr and --no-lr contradict each other");
   p.lr_check = !no_lr;
   p.census_smooth = !census_raw;
   p.subpixel = !no_subpixel;

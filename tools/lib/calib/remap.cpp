@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Dense>
@@ -237,8 +238,33 @@ bool BuildCalibration(const SvsIni& ini, bool swap_inputs, int max_width, int ma
                 std::to_string(p.baseline_mm) + " mm outside the blob's range (0..16384 px, 0..10000 mm)");
   }
   if (!p.rectified_input) {
-    p.left_table = QuantizeMap(MakeFloatMap(CameraFromSvs(ini.left), p.width, p.height));
-    p.right_table = QuantizeMap(MakeFloatMap(CameraFromSvs(ini.right), p.width, p.height));
+    // A rectified view must come mostly from inside the camera's image: a
+    // calibration whose maps leave most of it outside (a distortion or a
+    // rotation far too large, the wrong image size) is not this camera's.
+    const auto inside_percent = [&](const FloatMap& m) {
+      size_t in = 0;
+      for (size_t i = 0; i < m.x.size(); ++i) {
+        in += m.x[i] >= 0 && m.x[i] <= p.width - 1 && m.y[i] >= 0 && m.y[i] <= p.height - 1;
+      }
+      return m.x.empty() ? 0.0 : 100.0 * static_cast<double>(in) / static_cast<double>(m.x.size());
+    };
+    const FloatMap maps[2] = {MakeFloatMap(CameraFromSvs(ini.left), p.width, p.height),
+                              MakeFloatMap(CameraFromSvs(ini.right), p.width, p.height)};
+    for (int k = 0; k < 2; ++k) {
+      const double in = inside_percent(maps[k]);
+      const SvsCamera& cam = k == 0 ? ini.left : ini.right;
+      if (in < 50.0) {
+        char b[256];
+        std::snprintf(b, sizeof b,
+                      "the %s rectified image comes only %.1f %% from inside the %dx%d camera image (f %g, "
+                      "Cx %g, Cy %g, kappa1 %g, kappa2 %g): not a calibration of this camera",
+                      k == 0 ? "left" : "right", in, p.width, p.height, cam.f, cam.Cx, cam.Cy, cam.kappa1,
+                      cam.kappa2);
+        return fail(b);
+      }
+    }
+    p.left_table = QuantizeMap(maps[0]);
+    p.right_table = QuantizeMap(maps[1]);
   }
   *out = std::move(p);
   return true;

@@ -35,7 +35,7 @@ bool Numbers(const Element* e, std::vector<double>* out, std::string* error) {
     char* end = nullptr;
     const double v = std::strtod(tok.c_str(), &end);
     if (end == tok.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-      return Fail(error, Where(e) + ": '" + tok + "' is not a number");
+      return Fail(error, Where(e) + ": '" + cli::Printable(tok) + "' is not a number");
     }
     out->push_back(v);
   }
@@ -81,7 +81,7 @@ bool ParseNew(const Element* c, HaarModel* m, std::string* error) {
   const Element* st = c->Child("stageType");
   const Element* ft = c->Child("featureType");
   if (!st || st->TrimmedText() != "BOOST") {
-    return Fail(error, Where(c) + ": stageType must be BOOST (got '" + (st ? st->TrimmedText() : "") + "')");
+    return Fail(error, Where(c) + ": stageType must be BOOST (got '" + cli::Printable(st ? st->TrimmedText() : "") + "')");
   }
   if (!ft || ft->TrimmedText() != "HAAR") {
     return Fail(error, Where(c) + ": featureType " + (ft ? ft->TrimmedText() : "(missing)") +
@@ -135,6 +135,14 @@ bool ParseNew(const Element* c, HaarModel* m, std::string* error) {
       }
     }
     m->stages.push_back(std::move(stage));
+  }
+  if (c->Child("stageNum")) {
+    double n = 0;
+    if (!OneNumber(c, "stageNum", &n, error)) return false;
+    if (n != static_cast<double>(m->stages.size())) {
+      return Fail(error, Where(c) + ": stageNum " + std::to_string(static_cast<long>(n)) + " but " +
+                             std::to_string(m->stages.size()) + " stages");
+    }
   }
   for (const auto& f : features->children) {
     HaarModel::Feature feat;
