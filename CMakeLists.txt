@@ -19,6 +19,11 @@ option(HPE_HOST_TOOLS "Build the host-only subcommands of hpe (float, Eigen, Ope
 option(HPE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(HPE_BUILD_BENCHMARKS "Build the benchmark programs (need OpenCV / Google Benchmark)" ON)
 option(HPE_FUZZ "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
+option(HPE_EMBED_ASSETS "Compile the face cascade and a calibration into hpe (firmware without a writable file system)" OFF)
+set(HPE_EMBED_CASCADE "${PROJECT_SOURCE_DIR}/build/host/cascades/frontalface_default.blob" CACHE FILEPATH
+    "HPE_EMBED_ASSETS: the cascade blob compiled in")
+set(HPE_EMBED_CALIB "${PROJECT_SOURCE_DIR}/build/host/demo/calib.ini" CACHE FILEPATH
+    "HPE_EMBED_ASSETS: the calibration compiled in (a blob from hpe calib, or SVS .ini text)")
 set(HPE_BOARD_PROFILE "vga" CACHE STRING "Engine capacity profile: vga (640x480) or qvga (320x240)")
 set_property(CACHE HPE_BOARD_PROFILE PROPERTY STRINGS vga qvga)
 

@@ -23,7 +23,11 @@ all_skipped=0
 for p in "${presets[@]}"; do
   start=$(date +%s)
   echo "==== [$p] configure"
-  cmake --preset "$p" >"build-$p.configure.log" 2>&1 || { cat "build-$p.configure.log"; exit 1; }
+  # armhf is built as the firmware variant (the cascade and a calibration
+  # compiled in, HPE_EMBED_ASSETS): the whole suite runs on it too.
+  extra=()
+  [ "$p" = armhf ] && extra=(-DHPE_EMBED_ASSETS=ON)
+  cmake --preset "$p" "${extra[@]}" >"build-$p.configure.log" 2>&1 || { cat "build-$p.configure.log"; exit 1; }
   rm -f "build-$p.configure.log"
   if [ "$p" = fuzz ]; then
     targets=$(sed -n 's/^hpe_fuzz_target(\([a-z0-9_]*\).*/\1/p' tests/fuzz/CMakeLists.txt)

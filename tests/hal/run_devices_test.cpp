@@ -237,9 +237,8 @@ TEST(RunUsb, TheServiceStartsReloadsOnSighupAndStopsOnSigterm) {
   ASSERT_EQ(rc, 0) << log;
   EXPECT_EQ(out, "") << "--quiet: nothing per frame";
   EXPECT_NE(log.find("calibration read from the camera"), std::string::npos) << log;
-  EXPECT_NE(log.find("hpe run: reloaded: calibration the camera's calibration, cascade the default cascade, pose model " +
-                     state + "/model/current"),
-            std::string::npos)
+  EXPECT_TRUE(std::regex_search(log, std::regex("hpe run: reloaded: calibration the camera's calibration, cascade [^,]+, "
+                                                "pose model " + state + "/model/current\n")))
       << log;
   EXPECT_NE(log.find("hpe run: reload refused, running on the previous files: pose model " + state +
                      "/model/current refused: blob_bad_crc"),

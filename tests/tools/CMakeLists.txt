@@ -21,6 +21,16 @@ set_tests_properties(hpe.unknown_command_is_usage_error PROPERTIES WILL_FAIL TRU
 add_test(NAME hpe.info COMMAND hpe info)
 set_tests_properties(hpe.info PROPERTIES PASS_REGULAR_EXPRESSION "architecture:.*simd:.*board profile:.*blob container: +version 1.*memory plan.*pipeline static memory: [0-9]+ bytes.*self-test hash: +0x[0-9a-f]+")
 add_test(NAME hpe.run_default COMMAND hpe run --quiet)
+if(HPE_EMBED_ASSETS)
+  # The firmware build: the cascade and the calibration compiled in (the
+  # embedded calibration is the demo camera's, HPE_EMBED_CALIB's default).
+  add_test(NAME hpe.run_firmware_assets COMMAND hpe run --source ${PROJECT_SOURCE_DIR}/build/host/demo --calib builtin)
+  set_tests_properties(hpe.run_firmware_assets PROPERTIES LABELS cli ENVIRONMENT "HPE_CASCADE_BLOB="
+    PASS_REGULAR_EXPRESSION "hpe run: 76 frames from .*head found in (5[7-9]|60) of 60 frames with a person \\((5[7-9]|60) of 60 on the true head.*files: calibration the built-in calibration, cascade the built-in cascade.*pose \\(the built-in model\\) in [0-9]+ frames")
+  add_test(NAME hpe.info_firmware_assets COMMAND hpe info)
+  set_tests_properties(hpe.info_firmware_assets PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "compiled in: +pose model, cascade \\(102203 bytes\\), calibration")
+endif()
 if(HPE_HOST_TOOLS)
   # The demo is rendered at build time (tools/synth); the summary line proves every frame ran.
   set_tests_properties(hpe.run_default PROPERTIES PASS_REGULAR_EXPRESSION "hpe run: 76 frames from the demo .*head found in (5[7-9]|60) of 60 frames with a person \\((5[7-9]|60) of 60 on the true head[^;]*;[^;]*; 0 heads in frames without a person")

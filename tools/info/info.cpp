@@ -8,6 +8,7 @@
 #include "hal/board/board_info.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
+#include "tools/lib/engine/engine_setup.h"
 
 namespace hpe::tools {
 
@@ -39,6 +40,12 @@ int RunInfo(int argc, char** argv) {
   const hal::DeviceLibraries libs = hal::QueryDeviceLibraries();
   std::printf("device libraries:   libusb %s, libgpiod %s\n", libs.libusb, libs.libgpiod);
   std::printf("host tools:         %s\n", HPE_HOST_TOOLS_ON ? "yes" : "no (board build)");
+  if (!EmbeddedCascade().empty()) {
+    std::printf("compiled in:        pose model, cascade (%zu bytes), calibration (%zu bytes: --calib builtin)\n",
+                EmbeddedCascade().size(), EmbeddedCalibration().size());
+  } else {
+    std::printf("compiled in:        pose model (cascade and calibration from files)\n");
+  }
   std::printf("self-test hash:     0x%08x (core arithmetic, 4096 rounds)\n", CoreSelfTestHash(4096));
   return cli::kExitOk;
 }

@@ -31,6 +31,7 @@
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
 #include "tools/lib/board/board_file.h"
+#include "tools/lib/cascade/haar_cascade.h"
 #include "tools/lib/slots/slots.h"
 
 #if HPE_HAVE_DEFAULT_MODEL
@@ -298,18 +299,32 @@ bool LoadAssets(const AssetPaths& paths, hal::UsbCamera* cam, const std::string&
                 LoadedAssets* out, std::string* error) {
   out->has_model = false;
   out->model_blob.clear();
-  if (!paths.calib.empty() || cam == nullptr) {
+  const std::span<const uint8_t> builtin = EmbeddedCalibration();
+  if (paths.calib == "builtin") {
+    if (builtin.empty()) {
+      *error = "--calib builtin: this build has no calibration compiled in (cmake -DHPE_EMBED_ASSETS=ON)";
+      return false;
+    }
+    out->calib_name = "the built-in calibration";
+    if (!LoadEngineAssets(std::vector<uint8_t>(builtin.begin(), builtin.end()), out->calib_name, paths.cascade,
+                          &out->engine, error)) {
+      return false;
+    }
+  } else if (!paths.calib.empty() || cam == nullptr) {
     out->calib_name = paths.calib.empty() ? fallback_calib : paths.calib;
     if (!LoadEngineAssets(out->calib_name, paths.cascade, &out->engine, error)) return false;
   } else {
     std::vector<uint8_t> text;
     out->calib_name = "the camera's calibration";
-    if (!ReadCameraCalibration(cam, &text, error) ||
-        !LoadEngineAssets(text, out->calib_name, paths.cascade, &out->engine, error)) {
-      return false;
+    if (!ReadCameraCalibration(cam, &text, error)) {
+      if (builtin.empty()) return false;
+      text.assign(builtin.begin(), builtin.end());  // a firmware build's own, for a camera that stores none
+      out->calib_name = "the built-in calibration (the camera stores none)";
     }
+    if (!LoadEngineAssets(text, out->calib_name, paths.cascade, &out->engine, error)) return false;
   }
-  out->cascade_name = paths.cascade.empty() ? "the default cascade" : paths.cascade;
+  out->cascade_name = paths.cascade.empty() ? (UsesEmbeddedCascade() ? "the built-in cascade" : DefaultFrontalFaceCascadePath())
+                                            : paths.cascade;
   if (!with_pose) return true;
   if (!paths.model.empty()) {
     if (!cli::ReadFile(paths.model, &out->model_blob, error)) return false;
@@ -390,7 +405,8 @@ int RunRun(int argc, char** argv) {
   args.Option("--cascade", "FILE", "face cascade blob (hpe cascade) or OpenCV XML [default: OpenCV's frontalface_default]",
               &cascade_path);
   args.Option("--calib", "FILE",
-              "calibration blob (hpe calib) or SVS .ini [default: the dataset's calib.ini; usb: the camera's own]",
+              "calibration blob (hpe calib) or SVS .ini, or builtin (a firmware build's) [default: the dataset's "
+              "calib.ini; usb: the camera's own]",
               &calib_path);
   args.Option("--frames", "N", "stop after N frames (0 = all; usb: until Ctrl-C)", &max_frames, 0, 100000000);
   int32_t disparities = 0;
@@ -981,6 +997,8 @@ int RunRun(int argc, char** argv) {
                  static_cast<long long>(unplugs), info.reconnects, static_cast<long long>(io_errors),
                  g_stop != 0 ? "; stopped by a signal" : "");
   }
+  std::fprintf(stderr, "hpe run: files: calibration %s, cascade %s\n", loaded[active].calib_name.c_str(),
+               loaded[active].cascade_name.c_str());
   if (reloads + reloads_refused > 0) {
     std::fprintf(stderr, "hpe run: %d reloads (SIGHUP), %d refused\n", reloads, reloads_refused);
   }

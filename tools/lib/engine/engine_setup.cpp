@@ -1,9 +1,46 @@
 #include "tools/lib/engine/engine_setup.h"
 
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "tools/common/cli.h"
 #include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
 
+#if HPE_HAVE_EMBEDDED_ASSETS
+extern const uint8_t kEmbeddedCascade[];
+extern const size_t kEmbeddedCascade_size;
+extern const uint8_t kEmbeddedCalibration[];
+extern const size_t kEmbeddedCalibration_size;
+#endif
+
 namespace hpe::tools {
+
+std::span<const uint8_t> EmbeddedCascade() {
+#if HPE_HAVE_EMBEDDED_ASSETS
+  return {kEmbeddedCascade, kEmbeddedCascade_size};
+#else
+  return {};
+#endif
+}
+
+std::span<const uint8_t> EmbeddedCalibration() {
+#if HPE_HAVE_EMBEDDED_ASSETS
+  return {kEmbeddedCalibration, kEmbeddedCalibration_size};
+#else
+  return {};
+#endif
+}
+
+// The embedded cascade stands in for the default one unless the environment
+// or an installed file names another.
+bool UsesEmbeddedCascade() {
+  if (EmbeddedCascade().empty()) return false;
+  const char* env = std::getenv("HPE_CASCADE_BLOB");
+  const std::string installed = cli::ExecutableDir() + "/../share/hpe/frontalface_default.blob";
+  return !(env != nullptr && *env != 0) && access(installed.c_str(), R_OK) != 0;
+}
 
 pipeline::PipelineConfig RunPipelineConfig() {
   pipeline::PipelineConfig cfg;
@@ -23,6 +60,16 @@ bool ParseCalibrationAsset(const std::string& name, EngineAssets* out, std::stri
 }
 
 bool LoadCascadeAsset(const std::string& cascade_path, EngineAssets* out, std::string* error) {
+  if (cascade_path.empty() && UsesEmbeddedCascade()) {
+    const std::span<const uint8_t> e = EmbeddedCascade();
+    out->cascade_blob.assign(e.begin(), e.end());
+    const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);
+    if (st != Status::kOk) {
+      *error = std::string("the built-in cascade refused: ") + StatusName(st);
+      return false;
+    }
+    return true;
+  }
   const std::string cascade = cascade_path.empty() ? DefaultFrontalFaceCascadePath() : cascade_path;
   if (!LoadCascadeFileAsBlob(cascade, &out->cascade_blob, error)) return false;
   const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,17 @@ bool LoadEngineAssets(const std::string& calib_path, const std::string& cascade_
 // camera's stored calibration); calib_name names them in messages.
 bool LoadEngineAssets(const std::vector<uint8_t>& calib_bytes, const std::string& calib_name,
                       const std::string& cascade_path, EngineAssets* out, std::string* error);
+
+// What a firmware build (HPE_EMBED_ASSETS) has compiled in: the face cascade
+// blob and the calibration (blob or SVS text); empty spans otherwise. The
+// embedded cascade is the default cascade where neither $HPE_CASCADE_BLOB nor
+// an installed BINDIR/../share/hpe/frontalface_default.blob names one; the
+// calibration is hpe run's `--calib builtin`, and its fallback for a camera
+// that stores none.
+std::span<const uint8_t> EmbeddedCascade();
+std::span<const uint8_t> EmbeddedCalibration();
+// Whether the default cascade is the embedded one (see above).
+bool UsesEmbeddedCascade();
 
 // One frame of a dataset: the two gray images and the left colour image.
 struct FrameImages {
