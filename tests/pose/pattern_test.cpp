@@ -94,13 +94,13 @@ std::vector<uint8_t> Reference(const std::vector<HeadSample>& head, const Patter
     for (int r = 0; r < 32; ++r) {
       for (int c = 0; c < 24; ++c) {
         if (was[r * 24 + c] || !((at(r, c - 1) && at(r, c + 1)) || (at(r - 1, c) && at(r + 1, c)))) continue;
-        double z = 0, g = 0, k = 0;
+        double z = 0, g = 0, neighbours = 0;
         for (auto [dr, dc] : {std::pair{0, -1}, {0, 1}, {-1, 0}, {1, 0}}) {
           if (!at(r + dr, c + dc)) continue;
-          z += sz[(r + dr) * 24 + c + dc], g += sg[(r + dr) * 24 + c + dc], k += 1;
+          z += sz[(r + dr) * 24 + c + dc], g += sg[(r + dr) * 24 + c + dc], neighbours += 1;
         }
-        sz[r * 24 + c] = std::round(z / k);
-        sg[r * 24 + c] = std::round(g / k);
+        sz[r * 24 + c] = std::round(z / neighbours);
+        sg[r * 24 + c] = std::round(g / neighbours);
         full[r * 24 + c] = 1;
         ++holes;
       }
