@@ -229,7 +229,9 @@ TEST(RunUsb, TheServiceStartsReloadsOnSighupAndStopsOnSigterm) {
   });
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
+  const auto started = std::chrono::steady_clock::now();
   const int rc = Hpe(tools::RunRun, args);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const std::string out = testing::internal::GetCapturedStdout();
   const std::string log = testing::internal::GetCapturedStderr();
   done = true;
@@ -246,12 +248,14 @@ TEST(RunUsb, TheServiceStartsReloadsOnSighupAndStopsOnSigterm) {
       << log;
   EXPECT_NE(log.find("1 reloads (SIGHUP), 1 refused"), std::string::npos) << log;
   EXPECT_NE(log.find("; stopped by a signal"), std::string::npos) << log;
-  // One status line a second (status_every = 1 in hpe.conf): the run lasts
-  // about 80 frames of 40 ms.
+  // One status line a second (status_every = 1 in hpe.conf), not one per
+  // frame: the run lasts at least 80 frames of 40 ms (the camera's pace), so
+  // at least 2 lines, and never more than one per second it ran (a bound by
+  // construction, whatever the machine's speed: no timing threshold).
   int status_lines = 0;
   for (const std::string& l : Lines(log)) status_lines += l.rfind("hpe run: status: ", 0) == 0;
   EXPECT_GE(status_lines, 2) << log;
-  EXPECT_LE(status_lines, 5) << log;
+  EXPECT_LE(status_lines, static_cast<int>(seconds)) << seconds << " s\n" << log;
   EXPECT_TRUE(std::regex_search(log, std::regex("hpe run: status: [0-9]+ frames, [0-9.]+ fps, (tracking|searching|no_person)")))
       << log;
   std::printf("%s", log.c_str());
