@@ -234,14 +234,13 @@ TEST_F(InstallTest, KilledAtEveryStepLeavesAWorkingSlot) {
   }
 }
 
-TEST(ModelSelfTest, TheDefaultModelPassesTheSameOnEveryArchitecture) {
+TEST(ModelSelfTest, TheDefaultModelPassesAndAnUnparsedOneIsRefused) {
   const std::vector<uint8_t> blob = ReadBytes(HPE_TEST_DEFAULT_MODEL);
   static pose::PoseModel model;
   ASSERT_EQ(model.Parse(blob), Status::kOk);
   pose::ModelSelfTestReport rep;
   ASSERT_EQ(pose::SelfTestModel(model, &rep), Status::kOk) << pose::SelfTestFailureName(rep.failure);
-  // The outputs span a real range, and their checksum is the same on x86-64,
-  // aarch64 and armhf (the scalar reference's outputs: integers only).
+  // The pan network's outputs over the built-in patterns span a real range.
   EXPECT_GT(rep.max_y_q15[0] - rep.min_y_q15[0], 1000);
   EXPECT_NE(rep.output_crc[0], 0u);
   static pose::PoseModel unparsed;
