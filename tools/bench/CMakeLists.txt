@@ -16,3 +16,15 @@ if(HPE_BUILD_BENCHMARKS)
     message(STATUS "OpenCV not found: hpe-bench-stereo and hpe-bench-detect are not built")
   endif()
 endif()
+
+# hpe bench board: a script (bin/hpe-bench-board) that runs a cross build's hpe under qemu-user
+# with the instruction-marking plugin (lib/hpe-insn-marks.so). The plugin is loaded by qemu on
+# this machine: built natively, never with sanitizers.
+if(NOT CMAKE_CROSSCOMPILING AND NOT HPE_SANITIZE AND NOT HPE_FUZZ)
+  add_library(hpe_insn_marks MODULE board/insn_marks.c)
+  set_target_properties(hpe_insn_marks PROPERTIES PREFIX "" OUTPUT_NAME hpe-insn-marks
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib C_VISIBILITY_PRESET hidden)
+  configure_file(board/board_bench.sh ${CMAKE_BINARY_DIR}/bin/hpe-bench-board COPYONLY
+                 FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ
+                 WORLD_EXECUTE)
+endif()

@@ -29,6 +29,7 @@ constexpr Bench kBenches[] = {
     {"face", "skin + closing + blobs + head, and the depth silhouette, per frame (Google Benchmark)"},
     {"pose", "engine int8 networks vs an Eigen float forward pass of each shape: time ratio; pattern builder time"},
     {"kalman", "fixed-point Kalman filter vs an Eigen float one: time ratio (Google Benchmark)"},
+    {"board", "aarch64/armhf instructions per frame and per stage of a cross build, under qemu-user"},
 };
 
 void Usage(FILE* out) {

@@ -29,6 +29,7 @@
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/image_io.h"
+#include "tools/common/insn_mark.h"
 #include "tools/hpe/commands.h"
 #include "tools/lib/board/board_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
@@ -48,6 +49,11 @@ pipeline::Pipeline g_pipeline;  // ~20 MB of engine state: static, as on the boa
 // The engine's time source: hal::Clock, as the board program uses it (ClockPosix here).
 hal::ClockPosix g_clock;
 int64_t ClockMicros(void* clock) { return static_cast<hal::Clock*>(clock)->NowMicros(); }
+// The same clock with a mark for hpe bench board at each reading (HPE_INSN_MARKS).
+int64_t ClockMicrosMarked(void* clock) {
+  InsnMark(kMarkClock);
+  return static_cast<hal::Clock*>(clock)->NowMicros();
+}
 
 bool FileExists(const std::string& p) { return access(p.c_str(), R_OK) == 0; }
 
@@ -688,7 +694,9 @@ int RunRun(int argc, char** argv) {
     std::fprintf(stderr, "hpe run: this build has no built-in pose model: heads only (--model FILE for angles)\n");
   }
   cfg.seed_detector = !depth_only;
-  st = g_pipeline.Init(cfg, &loaded[active].engine.calib, &loaded[active].engine.cascade, model_ptr, ClockMicros,
+  const bool marks = InsnMarksWanted();
+  const pipeline::NowMicrosFn clock_fn = marks ? ClockMicrosMarked : ClockMicros;
+  st = g_pipeline.Init(cfg, &loaded[active].engine.calib, &loaded[active].engine.cascade, model_ptr, clock_fn,
                        &g_clock);
   if (st != Status::kOk) {
     if (st == Status::kOutOfRange) {
@@ -758,12 +766,12 @@ int RunRun(int argc, char** argv) {
     const pose::PoseModel* next_model = loaded[spare].has_model ? &loaded[spare].model : nullptr;
     if (ok) {
       const Status s = g_pipeline.Init(cfg, &loaded[spare].engine.calib, &loaded[spare].engine.cascade, next_model,
-                                       ClockMicros, &g_clock);
+                                       clock_fn, &g_clock);
       if (s != Status::kOk) {
         why = std::string("the pipeline refused the new files: ") + StatusName(s);
         ok = false;
         (void)g_pipeline.Init(cfg, &loaded[active].engine.calib, &loaded[active].engine.cascade, model_ptr,
-                              ClockMicros, &g_clock);  // accepted before: accepted again
+                              clock_fn, &g_clock);  // accepted before: accepted again
       }
     }
     if (!ok) {
@@ -803,6 +811,7 @@ int RunRun(int argc, char** argv) {
   hal::FrameInfo info;
   bool waiting = false, gone = false;
   while (g_stop == 0 && (total == 0 || n < total)) {
+    if (marks) InsnMark(kMarkFrame);
     if (g_reload != 0) reload();
     if (status_us > 0 && g_clock.NowMicros() >= status_at) {
       const int64_t now = g_clock.NowMicros();
