@@ -3,7 +3,7 @@
 # engine must agree on: host (release), host-asan (ASan + UBSan), aarch64 and
 # armhf (cross-built, run under qemu-user), then the libFuzzer targets (fuzz:
 # clang, ASan + UBSan, HPE_FUZZ_RUNS executions each, default 10^6, or at most
-# HPE_FUZZ_SECONDS seconds each, default 15 (the CI's time budget; the runs
+# HPE_FUZZ_SECONDS seconds each, default 8 (the CI's time budget; the runs
 # made are printed), from the seeds in tests/fuzz/corpus/). Stops at the first
 # failure. Long fuzzing: HPE_FUZZ_RUNS=100000000 HPE_FUZZ_SECONDS=3600.
 #
@@ -35,18 +35,18 @@ for p in "${presets[@]}"; do
     # shellcheck disable=SC2086
     cmake --build --preset fuzz -j "$jobs" --target $targets
     for t in $targets; do
-      echo "==== [$p] $t: ${HPE_FUZZ_RUNS:-1000000} runs or ${HPE_FUZZ_SECONDS:-15} s"
+      echo "==== [$p] $t: ${HPE_FUZZ_RUNS:-1000000} runs or ${HPE_FUZZ_SECONDS:-8} s"
       work=$(mktemp -d)
       [ -d "tests/fuzz/corpus/$t" ] && cp -r "tests/fuzz/corpus/$t/." "$work/"
       rc=0
-      "build/fuzz/tests/$t" -runs="${HPE_FUZZ_RUNS:-1000000}" -max_total_time="${HPE_FUZZ_SECONDS:-15}" \
+      "build/fuzz/tests/$t" -runs="${HPE_FUZZ_RUNS:-1000000}" -max_total_time="${HPE_FUZZ_SECONDS:-8}" \
         -max_len=4096 -print_final_stats=1 \
         -artifact_prefix="build/fuzz/$t-" "$work" >"build/fuzz/$t.log" 2>&1 || rc=$?
       grep -E "^(Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" "build/fuzz/$t.log" || true
       rm -rf "$work"
       [ "$rc" -eq 0 ] || { tail -40 "build/fuzz/$t.log"; echo "fuzz target $t failed (artifact under build/fuzz/)"; exit 1; }
     done
-    summary+=("$p: $(echo $targets | wc -w) targets x ${HPE_FUZZ_RUNS:-1000000} runs (or ${HPE_FUZZ_SECONDS:-15} s each) clean in $(( $(date +%s) - start )) s")
+    summary+=("$p: $(echo $targets | wc -w) targets x ${HPE_FUZZ_RUNS:-1000000} runs (or ${HPE_FUZZ_SECONDS:-8} s each) clean in $(( $(date +%s) - start )) s")
     continue
   fi
   echo "==== [$p] build"

@@ -287,7 +287,7 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
   const int32_t img_w = image.width(), img_h = image.height();
   const int32_t max_w = params_.max_width > 0 ? params_.max_width : img_w;
   const int32_t max_h = params_.max_height > 0 ? params_.max_height : img_h;
-  int32_t n = 0;
+  int32_t n = 0, scanned = 0;
   bool truncated = false;
   uint64_t f = kOneQ32;
   for (;;) {
@@ -311,6 +311,7 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
     for (int32_t y = 0; y < ny; y += step) {
       const size_t row = static_cast<size_t>(y) * kIntegralStride;
       for (int32_t x = 0; x < nx; x += step) {
+        ++scanned;
         const int32_t r = EvalAt(ws_->integral.sum + row + x, ws_->integral.sqsum + row + x);
         if (r > 0) {
           if (n < kMaxFaceCandidates) {
@@ -328,6 +329,7 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
   }
   HPE_RETURN_IF_ERROR(GroupFaceRects(ws_->candidates, n, params_.min_neighbors, &ws_->group, out));
   out->truncated = out->truncated || truncated;
+  out->windows_scanned = scanned;
   return Status::kOk;
 }
 

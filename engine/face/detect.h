@@ -58,6 +58,7 @@ struct FaceDetections {
   int32_t neighbors[kMaxFaces] = {};  // members of each face's class (1 without grouping)
   int32_t candidates = 0;             // accepted windows before grouping
   bool truncated = false;             // more than kMaxFaceCandidates / kMaxFaces: extra dropped
+  int32_t windows_scanned = 0;        // windows the classifier ran on, all scales
 };
 
 // floor(sqrt(x)) for every x < 2^62, exactly as Isqrt64 (core/int_math.h)

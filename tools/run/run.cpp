@@ -193,6 +193,9 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
   const face::FaceTrackerParams& fp = p.tracker().params();  // as the pipeline set them up
   const face::HeadParams& hp = fp.head;
   if (r.detector_ran) {
+    const face::FaceDetections& d = p.detections();
+    std::fprintf(stderr, "frame %lld detector%s: %d windows scanned, %d faces\n", frame,
+                 r.detector_roi ? " (around the head)" : "", d.windows_scanned, d.count);
     for (int32_t i = 0; i < p.detections().count; ++i) {
       const Rect& f = p.detections().faces[i];
       int32_t z = 0;
