@@ -13,3 +13,10 @@ get_filename_component(_build_name ${CMAKE_BINARY_DIR} NAME)
 target_compile_definitions(pipeline_test PRIVATE HPE_DEFAULT_DEMO_DIR="${_reference_dir}/demo"
   HPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HPE_BUILD_NAME="${_build_name}/${CMAKE_SYSTEM_PROCESSOR}")
+# The soak (PipelineSoak): 10^4 frames in the host release build, four loops of the demo under
+# the sanitizers and qemu (the CI's time); HPE_SOAK_FRAMES overrides (README: 10^6).
+if(CMAKE_CROSSCOMPILING OR HPE_SANITIZE)
+  target_compile_definitions(pipeline_test PRIVATE HPE_SOAK_DEFAULT_FRAMES=304)
+else()
+  target_compile_definitions(pipeline_test PRIVATE HPE_SOAK_DEFAULT_FRAMES=10000)
+endif()

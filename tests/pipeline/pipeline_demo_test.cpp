@@ -290,6 +290,151 @@ TEST(PipelineDemo, HeadBandSamplesAddThePixelsAtTheHeadsDepthBesideTheMask) {
   EXPECT_GT(with_extra * 10, heads * 9) << with_extra << " of " << heads << " heads sampled beside the mask";
 }
 
+// No heap in Init or Process, in every configuration the product offers
+// (hpe run's options): the default, the depth silhouette alone, no pose
+// model, census stereo, whole-frame stereo and detection (no regions), no
+// wider near range, the head band samples, whole-pixel disparities. Frames
+// 0..23 of the demo: the empty room, the first detection, tracking.
+Pipeline g_config_pipeline;
+
+TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
+  }
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  static std::vector<uint8_t> model_blob;
+  static pose::PoseModel model;
+  const pose::PoseModel* with_model = nullptr;
+  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
+    ASSERT_EQ(model.Parse(model_blob), Status::kOk);
+    with_model = &model;
+  }
+  std::vector<tools::FrameImages> frames;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    if (f.frame >= 24) break;
+    frames.emplace_back();
+    ASSERT_TRUE(tools::ReadFrameImages(f, &frames.back(), &err)) << err;
+  }
+  struct Variant {
+    const char* name;
+    PipelineConfig cfg;
+    const pose::PoseModel* model;
+  };
+  std::vector<Variant> variants;
+  const PipelineConfig base = tools::RunPipelineConfig();
+  variants.push_back({"default", base, with_model});
+  PipelineConfig c = base;
+  c.seed_detector = false;
+  variants.push_back({"depth only", c, with_model});
+  variants.push_back({"no pose model", base, nullptr});
+  c = base;
+  c.stereo.cost = stereo::CostKind::kCensus;
+  variants.push_back({"census", c, with_model});
+  c = base;
+  c.roi_margin_heads = 0;
+  c.detect_roi_heads = 0;
+  variants.push_back({"whole frames", c, with_model});
+  c = base;
+  c.near_fallback_mm = 0;
+  variants.push_back({"no near range", c, with_model});
+  c = base;
+  c.samples = pose::SampleRegion::kHeadBand;
+  variants.push_back({"head band", c, nullptr});
+  c = base;
+  c.stereo.subpixel = false;
+  c.stereo.reference_kernels = true;
+  variants.push_back({"whole pixels, scalar kernels", c, with_model});
+  for (const Variant& v : variants) {
+    SCOPED_TRACE(v.name);
+    Status st = Status::kOk;
+    const int64_t at_init = test::CountAllocations(
+        [&] { st = g_config_pipeline.Init(v.cfg, &g_assets.calib, &g_assets.cascade, v.model); });
+    ASSERT_EQ(st, Status::kOk);
+    EXPECT_EQ(at_init, 0) << "Init allocated";
+    int heads = 0;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      PoseResult r;
+      const int64_t n = test::CountAllocations(
+          [&] { st = tools::ProcessFrame(&g_config_pipeline, frames[i], static_cast<int64_t>(i) * 66666, &r); });
+      ASSERT_EQ(st, Status::kOk) << "frame " << i;
+      EXPECT_EQ(n, 0) << "frame " << i << " allocated";
+      heads += r.head_found;
+    }
+    EXPECT_GT(heads, 8) << "the person (from frame 8) is found";
+  }
+}
+
+// The soak: the demo looped (HPE_SOAK_FRAMES frames, default 10^4 in the
+// host release build) through one pipeline that is never reset, timestamps
+// running on: no allocation in any frame, and every loop from the fourth on
+// gives the same outputs, frame for frame, as the loop two before it (the
+// demo's 76 frames are not a multiple of the whole-frame detection period, 8,
+// so consecutive loops differ in phase; the first loop starts from a fresh
+// pipeline, whose disparity range is not the one a loop ends with).
+Pipeline g_soak_pipeline;
+
+TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
+  }
+  int64_t total = HPE_SOAK_DEFAULT_FRAMES;
+  if (const char* env = std::getenv("HPE_SOAK_FRAMES"); env != nullptr && env[0] != '\0') total = std::atoll(env);
+  ASSERT_GE(total, 4 * static_cast<int64_t>(ds.frames.size())) << "HPE_SOAK_FRAMES: at least four loops";
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  static std::vector<uint8_t> model_blob;
+  static pose::PoseModel model;
+  const pose::PoseModel* model_ptr = nullptr;
+  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
+    ASSERT_EQ(model.Parse(model_blob), Status::kOk);
+    model_ptr = &model;
+  }
+  std::vector<tools::FrameImages> frames(ds.frames.size());
+  for (size_t i = 0; i < ds.frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
+  ASSERT_EQ(g_soak_pipeline.Init(tools::RunPipelineConfig(), &g_assets.calib, &g_assets.cascade, model_ptr), Status::kOk);
+  const size_t n = frames.size();
+  std::vector<uint32_t> two_before(n), one_before(n), now(n);
+  int64_t allocations = 0, heads = 0, compared = 0, mismatches = 0;
+  const int64_t period_us = ds.frames.size() > 1 ? ds.frames[1].time_us - ds.frames[0].time_us : 66666;
+  for (int64_t k = 0; k < total; ++k) {
+    const size_t i = static_cast<size_t>(k % static_cast<int64_t>(n));
+    const int64_t loop = k / static_cast<int64_t>(n);
+    PoseResult r;
+    Status st = Status::kOk;
+    allocations += test::CountAllocations(
+        [&] { st = tools::ProcessFrame(&g_soak_pipeline, frames[i], k * period_us, &r); });
+    ASSERT_EQ(st, Status::kOk) << "frame " << k;
+    heads += r.head_found;
+    const int32_t fields[] = {static_cast<int32_t>(r.status), r.head_found,    r.head_box.x,     r.head_box.y,
+                              r.head_box.w,                   r.head_box.h,    r.head_x_mm,      r.head_y_mm,
+                              r.head_z_mm,                    r.confidence,    r.faces_detected, r.pan.raw(),
+                              r.tilt.raw(),                   r.roll.raw(),    r.pan_raw.raw(),  r.looking_at_robot};
+    uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
+    const ImageView<const int16_t> d = g_soak_pipeline.disparity();
+    for (int32_t y = 0; y < d.height(); y += 7) {
+      h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(d.Row(y)), sizeof(int16_t) * d.width()), h);
+    }
+    now[i] = h;
+    if (loop >= 3) {
+      ++compared;
+      if (now[i] != two_before[i] && ++mismatches <= 5) ADD_FAILURE() << "frame " << k << " (loop " << loop << ", demo frame " << i << ") differs from two loops before";
+    }
+    if (i + 1 == n) {
+      two_before = one_before;
+      one_before = now;
+    }
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(compared, 0);
+  EXPECT_GE(heads * 76, total * 55) << "the person is found in (nearly) all of the 60 frames of each loop";
+  std::printf("soak: %lld frames, %lld heads, %lld frames compared with two loops before, 0 allocations\n",
+              static_cast<long long>(total), static_cast<long long>(heads), static_cast<long long>(compared));
+}
+
 Pipeline g_roi_pipeline;
 WithScratch<face::FaceDetector> g_full_detector;
 face::FaceDetections g_full;

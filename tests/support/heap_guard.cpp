@@ -1,5 +1,6 @@
 #include "tests/support/heap_guard.h"
 
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
@@ -22,13 +23,6 @@ inline void Note() {
   if (g_depth > 0) ++g_count;
 }
 
-void* AllocAligned(std::size_t n, std::align_val_t al) {
-  Note();
-  const std::size_t a = static_cast<std::size_t>(al);
-  void* p = std::aligned_alloc(a, (n + a - 1) / a * a);
-  if (p == nullptr) std::abort();
-  return p;
-}
 }  // namespace
 
 #if HPE_COUNT_MALLOC
@@ -36,6 +30,35 @@ extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* __libc_valloc(std::size_t);
+void* __libc_pvalloc(std::size_t);
+// The aligned forms too: an engine that took memory through any of them
+// would otherwise pass a "no heap" test.
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  Note();
+  return __libc_memalign(a, n);
+}
+void* memalign(std::size_t a, std::size_t n) {
+  Note();
+  return __libc_memalign(a, n);
+}
+void* valloc(std::size_t n) {
+  Note();
+  return __libc_valloc(n);
+}
+void* pvalloc(std::size_t n) {
+  Note();
+  return __libc_pvalloc(n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  Note();
+  if (a == 0 || (a & (a - 1)) != 0 || a % sizeof(void*) != 0) return EINVAL;
+  void* p = __libc_memalign(a, n);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
 void* malloc(std::size_t n) {
   Note();
   return __libc_malloc(n);
@@ -50,6 +73,20 @@ void* realloc(void* p, std::size_t n) {
 }
 }
 #endif
+
+namespace {
+// operator new's aligned forms: counted once (by aligned_alloc where it is
+// interposed, here otherwise).
+void* AllocAligned(std::size_t n, std::align_val_t al) {
+#if !HPE_COUNT_MALLOC
+  Note();
+#endif
+  const std::size_t a = static_cast<std::size_t>(al);
+  void* p = std::aligned_alloc(a, (n + a - 1) / a * a);
+  if (p == nullptr) std::abort();
+  return p;
+}
+}  // namespace
 
 // With malloc counted, operator new must not count twice.
 #if HPE_COUNT_MALLOC

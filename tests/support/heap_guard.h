@@ -7,8 +7,10 @@
 //   EXPECT_EQ(guard.allocations(), 0) << "engine allocated on the heap";
 //
 // operator new/delete (every form) are replaced in every build; malloc,
-// calloc and realloc are interposed too except under the sanitizers (which own
-// them; the symbol check still catches malloc in engine/).
+// calloc, realloc, aligned_alloc, posix_memalign, memalign, valloc and pvalloc
+// are interposed too except under the sanitizers (which own them; the symbol
+// check still catches them in engine/, and the release and cross builds run
+// the same tests with them counted).
 #pragma once
 
 #include <cstdint>
