@@ -31,7 +31,6 @@ inline int16_t* Row16(const ImageView<int16_t>& v, int32_t y) {
 // Zero rows for the "add only" column updates.
 constexpr uint8_t kZeroU8[StereoMatcher::kRevLen] = {};
 constexpr uint64_t kZeroU64[StereoMatcher::kRevLen] = {};
-constexpr int16_t kZeroI16[kMaxDisparities] = {};
 
 // Laplacian of the 5x5 binomial Gaussian (weights sum 256), negated so that a
 // bright spot on a dark ground is positive: a 7x7 integer kernel, sum 0.

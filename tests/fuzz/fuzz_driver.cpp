@@ -3,6 +3,7 @@
 // provides (a valid input plus random bytes): byte flips, bit flips,
 // truncation, extension, and "interesting" 32-bit values at random offsets.
 //   fuzz_blob [--runs N] [--seed S] [FILE...]
+//   fuzz_blob --write-seeds DIR      (the target's seeds as files, for a libFuzzer corpus)
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +27,19 @@ int main(int argc, char** argv) {
       runs = std::atoll(argv[++i]);
     } else if (a == "--seed" && i + 1 < argc) {
       seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--write-seeds" && i + 1 < argc) {  // the seeds as files: a libFuzzer corpus
+      const std::string dir = argv[++i];
+      for (size_t k = 0; k < pool.size(); ++k) {
+        const std::string path = dir + "/seed_" + std::to_string(k);
+        std::ofstream f(path, std::ios::binary);
+        f.write(reinterpret_cast<const char*>(pool[k].data()), static_cast<std::streamsize>(pool[k].size()));
+        if (!f) {
+          std::fprintf(stderr, "cannot write %s\n", path.c_str());
+          return 2;
+        }
+      }
+      std::printf("%zu seeds written to %s\n", pool.size(), dir.c_str());
+      return 0;
     } else {
       std::ifstream f(a, std::ios::binary);
       if (!f) {

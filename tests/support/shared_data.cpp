@@ -19,4 +19,9 @@ bool SharedDataExists(const std::string& relative) {
   return ::stat(SharedData(relative).c_str(), &st) == 0;
 }
 
+bool SharedDataPresent() {
+  struct stat st {};
+  return ::stat(SharedDataRoot().c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
 }  // namespace hpe::test

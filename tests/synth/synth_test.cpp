@@ -361,6 +361,95 @@ TEST(Synth, GlbReaderRefusesGarbage) {
   EXPECT_FALSE(err.empty());
 }
 
+// A glTF binary with its JSON replaced (lengths in the headers made right).
+std::vector<uint8_t> WithJson(const std::vector<uint8_t>& glb, std::string json) {
+  const auto le32 = [&](size_t at) {
+    return static_cast<uint32_t>(glb[at] | (glb[at + 1] << 8) | (glb[at + 2] << 16) | (glb[at + 3] << 24));
+  };
+  const uint32_t jlen = le32(12);
+  const std::vector<uint8_t> rest(glb.begin() + 20 + jlen, glb.end());
+  while (json.size() % 4 != 0) json.push_back(' ');
+  std::vector<uint8_t> out(glb.begin(), glb.begin() + 20);
+  const uint32_t total = static_cast<uint32_t>(20 + json.size() + rest.size());
+  for (int i = 0; i < 4; ++i) out[8 + i] = static_cast<uint8_t>(total >> (8 * i));
+  for (int i = 0; i < 4; ++i) out[12 + i] = static_cast<uint8_t>(json.size() >> (8 * i));
+  out.insert(out.end(), json.begin(), json.end());
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
+std::string Replaced(std::string s, const std::string& from, const std::string& to) {
+  const size_t p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+// The glTF reader's numbers (issue 13): a head with no triangle, lengths and
+// counts past the binary chunk, numbers that are not whole, a header length
+// that is not the file's: each refused, naming the file and the accessor.
+TEST(Synth, GlbReaderRefusesCountsAndLengthsThatDoNotFit) {
+  std::vector<uint8_t> glb;
+  std::string err;
+  ASSERT_TRUE(cli::ReadFile(std::string(HPE_SOURCE_DIR) + "/tests/fuzz/corpus/fuzz_glb/seed_0", &glb, &err)) << err;
+  ScanMesh m;
+  ASSERT_TRUE(ParseGlb(glb, "t.glb", &m, &err)) << err;
+  EXPECT_EQ(m.positions.size(), 3u);
+  EXPECT_EQ(m.indices.size(), 3u);
+  const uint32_t jlen = static_cast<uint32_t>(glb[12] | (glb[13] << 8) | (glb[14] << 16) | (glb[15] << 24));
+  const std::string json(glb.begin() + 20, glb.begin() + 20 + jlen);
+  const std::string idx = "\"componentType\":5123,\"count\":3";
+  const struct {
+    std::string json;
+    const char* says;
+  } cases[] = {
+      {Replaced(json, idx, "\"componentType\":5123,\"count\":0"), "at least one triangle"},
+      {Replaced(json, idx, "\"componentType\":5123,\"count\":2"), "at least one triangle"},
+      {Replaced(json, "\"byteLength\":36", "\"byteLength\":4294967295"), "outside the binary chunk"},
+      {Replaced(json, "\"byteLength\":36", "\"byteLength\":4294967296"), "not a whole number in range"},
+      {Replaced(json, "\"byteLength\":36", "\"byteLength\":36.5"), "not a whole number in range"},
+      {Replaced(json, "\"byteOffset\":36", "\"byteOffset\":-36"), "not a whole number in range"},
+      {Replaced(json, "\"count\":3,\"type\":\"VEC3\"", "\"count\":1e300,\"type\":\"VEC3\""), "count"},
+      {Replaced(json, "\"count\":3,\"type\":\"VEC3\"", "\"count\":4,\"type\":\"VEC3\""), "do not fit"},
+      {Replaced(json, "\"POSITION\":0", "\"POSITION\":1e300"), "accessor numbers"},
+      {Replaced(json, "\"POSITION\":0", "\"POSITION\":7"), "accessor 7 does not exist"},
+  };
+  for (const auto& c : cases) {
+    const std::vector<uint8_t> bad = WithJson(glb, c.json);
+    err.clear();
+    EXPECT_FALSE(ParseGlb(bad, "t.glb", &m, &err)) << c.says;
+    EXPECT_NE(err.find("t.glb"), std::string::npos) << err;
+    EXPECT_NE(err.find(c.says), std::string::npos) << err;
+  }
+  std::vector<uint8_t> longer = glb;
+  longer.push_back(0);
+  EXPECT_FALSE(ParseGlb(longer, "t.glb", &m, &err));
+  EXPECT_NE(err.find("the header says"), std::string::npos) << err;
+}
+
+// A truncated JPEG is refused (libjpeg would warn and fill the rest with
+// grey), naming the file; so is a texture of one texel.
+TEST(Synth, TextureReaderRefusesTruncatedJpegAndNamesTheFile) {
+  std::vector<uint8_t> jpg;
+  std::string err;
+  ASSERT_TRUE(cli::ReadFile(std::string(HPE_SOURCE_DIR) + "/tests/fuzz/corpus/fuzz_texture/seed_0", &jpg, &err));
+  ScanTexture t;
+  ASSERT_TRUE(DecodeTexture(jpg, "t.ppm", &t, &err)) << err;
+  const std::string one = std::string("P6\n1 1\n255\n") + std::string(3, '\x40');
+  EXPECT_FALSE(DecodeTexture(std::vector<uint8_t>(one.begin(), one.end()), "one.ppm", &t, &err));
+  EXPECT_NE(err.find("one.ppm"), std::string::npos) << err;
+  if (!JpegSupported()) GTEST_SKIP() << "built without libjpeg";
+  ASSERT_TRUE(cli::ReadFile(std::string(HPE_SOURCE_DIR) + "/tests/fuzz/corpus/fuzz_texture/seed_1", &jpg, &err));
+  ASSERT_TRUE(DecodeTexture(jpg, "t.jpg", &t, &err)) << err;
+  EXPECT_EQ(t.width, 16);
+  for (const size_t keep : {jpg.size() / 2, jpg.size() - 2}) {
+    const std::vector<uint8_t> cut(jpg.begin(), jpg.begin() + static_cast<std::ptrdiff_t>(keep));
+    err.clear();
+    EXPECT_FALSE(DecodeTexture(cut, "cut.jpg", &t, &err)) << keep << " of " << jpg.size() << " bytes";
+    EXPECT_NE(err.find("cut.jpg"), std::string::npos) << err;
+  }
+}
+
 // The SVS calibration written with --distort undoes the rig's distortion and
 // misalignment: rectifying the raw left and right images with calib.ini (kappa,
 // Cx/Cy/f, rect, proj) gives the ideal rectified pair of the same scene.

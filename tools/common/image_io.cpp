@@ -156,6 +156,10 @@ bool ReadPnm(const std::string& path, Image* out, std::string* error, int want_c
 bool ReadPgm16(const std::string& path, Image16* out, std::string* error) {
   std::vector<uint8_t> bytes;
   if (!cli::ReadFile(path, &bytes, error)) return false;
+  return DecodePgm16(bytes, path, out, error);
+}
+
+bool DecodePgm16(const std::vector<uint8_t>& bytes, const std::string& path, Image16* out, std::string* error) {
   PnmHeader h;
   std::string e;
   if (!ParsePnmHeader(bytes, &h, &e)) return Fail(error, WithPath(path, e));

@@ -52,6 +52,7 @@ bool DecodePnm(const std::vector<uint8_t>& bytes, Image* out, std::string* error
 // P5 with any maxval: the samples as they are (data such as disparities,
 // not scaled); a sample above maxval is refused.
 bool ReadPgm16(const std::string& path, Image16* out, std::string* error);
+bool DecodePgm16(const std::vector<uint8_t>& bytes, const std::string& path, Image16* out, std::string* error);
 // P5 for 1 channel, P6 for 3; written atomically.
 bool WritePnm(const std::string& path, const Image& img, std::string* error);
 // The file bytes Write* would write (path only names the image in errors):

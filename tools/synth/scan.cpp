@@ -1,5 +1,6 @@
 #include "tools/synth/scan.h"
 
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,17 +22,40 @@ struct Json {
   double num = 0;
   std::string str;
   std::vector<Json> arr;
-  std::vector<std::pair<std::string, Json>> obj;
+  // Members in file order (two vectors: a vector of pairs would need Json complete here).
+  std::vector<std::string> keys;
+  std::vector<Json> values;
   const Json* Get(const std::string& k) const {
-    for (const auto& [key, v] : obj)
-      if (key == k) return &v;
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] == k) return &values[i];
     return nullptr;
   }
   double Num(const std::string& k, double dflt) const {
     const Json* v = Get(k);
     return v && v->type == kNum ? v->num : dflt;
   }
+  // A whole number 0..max under key k (dflt when absent); false when it is
+  // there but not such a number (a string, a fraction, negative, too large).
+  bool Whole(const std::string& k, uint64_t dflt, uint64_t max, uint64_t* out) const {
+    const Json* v = Get(k);
+    if (v == nullptr) {
+      *out = dflt;
+      return true;
+    }
+    if (v->type != kNum || !(v->num >= 0) || v->num > static_cast<double>(max) || v->num != std::floor(v->num)) {
+      return false;
+    }
+    *out = static_cast<uint64_t>(v->num);
+    return true;
+  }
 };
+
+// A glTF index (accessor, buffer view): a whole number below 2^31.
+bool WholeIndex(const Json& v, int* out) {
+  if (v.type != Json::kNum || !(v.num >= 0) || v.num >= 2147483648.0 || v.num != std::floor(v.num)) return false;
+  *out = static_cast<int>(v.num);
+  return true;
+}
 
 class JsonParser {
  public:
@@ -53,7 +77,8 @@ class JsonParser {
         if (p_ >= end_ || *p_++ != ':') return false;
         Json v;
         if (!Parse(&v, depth + 1)) return false;
-        out->obj.emplace_back(key.str, std::move(v));
+        out->keys.push_back(key.str);
+        out->values.push_back(std::move(v));
         Ws();
         if (p_ >= end_) return false;
         if (*p_ == ',') { ++p_; continue; }
@@ -128,34 +153,56 @@ class JsonParser {
 uint32_t Le32(const uint8_t* p) { return p[0] | (p[1] << 8) | (p[2] << 16) | (static_cast<uint32_t>(p[3]) << 24); }
 
 // Reads accessor `index` into floats (components per element in *comps).
+// Every offset, length, stride and count must be a whole number that keeps
+// the accessor inside its buffer view and the view inside the binary chunk.
 bool ReadAccessor(const Json& root, const std::vector<uint8_t>& bin, int index, std::vector<double>* out, int* comps,
                   std::string* error) {
   const Json* accs = root.Get("accessors");
   const Json* views = root.Get("bufferViews");
-  if (!accs || !views || index < 0 || index >= static_cast<int>(accs->arr.size())) return *error = "bad accessor", false;
+  if (!accs || !views || index < 0 || index >= static_cast<int>(accs->arr.size())) {
+    return *error = "accessor " + std::to_string(index) + " does not exist", false;
+  }
   const Json& a = accs->arr[index];
-  const int view = static_cast<int>(a.Num("bufferView", -1));
-  if (view < 0 || view >= static_cast<int>(views->arr.size())) return *error = "accessor without buffer view", false;
+  const std::string what = "accessor " + std::to_string(index);
+  uint64_t view = 0;
+  if (!a.Whole("bufferView", UINT32_MAX, UINT32_MAX, &view) || view >= views->arr.size()) {
+    return *error = what + " has no buffer view", false;
+  }
   const Json& bv = views->arr[view];
   const Json* type = a.Get("type");
   const std::string t = type ? type->str : "";
   *comps = t == "SCALAR" ? 1 : t == "VEC2" ? 2 : t == "VEC3" ? 3 : t == "VEC4" ? 4 : 0;
-  const int ct = static_cast<int>(a.Num("componentType", 0));
+  uint64_t ct = 0;
+  if (!a.Whole("componentType", 0, 65535, &ct)) ct = 0;
   const int csize = ct == 5126 || ct == 5125 ? 4 : ct == 5123 || ct == 5122 ? 2 : ct == 5121 || ct == 5120 ? 1 : 0;
-  if (*comps == 0 || csize == 0) return *error = "unsupported accessor type", false;
-  const double count = a.Num("count", -1);
-  if (count < 0 || count > 1e8) return *error = "bad accessor count", false;
-  const size_t base = static_cast<size_t>(bv.Num("byteOffset", 0)) + static_cast<size_t>(a.Num("byteOffset", 0));
-  const size_t elem = static_cast<size_t>(*comps) * csize;
-  const size_t stride = bv.Num("byteStride", 0) > 0 ? static_cast<size_t>(bv.Num("byteStride", 0)) : elem;
-  const size_t view_end = static_cast<size_t>(bv.Num("byteOffset", 0)) + static_cast<size_t>(bv.Num("byteLength", 0));
+  if (*comps == 0 || csize == 0) return *error = what + ": unsupported type or component type", false;
+  uint64_t count = 0, a_off = 0, v_off = 0, v_len = 0, stride = 0;
+  if (!a.Whole("count", UINT64_MAX, 100000000, &count) || count == UINT64_MAX) {
+    return *error = what + ": count missing or not 0..10^8", false;
+  }
+  constexpr uint64_t kU32 = UINT32_MAX;
+  if (!a.Whole("byteOffset", 0, kU32, &a_off) || !bv.Whole("byteOffset", 0, kU32, &v_off) ||
+      !bv.Whole("byteLength", UINT64_MAX, kU32, &v_len) || v_len == UINT64_MAX || !bv.Whole("byteStride", 0, 252, &stride)) {
+    return *error = what + ": byteOffset, byteLength or byteStride not a whole number in range", false;
+  }
+  const uint64_t elem = static_cast<uint64_t>(*comps) * static_cast<uint64_t>(csize);
+  if (stride == 0) stride = elem;
+  if (stride < elem) return *error = what + ": byteStride smaller than an element", false;
+  const uint64_t view_end = v_off + v_len;  // both < 2^32: no overflow
+  if (view_end > bin.size()) {
+    return *error = what + ": buffer view of " + std::to_string(v_len) + " bytes at " + std::to_string(v_off) +
+                    " outside the binary chunk of " + std::to_string(bin.size()),
+           false;
+  }
+  const uint64_t base = v_off + a_off;
+  if (count > 0 && base + (count - 1) * stride + elem > view_end) {  // count <= 10^8, stride <= 252
+    return *error = what + ": " + std::to_string(count) + " elements do not fit its buffer view", false;
+  }
   const size_t n = static_cast<size_t>(count);
-  if (n > 0 && (base + (n - 1) * stride + elem > view_end || view_end > bin.size()))
-    return *error = "accessor outside the binary chunk", false;
-  out->resize(n * *comps);
+  out->resize(n * static_cast<size_t>(*comps));
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < *comps; ++c) {
-      const uint8_t* p = bin.data() + base + i * stride + c * csize;
+      const uint8_t* p = bin.data() + base + i * stride + static_cast<size_t>(c) * csize;
       double v = 0;
       if (ct == 5126) {
         float f;
@@ -183,11 +230,17 @@ void JpegFail(j_common_ptr cinfo) {
   (*cinfo->err->format_message)(cinfo, e->message);
   std::longjmp(e->jump, 1);
 }
+// libjpeg's warnings (a truncated or corrupt file, which it would fill with
+// grey) are errors here; nothing is printed.
+void JpegMessage(j_common_ptr cinfo, int level) {
+  if (level < 0) JpegFail(cinfo);
+}
 bool DecodeJpeg(const std::vector<uint8_t>& bytes, io::Image* img, std::string* error) {
   jpeg_decompress_struct cinfo;
   JpegErr err;
   cinfo.err = jpeg_std_error(&err.mgr);
   err.mgr.error_exit = JpegFail;
+  err.mgr.emit_message = JpegMessage;
   if (setjmp(err.jump)) {
     jpeg_destroy_decompress(&cinfo);
     *error = std::string("JPEG: ") + err.message;
@@ -236,7 +289,16 @@ Vec3 ScanTexture::Sample(float u, float v) const {
 bool LoadGlb(const std::string& path, ScanMesh* out, std::string* error) {
   std::vector<uint8_t> f;
   if (!cli::ReadFile(path, &f, error)) return false;
+  return ParseGlb(f, path, out, error);
+}
+
+bool ParseGlb(const std::vector<uint8_t>& f, const std::string& path, ScanMesh* out, std::string* error) {
   if (f.size() < 20 || Le32(f.data()) != 0x46546C67u || Le32(f.data() + 4) != 2) return *error = path + ": not glTF 2 binary", false;
+  if (Le32(f.data() + 8) != f.size()) {
+    return *error = path + ": the header says " + std::to_string(Le32(f.data() + 8)) + " bytes, the file has " +
+                    std::to_string(f.size()),
+           false;
+  }
   const uint32_t jlen = Le32(f.data() + 12);
   if (Le32(f.data() + 16) != 0x4E4F534Au || 20ull + jlen > f.size()) return *error = path + ": bad JSON chunk", false;
   Json root;
@@ -246,7 +308,10 @@ bool LoadGlb(const std::string& path, ScanMesh* out, std::string* error) {
   const size_t boff = 20 + ((jlen + 3) & ~3u);
   if (boff + 8 <= f.size() && Le32(f.data() + boff + 4) == 0x004E4942u) {
     const uint32_t blen = Le32(f.data() + boff);
-    if (boff + 8 + blen > f.size()) return *error = path + ": truncated BIN chunk", false;
+    if (boff + 8 + static_cast<uint64_t>(blen) > f.size()) {
+      return *error = path + ": BIN chunk of " + std::to_string(blen) + " bytes in a file of " + std::to_string(f.size()),
+             false;
+    }
     bin.assign(f.begin() + boff + 8, f.begin() + boff + 8 + blen);
   }
   const Json* meshes = root.Get("meshes");
@@ -258,12 +323,25 @@ bool LoadGlb(const std::string& path, ScanMesh* out, std::string* error) {
   if (!attrs || !attrs->Get("POSITION") || !attrs->Get("TEXCOORD_0") || !prim.Get("indices"))
     return *error = path + ": needs POSITION, TEXCOORD_0 and indices", false;
   std::vector<double> pos, uv, idx;
-  int cp = 0, cu = 0, ci = 0;
-  if (!ReadAccessor(root, bin, static_cast<int>(attrs->Get("POSITION")->num), &pos, &cp, error) ||
-      !ReadAccessor(root, bin, static_cast<int>(attrs->Get("TEXCOORD_0")->num), &uv, &cu, error) ||
-      !ReadAccessor(root, bin, static_cast<int>(prim.Get("indices")->num), &idx, &ci, error))
+  int cp = 0, cu = 0, ci = 0, a_pos = 0, a_uv = 0, a_idx = 0;
+  if (!WholeIndex(*attrs->Get("POSITION"), &a_pos) || !WholeIndex(*attrs->Get("TEXCOORD_0"), &a_uv) ||
+      !WholeIndex(*prim.Get("indices"), &a_idx)) {
+    return *error = path + ": POSITION, TEXCOORD_0 and indices must be accessor numbers", false;
+  }
+  if (!ReadAccessor(root, bin, a_pos, &pos, &cp, error) || !ReadAccessor(root, bin, a_uv, &uv, &cu, error) ||
+      !ReadAccessor(root, bin, a_idx, &idx, &ci, error)) {
+    *error = path + ": " + *error;
     return false;
+  }
   if (cp != 3 || cu != 2 || ci != 1 || pos.size() / 3 != uv.size() / 2) return *error = path + ": unexpected layout", false;
+  if (pos.size() < 9 || idx.size() < 3 || idx.size() % 3 != 0) {
+    return *error = path + ": " + std::to_string(pos.size() / 3) + " vertices and " + std::to_string(idx.size()) +
+                    " indices: a head needs at least one triangle (3 vertices, a multiple of 3 indices)",
+           false;
+  }
+  for (double v : pos) {
+    if (!std::isfinite(v)) return *error = path + ": a vertex position is not a finite number", false;
+  }
   const size_t nv = pos.size() / 3;
   out->positions.resize(nv);
   for (size_t i = 0; i < nv; ++i)
@@ -274,23 +352,28 @@ bool LoadGlb(const std::string& path, ScanMesh* out, std::string* error) {
     if (d < 0 || d >= nv) return *error = path + ": index out of range", false;
     out->indices.push_back(static_cast<uint32_t>(d));
   }
-  out->indices.resize(out->indices.size() / 3 * 3);
   return true;
 }
 
 bool LoadTexture(const std::string& path, ScanTexture* out, std::string* error) {
-  io::Image img;
   std::vector<uint8_t> bytes;
   if (!cli::ReadFile(path, &bytes, error)) return false;
+  return DecodeTexture(bytes, path, out, error);
+}
+
+bool DecodeTexture(const std::vector<uint8_t>& bytes, const std::string& path, ScanTexture* out, std::string* error) {
+  io::Image img;
+  std::string why;
   if (bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8) {
 #if HPE_SYNTH_JPEG
-    if (!DecodeJpeg(bytes, &img, error)) return false;
+    if (!DecodeJpeg(bytes, &img, &why)) return *error = path + ": " + why, false;
 #else
-    return *error = "JPEG textures need libjpeg at build time (convert to PPM)", false;
+    return *error = path + ": JPEG textures need libjpeg at build time (convert to PPM)", false;
 #endif
-  } else if (!io::DecodePnm(bytes, &img, error, 3)) {
-    return false;
+  } else if (!io::DecodePnm(bytes, &img, &why, 3)) {
+    return *error = path + ": not a JPEG or binary PPM texture (" + why + ")", false;
   }
+  if (img.width < 2 || img.height < 2) return *error = path + ": a texture needs at least 2x2 texels", false;
   out->width = img.width;
   out->height = img.height;
   out->rgb.resize(static_cast<size_t>(img.width) * img.height * 3);

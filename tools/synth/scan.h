@@ -24,9 +24,16 @@ struct ScanMesh {
   std::vector<uint32_t> indices;
 };
 
+// Errors name the path. A file whose header length is not its size, whose
+// numbers (offsets, lengths, strides, counts, accessor numbers) are not whole
+// numbers that keep every accessor inside the binary chunk, or that has no
+// triangle, is refused.
 bool LoadGlb(const std::string& path, ScanMesh* out, std::string* error);
-// JPEG (needs libjpeg at build time) or PPM (P6).
+bool ParseGlb(const std::vector<uint8_t>& bytes, const std::string& path, ScanMesh* out, std::string* error);
+// JPEG (needs libjpeg at build time; a truncated or corrupt one is refused,
+// not filled) or PPM (P6), at least 2x2.
 bool LoadTexture(const std::string& path, ScanTexture* out, std::string* error);
+bool DecodeTexture(const std::vector<uint8_t>& bytes, const std::string& path, ScanTexture* out, std::string* error);
 bool JpegSupported();
 
 // Converts a scan with Y up, face toward +Z (any scale) to the head frame of

@@ -1,5 +1,7 @@
 #include "tools/lib/stereo/stereo_eval.h"
 
+#include "tools/common/cli.h"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -7,17 +9,32 @@
 
 namespace hpe::tools::stereo {
 
-namespace {
-int ScaleFromInfo(const std::string& dir) {
-  std::ifstream f(dir + "/info.txt");
-  std::string line;
-  while (std::getline(f, line)) {
-    const auto p = line.find("GT scale: disparity = value / ");
-    if (p != std::string::npos) return std::atoi(line.c_str() + p + 30);
+bool ParseGtScale(const std::string& text, int* scale, std::string* error) {
+  static const std::string kKey = "GT scale: disparity = value / ";
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    const size_t p = line.find(kKey);
+    if (p != std::string::npos) {
+      const std::string v = line.substr(p + kKey.size());
+      size_t digits = 0;
+      while (digits < v.size() && digits < 4 && v[digits] >= '0' && v[digits] <= '9') ++digits;
+      const bool rest_blank = v.find_first_not_of(" \t\r", digits) == std::string::npos;
+      const int n = digits > 0 && digits < 4 && rest_blank ? std::stoi(v.substr(0, digits)) : 0;
+      if (n < 1 || n > 256) {
+        *error = "'GT scale' is '" + v + "', not a whole number 1..256";
+        return false;
+      }
+      *scale = n;
+      return true;
+    }
+    start = end + 1;
   }
-  return 0;
+  *error = "no 'GT scale: disparity = value / N' line";
+  return false;
 }
-}  // namespace
 
 bool LoadStereoSet(const std::string& dir, const std::string& name, StereoSet* out, std::string* error) {
   out->name = name;
@@ -26,9 +43,18 @@ bool LoadStereoSet(const std::string& dir, const std::string& name, StereoSet* o
   if (!io::ReadPnm(dir + "/gt_left.pgm", &out->gt, error, 1)) return false;
   if (!io::ReadPnm(dir + "/mask_nonocc.pgm", &out->mask_nonocc, error, 1)) return false;
   if (!io::ReadPnm(dir + "/mask_all.pgm", &out->mask_all, error, 1)) return false;
-  out->gt_scale = ScaleFromInfo(dir);
-  if (out->gt_scale <= 0) {
-    *error = dir + "/info.txt: no 'GT scale' line";
+  for (const io::Image* im : {&out->right, &out->gt, &out->mask_nonocc, &out->mask_all}) {
+    if (im->width != out->left.width || im->height != out->left.height) {
+      *error = dir + ": the images are not all of left.pgm's size " + std::to_string(out->left.width) + "x" +
+               std::to_string(out->left.height);
+      return false;
+    }
+  }
+  std::vector<uint8_t> info;
+  if (!cli::ReadFile(dir + "/info.txt", &info, error)) return false;
+  std::string why;
+  if (!ParseGtScale(std::string(info.begin(), info.end()), &out->gt_scale, &why)) {
+    *error = dir + "/info.txt: " + why;
     return false;
   }
   return true;

@@ -18,9 +18,12 @@ struct StereoSet {
   int gt_scale = 1;
 };
 
-// Reads the set; gt_scale from the known table (tsukuba 16, venus 8, teddy 4,
-// others from <dir>/info.txt "GT scale: disparity = value / N").
+// Reads the set (every image of left.pgm's size); gt_scale from
+// <dir>/info.txt ("GT scale: disparity = value / N").
 bool LoadStereoSet(const std::string& dir, const std::string& name, StereoSet* out, std::string* error);
+// The info.txt rule: the first line holding "GT scale: disparity = value / "
+// followed by a whole number 1..256 (and nothing else but blanks).
+bool ParseGtScale(const std::string& text, int* scale, std::string* error);
 
 struct BadRate {
   int64_t evaluated = 0;  // pixels with mask 255 and known GT
