@@ -8,9 +8,11 @@
 # (x86_64 | aarch64 | armhf), HPE_SANITIZE (1 allows the sanitizer runtime).
 #
 # Three independent checks, each of which fails the build on its own:
-#  1. sources: float/double types and literals, new/delete/malloc, throw/try,
-#     typeid/dynamic_cast, OS/libc/STL-allocating headers, includes of hal/ or
-#     tools/ (comments and string literals are stripped first);
+#  1. sources: float/double (and __float128, _Complex) types and literals,
+#     floating-point builtins (__builtin_sqrt and kin), inline assembly,
+#     new/delete/malloc, throw/try, typeid/dynamic_cast, OS/libc/STL-allocating
+#     headers, includes of hal/ or tools/ (comments and string literals are
+#     stripped first);
 #  2. symbols: every undefined symbol of the engine libraries must be defined
 #     by another engine library or be on a short allowlist (mem*, the ARM EABI
 #     integer-division and memory helpers, the stack protector);
@@ -24,6 +26,13 @@ nm_tool=${HPE_NM:-nm}
 objdump_tool=${HPE_OBJDUMP:-objdump}
 arch=${HPE_ARCH:-x86_64}
 sanitize=${HPE_SANITIZE:-0}
+# HPE_RULES_SCOPE (a regex of mangled function names) with HPE_RULES_SCOPE_LIBS
+# (a regex of library file names): in those libraries only the matching
+# functions are checked, symbols by their relocations (for a library built
+# with -fkeep-inline-functions, which also emits the standard library's
+# inline functions that the engine never calls).
+scope=${HPE_RULES_SCOPE:-}
+scope_libs=${HPE_RULES_SCOPE_LIBS:-^$}
 
 if [ $# -lt 2 ]; then
   echo "usage: $0 ENGINE_SRC_DIR LIB.a [LIB.a ...]" >&2
@@ -41,16 +50,21 @@ while IFS= read -r -d '' f; do
     # strip comments and string/char literals, keeping line count
     $s =~ s{//[^\n]*|/\*.*?\*/|"(?:\\.|[^"\\\n])*"|'"'"'(?:\\.|[^'"'"'\\\n])+'"'"'}{ my $m=$&; my $n = ($m =~ tr/\n//); ($m =~ m{^"} ? q{""} : " ") . ("\n" x $n) }gse;
     my @l = split /\n/, $s, -1;
+    my @raw = split /\n/, $_, -1;  # include paths are string literals: checked before stripping
     for my $i (0..$#l) {
       my $t = $l[$i];
+      my $r = $raw[$i] // "";
       my @bad;
       push @bad, "floating-point type" if $t =~ /\b(float|double|_Float\d+|__fp16|__bf16)\b/;
       push @bad, "floating-point literal" if $t =~ /(?<![\w.])(\d[\d'"'"']*\.\d*|\.\d+)([eE][+-]?\d+)?[fFlL]?(?![\w.])/ || $t =~ /(?<![\w.])\d+[eE][+-]?\d+[fFlL]?\b/ || $t =~ /\b0[xX][\da-fA-F]*\.?[\da-fA-F]*[pP][+-]?\d+/;
       push @bad, "heap allocation" if $t =~ /\bnew\b|\b(malloc|calloc|realloc|aligned_alloc|posix_memalign|strdup|free)\s*\(/ || ($t =~ /\bdelete\b/ && $t !~ /=\s*delete\b/);
       push @bad, "exception" if $t =~ /\b(throw|try|catch)\b/;
       push @bad, "RTTI" if $t =~ /\b(typeid|dynamic_cast)\b/;
+      push @bad, "inline assembly" if $t =~ /\b(asm|__asm__|__asm)\b/;
+      push @bad, "floating-point builtin" if $t =~ /\b__builtin_(sqrt|cbrt|hypot|exp|exp2|expm1|log|log2|log10|log1p|pow|sin|cos|tan|asin|acos|atan|atan2|sinh|cosh|tanh|fabs|floor|ceil|round|lround|llround|trunc|rint|lrint|nearbyint|fmod|remainder|fma|fmin|fmax|copysign|frexp|ldexp|modf|huge_val|inf|nan|nans|isnan|isinf|isfinite|isnormal|signbit)[fl]?\b/;
+      push @bad, "floating-point type" if $t =~ /\b(__float128|__float80|__ibm128|_Complex|__complex__)\b/;
       push @bad, "forbidden header" if $t =~ /#\s*include\s*<(iostream|istream|ostream|fstream|sstream|cstdio|stdio\.h|cstdlib|stdlib\.h|cmath|math\.h|complex|random|thread|mutex|condition_variable|future|atomic|chrono|ctime|time\.h|string|vector|list|deque|map|set|unordered_map|unordered_set|memory|memory_resource|functional|regex|filesystem|exception|stdexcept|typeinfo|any|valarray|unistd\.h|fcntl\.h|pthread\.h|sys\/[\w.]+|new)>/;
-      push @bad, "engine/ must not include hal/ or tools/" if $t =~ /#\s*include\s*"(hal|tools)\//;
+      push @bad, "engine/ must not include hal/ or tools/" if $t =~ /#\s*include/ && $r =~ /#\s*include\s*"(hal|tools)\//;
       printf "%d: %s: %s\n", $i + 1, join(", ", @bad), $l[$i] =~ s/^\s+//r if @bad;
     }' "$f")
   if [ -n "$out" ]; then
@@ -65,7 +79,17 @@ trap 'rm -f "$defined" "$undefined"' EXIT
 for lib in "$@"; do
   if [ ! -f "$lib" ]; then fail "missing library $lib"; continue; fi
   "$nm_tool" --defined-only --format=posix "$lib" 2>/dev/null | awk 'NF >= 2 && $2 != "" {print $1}' >>"$defined"
-  "$nm_tool" --undefined-only --format=posix "$lib" 2>/dev/null | awk 'NF >= 2 && $NF != ":" && $2 ~ /^[Uw]$/ {print $1}' >>"$undefined"
+  if [ -n "$scope" ] && [[ "$(basename "$lib")" =~ $scope_libs ]]; then
+    # Only what the scoped functions' code refers to (their relocations).
+    "$objdump_tool" -dr "$lib" 2>/dev/null | awk -v scope="$scope" '
+      /^[0-9a-f]+ <.*>:$/ { fn = $2; inside = (fn ~ scope); next }
+      inside && /^[ \t]+[0-9a-f]+: R_[A-Z0-9_]+[ \t]/ {
+        sym = $NF; sub(/[-+]0x[0-9a-f]+$/, "", sym)
+        if (sym !~ /^\./) print sym
+      }' >>"$undefined"
+  else
+    "$nm_tool" --undefined-only --format=posix "$lib" 2>/dev/null | awk 'NF >= 2 && $NF != ":" && $2 ~ /^[Uw]$/ {print $1}' >>"$undefined"
+  fi
 done
 sort -u -o "$defined" "$defined"
 allow='^(memcpy|memmove|memset|memcmp|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_|__aeabi_(memcpy[48]?|memmove[48]?|memset[48]?|memclr[48]?|u?idiv|u?idivmod|u?ldivmod|llsl|llsr|lasr|lmul|u?lcmp)|__(u?div|u?mod|popcount|clz|ctz)[sd]i[23]|__(u?div|u?mod)di3)$'
@@ -97,7 +121,8 @@ esac
 if [ -n "$pat" ]; then
   for lib in "$@"; do
     [ -f "$lib" ] || continue
-    hits=$("$objdump_tool" -d --no-show-raw-insn "$lib" 2>/dev/null | awk -v pat="$pat" -v arm="$arch" '
+    hits=$("$objdump_tool" -d --no-show-raw-insn "$lib" 2>/dev/null | awk -v pat="$pat" -v arm="$arch" \
+        -v scope="$scope" -v scope_libs="$scope_libs" -v base="$(basename "$lib")" '
       /^[0-9a-f]+ <.*>:$/ { fn = $2 }
       /^In archive|^$/ { next }
       /file format/ { obj = $1; sub(/:$/, "", obj); next }
@@ -108,7 +133,7 @@ if [ -n "$pat" ]; then
         while (i <= n && w[i] ~ /^(rep|repz|repe|repnz|repne|lock|notrack|bnd|data16|addr32|cs|ds|es|ss|fs|gs|\{.*\})$/) i++
         m = w[i]
         ops = substr(line, index(line, m) + length(m))
-        bad = (m ~ pat)
+        bad = (m ~ pat) && (scope == "" || base !~ scope_libs || fn ~ scope)
         # (s-registers alone prove nothing: GCC parks integers in them under
         # register pressure and stores NEON integer lanes through them.)
         if (bad) printf "%s %s: %s\n", obj, fn, line

@@ -9,15 +9,13 @@
 
 namespace hpe::pose::kernels {
 
-bool Avx2Usable() {
+__attribute__((target("xsave"))) bool Avx2Usable() {
   unsigned a = 0, b = 0, c = 0, d = 0;
   if (__get_cpuid(1, &a, &b, &c, &d) == 0) return false;
   const bool osxsave = (c & (1u << 27)) != 0, avx = (c & (1u << 28)) != 0;
   if (!osxsave || !avx) return false;
-  unsigned xlo = 0, xhi = 0;
-  __asm__ volatile("xgetbv" : "=a"(xlo), "=d"(xhi) : "c"(0));
-  (void)xhi;
-  if ((xlo & 6u) != 6u) return false;  // XMM and YMM state saved by the OS
+  const uint64_t xcr0 = _xgetbv(0);
+  if ((xcr0 & 6u) != 6u) return false;  // XMM and YMM state saved by the OS
   if (__get_cpuid_count(7, 0, &a, &b, &c, &d) == 0) return false;
   return (b & (1u << 5)) != 0;
 }

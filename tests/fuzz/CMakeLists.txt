@@ -36,15 +36,15 @@ hpe_fuzz_target(fuzz_pose_model SOURCES fuzz_pose_model.cpp LIBS hpe_pose hpe_to
 hpe_fuzz_target(fuzz_deinterlace SOURCES fuzz_deinterlace.cpp LIBS hpe_camera_decode SMOKE_RUNS 300000)
 hpe_fuzz_target(fuzz_uvc_payload SOURCES fuzz_uvc_payload.cpp LIBS hpe_hal_uvc_payload SMOKE_RUNS 300000)
 # The host readers of files users hand to hpe synth, hpe stereo and the stereo quality tests: the
-# glTF head scan and its texture (built here from tools/synth's sources, so that the fuzz preset,
+# glTF head scan and its texture (sources in tests/synth, built here with tools/synth's, so that the fuzz preset,
 # which has no host subcommands, fuzzes them too), 16-bit PGM, a Middlebury set's info.txt, and the
 # command-line parser.
 find_package(Eigen3 3.3 QUIET NO_MODULE)
 find_package(JPEG QUIET)
 if(TARGET Eigen3::Eigen)
-hpe_fuzz_target(fuzz_glb SOURCES fuzz_glb.cpp ${PROJECT_SOURCE_DIR}/tools/synth/scan.cpp
+hpe_fuzz_target(fuzz_glb SOURCES ${PROJECT_SOURCE_DIR}/tests/synth/fuzz_glb.cpp ${PROJECT_SOURCE_DIR}/tools/synth/scan.cpp
   ${PROJECT_SOURCE_DIR}/tools/synth/mesh.cpp LIBS hpe_tools_common Eigen3::Eigen SMOKE_RUNS 30000)
-hpe_fuzz_target(fuzz_texture SOURCES fuzz_texture.cpp ${PROJECT_SOURCE_DIR}/tools/synth/scan.cpp
+hpe_fuzz_target(fuzz_texture SOURCES ${PROJECT_SOURCE_DIR}/tests/synth/fuzz_texture.cpp ${PROJECT_SOURCE_DIR}/tools/synth/scan.cpp
   ${PROJECT_SOURCE_DIR}/tools/synth/mesh.cpp LIBS hpe_tools_common Eigen3::Eigen SMOKE_RUNS 20000)
   foreach(t fuzz_glb fuzz_texture)
     if(JPEG_FOUND)
