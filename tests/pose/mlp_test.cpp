@@ -64,8 +64,15 @@ TEST(MlpKernels, Names) {
   EXPECT_STREQ(kernels::Sse2OrNeonMlpKernels().name, "sse2");
 #elif defined(__ARM_NEON)
   EXPECT_STREQ(kernels::Sse2OrNeonMlpKernels().name, "neon");
+#else
+  FAIL() << "no SIMD networks on this target";
 #endif
   std::printf("SimdMlpKernels() on this CPU: %s\n", kernels::SimdMlpKernels().name);
+  // The one chosen is a SIMD set, AVX2 where this CPU has it.
+  EXPECT_STRNE(kernels::SimdMlpKernels().name, "scalar");
+#if defined(HPE_POSE_HAVE_AVX2_KERNEL)
+  if (kernels::Avx2Usable()) EXPECT_STREQ(kernels::SimdMlpKernels().name, "avx2");
+#endif
 }
 
 std::vector<const MlpKernelSet*> Twins() {

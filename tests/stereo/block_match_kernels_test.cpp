@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/core/prng.h"
+#include "engine/stereo/stereo_matcher.h"
 
 namespace hpe::stereo::kernels {
 namespace {
@@ -14,13 +16,18 @@ namespace {
 const KernelSet& S() { return ScalarKernels(); }
 const KernelSet& V() { return SimdKernels(); }
 
+// Every target the product is built for has a SIMD path, and it is the one
+// SimdKernels() gives (no silent fallback to the scalar twins).
 TEST(StereoKernels, SimdPathIsNamed) {
   EXPECT_STREQ(S().name, "scalar");
 #if defined(__SSE2__)
   EXPECT_STREQ(V().name, "sse2");
 #elif defined(__ARM_NEON)
   EXPECT_STREQ(V().name, "neon");
+#else
+  FAIL() << "no SIMD kernels on this target: SimdKernels() is " << V().name;
 #endif
+  EXPECT_STRNE(V().name, "scalar");
 }
 
 TEST(StereoKernels, PopcountMatchesBitLoop) {
@@ -55,6 +62,28 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
   V().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
+  // The largest costs the matcher can meet: prefiltered values 0 against 2 * 31
+  // (SAD 62 a pixel), census codes of 62 opposite bits, column sums at the
+  // window's maximum (kMaxWindowCost) before the update.
+  for (size_t i = 0; i < la.size(); ++i) la[i] = i % 2 ? 62 : 0;
+  for (size_t i = 0; i < ra.size(); ++i) ra[i] = i % 2 ? 0 : 62;
+  for (auto& x : ls) x = 31;
+  for (auto& x : rs) x = 31;
+  for (size_t i = 0; i < la64.size(); ++i) la64[i] = i % 2 ? (uint64_t{1} << 62) - 1 : 0;
+  for (size_t i = 0; i < ra64.size(); ++i) ra64[i] = i % 2 ? 0 : (uint64_t{1} << 62) - 1;
+  for (auto& x : ls64) x = 0;
+  for (auto& x : rs64) x = 0;
+  for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
+  b = a;
+  S().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, a.data());
+  V().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, b.data());
+  ASSERT_EQ(a, b);
+  for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
+  b = a;
+  S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
+  V().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
+  ASSERT_EQ(a, b);
+  EXPECT_EQ(*std::max_element(a.begin(), a.end()), kMaxWindowCost);
 }
 
 TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
@@ -133,7 +162,13 @@ TEST_P(KernelTwins, AggregateRow) {
   Pcg32 rng(300u + static_cast<uint64_t>(nd));
   std::vector<int16_t> colsum(static_cast<size_t>(w) * nd);
   for (int round = 0; round < 6; ++round) {
-    for (auto& v : colsum) v = static_cast<int16_t>(round % 2 ? rng.NextBelow(1300) : rng.NextBelow(3));
+    // Rounds 4 and 5: column sums at the largest a window can hold (the row's
+    // window sums then reach kMaxWindowCost).
+    const int32_t top = kMaxWindowCost / (2 * r + 1);
+    for (auto& v : colsum) {
+      v = static_cast<int16_t>(round >= 4 ? top - static_cast<int32_t>(rng.NextBelow(round == 4 ? 1 : 40))
+                                          : (round % 2 ? rng.NextBelow(1300) : rng.NextBelow(3)));
+    }
     for (bool rb : {false, true}) {
       std::vector<int16_t> s1(nd), s2(nd), c1(w + nd, INT16_MAX), k1(w + nd, 0);
       std::vector<int16_t> c2 = c1, k2 = k1;
@@ -155,7 +190,9 @@ TEST_P(KernelTwins, AggregateRow) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 64, 128));
+// Every disparity count the matcher takes (16..128 in steps of 16): the SIMD
+// kernels have unrolled cases for each.
+INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 48, 64, 80, 96, 112, 128));
 
 }  // namespace
 }  // namespace hpe::stereo::kernels

@@ -394,6 +394,14 @@ TEST(CalibRectify, StridedViewsWork) {
 // fraction, row lengths that are and are not multiples of 8, sources from
 // 2 px wide, unaligned table bytes and padded rows.
 TEST(CalibRectify, SimdRemapRowEqualsScalarReference) {
+  // The twin compared is a SIMD row on every target built for (no silent scalar fallback).
+#if defined(__SSE2__)
+  EXPECT_STREQ(remap::SimdRemapName(), "sse2");
+#elif defined(__ARM_NEON)
+  EXPECT_STREQ(remap::SimdRemapName(), "neon");
+#else
+  FAIL() << "no SIMD remap row on this target: " << remap::SimdRemapName();
+#endif
   Pcg32 rng(2024);
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial) {

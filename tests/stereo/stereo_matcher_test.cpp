@@ -177,6 +177,33 @@ TEST_P(CostTest, ReferenceAndSimdMatchersAgree) {
   EXPECT_EQ(a.c, b.c);
 }
 
+// The whole matcher, SIMD against the scalar reference kernels, at every
+// disparity count (16..128), with and without the left-right check, over the
+// whole frame and in ROI mode; and the matcher really runs the SIMD kernels.
+TEST_P(CostTest, ReferenceAndSimdMatchersAgreeAtEveryRangeAndInRoiMode) {
+  const Pair p = test::OcclusionPair(200, 48, 2, 21, 60, 150, 8, 40);
+  for (int nd = 16; nd <= 128; nd += 16) {
+    for (const bool lr : {false, true}) {
+      MatcherParams mp = Base(GetParam());
+      mp.num_disparities = nd;
+      mp.block_size = nd % 32 == 0 ? 9 : 5;
+      mp.lr_check = lr;
+      ASSERT_EQ(g_m.Init(mp), Status::kOk);
+      EXPECT_STRNE(g_m.kernel_name(), "scalar");
+      mp.reference_kernels = true;
+      ASSERT_EQ(g_m2.Init(mp), Status::kOk);
+      ASSERT_STREQ(g_m2.kernel_name(), "scalar");
+      const Out a = Match(g_m, p), b = Match(g_m2, p);
+      ASSERT_EQ(a.d, b.d) << "nd " << nd << " lr " << lr;
+      ASSERT_EQ(a.c, b.c) << "nd " << nd << " lr " << lr;
+      const Rect roi{150 - nd / 2, 6, 44, 30};
+      const Out ra = Match(g_m, p, &roi), rb = Match(g_m2, p, &roi);
+      ASSERT_EQ(ra.d, rb.d) << "ROI, nd " << nd << " lr " << lr;
+      ASSERT_EQ(ra.c, rb.c) << "ROI, nd " << nd << " lr " << lr;
+    }
+  }
+}
+
 TEST_P(CostTest, NoHeapDuringCompute) {
   const Pair p = test::ShiftedPair(64, 32, 5, 4);
   MatcherParams mp = Base(GetParam());
