@@ -28,7 +28,9 @@
 //
 // Left-right check: the right view's winner for right pixel q is the
 // disparity of least window cost over the left pixels q + d (ties: smallest d)
-// with LrMode::kFull; with LrMode::kWinners only the left pixels whose own
+// with LrMode::kFull (every column from r on competes, also those left of the
+// output: their candidates read right pixels beyond the image's left edge as
+// its first column); with LrMode::kWinners only the left pixels whose own
 // winner is q and that passed the texture and uniqueness tests compete (ties:
 // leftmost). A left pixel is kept when its disparity
 // and that winner differ by at most lr_max_diff pixels.
