@@ -2,7 +2,9 @@
 
 #include "tools/common/cli.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -41,8 +43,16 @@ bool LoadStereoSet(const std::string& dir, const std::string& name, StereoSet* o
   if (!io::ReadPnm(dir + "/left.pgm", &out->left, error, 1)) return false;
   if (!io::ReadPnm(dir + "/right.pgm", &out->right, error, 1)) return false;
   if (!io::ReadPnm(dir + "/gt_left.pgm", &out->gt, error, 1)) return false;
-  if (!io::ReadPnm(dir + "/mask_nonocc.pgm", &out->mask_nonocc, error, 1)) return false;
-  if (!io::ReadPnm(dir + "/mask_all.pgm", &out->mask_all, error, 1)) return false;
+  // Sets without masks (most of the 2001 ones): every pixel is evaluated where the GT is known.
+  out->has_masks = std::filesystem::exists(dir + "/mask_nonocc.pgm") || std::filesystem::exists(dir + "/mask_all.pgm");
+  if (out->has_masks) {
+    if (!io::ReadPnm(dir + "/mask_nonocc.pgm", &out->mask_nonocc, error, 1)) return false;
+    if (!io::ReadPnm(dir + "/mask_all.pgm", &out->mask_all, error, 1)) return false;
+  } else {
+    out->mask_all = out->left;
+    std::fill(out->mask_all.pixels.begin(), out->mask_all.pixels.end(), uint8_t{255});
+    out->mask_nonocc = out->mask_all;
+  }
   for (const io::Image* im : {&out->right, &out->gt, &out->mask_nonocc, &out->mask_all}) {
     if (im->width != out->left.width || im->height != out->left.height) {
       *error = dir + ": the images are not all of left.pgm's size " + std::to_string(out->left.width) + "x" +

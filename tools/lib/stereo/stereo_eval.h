@@ -16,9 +16,11 @@ struct StereoSet {
   std::string name;
   io::Image left, right, gt, mask_nonocc, mask_all;
   int gt_scale = 1;
+  bool has_masks = true;  // false: no mask files; both masks are all 255 (every known-GT pixel)
 };
 
-// Reads the set (every image of left.pgm's size); gt_scale from
+// Reads the set (every image of left.pgm's size; without mask files both
+// masks are all 255); gt_scale from
 // <dir>/info.txt ("GT scale: disparity = value / N").
 bool LoadStereoSet(const std::string& dir, const std::string& name, StereoSet* out, std::string* error);
 // The info.txt rule: the first line holding "GT scale: disparity = value / "
