@@ -26,6 +26,24 @@ add_library(hpe_heap_guard OBJECT support/heap_guard.cpp)
 target_include_directories(hpe_heap_guard PUBLIC ${PROJECT_SOURCE_DIR})
 
 # hpe_test(NAME SOURCES ... LIBS ...): one gtest executable, each case a ctest test.
+# hpe_expect_failure(NAME EXIT MATCH COMMAND...): a command-line test that
+# passes only when the command exits with EXIT and says MATCH
+# (tests/support/expect_failure.cmake). COMMAND's first word may be a target.
+function(hpe_expect_failure name exit match)
+  set(cmd "")
+  foreach(a IN LISTS ARGN)
+    if(TARGET ${a})
+      list(APPEND cmd $<TARGET_FILE:${a}>)
+    else()
+      list(APPEND cmd ${a})
+    endif()
+  endforeach()
+  string(REPLACE ";" "\\;" cmd_escaped "${cmd}")
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXIT=${exit} "-DMATCH=${match}" "-DCMD=${cmd}"
+           "-DEMU=${CMAKE_CROSSCOMPILING_EMULATOR}" -P ${PROJECT_SOURCE_DIR}/tests/support/expect_failure.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS cli)
+endfunction()
+
 function(hpe_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:hpe_heap_guard>)

@@ -27,14 +27,13 @@ if(HPE_HAVE_PUGIXML AND EXISTS ${_cv_cascades}/haarcascade_frontalface_default.x
   add_test(NAME hpe.cascade_alt2 COMMAND hpe cascade ${_cv_cascades}/haarcascade_frontalface_alt2.xml
            -o ${CMAKE_BINARY_DIR}/face/frontalface_alt2.blob)
   set_tests_properties(hpe.cascade_alt2 PROPERTIES PASS_REGULAR_EXPRESSION "20x20 window, 20 stages, 1047 trees")
-  add_test(NAME hpe.cascade_refuses_tilted COMMAND hpe cascade ${_cv_cascades}/haarcascade_eye_tree_eyeglasses.xml
-           -o ${CMAKE_BINARY_DIR}/face/refused.blob)
-  set_tests_properties(hpe.cascade_refuses_tilted PROPERTIES WILL_FAIL TRUE)
-  set_tests_properties(hpe.cascade_default hpe.cascade_alt2 hpe.cascade_refuses_tilted PROPERTIES LABELS cli)
+  hpe_expect_failure(hpe.cascade_refuses_tilted 1 "feature 0 uses tilted \\(45 degree\\) rectangles"
+                     hpe cascade ${_cv_cascades}/haarcascade_eye_tree_eyeglasses.xml -o ${CMAKE_BINARY_DIR}/face/refused.blob)
+  set_tests_properties(hpe.cascade_default hpe.cascade_alt2 PROPERTIES LABELS cli)
 endif()
 if(HPE_HAVE_PUGIXML)
-  add_test(NAME hpe.cascade_refuses_garbage COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/README.md -o ${CMAKE_BINARY_DIR}/face/x.blob)
-  set_tests_properties(hpe.cascade_refuses_garbage PROPERTIES WILL_FAIL TRUE LABELS cli)
+  hpe_expect_failure(hpe.cascade_refuses_garbage 1 "README.md: XML: line [0-9]+"
+                     hpe cascade ${PROJECT_SOURCE_DIR}/README.md -o ${CMAKE_BINARY_DIR}/face/x.blob)
   add_test(NAME hpe.cascade_refuses_malformed_xml COMMAND hpe cascade ${PROJECT_SOURCE_DIR}/tests/face/malformed_cascade.xml
            -o ${CMAKE_BINARY_DIR}/face/x.blob)
   set_tests_properties(hpe.cascade_refuses_malformed_xml PROPERTIES LABELS cli

@@ -22,7 +22,7 @@ set_tests_properties(hpe.calib_write_example PROPERTIES FIXTURES_SETUP calib_ini
 set_tests_properties(hpe.calib_example PROPERTIES FIXTURES_REQUIRED calib_ini FIXTURES_SETUP calib_blob)
 set_tests_properties(hpe.calib_check PROPERTIES FIXTURES_REQUIRED calib_blob
   PASS_REGULAR_EXPRESSION "image: +640x480.*focal length: +515.*baseline: +89")
-add_test(NAME hpe.calib_rejects_garbage COMMAND hpe calib ${PROJECT_SOURCE_DIR}/CMakeLists.txt -o ${CMAKE_BINARY_DIR}/tests/garbage.blob)
-set_tests_properties(hpe.calib_rejects_garbage PROPERTIES WILL_FAIL TRUE)
+hpe_expect_failure(hpe.calib_rejects_garbage 1 "CMakeLists.txt: line 1: not an SVS calibration file"
+                   hpe calib ${PROJECT_SOURCE_DIR}/CMakeLists.txt -o ${CMAKE_BINARY_DIR}/tests/garbage.blob)
 set_tests_properties(hpe.calib_help hpe.calib_write_example hpe.calib_example hpe.calib_check
   hpe.calib_rejects_garbage PROPERTIES LABELS cli)

@@ -16,8 +16,7 @@ endif()
 # The hpe program itself, as a user runs it (under qemu in the cross builds).
 add_test(NAME hpe.help COMMAND hpe --help)
 set_tests_properties(hpe.help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe COMMAND.*run.*info")
-add_test(NAME hpe.unknown_command_is_usage_error COMMAND hpe frobnicate)
-set_tests_properties(hpe.unknown_command_is_usage_error PROPERTIES WILL_FAIL TRUE)
+hpe_expect_failure(hpe.unknown_command_is_usage_error 2 "unknown command 'frobnicate'" hpe frobnicate)
 add_test(NAME hpe.info COMMAND hpe info)
 set_tests_properties(hpe.info PROPERTIES PASS_REGULAR_EXPRESSION "architecture:.*simd:.*board profile:.*blob container: +version 1.*memory plan.*pipeline static memory: [0-9]+ bytes.*self-test hash: +0x[0-9a-f]+")
 add_test(NAME hpe.run_default COMMAND hpe run --quiet)
@@ -53,8 +52,8 @@ set_tests_properties(hpe.every_subcommand_help PROPERTIES PASS_REGULAR_EXPRESSIO
   LABELS cli)
 add_test(NAME hpe.run_help COMMAND hpe run --help)
 set_tests_properties(hpe.run_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: hpe run")
-add_test(NAME hpe.blob_info_rejects_garbage COMMAND hpe blob info ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(hpe.blob_info_rejects_garbage PROPERTIES WILL_FAIL TRUE)
+hpe_expect_failure(hpe.blob_info_rejects_garbage 1 "README.md is not a valid blob: blob_bad_magic"
+                   hpe blob info ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(hpe.help hpe.unknown_command_is_usage_error hpe.info hpe.run_default hpe.run_help
   hpe.blob_info_rejects_garbage PROPERTIES LABELS cli)
 

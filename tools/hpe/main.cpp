@@ -34,7 +34,7 @@ constexpr Command kCommands[] = {
 #if HPE_HOST_TOOLS_ON
     {"synth", "synthetic stereo head sequences with exact pose, disparity and head masks",
      hpe::tools::RunSynth},
-    {"bench", "benchmarks: stereo, detect (the engine vs OpenCV in one run: time ratios, quality), face",
+    {"bench", "benchmarks: stereo, detect (vs OpenCV: time, quality), face, pose, kalman, board (insns under qemu)",
      hpe::tools::RunBench},
     {"train", "head-pose networks from the engine's own patterns (Eigen) -> int8 model blob",
      hpe::tools::RunTrain},
