@@ -8,11 +8,13 @@ namespace {
 
 constexpr int64_t kMaxStageMagnitude = int64_t{1} << 30;
 
-Status ParseFeatures(ByteReader* r, Cascade* c) {
+Status ParseFeatures(ByteReader* r, Cascade* c, Refusal* why) {
   for (int32_t i = 0; i < c->feature_count; ++i) {
     HaarFeature& f = c->features[i];
     f.rect_count = r->U8();
-    if (f.rect_count < 1 || f.rect_count > kMaxCascadeRects) return Status::kMalformed;
+    if (f.rect_count < 1 || f.rect_count > kMaxCascadeRects) {
+      return Refuse(why, Status::kMalformed, "feature rect_count", f.rect_count, 1, kMaxCascadeRects);
+    }
     for (int32_t k = 0; k < kMaxCascadeRects; ++k) {
       HaarRect& h = f.rects[k];
       h.x = r->U8();
@@ -21,12 +23,12 @@ Status ParseFeatures(ByteReader* r, Cascade* c) {
       h.h = r->U8();
       h.weight = r->I8();
       if (k < f.rect_count) {
-        if (h.w < 1 || h.h < 1 || h.weight == 0) return Status::kMalformed;
+        if (h.w < 1 || h.h < 1 || h.weight == 0) return Refuse(why, Status::kMalformed, "feature rectangle (empty or weight 0)");
         if (int32_t{h.x} + h.w > c->window_width || int32_t{h.y} + h.h > c->window_height) {
-          return Status::kMalformed;
+          return Refuse(why, Status::kMalformed, "feature rectangle (outside the window)");
         }
       } else if (h.x != 0 || h.y != 0 || h.w != 0 || h.h != 0 || h.weight != 0) {
-        return Status::kMalformed;
+        return Refuse(why, Status::kMalformed, "unused feature rectangle (not zero)");
       }
     }
     // |F| bound: sum |weight| * area * 255 must stay below 2^(62 - shift).
@@ -37,14 +39,16 @@ Status ParseFeatures(ByteReader* r, Cascade* c) {
       bound += wabs * h.w * h.h * 255;
     }
     const int shift = c->node_frac_bits + kNfFracBits;
-    if (bound >= (int64_t{1} << (62 - shift)) || bound > INT32_MAX) return Status::kMalformed;
+    if (bound >= (int64_t{1} << (62 - shift)) || bound > INT32_MAX) {
+      return Refuse(why, Status::kMalformed, "feature weight x area bound", bound, 0, INT32_MAX);
+    }
   }
   return Status::kOk;
 }
 
 }  // namespace
 
-Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
+Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out, Refusal* why) {
   if (out == nullptr) return Status::kInvalidArgument;
   ByteReader r(payload);
   Cascade* c = out;
@@ -58,27 +62,44 @@ Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
   c->node_frac_bits = r.U8();
   c->leaf_frac_bits = r.U8();
   const uint16_t reserved = r.U16();
-  if (!r.ok()) return Status::kMalformed;
-  if (reserved != 0) return Status::kMalformed;
+  if (!r.ok()) return Refuse(why, Status::kMalformed, "header (truncated)");
+  if (reserved != 0) return Refuse(why, Status::kMalformed, "reserved", reserved, 0, 0);
   // Windows of 3x3 or more: the normalisation rectangle needs an inner pixel.
-  if (c->window_width < 3 || c->window_height < 3) return Status::kMalformed;
-  if (c->window_width > kMaxCascadeWindow || c->window_height > kMaxCascadeWindow) {
-    return Status::kCapacityExceeded;
+  const auto count = [why](const char* field, int64_t v, int64_t lo, int64_t hi) {
+    return Refuse(why, v < lo ? Status::kMalformed : Status::kCapacityExceeded, field, v, lo, hi);
+  };
+  if (c->window_width < 3 || c->window_width > kMaxCascadeWindow) {
+    return count("window_width", c->window_width, 3, kMaxCascadeWindow);
   }
-  if (c->stage_count < 1 || c->feature_count < 1 || trees < 1 || nodes < 1) return Status::kMalformed;
-  if (c->stage_count > kMaxCascadeStages || c->feature_count > kMaxCascadeFeatures ||
-      trees > static_cast<uint32_t>(kMaxCascadeTrees) || nodes > static_cast<uint32_t>(kMaxCascadeNodes)) {
-    return Status::kCapacityExceeded;
+  if (c->window_height < 3 || c->window_height > kMaxCascadeWindow) {
+    return count("window_height", c->window_height, 3, kMaxCascadeWindow);
   }
-  if (leaves != nodes + trees) return Status::kMalformed;
-  if (c->node_frac_bits > kMaxNodeFracBits || c->leaf_frac_bits > 30) return Status::kMalformed;
+  if (c->stage_count < 1 || c->stage_count > kMaxCascadeStages) {
+    return count("stage_count", c->stage_count, 1, kMaxCascadeStages);
+  }
+  if (c->feature_count < 1 || c->feature_count > kMaxCascadeFeatures) {
+    return count("feature_count", c->feature_count, 1, kMaxCascadeFeatures);
+  }
+  if (trees < 1 || trees > static_cast<uint32_t>(kMaxCascadeTrees)) return count("tree_count", trees, 1, kMaxCascadeTrees);
+  if (nodes < 1 || nodes > static_cast<uint32_t>(kMaxCascadeNodes)) return count("node_count", nodes, 1, kMaxCascadeNodes);
+  if (leaves != nodes + trees) {
+    return Refuse(why, Status::kMalformed, "leaf_count (nodes + trees)", leaves, int64_t{nodes} + trees,
+                  int64_t{nodes} + trees);
+  }
+  if (c->node_frac_bits > kMaxNodeFracBits) {
+    return Refuse(why, Status::kMalformed, "node_frac_bits", c->node_frac_bits, 0, kMaxNodeFracBits);
+  }
+  if (c->leaf_frac_bits > 30) return Refuse(why, Status::kMalformed, "leaf_frac_bits", c->leaf_frac_bits, 0, 30);
   c->tree_count = static_cast<int32_t>(trees);
   c->node_count = static_cast<int32_t>(nodes);
   c->leaf_count = static_cast<int32_t>(leaves);
   // Exact size before reading the sections.
   const size_t expect = CascadePayloadBytes(static_cast<size_t>(c->stage_count), trees, nodes,
                                             static_cast<size_t>(c->feature_count));
-  if (payload.size() != expect) return Status::kMalformed;
+  if (payload.size() != expect) {
+    return Refuse(why, Status::kMalformed, "payload size", static_cast<int64_t>(payload.size()),
+                  static_cast<int64_t>(expect), static_cast<int64_t>(expect));
+  }
 
   int32_t tree_sum = 0;
   for (int32_t s = 0; s < c->stage_count; ++s) {
@@ -86,26 +107,29 @@ Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
     st.tree_count = r.U16();
     const uint16_t res = r.U16();
     st.threshold = r.I32();
-    if (res != 0 || st.tree_count < 1) return Status::kMalformed;
+    if (res != 0) return Refuse(why, Status::kMalformed, "stage reserved", res, 0, 0);
+    if (st.tree_count < 1) return Refuse(why, Status::kMalformed, "stage tree_count", st.tree_count, 1, c->tree_count);
     st.first_tree = static_cast<uint16_t>(tree_sum);
     tree_sum += st.tree_count;
-    if (tree_sum > c->tree_count) return Status::kMalformed;
+    if (tree_sum > c->tree_count) return Refuse(why, Status::kMalformed, "stages' trees", tree_sum, c->tree_count, c->tree_count);
   }
-  if (tree_sum != c->tree_count) return Status::kMalformed;
+  if (tree_sum != c->tree_count) return Refuse(why, Status::kMalformed, "stages' trees", tree_sum, c->tree_count, c->tree_count);
 
   int32_t node_sum = 0;
   c->stumps_only = true;
   for (int32_t t = 0; t < c->tree_count; ++t) {
     CascadeTree& tr = c->trees[t];
     tr.node_count = r.U8();
-    if (tr.node_count < 1 || tr.node_count > kMaxCascadeTreeNodes) return Status::kMalformed;
+    if (tr.node_count < 1 || tr.node_count > kMaxCascadeTreeNodes) {
+      return Refuse(why, Status::kMalformed, "tree node_count", tr.node_count, 1, kMaxCascadeTreeNodes);
+    }
     if (tr.node_count != 1) c->stumps_only = false;
     tr.first_node = static_cast<uint16_t>(node_sum);
     tr.first_leaf = static_cast<uint16_t>(node_sum + t);
     node_sum += tr.node_count;
-    if (node_sum > c->node_count) return Status::kMalformed;
+    if (node_sum > c->node_count) return Refuse(why, Status::kMalformed, "trees' nodes", node_sum, c->node_count, c->node_count);
   }
-  if (node_sum != c->node_count) return Status::kMalformed;
+  if (node_sum != c->node_count) return Refuse(why, Status::kMalformed, "trees' nodes", node_sum, c->node_count, c->node_count);
 
   for (int32_t t = 0; t < c->tree_count; ++t) {
     const CascadeTree& tr = c->trees[t];
@@ -115,26 +139,28 @@ Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
       n.left = r.I16();
       n.right = r.I16();
       n.threshold = r.I32();
-      if (n.feature >= c->feature_count) return Status::kMalformed;
+      if (n.feature >= c->feature_count) return Refuse(why, Status::kMalformed, "node feature", n.feature, 0, c->feature_count - 1);
       const int16_t children[2] = {n.left, n.right};
       for (const int16_t child : children) {
         if (child > 0) {
-          if (child <= i || child >= tr.node_count) return Status::kMalformed;
+          if (child <= i || child >= tr.node_count) return Refuse(why, Status::kMalformed, "node child", child, i + 1, tr.node_count - 1);
         } else if (-int32_t{child} > tr.node_count) {
-          return Status::kMalformed;
+          return Refuse(why, Status::kMalformed, "node leaf", -int32_t{child}, 0, tr.node_count);
         }
       }
     }
   }
   for (int32_t i = 0; i < c->leaf_count; ++i) c->leaves[i] = r.I32();
-  HPE_RETURN_IF_ERROR(ParseFeatures(&r, c));
-  if (!r.ok() || r.remaining() != 0) return Status::kMalformed;
+  HPE_RETURN_IF_ERROR(ParseFeatures(&r, c, why));
+  if (!r.ok() || r.remaining() != 0) return Refuse(why, Status::kMalformed, "payload (bytes left over)");
 
   // Overflow bounds per stage: sum of the largest |leaf| of each tree.
   for (int32_t s = 0; s < c->stage_count; ++s) {
     const CascadeStage& st = c->stages[s];
     const int64_t thr = st.threshold;
-    if (thr > kMaxStageMagnitude || thr < -kMaxStageMagnitude) return Status::kMalformed;
+    if (thr > kMaxStageMagnitude || thr < -kMaxStageMagnitude) {
+      return Refuse(why, Status::kMalformed, "stage threshold", thr, -kMaxStageMagnitude, kMaxStageMagnitude);
+    }
     int64_t bound = 0;
     for (int32_t t = st.first_tree; t < st.first_tree + st.tree_count; ++t) {
       const CascadeTree& tr = c->trees[t];
@@ -145,17 +171,17 @@ Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out) {
         if (a > m) m = a;
       }
       bound += m;
-      if (bound > kMaxStageMagnitude) return Status::kMalformed;
+      if (bound > kMaxStageMagnitude) return Refuse(why, Status::kMalformed, "stage leaf sum", bound, 0, kMaxStageMagnitude);
     }
   }
   return Status::kOk;
 }
 
-Status LoadCascadeBlob(std::span<const uint8_t> blob, Cascade* out) {
+Status LoadCascadeBlob(std::span<const uint8_t> blob, Cascade* out, Refusal* why) {
   if (out == nullptr) return Status::kInvalidArgument;
   BlobView v;
   HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kCascade, kCascadePayloadVersion, &v));
-  return ParseCascadePayload(v.payload, out);
+  return ParseCascadePayload(v.payload, out, why);
 }
 
 }  // namespace hpe::face

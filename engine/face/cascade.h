@@ -52,6 +52,7 @@
 #include <cstdint>
 #include <span>
 
+#include "engine/core/refusal.h"
 #include "engine/core/status.h"
 
 namespace hpe::face {
@@ -127,10 +128,11 @@ struct Cascade {
 // unspecified but safe state and the status says why: kMalformed for bad
 // counts, indices, rects or sizes, kCapacityExceeded for counts above the
 // capacities, kInvalidArgument for a null out.
-Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out);
+// why (optional): the field refused, with its value and range (core/refusal.h).
+Status ParseCascadePayload(std::span<const uint8_t> payload, Cascade* out, Refusal* why = nullptr);
 
 // Parses a whole blob (container checks first, kind kCascade, version 1).
-Status LoadCascadeBlob(std::span<const uint8_t> blob, Cascade* out);
+Status LoadCascadeBlob(std::span<const uint8_t> blob, Cascade* out, Refusal* why = nullptr);
 
 // Bytes of a payload with these counts (for writers).
 constexpr size_t CascadePayloadBytes(size_t stages, size_t trees, size_t nodes, size_t features) {

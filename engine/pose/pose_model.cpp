@@ -22,7 +22,7 @@ namespace {
 
 bool ShiftOk(int32_t s) { return s >= -31 && s <= 30; }
 
-Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNoise* noise) {
+Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNoise* noise, Refusal* why) {
   const int32_t hidden = r.U16();
   const uint16_t reserved = r.U16();
   const int16_t at0 = r.I16(), at1 = r.I16();
@@ -33,11 +33,14 @@ Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNois
   net->m2 = r.I32();
   net->s2 = r.I8();
   const uint8_t r0 = r.U8(), r1 = r.U8(), r2 = r.U8();
-  if (!r.ok()) return Status::kMalformed;
-  if (hidden < 1) return Status::kMalformed;
-  if (hidden > kMaxHidden) return Status::kCapacityExceeded;
-  if (reserved != 0 || r0 != 0 || r1 != 0 || r2 != 0) return Status::kMalformed;
-  if (at0 == at1 || net->m2 < 0 || !ShiftOk(net->s2)) return Status::kMalformed;
+  if (!r.ok()) return Refuse(why, Status::kMalformed, "network header (truncated)");
+  if (hidden < 1 || hidden > kMaxHidden) {
+    return Refuse(why, hidden < 1 ? Status::kMalformed : Status::kCapacityExceeded, "hidden units", hidden, 1, kMaxHidden);
+  }
+  if (reserved != 0 || r0 != 0 || r1 != 0 || r2 != 0) return Refuse(why, Status::kMalformed, "network reserved bytes");
+  if (at0 == at1) return Refuse(why, Status::kMalformed, "angle mapping (the same angle at 0 and 1)");
+  if (net->m2 < 0) return Refuse(why, Status::kMalformed, "output multiplier", net->m2, 0, INT32_MAX);
+  if (!ShiftOk(net->s2)) return Refuse(why, Status::kMalformed, "output shift", net->s2, -31, 30);
   net->inputs = inputs;
   net->hidden = hidden;
   net->angle_at_0_q8 = at0;
@@ -47,18 +50,20 @@ Status ParseNetwork(ByteReader& r, int32_t inputs, QuantisedMlp* net, FilterNois
   for (int32_t j = 0; j < hidden; ++j) net->w2[j] = r.I16();
   for (int32_t j = 0; j < hidden; ++j) net->s1[j] = r.I8();
   const std::span<const uint8_t> w1 = r.Bytes(static_cast<size_t>(hidden) * static_cast<size_t>(inputs));
-  if (!r.ok()) return Status::kMalformed;
+  if (!r.ok()) return Refuse(why, Status::kMalformed, "network weights (truncated)");
   for (int32_t j = 0; j < hidden; ++j) {
-    if (net->m1[j] < 0 || !ShiftOk(net->s1[j])) return Status::kMalformed;
+    if (net->m1[j] < 0) return Refuse(why, Status::kMalformed, "hidden multiplier", net->m1[j], 0, INT32_MAX);
+    if (!ShiftOk(net->s1[j])) return Refuse(why, Status::kMalformed, "hidden shift", net->s1[j], -31, 30);
   }
   // int8 and uint8 are both byte types: viewing the bytes as int8 is defined.
   net->w1 = reinterpret_cast<const int8_t*>(w1.data());
-  return ValidateQuantisedMlp(*net) == Status::kOk ? Status::kOk : Status::kMalformed;
+  return ValidateQuantisedMlp(*net) == Status::kOk ? Status::kOk
+                                                     : Refuse(why, Status::kMalformed, "network (fails validation)");
 }
 
 }  // namespace
 
-Status PoseModel::Parse(std::span<const uint8_t> blob) {
+Status PoseModel::Parse(std::span<const uint8_t> blob, Refusal* why) {
   BlobView view;
   HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kMlp, kPoseModelPayloadVersion, &view));
   ByteReader r(view.payload);
@@ -76,34 +81,47 @@ Status PoseModel::Parse(std::span<const uint8_t> blob) {
   pp.empty_gray = r.U8();
   const uint16_t provenance_bytes = r.U16();
   const uint16_t flags = r.U16();
-  if (!r.ok()) return Status::kMalformed;
-  if ((flags & ~31u) != 0) return Status::kMalformed;
+  if (!r.ok()) return Refuse(why, Status::kMalformed, "model header (truncated)");
+  if ((flags & ~31u) != 0) return Refuse(why, Status::kMalformed, "flags (unknown bits)", flags, 0, 31);
   pp.fill_holes = (flags & 1u) != 0;
   pp.fill_spans = (flags & 8u) != 0;
   pp.centred_window = (flags & 16u) != 0;
   m.line_of_sight_ = (flags & 2u) != 0;
   m.region_ = (flags & 4u) != 0 ? SampleRegion::kHeadBand : SampleRegion::kHeadMask;
-  if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) return Status::kMalformed;
+  if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) {
+    return Refuse(why, Status::kMalformed, "pattern variant", variant, 0, static_cast<int64_t>(PatternVariant::kDepth));
+  }
   m.variant_ = static_cast<PatternVariant>(variant);
-  if (networks == 0 || (networks & ~7u) != 0) return Status::kMalformed;
-  if (static_cast<int32_t>(inputs) != PatternInputs(m.variant_)) return Status::kMalformed;
-  if (grid > static_cast<uint8_t>(PatternGrid::kPixels) || rule > static_cast<uint8_t>(CellRule::kNearestCentre)) {
-    return Status::kMalformed;
+  if (networks == 0 || (networks & ~7u) != 0) return Refuse(why, Status::kMalformed, "network mask", networks, 1, 7);
+  if (static_cast<int32_t>(inputs) != PatternInputs(m.variant_)) {
+    return Refuse(why, Status::kMalformed, "inputs (the variant's pattern size)", inputs, PatternInputs(m.variant_),
+                  PatternInputs(m.variant_));
+  }
+  if (grid > static_cast<uint8_t>(PatternGrid::kPixels)) {
+    return Refuse(why, Status::kMalformed, "pattern grid", grid, 0, static_cast<int64_t>(PatternGrid::kPixels));
+  }
+  if (rule > static_cast<uint8_t>(CellRule::kNearestCentre)) {
+    return Refuse(why, Status::kMalformed, "cell rule", rule, 0, static_cast<int64_t>(CellRule::kNearestCentre));
   }
   pp.grid = static_cast<PatternGrid>(grid);
   pp.cell_rule = static_cast<CellRule>(rule);
-  if (ValidatePatternParams(pp) != Status::kOk) return Status::kMalformed;
-  if (provenance_bytes > kMaxProvenanceBytes) return Status::kCapacityExceeded;
+  if (ValidatePatternParams(pp) != Status::kOk) return Refuse(why, Status::kMalformed, "pattern parameters");
+  if (provenance_bytes > kMaxProvenanceBytes) {
+    return Refuse(why, Status::kCapacityExceeded, "provenance bytes", provenance_bytes, 0, kMaxProvenanceBytes);
+  }
   m.pattern_ = pp;
   for (int32_t a = 0; a < kPoseAngles; ++a) {
     if ((networks & (1u << a)) == 0) continue;
-    HPE_RETURN_IF_ERROR(ParseNetwork(r, inputs, &m.nets_[a], &m.noise_[a]));
+    HPE_RETURN_IF_ERROR(ParseNetwork(r, inputs, &m.nets_[a], &m.noise_[a], why));
     m.has_[a] = true;
   }
   const std::span<const uint8_t> text = r.Bytes(provenance_bytes);
-  if (!r.ok() || r.remaining() != 0) return Status::kMalformed;
+  if (!r.ok()) return Refuse(why, Status::kMalformed, "provenance (truncated)");
+  if (r.remaining() != 0) {
+    return Refuse(why, Status::kMalformed, "payload (bytes left over)", static_cast<int64_t>(r.remaining()), 0, 0);
+  }
   for (const uint8_t c : text) {
-    if (c == 0) return Status::kMalformed;
+    if (c == 0) return Refuse(why, Status::kMalformed, "provenance (a NUL byte)");
   }
   m.provenance_ = text;
   m.parsed_ = true;

@@ -71,6 +71,7 @@
 
 #include "engine/core/fixed_point.h"
 #include "engine/core/geometry.h"
+#include "engine/core/refusal.h"
 #include "engine/core/status.h"
 #include "engine/pose/mlp.h"
 #include "engine/pose/pattern.h"
@@ -121,7 +122,8 @@ struct FilterNoise {
 class PoseModel {
  public:
   // Parses a whole blob (container header + payload). See above.
-  Status Parse(std::span<const uint8_t> blob);
+  // why (optional): the field refused, with its value and range (core/refusal.h).
+  Status Parse(std::span<const uint8_t> blob, Refusal* why = nullptr);
 
   bool parsed() const { return parsed_; }
   PatternVariant variant() const { return variant_; }

@@ -38,9 +38,11 @@ bool HasCalibSize(const Calibration& c, const ConstGrayView& v) {
 
 }  // namespace
 
-Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* out) {
+Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* out, Refusal* why) {
   if (out == nullptr) return Status::kInvalidArgument;
-  if (payload.size() < kCalibrationHeaderBytes) return Status::kBlobTruncated;
+  if (payload.size() < kCalibrationHeaderBytes) {
+    return Refuse(why, Status::kBlobTruncated, "payload size", static_cast<int64_t>(payload.size()), kCalibrationHeaderBytes, INT32_MAX);
+  }
   ByteReader r(payload);
   const uint16_t width = r.U16();
   const uint16_t height = r.U16();
@@ -53,25 +55,39 @@ Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* ou
   const int32_t cy_q16 = r.I32();
   const int32_t cx_right_q16 = r.I32();
   const uint32_t table_bytes = r.U32();
-  if (!r.ok()) return Status::kBlobTruncated;
+  if (!r.ok()) return Refuse(why, Status::kBlobTruncated, "header");
 
-  if (width == 0 || height == 0) return Status::kMalformed;
-  if (width > kMaxImageWidth || height > kMaxImageHeight) return Status::kCapacityExceeded;
-  if ((flags & ~kCalibKnownFlags) != 0 || frac_bits != kRemapFracBits || reserved != 0) {
-    return Status::kMalformed;
+  if (width == 0 || width > kMaxImageWidth) {
+    return Refuse(why, width == 0 ? Status::kMalformed : Status::kCapacityExceeded, "width", width, 1, kMaxImageWidth);
   }
-  if (focal_q16 <= 0 || focal_q16 >= kCalibMaxFocalQ16) return Status::kMalformed;
-  if (baseline_um <= 0 || baseline_um > kCalibMaxBaselineUm) return Status::kMalformed;
-  if (!InRangeQ16(cx_left_q16, width) || !InRangeQ16(cx_right_q16, width) || !InRangeQ16(cy_q16, height)) {
-    return Status::kMalformed;
+  if (height == 0 || height > kMaxImageHeight) {
+    return Refuse(why, height == 0 ? Status::kMalformed : Status::kCapacityExceeded, "height", height, 1,
+                  kMaxImageHeight);
   }
+  if ((flags & ~kCalibKnownFlags) != 0) return Refuse(why, Status::kMalformed, "flags (unknown bits)", flags, 0, kCalibKnownFlags);
+  if (frac_bits != kRemapFracBits) return Refuse(why, Status::kMalformed, "frac_bits", frac_bits, kRemapFracBits, kRemapFracBits);
+  if (reserved != 0) return Refuse(why, Status::kMalformed, "reserved", reserved, 0, 0);
+  if (focal_q16 <= 0 || focal_q16 >= kCalibMaxFocalQ16) {
+    return Refuse(why, Status::kMalformed, "focal_q16", focal_q16, 1, kCalibMaxFocalQ16 - 1);
+  }
+  if (baseline_um <= 0 || baseline_um > kCalibMaxBaselineUm) {
+    return Refuse(why, Status::kMalformed, "baseline_um", baseline_um, 1, kCalibMaxBaselineUm);
+  }
+  if (!InRangeQ16(cx_left_q16, width)) return Refuse(why, Status::kMalformed, "cx_left_q16 (outside the image)");
+  if (!InRangeQ16(cx_right_q16, width)) return Refuse(why, Status::kMalformed, "cx_right_q16 (outside the image)");
+  if (!InRangeQ16(cy_q16, height)) return Refuse(why, Status::kMalformed, "cy_q16 (outside the image)");
   const bool rectified = (flags & kCalibFlagRectifiedInput) != 0;
   // width, height <= capacity, so this cannot overflow.
   const size_t want_table = rectified ? 0 : kRemapEntryBytes * static_cast<size_t>(width) * height;
-  if (table_bytes != want_table) return Status::kMalformed;
+  if (table_bytes != want_table) {
+    return Refuse(why, Status::kMalformed, "table_bytes", table_bytes, static_cast<int64_t>(want_table),
+                  static_cast<int64_t>(want_table));
+  }
   const size_t need = kCalibrationHeaderBytes + 2 * want_table;
-  if (payload.size() < need) return Status::kBlobTruncated;
-  if (payload.size() > need) return Status::kMalformed;
+  if (payload.size() != need) {
+    return Refuse(why, payload.size() < need ? Status::kBlobTruncated : Status::kMalformed, "payload size",
+                  static_cast<int64_t>(payload.size()), static_cast<int64_t>(need), static_cast<int64_t>(need));
+  }
 
   Calibration c;
   c.width = width;
@@ -86,17 +102,17 @@ Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* ou
   if (!rectified) {
     c.left = RemapTable{r.Bytes(want_table), width, height};
     c.right = RemapTable{r.Bytes(want_table), width, height};
-    if (!r.ok() || !c.left.IsValid() || !c.right.IsValid()) return Status::kBlobTruncated;
+    if (!r.ok() || !c.left.IsValid() || !c.right.IsValid()) return Refuse(why, Status::kBlobTruncated, "tables");
   }
   *out = c;
   return Status::kOk;
 }
 
-Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out) {
+Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out, Refusal* why) {
   if (out == nullptr) return Status::kInvalidArgument;
   BlobView view;
   HPE_RETURN_IF_ERROR(ParseWholeBlob(blob, BlobKind::kCalibration, kCalibrationPayloadVersion, &view));
-  return ParseCalibrationPayload(view.payload, out);
+  return ParseCalibrationPayload(view.payload, out, why);
 }
 
 Status RectifyStereo(const Calibration& calib, ConstGrayView in_first, ConstGrayView in_second,

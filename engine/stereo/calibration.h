@@ -47,6 +47,7 @@
 #include "engine/core/blob.h"
 #include "engine/core/geometry.h"
 #include "engine/core/image_view.h"
+#include "engine/core/refusal.h"
 #include "engine/core/status.h"
 #include "engine/stereo/rectify.h"
 
@@ -92,10 +93,11 @@ CameraGeometry GeometryOf(const Calibration& calibration);
 //   payload shorter than 32 + 2 * table_bytes            -> kBlobTruncated
 //   payload longer than that                             -> kMalformed
 // On failure *out is unchanged. Reads only inside `payload`.
-Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* out);
+// why (optional): the field refused, with its value and range (core/refusal.h).
+Status ParseCalibrationPayload(std::span<const uint8_t> payload, Calibration* out, Refusal* why = nullptr);
 
 // ParseBlob (kind kCalibration, payload version 1) then ParseCalibrationPayload.
-Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out);
+Status ParseCalibrationBlob(std::span<const uint8_t> blob, Calibration* out, Refusal* why = nullptr);
 
 // Rectifies a stereo pair as the calibration says. in_first / in_second are
 // the camera's two streams in the driver's order; with swap_inputs they are

@@ -119,8 +119,17 @@ TEST(CascadeBlob, EveryRefusal) {
   for (const Case& c : cases) {
     std::vector<uint8_t> p = good;
     c.mutate(&p);
-    EXPECT_EQ(ParseCascadePayload(p, &g_cascade), c.expect) << c.what;
+    Refusal why;
+    EXPECT_EQ(ParseCascadePayload(p, &g_cascade, &why), c.expect) << c.what;
+    EXPECT_NE(why.field, nullptr) << c.what << ": the refusal names no field";
   }
+  std::vector<uint8_t> p = good;
+  Put16(&p, 4, 65);
+  Refusal why;
+  ASSERT_EQ(ParseCascadePayload(p, &g_cascade, &why), Status::kCapacityExceeded);
+  EXPECT_STREQ(why.field, "stage_count");
+  EXPECT_EQ(why.value, 65);
+  EXPECT_EQ(why.max, kMaxCascadeStages);
 }
 
 TEST(CascadeBlob, RealCascadeRoundTrip) {

@@ -60,9 +60,17 @@ std::vector<uint8_t> Wrap(const std::vector<uint8_t>& payload) {
   return tools::MakeBlob(BlobKind::kMlp, kPoseModelPayloadVersion, payload);
 }
 
-Status ParseOf(const std::vector<uint8_t>& blob) {
+// Parses; a refusal of the payload (not of the container) must name its field.
+Status ParseOf(const std::vector<uint8_t>& blob, Refusal* out = nullptr) {
   PoseModel m;
-  return m.Parse(blob);
+  Refusal why;
+  const Status st = m.Parse(blob, &why);
+  const bool container = st == Status::kBlobBadKind || st == Status::kBlobBadVersion || st == Status::kBlobBadCrc ||
+                         st == Status::kBlobTruncated || st == Status::kBlobBadMagic || st == Status::kBlobTrailingBytes ||
+                         st == Status::kBlobSizeTooLarge || st == Status::kBlobBadReserved;
+  if (st != Status::kOk && !container) EXPECT_NE(why.field, nullptr) << StatusName(st) << ": no field named";
+  if (out != nullptr) *out = why;
+  return st;
 }
 
 TEST(PoseModelBlob, RoundTrip) {
@@ -194,6 +202,18 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(18, {0}), Status::kOk);                // fill_holes off
   EXPECT_EQ(with(net, {0, 0}), Status::kMalformed);     // hidden 0
   EXPECT_EQ(with(net, {129, 0}), Status::kCapacityExceeded);  // hidden 129
+  {
+    std::vector<uint8_t> p = good;
+    p[net] = 129;
+    Refusal why;
+    ASSERT_EQ(ParseOf(Wrap(p), &why), Status::kCapacityExceeded);
+    EXPECT_STREQ(why.field, "hidden units");
+    EXPECT_EQ(why.value, 129);
+    EXPECT_EQ(why.min, 1);
+    EXPECT_EQ(why.max, kMaxHidden);
+    EXPECT_EQ(tools::RefusalText(Status::kCapacityExceeded, why),
+              "capacity_exceeded: hidden units is 129, allowed 1.." + std::to_string(kMaxHidden));
+  }
   EXPECT_EQ(with(net, {4, 0}), Status::kMalformed);     // hidden 4: the sizes no longer add up
   EXPECT_EQ(with(net + 2, {0, 1}), Status::kMalformed);  // network reserved
   EXPECT_EQ(with(net + 4, {0x00, 0x5a}), Status::kMalformed);  // angle at 0 == angle at 1 (23040)

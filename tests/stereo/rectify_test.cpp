@@ -671,31 +671,46 @@ TEST(CalibBlob, RefusesEachMalformedField) {
     uint32_t value;
     int bytes;
     Status want;
+    const char* field;  // the field the refusal names (Refusal)
   };
   const Case cases[] = {
-      {"width 0", 0, 0, 2, Status::kMalformed},
-      {"height 0", 2, 0, 2, Status::kMalformed},
-      {"width above capacity", 0, static_cast<uint32_t>(kMaxImageWidth + 1), 2, Status::kCapacityExceeded},
-      {"height above capacity", 2, static_cast<uint32_t>(kMaxImageHeight + 1), 2, Status::kCapacityExceeded},
-      {"width changed (table size)", 0, 15, 2, Status::kMalformed},
-      {"unknown flag", 4, 4, 1, Status::kMalformed},
-      {"frac bits", 5, 4, 1, Status::kMalformed},
-      {"reserved", 6, 1, 2, Status::kMalformed},
-      {"focal 0", 8, 0, 4, Status::kMalformed},
-      {"focal negative", 8, 0x80000000u, 4, Status::kMalformed},
-      {"focal too large", 8, 16384u << 16, 4, Status::kMalformed},
-      {"baseline 0", 12, 0, 4, Status::kMalformed},
-      {"baseline 11 m", 12, 11000000, 4, Status::kMalformed},
-      {"cx far outside", 16, 100u << 16, 4, Status::kMalformed},
-      {"cy negative far", 20, static_cast<uint32_t>(-(13 << 16)), 4, Status::kMalformed},
-      {"cx right far outside", 24, 33u << 16, 4, Status::kMalformed},
-      {"table bytes", 28, 4 * 16 * 12 - 4, 4, Status::kMalformed},
-      {"rectified flag with tables", 4, 1, 1, Status::kMalformed},
+      {"width 0", 0, 0, 2, Status::kMalformed, "width"},
+      {"height 0", 2, 0, 2, Status::kMalformed, "height"},
+      {"width above capacity", 0, static_cast<uint32_t>(kMaxImageWidth + 1), 2, Status::kCapacityExceeded, "width"},
+      {"height above capacity", 2, static_cast<uint32_t>(kMaxImageHeight + 1), 2, Status::kCapacityExceeded, "height"},
+      {"width changed (table size)", 0, 15, 2, Status::kMalformed, "table_bytes"},
+      {"unknown flag", 4, 4, 1, Status::kMalformed, "flags (unknown bits)"},
+      {"frac bits", 5, 4, 1, Status::kMalformed, "frac_bits"},
+      {"reserved", 6, 1, 2, Status::kMalformed, "reserved"},
+      {"focal 0", 8, 0, 4, Status::kMalformed, "focal_q16"},
+      {"focal negative", 8, 0x80000000u, 4, Status::kMalformed, "focal_q16"},
+      {"focal too large", 8, 16384u << 16, 4, Status::kMalformed, "focal_q16"},
+      {"baseline 0", 12, 0, 4, Status::kMalformed, "baseline_um"},
+      {"baseline 11 m", 12, 11000000, 4, Status::kMalformed, "baseline_um"},
+      {"cx far outside", 16, 100u << 16, 4, Status::kMalformed, "cx_left_q16 (outside the image)"},
+      {"cy negative far", 20, static_cast<uint32_t>(-(13 << 16)), 4, Status::kMalformed, "cy_q16 (outside the image)"},
+      {"cx right far outside", 24, 33u << 16, 4, Status::kMalformed, "cx_right_q16 (outside the image)"},
+      {"table bytes", 28, 4 * 16 * 12 - 4, 4, Status::kMalformed, "table_bytes"},
+      {"rectified flag with tables", 4, 1, 1, Status::kMalformed, "table_bytes"},
   };
   for (const Case& k : cases) {
     std::vector<uint8_t> b = good;
     for (int i = 0; i < k.bytes; ++i) b[k.offset + i] = static_cast<uint8_t>(k.value >> (8 * i));
-    EXPECT_EQ(ParseCalibrationPayload(b, &c), k.want) << k.name;
+    Refusal why;
+    EXPECT_EQ(ParseCalibrationPayload(b, &c, &why), k.want) << k.name;
+    ASSERT_NE(why.field, nullptr) << k.name;
+    EXPECT_STREQ(why.field, k.field) << k.name;
+  }
+  // With its value and range where it has one.
+  {
+    std::vector<uint8_t> b = good;
+    PutU32(&b, 12, 11000000);
+    Refusal why;
+    ASSERT_EQ(ParseCalibrationPayload(b, &c, &why), Status::kMalformed);
+    EXPECT_TRUE(why.has_range);
+    EXPECT_EQ(why.value, 11000000);
+    EXPECT_EQ(why.min, 1);
+    EXPECT_EQ(why.max, kCalibMaxBaselineUm);
   }
   std::vector<uint8_t> longer = good;
   longer.push_back(0);

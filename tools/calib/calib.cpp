@@ -73,10 +73,11 @@ int Check(const std::string& path) {
     return cli::kExitFailure;
   }
   stereo::Calibration c;
-  const Status st = stereo::ParseCalibrationBlob(bytes, &c);
+  Refusal why;
+  const Status st = stereo::ParseCalibrationBlob(bytes, &c, &why);
   if (st != Status::kOk) {
     std::fprintf(stderr, "hpe calib: %s is not a valid calibration blob for this engine (%dx%d): %s\n",
-                 path.c_str(), kMaxImageWidth, kMaxImageHeight, StatusName(st));
+                 path.c_str(), kMaxImageWidth, kMaxImageHeight, tools::RefusalText(st, why).c_str());
     return cli::kExitFailure;
   }
   std::printf("file:             %s (%zu bytes, calibration payload v%u, crc verified)\n", path.c_str(),
@@ -94,9 +95,11 @@ int Apply(const std::string& blob_path, const std::string& left_path, const std:
     return cli::kExitFailure;
   }
   stereo::Calibration c;
-  const Status st = stereo::ParseCalibrationBlob(bytes, &c);
+  Refusal why;
+  const Status st = stereo::ParseCalibrationBlob(bytes, &c, &why);
   if (st != Status::kOk) {
-    std::fprintf(stderr, "hpe calib: %s is not a valid calibration blob: %s\n", blob_path.c_str(), StatusName(st));
+    std::fprintf(stderr, "hpe calib: %s is not a valid calibration blob: %s\n", blob_path.c_str(),
+                 tools::RefusalText(st, why).c_str());
     return cli::kExitFailure;
   }
   io::Image in[2], out[2];

@@ -78,4 +78,15 @@ bool ParseBlobKind(const std::string& s, BlobKind* kind) {
   return false;
 }
 
+std::string RefusalText(Status s, const Refusal& why) {
+  std::string t = StatusName(s);
+  if (why.field == nullptr) return t;
+  t += std::string(": ") + why.field;
+  if (why.has_range) {
+    t += " is " + std::to_string(why.value) + ", allowed " + std::to_string(why.min);
+    if (why.max != why.min) t += ".." + std::to_string(why.max);
+  }
+  return t;
+}
+
 }  // namespace hpe::tools

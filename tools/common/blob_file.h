@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "engine/core/blob.h"
+#include "engine/core/refusal.h"
+#include "engine/core/status.h"
 
 namespace hpe::tools {
 
@@ -24,6 +26,10 @@ std::string BlobToCpp(const std::vector<uint8_t>& blob, const std::string& symbo
 // A name BlobToCpp may use: a C/C++ identifier ([A-Za-z_][A-Za-z0-9_]*), not
 // a keyword of either, and SYMBOL_size not one either.
 bool IsCIdentifier(const std::string& symbol);
+
+// A parser's refusal in words: "malformed: hidden units is 500, allowed 1..80",
+// "malformed: reserved bytes", or the status name alone when no field was named.
+std::string RefusalText(Status s, const Refusal& why);
 
 // Parses a kind name ("mlp") or number; false if unknown.
 bool ParseBlobKind(const std::string& s, BlobKind* kind);

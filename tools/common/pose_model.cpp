@@ -205,8 +205,9 @@ bool MakePoseModelBlob(const PoseModelSpec& spec, std::vector<uint8_t>* blob, st
 
 std::string DescribePoseModel(std::span<const uint8_t> blob) {
   pose::PoseModel m;
-  const Status st = m.Parse(blob);
-  if (st != Status::kOk) return std::string("pose model:       refused by the engine: ") + StatusName(st) + "\n";
+  Refusal why;
+  const Status st = m.Parse(blob, &why);
+  if (st != Status::kOk) return std::string("pose model:       refused by the engine: ") + RefusalText(st, why) + "\n";
   char buf[512];
   std::string s;
   std::snprintf(buf, sizeof buf, "pose model:       pattern %s (%d inputs), networks:",

@@ -15,6 +15,7 @@
 #include "engine/pipeline/pipeline.h"
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/stereo_matcher.h"
+#include "tools/common/blob_file.h"
 #include "tools/lib/calib/calib_file.h"
 #include "tools/lib/cascade/haar_cascade.h"
 #include "hal/clock/clock.h"
@@ -62,9 +63,10 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
     std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  Status st = stereo::ParseCalibrationBlob(blob, &g_calib);
+  Refusal why;
+  Status st = stereo::ParseCalibrationBlob(blob, &g_calib, &why);
   if (st != Status::kOk) {
-    std::fprintf(stderr, "hpe detect: %s: calibration refused (%s)\n", o.calib.c_str(), StatusName(st));
+    std::fprintf(stderr, "hpe detect: %s: calibration refused (%s)\n", o.calib.c_str(), tools::RefusalText(st, why).c_str());
     return cli::kExitFailure;
   }
   if (!g_calib.rectified_input) {
@@ -235,9 +237,10 @@ int RunDetect(int argc, char** argv) {
     std::fprintf(stderr, "hpe detect: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  Status s = face::LoadCascadeBlob(blob, &g_cascade);
+  Refusal why;
+  Status s = face::LoadCascadeBlob(blob, &g_cascade, &why);
   if (s != Status::kOk) {
-    std::fprintf(stderr, "hpe detect: %s: cascade refused (%s)\n", cascade_path.c_str(), StatusName(s));
+    std::fprintf(stderr, "hpe detect: %s: cascade refused (%s)\n", cascade_path.c_str(), tools::RefusalText(s, why).c_str());
     return cli::kExitFailure;
   }
   p.scale_factor_q24 = static_cast<uint32_t>(std::llround(scale_factor * 16777216.0));

@@ -11,6 +11,7 @@
 #include "engine/pose/model_self_test.h"
 #include "engine/pose/pose_model.h"
 #include "engine/stereo/calibration.h"
+#include "tools/common/blob_file.h"
 #include "tools/common/cli.h"
 #include "tools/hpe/commands.h"
 #include "tools/lib/slots/slots.h"
@@ -27,9 +28,10 @@ bool CheckBlob(const std::string& kind, const std::vector<uint8_t>& blob, std::s
   if (kind == "model") {
     static pose::PoseModel model;  // large (the networks' fixed arrays)
     model = pose::PoseModel{};
-    Status st = model.Parse(blob);
+    Refusal why;
+    Status st = model.Parse(blob, &why);
     if (st != Status::kOk) {
-      *error = std::string("not a pose model this build runs: ") + StatusName(st);
+      *error = std::string("not a pose model this build runs: ") + RefusalText(st, why);
       return false;
     }
     pose::ModelSelfTestReport rep;
@@ -47,17 +49,19 @@ bool CheckBlob(const std::string& kind, const std::vector<uint8_t>& blob, std::s
                   pose::kSelfTestPatterns);
   } else if (kind == "calib") {
     static stereo::Calibration calib;
-    const Status st = stereo::ParseCalibrationBlob(blob, &calib);
+    Refusal why;
+    const Status st = stereo::ParseCalibrationBlob(blob, &calib, &why);
     if (st != Status::kOk) {
-      *error = std::string("not a calibration this build reads: ") + StatusName(st);
+      *error = std::string("not a calibration this build reads: ") + RefusalText(st, why);
       return false;
     }
     std::snprintf(line, sizeof line, "calibration for %dx%d images", calib.width, calib.height);
   } else {
     static face::Cascade cascade;
-    const Status st = face::LoadCascadeBlob(blob, &cascade);
+    Refusal why;
+    const Status st = face::LoadCascadeBlob(blob, &cascade, &why);
     if (st != Status::kOk) {
-      *error = std::string("not a cascade this build reads: ") + StatusName(st);
+      *error = std::string("not a cascade this build reads: ") + RefusalText(st, why);
       return false;
     }
     std::snprintf(line, sizeof line, "face cascade");

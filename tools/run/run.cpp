@@ -345,9 +345,10 @@ bool LoadAssets(const AssetPaths& paths, hal::UsbCamera* cam, const std::string&
 #endif
   }
   if (out->model_blob.empty()) return true;
-  const Status st = out->model.Parse(out->model_blob);
+  Refusal why;
+  const Status st = out->model.Parse(out->model_blob, &why);
   if (st != Status::kOk) {
-    *error = "pose model " + out->model_name + " refused: " + StatusName(st);
+    *error = "pose model " + out->model_name + " refused: " + tools::RefusalText(st, why);
     return false;
   }
   out->has_model = true;

@@ -10,6 +10,7 @@
 #include "engine/stereo/calibration.h"
 #include "engine/stereo/stereo_matcher.h"
 #include "hal/clock/clock.h"
+#include "tools/common/blob_file.h"
 #include "tools/common/cli.h"
 #include "tools/common/image_io.h"
 #include "tools/hpe/commands.h"
@@ -36,10 +37,11 @@ int RectifyThroughCalib(const std::string& path, const std::string& prefix, cons
     return cli::kExitFailure;
   }
   hpe::stereo::Calibration c;
-  const hpe::Status st = hpe::stereo::ParseCalibrationBlob(bytes, &c);
+  hpe::Refusal why;
+  const hpe::Status st = hpe::stereo::ParseCalibrationBlob(bytes, &c, &why);
   if (!hpe::Ok(st)) {
     std::fprintf(stderr, "hpe stereo: %s is not a valid calibration blob for this build (%dx%d at most): %s\n",
-                 path.c_str(), kMaxImageWidth, kMaxImageHeight, hpe::StatusName(st));
+                 path.c_str(), kMaxImageWidth, kMaxImageHeight, hpe::tools::RefusalText(st, why).c_str());
     return cli::kExitFailure;
   }
   const io::Image* in[2] = {first, second};

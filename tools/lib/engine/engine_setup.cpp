@@ -1,3 +1,4 @@
+#include "tools/common/blob_file.h"
 #include "tools/lib/engine/engine_setup.h"
 
 #include <unistd.h>
@@ -51,9 +52,10 @@ pipeline::PipelineConfig RunPipelineConfig() {
 namespace {
 
 bool ParseCalibrationAsset(const std::string& name, EngineAssets* out, std::string* error) {
-  const Status st = stereo::ParseCalibrationBlob(out->calib_blob, &out->calib);
+  Refusal why;
+  const Status st = stereo::ParseCalibrationBlob(out->calib_blob, &out->calib, &why);
   if (st != Status::kOk) {
-    *error = name + ": calibration refused: " + StatusName(st);
+    *error = name + ": calibration refused: " + RefusalText(st, why);
     return false;
   }
   return true;
@@ -63,18 +65,20 @@ bool LoadCascadeAsset(const std::string& cascade_path, EngineAssets* out, std::s
   if (cascade_path.empty() && UsesEmbeddedCascade()) {
     const std::span<const uint8_t> e = EmbeddedCascade();
     out->cascade_blob.assign(e.begin(), e.end());
-    const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);
+    Refusal why;
+    const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade, &why);
     if (st != Status::kOk) {
-      *error = std::string("the built-in cascade refused: ") + StatusName(st);
+      *error = std::string("the built-in cascade refused: ") + RefusalText(st, why);
       return false;
     }
     return true;
   }
   const std::string cascade = cascade_path.empty() ? DefaultFrontalFaceCascadePath() : cascade_path;
   if (!LoadCascadeFileAsBlob(cascade, &out->cascade_blob, error)) return false;
-  const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade);
+  Refusal why;
+  const Status st = face::LoadCascadeBlob(out->cascade_blob, &out->cascade, &why);
   if (st != Status::kOk) {
-    *error = cascade + ": cascade refused: " + StatusName(st);
+    *error = cascade + ": cascade refused: " + RefusalText(st, why);
     return false;
   }
   return true;
