@@ -126,6 +126,24 @@ cp "$L" "$W/absurd/l.pgm" && cp "$R" "$W/absurd/r.pgm" && cp "$DEMO/colour/00001
 printf 'frame,time_us,left,right,colour,z_mm\n0,0,l.pgm,r.pgm,c.ppm,1e300\n' >"$W/absurd/frames.csv"
 expect 1 "'z_mm' is 1e+300, outside -1000000..1000000" -- "$HPE" run --source "$W/absurd" --quiet
 
+# Head scans for hpe synth --mesh/--texture (from the fuzz corpora: a valid one-triangle glTF, a
+# 4x3 PPM, a 16x8 JPEG), made bad: no triangle, a BIN chunk length of 0xFFFFFFFF, a truncated JPEG.
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+GLB=$SRC/tests/fuzz/corpus/fuzz_glb/seed_0
+PPM=$SRC/tests/fuzz/corpus/fuzz_texture/seed_0
+JPG=$SRC/tests/fuzz/corpus/fuzz_texture/seed_1
+LC_ALL=C sed 's/"componentType":5123,"count":3/"componentType":5123,"count":0/' "$GLB" >"$W/none.glb"
+expect 1 "none.glb: 3 vertices and 0 indices: a head needs at least one triangle" -- \
+  "$HPE" synth --mesh "$W/none.glb" --texture "$PPM" -o "$W/scan1" --persons 1 --frames 1
+cp "$GLB" "$W/binlen.glb"
+jlen=$(od -An -t u4 -j 12 -N 4 "$GLB" | tr -d ' ')
+printf '\xff\xff\xff\xff' | dd of="$W/binlen.glb" bs=1 seek=$((20 + jlen)) conv=notrunc 2>/dev/null
+expect 1 "binlen.glb: BIN chunk of 4294967295 bytes" -- \
+  "$HPE" synth --mesh "$W/binlen.glb" --texture "$PPM" -o "$W/scan2" --persons 1 --frames 1
+head -c $(($(stat -c %s "$JPG") / 2)) "$JPG" >"$W/cut.jpg"
+expect 1 "cut.jpg: JPEG" -- "$HPE" synth --mesh "$GLB" --texture "$W/cut.jpg" -o "$W/scan3" --persons 1 --frames 1
+check "a refused scan leaves no output directory" test ! -e "$W/scan1" -a ! -e "$W/scan2" -a ! -e "$W/scan3"
+
 # A library's exception ends in a message, not std::terminate.
 BENCH=$(dirname "$HPE")/hpe-bench-detect
 if [ -x "$BENCH" ]; then

@@ -157,6 +157,11 @@ bool ClearDataset(const std::string& dir, std::string* error) {
 
 bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_done) {
   namespace fs = std::filesystem;
+  // The head scan first: a refused file leaves nothing behind.
+  ScanMesh scan;
+  ScanTexture scan_tex;
+  const bool use_scan = !o.mesh_path.empty();
+  if (use_scan && (!LoadGlb(o.mesh_path, &scan, error) || !LoadTexture(o.texture_path, &scan_tex, error))) return false;
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec) {
@@ -179,11 +184,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
 
   // People (built once each), then the sequences: person x lighting.
   std::vector<std::unique_ptr<Person>> people;
-  ScanMesh scan;
-  ScanTexture scan_tex;
-  const bool use_scan = !o.mesh_path.empty();
   if (use_scan) {
-    if (!LoadGlb(o.mesh_path, &scan, error) || !LoadTexture(o.texture_path, &scan_tex, error)) return false;
     const std::string note =
         "Head renders in this dataset use \"Infinite, 3D Head Scan by Lee Perry-Smith\" (Infinite Realities,\n"
         "ir-ltd.net), licensed under CC BY 3.0, based on a work at www.triplegangers.com.\n"
