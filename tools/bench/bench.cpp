@@ -1,4 +1,4 @@
-// hpe bench stereo|detect|face|pose [options]: the engine against its peer
+// hpe bench stereo|detect|face|pose|kalman|board [options]: the engine against its peer
 // (OpenCV, Eigen) or alone (Google Benchmark), measured in one run. The
 // benchmarks link OpenCV, Eigen or Google Benchmark, which the hpe program
 // itself must not, so each is its own program next to hpe, bin/hpe-bench-NAME,
