@@ -44,6 +44,13 @@ function(hpe_expect_failure name exit match)
   set_tests_properties(${name} PROPERTIES LABELS cli)
 endfunction()
 
+# The cross build's target name for the scripts run under qemu (package, board bench).
+if(HPE_TRIPLE STREQUAL "aarch64-linux-gnu")
+  set(HPE_CROSS_TARGET aarch64)
+else()
+  set(HPE_CROSS_TARGET armhf)
+endif()
+
 function(hpe_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:hpe_heap_guard>)

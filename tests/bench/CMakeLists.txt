@@ -17,13 +17,8 @@ endif()
 
 # hpe bench board on this cross build, under qemu (needs the host build's script and plugin).
 if(CMAKE_CROSSCOMPILING AND HPE_QEMU_PATH AND HPE_TRIPLE)
-  if(HPE_TRIPLE STREQUAL "aarch64-linux-gnu")
-    set(_arch aarch64)
-  else()
-    set(_arch armhf)
-  endif()
   add_test(NAME bench.board_counts
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/board_bench_test.sh ${_arch} ${CMAKE_BINARY_DIR}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/board_bench_test.sh ${HPE_CROSS_TARGET} ${CMAKE_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} ${HPE_QEMU_PATH} /usr/${HPE_TRIPLE})
   set_tests_properties(bench.board_counts PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "\nPASS\n")

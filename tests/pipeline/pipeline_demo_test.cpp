@@ -44,6 +44,20 @@ std::string DemoDir() {
 
 std::string DefaultModelPath() { return std::string(HPE_SOURCE_DIR) + "/tools/train/models/default_pose.blob"; }
 
+// The default pose model (tools/train/models), parsed once; nullptr when the
+// tree has none. *refused: the file is there but the engine refuses it.
+const pose::PoseModel* DefaultModel(bool* refused) {
+  static std::vector<uint8_t> blob;
+  static pose::PoseModel model;
+  static int state = 0;  // 0 not read, 1 parsed, 2 absent, 3 refused
+  if (state == 0) {
+    std::string err;
+    state = !cli::ReadFile(DefaultModelPath(), &blob, &err) ? 2 : (model.Parse(blob) == Status::kOk ? 1 : 3);
+  }
+  *refused = state == 3;
+  return state == 1 ? &model : nullptr;
+}
+
 struct FrameOut {
   PoseResult r;
   uint32_t hash = 0;
@@ -73,15 +87,11 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
   cfg.seed_detector = !depth_only;
   // The default pose model (tools/train/models), when the tree has one: its
   // angles and patterns join the hashes.
-  static std::vector<uint8_t> model_blob;
-  static pose::PoseModel model;
-  const pose::PoseModel* model_ptr = nullptr;
-  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
-    if (model.Parse(model_blob) != Status::kOk) {
-      ADD_FAILURE() << "the default model is refused: " << DefaultModelPath();
-      return false;
-    }
-    model_ptr = &model;
+  bool refused = false;
+  const pose::PoseModel* model_ptr = DefaultModel(&refused);
+  if (refused) {
+    ADD_FAILURE() << "the default model is refused: " << DefaultModelPath();
+    return false;
   }
   if (g_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, model_ptr) != Status::kOk) {
     ADD_FAILURE() << "pipeline refused the demo's configuration";
@@ -304,13 +314,9 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
     GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
   }
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
-  static std::vector<uint8_t> model_blob;
-  static pose::PoseModel model;
-  const pose::PoseModel* with_model = nullptr;
-  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
-    ASSERT_EQ(model.Parse(model_blob), Status::kOk);
-    with_model = &model;
-  }
+  bool refused = false;
+  const pose::PoseModel* with_model = DefaultModel(&refused);
+  ASSERT_FALSE(refused) << DefaultModelPath();
   std::vector<tools::FrameImages> frames;
   for (const dataset::FrameRecord& f : ds.frames) {
     if (f.frame >= 24) break;
@@ -385,13 +391,9 @@ TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
   if (const char* env = std::getenv("HPE_SOAK_FRAMES"); env != nullptr && env[0] != '\0') total = std::atoll(env);
   ASSERT_GE(total, 4 * static_cast<int64_t>(ds.frames.size())) << "HPE_SOAK_FRAMES: at least four loops";
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
-  static std::vector<uint8_t> model_blob;
-  static pose::PoseModel model;
-  const pose::PoseModel* model_ptr = nullptr;
-  if (cli::ReadFile(DefaultModelPath(), &model_blob, &err)) {
-    ASSERT_EQ(model.Parse(model_blob), Status::kOk);
-    model_ptr = &model;
-  }
+  bool refused = false;
+  const pose::PoseModel* model_ptr = DefaultModel(&refused);
+  ASSERT_FALSE(refused) << DefaultModelPath();
   std::vector<tools::FrameImages> frames(ds.frames.size());
   for (size_t i = 0; i < ds.frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
   ASSERT_EQ(g_soak_pipeline.Init(tools::RunPipelineConfig(), &g_assets.calib, &g_assets.cascade, model_ptr), Status::kOk);
