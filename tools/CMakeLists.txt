@@ -98,6 +98,7 @@ add_subdirectory(install)
 if(HPE_HOST_TOOLS)
   add_subdirectory(synth)
   add_subdirectory(train)
+  add_subdirectory(eval)
   add_subdirectory(bench)
 endif()
 # The command table lists what this build has.

@@ -13,7 +13,6 @@
 #include "tools/common/image_io.h"
 
 namespace hpe::dataset {
-namespace {
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {
   std::vector<std::string> f;
@@ -29,6 +28,8 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   f.push_back(cur);
   return f;
 }
+
+namespace {
 
 bool ParseNumber(const std::string& s, double* v) {
   if (s.empty()) return false;

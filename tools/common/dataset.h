@@ -29,6 +29,10 @@ struct Dataset {
   std::vector<FrameRecord> frames;
 };
 
+// One line of a CSV without quoting (the project's own CSVs): the fields
+// between commas, carriage returns dropped.
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
 // Parses frames.csv text (dir is prefixed to the file columns).
 bool ParseFramesCsv(const std::string& text, const std::string& dir, std::vector<FrameRecord>* out,
                     std::string* error);

@@ -15,5 +15,6 @@ int RunInstall(int argc, char** argv);
 int RunSynth(int argc, char** argv);  // host tools only (HPE_HOST_TOOLS)
 int RunBench(int argc, char** argv);  // host tools only
 int RunTrain(int argc, char** argv);  // host tools only (tools/train)
+int RunEval(int argc, char** argv);   // host tools only (tools/eval)
 
 }  // namespace hpe::tools

@@ -38,6 +38,8 @@ constexpr Command kCommands[] = {
      hpe::tools::RunBench},
     {"train", "head-pose networks from the engine's own patterns (Eigen) -> int8 model blob",
      hpe::tools::RunTrain},
+    {"eval", "the thesis' experiments: render, train, run; report.md with its tables and charts",
+     hpe::tools::RunEval},
 #endif
 };
 

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "engine/pose/pattern.h"
 #include "engine/pose/pose_model.h"
@@ -202,12 +203,30 @@ int RunTrain(int argc, char** argv) {
   args.Option("--shift-augment", "N",
               "add copies of the training patterns shifted by N cells left, right, up and down (0 = none)",
               &shift_augment, 0, 3);
+  std::string train_lighting_s, test_lighting_s;
+  args.Option("--train-lighting", "L",
+              "train and cross-evaluate on the frames under L only (daylight or lamp; thesis 3.2.3)", &train_lighting_s);
+  args.Option("--test-lighting", "L", "test on the frames under L only (daylight or lamp)", &test_lighting_s);
+  bool allow_empty_test = false;
+  args.Flag("--allow-empty-test",
+            "with --test-lighting: no test patterns under that light (the test person's head never found there) is "
+            "not a failure; the model is written and the test figures are empty",
+            &allow_empty_test);
   args.Flag("--quiet", "no progress bars", &quiet);
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
   std::vector<std::string> dirs{dataset0};
   dirs.insert(dirs.end(), more.begin(), more.end());
   if (output.empty()) return args.UsageError("-o MODEL.blob is required");
+  // -1: any lighting; else PatternLabel::lamp.
+  auto parse_lighting = [](const std::string& s, int* lamp) {
+    *lamp = s.empty() ? -1 : s == "daylight" ? 0 : s == "lamp" ? 1 : -2;
+    return *lamp != -2;
+  };
+  int train_lamp = -1, test_lamp = -1;
+  if (!parse_lighting(train_lighting_s, &train_lamp) || !parse_lighting(test_lighting_s, &test_lamp)) {
+    return args.UsageError("--train-lighting and --test-lighting must be daylight or lamp");
+  }
   // Every output is checked before the minutes of work, and written at the
   // end all together or not at all.
   cli::OutputSet outputs;
@@ -328,6 +347,23 @@ int RunTrain(int argc, char** argv) {
   if (!train::MakeSplit(all.labels, split_mode, test_keys, static_cast<uint64_t>(seed), &split, &err)) {
     std::fprintf(stderr, "hpe train: %s\n", err.c_str());
     return cli::kExitFailure;
+  }
+  // Lighting: the thesis' "changed lighting conditions" trains under one
+  // light and tests under the other (the persons' split is kept).
+  for (auto [set, lamp, what] : {std::tuple{&split.train, train_lamp, "training"},
+                                 std::tuple{&split.cross, train_lamp, "cross-evaluation"},
+                                 std::tuple{&split.test, test_lamp, "test"}}) {
+    if (lamp < 0) continue;
+    std::erase_if(*set, [&, lamp = lamp](size_t i) { return all.labels[i].lamp != lamp; });
+    if (set->empty()) {
+      std::fprintf(stderr, "hpe train: no %s patterns under the %s\n", what, lamp ? "lamp" : "daylight");
+      if (set == &split.test && allow_empty_test) continue;
+      return cli::kExitFailure;
+    }
+  }
+  if (train_lamp >= 0 || test_lamp >= 0) {
+    split.note += std::string("; training under ") + (train_lamp < 0 ? "any light" : train_lamp ? "the lamp" : "daylight") +
+                  ", test under " + (test_lamp < 0 ? "any light" : test_lamp ? "the lamp" : "daylight");
   }
   std::fprintf(stderr, "hpe train: split %s: %zu train, %zu cross-evaluation, %zu test patterns\n", split.note.c_str(),
                split.train.size(), split.cross.size(), split.test.size());
