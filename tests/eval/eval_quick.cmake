@@ -37,7 +37,7 @@ file(READ ${DIR}/a/report.md report)
 foreach(section
     "## Portrait View, known users" "## Portrait View, unknown users" "## Portrait View, changed lighting"
     "## Robot Scenario, known users" "## Robot Scenario, unknown users" "## The int8 networks against their float twins"
-    "## Error analysis" "## The whole pipeline on the unknown persons" "Looking at the robot" "Time per frame")
+    "## Stereo cost and image size" "## Error analysis" "## The whole pipeline on the unknown persons" "Looking at the robot" "Time per frame")
   string(FIND "${report}" "${section}" at)
   if(at LESS 0)
     message(FATAL_ERROR "report.md has no \"${section}\"")
@@ -90,6 +90,8 @@ foreach(col portrait robot)
     endforeach()
   endforeach()
 endforeach()
+bound(robot.census.gray+depth.patterns 5 1000)
+bound(robot320.unknown.gray+depth.patterns 5 1000)
 bound(portrait.known.gray+depth.pan.mae 0 20)
 bound(portrait.unknown.gray+depth.pan.mae 0 40)
 bound(portrait.lighting.gray+depth.pan.mae 0 40)

@@ -37,8 +37,9 @@ const char* const kAngles[] = {"pan", "tilt", "roll"};
 // ---------------------------------------------------------------- the plan
 
 struct Collection {
-  std::string name;      // "portrait", "robot"
+  std::string name;      // "portrait", "robot", "robot320" (the robot persons at 320x240)
   std::string scenario;  // hpe synth --scenario
+  std::string size;      // hpe synth --size
   int first_person = 0, persons = 0;
   std::vector<std::string> synth_extra;
   std::vector<std::string> dirs;  // one dataset per person, person i in dirs[i]
@@ -55,7 +56,8 @@ struct Params {
 
 // One hpe train run.
 struct Experiment {
-  std::string collection, kind, variant;  // kind: known, unknown, lighting
+  // kind: known, unknown, lighting, census (unknown users, census stereo)
+  std::string collection, kind, variant;
   int fold = -1;                          // the test person's index in the collection (unknown, lighting)
   std::string dir;                        // DIR/runs/NAME
   std::string Name() const {
@@ -395,7 +397,10 @@ int RunEval(int argc, char** argv) {
   args.Alias("-o", "--output");
   args.Flag("--quick", "a reduced run (4 + 4 persons, 12 frames per person and lighting, small networks, 2 folds)",
             &p.quick);
-  args.Option("--jobs", "N", "steps run at once (each single-threaded)", &p.jobs, 1, 64);
+  args.Option("--jobs", "N",
+              "steps run at once (each single-threaded; the first training of a collection extracts its datasets' "
+              "patterns on N threads)",
+              &p.jobs, 1, 64);
   args.Option("--seed", "N", "seed of the renders, the splits and the training", &p.seed, 0, INT64_MAX);
   int64_t frames = 0, hidden = 0, folds = -1, portrait_persons = 0, robot_persons = 0;
   args.Option("--frames", "N", "frames per person and lighting [150; quick 12]", &frames, 0, 100000);
@@ -444,16 +449,17 @@ int RunEval(int argc, char** argv) {
 
   // 1. Renders: one dataset per person.
   std::vector<Collection> cols = {
-      {"portrait", "portrait", 0, static_cast<int>(p.portrait_persons), {}, {}},
-      {"robot", "robot", 100, static_cast<int>(p.robot_persons), {"--gaze", "targets"}, {}}};
+      {"portrait", "portrait", "640x480", 0, static_cast<int>(p.portrait_persons), {}, {}},
+      {"robot", "robot", "640x480", 100, static_cast<int>(p.robot_persons), {"--gaze", "targets"}, {}},
+      {"robot320", "robot", "320x240", 100, static_cast<int>(p.robot_persons), {"--gaze", "targets"}, {}}};
   std::vector<Task> renders;
-  auto synth_task = [&](const std::string& name, const std::string& scenario, int person,
+  auto synth_task = [&](const std::string& name, const std::string& scenario, const std::string& size, int person,
                         const std::vector<std::string>& extra) {
     Task t;
     t.name = "render " + name;
     const std::string dir = p.out + "/data/" + name;
     t.args = {"synth", "-o", dir, "--scenario", scenario, "--persons", "1", "--first-person", std::to_string(person),
-              "--frames", std::to_string(p.frames), "--empty", "0", "--size", "640x480", "--lighting", "both",
+              "--frames", std::to_string(p.frames), "--empty", "0", "--size", size, "--lighting", "both",
               "--seed", seed, "--jobs", "1", "--quiet", "--force"};
     t.args.insert(t.args.end(), extra.begin(), extra.end());
     t.outputs = {dir + "/frames.csv"};
@@ -464,13 +470,13 @@ int RunEval(int argc, char** argv) {
   };
   for (Collection& c : cols) {
     for (int i = 0; i < c.persons; ++i) {
-      c.dirs.push_back(synth_task(c.name + "_p" + std::to_string(c.first_person + i), c.scenario, c.first_person + i,
-                                  c.synth_extra));
+      c.dirs.push_back(synth_task(c.name + "_p" + std::to_string(c.first_person + i), c.scenario, c.size,
+                                  c.first_person + i, c.synth_extra));
     }
   }
   std::string scan_dir;
   if (!scan_mesh.empty()) {
-    scan_dir = synth_task("scan_robot", "robot", 200,
+    scan_dir = synth_task("scan_robot", "robot", "640x480", 200,
                           {"--gaze", "targets", "--mesh", scan_mesh, "--texture", scan_texture});
   }
 
@@ -479,10 +485,15 @@ int RunEval(int argc, char** argv) {
   std::vector<Experiment> exps;
   for (const Collection& c : cols) {
     const int nfold = p.folds > 0 ? std::min<int>(static_cast<int>(p.folds), c.persons) : c.persons;
+    // Beyond the thesis: unknown users with census stereo and at 320x240,
+    // gray+depth only.
     std::vector<std::string> kinds = {"known", "unknown"};
     if (c.name == "portrait") kinds.push_back("lighting");
+    if (c.name == "robot") kinds.push_back("census");
+    if (c.name == "robot320") kinds = {"unknown"};
     for (const std::string& kind : kinds) {
       for (const char* v : {"gray+depth", "gray", "depth"}) {
+        if ((kind == "census" || c.name == "robot320") && v != std::string("gray+depth")) continue;
         for (int f = 0; f < (kind == "known" ? 1 : nfold); ++f) {
           Experiment e{c.name, kind, v, kind == "known" ? -1 : f, ""};
           e.dir = p.out + "/runs/" + e.Name();
@@ -492,7 +503,7 @@ int RunEval(int argc, char** argv) {
     }
   }
   auto col_of = [&](const std::string& name) -> const Collection& {
-    return cols[name == "portrait" ? 0 : 1];
+    return cols[name == "portrait" ? 0 : name == "robot" ? 1 : 2];
   };
   std::vector<Task> extract, trains;
   for (const Experiment& e : exps) {
@@ -502,13 +513,16 @@ int RunEval(int argc, char** argv) {
     t.args = {"train"};
     t.args.insert(t.args.end(), c.dirs.begin(), c.dirs.end());
     const std::string split = e.fold < 0 ? "known" : std::to_string(e.fold) + ":" + std::to_string(c.first_person + e.fold);
-    const bool first = e.kind == "known" && e.variant == std::string("gray+depth");
+    // robot320 has no known-user run: its first unknown one extracts.
+    const bool first = e.variant == std::string("gray+depth") &&
+                       (e.kind == "known" || ((e.collection == "robot320" || e.kind == "census") && e.fold == 0));
     t.args.insert(t.args.end(),
                   {"-o", e.Model(), "--variant", e.variant, "--split", split, "--seed", seed, "--angles",
                    e.variant == std::string("gray+depth") ? "pan,tilt,roll" : "pan,tilt", "--hidden",
                    std::to_string(p.hidden), "--epochs", std::to_string(p.epochs), "--patience",
                    std::to_string(p.patience), "--jobs", first ? std::to_string(p.jobs) : "1", "--quiet", "--curve",
                    e.Curve(), "--report", e.dir + "/report.csv", "--predictions", e.Predictions()});
+    if (e.kind == "census") t.args.insert(t.args.end(), {"--cost", "census"});
     if (e.kind == "lighting") t.args.insert(t.args.end(), {"--train-lighting", "daylight", "--test-lighting", "lamp", "--allow-empty-test"});
     t.outputs = {e.Model(), e.Predictions(), e.dir + "/report.csv", e.Curve()};
     t.key_path = e.dir + "/train.key";
@@ -520,9 +534,9 @@ int RunEval(int argc, char** argv) {
   // test persons, and the robot known-user model on the head scan.
   std::vector<PipelineRun> runs;
   for (const Experiment& e : exps) {
-    if (e.kind != "unknown" || e.variant != std::string("gray+depth")) continue;
-    runs.push_back({"run " + e.Name(), e.collection, col_of(e.collection).dirs[static_cast<size_t>(e.fold)], e.Model(),
-                    e.dir + "/run.csv", e.fold});
+    if ((e.kind != "unknown" && e.kind != "census") || e.variant != std::string("gray+depth")) continue;
+    runs.push_back({"run " + e.Name(), e.kind == "census" ? "robot-census" : e.collection,
+                    col_of(e.collection).dirs[static_cast<size_t>(e.fold)], e.Model(), e.dir + "/run.csv", e.fold});
   }
   if (!scan_dir.empty()) {
     for (const Experiment& e : exps) {
@@ -536,6 +550,7 @@ int RunEval(int argc, char** argv) {
     Task t;
     t.name = r.name;
     t.args = {"run", "--source", r.dataset, "--model", r.model, "--quiet", "-o", r.csv};
+    if (r.collection == "robot-census") t.args.insert(t.args.end(), {"--cost", "census"});
     t.outputs = {r.csv};
     t.key_path = r.csv + ".key";
     t.log_path = r.csv.substr(0, r.csv.size() - 4) + ".log";
@@ -616,6 +631,7 @@ int RunEval(int argc, char** argv) {
        "-" + std::to_string(cols[1].first_person + cols[1].persons - 1) +
        "), walking 1.1-3 m from the camera and looking at targets around the room (`--gaze targets`; the thesis: 6 "
        "persons, about 1000 frames each).");
+  line("- The Robot Scenario persons again at 320x240 (`data/robot320_p*`), for the image-size comparison.");
   line("");
   line("Networks: " + std::to_string(p.hidden) + " hidden units, adam, at most " + std::to_string(p.epochs) +
        " epochs, early stopping after " + std::to_string(p.patience) +
@@ -702,6 +718,30 @@ int RunEval(int argc, char** argv) {
   }
   line("");
 
+  line("## Stereo cost and image size (robot, unknown users, gray+depth)");
+  line("");
+  line("The same persons and folds as the robot unknown-user experiment, extracted and run with census stereo "
+       "(`--cost census`) instead of SAD, and rendered at 320x240 instead of 640x480 (the thesis' real-time system ran "
+       "at 320x240). Test patterns as above; the whole pipeline's figures are in the next section.");
+  line("");
+  line("| input | pan | <= 10 | <= 20 | tilt | roll | test patterns |");
+  line("|---|---|---|---|---|---|---|");
+  for (const auto& [key, label] : {std::pair{"robot/unknown", "SAD, 640x480"}, std::pair{"robot/census", "census, 640x480"},
+                                   std::pair{"robot320/unknown", "SAD, 320x240"}}) {
+    const ExpFigures f = FiguresOf(by_exp[std::string(key) + "/gray+depth"]);
+    line("| " + std::string(label) + " | **" + F1(f.angle[0].mae) + "** | " + F1(f.angle[0].w10) + " % | " +
+         F1(f.angle[0].w20) + " % | " + F1(f.angle[1].mae) + " | " + F1(f.angle[2].mae) + " | " +
+         std::to_string(f.patterns) + " |");
+    std::string k = key;
+    std::replace(k.begin(), k.end(), '/', '.');
+    if (k != "robot.unknown") {
+      figs.Add(k + ".gray+depth.pan.mae", f.angle[0].mae);
+      figs.Add(k + ".gray+depth.tilt.mae", f.angle[1].mae);
+      figs.Add(k + ".gray+depth.patterns", static_cast<double>(f.patterns));
+    }
+  }
+  line("");
+
   // Charts.
   const std::string figdir = p.out + "/figures";
   auto pan_err_by = [&](const std::string& key, int angle) {
@@ -780,7 +820,13 @@ int RunEval(int argc, char** argv) {
        "roll raw | thesis pan raw -> filtered |");
   line("|---|---|---|---|---|---|---|---|---|");
   std::vector<std::pair<double, double>> by_dist_raw, by_dist_filt, by_size;
-  for (const char* col : {"portrait", "robot", "scan"}) {
+  auto pipeline_name = [](const std::string& col) -> std::string {
+    if (col == "scan") return "the real head scan (robot, never trained on)";
+    if (col == "robot-census") return "robot, census stereo";
+    if (col == "robot320") return "robot, 320x240";
+    return col;
+  };
+  for (const char* col : {"portrait", "robot", "robot-census", "robot320", "scan"}) {
     std::vector<Score> raw[3], filt[3];
     int64_t persons = 0, poses = 0;
     bool any = false;
@@ -811,7 +857,7 @@ int RunEval(int argc, char** argv) {
     }
     if (!any) continue;
     Score r0 = MeanOf(raw[0]), f0 = MeanOf(filt[0]), r1 = MeanOf(raw[1]), f1 = MeanOf(filt[1]), r2 = MeanOf(raw[2]);
-    const std::string name = std::string(col) == "scan" ? "the real head scan (robot, never trained on)" : col;
+    const std::string name = pipeline_name(col);
     line("| " + name + " | " + std::to_string(persons) + " | " + std::to_string(poses) + " | " + F1(r0.mae) + " | " +
          F1(f0.mae) + " | " + F1(r1.mae) + " | " + F1(f1.mae) + " | " + F1(r2.mae) + " | " +
          (std::string(col) == "robot" ? "9.7 -> 9.1" : "") + " |");
@@ -915,19 +961,27 @@ int RunEval(int argc, char** argv) {
     line("");
   }
   {
-    line("Time per frame on this machine (median over every frame of these runs, one core, ms; not in "
-         "figures.csv, it varies from run to run):");
+    line("Time per frame on this machine (median over every frame of these runs, one core, ms; the detector runs "
+         "only while searching, so its median is 0 where heads are tracked; not in figures.csv, it varies from run "
+         "to run):");
     line("");
-    line("| stereo | detector | skin, blobs, head | pose | whole frame |");
-    line("|---|---|---|---|---|");
-    std::vector<double> ms[5];
-    for (const PipelineRun& r : runs) {
-      for (const RunFrame& k : run_frames[r.name]) {
-        for (int s = 0; s < 5; ++s) ms[s].push_back(k.ms[s]);
+    line("| runs | stereo | detector | skin, blobs, head | pose | whole frame, median | mean |");
+    line("|---|---|---|---|---|---|---|");
+    for (const char* col : {"portrait", "robot", "robot-census", "robot320", "scan"}) {
+      std::vector<double> ms[5];
+      double total = 0;
+      for (const PipelineRun& r : runs) {
+        if (r.collection != col) continue;
+        for (const RunFrame& k : run_frames[r.name]) {
+          for (int s = 0; s < 5; ++s) ms[s].push_back(k.ms[s]);
+          total += std::isfinite(k.ms[4]) ? k.ms[4] : 0;
+        }
       }
+      if (ms[4].empty()) continue;
+      line("| " + pipeline_name(col) + " | " + F2(Median(ms[0])) + " | " + F2(Median(ms[1])) + " | " +
+           F2(Median(ms[2])) + " | " + F2(Median(ms[3])) + " | " + F2(Median(ms[4])) + " | " +
+           F2(total / static_cast<double>(ms[4].size())) + " |");
     }
-    line("| " + F2(Median(ms[0])) + " | " + F2(Median(ms[1])) + " | " + F2(Median(ms[2])) + " | " + F2(Median(ms[3])) +
-         " | " + F2(Median(ms[4])) + " |");
     line("");
   }
   {
@@ -959,11 +1013,6 @@ int RunEval(int argc, char** argv) {
     std::fprintf(stderr, "hpe eval: %s\n", err.c_str());
     return cli::kExitFailure;
   }
-  line("## Not in this report yet");
-  line("");
-  line("SAD against census stereo and 320x240 against 640x480 input (issue 14): `hpe train` extracts with `hpe "
-       "run`'s stereo settings only.");
-  line("");
   line("## Steps");
   line("");
   char b[160];

@@ -430,6 +430,8 @@ int RunRun(int argc, char** argv) {
               "a face nearer than --near-mm widens the search to people from MM until they step back (0 = never)",
               &cfg.near_fallback_mm, 0, 20000);
   args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
+  args.Choice("--cost", "stereo matching cost: sad (prefiltered intensities) or census (Hamming)", &cfg.stereo.cost,
+              {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);

@@ -51,6 +51,7 @@ std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std:
     << " " << d.near_mm << ".." << d.far_mm
     << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
     << (o.samples == pose::SampleRegion::kHeadBand ? " samples band" : "")
+    << (o.cost == stereo::CostKind::kCensus ? " cost census" : "")
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
     << Hex32(Crc32(frames_csv)) << "; calibration blob crc " << Hex32(Crc32(calib)) << "; cascade blob crc "
     << Hex32(Crc32(cascade)) << "; dir " << fs::absolute(dir).lexically_normal().string();
@@ -88,6 +89,7 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
   pipeline::PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.seed_detector = !o.depth_only;
   cfg.samples = o.samples;
+  cfg.stereo.cost = o.cost;
   auto pipe = std::make_unique<pipeline::Pipeline>();
   Status st = pipe->Init(cfg, &assets->calib, &assets->cascade, nullptr);
   if (st != Status::kOk) {

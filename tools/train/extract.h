@@ -22,6 +22,7 @@
 
 #include "engine/core/geometry.h"
 #include "engine/pose/pose_model.h"
+#include "engine/stereo/stereo_matcher.h"
 #include "tools/train/pattern_set.h"
 
 namespace hpe::train {
@@ -38,6 +39,7 @@ struct ExtractOptions {
   std::string pattern_key;        // describes PatternFn (builder params, variant): part of the cache key
   std::string cascade_path;       // "" = OpenCV's frontalface_default (as hpe run)
   bool depth_only = false;        // hpe run --depth-only (otherwise hpe run's RunPipelineConfig)
+  stereo::CostKind cost = stereo::CostKind::kSad;  // hpe run --cost
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pipeline's head samples (PipelineConfig::samples)
   std::string cache_dir;          // "" = DIR/.hpe-train-cache
   bool use_cache = true;

@@ -179,6 +179,9 @@ int RunTrain(int argc, char** argv) {
   args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
+  stereo::CostKind cost = stereo::CostKind::kSad;
+  args.Choice("--cost", "stereo matching cost of the extraction, as hpe run --cost", &cost,
+              {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
   args.Flag("--camera-frame",
             "train pan and tilt in the camera frame, not relative to the line of sight to the head (the default)",
@@ -286,6 +289,7 @@ int RunTrain(int argc, char** argv) {
   xo.pattern_key = PatternKey(pattern_params, pose::PatternVariant::kGrayDepth);
   xo.cascade_path = cascade_path;
   xo.depth_only = depth_only;
+  xo.cost = cost;
   xo.cache_dir = cache_dir;
   xo.use_cache = !no_cache;
   const train::PatternFn pattern = [&builder](std::span<const HeadSample> head, const pose::PointMm& centre,
