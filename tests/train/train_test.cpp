@@ -113,6 +113,77 @@ TEST(TrainMlp, DropoutStillLearnsAndStaysDeterministic) {
   EXPECT_NE(TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0.2).r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7).r.net.w1);
 }
 
+// The loss of the contract in double, from a flat parameter vector in
+// FloatMlp order (w1 row-major, b1, w2, b2): h_j = keep_j s(a_j) (keep = 1
+// without dropout), y = s(w2 . h + b2), loss = mean (y - t)^2 / 2.
+double OracleLoss(const std::vector<double>& th, int inputs, int hidden, const Eigen::MatrixXf& x,
+                  const Eigen::RowVectorXf& t, const Eigen::MatrixXf* keep) {
+  auto sig = [](double a) { return 1.0 / (1.0 + std::exp(-a)); };
+  const size_t b1 = static_cast<size_t>(inputs) * static_cast<size_t>(hidden), w2 = b1 + hidden, b2 = w2 + hidden;
+  double loss = 0;
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    double z = th[b2];
+    for (int j = 0; j < hidden; ++j) {
+      double a = th[b1 + j];
+      for (int i = 0; i < inputs; ++i) a += th[static_cast<size_t>(j) * inputs + i] * x(i, c);
+      z += th[w2 + j] * (keep ? (*keep)(j, c) : 1.0) * sig(a);
+    }
+    const double e = sig(z) - t[c];
+    loss += 0.5 * e * e;
+  }
+  return loss / static_cast<double>(x.cols());
+}
+
+// The trainer's analytic gradient (with and without a hidden-dropout mask)
+// against central differences of the double oracle, parameter by parameter.
+TEST(TrainMlp, GradientMatchesFiniteDifferencesWithAndWithoutHiddenDropout) {
+  constexpr int kIn = 6, kHidden = 5, kCols = 9;
+  Pcg32 rng(99);
+  auto uniform = [&] { return static_cast<double>(rng.NextU32()) / 4294967296.0; };
+  tools::FloatMlp net;
+  net.inputs = kIn;
+  net.hidden = kHidden;
+  for (int k = 0; k < kIn * kHidden; ++k) net.w1.push_back(static_cast<float>(2 * uniform() - 1));
+  for (int k = 0; k < kHidden; ++k) net.b1.push_back(static_cast<float>(uniform() - 0.5));
+  for (int k = 0; k < kHidden; ++k) net.w2.push_back(static_cast<float>(4 * uniform() - 2));
+  net.b2 = 0.25f;
+  Eigen::MatrixXf x(kIn, kCols), keep(kHidden, kCols);
+  Eigen::RowVectorXf t(kCols);
+  for (int c = 0; c < kCols; ++c) {
+    for (int i = 0; i < kIn; ++i) x(i, c) = static_cast<float>(uniform());
+    for (int j = 0; j < kHidden; ++j) keep(j, c) = uniform() < 0.3 ? 0.0f : static_cast<float>(1.0 / 0.7);
+    t[c] = static_cast<float>(uniform());
+  }
+  std::vector<double> th;
+  for (float v : net.w1) th.push_back(v);
+  for (float v : net.b1) th.push_back(v);
+  for (float v : net.w2) th.push_back(v);
+  th.push_back(net.b2);
+  const Eigen::MatrixXf* const masks[] = {nullptr, &keep};
+  for (const Eigen::MatrixXf* k : masks) {
+    tools::FloatMlp g;
+    const double loss = LossAndGradient(net, x, t, k, &g);
+    EXPECT_NEAR(loss, OracleLoss(th, kIn, kHidden, x, t, k), 1e-6);
+    std::vector<double> analytic;
+    for (float v : g.w1) analytic.push_back(v);
+    for (float v : g.b1) analytic.push_back(v);
+    for (float v : g.w2) analytic.push_back(v);
+    analytic.push_back(g.b2);
+    ASSERT_EQ(analytic.size(), th.size());
+    double largest = 0;
+    for (size_t p = 0; p < th.size(); ++p) {
+      constexpr double kEps = 1e-5;
+      std::vector<double> up = th, down = th;
+      up[p] += kEps;
+      down[p] -= kEps;
+      const double fd = (OracleLoss(up, kIn, kHidden, x, t, k) - OracleLoss(down, kIn, kHidden, x, t, k)) / (2 * kEps);
+      EXPECT_NEAR(analytic[p], fd, 1e-5 + 1e-3 * std::fabs(fd)) << "parameter " << p << (k ? " with dropout" : "");
+      largest = std::max(largest, std::fabs(fd));
+    }
+    EXPECT_GT(largest, 1e-3) << "the check must see gradients, not zeros";
+  }
+}
+
 TEST(TrainMlp, EigenForwardPassAgreesWithTheDoubleOracle) {
   const Trained t = TrainSynthetic(TrainMethod::kAdam, 5);
   const Synthetic te = MakeSynthetic(200, 9);

@@ -174,6 +174,15 @@ MatrixXf PatternMatrix(const uint8_t* bytes, int inputs, const std::vector<size_
   return x;
 }
 
+double LossAndGradient(const tools::FloatMlp& net, const Eigen::MatrixXf& x, const Eigen::RowVectorXf& t,
+                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient) {
+  const Net n = FromFloatMlp(net);
+  Net g{n.l, VectorXf()};
+  const double loss = Gradient(n, x, t, &g.theta, keep);
+  *gradient = ToFloatMlp(g);
+  return loss;
+}
+
 std::vector<double> PredictDegrees(const tools::FloatMlp& f, const MatrixXf& x) {
   const Net net = FromFloatMlp(f);
   std::vector<double> out;

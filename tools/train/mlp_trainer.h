@@ -74,6 +74,14 @@ TrainResult TrainMlp(const Eigen::MatrixXf& train_x, const std::vector<double>& 
                      const Eigen::MatrixXf& cross_x, const std::vector<double>& cross_deg, const TrainOptions& options,
                      const std::function<void(const EpochError&)>& on_epoch);
 
+// The trainer's loss (mean (y - t)^2 / 2 over the columns of x, targets t in
+// 0..1) and its gradient by every parameter, returned in `net`'s shape. With
+// `keep` (hidden x columns, each 0 or 1 / (1 - p)) the hidden activations are
+// multiplied by it, as hidden dropout does in training. For the tests'
+// finite-difference check.
+double LossAndGradient(const tools::FloatMlp& net, const Eigen::MatrixXf& x, const Eigen::RowVectorXf& t,
+                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient);
+
 // Output angles (degrees) of `net` for every column, in float through Eigen
 // (the trainer's own forward pass).
 std::vector<double> PredictDegrees(const tools::FloatMlp& net, const Eigen::MatrixXf& x);
