@@ -76,6 +76,16 @@ endif()
 add_executable(hpe hpe/main.cpp)
 hpe_host_target(hpe)
 
+# The default pose model (made by hpe train, tools/train/README.md): hpe run links it in as bytes,
+# hpe info says whether it did.
+set(HPE_DEFAULT_MODEL ${PROJECT_SOURCE_DIR}/tools/train/models/default_pose.blob)
+set(HPE_HAVE_DEFAULT_MODEL 0)
+set(HPE_DEFAULT_MODEL_BYTES 0)
+if(EXISTS ${HPE_DEFAULT_MODEL})
+  set(HPE_HAVE_DEFAULT_MODEL 1)
+  file(SIZE ${HPE_DEFAULT_MODEL} HPE_DEFAULT_MODEL_BYTES)
+endif()
+
 # Shared code first (libraries), then the subcommands.
 add_subdirectory(common)
 add_subdirectory(lib/calib)

@@ -28,7 +28,7 @@ if(HPE_EMBED_ASSETS)
     PASS_REGULAR_EXPRESSION "hpe run: 76 frames from .*head found in (5[7-9]|60) of 60 frames with a person \\((5[7-9]|60) of 60 on the true head.*files: calibration the built-in calibration, cascade the built-in cascade.*pose \\(the built-in model\\) in [0-9]+ frames")
   add_test(NAME hpe.info_firmware_assets COMMAND hpe info)
   set_tests_properties(hpe.info_firmware_assets PROPERTIES LABELS cli
-    PASS_REGULAR_EXPRESSION "compiled in: +pose model, cascade \\(102203 bytes\\), calibration")
+    PASS_REGULAR_EXPRESSION "compiled in: +pose model \\([0-9]+ bytes\\), cascade \\(102203 bytes\\), calibration")
 endif()
 if(HPE_HOST_TOOLS)
   # The demo is rendered at build time (tools/synth); the summary line proves every frame ran.

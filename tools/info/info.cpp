@@ -1,5 +1,6 @@
 // hpe info: what this build is.
 #include <cstdio>
+#include <string>
 
 #include "engine/core/blob.h"
 #include "engine/core/build_info.h"
@@ -40,11 +41,15 @@ int RunInfo(int argc, char** argv) {
   const hal::DeviceLibraries libs = hal::QueryDeviceLibraries();
   std::printf("device libraries:   libusb %s, libgpiod %s\n", libs.libusb, libs.libgpiod);
   std::printf("host tools:         %s\n", HPE_HOST_TOOLS_ON ? "yes" : "no (board build)");
+  // hpe run's built-in model (tools/train/models/default_pose.blob when the build had it).
+  const std::string model = HPE_DEFAULT_MODEL_BYTES > 0
+                                ? "pose model (" + std::to_string(HPE_DEFAULT_MODEL_BYTES) + " bytes)"
+                                : std::string("no pose model (hpe run needs --model)");
   if (!EmbeddedCascade().empty()) {
-    std::printf("compiled in:        pose model, cascade (%zu bytes), calibration (%zu bytes: --calib builtin)\n",
+    std::printf("compiled in:        %s, cascade (%zu bytes), calibration (%zu bytes: --calib builtin)\n", model.c_str(),
                 EmbeddedCascade().size(), EmbeddedCalibration().size());
   } else {
-    std::printf("compiled in:        pose model (cascade and calibration from files)\n");
+    std::printf("compiled in:        %s (cascade and calibration from files)\n", model.c_str());
   }
   std::printf("self-test hash:     0x%08x (core arithmetic, 4096 rounds)\n", CoreSelfTestHash(4096));
   return cli::kExitOk;
