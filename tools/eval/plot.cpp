@@ -47,7 +47,7 @@ std::string Num(double v, double step) {
 
 void Draw(cairo_t* cr, const Chart& c) {
   const double W = c.width, H = c.height;
-  const double left = 64, right = 16, top = 34, bottom = 52;
+  const double left = 64, right = 16, top = 52, bottom = 52;
   const bool bars = !c.categories.empty();
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -152,12 +152,19 @@ void Draw(cairo_t* cr, const Chart& c) {
       }
       if (s.style == PlotSeries::Style::kLine) cairo_stroke(cr);
     }
-    // Legend, top right.
-    const double ly = y0 + 14 + 15 * static_cast<double>(si);
-    cairo_rectangle(cr, x1 - 190, ly - 8, 10, 8);
+  }
+  // Legend: one row between the title and the plot.
+  double lx = x0;
+  for (size_t si = 0; si < c.series.size(); ++si) {
+    const double* col = kColours[si % kNumColours];
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_rectangle(cr, lx, top - 17, 10, 8);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    Text(cr, x1 - 175, ly, s.name);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, c.series[si].name.c_str(), &e);
+    Text(cr, lx + 14, top - 9, c.series[si].name);
+    lx += 14 + e.x_advance + 18;
   }
 }
 
