@@ -85,6 +85,27 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
+// The emulated camera streaming a rendered set's raw frames (640x480, 25 fps)
+// with the set's calib.ini (raw: with the remap tables' distortion) in its
+// calibration area. The rendered raw frames are IIDC-ordered (byte 2i right,
+// 2i+1 left); the emulated camera calls its format YUY2 (left on 2i), so runs
+// on it pass --usb-swap.
+bool CameraOfRawSet(const std::string& dir, const dataset::Dataset& ds, test::EmulatorConfig* ec) {
+  ec->width = 640;
+  ec->height = 480;
+  ec->frame_interval_us = 40000;
+  for (const dataset::FrameRecord& f : ds.frames) {
+    ec->frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
+    if (ec->frames.back().size() != 640u * 480u * 2u) {
+      ADD_FAILURE() << "raw frame of " << f.left << ": " << ec->frames.back().size() << " bytes";
+      return false;
+    }
+  }
+  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);
+  ec->calibration.assign(ini.begin(), ini.end());
+  return !ini.empty();
+}
+
 TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug) {
   if (!UmockdevActive()) GTEST_SKIP() << "umockdev preload not active: the emulated camera cannot run";
   const std::string dir = RenderSet("usb", true);
@@ -92,17 +113,7 @@ TEST(RunUsb, RawDistortedStreamWithTheCamerasCalibrationSurvivesUnplugAndReplug)
   std::string err;
   ASSERT_TRUE(dataset::ReadDataset(dir, &ds, &err)) << err;
   test::EmulatorConfig ec;
-  ec.width = 640;
-  ec.height = 480;
-  ec.frame_interval_us = 40000;
-  // The rendered raw frames are IIDC-ordered (byte 2i right, 2i+1 left); the
-  // emulated camera calls its format YUY2 (left on 2i): --usb-swap.
-  for (const dataset::FrameRecord& f : ds.frames) {
-    ec.frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
-    ASSERT_EQ(ec.frames.back().size(), 640u * 480u * 2u);
-  }
-  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);  // raw: with the remap tables' distortion
-  ec.calibration.assign(ini.begin(), ini.end());
+  ASSERT_TRUE(CameraOfRawSet(dir, ds, &ec));
   test::UvcEmulator emu(ec);
   ASSERT_TRUE(emu.ok());
 
@@ -179,14 +190,7 @@ TEST(RunUsb, TheServiceStartsReloadsOnSighupAndStopsOnSigterm) {
   std::string err;
   ASSERT_TRUE(dataset::ReadDataset(dir, &ds, &err)) << err;
   test::EmulatorConfig ec;
-  ec.width = 640;
-  ec.height = 480;
-  ec.frame_interval_us = 40000;
-  for (const dataset::FrameRecord& f : ds.frames) {
-    ec.frames.push_back(ReadBytes(dir + "/raw/" + std::filesystem::path(f.left).stem().string() + ".raw"));
-  }
-  const std::vector<uint8_t> ini = ReadBytes(ds.calib_ini);
-  ec.calibration.assign(ini.begin(), ini.end());
+  ASSERT_TRUE(CameraOfRawSet(dir, ds, &ec));
   test::UvcEmulator emu(ec);
   ASSERT_TRUE(emu.ok());
 
