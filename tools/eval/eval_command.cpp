@@ -370,11 +370,6 @@ bool WriteChart(const Chart& c, const std::string& dir, const std::string& name,
          cli::WriteFileAtomic(dir + "/" + name + ".svg", svg.data(), svg.size(), err, false);
 }
 
-std::string Join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
 
 }  // namespace
 
@@ -419,6 +414,7 @@ int RunEval(int argc, char** argv) {
   if (p.quick) {
     p.frames = 12, p.hidden = 12, p.epochs = 40, p.patience = 8, p.folds = 2, p.portrait_persons = 4, p.robot_persons = 4;
   }
+  if (frames > 0 && frames < 8) return args.UsageError("--frames: at least 8 per person and lighting (the splits need them)");
   if (frames > 0) p.frames = frames;
   if (hidden > 0) p.hidden = hidden;
   if (portrait_persons > 0) p.portrait_persons = portrait_persons;
@@ -426,6 +422,10 @@ int RunEval(int argc, char** argv) {
   if (folds >= 0) p.folds = folds;
   if (p.portrait_persons < 3 || p.robot_persons < 3) {
     return args.UsageError("each collection needs at least 3 persons (train, cross-evaluation, test)");
+  }
+  std::error_code fec;
+  if (!scan_mesh.empty() && (!fs::is_regular_file(scan_mesh, fec) || !fs::is_regular_file(scan_texture, fec))) {
+    return args.UsageError("--scan-mesh and --scan-texture must both name files");
   }
   if (scan_mesh.empty()) {
     const std::string d = std::string(HPE_DEFAULT_SHARED_DATA) + "/heads/leeperrysmith_head";

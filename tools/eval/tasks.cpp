@@ -28,17 +28,15 @@ std::string LastLines(const std::string& path, int n) {
   std::string err;
   if (!cli::ReadFile(path, &bytes, &err)) return "";
   std::string s(bytes.begin(), bytes.end());
-  // Progress bars are off in the children (--quiet); keep the text's tail.
+  while (!s.empty() && s.back() == '\n') s.pop_back();
+  // The last n lines (progress bars are off in the children: --quiet).
   size_t pos = s.size();
-  for (int k = 0; k <= n && pos > 0; ++k) {
-    const size_t p = s.rfind('\n', pos - 1);
-    if (p == std::string::npos) {
-      pos = 0;
-      break;
-    }
+  for (int k = 0; k < n; ++k) {
+    const size_t p = pos == 0 ? std::string::npos : s.rfind('\n', pos - 1);
+    if (p == std::string::npos) return s;
     pos = p;
   }
-  return s.substr(pos);
+  return s.substr(pos + 1);
 }
 
 }  // namespace
@@ -112,7 +110,7 @@ bool RunTasks(const std::vector<Task>& tasks, int jobs, const std::string& hpe_e
         failure = t.name + " failed (" +
                   (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                                      : "signal " + std::to_string(WTERMSIG(status))) +
-                  "); its log, " + t.log_path + ", ends:" + LastLines(t.log_path, 6);
+                  "); the end of its log, " + t.log_path + ":\n" + LastLines(t.log_path, 6);
       }
       continue;
     }
