@@ -460,7 +460,7 @@ int RunEval(int argc, char** argv) {
     const std::string dir = p.out + "/data/" + name;
     t.args = {"synth", "-o", dir, "--scenario", scenario, "--persons", "1", "--first-person", std::to_string(person),
               "--frames", std::to_string(p.frames), "--empty", "0", "--size", size, "--lighting", "both",
-              "--seed", seed, "--jobs", "1", "--quiet", "--force"};
+              "--seed", seed, "--jobs", "1", "--quiet", "--force", "--no-disparity"};
     t.args.insert(t.args.end(), extra.begin(), extra.end());
     t.outputs = {dir + "/frames.csv"};
     t.key_path = p.out + "/data/" + name + ".key";

@@ -171,6 +171,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
   for (const char* sub : kFrameDirs) {
     if (!o.mask && std::string(sub) == "mask") continue;
     if (!o.raw && std::string(sub) == "raw") continue;
+    if (!o.disparity && std::string(sub) == "disparity") continue;
     fs::create_directories(fs::path(o.out_dir) / sub, ec);
     if (ec) {
       *error = "cannot create " + (fs::path(o.out_dir) / sub).string() + ": " + ec.message();
@@ -386,7 +387,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
           ok = io::WritePnm((fs::path(o.out_dir) / name).string(), img, &err);
         }
       }
-      if (ok) {
+      if (ok && o.disparity) {
         io::FloatImage d;
         d.width = calib.width;
         d.height = calib.height;

@@ -46,6 +46,7 @@ struct SynthOptions {
   float distance_min = 0, distance_max = 0;
   int jobs = 1;
   bool mask = true;
+  bool disparity = true;  // the ground-truth disparity PFMs (1.2 MB a frame at 640x480)
   bool noise = true;
   bool progress = true;
   // Also raw/NNNNNN.raw: the Videre-style interlaced frame, 2 bytes per pixel,

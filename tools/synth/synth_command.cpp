@@ -62,6 +62,9 @@ int RunSynth(int argc, char** argv) {
               "high, roll N(0, 6 deg))",
               &gaze);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
+  bool no_disparity = false;
+  args.Flag("--no-disparity", "do not write the ground-truth disparity maps (hpe train and hpe run do not read them)",
+            &no_disparity);
   args.Flag("--force", "DIR may hold an old dataset: its frames, CSVs and calibrations are deleted first", &force);
   int64_t preview = -1;
   args.Option("--preview", "FRAME", "also write DIR/preview.png: stereo pair, disparity and colour of FRAME", &preview,
@@ -115,6 +118,7 @@ int RunSynth(int argc, char** argv) {
   if (gaze != "uniform" && gaze != "targets") return args.UsageError("--gaze must be uniform or targets");
   o.gaze_targets = gaze == "targets";
   o.mask = !no_mask;
+  o.disparity = !no_disparity;
   o.noise = !no_noise;
   o.progress = !quiet;
   if (o.mesh_path.empty() != o.texture_path.empty()) return args.UsageError("--mesh and --texture go together");
@@ -129,6 +133,7 @@ int RunSynth(int argc, char** argv) {
   } else if (!((o.width == 320 && o.height == 240) || (o.width == 640 && o.height == 480))) {
     return args.UsageError("--size must be 320x240 or 640x480");
   }
+  if (no_disparity && preview >= 0) return args.UsageError("--preview shows the disparity: not with --no-disparity");
   // Checked before the rendering: the preview's frame, and a directory that
   // already holds frames (an old dataset's would mix with the new ones).
   const int64_t expected = static_cast<int64_t>(o.persons) * static_cast<int64_t>(o.lightings.size()) *
