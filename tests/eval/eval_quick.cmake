@@ -51,7 +51,7 @@ foreach(section
     message(FATAL_ERROR "report.md has no \"${section}\"")
   endif()
 endforeach()
-foreach(chart pan_error_by_pan_range pan_error_by_tilt_range pan_error_histogram kalman_pan pan_error_by_distance
+foreach(chart pan_error_against_the_thesis pan_error_by_pan_range pan_error_by_tilt_range pan_error_histogram kalman_pan pan_error_by_distance
               pan_error_by_head_width training_curve_portrait training_curve_robot)
   file(READ ${DIR}/a/figures/${chart}.png head LIMIT 8 HEX)
   file(READ ${DIR}/a/figures/${chart}.svg svg LIMIT 200)

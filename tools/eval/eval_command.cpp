@@ -752,6 +752,28 @@ int RunEval(int argc, char** argv) {
     return v;
   };
   bool charts_ok = true;
+  {
+    // The five experiments at a glance: gray+depth pan error, ours against the thesis'.
+    Chart c;
+    c.title = "Mean |pan error| per experiment, gray+depth: this engine against the thesis";
+    c.x_label = "experiment";
+    c.y_label = "mean |pan error| (degrees)";
+    PlotSeries ours{"hpe eval (int8)", {}, {}, PlotSeries::Style::kBars},
+        thesis{"thesis", {}, {}, PlotSeries::Style::kBars};
+    const char* const short_names[] = {"portrait known", "portrait unknown", "portrait lighting", "robot known",
+                                       "robot unknown"};
+    for (size_t i = 0; i < std::size(tables); ++i) {
+      c.categories.push_back(short_names[i]);
+      ours.y.push_back(FiguresOf(by_exp[std::string(tables[i].collection) + "/" + tables[i].kind + "/gray+depth"]).angle[0].mae);
+      thesis.y.push_back(Thesis(tables[i].collection, tables[i].kind, "gray+depth")->pan);
+    }
+    c.series = {ours, thesis};
+    charts_ok = charts_ok && WriteChart(c, figdir, "pan_error_against_the_thesis", &err);
+    line("## At a glance");
+    line("");
+    line("![pan error against the thesis](figures/pan_error_against_the_thesis.png)");
+    line("");
+  }
   // Mean |pan error| per range of the true pan (angle 0) or tilt (1), one bar per experiment.
   auto binned_chart = [&](const std::string& name, const std::string& title, const std::string& x_label, int angle,
                           double lo, double step, int bins, std::vector<std::string> keys, const std::string& fig) {
