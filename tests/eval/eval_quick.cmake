@@ -111,6 +111,16 @@ bound(pipeline.portrait.poses 24 48)
 bound(pipeline.robot.poses 12 48)
 bound(pipeline.portrait.pan_raw.mae 0 40)
 
+# The changed-lighting experiment tests on lamp frames only (hpe train --test-lighting lamp).
+file(STRINGS ${DIR}/a/runs/portrait_lighting_gd_p1/predictions.csv lit)
+list(POP_FRONT lit header)
+list(LENGTH lit n_lit)
+list(FILTER lit EXCLUDE REGEX "^[^,]*,[^,]*,[^,]*,lamp,")
+list(LENGTH lit n_other)
+if(n_lit EQUAL 0 OR NOT n_other EQUAL 0)
+  message(FATAL_ERROR "portrait_lighting_gd_p1: ${n_lit} test patterns, ${n_other} of them not under the lamp")
+endif()
+
 file(READ ${DIR}/a/figures.csv fa)
 file(READ ${DIR}/b/figures.csv fb)
 if(NOT fa STREQUAL fb)
