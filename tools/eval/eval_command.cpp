@@ -113,6 +113,11 @@ double Num(const std::map<std::string, std::string>& r, const std::string& k) {
   return *end == '\0' ? v : kNaN;
 }
 
+std::string Str(const std::map<std::string, std::string>& r, const std::string& k) {
+  auto it = r.find(k);
+  return it == r.end() ? std::string() : it->second;
+}
+
 struct Prediction {
   int64_t person = -1;
   bool lamp = false;
@@ -124,8 +129,13 @@ bool ReadPredictions(const std::string& path, std::vector<Prediction>* out, std:
   if (!ReadCsv(path, &rows, err)) return false;
   for (const auto& r : rows) {
     Prediction p;
-    p.person = static_cast<int64_t>(Num(r, "person"));
-    p.lamp = r.count("lighting") && r.at("lighting") == "lamp";
+    const double person = Num(r, "person");
+    if (!std::isfinite(person) || std::fabs(person) > 1e9) {
+      *err = path + ": a row without a person id";
+      return false;
+    }
+    p.person = static_cast<int64_t>(person);
+    p.lamp = Str(r, "lighting") == "lamp";
     for (int a = 0; a < 3; ++a) {
       p.truth[a] = Num(r, kAngles[a]);
       p.fl[a] = Num(r, std::string(kAngles[a]) + "_float");
@@ -156,9 +166,11 @@ bool ReadRun(const PipelineRun& run, std::vector<RunFrame>* out, std::string* er
   for (const dataset::FrameRecord& f : ds.frames) by_frame[f.frame] = &f;
   for (const auto& r : rows) {
     RunFrame k;
-    const auto it = by_frame.find(static_cast<int64_t>(Num(r, "frame")));
+    const double frame = Num(r, "frame");
+    const auto it = std::isfinite(frame) && std::fabs(frame) < 1e12 ? by_frame.find(static_cast<int64_t>(frame))
+                                                                     : by_frame.end();
     if (it == by_frame.end()) {
-      *err = run.csv + ": frame " + r.at("frame") + " is not in " + run.dataset;
+      *err = run.csv + ": frame '" + Str(r, "frame") + "' is not in " + run.dataset;
       return false;
     }
     const dataset::FrameRecord& f = *it->second;
@@ -178,8 +190,8 @@ bool ReadRun(const PipelineRun& run, std::vector<RunFrame>* out, std::string* er
     }
     k.pose = std::isfinite(k.raw[0]);
     k.filtered = std::isfinite(k.filt[0]);
-    k.on_head = r.at("on_true_head") != "0";
-    k.looking = r.at("looking") == "1";
+    k.on_head = Str(r, "on_true_head") != "0";
+    k.looking = Str(r, "looking") == "1";
     k.head_w_px = Num(r, "head_w");
     for (int s = 0; s < 5; ++s) k.ms[s] = Num(r, kStages[s]);
     out->push_back(k);
@@ -1019,7 +1031,7 @@ int RunEval(int argc, char** argv) {
       c.y_label = "mean |pan error| (degrees)";
       PlotSeries tr{"train", {}, {}, PlotSeries::Style::kLine}, cr{"cross-evaluation", {}, {}, PlotSeries::Style::kLine};
       for (const auto& r : rows) {
-        if (r.at("angle") != "pan") continue;
+        if (Str(r, "angle") != "pan") continue;
         tr.x.push_back(Num(r, "epoch"));
         tr.y.push_back(Num(r, "train_mae_deg"));
         cr.x.push_back(Num(r, "epoch"));
