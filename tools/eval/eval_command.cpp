@@ -72,7 +72,6 @@ struct Experiment {
 // One hpe run of a model on a dataset.
 struct PipelineRun {
   std::string name, collection, dataset, model, csv;
-  int fold = -1;
 };
 
 // ---------------------------------------------------------------- reading
@@ -119,8 +118,6 @@ std::string Str(const std::map<std::string, std::string>& r, const std::string& 
 }
 
 struct Prediction {
-  int64_t person = -1;
-  bool lamp = false;
   double truth[3] = {kNaN, kNaN, kNaN}, fl[3] = {kNaN, kNaN, kNaN}, q[3] = {kNaN, kNaN, kNaN};
 };
 
@@ -129,13 +126,6 @@ bool ReadPredictions(const std::string& path, std::vector<Prediction>* out, std:
   if (!ReadCsv(path, &rows, err)) return false;
   for (const auto& r : rows) {
     Prediction p;
-    const double person = Num(r, "person");
-    if (!std::isfinite(person) || std::fabs(person) > 1e9) {
-      *err = path + ": a row without a person id";
-      return false;
-    }
-    p.person = static_cast<int64_t>(person);
-    p.lamp = Str(r, "lighting") == "lamp";
     for (int a = 0; a < 3; ++a) {
       p.truth[a] = Num(r, kAngles[a]);
       p.fl[a] = Num(r, std::string(kAngles[a]) + "_float");
@@ -548,12 +538,12 @@ int RunEval(int argc, char** argv) {
   for (const Experiment& e : exps) {
     if ((e.kind != "unknown" && e.kind != "census") || e.variant != std::string("gray+depth")) continue;
     runs.push_back({"run " + e.Name(), e.kind == "census" ? "robot-census" : e.collection,
-                    col_of(e.collection).dirs[static_cast<size_t>(e.fold)], e.Model(), e.dir + "/run.csv", e.fold});
+                    col_of(e.collection).dirs[static_cast<size_t>(e.fold)], e.Model(), e.dir + "/run.csv"});
   }
   if (!scan_dir.empty()) {
     for (const Experiment& e : exps) {
       if (e.collection == "robot" && e.kind == "known" && e.variant == std::string("gray+depth")) {
-        runs.push_back({"run scan", "scan", scan_dir, e.Model(), p.out + "/runs/scan_robot.csv", -1});
+        runs.push_back({"run scan", "scan", scan_dir, e.Model(), p.out + "/runs/scan_robot.csv"});
       }
     }
   }
