@@ -5,7 +5,8 @@
 # clang, ASan + UBSan, HPE_FUZZ_RUNS executions each, default 10^6, or at most
 # HPE_FUZZ_SECONDS seconds each, default 8 (the CI's time budget; the runs
 # made are printed), from the seeds in tests/fuzz/corpus/). Stops at the first
-# failure. Long fuzzing: HPE_FUZZ_RUNS=100000000 HPE_FUZZ_SECONDS=3600.
+# failure. The fuzzers start from seed 1, so a run repeats; long fuzzing from a
+# random seed: HPE_FUZZ_SEED=0 HPE_FUZZ_RUNS=100000000 HPE_FUZZ_SECONDS=3600.
 #
 #   bash toolchains/run-tests.sh                 # all five
 #   bash toolchains/run-tests.sh host armhf      # a subset
@@ -40,7 +41,7 @@ for p in "${presets[@]}"; do
       [ -d "tests/fuzz/corpus/$t" ] && cp -r "tests/fuzz/corpus/$t/." "$work/"
       rc=0
       "build/fuzz/tests/$t" -runs="${HPE_FUZZ_RUNS:-1000000}" -max_total_time="${HPE_FUZZ_SECONDS:-8}" \
-        -max_len=4096 -print_final_stats=1 \
+        -max_len=4096 -print_final_stats=1 -seed="${HPE_FUZZ_SEED:-1}" \
         -artifact_prefix="build/fuzz/$t-" "$work" >"build/fuzz/$t.log" 2>&1 || rc=$?
       grep -E "^(Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY)" "build/fuzz/$t.log" || true
       rm -rf "$work"

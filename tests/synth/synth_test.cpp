@@ -421,6 +421,23 @@ TEST(Synth, GlbReaderRefusesCountsAndLengthsThatDoNotFit) {
     EXPECT_NE(err.find("t.glb"), std::string::npos) << err;
     EXPECT_NE(err.find(c.says), std::string::npos) << err;
   }
+  // Not-a-number where a texture coordinate belongs, a fraction where (a
+  // float accessor) an index belongs: refused, not cast to an integer (a NaN
+  // index was the fuzzer's finding; it fails the same test as the fraction).
+  auto with_first_uv = [](std::vector<uint8_t> f, uint32_t bits) {
+    const uint32_t n = static_cast<uint32_t>(f[12] | (f[13] << 8) | (f[14] << 16) | (f[15] << 24));
+    const size_t uv0 = 20 + ((n + 3) & ~3u) + 8 + 36;  // BIN chunk: 36 bytes of positions, then the uvs
+    for (int k = 0; k < 4; ++k) f[uv0 + static_cast<size_t>(k)] = static_cast<uint8_t>(bits >> (8 * k));
+    return f;
+  };
+  EXPECT_FALSE(ParseGlb(with_first_uv(glb, 0x7FC00000u), "t.glb", &m, &err));
+  EXPECT_NE(err.find("texture coordinate is not a finite number"), std::string::npos) << err;
+  const std::string float_indices =
+      Replaced(json, "{\"bufferView\":2,\"componentType\":5123,\"count\":3,\"type\":\"SCALAR\"}",
+               "{\"bufferView\":1,\"componentType\":5126,\"count\":3,\"type\":\"SCALAR\"}");
+  ASSERT_TRUE(ParseGlb(WithJson(glb, float_indices), "t.glb", &m, &err)) << err;  // uvs 0, 0, 1: whole indices
+  EXPECT_FALSE(ParseGlb(with_first_uv(WithJson(glb, float_indices), 0x3F000000u), "t.glb", &m, &err));  // 0.5
+  EXPECT_NE(err.find("index 0.5"), std::string::npos) << err;
   std::vector<uint8_t> longer = glb;
   longer.push_back(0);
   EXPECT_FALSE(ParseGlb(longer, "t.glb", &m, &err));

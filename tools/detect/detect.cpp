@@ -98,11 +98,11 @@ int RunSkin(const SkinOptions& o, const std::string& image_path, const io::Image
     const Rect& f = faces.faces[i];
     boxes.push_back(Rect{f.x, f.y, f.w, f.h});
     int32_t z = 0;
-    face::FaceCheck why = face::FaceCheck::kNoDepth;
+    face::FaceCheck check = face::FaceCheck::kNoDepth;
     (void)face::VerifyFaceByDepth(boxes.back(), DisparityView{ImageView<const int16_t>(disp.data(), w, h), stereo::kInvalidDisparity},
-                                  geo, tp.face_check, &z, &why);
+                                  geo, tp.face_check, &z, &check);
     std::fprintf(stderr, "hpe detect: face %d,%d,%d,%d: depth check %s%s\n", f.x, f.y, f.w, f.h,
-                 face::FaceCheckName(why), why == face::FaceCheck::kPassed ? (" at " + std::to_string(z) + " mm").c_str() : "");
+                 face::FaceCheckName(check), check == face::FaceCheck::kPassed ? (" at " + std::to_string(z) + " mm").c_str() : "");
   }
   face::FaceResult fr;
   if (st == Status::kOk) {

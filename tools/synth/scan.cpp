@@ -342,6 +342,9 @@ bool ParseGlb(const std::vector<uint8_t>& f, const std::string& path, ScanMesh* 
   for (double v : pos) {
     if (!std::isfinite(v)) return *error = path + ": a vertex position is not a finite number", false;
   }
+  for (double v : uv) {
+    if (!std::isfinite(v)) return *error = path + ": a texture coordinate is not a finite number", false;
+  }
   const size_t nv = pos.size() / 3;
   out->positions.resize(nv);
   for (size_t i = 0; i < nv; ++i)
@@ -349,7 +352,12 @@ bool ParseGlb(const std::vector<uint8_t>& f, const std::string& path, ScanMesh* 
   out->uv.assign(uv.begin(), uv.end());
   out->indices.clear();
   for (double d : idx) {
-    if (d < 0 || d >= nv) return *error = path + ": index out of range", false;
+    // Written so that a NaN (a float accessor used as indices) is refused too.
+    if (!(d >= 0 && d < static_cast<double>(nv)) || d != std::floor(d)) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%.9g", d);
+      return *error = path + ": index " + v + " is not a vertex number below " + std::to_string(nv), false;
+    }
     out->indices.push_back(static_cast<uint32_t>(d));
   }
   return true;
