@@ -279,9 +279,87 @@ int32_t FaceDetector::EvaluateWindow(int32_t x, int32_t y) const {
   return EvalAt(ws_->integral.sum + o, ws_->integral.sqsum + o);
 }
 
-Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
+bool FaceDetector::ScaleWindows(int32_t img_w, int32_t img_h, uint64_t f, int64_t* windows) const {
+  const Cascade& c = *cascade_;
+  const int32_t max_w = params_.max_width > 0 ? params_.max_width : img_w;
+  const int32_t max_h = params_.max_height > 0 ? params_.max_height : img_h;
+  const int32_t win_w = RoundQ32(static_cast<uint64_t>(c.window_width) * f);
+  const int32_t win_h = RoundQ32(static_cast<uint64_t>(c.window_height) * f);
+  if (win_w > max_w || win_h > max_h || win_w > img_w || win_h > img_h) return false;
+  *windows = 0;
+  if (win_w < params_.min_width || win_h < params_.min_height) return true;
+  const int32_t sw = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_w) << 32, static_cast<int64_t>(f)));
+  const int32_t sh = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_h) << 32, static_cast<int64_t>(f)));
+  if (sw < c.window_width || sh < c.window_height) return true;
+  const int32_t step = f >= 2 * kOneQ32 ? 1 : 2;
+  const int64_t nx = sw + 1 - c.window_width, ny = sh + 1 - c.window_height;
+  *windows = ((nx + step - 1) / step) * ((ny + step - 1) / step);
+  return true;
+}
+
+Status FaceDetector::SplitScales(int32_t width, int32_t height, int32_t parts, ScaleSpan* spans,
+                                 int32_t* count) const {
   if (!ready_) return Status::kNotInitialised;
-  if (out == nullptr || !image.IsValid()) return Status::kInvalidArgument;
+  if (spans == nullptr || count == nullptr || parts < 1 || parts > kMaxScanParts || width < 1 || height < 1 ||
+      width > kMaxImageWidth || height > kMaxImageHeight) {
+    return Status::kInvalidArgument;
+  }
+  // Windows per scale; a 1.01 factor on the largest image has about 700
+  // scales, so the walk is done twice instead of storing them.
+  int64_t total = 0, w = 0;
+  int32_t scales = 0;
+  for (uint64_t f = kOneQ32; ScaleWindows(width, height, f, &w);
+       f = static_cast<uint64_t>(MulShiftRound64(static_cast<int64_t>(f), params_.scale_factor_q24, 24))) {
+    total += w;
+    ++scales;
+  }
+  if (scales == 0 || parts == 1) {
+    spans[0] = ScaleSpan{0, kAllScales};
+    *count = 1;
+    return Status::kOk;
+  }
+  // Cut after the scale where the running sum first reaches i / parts of the
+  // total (so no span has more than 1 / parts of it plus one scale's share).
+  int32_t n = 0, k = 0, first = 0;
+  int64_t acc = 0;
+  for (uint64_t f = kOneQ32; ScaleWindows(width, height, f, &w) && n < parts - 1;
+       f = static_cast<uint64_t>(MulShiftRound64(static_cast<int64_t>(f), params_.scale_factor_q24, 24)), ++k) {
+    acc += w;
+    if (acc * parts >= total * (n + 1) && k + 1 < scales) {
+      spans[n++] = ScaleSpan{first, k + 1};
+      first = k + 1;
+    }
+  }
+  spans[n++] = ScaleSpan{first, kAllScales};
+  *count = n;
+  return Status::kOk;
+}
+
+ScaleSpan FaceDetector::SpanForWidths(int32_t min_width, int32_t max_width) const {
+  ScaleSpan s{kAllScales, kAllScales + 1};
+  if (!ready_ || max_width < min_width) return s;
+  uint64_t f = kOneQ32;
+  bool open = false;
+  // Window widths grow with k (factor >= 1.01); every width is at most
+  // kMaxImageWidth, so the walk ends within a few hundred scales.
+  for (int32_t k = 0; k < kAllScales; ++k) {
+    const int32_t win_w = RoundQ32(static_cast<uint64_t>(cascade_->window_width) * f);
+    if (win_w > max_width || win_w > kMaxImageWidth) break;
+    if (!open && win_w >= min_width) {
+      s.first = k;
+      open = true;
+    }
+    if (open) s.end = k + 1;
+    f = static_cast<uint64_t>(MulShiftRound64(static_cast<int64_t>(f), params_.scale_factor_q24, 24));
+  }
+  return s;
+}
+
+Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales) {
+  if (!ready_) return Status::kNotInitialised;
+  if (out == nullptr || !image.IsValid() || scales.first < 0 || scales.end <= scales.first) {
+    return Status::kInvalidArgument;
+  }
   if (image.width() > kMaxImageWidth || image.height() > kMaxImageHeight) return Status::kCapacityExceeded;
   const Cascade& c = *cascade_;
   const int32_t img_w = image.width(), img_h = image.height();
@@ -290,13 +368,13 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out) {
   int32_t n = 0, scanned = 0;
   bool truncated = false;
   uint64_t f = kOneQ32;
-  for (;;) {
+  for (int32_t k = 0; k < scales.end; ++k) {
     const int32_t win_w = RoundQ32(static_cast<uint64_t>(c.window_width) * f);
     const int32_t win_h = RoundQ32(static_cast<uint64_t>(c.window_height) * f);
     if (win_w > max_w || win_h > max_h || win_w > img_w || win_h > img_h) break;
     const uint64_t f_now = f;
     f = static_cast<uint64_t>(MulShiftRound64(static_cast<int64_t>(f), params_.scale_factor_q24, 24));
-    if (win_w < params_.min_width || win_h < params_.min_height) continue;
+    if (k < scales.first || win_w < params_.min_width || win_h < params_.min_height) continue;
     const int32_t sw = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_w) << 32, static_cast<int64_t>(f_now)));
     const int32_t sh = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_h) << 32, static_cast<int64_t>(f_now)));
     if (sw < c.window_width || sh < c.window_height) continue;

@@ -52,6 +52,17 @@ struct DetectParams {
   int32_t max_width = 0, max_height = 0;                // pixels; 0 = the image size
 };
 
+// A span of consecutive scales k (factor scale_factor^k, k = 0 the
+// cascade's own window size) that one Detect call scans: first <= k < end.
+// The default is every scale. A scan spread over several frames gives each
+// frame one span (FaceDetector::SplitScales).
+inline constexpr int32_t kAllScales = 1 << 20;
+struct ScaleSpan {
+  int32_t first = 0;
+  int32_t end = kAllScales;
+};
+inline constexpr int32_t kMaxScanParts = 16;
+
 struct FaceDetections {
   int32_t count = 0;
   Rect faces[kMaxFaces];
@@ -102,7 +113,23 @@ class FaceDetector {
 
   // Detects faces in an 8-bit gray image of at most kMaxImageWidth x
   // kMaxImageHeight. kNotInitialised before a successful Init.
-  Status Detect(ConstGrayView image, FaceDetections* out);
+  // scales: only the scales in the span are scanned (grouping sees only
+  // their candidates); first < end, first >= 0.
+  Status Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales = ScaleSpan{});
+
+  // Splits the scan of a width x height image into `parts` (1..kMaxScanParts)
+  // spans of consecutive scales with about equal work (windows scanned,
+  // counted before the first stage's skips), in scale order: the spans follow
+  // each other and cover every scale the image has. (Spans that shared the
+  // scale at each cut cost 20-40 % more windows and are not needed: a face
+  // leaves windows at several positions of each scale.) The result is a
+  // function of the arguments and params alone. Fewer spans than asked
+  // (*count) when the image has fewer scales than that.
+  Status SplitScales(int32_t width, int32_t height, int32_t parts, ScaleSpan* spans, int32_t* count) const;
+
+  // The scales whose window width (pixels) lies in [min_width, max_width]; a
+  // span past every scale (nothing scanned) when none does.
+  ScaleSpan SpanForWidths(int32_t min_width, int32_t max_width) const;
 
   // Evaluates the classifier on the window whose top-left corner is (x, y) in
   // the integral images last built by Detect or by BuildIntegral: > 0
@@ -129,6 +156,9 @@ class FaceDetector {
     int16_t left, right;
     int32_t rect_count;
   };
+  // The windows of scale k (0 if it is not scanned) for a w x h image; false
+  // past the last scale.
+  bool ScaleWindows(int32_t w, int32_t h, uint64_t f, int64_t* windows) const;
   int32_t EvalAt(const uint32_t* ps, const uint64_t* pq) const;
   int32_t NodeGoesLeft(const CompiledNode& n, const uint32_t* ps, int64_t nfq) const;
   const Cascade* cascade_ = nullptr;

@@ -16,8 +16,10 @@ const char* TrackStatusName(TrackStatus s) {
 namespace {
 
 constexpr size_t kImageBytes = static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight;
-// Rectified pair, disparity, rectified colour.
-constexpr size_t kFrameBytes = 2 * kImageBytes + sizeof(int16_t) * kImageBytes + sizeof(Rgb888) * kImageBytes;
+constexpr size_t kHalfBytes = static_cast<size_t>(kMaxImageWidth / 2) * (kMaxImageHeight / 2);
+// Rectified pair, disparity, rectified colour; the half-size pair and disparity.
+constexpr size_t kFrameBytes = 2 * kImageBytes + sizeof(int16_t) * kImageBytes + sizeof(Rgb888) * kImageBytes +
+                               2 * kHalfBytes + sizeof(int16_t) * kHalfBytes;
 constexpr size_t kHeadPointBytes = sizeof(HeadSample) * Pipeline::kMaxHeadPoints;
 
 constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
@@ -29,7 +31,7 @@ constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
      "skin model, head mask, silhouette cells, blob table, neck cuts | probability map, closing, blob labels, row profile"},
     {"pose", sizeof(pose::PoseEstimator) + sizeof(filter::PoseFilter) + sizeof(filter::LookingDetector), 0,
      "pattern, network view, Kalman states, looking flag (the weights stay in the model blob)"},
-    {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px), rectified colour"},
+    {"frame", kFrameBytes, 0, "rectified left and right, disparity (int16, 1/16 px), rectified colour; the half-size search pair and disparity"},
     {"head points", kHeadPointBytes + stereo::DepthTable::kBytes, 0, "the head's samples (mm, pixel, gray), depth per disparity"},
     {"arena", Pipeline::kArenaBytes, 0, "the scratch column above, one stage after the other: the largest"},
 };
@@ -73,7 +75,9 @@ Status PipelineConfig::Validate() const {
     return Status::kInvalidArgument;
   }
   HPE_RETURN_IF_ERROR(looking.Validate());
-  if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000) {
+  if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000 ||
+      scan_frames < 1 || scan_frames > face::kMaxScanParts || detect_roi_min_face_mm < 10 ||
+      detect_roi_max_face_mm > 2000 || detect_roi_min_face_mm >= detect_roi_max_face_mm) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -91,6 +95,25 @@ filter::KalmanParams NoiseOf(const pose::PoseModel& m, pose::PoseAngle a) {
     k.reset_after_frames = m.noise(a).reset_after_frames;
   }
   return k;
+}
+
+// The matcher for the half-size pair: half the range (the nearest disparity
+// rounded down to whole half-size pixels, so 0..95 px becomes 0..47), the
+// block's footprint halved (odd, at least 5: 9 -> 5; a 9-pixel block on the
+// half-size pair fattens the silhouette of a far person until it fails the
+// body model: measured on three rendered tuning sets, 5 found 1070 of 1080
+// heads, 7 1062, 9 1058, full-size stereo 1065), a quarter of the speckle
+// area.
+stereo::MatcherParams HalfSizeParams(const stereo::MatcherParams& p) {
+  stereo::MatcherParams h = p;
+  const int32_t lo = p.min_disparity >= 0 ? p.min_disparity / 2 : -((1 - p.min_disparity) / 2);
+  const int32_t hi = (p.min_disparity + p.num_disparities - 1) >= 0 ? (p.min_disparity + p.num_disparities - 1) / 2
+                                                                    : -((2 - p.min_disparity - p.num_disparities) / 2);
+  h.min_disparity = lo;
+  h.num_disparities = Max(16, (hi - lo + 1 + 15) / 16 * 16);
+  h.speckle_window = p.speckle_window / 4;
+  h.block_size = Max(5, (p.block_size / 2) | 1);
+  return h;
 }
 
 }  // namespace
@@ -125,8 +148,14 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
       Max(0, cfg.stereo.block_size / 2 + cfg.stereo.min_disparity + cfg.stereo.num_disparities - 1);
   HPE_RETURN_IF_ERROR(depth_.Init(geometry_));
   HPE_RETURN_IF_ERROR(matcher_.Init(cfg.stereo, &arena_.stereo));
+  // Too small an image to halve: full size.
+  use_coarse_ = cfg.coarse_search && calibration->width >= 128 && calibration->height >= 96;
+  if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(cfg.stereo), &arena_.stereo));
   HPE_RETURN_IF_ERROR(detector_.Init(cascade, cfg.detect, &arena_.detect));
   HPE_RETURN_IF_ERROR(tracker_.Init(cfg.face, geometry_, &arena_.track));
+  HPE_RETURN_IF_ERROR(detector_.SplitScales(calibration->width, calibration->height, cfg.scan_frames, scan_spans_,
+                                            &scan_parts_));
+  scan_next_ = 0;
   if (model != nullptr) {
     HPE_RETURN_IF_ERROR(estimator_.Init(model));
     filter::PoseFilterParams fp;
@@ -146,6 +175,7 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   height_ = calibration->height;
   frame_ = 0;
   have_last_head_ = false;
+  last_head_z_mm_ = 0;
   if (has_near_range_) HPE_RETURN_IF_ERROR(UseRange(true));  // searching: nobody tracked yet
   initialised_ = true;
   return Status::kOk;
@@ -256,6 +286,10 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), &roi));
     r.stereo_roi = true;
     r.stereo_pixels = roi.w * roi.h;
+  } else if (use_coarse_) {
+    HPE_RETURN_IF_ERROR(CoarseStereo(left, right));
+    r.stereo_coarse = true;
+    r.stereo_pixels = (width_ / 2) * (height_ / 2);
   } else {
     HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), nullptr));
     r.stereo_pixels = width_ * height_;
@@ -267,7 +301,17 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     const Rect region = detect_roi ? DetectRegion() : Rect{0, 0, width_, height_};
     ConstGrayView view;
     HPE_RETURN_IF_ERROR(ConstGrayView(left).Sub(region.x, region.y, region.w, region.h, &view));
-    HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_));
+    face::ScaleSpan scales;
+    if (!detect_roi && scan_parts_ > 1) {
+      r.scan_part = scan_next_;
+      scales = scan_spans_[scan_next_];
+      scan_next_ = (scan_next_ + 1) % scan_parts_;
+    } else if (detect_roi && last_head_z_mm_ > 0) {
+      // Around the tracked head only the scales of a face at its depth.
+      scales = detector_.SpanForWidths(PixelsOfMm(geometry_, config_.detect_roi_min_face_mm, last_head_z_mm_),
+                                       PixelsOfMm(geometry_, config_.detect_roi_max_face_mm, last_head_z_mm_));
+    }
+    HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_, scales));
     for (int32_t i = 0; i < detections_.count; ++i) {  // back to whole-image coordinates
       detections_.faces[i].x += region.x;
       detections_.faces[i].y += region.y;
@@ -300,6 +344,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     CollectHeadPoints(r.head_box, r.mask_pixels, pose::PointMm{r.head_x_mm, r.head_y_mm, r.head_z_mm});
     r.head_points = num_points_;
     last_head_ = r.head_box;
+    last_head_z_mm_ = r.head_z_mm;
     have_last_head_ = true;
   } else {
     num_points_ = 0;
@@ -333,9 +378,38 @@ void Pipeline::UpdateRange(const PoseResult& r) {
   }
 }
 
+Status Pipeline::CoarseStereo(ConstGrayView left, ConstGrayView right) {
+  const int32_t hw = width_ / 2, hh = height_ / 2;
+  auto halve = [&](ConstGrayView src, uint8_t* dst) {
+    for (int32_t y = 0; y < hh; ++y) {
+      const uint8_t* a = src.Row(2 * y);
+      const uint8_t* b = src.Row(2 * y + 1);
+      uint8_t* o = dst + static_cast<ptrdiff_t>(y) * hw;
+      for (int32_t x = 0; x < hw; ++x) {
+        o[x] = static_cast<uint8_t>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) >> 2);
+      }
+    }
+  };
+  halve(left, half_left_);
+  halve(right, half_right_);
+  const ImageView<int16_t> half(half_disparity_, hw, hh);
+  HPE_RETURN_IF_ERROR(coarse_.Compute(ConstGrayView(half_left_, hw, hh), ConstGrayView(half_right_, hw, hh), half,
+                                      GrayView(), nullptr));
+  for (int32_t y = 0; y < height_; ++y) {
+    const int16_t* src = half_disparity_ + static_cast<ptrdiff_t>(Min(y / 2, hh - 1)) * hw;
+    int16_t* dst = disparity_ + static_cast<ptrdiff_t>(y) * width_;
+    for (int32_t x = 0; x < width_; ++x) {
+      const int16_t v = src[Min(x / 2, hw - 1)];
+      dst[x] = v == stereo::kInvalidDisparity ? v : static_cast<int16_t>(2 * v);
+    }
+  }
+  return Status::kOk;
+}
+
 Status Pipeline::UseRange(bool wide) {
   const stereo::MatcherParams& p = wide ? near_stereo_ : config_.stereo;
   HPE_RETURN_IF_ERROR(matcher_.Init(p, &arena_.stereo));
+  if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(p), &arena_.stereo));
   const int32_t nearest = wide ? near_nearest_mm_ : normal_nearest_mm_;
   tracker_.SetRange(nearest, Max(0, p.block_size / 2 + p.min_disparity + p.num_disparities - 1));
   wide_ = wide;

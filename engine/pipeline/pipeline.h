@@ -85,6 +85,24 @@ struct PipelineConfig {
   // frame (a face elsewhere). 0 = always the whole frame. 0..8; 1..1000.
   int32_t detect_roi_heads = 1;
   int32_t full_detect_every = 8;
+  // Around the tracked head the detector scans only the scales of a face
+  // this wide (mm) at the head's depth: the depth check's 100-250 mm, a
+  // quarter wider each way (the raw windows that grouping averages scatter
+  // around the face's box). 10..2000, min < max.
+  int32_t detect_roi_min_face_mm = 75, detect_roi_max_face_mm = 312;
+  // A whole-frame scan is spread over this many whole-frame detections (the
+  // consecutive frames of a search, or every full_detect_every-th frame while
+  // tracking), each scanning a span of consecutive scales with about 1 /
+  // scan_frames of the windows (FaceDetector::SplitScales); a still face is
+  // met within scan_frames such frames. 1 = every scale every time. 1..16.
+  int32_t scan_frames = 6;
+  // While no head is tracked (no stereo region), stereo runs on the pair
+  // halved in size (2x2 means, half the disparities: an eighth of the work)
+  // and the map is doubled back to full size (each value twice, on 2x2
+  // pixels): the depth silhouette, the face depth check and the skin blobs
+  // of a search see it. Once a head is found, the region around it is
+  // matched at full size. false: full-size stereo over the whole frame.
+  bool coarse_search = true;
   // While tracking, stereo runs only on the last head box grown by this many
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
@@ -137,8 +155,12 @@ struct PoseResult {
   int32_t faces_detected = 0;     // Viola-Jones detections (0 when not run)
   bool detector_ran = false;
   bool detector_roi = false;      // on the tracked head's region only
+  // The span of the spread whole-frame scan this frame ran (0 ..
+  // scan_frames - 1; -1: every scale, or no whole-frame detection).
+  int32_t scan_part = -1;
   bool model_built = false;       // a fresh skin model this frame
   bool stereo_roi = false;        // stereo ran on a region only
+  bool stereo_coarse = false;     // stereo ran on the half-size pair (PipelineConfig::coarse_search)
   // A face was detected nearer than the disparity range sees (its size says
   // so; the depth check cannot measure it), or the head's disparity is at
   // the range's end: step back, or a wider range (near_mm).
@@ -193,6 +215,10 @@ class Pipeline {
     return ImageView<const int16_t>(disparity_, width_, height_);
   }
   ConstGrayView rectified_left() const { return ConstGrayView(left_, width_, height_); }
+  ConstGrayView rectified_right() const { return ConstGrayView(right_, width_, height_); }
+  // The half-size search's matcher settings (PipelineConfig::coarse_search),
+  // for the range in use.
+  const stereo::MatcherParams& search_stereo_params() const { return coarse_.params(); }
   ConstGrayView head_mask() const { return tracker_.head_mask(); }
   // The head's samples of the last frame with a head (3D point in mm, camera
   // frame, pixel and gray value of the rectified left image): the pixels of
@@ -210,6 +236,9 @@ class Pipeline {
   std::span<const uint8_t> pattern() const { return estimator_.pattern(); }
   const pose::PoseModel* model() const { return model_; }
   const face::FaceDetections& detections() const { return detections_; }
+  // The spans the whole-frame scan is spread over (PipelineConfig::scan_frames;
+  // fewer when the image has fewer scales).
+  int32_t scan_parts() const { return scan_parts_; }
   // The matcher's parameters of the normal range (derived at Init), and of
   // the wider near range (valid when has_near_range()).
   const stereo::MatcherParams& stereo_params() const { return config_.stereo; }
@@ -222,6 +251,9 @@ class Pipeline {
   Rect StereoRegion() const;
   Rect DetectRegion() const;
   void CollectHeadPoints(const Rect& box, int32_t area, const pose::PointMm& centre);
+  // The half-size search (PipelineConfig::coarse_search): the pair halved,
+  // matched with coarse_, the map doubled back into `disp`.
+  Status CoarseStereo(ConstGrayView left, ConstGrayView right);
   // The pose stage of one frame: networks on the head, the filter, the
   // looking decision (no-op without a model).
   Status EstimatePose(PoseResult* r);
@@ -246,8 +278,14 @@ class Pipeline {
   stereo::MatcherParams near_stereo_;
   int32_t normal_nearest_mm_ = 0, near_nearest_mm_ = 0;
 
+  face::ScaleSpan scan_spans_[face::kMaxScanParts];
+  int32_t scan_parts_ = 1, scan_next_ = 0;
+  int32_t last_head_z_mm_ = 0;  // the tracked head's centre depth (last_head_'s)
+
   ScratchArena arena_;
   stereo::StereoMatcher matcher_;
+  stereo::StereoMatcher coarse_;  // the half-size search, at half of matcher_'s range
+  bool use_coarse_ = false;
   face::FaceDetector detector_;
   face::FaceDetections detections_;
   face::FaceTracker tracker_;
@@ -260,6 +298,10 @@ class Pipeline {
   uint8_t left_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   uint8_t right_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
   int16_t disparity_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};
+  static constexpr size_t kHalfPixels = static_cast<size_t>(kMaxImageWidth / 2) * (kMaxImageHeight / 2);
+  uint8_t half_left_[kHalfPixels] = {};
+  uint8_t half_right_[kHalfPixels] = {};
+  int16_t half_disparity_[kHalfPixels] = {};
   // The rectified colour image, for calibrations with remap tables (raw
   // camera frames); rectified input is used where it is.
   Rgb888 colour_[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight] = {};

@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include <cstdint>
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -163,13 +165,29 @@ std::vector<uint8_t> Scene(int w, int h) {
   return px;
 }
 
-TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
+// OpenCV's frontal-face cascade (Debian's opencv-data) into g_cascade: ""
+// when loaded, else why not (the test skips).
+std::string LoadFrontalFace() {
   std::vector<uint8_t> blob;
   std::string err;
-  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &blob, &err)) {
-    GTEST_SKIP() << err << ": skipped";
+  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &blob, &err)) return err;
+  return LoadCascadeBlob(blob, &g_cascade) == Status::kOk ? "" : "the cascade blob is refused";
+}
+
+// Scene() with texture, so that many windows pass the variance gate.
+std::vector<uint8_t> TexturedScene(int32_t w, int32_t h, uint32_t seed) {
+  std::vector<uint8_t> img = Scene(w, h);
+  uint32_t state = seed;
+  for (auto& v : img) {
+    state = state * 1664525u + 1013904223u;
+    v = static_cast<uint8_t>((v * 3 + (state >> 26)) / 4 + 8);
   }
-  ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
+  return img;
+}
+
+TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
+  const std::string missing = LoadFrontalFace();
+  if (!missing.empty()) GTEST_SKIP() << missing << ": skipped";
   DetectParams p;
   p.min_neighbors = 0;
   ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
@@ -205,22 +223,13 @@ TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
 // qemu): raw windows of the real cascade on a synthetic 200x150 scene, every
 // scale and position folded into one FNV-1a hash.
 TEST(CascadeDetect, GoldenRawWindowsAcrossArchitectures) {
-  std::vector<uint8_t> blob;
-  std::string err;
-  if (!tools::LoadCascadeFileAsBlob(tools::DefaultFrontalFaceCascadePath(), &blob, &err)) {
-    GTEST_SKIP() << err << ": skipped";
-  }
-  ASSERT_EQ(LoadCascadeBlob(blob, &g_cascade), Status::kOk);
+  const std::string missing = LoadFrontalFace();
+  if (!missing.empty()) GTEST_SKIP() << missing << ": skipped";
   DetectParams p;
   p.min_neighbors = 0;
   p.scale_factor_q24 = 20132659u;  // 1.2
   ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
-  std::vector<uint8_t> img = Scene(200, 150);
-  uint32_t state = 12345;
-  for (auto& v : img) {  // texture so that many windows pass the variance gate
-    state = state * 1664525u + 1013904223u;
-    v = static_cast<uint8_t>((v * 3 + (state >> 26)) / 4 + 8);
-  }
+  const std::vector<uint8_t> img = TexturedScene(200, 150, 12345);
   ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), 200, 150), &g_faces), Status::kOk);
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](int32_t v) {
@@ -243,6 +252,97 @@ TEST(CascadeDetect, GoldenRawWindowsAcrossArchitectures) {
   std::printf("golden: count %d hash 0x%016llx\n", g_faces.count, static_cast<unsigned long long>(h));
   EXPECT_EQ(g_faces.count, kGoldenCount);
   EXPECT_EQ(h, kGoldenHash);
+}
+
+
+
+// A whole-frame scan spread over frames (PipelineConfig::scan_frames): the
+// spans follow each other, cover every scale, split the work evenly to
+// within one scale's windows, and find together exactly the raw windows of
+// the whole scan; SpanForWidths picks the scales of a width band.
+TEST(CascadeDetect, ScanSpreadOverScaleSpans) {
+  const std::string missing = LoadFrontalFace();
+  if (!missing.empty()) GTEST_SKIP() << missing << ": skipped";
+  DetectParams p;
+  p.min_neighbors = 0;
+  ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+  constexpr int32_t kW = 320, kH = 240;
+  const std::vector<uint8_t> img = TexturedScene(kW, kH, 777);
+  const ConstGrayView view(img.data(), kW, kH);
+  ASSERT_EQ(g_detector.Detect(view, &g_faces), Status::kOk);
+  const int64_t all_windows = g_faces.windows_scanned;
+  auto key = [](const Rect& r) { return std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.w); };
+  std::set<std::string> whole;
+  for (int32_t i = 0; i < g_faces.count; ++i) whole.insert(key(g_faces.faces[i]));
+  ASSERT_GT(whole.size(), 10u);
+
+  // The windows of each scale on its own: 24 * 1.1^k <= 240, k = 0..24.
+  std::vector<int64_t> per_scale;
+  for (int32_t k = 0; k < 40; ++k) {
+    ASSERT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{k, k + 1}), Status::kOk);
+    if (g_faces.windows_scanned > 0) per_scale.push_back(g_faces.windows_scanned);
+  }
+  ASSERT_EQ(per_scale.size(), 25u);
+  const int64_t largest_scale = *std::max_element(per_scale.begin(), per_scale.end());
+  ScaleSpan spans[kMaxScanParts];
+  int32_t n = 0;
+  for (int32_t parts : {2, 3, 4, 6}) {
+    SCOPED_TRACE(parts);
+    ASSERT_EQ(g_detector.SplitScales(kW, kH, parts, spans, &n), Status::kOk);
+    ASSERT_EQ(n, parts);
+    EXPECT_EQ(spans[0].first, 0);
+    EXPECT_EQ(spans[n - 1].end, kAllScales);
+    std::set<std::string> together;
+    int64_t sum = 0, most = 0;
+    for (int32_t i = 0; i < n; ++i) {
+      EXPECT_LT(spans[i].first, spans[i].end);
+      if (i > 0) {
+        EXPECT_EQ(spans[i].first, spans[i - 1].end);
+      }
+      ASSERT_EQ(g_detector.Detect(view, &g_faces, spans[i]), Status::kOk);
+      for (int32_t j = 0; j < g_faces.count; ++j) together.insert(key(g_faces.faces[j]));
+      sum += g_faces.windows_scanned;
+      most = std::max<int64_t>(most, g_faces.windows_scanned);
+    }
+    EXPECT_EQ(together, whole);
+    // Each window once; no span more than 1 / parts plus one scale's share.
+    EXPECT_EQ(sum, all_windows);
+    EXPECT_LE(most, all_windows / parts + largest_scale) << most << " of " << all_windows;
+    std::printf("[ %d parts: largest %lld, together %lld of %lld windows ]\n", parts, static_cast<long long>(most),
+                static_cast<long long>(sum), static_cast<long long>(all_windows));
+  }
+  // 1 part: the whole scan; more parts than the image has scales: one per
+  // scale at most.
+  ASSERT_EQ(g_detector.SplitScales(kW, kH, 1, spans, &n), Status::kOk);
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(spans[0].first, 0);
+  EXPECT_EQ(spans[0].end, kAllScales);
+  ASSERT_EQ(g_detector.SplitScales(40, 30, kMaxScanParts, spans, &n), Status::kOk);
+  EXPECT_GE(n, 1);
+  EXPECT_LE(n, 3);  // 24, 26, 29 px windows fit a 40x30 image
+  // Refused: no parts, too many, no image, a span that is empty or starts before 0.
+  EXPECT_EQ(g_detector.SplitScales(kW, kH, 0, spans, &n), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.SplitScales(kW, kH, kMaxScanParts + 1, spans, &n), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.SplitScales(0, kH, 2, spans, &n), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.SplitScales(kW, kH, 2, nullptr, &n), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{3, 3}), Status::kInvalidArgument);
+  EXPECT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{-1, 4}), Status::kInvalidArgument);
+  // Window widths 24, 26, 29, 32, 35, 39 px at scales 0..5 (1.1^k, rounded).
+  const ScaleSpan band = g_detector.SpanForWidths(26, 35);
+  EXPECT_EQ(band.first, 1);
+  EXPECT_EQ(band.end, 5);
+  EXPECT_EQ(g_detector.SpanForWidths(0, 24).first, 0);
+  EXPECT_EQ(g_detector.SpanForWidths(0, 24).end, 1);
+  EXPECT_EQ(g_detector.SpanForWidths(25, 25).first, kAllScales);  // no scale: nothing scanned
+  ASSERT_EQ(g_detector.Detect(view, &g_faces, band), Status::kOk);
+  for (int32_t j = 0; j < g_faces.count; ++j) {
+    EXPECT_GE(g_faces.faces[j].w, 26);
+    EXPECT_LE(g_faces.faces[j].w, 35);
+  }
+  // A span past the last scale scans nothing.
+  ASSERT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{100, 200}), Status::kOk);
+  EXPECT_EQ(g_faces.count, 0);
+  EXPECT_EQ(g_faces.windows_scanned, 0);
 }
 
 }  // namespace

@@ -125,7 +125,7 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
                               r.model_built, r.stereo_roi, r.stereo_pixels, r.detector_roi,
                               r.pose_valid, r.filtered_valid, r.has_roll, r.pan_raw.raw(), r.tilt_raw.raw(),
                               r.roll_raw.raw(), r.pan.raw(), r.tilt.raw(), r.roll.raw(), r.off_axis_deg_q8,
-                              r.looking_at_robot};
+                              r.looking_at_robot, r.scan_part, r.stereo_coarse};
     uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
     const ImageView<const int16_t> d = g_pipeline.disparity();
     for (int32_t y = 0; y < d.height(); ++y) {
@@ -352,6 +352,13 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   c.stereo.subpixel = false;
   c.stereo.reference_kernels = true;
   variants.push_back({"whole pixels, scalar kernels", c, with_model});
+  c = base;
+  c.scan_frames = 1;
+  c.coarse_search = false;
+  variants.push_back({"every scale every frame, full-size search stereo", c, with_model});
+  c = base;
+  c.scan_frames = face::kMaxScanParts;
+  variants.push_back({"the scan spread over 16 frames", c, with_model});
   for (const Variant& v : variants) {
     SCOPED_TRACE(v.name);
     Status st = Status::kOk;
@@ -372,13 +379,75 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   }
 }
 
+// While nobody is tracked the pipeline matches the pair halved in size: its
+// map must be, pixel for pixel, the halved pair's map (a matcher of its own
+// on 2x2 means computed here) with every value doubled on 2x2 pixels. Frame
+// 0 of the demo (the empty room): the wider near range, 0..95 px, halved to
+// 0..47 with a 5-pixel block.
+stereo::StereoMatcher g_half_matcher;
+stereo::MatcherScratch g_half_scratch;
+
+TEST(PipelineDemo, HalfSizeSearchStereoIsTheHalvedPairsMapDoubled) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
+  }
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  tools::FrameImages im;
+  ASSERT_TRUE(tools::ReadFrameImages(ds.frames[0], &im, &err)) << err;
+  PipelineConfig cfg = tools::RunPipelineConfig();
+  cfg.coarse_search = true;
+  ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  PoseResult r;
+  ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, im, 0, &r), Status::kOk);
+  ASSERT_FALSE(r.head_found);
+  EXPECT_TRUE(r.stereo_coarse);
+  EXPECT_FALSE(r.stereo_roi);
+  const int32_t w = im.left.width, h = im.left.height, hw = w / 2, hh = h / 2;
+  EXPECT_EQ(r.stereo_pixels, hw * hh);
+  const stereo::MatcherParams& p = g_config_pipeline.search_stereo_params();
+  EXPECT_EQ(p.min_disparity, 0);
+  EXPECT_EQ(p.num_disparities, 48);
+  EXPECT_EQ(p.block_size, 5);
+  std::vector<uint8_t> l(static_cast<size_t>(hw) * hh), rr(l.size());
+  const ConstGrayView L = g_config_pipeline.rectified_left(), R = g_config_pipeline.rectified_right();
+  for (int32_t y = 0; y < hh; ++y)
+    for (int32_t x = 0; x < hw; ++x) {
+      auto mean = [&](const ConstGrayView& v) {
+        const int s = v.Row(2 * y)[2 * x] + v.Row(2 * y)[2 * x + 1] + v.Row(2 * y + 1)[2 * x] + v.Row(2 * y + 1)[2 * x + 1];
+        return static_cast<uint8_t>((s + 2) / 4);
+      };
+      l[static_cast<size_t>(y) * hw + x] = mean(L);
+      rr[static_cast<size_t>(y) * hw + x] = mean(R);
+    }
+  std::vector<int16_t> half(l.size());
+  ASSERT_EQ(g_half_matcher.Init(p, &g_half_scratch), Status::kOk);
+  ASSERT_EQ(g_half_matcher.Compute(ConstGrayView(l.data(), hw, hh), ConstGrayView(rr.data(), hw, hh),
+                                   ImageView<int16_t>(half.data(), hw, hh), GrayView()),
+            Status::kOk);
+  const ImageView<const int16_t> d = g_config_pipeline.disparity();
+  int64_t valid = 0, differ = 0;
+  for (int32_t y = 0; y < h; ++y)
+    for (int32_t x = 0; x < w; ++x) {
+      const int16_t v = half[static_cast<size_t>(y / 2) * hw + x / 2];
+      const int16_t want = v == stereo::kInvalidDisparity ? v : static_cast<int16_t>(2 * v);
+      valid += want != stereo::kInvalidDisparity;
+      differ += d.Row(y)[x] != want;
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(valid * 2, static_cast<int64_t>(w) * h) << "most of the room has a disparity";
+}
+
 // The soak: the demo looped (HPE_SOAK_FRAMES frames, default 10^4 in the
 // host release build) through one pipeline that is never reset, timestamps
-// running on: no allocation in any frame, and every loop from the fourth on
-// gives the same outputs, frame for frame, as the loop two before it (the
-// demo's 76 frames are not a multiple of the whole-frame detection period, 8,
-// so consecutive loops differ in phase; the first loop starts from a fresh
-// pipeline, whose disparity range is not the one a loop ends with).
+// running on: no allocation in any frame, and every loop after the first
+// L + 1 gives the same outputs, frame for frame, as the loop L before it,
+// L = 2 x the parts of the spread whole-frame scan (the demo's 76 frames are
+// not a multiple of the whole-frame detection period, 8, and a loop need not
+// end where the spread scan began, so nearer loops differ in phase; the first
+// loop starts from a fresh pipeline, whose disparity range is not the one a
+// loop ends with). At least L + 2 loops are run.
 Pipeline g_soak_pipeline;
 
 TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
@@ -387,9 +456,6 @@ TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
   if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
     GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
   }
-  int64_t total = HPE_SOAK_DEFAULT_FRAMES;
-  if (const char* env = std::getenv("HPE_SOAK_FRAMES"); env != nullptr && env[0] != '\0') total = std::atoll(env);
-  ASSERT_GE(total, 4 * static_cast<int64_t>(ds.frames.size())) << "HPE_SOAK_FRAMES: at least four loops";
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
   bool refused = false;
   const pose::PoseModel* model_ptr = DefaultModel(&refused);
@@ -398,7 +464,12 @@ TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
   for (size_t i = 0; i < ds.frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
   ASSERT_EQ(g_soak_pipeline.Init(tools::RunPipelineConfig(), &g_assets.calib, &g_assets.cascade, model_ptr), Status::kOk);
   const size_t n = frames.size();
-  std::vector<uint32_t> two_before(n), one_before(n), now(n);
+  const int64_t lag = 2 * g_soak_pipeline.scan_parts();
+  int64_t total = std::max<int64_t>(HPE_SOAK_DEFAULT_FRAMES, (lag + 2) * static_cast<int64_t>(n));
+  if (const char* env = std::getenv("HPE_SOAK_FRAMES"); env != nullptr && env[0] != '\0') total = std::atoll(env);
+  ASSERT_GE(total, (lag + 2) * static_cast<int64_t>(n)) << "HPE_SOAK_FRAMES: at least " << lag + 2 << " loops";
+  std::vector<std::vector<uint32_t>> loops(static_cast<size_t>(lag), std::vector<uint32_t>(n));  // the last lag loops
+  std::vector<uint32_t> now(n);
   int64_t allocations = 0, heads = 0, compared = 0, mismatches = 0;
   const int64_t period_us = ds.frames.size() > 1 ? ds.frames[1].time_us - ds.frames[0].time_us : 66666;
   for (int64_t k = 0; k < total; ++k) {
@@ -420,21 +491,23 @@ TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
       h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(d.Row(y)), sizeof(int16_t) * d.width()), h);
     }
     now[i] = h;
-    if (loop >= 3) {
+    std::vector<uint32_t>& lag_before = loops[static_cast<size_t>(loop % lag)];  // loop - lag, until overwritten below
+    if (loop >= lag + 1) {
       ++compared;
-      if (now[i] != two_before[i] && ++mismatches <= 5) ADD_FAILURE() << "frame " << k << " (loop " << loop << ", demo frame " << i << ") differs from two loops before";
+      if (now[i] != lag_before[i] && ++mismatches <= 5) {
+        ADD_FAILURE() << "frame " << k << " (loop " << loop << ", demo frame " << i << ") differs from " << lag
+                      << " loops before";
+      }
     }
-    if (i + 1 == n) {
-      two_before = one_before;
-      one_before = now;
-    }
+    if (i + 1 == n) lag_before = now;
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(compared, 0);
   EXPECT_GE(heads * 76, total * 55) << "the person is found in (nearly) all of the 60 frames of each loop";
-  std::printf("soak: %lld frames, %lld heads, %lld frames compared with two loops before, 0 allocations\n",
-              static_cast<long long>(total), static_cast<long long>(heads), static_cast<long long>(compared));
+  std::printf("soak: %lld frames, %lld heads, %lld frames compared with %lld loops before, 0 allocations\n",
+              static_cast<long long>(total), static_cast<long long>(heads), static_cast<long long>(compared),
+              static_cast<long long>(lag));
 }
 
 Pipeline g_roi_pipeline;

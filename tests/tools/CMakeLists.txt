@@ -92,9 +92,11 @@ if(HPE_HOST_TOOLS)
   # head 0.6 m from the camera, the face about 0.5 m: found with the defaults
   # (the search uses the wider range while nobody is tracked), and with
   # --near-mm 500; without the wider range they are reported as nearer than
-  # the range. With the head 0.4 m away they are nearer than even the wider
-  # range, and reported so.
-  set(_near_synth "--scenario portrait --people real --distance 600:650 --persons 2 --frames 10 --empty 2 --size 640x480 --seed 4243")
+  # the range (30 frames each: with the whole-frame scan spread over 6 frames
+  # a near face is met in about one frame in five that it faces the camera).
+  # With the head 0.4 m away they are nearer than even the wider range, and
+  # reported so.
+  set(_near_synth "--scenario portrait --people real --distance 600:650 --persons 2 --frames 30 --empty 2 --size 640x480 --seed 4243")
   add_test(NAME hpe.run_near_person_found
            COMMAND ${CMAKE_COMMAND} -DHPE=$<TARGET_FILE:hpe> -DDIR=${CMAKE_BINARY_DIR}/rendered/near_4243a
                    "-DSYNTH=${_near_synth}" -DMIN_PCT=95 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_rendered_set.cmake)

@@ -194,8 +194,12 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
   const face::HeadParams& hp = fp.head;
   if (r.detector_ran) {
     const face::FaceDetections& d = p.detections();
-    std::fprintf(stderr, "frame %lld detector%s: %d windows scanned, %d faces\n", frame,
-                 r.detector_roi ? " (around the head)" : "", d.windows_scanned, d.count);
+    char part[48] = "";
+    if (r.scan_part >= 0) {
+      std::snprintf(part, sizeof part, " (scan part %d of %d)", r.scan_part + 1, p.scan_parts());
+    }
+    std::fprintf(stderr, "frame %lld detector%s%s: %d windows scanned, %d faces\n", frame,
+                 r.detector_roi ? " (around the head)" : "", part, d.windows_scanned, d.count);
     for (int32_t i = 0; i < p.detections().count; ++i) {
       const Rect& f = p.detections().faces[i];
       int32_t z = 0;
@@ -434,6 +438,13 @@ int RunRun(int argc, char** argv) {
               {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
+  args.Option("--scan-frames", "N",
+              "spread the seed detector's whole-frame scan over N frames (each scans 1/N of the windows, a span of "
+              "scales); 1 = every scale in every frame",
+              &cfg.scan_frames, 1, face::kMaxScanParts);
+  args.Choice("--search-stereo",
+              "stereo while no head is tracked: half (the pair halved in size, an eighth of the work) or full",
+              &cfg.coarse_search, {{"half", true}, {"full", false}});
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
@@ -804,7 +815,7 @@ int RunRun(int argc, char** argv) {
                                                                   : ds.frames.size());
   cli::Progress progress("hpe run", total);
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
-  int by_depth = 0, nearer_frames = 0, wide_frames = 0;
+  int by_depth = 0, nearer_frames = 0, wide_frames = 0, coarse_frames = 0, scan_part_frames = 0;
   double err_x = 0, err_y = 0, err_z = 0;
   FrameTimes frame_ms;
   const int64_t status_us = static_cast<int64_t>(status_every) * 1000000;
@@ -889,6 +900,8 @@ int RunRun(int argc, char** argv) {
     last = r;
     nearer_frames += r.nearer_than_range;
     wide_frames += r.wide_range;
+    coarse_frames += r.stereo_coarse;
+    scan_part_frames += r.scan_part >= 0;
     const bool person = f != nullptr && f->person >= 0 && f->z_mm.has_value();
     const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
     with_person += person;
@@ -1031,6 +1044,12 @@ int RunRun(int argc, char** argv) {
                  "or the head nearer than %d mm\n",
                  wide_frames, wp.min_disparity, wp.min_disparity + wp.num_disparities - 1, nearest_wide_mm,
                  cfg.near_mm + cfg.near_mm / 8);
+  }
+  if (coarse_frames > 0 || scan_part_frames > 0) {
+    std::fprintf(stderr,
+                 "hpe run: %d frames matched the half-size pair while nobody was tracked (--search-stereo); %d "
+                 "whole-frame face scans covered 1/%d of the windows each (--scan-frames)\n",
+                 coarse_frames, scan_part_frames, g_pipeline.scan_parts());
   }
   if (nearer_frames > 0) {
     std::fprintf(stderr,
