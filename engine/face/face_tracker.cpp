@@ -1,5 +1,7 @@
 #include "engine/face/face_tracker.h"
 
+#include <cstring>
+
 #include "engine/core/rounding.h"
 
 namespace hpe::face {
@@ -210,7 +212,8 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     HPE_RETURN_IF_ERROR(View(ws_->closed).Sub(a.x, a.y, a.w, a.h, &closed_a));
     if (region != nullptr) {
       const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
-      for (size_t i = 0; i < n; ++i) ws_->map[i] = ws_->closed[i] = 0;
+      std::memset(ws_->map, 0, n);  // memset: a byte loop through ws_ reloads ws_ after every store
+      std::memset(ws_->closed, 0, n);
     }
     HPE_RETURN_IF_ERROR(model_.ProbabilityMap(rgb_a, map_a));
     HPE_RETURN_IF_ERROR(Threshold(map_a, params_.skin_threshold, mask_a));
@@ -249,7 +252,7 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
       frames_without_head_ = 0;
       if (region != nullptr) {
         const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
-        for (size_t i = 0; i < n; ++i) mask_[i] = 0;
+        std::memset(mask_, 0, n);
       }
       HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, mask_a));
       Blob grown = skin_[static_cast<size_t>(head.blob_index)];
@@ -264,7 +267,8 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     // No colour this frame: the map and mask say so (their bytes are the
     // arena's, which other stages wrote).
     const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
-    for (size_t i = 0; i < n; ++i) ws_->map[i] = ws_->closed[i] = 0;
+    std::memset(ws_->map, 0, n);
+    std::memset(ws_->closed, 0, n);
   }
 
   if (!r.head_found && params_.depth_fallback) {

@@ -97,6 +97,13 @@ filter::KalmanParams NoiseOf(const pose::PoseModel& m, pose::PoseAngle a) {
   return k;
 }
 
+// The matcher for the stereo region around a tracked head.
+stereo::MatcherParams RegionParams(const stereo::MatcherParams& p, const PipelineConfig& c) {
+  stereo::MatcherParams r = p;
+  r.lr_claimants_inside_roi = c.region_claimants_inside;
+  return r;
+}
+
 // The matcher for the half-size pair: half the range (the nearest disparity
 // rounded down to whole half-size pixels, so 0..95 px becomes 0..47), the
 // block's footprint halved (odd, at least 5: 9 -> 5; a 9-pixel block on the
@@ -148,6 +155,7 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
       Max(0, cfg.stereo.block_size / 2 + cfg.stereo.min_disparity + cfg.stereo.num_disparities - 1);
   HPE_RETURN_IF_ERROR(depth_.Init(geometry_));
   HPE_RETURN_IF_ERROR(matcher_.Init(cfg.stereo, &arena_.stereo));
+  HPE_RETURN_IF_ERROR(region_matcher_.Init(RegionParams(cfg.stereo, cfg), &arena_.stereo));
   // Too small an image to halve: full size.
   use_coarse_ = cfg.coarse_search && calibration->width >= 128 && calibration->height >= 96;
   if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(cfg.stereo), &arena_.stereo));
@@ -283,7 +291,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) disparity_[i] = stereo::kInvalidDisparity;
     const Rect roi = StereoRegion();
     face_region = roi;
-    HPE_RETURN_IF_ERROR(matcher_.Compute(left, right, disp, GrayView(), &roi));
+    HPE_RETURN_IF_ERROR(region_matcher_.Compute(left, right, disp, GrayView(), &roi));
     r.stereo_roi = true;
     r.stereo_pixels = roi.w * roi.h;
   } else if (use_coarse_) {
@@ -409,6 +417,7 @@ Status Pipeline::CoarseStereo(ConstGrayView left, ConstGrayView right) {
 Status Pipeline::UseRange(bool wide) {
   const stereo::MatcherParams& p = wide ? near_stereo_ : config_.stereo;
   HPE_RETURN_IF_ERROR(matcher_.Init(p, &arena_.stereo));
+  HPE_RETURN_IF_ERROR(region_matcher_.Init(RegionParams(p, config_), &arena_.stereo));
   if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(p), &arena_.stereo));
   const int32_t nearest = wide ? near_nearest_mm_ : normal_nearest_mm_;
   tracker_.SetRange(nearest, Max(0, p.block_size / 2 + p.min_disparity + p.num_disparities - 1));

@@ -103,6 +103,10 @@ struct PipelineConfig {
   // of a search see it. Once a head is found, the region around it is
   // matched at full size. false: full-size stereo over the whole frame.
   bool coarse_search = true;
+  // In the stereo region around a tracked head only the region's own pixels
+  // take part in the left-right check (stereo::MatcherParams::
+  // lr_claimants_inside_roi): num_disparities - 1 fewer columns on each side.
+  bool region_claimants_inside = true;
   // While tracking, stereo runs only on the last head box grown by this many
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
@@ -284,6 +288,7 @@ class Pipeline {
 
   ScratchArena arena_;
   stereo::StereoMatcher matcher_;
+  stereo::StereoMatcher region_matcher_;  // matcher_'s settings for the region around a tracked head
   stereo::StereoMatcher coarse_;  // the half-size search, at half of matcher_'s range
   bool use_coarse_ = false;
   face::FaceDetector detector_;

@@ -1,5 +1,7 @@
 #include "engine/stereo/calibration.h"
 
+#include <cstring>
+
 #include "engine/core/rounding.h"
 
 #include "engine/core/byte_io.h"
@@ -13,12 +15,12 @@ bool InRangeQ16(int32_t v_q16, int32_t size) {
   return v >= -s && v <= 2 * s;
 }
 
+// Row by row with memcpy: a byte loop here may alias the views' own fields
+// (uint8_t stores alias anything), so the compiler reloads the width after
+// every byte and vectorises nothing (6 aarch64 instructions a pixel).
 void CopyGray(const ConstGrayView& src, const GrayView& dst) {
-  for (int32_t y = 0; y < src.height(); ++y) {
-    const uint8_t* s = src.Row(y);
-    uint8_t* d = dst.Row(y);
-    for (int32_t x = 0; x < src.width(); ++x) d[x] = s[x];
-  }
+  const int32_t w = src.width(), h = src.height();
+  for (int32_t y = 0; y < h; ++y) std::memcpy(dst.Row(y), src.Row(y), static_cast<size_t>(w));
 }
 
 bool HasCalibSize(const Calibration& c, const ConstGrayView& v) {

@@ -114,7 +114,8 @@ Status StereoMatcher::Init(const MatcherParams& params, Scratch* scratch) {
   return Status::kOk;
 }
 
-void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uint8_t* dst) const {
+void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, int32_t x0, int32_t x1,
+                                  uint8_t* dst) const {
   const int32_t w = src.width();
   const int32_t h = src.height();
   const int32_t cap = params_.prefilter_cap;
@@ -128,14 +129,15 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uin
         const int32_t v = (a[xr] - a[xl]) + 2 * (b[xr] - b[xl]) + (c[xr] - c[xl]);
         return static_cast<uint8_t>(Clamp(v, -cap, cap) + cap);
       };
-      out[0] = at(0, w > 1 ? 1 : 0);
+      if (x0 == 0) out[0] = at(0, w > 1 ? 1 : 0);
       // Interior without border tests (the compiler vectorises this loop).
-      for (int32_t x = 1; x < w - 1; ++x) {
+      const int32_t i0 = Max(x0, 1), i1 = Min(x1, w - 2);
+      for (int32_t x = i0; x <= i1; ++x) {
         const int32_t v = (a[x + 1] - a[x - 1]) + 2 * (b[x + 1] - b[x - 1]) + (c[x + 1] - c[x - 1]);
         const int32_t cl = v < -cap ? -cap : (v > cap ? cap : v);
         out[x] = static_cast<uint8_t>(cl + cap);
       }
-      if (w > 1) out[w - 1] = at(w - 2, w - 1);
+      if (w > 1 && x1 == w - 1) out[w - 1] = at(w - 2, w - 1);
     }
     return;
   }
@@ -144,7 +146,7 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uin
     const uint8_t* rows[7];
     for (int32_t i = 0; i < 7; ++i) rows[i] = src.Row(Clamp(y + i - 3, 0, h - 1));
     uint8_t* out = dst + static_cast<ptrdiff_t>(y) * w;
-    for (int32_t x = 0; x < w; ++x) {
+    for (int32_t x = x0; x <= x1; ++x) {
       int32_t acc = 0;
       if (x >= 3 && x < w - 3) {
         for (int32_t i = 0; i < 7; ++i) {
@@ -252,7 +254,8 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   const bool lr = params_.lr_check;
   const bool lr_full = lr && params_.lr_mode == LrMode::kFull;
   const bool lr_winners = lr && params_.lr_mode == LrMode::kWinners;
-  const int32_t margin = lr ? nd - 1 : 0;
+  const bool claim_inside = lr_winners && params_.lr_claimants_inside_roi && roi != nullptr;
+  const int32_t margin = lr && !claim_inside ? nd - 1 : 0;
   const int32_t cx0 = Max(Max(r, Max(o.x, vx0) - margin), lr_winners ? vx0 : 0);
   const int32_t cx1 = Min(Min(w - 1 - r, Min(ox1, vx1) + margin), lr_winners ? vx1 : w);
   const int32_t px0 = Max(o.x, vx0), px1 = Min(ox1, vx1);  // pixels that get a disparity
@@ -269,8 +272,10 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   const int32_t rx1 = Clamp(sx1 - min_d, 0, w - 1);
   const int32_t j_lo = w - 1 - sx1, j_hi = w - 1 - sx0 + nd - 1;  // reversed-row index range
 
-  if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, ws_->pre_l);
-  if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, ws_->pre_r);
+  // Only the columns the column sums read: [sx0, sx1] of the left image,
+  // [rx0, rx1] of the right (the reversed rows' source).
+  if (sad || use_tex) PrefilterRows(left, cy0 - r, cy1 + r + 1, sx0, sx1, ws_->pre_l);
+  if (sad) PrefilterRows(right, cy0 - r, cy1 + r + 1, rx0, rx1, ws_->pre_r);
 
   // rev[j] = src[clamp(w - 1 - min_d - j)]: the part inside the row is a
   // reversed copy, the ends replicate the border pixels.

@@ -37,7 +37,8 @@
 //
 // ROI mode: Compute(..., &roi) writes only the pixels inside roi, and the
 // disparity and confidence there are bit-identical to a full-frame run when the
-// speckle filter is off (the speckle filter then works inside the ROI only).
+// speckle filter is off (the speckle filter then works inside the ROI only)
+// and lr_claimants_inside_roi is false.
 // The cost is that of the ROI plus a margin of r rows, and of r columns (or
 // num_disparities - 1 columns with the left-right check) on each side.
 //
@@ -99,6 +100,13 @@ struct MatcherParams {
   bool lr_check = true;            // left-right consistency check
   int32_t lr_max_diff = 1;         // [0, 16] pixels
   LrMode lr_mode = LrMode::kWinners;
+  // ROI mode with LrMode::kWinners: true lets only the pixels inside the ROI
+  // claim right pixels, which saves num_disparities - 1 columns on each side
+  // of it; a pixel near the ROI's left or right edge then keeps a disparity
+  // that a claimant outside would have taken from it, so near those edges the
+  // result is no longer the full frame's. false: bit-identical to a full-frame
+  // run. Ignored without an ROI or with LrMode::kFull.
+  bool lr_claimants_inside_roi = false;
   bool census_smooth = true;       // census of 3x3-binomial-smoothed images (false: of the raw images)
   bool subpixel = true;            // fit to 1/16 px (subpixel.h); off: whole pixels
   bool subpixel_equiangular = false;  // true: equiangular (V) fit; false: parabola
@@ -183,7 +191,8 @@ class StereoMatcher {
                  GrayView confidence, const Rect* roi = nullptr);
 
  private:
-  void PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, uint8_t* dst) const;
+  // Rows [y0, y1), columns [x0, x1] (inclusive) of src into dst (stride = width).
+  void PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, int32_t x0, int32_t x1, uint8_t* dst) const;
   // rows[i]: row y + i - 3 (clamped to the image) of the image the codes are made of.
   void CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const;
   // Row y of src through the 3x3 binomial (replicated borders) into dst[0, w).

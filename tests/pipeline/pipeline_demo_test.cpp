@@ -358,7 +358,8 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   variants.push_back({"every scale every frame, full-size search stereo", c, with_model});
   c = base;
   c.scan_frames = face::kMaxScanParts;
-  variants.push_back({"the scan spread over 16 frames", c, with_model});
+  c.region_claimants_inside = false;
+  variants.push_back({"the scan spread over 16 frames, the region's left-right check as the full frame's", c, with_model});
   for (const Variant& v : variants) {
     SCOPED_TRACE(v.name);
     Status st = Status::kOk;

@@ -161,6 +161,65 @@ TEST_P(CostTest, RoiEqualsFullFrameInsideRoi) {
   }
 }
 
+// lr_claimants_inside_roi (the pipeline's region around a tracked head):
+// only the ROI's own pixels claim right pixels. A pixel x with disparity d
+// is checked against the claimants of right pixel x - d, the left pixels
+// x - d .. x - d + nd - 1, so pixels at least nd - 1 columns inside the ROI's
+// left and right edges are exactly the full frame's; nearer the edges a
+// pixel may keep a disparity an outside claimant would have taken (never the
+// other way: the claimants inside are the same), and nothing outside the ROI
+// is written. The scalar reference and the SIMD kernels agree.
+TEST_P(CostTest, RoiWithClaimantsInsideIsTheFullFrameAwayFromItsSides) {
+  const Pair p = test::OcclusionPair(160, 80, 5, 13, 60, 110, 20, 60);
+  MatcherParams mp = Base(GetParam());
+  mp.num_disparities = 16;
+  mp.lr_check = true;
+  mp.lr_mode = LrMode::kWinners;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  const Out full = Match(g_m, p);
+  mp.lr_claimants_inside_roi = true;
+  ASSERT_EQ(g_m.Init(mp), Status::kOk);
+  mp.reference_kernels = true;
+  ASSERT_EQ(g_m2.Init(mp), Status::kOk);
+  const Out whole = Match(g_m, p);
+  EXPECT_EQ(whole.d, full.d);  // no ROI: the flag is ignored
+  int edge_differences = 0, inner = 0;
+  for (const Rect roi : {Rect{40, 10, 90, 50}, Rect{55, 0, 60, 80}}) {
+    Out part, ref;
+    part.d.assign(full.d.size(), 999);
+    part.c.assign(full.c.size(), 99);
+    ref = part;
+    ASSERT_EQ(g_m.Compute(p.lv(), p.rv(), ImageView<int16_t>(part.d.data(), p.w, p.h),
+                          GrayView(part.c.data(), p.w, p.h), &roi),
+              Status::kOk);
+    ASSERT_EQ(g_m2.Compute(p.lv(), p.rv(), ImageView<int16_t>(ref.d.data(), p.w, p.h),
+                           GrayView(ref.c.data(), p.w, p.h), &roi),
+              Status::kOk);
+    EXPECT_EQ(part.d, ref.d);
+    EXPECT_EQ(part.c, ref.c);
+    for (int y = 0; y < p.h; ++y) {
+      for (int x = 0; x < p.w; ++x) {
+        const size_t i = static_cast<size_t>(y) * p.w + x;
+        const bool in = x >= roi.x && x < roi.x + roi.w && y >= roi.y && y < roi.y + roi.h;
+        if (!in) {
+          ASSERT_EQ(part.d[i], 999) << "written outside the ROI at " << x << "," << y;
+          continue;
+        }
+        if (x >= roi.x + mp.num_disparities - 1 && x <= roi.x + roi.w - mp.num_disparities) {
+          ++inner;
+          ASSERT_EQ(part.d[i], full.d[i]) << x << "," << y;
+          ASSERT_EQ(part.c[i], full.c[i]) << x << "," << y;
+        } else if (part.d[i] != full.d[i]) {
+          ++edge_differences;
+          EXPECT_EQ(full.d[i], kInvalidDisparity) << "near the edge only refusals are lost, at " << x << "," << y;
+        }
+      }
+    }
+  }
+  EXPECT_GT(inner, 2000);
+  std::printf("[ claimants inside: %d pixels differ near the ROI sides ]\n", edge_differences);
+}
+
 TEST_P(CostTest, ReferenceAndSimdMatchersAgree) {
   const Pair p = test::OcclusionPair(120, 72, 3, 17, 30, 90, 10, 50);
   MatcherParams mp = Base(GetParam());

@@ -445,6 +445,10 @@ int RunRun(int argc, char** argv) {
   args.Choice("--search-stereo",
               "stereo while no head is tracked: half (the pair halved in size, an eighth of the work) or full",
               &cfg.coarse_search, {{"half", true}, {"full", false}});
+  args.Choice("--region-claimants",
+              "the left-right check of the stereo region around a tracked head: inside (only the region's pixels "
+              "claim right pixels, cheaper) or all (as the full frame)",
+              &cfg.region_claimants_inside, {{"inside", true}, {"all", false}});
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
