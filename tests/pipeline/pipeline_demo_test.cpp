@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <numeric>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -444,7 +445,7 @@ TEST(PipelineDemo, HalfSizeSearchStereoIsTheHalvedPairsMapDoubled) {
 // host release build) through one pipeline that is never reset, timestamps
 // running on: no allocation in any frame, and every loop after the first
 // L + 1 gives the same outputs, frame for frame, as the loop L before it,
-// L = 2 x the parts of the spread whole-frame scan (the demo's 76 frames are
+// L = lcm(2, the parts of the spread whole-frame scan) (the demo's 76 frames are
 // not a multiple of the whole-frame detection period, 8, and a loop need not
 // end where the spread scan began, so nearer loops differ in phase; the first
 // loop starts from a fresh pipeline, whose disparity range is not the one a
@@ -465,7 +466,7 @@ TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
   for (size_t i = 0; i < ds.frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
   ASSERT_EQ(g_soak_pipeline.Init(tools::RunPipelineConfig(), &g_assets.calib, &g_assets.cascade, model_ptr), Status::kOk);
   const size_t n = frames.size();
-  const int64_t lag = 2 * g_soak_pipeline.scan_parts();
+  const int64_t lag = std::lcm(int64_t{2}, static_cast<int64_t>(g_soak_pipeline.scan_parts()));
   int64_t total = std::max<int64_t>(HPE_SOAK_DEFAULT_FRAMES, (lag + 2) * static_cast<int64_t>(n));
   if (const char* env = std::getenv("HPE_SOAK_FRAMES"); env != nullptr && env[0] != '\0') total = std::atoll(env);
   ASSERT_GE(total, (lag + 2) * static_cast<int64_t>(n)) << "HPE_SOAK_FRAMES: at least " << lag + 2 << " loops";
