@@ -2,9 +2,11 @@
 // state, and turns one stereo frame into a PoseResult (DESIGN.md section 5).
 //
 //   left, right (camera order) --rectify (calibration blob)--> rectified pair
-//   --StereoMatcher--> disparity (1/16 px): full frame while searching, the
-//   region around the last head while tracking (thesis chapter 5)
-//   --FaceDetector (Viola-Jones, only while the skin model is missing)-->
+//   --StereoMatcher--> disparity (1/16 px): the whole frame at half size
+//   while searching (coarse_search), the region around the last head while
+//   tracking (thesis chapter 5)
+//   --FaceDetector (Viola-Jones, only while the skin model is missing; a
+//     whole-frame scan spread over scan_frames frames)-->
 //   --FaceTracker (depth check, skin LUT, closing, blobs, body model; the
 //     head-and-shoulders depth silhouette when colour finds no head)--> head
 //   --PoseEstimator (2x24x32 pattern of the head's samples, int8 MLP per
@@ -17,7 +19,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 8 279 488 bytes at 640x480, 3 427 168 at 320x240.
+// total (static_assert in pipeline.cpp): 8 587 024 bytes at 640x480, 3 504 304 at 320x240.
 #pragma once
 
 #include <cstdint>
