@@ -113,9 +113,8 @@ stereo::MatcherParams RegionParams(const stereo::MatcherParams& p, const Pipelin
 // area.
 stereo::MatcherParams HalfSizeParams(const stereo::MatcherParams& p) {
   stereo::MatcherParams h = p;
-  const int32_t lo = p.min_disparity >= 0 ? p.min_disparity / 2 : -((1 - p.min_disparity) / 2);
-  const int32_t hi = (p.min_disparity + p.num_disparities - 1) >= 0 ? (p.min_disparity + p.num_disparities - 1) / 2
-                                                                    : -((2 - p.min_disparity - p.num_disparities) / 2);
+  // >> 1 rounds toward minus infinity (C++20), also for a negative min_disparity.
+  const int32_t lo = p.min_disparity >> 1, hi = (p.min_disparity + p.num_disparities - 1) >> 1;
   h.min_disparity = lo;
   h.num_disparities = Max(16, (hi - lo + 1 + 15) / 16 * 16);
   h.speckle_window = p.speckle_window / 4;

@@ -59,6 +59,15 @@ const pose::PoseModel* DefaultModel(bool* refused) {
   return state == 1 ? &model : nullptr;
 }
 
+// The demo's dataset and OpenCV's cascade; false with the reason (the test skips).
+bool DemoAndCascade(dataset::Dataset* ds, std::string* why) {
+  if (!dataset::ReadDataset(DemoDir(), ds, why) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
+    *why = "no demo sequence or cascade [looked at " + DemoDir() + "]";
+    return false;
+  }
+  return true;
+}
+
 struct FrameOut {
   PoseResult r;
   uint32_t hash = 0;
@@ -311,9 +320,7 @@ Pipeline g_config_pipeline;
 TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   dataset::Dataset ds;
   std::string err;
-  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
-    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
-  }
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
   bool refused = false;
   const pose::PoseModel* with_model = DefaultModel(&refused);
@@ -392,9 +399,7 @@ stereo::MatcherScratch g_half_scratch;
 TEST(PipelineDemo, HalfSizeSearchStereoIsTheHalvedPairsMapDoubled) {
   dataset::Dataset ds;
   std::string err;
-  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
-    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
-  }
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
   tools::FrameImages im;
   ASSERT_TRUE(tools::ReadFrameImages(ds.frames[0], &im, &err)) << err;
@@ -455,9 +460,7 @@ Pipeline g_soak_pipeline;
 TEST(PipelineSoak, TheDemoLoopedAllocatesNothingAndRepeatsItself) {
   dataset::Dataset ds;
   std::string err;
-  if (!dataset::ReadDataset(DemoDir(), &ds, &err) || !std::filesystem::exists(tools::DefaultFrontalFaceCascadePath())) {
-    GTEST_SKIP() << "no demo sequence or cascade [looked at " << DemoDir() << "]";
-  }
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
   ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
   bool refused = false;
   const pose::PoseModel* model_ptr = DefaultModel(&refused);
