@@ -60,7 +60,24 @@ void FaceTracker::Reset() {
   frames_since_head_ = 0;
   have_last_head_ = false;
   gate_from_seed_ = false;
+  refusable_ = false;
   width_ = height_ = 0;
+}
+
+void FaceTracker::RefuseLastHead() {
+  if (!refusable_) return;
+  refusable_ = false;
+  frames_without_head_ = before_head_.frames_without_head;
+  frames_since_head_ = before_head_.frames_since_head;
+  have_last_head_ = before_head_.have_last_head;
+  gate_from_seed_ = before_head_.gate_from_seed;
+  last_head_ = before_head_.last_head;
+  // What Process() does in a frame without a head.
+  if (model_.valid() && ++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+  if (++frames_since_head_ >= params_.rebuild_after_frames) have_last_head_ = false;
+  refused_blob_ = head_blob_;
+  head_blob_ = -1;
+  std::memset(mask_, 0, sizeof(mask_));
 }
 
 void FaceTracker::GrowHead(DisparityView disparity, NeckCut cut, GrayView mask, Blob* blob) const {
@@ -189,11 +206,14 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     if (model_.valid()) frames_without_head_ = 0;
     r.nearer_than_range = seed_.nearer > 0;
   }
+  before_head_ = HeadState{frames_without_head_, frames_since_head_, have_last_head_, gate_from_seed_, last_head_};
+  refusable_ = false;
   HeadPrior gate;
   const bool gated = Gate(&gate);
   gated_ = gated;
   gate_ = gate;
   head_blob_ = -1;
+  refused_blob_ = -1;
 
   if (model_.valid()) {
     // The colour work on `region` (or the whole image): sub-views of every
@@ -303,6 +323,7 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     last_head_.z_mm = r.head.distance_mm;
     have_last_head_ = true;
     gate_from_seed_ = false;
+    refusable_ = true;
   } else if (++frames_since_head_ >= params_.rebuild_after_frames) {
     have_last_head_ = false;  // lost: the next head may be anywhere
   }

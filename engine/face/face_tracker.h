@@ -150,6 +150,9 @@ class FaceTracker {
   const SeedReport& seed_report() const { return seed_; }
   // The blob the last Process() took as the head (-1: none, or from depth).
   int32_t head_blob() const { return head_blob_; }
+  // The blob RefuseLastHead() refused in the last frame (-1: none, or the
+  // head was the depth silhouette's).
+  int32_t refused_blob() const { return refused_blob_; }
   // The gate the last Process() applied (false: none).
   bool last_gate(HeadPrior* gate) const {
     if (!gated_) return false;
@@ -159,6 +162,12 @@ class FaceTracker {
   // The gate the next head must lie in; false while there is none (no head
   // for rebuild_after_frames frames, or the gate is off).
   bool Gate(HeadPrior* gate) const;
+  // The caller refused the head the last Process() found (the pipeline's
+  // full-size check of a head found on the half-size map): the tracking
+  // state becomes that of a frame without a head (the gate, the frames since
+  // the last head, the model's rebuild count); a model seeded in that frame
+  // stays. head_mask() is then all 0 and head_blob() -1.
+  void RefuseLastHead();
   void Reset();
   // The disparity range changed (the pipeline's near-range fallback): the
   // nearest depth it sees (face_check.nearest_mm) and the image columns on
@@ -184,6 +193,15 @@ class FaceTracker {
   bool have_last_head_ = false;
   bool gate_from_seed_ = false;      // the gate is the seed face's, no head found since
   HeadPrior last_head_;  // centre of the last head (radius unused)
+  // The four fields above as they were before the last Process() looked for
+  // a head (RefuseLastHead()).
+  struct HeadState {
+    int32_t frames_without_head = 0, frames_since_head = 0;
+    bool have_last_head = false, gate_from_seed = false;
+    HeadPrior last_head;
+  };
+  HeadState before_head_;
+  bool refusable_ = false;  // the last Process() found a head
   SkinModel model_;
   BlobExtractor blobs_;
   DepthHeadFinder depth_;
@@ -198,6 +216,7 @@ class FaceTracker {
   bool gated_ = false;
   HeadPrior gate_;
   int32_t head_blob_ = -1;
+  int32_t refused_blob_ = -1;
   Scratch* ws_ = nullptr;  // borrowed from Init's caller
   uint8_t mask_[kImageBytes] = {};
 };

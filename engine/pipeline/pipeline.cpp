@@ -158,6 +158,8 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   // Too small an image to halve: full size.
   use_coarse_ = cfg.coarse_search && calibration->width >= 128 && calibration->height >= 96;
   if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(cfg.stereo), &arena_.stereo));
+  use_confirm_ = use_coarse_ && cfg.confirm_coarse_heads;
+  if (use_confirm_) HPE_RETURN_IF_ERROR(confirm_matcher_.Init(RegionParams(cfg.stereo, cfg), &arena_.confirm.stereo));
   HPE_RETURN_IF_ERROR(detector_.Init(cascade, cfg.detect, &arena_.detect));
   HPE_RETURN_IF_ERROR(tracker_.Init(cfg.face, geometry_, &arena_.track));
   HPE_RETURN_IF_ERROR(detector_.SplitScales(calibration->width, calibration->height, cfg.scan_frames, scan_spans_,
@@ -334,6 +336,17 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   HPE_RETURN_IF_ERROR(tracker_.Process(colour, DisparityView{disparity(), stereo::kInvalidDisparity},
                                        std::span<const Rect>(detections_.faces, static_cast<size_t>(nboxes)), &fr,
                                        use_roi ? &face_region : nullptr));
+  if (fr.head_found && r.stereo_coarse && use_confirm_) {
+    bool held = false;
+    HPE_RETURN_IF_ERROR(ConfirmAtFullSize(left, right, Rect{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h}, &held));
+    r.coarse_head_checked = true;
+    if (!held) {
+      tracker_.RefuseLastHead();
+      fr.head_found = false;
+      fr.state = tracker_.skin_model().valid() ? face::FaceState::kTracking : face::FaceState::kSearching;
+      r.coarse_head_refused = true;
+    }
+  }
   const int64_t t4 = Now();
 
   r.model_built = fr.model_built;
@@ -413,11 +426,55 @@ Status Pipeline::CoarseStereo(ConstGrayView left, ConstGrayView right) {
   return Status::kOk;
 }
 
+int32_t Pipeline::MaskMedian(const Rect& box, int32_t* valid, int32_t* mask_pixels) {
+  uint32_t* hist = arena_.confirm.histogram;
+  constexpr int32_t kTop = stereo::DepthTable::kMaxD16;
+  for (int32_t v = 0; v <= kTop; ++v) hist[v] = 0;
+  const ConstGrayView mask = tracker_.head_mask();
+  int32_t n = 0, m = 0;
+  for (int32_t y = box.y; y < box.y + box.h; ++y) {
+    const uint8_t* mr = mask.Row(y);
+    const int16_t* d = disparity_ + static_cast<ptrdiff_t>(y) * width_;
+    for (int32_t x = box.x; x < box.x + box.w; ++x) {
+      if (mr[x] == 0) continue;
+      ++m;
+      if (d[x] <= 0) continue;  // kInvalidDisparity is negative
+      ++hist[Min<int32_t>(d[x], kTop)];
+      ++n;
+    }
+  }
+  *valid = n;
+  *mask_pixels = m;
+  if (n == 0) return -1;
+  int32_t acc = 0;
+  for (int32_t v = 0; v <= kTop; ++v) {
+    acc += static_cast<int32_t>(hist[v]);
+    if (acc >= (n + 1) / 2) return v;
+  }
+  return kTop;
+}
+
+Status Pipeline::ConfirmAtFullSize(ConstGrayView left, ConstGrayView right, const Rect& box, bool* held) {
+  *held = false;
+  const Rect b = GrownInside(box, 0, 0, width_, height_);
+  if (b.w <= 0 || b.h <= 0) return Status::kOk;
+  int32_t coarse_valid = 0, full_valid = 0, mask_pixels = 0;
+  const int32_t coarse = MaskMedian(b, &coarse_valid, &mask_pixels);
+  const ImageView<int16_t> disp(disparity_, width_, height_);
+  HPE_RETURN_IF_ERROR(confirm_matcher_.Compute(left, right, disp, GrayView(), &b));
+  const int32_t full = MaskMedian(b, &full_valid, &mask_pixels);
+  if (coarse < 0 || full < 0 || 4 * full_valid < mask_pixels) return Status::kOk;
+  const int32_t tolerance = Max<int32_t>(stereo::kDisparityOne, coarse / 8);
+  *held = full >= coarse - tolerance && full <= coarse + tolerance;
+  return Status::kOk;
+}
+
 Status Pipeline::UseRange(bool wide) {
   const stereo::MatcherParams& p = wide ? near_stereo_ : config_.stereo;
   HPE_RETURN_IF_ERROR(matcher_.Init(p, &arena_.stereo));
   HPE_RETURN_IF_ERROR(region_matcher_.Init(RegionParams(p, config_), &arena_.stereo));
   if (use_coarse_) HPE_RETURN_IF_ERROR(coarse_.Init(HalfSizeParams(p), &arena_.stereo));
+  if (use_confirm_) HPE_RETURN_IF_ERROR(confirm_matcher_.Init(RegionParams(p, config_), &arena_.confirm.stereo));
   const int32_t nearest = wide ? near_nearest_mm_ : normal_nearest_mm_;
   tracker_.SetRange(nearest, Max(0, p.block_size / 2 + p.min_disparity + p.num_disparities - 1));
   wide_ = wide;

@@ -22,6 +22,7 @@
 // total (static_assert in pipeline.cpp): 8 587 024 bytes at 640x480, 3 504 304 at 320x240.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -105,6 +106,14 @@ struct PipelineConfig {
   // of a search see it. Once a head is found, the region around it is
   // matched at full size. false: full-size stereo over the whole frame.
   bool coarse_search = true;
+  // A head found on the half-size map is checked in the same frame: stereo
+  // at full size over its box, and the head is kept only when at least a
+  // quarter of its mask has a full-size disparity whose median is within an
+  // eighth (and at least 1 px) of the half-size median; otherwise it is not
+  // reported and the tracker forgets it (FaceTracker::RefuseLastHead). The
+  // half-size matcher can give a textureless wall a depth the full-size one
+  // refuses (a wall 5.1 m away taken for a head at 2.3 m).
+  bool confirm_coarse_heads = true;
   // In the stereo region around a tracked head only the region's own pixels
   // take part in the left-right check (stereo::MatcherParams::
   // lr_claimants_inside_roi): num_disparities - 1 fewer columns on each side.
@@ -167,6 +176,10 @@ struct PoseResult {
   bool model_built = false;       // a fresh skin model this frame
   bool stereo_roi = false;        // stereo ran on a region only
   bool stereo_coarse = false;     // stereo ran on the half-size pair (PipelineConfig::coarse_search)
+  // A head found on the half-size map was checked at full size
+  // (confirm_coarse_heads), and refused: it is not reported.
+  bool coarse_head_checked = false;
+  bool coarse_head_refused = false;
   // A face was detected nearer than the disparity range sees (its size says
   // so; the depth check cannot measure it), or the head's disparity is at
   // the range's end: step back, or a wider range (near_mm).
@@ -186,11 +199,25 @@ using NowMicrosFn = int64_t (*)(void* context);
 // matcher (stereo), the detector (while searching) and the tracker (colour,
 // closing, blobs). Views into it (the tracker's probability map and skin
 // mask) stay valid until the next Process().
+//
+// The full-size check of a head found on the half-size map runs after the
+// tracker: its matcher's scratch and disparity histogram lie after the
+// tracker's probability map and skin mask (FaceTrackerScratch's first four
+// images), which it must not overwrite.
+struct ConfirmScratch {
+  static constexpr size_t kTrackerViewsBytes =
+      offsetof(face::FaceTrackerScratch, closed) + sizeof(face::FaceTrackerScratch::closed);
+  uint8_t tracker_views[kTrackerViewsBytes];
+  stereo::StereoMatcher::Scratch stereo;
+  uint32_t histogram[stereo::DepthTable::kMaxD16 + 1];
+};
+
 union ScratchArena {
   ScratchArena() : stereo{} {}
   stereo::StereoMatcher::Scratch stereo;
   face::FaceDetector::Scratch detect;
   face::FaceTracker::Scratch track;
+  ConfirmScratch confirm;
 };
 
 class Pipeline {
@@ -260,6 +287,13 @@ class Pipeline {
   // The half-size search (PipelineConfig::coarse_search): the pair halved,
   // matched with coarse_, the map doubled back into `disp`.
   Status CoarseStereo(ConstGrayView left, ConstGrayView right);
+  // PipelineConfig::confirm_coarse_heads for the head the tracker found in
+  // `box`: full-size stereo over the box (into disparity_), *held false when
+  // the head's depth does not hold there.
+  Status ConfirmAtFullSize(ConstGrayView left, ConstGrayView right, const Rect& box, bool* held);
+  // Lower median of the valid disparities of disparity_ on the head mask's
+  // pixels inside `box` (-1 when none); *count the number of those pixels.
+  int32_t MaskMedian(const Rect& box, int32_t* valid, int32_t* mask_pixels);
   // The pose stage of one frame: networks on the head, the filter, the
   // looking decision (no-op without a model).
   Status EstimatePose(PoseResult* r);
@@ -293,6 +327,8 @@ class Pipeline {
   stereo::StereoMatcher region_matcher_;  // matcher_'s settings for the region around a tracked head
   stereo::StereoMatcher coarse_;  // the half-size search, at half of matcher_'s range
   bool use_coarse_ = false;
+  stereo::StereoMatcher confirm_matcher_;  // region_matcher_'s settings, scratch in arena_.confirm
+  bool use_confirm_ = false;
   face::FaceDetector detector_;
   face::FaceDetections detections_;
   face::FaceTracker tracker_;

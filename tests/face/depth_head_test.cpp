@@ -407,6 +407,60 @@ TEST(FaceTracker, AFalseSeedFaceDoesNotGateTheDepthSilhouette) {
   EXPECT_FALSE(r.head_found && r.source == HeadSource::kDepth && r.blob.x + r.blob.w / 2 < 120);
 }
 
+// The pipeline's full-size check refuses a head: the tracker is left as
+// after a frame without one. Here the person is tracked at 1.5 m, then a
+// (refused) head is found 1 m to the side; the gate stays on the person's
+// last head, widened by one frame as after a frame without a head, and the
+// head mask is empty.
+TEST(FaceTracker, ARefusedHeadLeavesTheStateOfAFrameWithoutOne) {
+  ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
+  test::SceneOptions o;
+  test::Scene s = MakeScene(o);
+  FaceResult r;
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  HeadPrior tracked;
+  ASSERT_TRUE(g_tracker.Gate(&tracked));
+  // The same person without a head in one frame: the gate one would get.
+  o.person = false;
+  test::Scene empty = MakeScene(o);
+  ASSERT_EQ(g_tracker.Process(empty.rgb_view(), empty.disparity(), {}, &r), Status::kOk);
+  ASSERT_FALSE(r.head_found);
+  HeadPrior after_empty;
+  ASSERT_TRUE(g_tracker.Gate(&after_empty));
+  EXPECT_GT(after_empty.radius_mm, tracked.radius_mm);
+  // Again from the tracked head: this time a head is found and refused.
+  ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(g_tracker.head_mask().At(160, 80), 255);
+  g_tracker.RefuseLastHead();
+  HeadPrior refused;
+  ASSERT_TRUE(g_tracker.Gate(&refused));
+  EXPECT_EQ(refused.x_mm, after_empty.x_mm);
+  EXPECT_EQ(refused.y_mm, after_empty.y_mm);
+  EXPECT_EQ(refused.z_mm, after_empty.z_mm);
+  EXPECT_EQ(refused.radius_mm, after_empty.radius_mm);
+  EXPECT_EQ(g_tracker.head_mask().At(160, 80), 0);
+  EXPECT_EQ(g_tracker.head_blob(), -1);
+  EXPECT_FALSE(g_tracker.NeedsDetections());  // the skin model stays
+  // A second refusal of the same frame changes nothing.
+  g_tracker.RefuseLastHead();
+  ASSERT_TRUE(g_tracker.Gate(&refused));
+  EXPECT_EQ(refused.radius_mm, after_empty.radius_mm);
+  // Refused for rebuild_after_frames frames in a row: the model is rebuilt,
+  // as after as many frames without a head.
+  for (int i = 1; i < FaceTrackerParams{}.rebuild_after_frames; ++i) {
+    ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &r), Status::kOk);
+    ASSERT_TRUE(r.head_found);
+    g_tracker.RefuseLastHead();
+  }
+  EXPECT_TRUE(g_tracker.NeedsDetections());
+  EXPECT_FALSE(g_tracker.Gate(&refused));
+}
+
 TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   FaceTrackerParams p;
   p.depth_fallback = false;

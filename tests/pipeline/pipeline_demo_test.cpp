@@ -135,7 +135,8 @@ bool RunDemo(bool depth_only, std::vector<FrameOut>* out, std::string* why) {
                               r.model_built, r.stereo_roi, r.stereo_pixels, r.detector_roi,
                               r.pose_valid, r.filtered_valid, r.has_roll, r.pan_raw.raw(), r.tilt_raw.raw(),
                               r.roll_raw.raw(), r.pan.raw(), r.tilt.raw(), r.roll.raw(), r.off_axis_deg_q8,
-                              r.looking_at_robot, r.scan_part, r.stereo_coarse};
+                              r.looking_at_robot, r.scan_part, r.stereo_coarse,
+                              r.coarse_head_checked, r.coarse_head_refused};
     uint32_t h = Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(fields), sizeof fields));
     const ImageView<const int16_t> d = g_pipeline.disparity();
     for (int32_t y = 0; y < d.height(); ++y) {
@@ -367,7 +368,9 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   c = base;
   c.scan_frames = face::kMaxScanParts;
   c.region_claimants_inside = false;
-  variants.push_back({"the scan spread over 16 frames, the region's left-right check as the full frame's", c, with_model});
+  c.confirm_coarse_heads = false;
+  variants.push_back({"the scan spread over 16 frames, the region's left-right check as the full frame's, search heads "
+                      "unchecked", c, with_model});
   for (const Variant& v : variants) {
     SCOPED_TRACE(v.name);
     Status st = Status::kOk;
@@ -444,6 +447,94 @@ TEST(PipelineDemo, HalfSizeSearchStereoIsTheHalvedPairsMapDoubled) {
     }
   EXPECT_EQ(differ, 0);
   EXPECT_GT(valid * 2, static_cast<int64_t>(w) * h) << "most of the room has a disparity";
+}
+
+// A head found on the half-size map is checked at full size in the same
+// frame (PipelineConfig::confirm_coarse_heads). On the demo, the first head
+// the search finds holds: the disparity in its box is then the full-size
+// region matcher's, run here on the pipeline's rectified pair. The same
+// frame again, with noise added to the right image over the head whose 2x2
+// blocks each sum to zero (so the half-size pair and the head found on it do
+// not change), has no full-size match there: the head is
+// refused, not reported, and the next frame searches again.
+TEST(PipelineDemo, AHeadFoundAtHalfSizeIsCheckedAtFullSize) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  ASSERT_TRUE(g_assets.calib.rectified_input) << "the demo is an ideal rectified pair";
+  const PipelineConfig cfg = tools::RunPipelineConfig();
+  ASSERT_TRUE(cfg.coarse_search && cfg.confirm_coarse_heads);
+  std::vector<tools::FrameImages> frames(ds.frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
+  ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  size_t k = 0;
+  PoseResult r;
+  for (; k < frames.size(); ++k) {
+    ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, frames[k], static_cast<int64_t>(k) * 66666, &r), Status::kOk);
+    if (r.coarse_head_checked) break;
+    EXPECT_FALSE(r.head_found && r.stereo_coarse) << "frame " << k << ": a half-size head reported unchecked";
+  }
+  ASSERT_LT(k, frames.size()) << "the search never found a head";
+  ASSERT_TRUE(r.head_found);
+  ASSERT_FALSE(r.coarse_head_refused);
+  ASSERT_TRUE(r.stereo_coarse);
+  const Rect box = r.head_box;
+  stereo::MatcherParams p = r.wide_range ? g_config_pipeline.near_stereo_params() : g_config_pipeline.stereo_params();
+  p.lr_claimants_inside_roi = cfg.region_claimants_inside;
+  const int32_t w = frames[k].left.width, h = frames[k].left.height;
+  std::vector<int16_t> full(static_cast<size_t>(w) * h, 0);
+  ASSERT_EQ(g_half_matcher.Init(p, &g_half_scratch), Status::kOk);
+  ASSERT_EQ(g_half_matcher.Compute(g_config_pipeline.rectified_left(), g_config_pipeline.rectified_right(),
+                                   ImageView<int16_t>(full.data(), w, h), GrayView(), &box),
+            Status::kOk);
+  int32_t differ = 0, valid = 0;
+  for (int32_t y = box.y; y < box.y + box.h; ++y)
+    for (int32_t x = box.x; x < box.x + box.w; ++x) {
+      const int16_t want = full[static_cast<size_t>(y) * w + x];
+      differ += g_config_pipeline.disparity().At(x, y) != want;
+      valid += want != stereo::kInvalidDisparity;
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(4 * valid, box.w * box.h) << "the face has a full-size disparity";
+
+  // The noise over the head (with a margin): each 2x2 block gets +a, -a in
+  // its top row and -a, +a below, or the opposite, by a pseudo-random sign
+  // per block (a pattern of period 2 alone would be invisible to both
+  // prefilters, whose x-Sobel and [1 2 1] smoothing cancel it), a up to 60.
+  tools::FrameImages bad = frames[k];
+  io::Image& right = bad.right;
+  const int32_t x0 = Max(0, box.x - box.w) & ~1, y0 = Max(0, box.y - box.h / 2) & ~1;
+  const int32_t x1 = Min(w, box.x + 2 * box.w) & ~1, y1 = Min(h, box.y + box.h + box.h / 2) & ~1;
+  uint32_t lcg = 12345;
+  for (int32_t y = y0; y < y1; y += 2)
+    for (int32_t x = x0; x < x1; x += 2) {
+      int a = 60;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int v = right.row(y + dy)[x + dx];
+          a = std::min({a, v, 255 - v});
+        }
+      lcg = lcg * 1664525u + 1013904223u;
+      if ((lcg >> 31) != 0) a = -a;
+      right.row(y)[x] = static_cast<uint8_t>(right.row(y)[x] + a);
+      right.row(y)[x + 1] = static_cast<uint8_t>(right.row(y)[x + 1] - a);
+      right.row(y + 1)[x] = static_cast<uint8_t>(right.row(y + 1)[x] - a);
+      right.row(y + 1)[x + 1] = static_cast<uint8_t>(right.row(y + 1)[x + 1] + a);
+    }
+  ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  for (size_t i = 0; i < k; ++i) {
+    ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, frames[i], static_cast<int64_t>(i) * 66666, &r), Status::kOk);
+  }
+  ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, bad, static_cast<int64_t>(k) * 66666, &r), Status::kOk);
+  EXPECT_TRUE(r.stereo_coarse);
+  EXPECT_TRUE(r.coarse_head_checked) << "the half-size search found the same head";
+  EXPECT_TRUE(r.coarse_head_refused);
+  EXPECT_FALSE(r.head_found);
+  EXPECT_NE(r.status, TrackStatus::kTracking);
+  ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, frames[k + 1], static_cast<int64_t>(k + 1) * 66666, &r),
+            Status::kOk);
+  EXPECT_TRUE(r.stereo_coarse) << "nothing tracked: the next frame searches at half size";
 }
 
 // The soak: the demo looped (HPE_SOAK_FRAMES frames, default 10^4 in the

@@ -227,6 +227,9 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
     }
   }
   const face::DepthHeadFinder& depth = p.tracker().depth_head();
+  if (r.coarse_head_refused && p.tracker().refused_blob() < 0) {
+    std::fprintf(stderr, "frame %lld depth silhouette: a head on the half-size map, refused at full size\n", frame);
+  }
   if (r.head_found && r.head_source == face::HeadSource::kDepth) {
     std::fprintf(stderr, "frame %lld depth silhouette box %d,%d,%dx%d at %d mm, template score %.2f: head (no skin head)\n",
                  frame, r.head_box.x, r.head_box.y, r.head_box.w, r.head_box.h, r.head_z_mm,
@@ -251,7 +254,9 @@ void ExplainBlobs(long long frame, const pipeline::Pipeline& p, const pipeline::
                           : c.center_y_mm > hp.max_center_y_mm ? "too low"
                           : outside                                ? "outside the tracking gate"
                           : static_cast<int32_t>(i) == p.tracker().head_blob() ? "the head"
-                                                                               : "a worse fit than the head";
+                          : static_cast<int32_t>(i) == p.tracker().refused_blob()
+                              ? "the head on the half-size map, refused at full size (its depth did not hold)"
+                              : "a worse fit than the head";
     const face::NeckDecision& neck = p.tracker().neck(i);
     char cut[96] = "";
     if (neck.cut != face::NeckCut::kNone) {
@@ -445,6 +450,10 @@ int RunRun(int argc, char** argv) {
   args.Choice("--search-stereo",
               "stereo while no head is tracked: half (the pair halved in size, an eighth of the work) or full",
               &cfg.coarse_search, {{"half", true}, {"full", false}});
+  args.Choice("--check-search-heads",
+              "a head found on the half-size search map: full (checked at full size in the same frame, reported only "
+              "if its depth holds) or none",
+              &cfg.confirm_coarse_heads, {{"full", true}, {"none", false}});
   args.Choice("--region-claimants",
               "the left-right check of the stereo region around a tracked head: inside (only the region's pixels "
               "claim right pixels, cheaper) or all (as the full frame)",
@@ -820,6 +829,7 @@ int RunRun(int argc, char** argv) {
   cli::Progress progress("hpe run", total);
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
   int by_depth = 0, nearer_frames = 0, wide_frames = 0, coarse_frames = 0, scan_part_frames = 0;
+  int coarse_checked = 0, coarse_refused = 0;
   double err_x = 0, err_y = 0, err_z = 0;
   FrameTimes frame_ms;
   const int64_t status_us = static_cast<int64_t>(status_every) * 1000000;
@@ -905,6 +915,8 @@ int RunRun(int argc, char** argv) {
     nearer_frames += r.nearer_than_range;
     wide_frames += r.wide_range;
     coarse_frames += r.stereo_coarse;
+    coarse_checked += r.coarse_head_checked;
+    coarse_refused += r.coarse_head_refused;
     scan_part_frames += r.scan_part >= 0;
     const bool person = f != nullptr && f->person >= 0 && f->z_mm.has_value();
     const char* truth = "";  // on_true_head: 1/0 where a ground-truth mask says, else empty
@@ -1052,8 +1064,9 @@ int RunRun(int argc, char** argv) {
   if (coarse_frames > 0 || scan_part_frames > 0) {
     std::fprintf(stderr,
                  "hpe run: %d frames matched the half-size pair while nobody was tracked (--search-stereo); %d "
-                 "whole-frame face scans covered 1/%d of the windows each (--scan-frames)\n",
-                 coarse_frames, scan_part_frames, g_pipeline.scan_parts());
+                 "whole-frame face scans covered 1/%d of the windows each (--scan-frames); %d heads found on the "
+                 "half-size map, checked at full size: %d refused (--check-search-heads)\n",
+                 coarse_frames, scan_part_frames, g_pipeline.scan_parts(), coarse_checked, coarse_refused);
   }
   if (nearer_frames > 0) {
     std::fprintf(stderr,
