@@ -13,6 +13,8 @@
 
 #include <cstdint>
 
+#include "engine/core/cpu_features.h"
+
 namespace hpe::pose::kernels {
 
 // out[j] = sum_{i < n} w[j * n + i] * x[i] for j < rows.
@@ -34,14 +36,13 @@ void DotRows(const uint8_t* x, int32_t n, const int8_t* w, int32_t rows, int32_t
 }
 #endif
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(HPE_HAVE_AVX2_DISPATCH)
 #define HPE_POSE_HAVE_AVX2_KERNEL 1
 namespace avx2 {
 // Needs a CPU with AVX2 and an OS that saves YMM state (Avx2Usable()).
 void DotRows(const uint8_t* x, int32_t n, const int8_t* w, int32_t rows, int32_t* out);
 }
-// CPUID + XGETBV (no OS call): the CPU has AVX2 and the OS enabled YMM state.
-bool Avx2Usable();
+using ::hpe::Avx2Usable;  // engine/core/cpu_features.h
 #endif
 
 #if defined(__ARM_NEON) && !defined(__SSE2__)

@@ -3,6 +3,7 @@
 set(HPE_STEREO_SOURCES
   block_match_scalar.cpp
   block_match_sse2.cpp
+  block_match_avx2.cpp
   block_match_neon.cpp
   stereo_matcher.cpp
   reproject.cpp)

@@ -1,7 +1,8 @@
 // Hot kernels of the block matcher, as a scalar reference and SIMD twins with
-// the same names and signatures (namespaces scalar, sse2, neon). The matcher
-// calls them through a KernelSet; ScalarKernels() and SimdKernels() are both
-// available in every build so tests can compare them bit for bit.
+// the same names and signatures (namespaces scalar, sse2, avx2, neon). The
+// matcher calls them through a KernelSet; ScalarKernels() and SimdKernels()
+// are both available in every build so tests can compare them bit for bit
+// (on x86-64 also Sse2Kernels() and, where the CPU has AVX2, Avx2Kernels()).
 //
 // Cost volume layout (see stereo_matcher.h for the algorithm):
 //   colsum[x * num_disp + k]  int16, the window column sum of the pixel cost
@@ -18,6 +19,8 @@
 #pragma once
 
 #include <cstdint>
+
+#include "engine/core/cpu_features.h"
 
 namespace hpe::stereo::kernels {
 
@@ -110,6 +113,26 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 }  // namespace sse2
+const KernelSet& Sse2Kernels();
+#endif
+
+#if defined(__SSE2__) && defined(HPE_HAVE_AVX2_DISPATCH)
+#define HPE_STEREO_HAVE_AVX2_KERNELS 1
+// Need a CPU with AVX2 and an OS that saves YMM state (hpe::Avx2Usable()).
+namespace avx2 {
+void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                     const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                     int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                        int32_t num_disp, int16_t* colsum);
+int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                        int16_t* rb_k, int16_t* min_value, int16_t* second_value);
+void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+}  // namespace avx2
+const KernelSet& Avx2Kernels();
 #endif
 
 #if defined(__ARM_NEON) && !defined(__SSE2__)
@@ -130,8 +153,9 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
 
 // The scalar reference.
 const KernelSet& ScalarKernels();
-// The build's SIMD path (sse2 on x86-64, neon on aarch64/armhf), or the scalar
-// reference when the target has neither.
+// The fastest SIMD path this CPU runs (avx2 on x86-64 where usable, else
+// sse2; neon on aarch64/armhf), or the scalar reference when the target has
+// none. Asks the CPU each call: the matcher keeps its choice from Init.
 const KernelSet& SimdKernels();
 
 }  // namespace hpe::stereo::kernels

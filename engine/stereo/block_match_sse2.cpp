@@ -242,11 +242,18 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
 
 }  // namespace sse2
 
-const KernelSet& SimdKernels() {
+const KernelSet& Sse2Kernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
                                      sse2::AggregateArgMin, sse2::AggregateRow,
                                      sse2::CensusRow};
   return kSet;
+}
+
+const KernelSet& SimdKernels() {
+#if defined(HPE_STEREO_HAVE_AVX2_KERNELS)
+  if (Avx2Usable()) return Avx2Kernels();
+#endif
+  return Sse2Kernels();
 }
 
 }  // namespace hpe::stereo::kernels

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "engine/core/prng.h"
@@ -16,12 +17,31 @@ namespace {
 const KernelSet& S() { return ScalarKernels(); }
 const KernelSet& V() { return SimdKernels(); }
 
+// The SIMD twins of this build and CPU: on x86-64 SSE2 and, where the CPU
+// has it, AVX2 (SimdKernels() picks one; both are checked).
+std::vector<const KernelSet*> Twins() {
+#if defined(__SSE2__)
+  std::vector<const KernelSet*> t{&Sse2Kernels()};
+#if defined(HPE_STEREO_HAVE_AVX2_KERNELS)
+  if (Avx2Usable()) t.push_back(&Avx2Kernels());
+#endif
+  return t;
+#else
+  return {&SimdKernels()};
+#endif
+}
+
 // Every target the product is built for has a SIMD path, and it is the one
 // SimdKernels() gives (no silent fallback to the scalar twins).
 TEST(StereoKernels, SimdPathIsNamed) {
   EXPECT_STREQ(S().name, "scalar");
 #if defined(__SSE2__)
+#if defined(HPE_STEREO_HAVE_AVX2_KERNELS)
+  EXPECT_STREQ(V().name, Avx2Usable() ? "avx2" : "sse2");
+  RecordProperty("avx2_usable", Avx2Usable() ? 1 : 0);
+#else
   EXPECT_STREQ(V().name, "sse2");
+#endif
 #elif defined(__ARM_NEON)
   EXPECT_STREQ(V().name, "neon");
 #else
@@ -41,10 +61,18 @@ TEST(StereoKernels, PopcountMatchesBitLoop) {
   EXPECT_EQ(scalar::Popcount64(~0ull), 64);
 }
 
-class KernelTwins : public ::testing::TestWithParam<int> {};
+struct TwinCase {
+  int nd;  // disparities
+  const KernelSet* set;
+};
+
+class KernelTwins : public ::testing::TestWithParam<TwinCase> {
+ protected:
+  const KernelSet& T() const { return *GetParam().set; }
+};
 
 TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
-  const int nd = GetParam();
+  const int nd = GetParam().nd;
   const int w = 97;
   Pcg32 rng(static_cast<uint64_t>(nd));
   std::vector<uint8_t> la(w), ls(w), ra(w + nd), rs(w + nd);
@@ -57,10 +85,10 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   for (auto& x : a) x = static_cast<int16_t>(rng.NextBelow(1200) + 64);
   b = a;
   S().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 3, w - 2, w, nd, a.data());
-  V().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 3, w - 2, w, nd, b.data());
+  T().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 3, w - 2, w, nd, b.data());
   ASSERT_EQ(a, b);
   S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
-  V().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
+  T().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
   // The largest costs the matcher can meet: prefiltered values 0 against 2 * 31
   // (SAD 62 a pixel), census codes of 62 opposite bits, column sums at the
@@ -76,18 +104,18 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
   b = a;
   S().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, a.data());
-  V().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, b.data());
+  T().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
   for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
   b = a;
   S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
-  V().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
+  T().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
   EXPECT_EQ(*std::max_element(a.begin(), a.end()), kMaxWindowCost);
 }
 
 TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
-  const int nd = GetParam();
+  const int nd = GetParam().nd;
   Pcg32 rng(100u + static_cast<uint64_t>(nd));
   for (int round = 0; round < 400; ++round) {
     std::vector<int16_t> sums(nd), add(nd), sub(nd);
@@ -108,7 +136,7 @@ TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
     int16_t m1 = 0, m2 = 0, u1 = 0, u2 = 0;
     const int32_t b1 = S().aggregate_arg_min(s1.data(), add.data(), sub.data(), nd, with_rb ? c1.data() : nullptr,
                                              with_rb ? k1.data() : nullptr, &m1, &u1);
-    const int32_t b2 = V().aggregate_arg_min(s2.data(), add.data(), sub.data(), nd, with_rb ? c2.data() : nullptr,
+    const int32_t b2 = T().aggregate_arg_min(s2.data(), add.data(), sub.data(), nd, with_rb ? c2.data() : nullptr,
                                              with_rb ? k2.data() : nullptr, &m2, &u2);
     ASSERT_EQ(u1, u2);
     ASSERT_EQ(b1, b2);
@@ -134,13 +162,18 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
     for (auto& v : img) v = static_cast<uint8_t>(round % 2 ? rng.NextBelow(256) : 100 + rng.NextBelow(3));
     const uint8_t* rows[7];
     for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
-    std::vector<uint64_t> a(w, 0), b(w, 0);
-    S().census_row(rows, 4, w - 4, a.data());
-    V().census_row(rows, 4, w - 4, b.data());
-    ASSERT_EQ(a, b);
-    S().census_row(rows, 9, 30, a.data());
-    V().census_row(rows, 9, 30, b.data());
-    ASSERT_EQ(a, b);
+    for (const KernelSet* v : Twins()) {
+      std::vector<uint64_t> a(w, 0), b(w, 0);
+      S().census_row(rows, 4, w - 4, a.data());
+      v->census_row(rows, 4, w - 4, b.data());
+      ASSERT_EQ(a, b) << v->name;
+      S().census_row(rows, 9, 30, a.data());
+      v->census_row(rows, 9, 30, b.data());
+      ASSERT_EQ(a, b) << v->name;
+      S().census_row(rows, 4, 4 + 32 + 31, a.data());  // one 32-pixel step of AVX2, SSE2's and the scalar tail
+      v->census_row(rows, 4, 4 + 32 + 31, b.data());
+      ASSERT_EQ(a, b) << v->name;
+    }
   }
   // Bit order: only the first neighbour (top-left) darker -> bit 61; only the last -> bit 0.
   std::vector<uint8_t> flat(9 * 7, 50);
@@ -157,7 +190,7 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
 }
 
 TEST_P(KernelTwins, AggregateRow) {
-  const int nd = GetParam();
+  const int nd = GetParam().nd;
   const int w = 70, r = 4;
   Pcg32 rng(300u + static_cast<uint64_t>(nd));
   std::vector<int16_t> colsum(static_cast<size_t>(w) * nd);
@@ -175,7 +208,7 @@ TEST_P(KernelTwins, AggregateRow) {
       std::vector<RowWta> o1(w, RowWta{}), o2(w, RowWta{});
       S().aggregate_row(colsum.data(), nd, r, r, w - r, w, s1.data(), rb ? c1.data() : nullptr,
                         rb ? k1.data() : nullptr, o1.data());
-      V().aggregate_row(colsum.data(), nd, r, r, w - r, w, s2.data(), rb ? c2.data() : nullptr,
+      T().aggregate_row(colsum.data(), nd, r, r, w - r, w, s2.data(), rb ? c2.data() : nullptr,
                         rb ? k2.data() : nullptr, o2.data());
       for (int x = r; x < w - r; ++x) {
         ASSERT_EQ(o1[x].best, o2[x].best) << x;
@@ -191,8 +224,17 @@ TEST_P(KernelTwins, AggregateRow) {
 }
 
 // Every disparity count the matcher takes (16..128 in steps of 16): the SIMD
-// kernels have unrolled cases for each.
-INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::Values(16, 32, 48, 64, 80, 96, 112, 128));
+// kernels have unrolled cases for each; for every twin.
+std::vector<TwinCase> Cases() {
+  std::vector<TwinCase> c;
+  for (const KernelSet* v : Twins())
+    for (int nd : {16, 32, 48, 64, 80, 96, 112, 128}) c.push_back({nd, v});
+  return c;
+}
+INSTANTIATE_TEST_SUITE_P(Stereo, KernelTwins, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<TwinCase>& i) {
+                           return std::string(i.param.set->name) + "_" + std::to_string(i.param.nd);
+                         });
 
 }  // namespace
 }  // namespace hpe::stereo::kernels

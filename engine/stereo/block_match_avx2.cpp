@@ -1,0 +1,292 @@
+// AVX2 twins of the block-matching kernels (block_match_kernels.h): the SSE2
+// kernels' algorithms on 256-bit registers, bit for bit the scalar results
+// (tests/stereo/block_match_kernels_test.cpp). Compiled into every x86-64
+// build with a per-function target; SimdKernels() picks them when the CPU
+// and the OS support AVX2 (engine/core/cpu_features.h).
+#include "engine/stereo/block_match_kernels.h"
+
+#if defined(HPE_STEREO_HAVE_AVX2_KERNELS)
+#include <immintrin.h>
+
+#define HPE_AVX2 __attribute__((target("avx2")))
+
+namespace hpe::stereo::kernels {
+namespace avx2 {
+
+namespace {
+
+HPE_AVX2 inline __m256i AbsDiffU8(__m256i a, __m256i b) {
+  return _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));
+}
+
+HPE_AVX2 inline __m128i AbsDiffU8(__m128i a, __m128i b) { return _mm_or_si128(_mm_subs_epu8(a, b), _mm_subs_epu8(b, a)); }
+
+// Bit counts of each byte (a nibble table looked up twice).
+HPE_AVX2 inline __m256i PopcountBytes(__m256i v) {
+  const __m256i table = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1, 1, 2, 1, 2, 2, 3, 1, 2,
+                                         2, 3, 2, 3, 3, 4);
+  const __m256i low4 = _mm256_set1_epi8(0x0f);
+  return _mm256_add_epi8(_mm256_shuffle_epi8(table, _mm256_and_si256(v, low4)),
+                         _mm256_shuffle_epi8(table, _mm256_and_si256(_mm256_srli_epi16(v, 4), low4)));
+}
+
+// Hamming distances of c against r[0..16), as sixteen int16 lanes in the
+// order of r. Each group of four codes gives four 64-bit lane sums (at most
+// 64); group g shifted by 16 g bits packs lane j of every group into one
+// 64-bit lane, i.e. element 4 j + g holds r[4 g + j]: a 4x4 transpose puts
+// them in order (bytes within each 128-bit half, then 32-bit pairs across).
+HPE_AVX2 inline __m256i Hamming16Packed(__m256i c, const uint64_t* r) {
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i packed = zero;
+  for (int g = 0; g < 4; ++g) {
+    const __m256i x = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + 4 * g)));
+    const __m256i sums = _mm256_sad_epu8(PopcountBytes(x), zero);
+    packed = _mm256_or_si256(packed, _mm256_sll_epi64(sums, _mm_cvtsi32_si128(16 * g)));
+  }
+  return packed;
+}
+
+HPE_AVX2 inline __m256i InOrder(__m256i packed) {
+  const __m256i bytes = _mm256_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15, 0, 1, 8, 9, 2, 3, 10,
+                                         11, 4, 5, 12, 13, 6, 7, 14, 15);
+  return _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(packed, bytes), _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+}
+
+HPE_AVX2 inline int16_t HMin(__m256i v) {
+  __m128i m = _mm_min_epi16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+  m = _mm_min_epi16(m, _mm_srli_si128(m, 8));
+  m = _mm_min_epi16(m, _mm_srli_si128(m, 4));
+  m = _mm_min_epi16(m, _mm_srli_si128(m, 2));
+  return static_cast<int16_t>(_mm_extract_epi16(m, 0));
+}
+
+HPE_AVX2 inline __m256i Select(__m256i mask, __m256i if_set, __m256i otherwise) {
+  return _mm256_or_si256(_mm256_and_si256(mask, if_set), _mm256_andnot_si256(mask, otherwise));
+}
+
+}  // namespace
+
+HPE_AVX2 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
+                              const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                              int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m256i la = _mm256_set1_epi8(static_cast<char>(l_add[x]));
+    const __m256i ls = _mm256_set1_epi8(static_cast<char>(l_sub[x]));
+    const uint8_t* ra = rrev_add + (width - 1 - x);
+    const uint8_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    int32_t k = 0;
+    for (; k + 32 <= num_disp; k += 32) {
+      const __m256i da = AbsDiffU8(la, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ra + k)));
+      const __m256i ds = AbsDiffU8(ls, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rs + k)));
+      const __m256i d0 = _mm256_sub_epi16(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(da)),
+                                          _mm256_cvtepu8_epi16(_mm256_castsi256_si128(ds)));
+      const __m256i d1 = _mm256_sub_epi16(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(da, 1)),
+                                          _mm256_cvtepu8_epi16(_mm256_extracti128_si256(ds, 1)));
+      __m256i* cp = reinterpret_cast<__m256i*>(c + k);
+      _mm256_storeu_si256(cp, _mm256_add_epi16(_mm256_loadu_si256(cp), d0));
+      _mm256_storeu_si256(cp + 1, _mm256_add_epi16(_mm256_loadu_si256(cp + 1), d1));
+    }
+    if (k < num_disp) {  // num_disp is a multiple of 16: one block of 16 left
+      const __m128i da =
+          AbsDiffU8(_mm256_castsi256_si128(la), _mm_loadu_si128(reinterpret_cast<const __m128i*>(ra + k)));
+      const __m128i ds =
+          AbsDiffU8(_mm256_castsi256_si128(ls), _mm_loadu_si128(reinterpret_cast<const __m128i*>(rs + k)));
+      __m256i* cp = reinterpret_cast<__m256i*>(c + k);
+      _mm256_storeu_si256(cp, _mm256_add_epi16(_mm256_loadu_si256(cp), _mm256_sub_epi16(_mm256_cvtepu8_epi16(da),
+                                                                                         _mm256_cvtepu8_epi16(ds))));
+    }
+  }
+}
+
+HPE_AVX2 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
+                                 const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+                                 int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m256i la = _mm256_set1_epi64x(static_cast<long long>(l_add[x]));
+    const __m256i ls = _mm256_set1_epi64x(static_cast<long long>(l_sub[x]));
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 16) {
+      // Both packed in the same order: subtract, then put in order once.
+      const __m256i d = InOrder(_mm256_sub_epi16(Hamming16Packed(la, ra + k), Hamming16Packed(ls, rs + k)));
+      __m256i* cp = reinterpret_cast<__m256i*>(c + k);
+      _mm256_storeu_si256(cp, _mm256_add_epi16(_mm256_loadu_si256(cp), d));
+    }
+  }
+}
+
+namespace {
+
+// As the SSE2 kernel with sixteen lanes (k mod 16): three consecutive
+// indices still fall in three different lanes.
+template <int32_t N, bool kRightBest>
+HPE_AVX2 inline int32_t AggregateArgMinImpl(int16_t* sums, const int16_t* add, const int16_t* sub, int16_t* rb_cost,
+                                            int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+  const __m256i vmax = _mm256_set1_epi16(INT16_MAX);
+  __m256i vmin = vmax;
+  __m256i vmin2 = vmax;
+  __m256i vidx = _mm256_setzero_si256();
+  __m256i cur = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i step = _mm256_set1_epi16(16);
+#pragma GCC unroll 8
+  for (int32_t k = 0; k < N; k += 16) {
+    __m256i* ps = reinterpret_cast<__m256i*>(sums + k);
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(add + k));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sub + k));
+    const __m256i v = _mm256_add_epi16(_mm256_loadu_si256(ps), _mm256_sub_epi16(a, b));
+    _mm256_storeu_si256(ps, v);
+    const __m256i lt = _mm256_cmpgt_epi16(vmin, v);
+    vmin2 = _mm256_min_epi16(vmin2, _mm256_max_epi16(v, vmin));
+    vmin = _mm256_min_epi16(v, vmin);
+    vidx = Select(lt, cur, vidx);
+    if constexpr (kRightBest) {
+      __m256i* pc = reinterpret_cast<__m256i*>(rb_cost + k);
+      __m256i* pk = reinterpret_cast<__m256i*>(rb_k + k);
+      const __m256i c = _mm256_loadu_si256(pc);
+      const __m256i rl = _mm256_cmpgt_epi16(c, v);
+      _mm256_storeu_si256(pc, _mm256_min_epi16(v, c));
+      _mm256_storeu_si256(pk, Select(rl, cur, _mm256_loadu_si256(pk)));
+    }
+    cur = _mm256_add_epi16(cur, step);
+  }
+  const int16_t m = HMin(vmin);
+  const __m256i is_min = _mm256_cmpeq_epi16(vmin, _mm256_set1_epi16(m));
+  const int16_t best = HMin(Select(is_min, vidx, vmax));
+  const __m256i excl = _mm256_and_si256(_mm256_cmpgt_epi16(vidx, _mm256_set1_epi16(static_cast<int16_t>(best - 2))),
+                                        _mm256_cmpgt_epi16(_mm256_set1_epi16(static_cast<int16_t>(best + 2)), vidx));
+  *second_value = HMin(Select(excl, vmin2, vmin));
+  *min_value = m;
+  return best;
+}
+
+}  // namespace
+
+HPE_AVX2 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
+                                 int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
+#define HPE_AAM_CASE(N)                                                                              \
+  case N:                                                                                            \
+    return rb_cost != nullptr                                                                        \
+               ? AggregateArgMinImpl<N, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value) \
+               : AggregateArgMinImpl<N, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
+  switch (n) {
+    HPE_AAM_CASE(16)
+    HPE_AAM_CASE(32)
+    HPE_AAM_CASE(48)
+    HPE_AAM_CASE(64)
+    HPE_AAM_CASE(80)
+    HPE_AAM_CASE(96)
+    HPE_AAM_CASE(112)
+    default:
+      break;
+  }
+#undef HPE_AAM_CASE
+  return rb_cost != nullptr ? AggregateArgMinImpl<128, true>(sums, add, sub, rb_cost, rb_k, min_value, second_value)
+                            : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
+}
+
+namespace {
+
+template <int32_t N, bool kRightBest>
+HPE_AVX2 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
+                               int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+  static constexpr int16_t kZero[N] = {};
+  for (int32_t k = 0; k < N; ++k) sums[k] = 0;
+  int16_t unused = 0;
+  for (int32_t x = x_begin - radius; x < x_begin + radius; ++x) {
+    (void)AggregateArgMinImpl<N, false>(sums, colsum + x * N, kZero, nullptr, nullptr, &unused, &unused);
+  }
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
+    RowWta& o = out[x];
+    const int32_t j = width - 1 - x;
+    const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
+                                                            kRightBest ? rb_cost + j : nullptr,
+                                                            kRightBest ? rb_k + j : nullptr, &o.c1, &o.c2);
+    o.best = static_cast<int16_t>(best);
+    o.cm = best > 0 ? sums[best - 1] : 0;
+    o.cp = best < N - 1 ? sums[best + 1] : 0;
+  }
+}
+
+}  // namespace
+
+HPE_AVX2 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
+                           int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+#define HPE_ROW_CASE(N)                                                                                   \
+  case N:                                                                                                 \
+    if (rb_cost != nullptr) {                                                                             \
+      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);         \
+    } else {                                                                                              \
+      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);        \
+    }                                                                                                     \
+    return;
+  switch (num_disp) {
+    HPE_ROW_CASE(16)
+    HPE_ROW_CASE(32)
+    HPE_ROW_CASE(48)
+    HPE_ROW_CASE(64)
+    HPE_ROW_CASE(80)
+    HPE_ROW_CASE(96)
+    HPE_ROW_CASE(112)
+    HPE_ROW_CASE(128)
+    default:
+      return;  // not a multiple of 16 in [16, 128]: refused by ValidateParams
+  }
+#undef HPE_ROW_CASE
+}
+
+HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+  const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
+  int32_t x = x_begin;
+  for (; x + 32 <= x_end; x += 32) {
+    const __m256i c = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[3] + x)), bias);
+    __m256i acc[8];
+    for (int g = 0; g < 8; ++g) acc[g] = _mm256_setzero_si256();
+    int n = 0;
+    for (int32_t i = 0; i < 7; ++i) {
+      for (int32_t j = 0; j < 9; ++j) {
+        if (i == 3 && j == 4) continue;
+        const __m256i nb =
+            _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[i] + x + j - 4)), bias);
+        const int b = 61 - n;
+        acc[b >> 3] = _mm256_or_si256(
+            acc[b >> 3], _mm256_and_si256(_mm256_cmpgt_epi8(c, nb), _mm256_set1_epi8(static_cast<char>(1 << (b & 7)))));
+        ++n;
+      }
+    }
+    // The SSE2 transpose in each 128-bit half: the low half gives the codes
+    // of pixels x .. x + 15, the high half those of x + 16 .. x + 31.
+    const __m256i t01l = _mm256_unpacklo_epi8(acc[0], acc[1]), t01h = _mm256_unpackhi_epi8(acc[0], acc[1]);
+    const __m256i t23l = _mm256_unpacklo_epi8(acc[2], acc[3]), t23h = _mm256_unpackhi_epi8(acc[2], acc[3]);
+    const __m256i t45l = _mm256_unpacklo_epi8(acc[4], acc[5]), t45h = _mm256_unpackhi_epi8(acc[4], acc[5]);
+    const __m256i t67l = _mm256_unpacklo_epi8(acc[6], acc[7]), t67h = _mm256_unpackhi_epi8(acc[6], acc[7]);
+    const __m256i u0 = _mm256_unpacklo_epi16(t01l, t23l), u1 = _mm256_unpackhi_epi16(t01l, t23l);
+    const __m256i u2 = _mm256_unpacklo_epi16(t01h, t23h), u3 = _mm256_unpackhi_epi16(t01h, t23h);
+    const __m256i v0 = _mm256_unpacklo_epi16(t45l, t67l), v1 = _mm256_unpackhi_epi16(t45l, t67l);
+    const __m256i v2 = _mm256_unpacklo_epi16(t45h, t67h), v3 = _mm256_unpackhi_epi16(t45h, t67h);
+    const __m256i codes[8] = {_mm256_unpacklo_epi32(u0, v0), _mm256_unpackhi_epi32(u0, v0),
+                              _mm256_unpacklo_epi32(u1, v1), _mm256_unpackhi_epi32(u1, v1),
+                              _mm256_unpacklo_epi32(u2, v2), _mm256_unpackhi_epi32(u2, v2),
+                              _mm256_unpacklo_epi32(u3, v3), _mm256_unpackhi_epi32(u3, v3)};
+    __m128i* lo = reinterpret_cast<__m128i*>(dst + x);
+    __m128i* hi = reinterpret_cast<__m128i*>(dst + x + 16);
+    for (int r = 0; r < 8; ++r) {
+      _mm_storeu_si128(lo + r, _mm256_castsi256_si128(codes[r]));
+      _mm_storeu_si128(hi + r, _mm256_extracti128_si256(codes[r], 1));
+    }
+  }
+  sse2::CensusRow(rows, x, x_end, dst);
+}
+
+}  // namespace avx2
+
+const KernelSet& Avx2Kernels() {
+  static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus, avx2::AggregateArgMin,
+                                     avx2::AggregateRow, avx2::CensusRow};
+  return kSet;
+}
+
+}  // namespace hpe::stereo::kernels
+#endif  // HPE_STEREO_HAVE_AVX2_KERNELS
