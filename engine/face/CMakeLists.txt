@@ -5,6 +5,8 @@
 hpe_engine_library(hpe_face SOURCES
   cascade.cpp
   detect.cpp
+  cascade_lanes_avx2.cpp
+  cascade_lanes_neon.cpp
   detect_resize.cpp
   integral_image.cpp
   skin_model.cpp

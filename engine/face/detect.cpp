@@ -209,6 +209,14 @@ Status FaceDetector::Init(const Cascade* cascade, const DetectParams& params, Sc
   norm_ofs_[3] = (h - 1) * st + 1 + (w - 2);
   norm_area_ = static_cast<uint64_t>(w - 2) * static_cast<uint64_t>(h - 2);
   shift_ = c.node_frac_bits + kNfFracBits;
+  view_ = lanes::View{};
+  view_.nodes = nodes_;
+  view_.stages = c.stages;
+  view_.stage_count = c.stage_count;
+  for (int32_t k = 0; k < 4; ++k) view_.norm_ofs[k] = norm_ofs_[k];
+  view_.norm_area = norm_area_;
+  view_.shift = shift_;
+  lanes_ = params.reference_kernels ? nullptr : lanes::SimdKernelFor(c, norm_area_);
   cascade_ = cascade;
   params_ = params;
   ready_ = true;
@@ -226,13 +234,36 @@ inline int32_t FaceDetector::NodeGoesLeft(const CompiledNode& n, const uint32_t*
   return static_cast<int64_t>(f) * (int64_t{1} << shift_) < static_cast<int64_t>(n.threshold) * nfq;
 }
 
-int32_t FaceDetector::EvalAt(const uint32_t* ps, const uint64_t* pq) const {
-  const uint32_t s = ps[norm_ofs_[0]] - ps[norm_ofs_[1]] - ps[norm_ofs_[2]] + ps[norm_ofs_[3]];
-  const uint64_t q = pq[norm_ofs_[0]] - pq[norm_ofs_[1]] - pq[norm_ofs_[2]] + pq[norm_ofs_[3]];
-  const uint64_t a = norm_area_;
+namespace lanes {
+
+int64_t NormFactor(const View& v, const uint32_t* ps, const uint64_t* pq) {
+  const int32_t* o = v.norm_ofs;
+  const uint32_t s = ps[o[0]] - ps[o[1]] - ps[o[2]] + ps[o[3]];
+  const uint64_t q = pq[o[0]] - pq[o[1]] - pq[o[2]] + pq[o[3]];
+  const uint64_t a = v.norm_area;
   const uint64_t nf2 = a * q - static_cast<uint64_t>(s) * s;  // >= 0 (Cauchy-Schwarz)
   if (nf2 <= 100 * a * a) return -1;                           // nf <= 10 A: flat window
-  const int64_t nfq = IsqrtFast64(nf2 << (2 * kNfFracBits));
+  return IsqrtFast64(nf2 << (2 * kNfFracBits));
+}
+
+const Kernel* SimdKernelFor(const Cascade& c, uint64_t norm_area) {
+  // floor(nf * 2^12) <= area * 255 * 2^12 must stay below 2^31.
+  if (!c.stumps_only || norm_area * 255u * (uint64_t{1} << kNfFracBits) >= (uint64_t{1} << 31)) return nullptr;
+#if defined(HPE_FACE_HAVE_AVX2_LANES)
+  if (Avx2Usable()) return &Avx2Kernel();
+#endif
+#if defined(HPE_FACE_HAVE_NEON_LANES)
+  return &NeonKernel();
+#else
+  return nullptr;
+#endif
+}
+
+}  // namespace lanes
+
+int32_t FaceDetector::EvalAt(const uint32_t* ps, const uint64_t* pq) const {
+  const int64_t nfq = lanes::NormFactor(view_, ps, pq);
+  if (nfq < 0) return -1;
   const Cascade& c = *cascade_;
   if (c.stumps_only) {
     const CompiledNode* node = nodes_;
@@ -268,6 +299,19 @@ Status FaceDetector::BuildIntegral(ConstGrayView image) {
   integral_built_ = false;
   HPE_RETURN_IF_ERROR(ComputeIntegral(image, &ws_->integral));
   integral_built_ = true;
+  return Status::kOk;
+}
+
+Status FaceDetector::EvaluateLanes(int32_t x, int32_t y, int32_t step, int32_t* r) const {
+  if (!ready_ || !integral_built_) return Status::kNotInitialised;
+  if (lanes_ == nullptr || r == nullptr || (step != 1 && step != 2)) return Status::kInvalidArgument;
+  const Cascade& c = *cascade_;
+  const int32_t last = x + lanes_->lanes * step - 1;  // step 2 also loads the cell after the last window
+  if (x < 0 || y < 0 || last > ws_->integral.width - c.window_width || y > ws_->integral.height - c.window_height) {
+    return Status::kOutOfRange;
+  }
+  const size_t o = static_cast<size_t>(y) * kIntegralStride + static_cast<size_t>(x);
+  lanes_->eval(view_, ws_->integral.sum + o, ws_->integral.sqsum + o, step, r);
   return Status::kOk;
 }
 
@@ -386,22 +430,41 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan 
     const int32_t step = f_now >= 2 * kOneQ32 ? 1 : 2;
     const int32_t nx = sw + 1 - c.window_width;
     const int32_t ny = sh + 1 - c.window_height;
+    const int32_t lanes = lanes_ != nullptr ? lanes_->lanes : 0;
+    int32_t lane_r[16];
     for (int32_t y = 0; y < ny; y += step) {
       const size_t row = static_cast<size_t>(y) * kIntegralStride;
-      for (int32_t x = 0; x < nx; x += step) {
-        ++scanned;
-        const int32_t r = EvalAt(ws_->integral.sum + row + x, ws_->integral.sqsum + row + x);
-        if (r > 0) {
-          if (n < kMaxFaceCandidates) {
-            ws_->candidates[n] = Rect{RoundQ32(static_cast<uint64_t>(x) * f_now),
-                                      RoundQ32(static_cast<uint64_t>(y) * f_now), win_w, win_h};
-            ++n;
-          } else {
-            truncated = true;
-          }
-        } else if (r == 0) {
-          x += step;
+      int32_t x = 0;
+      while (x < nx) {
+        // Each window's verdict is its own: the lanes evaluate the windows
+        // x, x + step, ... together, and the scan then walks them in order,
+        // skipping as the scalar scan does (a skipped window's verdict is
+        // not used, nor counted).
+        int32_t got = 1;
+        if (lanes > 0 && x + lanes * step - 1 < nx) {  // step 2 loads the odd cell after the last window too
+          lanes_->eval(view_, ws_->integral.sum + row + x, ws_->integral.sqsum + row + x, step, lane_r);
+          got = lanes;
+        } else {
+          const int32_t v = EvalAt(ws_->integral.sum + row + x, ws_->integral.sqsum + row + x);
+          lane_r[0] = v > 0 ? 1 : v;
         }
+        int32_t i = 0;
+        while (i < got) {
+          ++scanned;
+          const int32_t xi = x + i * step;
+          const int32_t r = lane_r[i];
+          if (r > 0) {
+            if (n < kMaxFaceCandidates) {
+              ws_->candidates[n] = Rect{RoundQ32(static_cast<uint64_t>(xi) * f_now),
+                                        RoundQ32(static_cast<uint64_t>(y) * f_now), win_w, win_h};
+              ++n;
+            } else {
+              truncated = true;
+            }
+          }
+          i += r == 0 ? 2 : 1;
+        }
+        x += i * step;
       }
     }
   }

@@ -31,6 +31,7 @@
 #include "engine/core/image_view.h"
 #include "engine/core/status.h"
 #include "engine/face/cascade.h"
+#include "engine/face/cascade_lanes.h"
 #include "engine/face/integral_image.h"
 
 namespace hpe::face {
@@ -50,6 +51,9 @@ struct DetectParams {
   int32_t min_neighbors = 3;                            // 0..1000; 0 = no grouping
   int32_t min_width = 0, min_height = 0;                // pixels, 0..kMaxImageWidth/Height; 0 = none
   int32_t max_width = 0, max_height = 0;                // pixels; 0 = the image size
+  // true: the scalar window evaluation only (the SIMD lane kernels'
+  // reference, cascade_lanes.h); the detections are the same either way.
+  bool reference_kernels = false;
 };
 
 // A span of consecutive scales k (factor scale_factor^k, k = 0 the
@@ -136,6 +140,12 @@ class FaceDetector {
   // accepted, 0 rejected by stage 0, -s rejected by stage s, -1 also for a
   // window refused by the variance gate or lying outside.
   int32_t EvaluateWindow(int32_t x, int32_t y) const;
+  // The lane kernel Detect uses (nullptr: the scalar path), and its verdicts
+  // (cascade_lanes.h: 1, 0, -1) for the windows (x + i * step, y), i <
+  // lanes, in the same integral images; the windows up to x + lanes * step
+  // - 1 must lie inside them (else kOutOfRange). For the twin tests.
+  const lanes::Kernel* lane_kernel() const { return lanes_; }
+  Status EvaluateLanes(int32_t x, int32_t y, int32_t step, int32_t* r) const;
   Status BuildIntegral(ConstGrayView image);
 
   const DetectParams& params() const { return params_; }
@@ -148,14 +158,7 @@ class FaceDetector {
   static constexpr size_t ScratchBytes() { return sizeof(Scratch); }
 
  private:
-  struct CompiledNode {
-    int32_t ofs[kMaxCascadeRects][4];  // corner offsets in integral cells
-    int32_t weight[kMaxCascadeRects];
-    int32_t threshold;
-    int32_t leaf_left, leaf_right;  // stumps: the two leaf values
-    int16_t left, right;
-    int32_t rect_count;
-  };
+  using CompiledNode = lanes::Node;
   // The windows of scale k (0 if it is not scanned) for a w x h image; false
   // past the last scale.
   bool ScaleWindows(int32_t w, int32_t h, uint64_t f, int64_t* windows) const;
@@ -168,6 +171,8 @@ class FaceDetector {
   uint64_t norm_area_ = 0;
   int32_t shift_ = 0;
   CompiledNode nodes_[kMaxCascadeNodes];
+  lanes::View view_;
+  const lanes::Kernel* lanes_ = nullptr;
   Scratch* ws_ = nullptr;    // borrowed from Init's caller
   bool integral_built_ = false;  // the scratch holds integral images (until someone else uses it)
 };

@@ -75,6 +75,7 @@ TEST(CascadeDetect, StageTwoTreeWalk) {
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 6; ++x) px[y * 6 + x] = static_cast<uint8_t>((y >= 3 ? 150 : 0) + (x >= 3 ? 100 : 0));
   EXPECT_EQ(Evaluate(px), 1);
+  EXPECT_EQ(g_detector.lane_kernel(), nullptr) << "a cascade with trees takes the scalar path";
 }
 
 TEST(CascadeDetect, VarianceGateRejectsFlatWindows) {
@@ -217,6 +218,84 @@ TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
   // Smaller than the window: no faces, not an error.
   ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), 20, 20, 160), &g_faces), Status::kOk);
   EXPECT_EQ(g_faces.count, 0);
+}
+
+// The lane kernels (cascade_lanes.h) against the scalar window evaluation:
+// on every target a SIMD kernel is chosen for OpenCV's stump cascade (AVX2
+// where the CPU has it on x86-64, NEON on ARM), its verdict for every window
+// of a textured scene, at steps 1 and 2, is the scalar one (1 accepted, 0
+// stage 0, -1 otherwise), and Detect gives the same raw windows and count of
+// windows scanned with it and with the scalar path. (Windows accepted by
+// every stage: PipelineDemo.DetectorLaneKernelsFindTheSameWindowsOnTheDemo.)
+TEST(CascadeDetect, LaneKernelsAgreeWithTheScalarWindows) {
+  const std::string missing = LoadFrontalFace();
+  if (!missing.empty()) GTEST_SKIP() << missing << ": skipped";
+  DetectParams p;
+  p.min_neighbors = 0;
+  ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+  const lanes::Kernel* k = g_detector.lane_kernel();
+#if defined(HPE_FACE_HAVE_AVX2_LANES)
+  if (!Avx2Usable()) GTEST_SKIP() << "no AVX2 on this CPU: the scalar path is the only one";
+  ASSERT_NE(k, nullptr);
+  EXPECT_STREQ(k->name, "avx2");
+#elif defined(HPE_FACE_HAVE_NEON_LANES)
+  ASSERT_NE(k, nullptr);
+  EXPECT_STREQ(k->name, "neon");
+#else
+  GTEST_SKIP() << "no lane kernel on this target";
+#endif
+  const int32_t w = 200, h = 150;
+  // The scene at half size: its face about 30 px wide, near the cascade's 24.
+  const auto half = [](const std::vector<uint8_t>& big, int32_t bw, int32_t bh) {
+    std::vector<uint8_t> out(static_cast<size_t>(bw / 2) * (bh / 2));
+    for (int32_t y = 0; y < bh / 2; ++y)
+      for (int32_t x = 0; x < bw / 2; ++x) {
+        const uint8_t* a = big.data() + static_cast<size_t>(2 * y) * bw + 2 * x;
+        out[static_cast<size_t>(y) * (bw / 2) + x] = static_cast<uint8_t>((a[0] + a[1] + a[bw] + a[bw + 1] + 2) / 4);
+      }
+    return out;
+  };
+  int64_t windows = 0, accepted = 0, deep = 0;
+  for (uint32_t seed : {1u, 2u}) {
+    const std::vector<uint8_t> img = seed == 1 ? half(Scene(2 * w, 2 * h), 2 * w, 2 * h) : TexturedScene(w, h, seed);
+    ASSERT_EQ(g_detector.BuildIntegral(ConstGrayView(img.data(), w, h)), Status::kOk);
+    for (int32_t step : {1, 2}) {
+      for (int32_t y = 0; y + 24 <= h; ++y) {
+        for (int32_t x = 0; x + k->lanes * step - 1 + 24 <= w; ++x) {
+          int32_t r[16];
+          ASSERT_EQ(g_detector.EvaluateLanes(x, y, step, r), Status::kOk);
+          for (int32_t i = 0; i < k->lanes; ++i) {
+            const int32_t v = g_detector.EvaluateWindow(x + i * step, y);
+            ASSERT_EQ(r[i], v > 0 ? 1 : (v == 0 ? 0 : -1)) << x + i * step << "," << y << " step " << step;
+            ++windows;
+            accepted += v > 0;
+            deep += v < -3;
+          }
+        }
+      }
+    }
+  }
+  RecordProperty("windows", static_cast<int>(windows));
+  RecordProperty("accepted", static_cast<int>(accepted));  // 0 here: the demo's faces are in pipeline_test
+  EXPECT_GT(deep, 1000) << "many windows go past stage 3";
+  int32_t r[16];
+  EXPECT_EQ(g_detector.EvaluateLanes(w - 24, 0, 1, r), Status::kOutOfRange);
+  EXPECT_EQ(g_detector.EvaluateLanes(0, 0, 3, r), Status::kInvalidArgument);
+  // Whole detections, raw windows: the same with either path.
+  for (uint32_t seed : {1u, 3u}) {
+    const std::vector<uint8_t> img = seed == 1 ? Scene(w, h) : TexturedScene(w, h, seed);
+    ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+    ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), w, h), &g_faces), Status::kOk);
+    const std::vector<Rect> simd(g_faces.faces, g_faces.faces + g_faces.count);
+    const int32_t scanned = g_faces.windows_scanned;
+    DetectParams ps = p;
+    ps.reference_kernels = true;
+    ASSERT_EQ(g_detector.Init(&g_cascade, ps), Status::kOk);
+    EXPECT_EQ(g_detector.lane_kernel(), nullptr);
+    ASSERT_EQ(g_detector.Detect(ConstGrayView(img.data(), w, h), &g_faces), Status::kOk);
+    EXPECT_EQ(std::vector<Rect>(g_faces.faces, g_faces.faces + g_faces.count), simd);
+    EXPECT_EQ(g_faces.windows_scanned, scanned);
+  }
 }
 
 // Same bytes on x86-64, aarch64 and armhf (the cross builds run this under

@@ -537,6 +537,42 @@ TEST(PipelineDemo, AHeadFoundAtHalfSizeIsCheckedAtFullSize) {
   EXPECT_TRUE(r.stereo_coarse) << "nothing tracked: the next frame searches at half size";
 }
 
+// The detector's lane kernels (engine/face/cascade_lanes.h) against its
+// scalar path on the demo's faces: every 4th frame's left image, all scales,
+// raw windows (no grouping): the same windows, the same count scanned, and
+// windows accepted by every stage in the frames with a face.
+face::FaceDetector g_lane_detector, g_scalar_detector;
+face::FaceDetector::Scratch g_lane_scratch;
+face::FaceDetections g_lane_faces, g_scalar_faces;
+
+TEST(PipelineDemo, DetectorLaneKernelsFindTheSameWindowsOnTheDemo) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  face::DetectParams p;
+  p.min_neighbors = 0;
+  ASSERT_EQ(g_lane_detector.Init(&g_assets.cascade, p, &g_lane_scratch), Status::kOk);
+  if (g_lane_detector.lane_kernel() == nullptr) GTEST_SKIP() << "no lane kernel on this target or CPU";
+  p.reference_kernels = true;
+  ASSERT_EQ(g_scalar_detector.Init(&g_assets.cascade, p, &g_lane_scratch), Status::kOk);
+  ASSERT_EQ(g_scalar_detector.lane_kernel(), nullptr);
+  int32_t accepted = 0;
+  for (size_t i = 0; i < ds.frames.size(); i += 4) {
+    tools::FrameImages im;
+    ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &im, &err)) << err;
+    const ConstGrayView v(im.left.pixels.data(), im.left.width, im.left.height);
+    ASSERT_EQ(g_lane_detector.Detect(v, &g_lane_faces), Status::kOk);
+    ASSERT_EQ(g_scalar_detector.Detect(v, &g_scalar_faces), Status::kOk);
+    ASSERT_EQ(g_lane_faces.count, g_scalar_faces.count) << "frame " << i;
+    for (int32_t k = 0; k < g_lane_faces.count; ++k) ASSERT_EQ(g_lane_faces.faces[k], g_scalar_faces.faces[k]);
+    EXPECT_EQ(g_lane_faces.windows_scanned, g_scalar_faces.windows_scanned) << "frame " << i;
+    accepted += g_lane_faces.count;
+  }
+  RecordProperty("accepted_windows", accepted);
+  EXPECT_GT(accepted, 20) << "the demo's faces leave windows accepted by every stage";
+}
+
 // The soak: the demo looped (HPE_SOAK_FRAMES frames, default 10^4 in the
 // host release build) through one pipeline that is never reset, timestamps
 // running on: no allocation in any frame, and every loop after the first
