@@ -5,9 +5,10 @@
 // One call evaluates the windows whose top-left integral cells are ps + i *
 // step (i = 0 .. lanes - 1, step 1 or 2) of one row; r[i] is 1 when window i
 // passes every stage, 0 when stage 0 rejects it, -1 when a later stage or the
-// flat-window gate does (FaceDetector::Detect needs no more: the window after
-// a stage-0 rejection is skipped). Lanes run the stages together until none
-// is left: a lane rejected early costs the others nothing but the SIMD work.
+// flat-window gate does, and kSkipped for a window the scan skips: the one
+// after a window that stage 0 rejected, counting from lane 0 (which is not
+// skipped), as FaceDetector::Detect walks them. Lanes run the stages together
+// until none is left; a skipped lane stops after stage 0.
 //
 // Valid for stump cascades (every tree one node) whose floor(nf * 2^12)
 // stays below 2^31 (inner window area * 255 * 2^12 < 2^31, windows up to about
@@ -40,6 +41,23 @@ struct View {
   uint64_t norm_area = 0;
   int32_t shift = 0;  // node_frac_bits + kNfFracBits
 };
+
+inline constexpr int32_t kSkipped = -2;
+
+// After stage 0 (r[i] in {1, 0, -1}): marks the lanes the scan skips
+// kSkipped and sets keep[i] to 0 for them, ~0 for the others.
+inline void SkipAfterStageZero(int32_t* r, int32_t lanes, uint32_t* keep) {
+  bool skip = false;
+  for (int32_t i = 0; i < lanes; ++i) {
+    keep[i] = skip ? 0u : ~0u;
+    if (skip) {
+      r[i] = kSkipped;
+      skip = false;
+    } else {
+      skip = r[i] == 0;
+    }
+  }
+}
 
 using EvalFn = void (*)(const View& v, const uint32_t* ps, const uint64_t* pq, int32_t step, int32_t* r);
 

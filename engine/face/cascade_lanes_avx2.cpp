@@ -71,7 +71,6 @@ HPE_AVX2 void Eval(const View& v, const uint32_t* ps, const uint64_t* pq, int32_
       }
     }
     const __m256i st = _mm256_set1_epi64x(stage.threshold);
-    bool any_live = false;
     for (int h = 0; h < 2; ++h) {
       const __m256i fail = _mm256_and_si256(live[h], _mm256_cmpgt_epi64(st, sum[h]));
       const int bits = _mm256_movemask_pd(_mm256_castsi256_pd(fail));
@@ -81,9 +80,15 @@ HPE_AVX2 void Eval(const View& v, const uint32_t* ps, const uint64_t* pq, int32_
         }
         live[h] = _mm256_andnot_si256(fail, live[h]);
       }
-      any_live = any_live || !_mm256_testz_si256(live[h], live[h]);
     }
-    if (!any_live) return;
+    if (si == 0) {
+      uint32_t keep[8];
+      SkipAfterStageZero(r, 8, keep);
+      for (int i = 0; i < 8; ++i) live_lanes[i] = keep[i] != 0 ? -1 : 0;
+      live[0] = _mm256_and_si256(live[0], _mm256_load_si256(reinterpret_cast<const __m256i*>(live_lanes)));
+      live[1] = _mm256_and_si256(live[1], _mm256_load_si256(reinterpret_cast<const __m256i*>(live_lanes + 4)));
+    }
+    if (_mm256_testz_si256(_mm256_or_si256(live[0], live[1]), _mm256_or_si256(live[0], live[1]))) return;
   }
 }
 

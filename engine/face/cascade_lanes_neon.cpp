@@ -66,11 +66,20 @@ void Eval(const View& v, const uint32_t* ps, const uint64_t* pq, int32_t* r) {
       sum = vaddq_s32(sum, vbslq_s32(left, vdupq_n_s32(n.leaf_left), vdupq_n_s32(n.leaf_right)));
     }
     const uint32x4_t fail = vandq_u32(live, vcltq_s32(sum, vdupq_n_s32(stage.threshold)));
-    if (Any(fail)) {
+    if (si == 0) {
       uint32_t f[4];
       vst1q_u32(f, fail);
       for (int32_t i = 0; i < 4; ++i) {
-        if (f[i] != 0) r[i] = si == 0 ? 0 : -1;
+        if (f[i] != 0) r[i] = 0;
+      }
+      SkipAfterStageZero(r, 4, live_lanes);
+      live = vandq_u32(vbicq_u32(live, fail), vld1q_u32(live_lanes));
+      if (!Any(live)) return;
+    } else if (Any(fail)) {
+      uint32_t f[4];
+      vst1q_u32(f, fail);
+      for (int32_t i = 0; i < 4; ++i) {
+        if (f[i] != 0) r[i] = -1;
       }
       live = vbicq_u32(live, fail);
       if (!Any(live)) return;

@@ -9,6 +9,8 @@
 //     whole-frame scan spread over scan_frames frames)-->
 //   --FaceTracker (depth check, skin LUT, closing, blobs, body model; the
 //     head-and-shoulders depth silhouette when colour finds no head)--> head
+//   (a head found on the half-size map: stereo at full size over its box,
+//     kept only if its depth holds there; confirm_coarse_heads)
 //   --PoseEstimator (2x24x32 pattern of the head's samples, int8 MLP per
 //     angle)--> raw pan, tilt, roll --PoseFilter (Kalman, constant velocity;
 //     predicts through frames without a pose)--> filtered angles
@@ -19,7 +21,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 8 587 024 bytes at 640x480, 3 504 304 at 320x240.
+// total (static_assert in pipeline.cpp): 8 587 320 bytes at 640x480, 3 504 600 at 320x240.
 #pragma once
 
 #include <cstddef>

@@ -224,7 +224,7 @@ TEST(CascadeDetect, RealCascadeNoHeapAndDeterministic) {
 // on every target a SIMD kernel is chosen for OpenCV's stump cascade (AVX2
 // where the CPU has it on x86-64, NEON on ARM), its verdict for every window
 // of a textured scene, at steps 1 and 2, is the scalar one (1 accepted, 0
-// stage 0, -1 otherwise), and Detect gives the same raw windows and count of
+// stage 0, -1 otherwise) or kSkipped where the scan skips it, and Detect gives the same raw windows and count of
 // windows scanned with it and with the scalar path. (Windows accepted by
 // every stage: PipelineDemo.DetectorLaneKernelsFindTheSameWindowsOnTheDemo.)
 TEST(CascadeDetect, LaneKernelsAgreeWithTheScalarWindows) {
@@ -264,9 +264,12 @@ TEST(CascadeDetect, LaneKernelsAgreeWithTheScalarWindows) {
         for (int32_t x = 0; x + k->lanes * step - 1 + 24 <= w; ++x) {
           int32_t r[16];
           ASSERT_EQ(g_detector.EvaluateLanes(x, y, step, r), Status::kOk);
+          bool skip = false;  // the scan's rule: the window after a stage-0 rejection is skipped
           for (int32_t i = 0; i < k->lanes; ++i) {
             const int32_t v = g_detector.EvaluateWindow(x + i * step, y);
-            ASSERT_EQ(r[i], v > 0 ? 1 : (v == 0 ? 0 : -1)) << x + i * step << "," << y << " step " << step;
+            const int32_t want = skip ? lanes::kSkipped : v > 0 ? 1 : (v == 0 ? 0 : -1);
+            ASSERT_EQ(r[i], want) << x + i * step << "," << y << " step " << step;
+            skip = !skip && v == 0;
             ++windows;
             accepted += v > 0;
             deep += v < -3;
