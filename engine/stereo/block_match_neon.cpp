@@ -22,6 +22,22 @@ inline int16x8_t Hamming8(uint64x2_t c, const uint64_t* r) {
   return vreinterpretq_s16_u16(vcombine_u16(lo, hi));
 }
 
+#if defined(__aarch64__)
+// Hamming(a, ra[i]) - Hamming(s, rs[i]) for i < 8, as eight int16 lanes: the
+// byte counts subtracted first (-8..8 a byte), then three pairwise adds
+// across registers sum each code's eight bytes (-64..64: int8 holds them).
+inline int16x8_t HammingDiff8(uint64x2_t a, const uint64_t* ra, uint64x2_t s, const uint64_t* rs) {
+  int8x16_t d[4];
+  for (int i = 0; i < 4; ++i) {
+    const uint8x16_t ca = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(a, vld1q_u64(ra + 2 * i))));
+    const uint8x16_t cs = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(s, vld1q_u64(rs + 2 * i))));
+    d[i] = vreinterpretq_s8_u8(vsubq_u8(ca, cs));
+  }
+  const int8x16_t e = vpaddq_s8(vpaddq_s8(d[0], d[1]), vpaddq_s8(d[2], d[3]));  // 2 sums a code
+  return vmovl_s8(vget_low_s8(vpaddq_s8(e, e)));                                  // codes 0..7 in order
+}
+#endif
+
 inline int16_t HMin(int16x8_t v) {
   int16x4_t m = vmin_s16(vget_low_s16(v), vget_high_s16(v));
   m = vpmin_s16(m, m);
@@ -67,7 +83,11 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
     const uint64_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 8) {
+#if defined(__aarch64__)
+      const int16x8_t d = HammingDiff8(la, ra + k, ls, rs + k);
+#else
       const int16x8_t d = vsubq_s16(Hamming8(la, ra + k), Hamming8(ls, rs + k));
+#endif
       vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), d));
     }
   }
