@@ -17,6 +17,11 @@
 //     one (by 20 % of its size) that has more members. min_neighbors 0 returns
 //     the raw candidates.
 //
+// The scan evaluates several windows at once where the CPU has a lane
+// kernel for the cascade (cascade_lanes.h: AVX2, NEON; stump cascades); the
+// windows scanned, their verdicts and so the detections are the scalar
+// path's (DetectParams::reference_kernels).
+//
 // Fixed point: scale_factor is Q8.24, factors are kept in Q32 (uint64).
 // Storage: the detector owns its pyramid image, integral images, compiled
 // cascade and candidate table (about 5 MB at 640x480): keep it in static
