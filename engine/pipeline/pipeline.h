@@ -246,6 +246,10 @@ class Pipeline {
   Status Process(ConstGrayView first, ConstGrayView second, ConstRgbView colour, int64_t timestamp_us,
                  PoseResult* out);
 
+  // The last frame's disparity (1/16 px; kInvalidDisparity where none was
+  // computed): the half-size map doubled while searching, with full-size
+  // values in the box of a head found on it and checked
+  // (PoseResult::coarse_head_checked).
   ImageView<const int16_t> disparity() const {
     return ImageView<const int16_t>(disparity_, width_, height_);
   }
@@ -294,7 +298,8 @@ class Pipeline {
   // the head's depth does not hold there.
   Status ConfirmAtFullSize(ConstGrayView left, ConstGrayView right, const Rect& box, bool* held);
   // Lower median of the valid disparities of disparity_ on the head mask's
-  // pixels inside `box` (-1 when none); *count the number of those pixels.
+  // pixels inside `box` (-1 when none); *valid the number of those
+  // pixels, *mask_pixels the mask's pixels in the box.
   int32_t MaskMedian(const Rect& box, int32_t* valid, int32_t* mask_pixels);
   // The pose stage of one frame: networks on the head, the filter, the
   // looking decision (no-op without a model).
