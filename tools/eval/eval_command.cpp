@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "tools/common/angle_errors.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/eval/plot.h"
@@ -198,16 +199,11 @@ struct Score {
 Score ScoreOf(const std::vector<double>& err) {
   Score s;
   if (err.empty()) return s;
-  s.mae = s.w10 = s.w20 = 0;
-  for (double e : err) {
-    s.mae += std::fabs(e);
-    s.w10 += std::fabs(e) <= 10.0;
-    s.w20 += std::fabs(e) <= 20.0;
-  }
-  s.n = err.size();
-  s.mae /= static_cast<double>(s.n);
-  s.w10 *= 100.0 / static_cast<double>(s.n);
-  s.w20 *= 100.0 / static_cast<double>(s.n);
+  const tools::AngleErrorSums a = tools::SumAngleErrors(err);
+  s.n = a.n;
+  s.mae = a.abs_sum / static_cast<double>(s.n);
+  s.w10 = static_cast<double>(a.within10) * (100.0 / static_cast<double>(s.n));
+  s.w20 = static_cast<double>(a.within20) * (100.0 / static_cast<double>(s.n));
   return s;
 }
 

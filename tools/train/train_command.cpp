@@ -17,6 +17,7 @@
 
 #include "engine/pose/pattern.h"
 #include "engine/pose/pose_model.h"
+#include "tools/common/angle_errors.h"
 #include "tools/common/cli.h"
 #include "tools/common/dataset.h"
 #include "tools/common/kalman_fit.h"
@@ -99,17 +100,14 @@ struct Scores {
   double mae = 0, within10 = 0, within20 = 0;  // degrees, fractions
 };
 Scores Score(const std::vector<double>& pred, const std::vector<double>& truth) {
+  std::vector<double> err(pred.size());
+  for (size_t i = 0; i < pred.size(); ++i) err[i] = pred[i] - truth[i];
+  const tools::AngleErrorSums a = tools::SumAngleErrors(err);
+  const double n = std::max<double>(1.0, static_cast<double>(a.n));
   Scores s;
-  for (size_t i = 0; i < pred.size(); ++i) {
-    const double e = std::fabs(pred[i] - truth[i]);
-    s.mae += e;
-    s.within10 += e <= 10.0;
-    s.within20 += e <= 20.0;
-  }
-  const double n = std::max<double>(1.0, static_cast<double>(pred.size()));
-  s.mae /= n;
-  s.within10 /= n;
-  s.within20 /= n;
+  s.mae = a.abs_sum / n;
+  s.within10 = static_cast<double>(a.within10) / n;
+  s.within20 = static_cast<double>(a.within20) / n;
   return s;
 }
 
