@@ -190,7 +190,7 @@ namespace {
 
 template <int32_t N, bool kRightBest>
 HPE_AVX2 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
-                               int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                               int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
   static constexpr int16_t kZero[N] = {};
   for (int32_t k = 0; k < N; ++k) sums[k] = 0;
   int16_t unused = 0;
@@ -199,21 +199,20 @@ HPE_AVX2 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_
   }
   for (int32_t x = x_begin; x < x_end; ++x) {
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
-    RowWta& o = out[x];
     const int32_t j = width - 1 - x;
     const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
                                                             kRightBest ? rb_cost + j : nullptr,
-                                                            kRightBest ? rb_k + j : nullptr, &o.c1, &o.c2);
-    o.best = static_cast<int16_t>(best);
-    o.cm = best > 0 ? sums[best - 1] : 0;
-    o.cp = best < N - 1 ? sums[best + 1] : 0;
+                                                            kRightBest ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    out.best[x] = static_cast<int16_t>(best);
+    out.cm[x] = best > 0 ? sums[best - 1] : 0;
+    out.cp[x] = best < N - 1 ? sums[best + 1] : 0;
   }
 }
 
 }  // namespace
 
 HPE_AVX2 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                           int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                           int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
 #define HPE_ROW_CASE(N)                                                                                   \
   case N:                                                                                                 \
     if (rb_cost != nullptr) {                                                                             \
@@ -284,7 +283,7 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
 
 const KernelSet& Avx2Kernels() {
   static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus, avx2::AggregateArgMin,
-                                     avx2::AggregateRow, avx2::CensusRow};
+                                     avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow};
   return kSet;
 }
 

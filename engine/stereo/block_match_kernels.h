@@ -44,23 +44,25 @@ using AggregateArgMinFn = int32_t (*)(int16_t* sums, const int16_t* add, const i
                                       int16_t* rb_cost, int16_t* rb_k, int16_t* min_value,
                                       int16_t* second_value);
 
-// Winner-take-all result of one pixel (window costs of the disparity index
-// best and its two neighbours; 0 where a neighbour does not exist).
+// Winner-take-all results of one row, a structure of arrays indexed by the
+// left pixel x (caller-owned, at least width entries each): the window costs
+// of the disparity index best and of its two neighbours (0 where a neighbour
+// does not exist).
 struct RowWta {
-  int16_t best;  // disparity index of the first minimum
-  int16_t c1;    // its window cost
-  int16_t c2;    // least cost more than one index away (INT16_MAX if none)
-  int16_t cm;    // cost at best - 1
-  int16_t cp;    // cost at best + 1
+  int16_t* best;  // disparity index of the first minimum
+  int16_t* c1;    // its window cost
+  int16_t* c2;    // least cost more than one index away (INT16_MAX if none)
+  int16_t* cm;    // cost at best - 1
+  int16_t* cp;    // cost at best + 1
 };
 
 // A whole row of window steps: for x in [x_begin, x_end) the window sum of
 // colsum columns x - r .. x + r (sums is nd entries of scratch), its
 // AggregateArgMin (right-view update at rb_cost + (width - 1 - x) when rb_cost
-// is not null), and out[x]. Needs x_begin - r >= 0 and x_end - 1 + r < width.
+// is not null), and out's entries at x. Needs x_begin - r >= 0 and x_end - 1 + r < width.
 using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin,
                                 int32_t x_end, int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k,
-                                RowWta* out);
+                                const RowWta& out);
 
 // 9x7 census codes of the pixels x in [x_begin, x_end) of one row:
 // rows[i] = image row y + i - 3; every rows[i][x - 4 .. x + 4] must be
@@ -69,6 +71,26 @@ using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t
 // when it is darker than the centre.
 using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 
+// The per-pixel tests and outputs of one row (stereo_matcher.h has their
+// meaning), from a row's winner-take-all results.
+struct FinishParams {
+  int32_t min_disparity;       // [-128, 256]
+  int32_t num_disp;            // [16, 128]
+  int32_t texture_threshold;   // [0, 27342]; used when tex is not null
+  int32_t uniqueness_ratio;    // [0, 100]; 0 = no test
+  bool subpixel;               // add the 1/16 px offset (subpixel.h) when 0 < best < num_disp - 1
+  bool equiangular;            // the offset's V fit instead of the parabola
+  bool want_conf;              // conf from the uniqueness margin; false: 1 for every passing pixel
+};
+// For x in [x_begin, x_end): pass = (tex == null || tex[x] >= texture_threshold)
+// and (ratio == 0 || 100 (c2 - c1) > c1 ratio); disp[x] = pass ? 16 (min_disparity
+// + best) + offset : INT16_MIN (in 1/16 px); conf[x] = pass ? (want_conf ?
+// clamp(round(255 (c2 - c1) / c2), 1, 255), or 1 when c2 = 0 : 1) : 0.
+// tex[x]: the window sum of |prefiltered| (at most 27342). Division-free in
+// every twin (restoring division, 8 quotient bits).
+using FinishRowFn = void (*)(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin,
+                             int32_t x_end, int16_t* disp, uint8_t* conf);
+
 struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;
@@ -76,6 +98,7 @@ struct KernelSet {
   AggregateArgMinFn aggregate_arg_min;
   AggregateRowFn aggregate_row;
   CensusRowFn census_row;
+  FinishRowFn finish_row;
 };
 
 namespace scalar {
@@ -88,8 +111,10 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf);
 // Population count of a 64-bit word (SWAR, no library call).
 constexpr int32_t Popcount64(uint64_t v) {
   v = v - ((v >> 1) & 0x5555555555555555ull);
@@ -110,8 +135,10 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf);
 }  // namespace sse2
 const KernelSet& Sse2Kernels();
 #endif
@@ -129,8 +156,10 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf);
 }  // namespace avx2
 const KernelSet& Avx2Kernels();
 #endif
@@ -146,8 +175,10 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out);
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf);
 }  // namespace neon
 #endif
 

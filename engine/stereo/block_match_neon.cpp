@@ -156,7 +156,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
 
 template <int32_t N, bool kRightBest>
 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
-                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
   static constexpr int16_t kZero[N] = {};
   for (int32_t k = 0; k < N; ++k) sums[k] = 0;
   int16_t unused = 0;
@@ -165,19 +165,18 @@ void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, in
   }
   for (int32_t x = x_begin; x < x_end; ++x) {
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
-    RowWta& o = out[x];
     const int32_t j = width - 1 - x;
     const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
                                                             kRightBest ? rb_cost + j : nullptr,
-                                                            kRightBest ? rb_k + j : nullptr, &o.c1, &o.c2);
-    o.best = static_cast<int16_t>(best);
-    o.cm = best > 0 ? sums[best - 1] : 0;
-    o.cp = best < N - 1 ? sums[best + 1] : 0;
+                                                            kRightBest ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    out.best[x] = static_cast<int16_t>(best);
+    out.cm[x] = best > 0 ? sums[best - 1] : 0;
+    out.cp[x] = best < N - 1 ? sums[best + 1] : 0;
   }
 }
 
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
 #define HPE_ROW_CASE(N)                                                                                   \
   case N:                                                                                                 \
     if (rb_cost != nullptr) {                                                                             \
@@ -234,12 +233,106 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
   scalar::CensusRow(rows, x, x_end, dst);
 }
 
+namespace {
+
+// floor(t / d) per 32-bit lane for 0 <= t and d > 0 when the quotient is
+// below 2^kBits, by restoring division: top = d << (kBits - 1). Lanes with
+// d <= 0 give garbage that the caller masks.
+template <int kBits>
+inline int32x4_t DivSteps(int32x4_t t, int32x4_t top) {
+  uint32x4_t q = vdupq_n_u32(0);
+  uint32x4_t bit = vdupq_n_u32(1u << (kBits - 1));
+  for (int i = 0; i < kBits; ++i) {
+    const uint32x4_t ge = vcgeq_s32(t, top);
+    t = vsubq_s32(t, vandq_s32(vreinterpretq_s32_u32(ge), top));
+    q = vorrq_u32(q, vandq_u32(ge, bit));
+    top = vreinterpretq_s32_u32(vshrq_n_u32(vreinterpretq_u32_s32(top), 1));
+    bit = vshrq_n_u32(bit, 1);
+  }
+  return vreinterpretq_s32_u32(q);
+}
+
+inline int32x4_t Lo32(int16x8_t v) { return vmovl_s16(vget_low_s16(v)); }
+inline int32x4_t Hi32(int16x8_t v) { return vmovl_s16(vget_high_s16(v)); }
+
+// round(255 n / c2) for 0 <= n <= c2, 0 < c2: floor((2 * 255 n + c2) / (2 c2)).
+inline int32x4_t ConfQuotient(int32x4_t n, int32x4_t c2) {
+  const int32x4_t a = vmulq_n_s32(n, 255);
+  return DivSteps<8>(vaddq_s32(vshlq_n_s32(a, 1), c2), vshlq_n_s32(c2, 8));
+}
+
+// SubpixelOffset16 (subpixel.h) from diff = cm - cp and its denominator.
+inline int32x4_t SubpixelOffset(int32x4_t diff, int32x4_t den) {
+  const int32x4_t n = vshlq_n_s32(vabsq_s32(diff), 3);
+  int32x4_t q = DivSteps<4>(vaddq_s32(vshlq_n_s32(n, 1), den), vshlq_n_s32(den, 4));
+  q = vandq_s32(q, vreinterpretq_s32_u32(vcgtq_s32(den, vdupq_n_s32(0))));
+  return vbslq_s32(vcltq_s32(diff, vdupq_n_s32(0)), vnegq_s32(q), q);
+}
+
+}  // namespace
+
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf) {
+  const int16x8_t zero = vdupq_n_s16(0);
+  const int16x8_t one = vdupq_n_s16(1);
+  const int16x8_t thr = vdupq_n_s16(static_cast<int16_t>(p.texture_threshold));
+  const int32_t ratio = p.uniqueness_ratio;
+  const int16x8_t base0 = vdupq_n_s16(static_cast<int16_t>(p.min_disparity));
+  const int16x8_t last = vdupq_n_s16(static_cast<int16_t>(p.num_disp - 1));
+  const int16x8_t invalid = vdupq_n_s16(INT16_MIN);
+  int32_t x = x_begin;
+  for (; x + 8 <= x_end; x += 8) {
+    const int16x8_t best = vld1q_s16(wta.best + x);
+    const int16x8_t c1 = vld1q_s16(wta.c1 + x);
+    const int16x8_t c2 = vld1q_s16(wta.c2 + x);
+    const int16x8_t n = vsubq_s16(c2, c1);  // 0 .. 32767
+    uint16x8_t pass = vdupq_n_u16(0xffff);
+    if (tex != nullptr) pass = vandq_u16(pass, vcgeq_s16(vld1q_s16(tex + x), thr));
+    if (ratio > 0) {
+      // 100 (c2 - c1) - ratio c1 > 0
+      const int32x4_t lo = vmlsl_n_s16(vmull_n_s16(vget_low_s16(n), 100), vget_low_s16(c1), static_cast<int16_t>(ratio));
+      const int32x4_t hi = vmlsl_n_s16(vmull_n_s16(vget_high_s16(n), 100), vget_high_s16(c1), static_cast<int16_t>(ratio));
+      const uint16x8_t u = vcombine_u16(vmovn_u32(vcgtq_s32(lo, vdupq_n_s32(0))), vmovn_u32(vcgtq_s32(hi, vdupq_n_s32(0))));
+      pass = vandq_u16(pass, u);
+    }
+    int16x8_t cf = one;
+    if (p.want_conf) {
+      const int16x8_t q = vcombine_s16(vmovn_s32(ConfQuotient(Lo32(n), Lo32(c2))), vmovn_s32(ConfQuotient(Hi32(n), Hi32(c2))));
+      cf = vbslq_s16(vceqq_s16(c2, zero), one, vmaxq_s16(q, one));
+    }
+    int16x8_t d16 = vshlq_n_s16(vaddq_s16(base0, best), 4);
+    if (p.subpixel) {
+      const int16x8_t cm = vld1q_s16(wta.cm + x);
+      const int16x8_t cp = vld1q_s16(wta.cp + x);
+      // All three are 0 .. 27342, so their sums and differences fit 32 bits.
+      const int32x4_t diff_lo = vsubl_s16(vget_low_s16(cm), vget_low_s16(cp));
+      const int32x4_t diff_hi = vsubl_s16(vget_high_s16(cm), vget_high_s16(cp));
+      int32x4_t den_lo, den_hi;
+      if (p.equiangular) {
+        const int16x8_t top = vmaxq_s16(cm, cp);
+        den_lo = vsubl_s16(vget_low_s16(top), vget_low_s16(c1));
+        den_hi = vsubl_s16(vget_high_s16(top), vget_high_s16(c1));
+      } else {
+        den_lo = vsubq_s32(vaddl_s16(vget_low_s16(cm), vget_low_s16(cp)), vshlq_n_s32(Lo32(c1), 1));
+        den_hi = vsubq_s32(vaddl_s16(vget_high_s16(cm), vget_high_s16(cp)), vshlq_n_s32(Hi32(c1), 1));
+      }
+      const int16x8_t off =
+          vcombine_s16(vmovn_s32(SubpixelOffset(diff_lo, den_lo)), vmovn_s32(SubpixelOffset(diff_hi, den_hi)));
+      const uint16x8_t inner = vandq_u16(vcgtq_s16(best, zero), vcltq_s16(best, last));
+      d16 = vaddq_s16(d16, vandq_s16(vreinterpretq_s16_u16(inner), off));
+    }
+    vst1q_s16(disp + x, vbslq_s16(pass, d16, invalid));
+    vst1_u8(conf + x, vqmovun_s16(vandq_s16(vreinterpretq_s16_u16(pass), cf)));
+  }
+  scalar::FinishRow(wta, tex, p, x, x_end, disp, conf);
+}
+
 }  // namespace neon
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
                                      neon::AggregateArgMin, neon::AggregateRow,
-                                     neon::CensusRow};
+                                     neon::CensusRow, neon::FinishRow};
   return kSet;
 }
 

@@ -1,11 +1,26 @@
 // Scalar reference of the block-matching kernels (block_match_kernels.h).
 #include "engine/stereo/block_match_kernels.h"
 
+#include "engine/core/rounding.h"
+#include "engine/stereo/subpixel.h"
+
 namespace hpe::stereo::kernels {
 namespace scalar {
 
 namespace {
 inline int32_t AbsDiff(uint8_t a, uint8_t b) { return a > b ? a - b : b - a; }
+
+// round(num / den), ties away from zero: the core rule (RoundedDiv in
+// core/rounding.h) in 32 bits, for den > 0 and |num| < 2^29.
+constexpr int32_t RoundedDivPos(int32_t num, int32_t den) {
+  const int32_t a = num < 0 ? -num : num;
+  const int32_t q = (2 * a + den) / (2 * den);
+  return num < 0 ? -q : q;
+}
+static_assert(RoundedDivPos(5, 2) == RoundedDiv(5, 2) && RoundedDivPos(-5, 2) == RoundedDiv(-5, 2));
+static_assert(RoundedDivPos(-7, 3) == RoundedDiv(-7, 3) && RoundedDivPos(7, 3) == RoundedDiv(7, 3));
+static_assert(RoundedDivPos(-8, 3) == RoundedDiv(-8, 3) && RoundedDivPos(0, 9) == 0);
+static_assert(RoundedDivPos(255 * 9, 18) == RoundedDiv(255 * 9, 18) && RoundedDivPos(-1, 2) == RoundedDiv(-1, 2));
 }  // namespace
 
 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
@@ -64,7 +79,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
 }
 
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
   static constexpr int16_t kZero[128] = {};
   for (int32_t k = 0; k < num_disp; ++k) sums[k] = 0;
   int16_t unused = 0;
@@ -73,14 +88,13 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
   }
   for (int32_t x = x_begin; x < x_end; ++x) {
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * num_disp : kZero;
-    RowWta& o = out[x];
     const int32_t j = width - 1 - x;
     const int32_t best = AggregateArgMin(sums, colsum + (x + radius) * num_disp, drop, num_disp,
                                          rb_cost != nullptr ? rb_cost + j : nullptr,
-                                         rb_cost != nullptr ? rb_k + j : nullptr, &o.c1, &o.c2);
-    o.best = static_cast<int16_t>(best);
-    o.cm = best > 0 ? sums[best - 1] : 0;
-    o.cp = best < num_disp - 1 ? sums[best + 1] : 0;
+                                         rb_cost != nullptr ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    out.best[x] = static_cast<int16_t>(best);
+    out.cm[x] = best > 0 ? sums[best - 1] : 0;
+    out.cp[x] = best < num_disp - 1 ? sums[best + 1] : 0;
   }
 }
 
@@ -99,12 +113,31 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
   }
 }
 
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf) {
+  const int32_t ratio = p.uniqueness_ratio;
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const int32_t best = wta.best[x];
+    const int32_t c1 = wta.c1[x], c2 = wta.c2[x];
+    // Uniqueness: c2 - c1 <= floor(c1 * ratio / 100) <=> 100 (c2 - c1) <= c1 * ratio
+    // (integers: 100 a <= b <=> a <= floor(b / 100)), without the division.
+    const bool pass = !(tex != nullptr && tex[x] < p.texture_threshold) && !(ratio > 0 && 100 * (c2 - c1) <= c1 * ratio);
+    const int32_t cf = p.want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
+    int32_t d16 = (p.min_disparity + best) * 16;
+    if (p.subpixel && best > 0 && best < p.num_disp - 1) {
+      d16 += SubpixelOffset16(wta.cm[x], c1, wta.cp[x], p.equiangular);
+    }
+    disp[x] = pass ? static_cast<int16_t>(d16) : int16_t{INT16_MIN};
+    conf[x] = pass ? static_cast<uint8_t>(cf) : uint8_t{0};
+  }
+}
+
 }  // namespace scalar
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
                                      scalar::AggregateArgMin, scalar::AggregateRow,
-                                     scalar::CensusRow};
+                                     scalar::CensusRow, scalar::FinishRow};
   return kSet;
 }
 

@@ -154,7 +154,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
 
 template <int32_t N, bool kRightBest>
 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
-                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
   static constexpr int16_t kZero[N] = {};
   for (int32_t k = 0; k < N; ++k) sums[k] = 0;
   int16_t unused = 0;
@@ -163,19 +163,18 @@ void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, in
   }
   for (int32_t x = x_begin; x < x_end; ++x) {
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
-    RowWta& o = out[x];
     const int32_t j = width - 1 - x;
     const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
                                                             kRightBest ? rb_cost + j : nullptr,
-                                                            kRightBest ? rb_k + j : nullptr, &o.c1, &o.c2);
-    o.best = static_cast<int16_t>(best);
-    o.cm = best > 0 ? sums[best - 1] : 0;
-    o.cp = best < N - 1 ? sums[best + 1] : 0;
+                                                            kRightBest ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    out.best[x] = static_cast<int16_t>(best);
+    out.cm[x] = best > 0 ? sums[best - 1] : 0;
+    out.cp[x] = best < N - 1 ? sums[best + 1] : 0;
   }
 }
 
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
-                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, RowWta* out) {
+                  int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
 #define HPE_ROW_CASE(N)                                                                                   \
   case N:                                                                                                 \
     if (rb_cost != nullptr) {                                                                             \
@@ -240,12 +239,111 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
   scalar::CensusRow(rows, x, x_end, dst);
 }
 
+namespace {
+
+// floor(t / d) per 32-bit lane for 0 <= t and d > 0 when the quotient is
+// below 2^kBits, by restoring division: top = d << (kBits - 1). Lanes with
+// d <= 0 give garbage that the caller masks.
+template <int kBits>
+inline __m128i DivSteps(__m128i t, __m128i top) {
+  const __m128i ones = _mm_set1_epi32(-1);
+  __m128i q = _mm_setzero_si128();
+  __m128i bit = _mm_set1_epi32(1 << (kBits - 1));
+  for (int i = 0; i < kBits; ++i) {
+    const __m128i ge = _mm_xor_si128(_mm_cmpgt_epi32(top, t), ones);
+    t = _mm_sub_epi32(t, _mm_and_si128(ge, top));
+    q = _mm_or_si128(q, _mm_and_si128(ge, bit));
+    top = _mm_srli_epi32(top, 1);
+    bit = _mm_srli_epi32(bit, 1);
+  }
+  return q;
+}
+
+// round(255 n / c2) for 0 <= n <= c2, 0 < c2 (32-bit lanes): floor((2 * 255 n + c2) / (2 c2)).
+inline __m128i ConfQuotient(__m128i n, __m128i c2) {
+  const __m128i a = _mm_sub_epi32(_mm_slli_epi32(n, 8), n);
+  return DivSteps<8>(_mm_add_epi32(_mm_slli_epi32(a, 1), c2), _mm_slli_epi32(c2, 8));
+}
+
+// SubpixelOffset16 (subpixel.h) from diff = cm - cp and its denominator (32-bit lanes).
+inline __m128i SubpixelOffset(__m128i diff, __m128i den) {
+  const __m128i s = _mm_srai_epi32(diff, 31);
+  const __m128i n = _mm_slli_epi32(_mm_sub_epi32(_mm_xor_si128(diff, s), s), 3);
+  __m128i q = DivSteps<4>(_mm_add_epi32(_mm_slli_epi32(n, 1), den), _mm_slli_epi32(den, 4));
+  q = _mm_and_si128(q, _mm_cmpgt_epi32(den, _mm_setzero_si128()));
+  return _mm_sub_epi32(_mm_xor_si128(q, s), s);
+}
+
+}  // namespace
+
+void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
+               int16_t* disp, uint8_t* conf) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i one16 = _mm_set1_epi16(1);
+  const __m128i thr = _mm_set1_epi16(static_cast<int16_t>(p.texture_threshold));
+  const int32_t ratio = p.uniqueness_ratio;
+  // madd pairs (c2 - c1, c1) with (100, -ratio): 100 (c2 - c1) - ratio c1.
+  const __m128i wu = _mm_set1_epi32(static_cast<int32_t>((static_cast<uint32_t>(-ratio) << 16) | 100u));
+  const __m128i base0 = _mm_set1_epi16(static_cast<int16_t>(p.min_disparity));
+  const __m128i last = _mm_set1_epi16(static_cast<int16_t>(p.num_disp - 1));
+  const __m128i invalid = _mm_set1_epi16(INT16_MIN);
+  int32_t x = x_begin;
+  for (; x + 8 <= x_end; x += 8) {
+    const __m128i best = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wta.best + x));
+    const __m128i c1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wta.c1 + x));
+    const __m128i c2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wta.c2 + x));
+    const __m128i n = _mm_sub_epi16(c2, c1);  // 0 .. 32767
+    __m128i pass = _mm_set1_epi16(-1);
+    if (tex != nullptr) {
+      pass = _mm_andnot_si128(_mm_cmpgt_epi16(thr, _mm_loadu_si128(reinterpret_cast<const __m128i*>(tex + x))), pass);
+    }
+    if (ratio > 0) {
+      const __m128i lo = _mm_madd_epi16(_mm_unpacklo_epi16(n, c1), wu);
+      const __m128i hi = _mm_madd_epi16(_mm_unpackhi_epi16(n, c1), wu);
+      pass = _mm_and_si128(pass, _mm_packs_epi32(_mm_cmpgt_epi32(lo, zero), _mm_cmpgt_epi32(hi, zero)));
+    }
+    __m128i cf = one16;
+    if (p.want_conf) {
+      const __m128i q = _mm_packs_epi32(ConfQuotient(_mm_unpacklo_epi16(n, zero), _mm_unpacklo_epi16(c2, zero)),
+                                        ConfQuotient(_mm_unpackhi_epi16(n, zero), _mm_unpackhi_epi16(c2, zero)));
+      const __m128i c2_zero = _mm_cmpeq_epi16(c2, zero);
+      cf = _mm_or_si128(_mm_and_si128(c2_zero, one16), _mm_andnot_si128(c2_zero, _mm_max_epi16(q, one16)));
+    }
+    __m128i d16 = _mm_slli_epi16(_mm_add_epi16(base0, best), 4);
+    if (p.subpixel) {
+      const __m128i cm = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wta.cm + x));
+      const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wta.cp + x));
+      // All three are 0 .. 27342, so their sums and differences fit 32 bits.
+      const __m128i diff_lo = _mm_sub_epi32(_mm_unpacklo_epi16(cm, zero), _mm_unpacklo_epi16(cp, zero));
+      const __m128i diff_hi = _mm_sub_epi32(_mm_unpackhi_epi16(cm, zero), _mm_unpackhi_epi16(cp, zero));
+      __m128i den_lo, den_hi;
+      if (p.equiangular) {
+        const __m128i top = _mm_max_epi16(cm, cp);
+        den_lo = _mm_sub_epi32(_mm_unpacklo_epi16(top, zero), _mm_unpacklo_epi16(c1, zero));
+        den_hi = _mm_sub_epi32(_mm_unpackhi_epi16(top, zero), _mm_unpackhi_epi16(c1, zero));
+      } else {
+        den_lo = _mm_sub_epi32(_mm_add_epi32(_mm_unpacklo_epi16(cm, zero), _mm_unpacklo_epi16(cp, zero)),
+                               _mm_slli_epi32(_mm_unpacklo_epi16(c1, zero), 1));
+        den_hi = _mm_sub_epi32(_mm_add_epi32(_mm_unpackhi_epi16(cm, zero), _mm_unpackhi_epi16(cp, zero)),
+                               _mm_slli_epi32(_mm_unpackhi_epi16(c1, zero), 1));
+      }
+      const __m128i off = _mm_packs_epi32(SubpixelOffset(diff_lo, den_lo), SubpixelOffset(diff_hi, den_hi));
+      const __m128i inner = _mm_and_si128(_mm_cmpgt_epi16(best, zero), _mm_cmpgt_epi16(last, best));
+      d16 = _mm_add_epi16(d16, _mm_and_si128(inner, off));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(disp + x),
+                     _mm_or_si128(_mm_and_si128(pass, d16), _mm_andnot_si128(pass, invalid)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(conf + x), _mm_packus_epi16(_mm_and_si128(pass, cf), zero));
+  }
+  scalar::FinishRow(wta, tex, p, x, x_end, disp, conf);
+}
+
 }  // namespace sse2
 
 const KernelSet& Sse2Kernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
                                      sse2::AggregateArgMin, sse2::AggregateRow,
-                                     sse2::CensusRow};
+                                     sse2::CensusRow, sse2::FinishRow};
   return kSet;
 }
 

@@ -3,23 +3,10 @@
 #include <cstring>
 
 #include "engine/core/rounding.h"
-#include "engine/stereo/subpixel.h"
 
 namespace hpe::stereo {
 
 namespace {
-
-// round(num / den), ties away from zero: the core rule (RoundedDiv in
-// core/rounding.h) in 32 bits, for den > 0 and |num| < 2^29.
-constexpr int32_t RoundedDivPos(int32_t num, int32_t den) {
-  const int32_t a = num < 0 ? -num : num;
-  const int32_t q = (2 * a + den) / (2 * den);
-  return num < 0 ? -q : q;
-}
-static_assert(RoundedDivPos(5, 2) == RoundedDiv(5, 2) && RoundedDivPos(-5, 2) == RoundedDiv(-5, 2));
-static_assert(RoundedDivPos(-7, 3) == RoundedDiv(-7, 3) && RoundedDivPos(7, 3) == RoundedDiv(7, 3));
-static_assert(RoundedDivPos(-8, 3) == RoundedDiv(-8, 3) && RoundedDivPos(0, 9) == 0);
-static_assert(RoundedDivPos(255 * 9, 18) == RoundedDiv(255 * 9, 18) && RoundedDivPos(-1, 2) == RoundedDiv(-1, 2));
 
 // Row y of an int16 view whose stride is a whole number of elements (checked
 // in Compute). Pointer arithmetic on int16_t* instead of ImageView::Row's
@@ -354,7 +341,9 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   std::memset(ws_->tex_col + sx0, 0, sizeof(int32_t) * static_cast<size_t>(sx1 - sx0 + 1));
   for (int32_t yy = cy0 - r; yy <= cy0 + r; ++yy) column_update(yy, -1);
 
-  const int32_t ratio = params_.uniqueness_ratio;
+  const kernels::RowWta wta{ws_->wta_best, ws_->wta_c1, ws_->wta_c2, ws_->wta_cm, ws_->wta_cp};
+  const kernels::FinishParams finish{min_d, nd, tex_thr, params_.uniqueness_ratio, params_.subpixel,
+                                     params_.subpixel_equiangular, want_conf};
   for (int32_t y = cy0; y <= cy1; ++y) {
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
@@ -363,41 +352,31 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
         ws_->rb_k[j] = 0;
       }
     }
-    kn.aggregate_row(ws_->colsum, nd, r, cx0, cx1 + 1, w, ws_->sums, lr_full ? ws_->rb_cost : nullptr, lr_full ? ws_->rb_k : nullptr,
-                     ws_->wta);
-    int32_t tex = 0;
+    kn.aggregate_row(ws_->colsum, nd, r, cx0, cx1 + 1, w, ws_->sums, lr_full ? ws_->rb_cost : nullptr,
+                     lr_full ? ws_->rb_k : nullptr, wta);
+    // Pixels outside the output only matter as claimants of right pixels
+    // (kWinners, where [cx0, cx1] lies inside [vx0, vx1]).
+    const int32_t fx0 = lr_winners ? cx0 : px0, fx1 = lr_winners ? cx1 : px1;
     if (use_tex) {
-      for (int32_t x = cx0 - r; x < cx0 + r; ++x) tex += ws_->tex_col[x];
+      int32_t tex = 0;
+      for (int32_t x = fx0 - r; x < fx0 + r; ++x) tex += ws_->tex_col[x];
+      for (int32_t x = fx0; x <= fx1; ++x) {
+        tex += ws_->tex_col[x + r];
+        ws_->tex_win[x] = static_cast<int16_t>(tex);  // at most 441 * 31
+        tex -= ws_->tex_col[x - r];
+      }
     }
-    for (int32_t x = cx0; x <= cx1; ++x) {
-      if (use_tex) tex += ws_->tex_col[x + r] - (x > cx0 ? ws_->tex_col[x - r - 1] : 0);
-      const kernels::RowWta& t = ws_->wta[x];
-      const int32_t best = t.best;
-      const int32_t c1 = t.c1, c2 = t.c2;
-      // Pixels outside the output only matter as claimants of right pixels (kWinners).
-      if ((x < px0 || x > px1) && !(lr_winners && x >= vx0 && x <= vx1)) continue;
-      ws_->best_k[x] = static_cast<int16_t>(best);
-      // Branch-free from here: whether a pixel passes is data-dependent, so
-      // everything is computed and the result selected.
-      // Texture, then uniqueness: the best cost more than one disparity away
-      // from the winner must exceed c1 + floor(c1 * ratio / 100). With c1 >= 0
-      // and c2 >= c1, c2 - c1 <= floor(c1 * ratio / 100) <=> 100 (c2 - c1) <= c1 * ratio
-      // (integers: 100 a <= b <=> a <= floor(b / 100)), without the division.
-      const bool pass = !(use_tex && tex < tex_thr) && !(ratio > 0 && 100 * (c2 - c1) <= c1 * ratio);
-      if (lr_winners) {
-        const int32_t j = w - 1 - x + best;
-        const bool take = pass && c1 < ws_->rb_cost[j];
+    kn.finish_row(wta, use_tex ? ws_->tex_win : nullptr, finish, fx0, fx1 + 1, ws_->row_disp, ws_->row_conf);
+    if (lr_winners) {
+      // In increasing x, branch-free (whether a pixel passed is data-dependent):
+      // the least cost claims, ties keep the earlier claimant.
+      for (int32_t x = cx0; x <= cx1; ++x) {
+        const int32_t j = w - 1 - x + wta.best[x];
+        const int32_t c1 = wta.c1[x];
+        const bool take = ws_->row_disp[x] != kInvalidDisparity && c1 < ws_->rb_cost[j];
         ws_->rb_cost[j] = take ? static_cast<int16_t>(c1) : ws_->rb_cost[j];
-        ws_->rb_k[j] = take ? static_cast<int16_t>(best) : ws_->rb_k[j];
+        ws_->rb_k[j] = take ? wta.best[x] : ws_->rb_k[j];
       }
-      const int32_t conf = want_conf ? Clamp(c2 > 0 ? RoundedDivPos(255 * (c2 - c1), c2) : 0, 1, 255) : 1;
-      int32_t d16 = (min_d + best) * kDisparityOne;
-      if (params_.subpixel) {
-        const int32_t off = SubpixelOffset16(t.cm, c1, t.cp, params_.subpixel_equiangular);
-        d16 += best > 0 && best < nd - 1 ? off : 0;
-      }
-      ws_->row_disp[x] = pass ? static_cast<int16_t>(d16) : kInvalidDisparity;
-      ws_->row_conf[x] = pass ? static_cast<uint8_t>(conf) : uint8_t{0};
     }
     int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
@@ -405,7 +384,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     for (int32_t x = px0; x <= px1; ++x) {
       int16_t d = ws_->row_disp[x];
       if (lr) {  // branch-free select, as above
-        const int32_t k = ws_->best_k[x];
+        const int32_t k = wta.best[x];
         const int32_t kr = ws_->rb_k[w - 1 - x + k];
         d = k - kr > lr_max_diff || kr - k > lr_max_diff ? kInvalidDisparity : d;
       }

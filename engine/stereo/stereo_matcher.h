@@ -151,11 +151,15 @@ struct MatcherScratch {
   uint64_t rev64_sub[kRevLen];
   int16_t colsum[static_cast<size_t>(kMaxW) * kMaxDisparities];
   int16_t sums[kMaxDisparities];
-  kernels::RowWta wta[kMaxW];
+  int16_t wta_best[kMaxW];
+  int16_t wta_c1[kMaxW];
+  int16_t wta_c2[kMaxW];
+  int16_t wta_cm[kMaxW];
+  int16_t wta_cp[kMaxW];
   int32_t tex_col[kMaxW];
+  int16_t tex_win[kMaxW];
   int16_t rb_cost[kRevLen];
   int16_t rb_k[kRevLen];
-  int16_t best_k[kMaxW];
   int16_t row_disp[kMaxW];
   uint8_t row_conf[kMaxW];
   uint32_t speckle_queue[static_cast<size_t>(kMaxW) * kMaxH];

@@ -17,6 +17,13 @@ namespace {
 const KernelSet& S() { return ScalarKernels(); }
 const KernelSet& V() { return SimdKernels(); }
 
+// One row of winner-take-all results (RowWta's arrays) owned by a test.
+struct WtaRow {
+  explicit WtaRow(int n) : best(n), c1(n), c2(n), cm(n), cp(n) {}
+  RowWta view() { return {best.data(), c1.data(), c2.data(), cm.data(), cp.data()}; }
+  std::vector<int16_t> best, c1, c2, cm, cp;
+};
+
 // The SIMD twins of this build and CPU: on x86-64 SSE2 and, where the CPU
 // has it, AVX2 (SimdKernels() picks one; both are checked).
 std::vector<const KernelSet*> Twins() {
@@ -205,22 +212,106 @@ TEST_P(KernelTwins, AggregateRow) {
     for (bool rb : {false, true}) {
       std::vector<int16_t> s1(nd), s2(nd), c1(w + nd, INT16_MAX), k1(w + nd, 0);
       std::vector<int16_t> c2 = c1, k2 = k1;
-      std::vector<RowWta> o1(w, RowWta{}), o2(w, RowWta{});
+      WtaRow o1(w), o2(w);
       S().aggregate_row(colsum.data(), nd, r, r, w - r, w, s1.data(), rb ? c1.data() : nullptr,
-                        rb ? k1.data() : nullptr, o1.data());
+                        rb ? k1.data() : nullptr, o1.view());
       T().aggregate_row(colsum.data(), nd, r, r, w - r, w, s2.data(), rb ? c2.data() : nullptr,
-                        rb ? k2.data() : nullptr, o2.data());
+                        rb ? k2.data() : nullptr, o2.view());
       for (int x = r; x < w - r; ++x) {
-        ASSERT_EQ(o1[x].best, o2[x].best) << x;
-        ASSERT_EQ(o1[x].c1, o2[x].c1) << x;
-        ASSERT_EQ(o1[x].c2, o2[x].c2) << x;
-        ASSERT_EQ(o1[x].cm, o2[x].cm) << x;
-        ASSERT_EQ(o1[x].cp, o2[x].cp) << x;
+        ASSERT_EQ(o1.best[x], o2.best[x]) << x;
+        ASSERT_EQ(o1.c1[x], o2.c1[x]) << x;
+        ASSERT_EQ(o1.c2[x], o2.c2[x]) << x;
+        ASSERT_EQ(o1.cm[x], o2.cm[x]) << x;
+        ASSERT_EQ(o1.cp[x], o2.cp[x]) << x;
       }
       ASSERT_EQ(c1, c2);
       ASSERT_EQ(k1, k2);
     }
   }
+}
+
+// Random winner-take-all rows as the aggregation makes them (c1 <= cm, cp,
+// c2; c2 = INT16_MAX when nothing lies more than one index away), with the
+// edge cases mixed in: all-zero costs, flat triples, the largest window cost,
+// texture sums at the threshold; every parameter combination and odd ranges
+// (the SIMD tails).
+TEST_P(KernelTwins, FinishRow) {
+  const int nd = GetParam().nd;
+  const int w = 83;
+  Pcg32 rng(500u + static_cast<uint64_t>(nd));
+  WtaRow wta(w);
+  std::vector<int16_t> tex(w);
+  for (int round = 0; round < 40; ++round) {
+    const int32_t top = round % 4 == 3 ? kMaxWindowCost : 1 + static_cast<int32_t>(rng.NextBelow(3000));
+    for (int x = 0; x < w; ++x) {
+      const int kind = static_cast<int>(rng.NextBelow(8));
+      const int32_t c1 = kind == 0 ? 0 : static_cast<int32_t>(rng.NextBelow(static_cast<uint32_t>(top) + 1));
+      auto above = [&](int32_t spread) {
+        return static_cast<int16_t>(std::min(kMaxWindowCost, c1 + static_cast<int32_t>(rng.NextBelow(static_cast<uint32_t>(spread) + 1))));
+      };
+      wta.best[x] = static_cast<int16_t>(kind == 1 ? 0 : kind == 2 ? nd - 1 : static_cast<int32_t>(rng.NextBelow(static_cast<uint32_t>(nd))));
+      wta.c1[x] = static_cast<int16_t>(c1);
+      wta.c2[x] = kind == 3 ? int16_t{INT16_MAX} : kind == 0 ? int16_t{0} : above(c1 / 8 + 3);
+      wta.cm[x] = kind == 4 || kind == 0 ? static_cast<int16_t>(c1) : above(top / 4 + 1);
+      wta.cp[x] = kind == 4 || kind == 0 ? static_cast<int16_t>(c1) : above(top / 4 + 1);
+      if (wta.best[x] == 0) wta.cm[x] = 0;
+      if (wta.best[x] == nd - 1) wta.cp[x] = 0;
+      tex[x] = static_cast<int16_t>(rng.NextBelow(13672));
+    }
+    FinishParams p{};
+    p.min_disparity = round % 3 == 0 ? -128 : round % 3 == 1 ? 0 : 256;
+    p.num_disp = nd;
+    p.texture_threshold = round % 5 == 0 ? tex[7] : static_cast<int32_t>(rng.NextBelow(6000));
+    p.uniqueness_ratio = round % 4 == 0 ? 0 : round % 4 == 1 ? 5 : round % 4 == 2 ? 15 : 100;
+    p.subpixel = round % 8 != 5;
+    p.equiangular = round % 2 == 1;
+    p.want_conf = round % 7 != 2;
+    const bool with_tex = round % 3 != 1;
+    const int x0 = static_cast<int>(rng.NextBelow(5)), x1 = w - static_cast<int>(rng.NextBelow(6));
+    std::vector<int16_t> d1(w, 7), d2(w, 7);
+    std::vector<uint8_t> f1(w, 7), f2(w, 7);
+    S().finish_row(wta.view(), with_tex ? tex.data() : nullptr, p, x0, x1, d1.data(), f1.data());
+    T().finish_row(wta.view(), with_tex ? tex.data() : nullptr, p, x0, x1, d2.data(), f2.data());
+    ASSERT_EQ(d1, d2) << "round " << round;
+    ASSERT_EQ(f1, f2) << "round " << round;
+  }
+}
+
+// The reference's outputs on hand-worked pixels.
+TEST(StereoKernels, FinishRowReferenceValues) {
+  WtaRow wta(4);
+  // x0: c1 100, c2 200: 100 (c2 - c1) = 10000 > 500 passes ratio 5; conf
+  // round(255 * 100 / 200) = 128 (127.5 away from zero); parabola offset
+  // round(8 (130 - 110) / (130 + 110 - 200)) = round(4) = 4.
+  // x1: c2 - c1 = 2 <= floor(100 * 5 / 100) = 5: not unique.
+  // x2: texture 99 < 100: invalid. x3: all costs 0: not unique (0 <= 0);
+  // without the uniqueness test conf 1 (c2 = 0), offset 0.
+  const int16_t best[4] = {10, 3, 5, 0}, c1[4] = {100, 100, 10, 0}, c2[4] = {200, 102, 30, 0};
+  const int16_t cm[4] = {130, 120, 20, 0}, cp[4] = {110, 120, 20, 0};
+  const int16_t tex[4] = {100, 500, 99, 100};
+  for (int x = 0; x < 4; ++x) {
+    wta.best[x] = best[x], wta.c1[x] = c1[x], wta.c2[x] = c2[x], wta.cm[x] = cm[x], wta.cp[x] = cp[x];
+  }
+  FinishParams p{2, 64, 100, 5, true, false, true};
+  int16_t d[4];
+  uint8_t f[4];
+  ScalarKernels().finish_row(wta.view(), tex, p, 0, 4, d, f);
+  EXPECT_EQ(d[0], (2 + 10) * 16 + 4);
+  EXPECT_EQ(f[0], 128);
+  EXPECT_EQ(d[1], INT16_MIN);
+  EXPECT_EQ(f[1], 0);
+  EXPECT_EQ(d[2], INT16_MIN);
+  EXPECT_EQ(d[3], INT16_MIN);
+  p.uniqueness_ratio = 0;
+  ScalarKernels().finish_row(wta.view(), tex, p, 0, 4, d, f);
+  EXPECT_EQ(d[1], (2 + 3) * 16);
+  EXPECT_EQ(f[1], 5);  // round(255 * 2 / 102)
+  EXPECT_EQ(d[3], 2 * 16);
+  EXPECT_EQ(f[3], 1);
+  // The V fit: round(8 * 20 / (130 - 100)) = round(5.33) = 5.
+  p.equiangular = true;
+  ScalarKernels().finish_row(wta.view(), tex, p, 0, 1, d, f);
+  EXPECT_EQ(d[0], (2 + 10) * 16 + 5);
 }
 
 // Every disparity count the matcher takes (16..128 in steps of 16): the SIMD
