@@ -188,24 +188,67 @@ HPE_AVX2 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_
 
 namespace {
 
+// The sliding window sums stay in registers along the row (no load and
+// store of sums per pixel), and the first minimum comes from one reduction
+// of 32-bit keys cost << 16 | index (costs are 0..32767, indices 0..127):
+// the least key is the least cost at its smallest index.
 template <int32_t N, bool kRightBest>
 HPE_AVX2 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
-                               int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+                               int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+  constexpr int32_t kV = N / 16;
   static constexpr int16_t kZero[N] = {};
-  for (int32_t k = 0; k < N; ++k) sums[k] = 0;
-  int16_t unused = 0;
+  alignas(32) int16_t row[N];
+  __m256i s[kV];
+#pragma GCC unroll 8
+  for (int32_t v = 0; v < kV; ++v) s[v] = _mm256_setzero_si256();
   for (int32_t x = x_begin - radius; x < x_begin + radius; ++x) {
-    (void)AggregateArgMinImpl<N, false>(sums, colsum + x * N, kZero, nullptr, nullptr, &unused, &unused);
+#pragma GCC unroll 8
+    for (int32_t v = 0; v < kV; ++v) {
+      s[v] = _mm256_add_epi16(s[v], _mm256_loadu_si256(reinterpret_cast<const __m256i*>(colsum + x * N + 16 * v)));
+    }
   }
+  const __m256i vmax = _mm256_set1_epi16(INT16_MAX);
+  const __m256i iota = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   for (int32_t x = x_begin; x < x_end; ++x) {
+    const int16_t* add = colsum + (x + radius) * N;
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
     const int32_t j = width - 1 - x;
-    const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
-                                                            kRightBest ? rb_cost + j : nullptr,
-                                                            kRightBest ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    __m256i vmin = vmax;
+    __m256i vmin2 = vmax;
+    __m256i vidx = _mm256_setzero_si256();
+#pragma GCC unroll 8
+    for (int32_t v = 0; v < kV; ++v) {
+      const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(add + 16 * v));
+      const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(drop + 16 * v));
+      s[v] = _mm256_add_epi16(s[v], _mm256_sub_epi16(a, b));
+      const __m256i cur = _mm256_add_epi16(iota, _mm256_set1_epi16(static_cast<int16_t>(16 * v)));
+      const __m256i lt = _mm256_cmpgt_epi16(vmin, s[v]);
+      vmin2 = _mm256_min_epi16(vmin2, _mm256_max_epi16(s[v], vmin));
+      vmin = _mm256_min_epi16(s[v], vmin);
+      vidx = _mm256_blendv_epi8(vidx, cur, lt);
+      if constexpr (kRightBest) {
+        __m256i* pc = reinterpret_cast<__m256i*>(rb_cost + j + 16 * v);
+        __m256i* pk = reinterpret_cast<__m256i*>(rb_k + j + 16 * v);
+        const __m256i c = _mm256_loadu_si256(pc);
+        const __m256i rl = _mm256_cmpgt_epi16(c, s[v]);
+        _mm256_storeu_si256(pc, _mm256_min_epi16(s[v], c));
+        _mm256_storeu_si256(pk, Select(rl, cur, _mm256_loadu_si256(pk)));
+      }
+      _mm256_store_si256(reinterpret_cast<__m256i*>(row + 16 * v), s[v]);
+    }
+    __m256i key = _mm256_min_epi32(_mm256_unpacklo_epi16(vidx, vmin), _mm256_unpackhi_epi16(vidx, vmin));
+    __m128i k = _mm_min_epi32(_mm256_castsi256_si128(key), _mm256_extracti128_si256(key, 1));
+    k = _mm_min_epi32(k, _mm_shuffle_epi32(k, 0x4e));
+    k = _mm_min_epi32(k, _mm_shuffle_epi32(k, 0xb1));
+    const int32_t least = _mm_cvtsi128_si32(k);
+    const int32_t best = least & 0xffff;
+    const __m256i excl = _mm256_and_si256(_mm256_cmpgt_epi16(vidx, _mm256_set1_epi16(static_cast<int16_t>(best - 2))),
+                                          _mm256_cmpgt_epi16(_mm256_set1_epi16(static_cast<int16_t>(best + 2)), vidx));
+    out.c1[x] = static_cast<int16_t>(least >> 16);
+    out.c2[x] = HMin(Select(excl, vmin2, vmin));
     out.best[x] = static_cast<int16_t>(best);
-    out.cm[x] = best > 0 ? sums[best - 1] : 0;
-    out.cp[x] = best < N - 1 ? sums[best + 1] : 0;
+    out.cm[x] = best > 0 ? row[best - 1] : 0;
+    out.cp[x] = best < N - 1 ? row[best + 1] : 0;
   }
 }
 
@@ -213,12 +256,13 @@ HPE_AVX2 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_
 
 HPE_AVX2 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                            int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+  (void)sums;  // the window sums stay in registers
 #define HPE_ROW_CASE(N)                                                                                   \
   case N:                                                                                                 \
     if (rb_cost != nullptr) {                                                                             \
-      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);         \
+      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, rb_cost, rb_k, out);               \
     } else {                                                                                              \
-      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);        \
+      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, rb_cost, rb_k, out);              \
     }                                                                                                     \
     return;
   switch (num_disp) {
