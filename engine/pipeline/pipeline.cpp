@@ -24,7 +24,7 @@ constexpr size_t kHeadPointBytes = sizeof(HeadSample) * Pipeline::kMaxHeadPoints
 
 constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
     {"stereo", stereo::StereoMatcher::PersistentBytes(), stereo::StereoMatcher::ScratchBytes(),
-     "matcher state | prefiltered pair, census rings, column sums, speckle queue"},
+     "matcher state | prefiltered pair, census rings, column sums, census cost ring, speckle queue"},
     {"face.detect", face::FaceDetector::PersistentBytes(), face::FaceDetector::ScratchBytes(),
      "compiled cascade | pyramid level, integral + squared integral, candidates, grouping"},
     {"face.track", face::FaceTracker::PersistentBytes(), face::FaceTracker::ScratchBytes(),

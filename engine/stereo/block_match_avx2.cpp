@@ -117,6 +117,26 @@ HPE_AVX2 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add
   }
 }
 
+HPE_AVX2 void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row,
+                                     bool subtract, int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp,
+                                     int16_t* colsum) {
+  const __m256i keep = subtract ? _mm256_set1_epi16(-1) : _mm256_setzero_si256();
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m256i la = _mm256_set1_epi64x(static_cast<long long>(l_add[x]));
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 16) {
+      const __m256i h = InOrder(Hamming16Packed(la, ra + k));
+      __m128i* qp = reinterpret_cast<__m128i*>(q + k);
+      const __m256i old = _mm256_and_si256(_mm256_cvtepu8_epi16(_mm_loadu_si128(qp)), keep);
+      __m256i* cp = reinterpret_cast<__m256i*>(c + k);
+      _mm256_storeu_si256(cp, _mm256_add_epi16(_mm256_loadu_si256(cp), _mm256_sub_epi16(h, old)));
+      _mm_storeu_si128(qp, _mm_packus_epi16(_mm256_castsi256_si128(h), _mm256_extracti128_si256(h, 1)));
+    }
+  }
+}
+
 namespace {
 
 // As the SSE2 kernel with sixteen lanes (k mod 16): three consecutive
@@ -326,7 +346,8 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
 }  // namespace avx2
 
 const KernelSet& Avx2Kernels() {
-  static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus, avx2::AggregateArgMin,
+  static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus,
+                                     avx2::ColumnUpdateCensusRing, avx2::AggregateArgMin,
                                      avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow};
   return kSet;
 }

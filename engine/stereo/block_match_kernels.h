@@ -18,6 +18,7 @@
 // num_disp is a multiple of 16 in [16, 128].
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "engine/core/cpu_features.h"
@@ -34,6 +35,15 @@ using ColumnUpdateCensusFn = void (*)(const uint64_t* l_add, const uint64_t* rre
                                       const uint64_t* l_sub, const uint64_t* rrev_sub,
                                       int32_t x_begin, int32_t x_end, int32_t width,
                                       int32_t num_disp, int16_t* colsum);
+// The census update with the pixel costs of the rows in the window kept in a
+// ring (each Hamming distance computed once, not again when its row leaves):
+// h = popcount(l_add[x] ^ rrev_add[W-1-x+k]); q = ring_row + (x - x_begin) * D + k;
+// colsum[x*D + k] += h - (subtract ? *q : 0); then *q = h (0..64). ring_row
+// holds the costs of the row leaving the window (the one added block_size
+// rows before) and receives those of the row added.
+using ColumnUpdateCensusRingFn = void (*)(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row,
+                                          bool subtract, int32_t x_begin, int32_t x_end, int32_t width,
+                                          int32_t num_disp, int16_t* colsum);
 // One pixel step of the window sums, fused: sums[k] += add[k] - sub[k] for k
 // in [0, n); then, when rb_cost is not null, for every k: if sums[k] <
 // rb_cost[k] then rb_cost[k] = sums[k], rb_k[k] = k (strict: on ties the
@@ -95,6 +105,7 @@ struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;
   ColumnUpdateCensusFn column_update_census;
+  ColumnUpdateCensusRingFn column_update_census_ring;
   AggregateArgMinFn aggregate_arg_min;
   AggregateRowFn aggregate_row;
   CensusRowFn census_row;
@@ -108,6 +119,8 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
@@ -132,6 +145,8 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
@@ -153,6 +168,8 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
@@ -172,6 +189,8 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
                         const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,

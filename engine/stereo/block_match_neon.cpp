@@ -93,6 +93,32 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
   }
 }
 
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
+  const uint8x8_t keep = vdup_n_u8(subtract ? 0xff : 0);
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint64x2_t la = vdupq_n_u64(l_add[x]);
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 8) {
+#if defined(__aarch64__)
+      // Byte counts, then three pairwise adds across registers: each code's
+      // eight bytes summed (at most 64), codes 0..7 in order.
+      uint8x16_t n[4];
+      for (int i = 0; i < 4; ++i) n[i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, vld1q_u64(ra + k + 2 * i))));
+      const uint8x16_t e = vpaddq_u8(vpaddq_u8(n[0], n[1]), vpaddq_u8(n[2], n[3]));
+      const uint8x8_t h = vget_low_u8(vpaddq_u8(e, e));
+#else
+      const uint8x8_t h = vmovn_u16(vreinterpretq_u16_s16(Hamming8(la, ra + k)));
+#endif
+      const uint8x8_t old = vand_u8(vld1_u8(q + k), keep);
+      vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), vreinterpretq_s16_u16(vsubl_u8(h, old))));
+      vst1_u8(q + k, h);
+    }
+  }
+}
+
 // Per lane (k mod 8) the least and the second least value (duplicates
 // counted) and the index of the least; see block_match_sse2.cpp.
 template <int32_t N, bool kRightBest>
@@ -331,6 +357,7 @@ void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int
 
 const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
+                                     neon::ColumnUpdateCensusRing,
                                      neon::AggregateArgMin, neon::AggregateRow,
                                      neon::CensusRow, neon::FinishRow};
   return kSet;

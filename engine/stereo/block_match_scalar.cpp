@@ -1,6 +1,8 @@
 // Scalar reference of the block-matching kernels (block_match_kernels.h).
 #include "engine/stereo/block_match_kernels.h"
 
+#include <cstddef>
+
 #include "engine/core/rounding.h"
 #include "engine/stereo/subpixel.h"
 
@@ -49,6 +51,21 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; ++k) {
       c[k] = static_cast<int16_t>(c[k] + Popcount64(la ^ ra[k]) - Popcount64(ls ^ rs[k]));
+    }
+  }
+}
+
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const uint64_t la = l_add[x];
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
+    for (int32_t k = 0; k < num_disp; ++k) {
+      const int32_t h = Popcount64(la ^ ra[k]);
+      c[k] = static_cast<int16_t>(c[k] + h - (subtract ? q[k] : 0));
+      q[k] = static_cast<uint8_t>(h);
     }
   }
 }
@@ -136,6 +153,7 @@ void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
+                                     scalar::ColumnUpdateCensusRing,
                                      scalar::AggregateArgMin, scalar::AggregateRow,
                                      scalar::CensusRow, scalar::FinishRow};
   return kSet;

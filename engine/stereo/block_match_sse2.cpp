@@ -128,6 +128,26 @@ inline int32_t AggregateArgMinImpl(int16_t* sums, const int16_t* add, const int1
   return best;
 }
 
+void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i keep = subtract ? _mm_set1_epi16(-1) : zero;
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const __m128i la = _mm_set1_epi64x(static_cast<long long>(l_add[x]));
+    const uint64_t* ra = rrev_add + (width - 1 - x);
+    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
+    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
+    for (int32_t k = 0; k < num_disp; k += 8) {
+      const __m128i h = Hamming8(la, ra + k);
+      __m128i* qp = reinterpret_cast<__m128i*>(q + k);
+      const __m128i old = _mm_and_si128(_mm_unpacklo_epi8(_mm_loadl_epi64(qp), zero), keep);
+      __m128i* cp = reinterpret_cast<__m128i*>(c + k);
+      _mm_storeu_si128(cp, _mm_add_epi16(_mm_loadu_si128(cp), _mm_sub_epi16(h, old)));
+      _mm_storel_epi64(qp, _mm_packus_epi16(h, h));
+    }
+  }
+}
+
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value) {
   // Fully unrolled per disparity count (n is a multiple of 16 in [16, 128]).
@@ -342,6 +362,7 @@ void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int
 
 const KernelSet& Sse2Kernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
+                                     sse2::ColumnUpdateCensusRing,
                                      sse2::AggregateArgMin, sse2::AggregateRow,
                                      sse2::CensusRow, sse2::FinishRow};
   return kSet;

@@ -299,6 +299,9 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     CensusRow(rows_l, w, sx0, sx1 + 1, ws_->census_l[y & (kCensusRing - 1)]);
     CensusRow(rows_r, w, rx0, rx1 + 1, ws_->census_r[y & (kCensusRing - 1)]);
   };
+  const size_t ring_row_bytes = static_cast<size_t>(sx1 - sx0 + 1) * static_cast<size_t>(nd);
+  const bool ring = !sad && params_.census_cost_ring && static_cast<size_t>(2 * r + 1) * ring_row_bytes <= Scratch::kCostRingBytes;
+  const int32_t ring_y0 = cy0 - r;  // the first row added: ring slot (y - ring_y0) mod block_size
   // Adds image row ya to the column sums and removes row ys (ys < 0: nothing).
   auto column_update = [&](int32_t ya, int32_t ys) {
     if (sad) {
@@ -312,6 +315,12 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
         rs = ws_->rev_sub;
       }
       kn.column_update_sad(la, ws_->rev_add, ls, rs, sx0, sx1 + 1, w, nd, ws_->colsum);
+    } else if (ring) {
+      census_rows(ya);
+      build_rev_u64(ya, ws_->rev64_add);
+      uint8_t* slot = ws_->cost_ring + static_cast<size_t>((ya - ring_y0) % (2 * r + 1)) * ring_row_bytes;
+      kn.column_update_census_ring(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev64_add, slot, ys >= 0, sx0,
+                                   sx1 + 1, w, nd, ws_->colsum);
     } else {
       census_rows(ya);
       build_rev_u64(ya, ws_->rev64_add);

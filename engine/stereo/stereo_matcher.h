@@ -114,6 +114,10 @@ struct MatcherParams {
                                    // within speckle_range) smaller than this become invalid
   int32_t speckle_range = 16;      // [0, 2048] 1/16 px
   bool reference_kernels = false;  // true: scalar reference kernels instead of the SIMD path
+  // Census: keep the window's pixel costs in MatcherScratch::cost_ring when
+  // they fit (each computed once); false: the path taken when they do not
+  // fit (each computed entering and leaving the window). Same results.
+  bool census_cost_ring = true;
 };
 
 // Checks every field against its documented range.
@@ -139,6 +143,11 @@ struct MatcherScratch {
   static constexpr int32_t kCensusRing = 32;  // >= kMaxBlockSize + 1 rows, power of two
   static constexpr int32_t kSmoothRing = 8;   // >= 7 smoothed rows (the census height), power of two
   static constexpr int32_t kRevLen = kMaxW + kMaxDisparities;
+  // Census pixel costs of the block_size rows in the window, used when
+  // block_size x (columns summed) x num_disparities fits (block 9 at any
+  // disparity count and the full width); otherwise every cost is computed
+  // twice, once entering and once leaving the window (same results).
+  static constexpr size_t kCostRingBytes = size_t{9} * kMaxW * kMaxDisparities;
   uint8_t pre_l[static_cast<size_t>(kMaxW) * kMaxH];
   uint8_t pre_r[static_cast<size_t>(kMaxW) * kMaxH];
   uint64_t census_l[kCensusRing][kMaxW];
@@ -150,6 +159,7 @@ struct MatcherScratch {
   uint64_t rev64_add[kRevLen];
   uint64_t rev64_sub[kRevLen];
   int16_t colsum[static_cast<size_t>(kMaxW) * kMaxDisparities];
+  uint8_t cost_ring[kCostRingBytes];
   int16_t sums[kMaxDisparities];
   int16_t wta_best[kMaxW];
   int16_t wta_c1[kMaxW];

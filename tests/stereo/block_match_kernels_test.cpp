@@ -121,6 +121,37 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   EXPECT_EQ(*std::max_element(a.begin(), a.end()), kMaxWindowCost);
 }
 
+// The ring update over a column of rows equals the update that recomputes
+// the leaving row's costs (the scalar ColumnUpdateCensus), in every twin.
+TEST_P(KernelTwins, ColumnUpdateCensusRing) {
+  const int nd = GetParam().nd;
+  const int w = 61, x0 = 3, x1 = w - 2, rows = 12, block = 5;
+  Pcg32 rng(700u + static_cast<uint64_t>(nd));
+  std::vector<std::vector<uint64_t>> l(rows, std::vector<uint64_t>(w)), rr(rows, std::vector<uint64_t>(w + nd));
+  for (int y = 0; y < rows; ++y) {
+    for (auto& x : l[y]) x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
+    for (auto& x : rr[y]) x = y % 5 == 4 ? ~l[y][0] >> 2 : ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
+  }
+  const size_t row_bytes = static_cast<size_t>(x1 - x0) * nd;
+  std::vector<int16_t> want(static_cast<size_t>(w) * nd, 0), got_s = want, got_t = want;
+  std::vector<uint8_t> ring_s(row_bytes * block, 0xee), ring_t = ring_s;
+  const std::vector<uint64_t> zero(w + nd, 0);
+  for (int y = 0; y < rows; ++y) {
+    const bool sub = y >= block;
+    const int ys = y - block;
+    // Reference: the leaving row's costs recomputed (ys < 0: subtract popcount(0 ^ 0) = 0).
+    S().column_update_census(l[y].data(), rr[y].data(), sub ? l[ys].data() : zero.data(),
+                             sub ? rr[ys].data() : zero.data(), x0, x1, w, nd, want.data());
+    uint8_t* ss = ring_s.data() + static_cast<size_t>(y % block) * row_bytes;
+    uint8_t* st = ring_t.data() + static_cast<size_t>(y % block) * row_bytes;
+    S().column_update_census_ring(l[y].data(), rr[y].data(), ss, sub, x0, x1, w, nd, got_s.data());
+    T().column_update_census_ring(l[y].data(), rr[y].data(), st, sub, x0, x1, w, nd, got_t.data());
+    ASSERT_EQ(want, got_s) << "row " << y;
+    ASSERT_EQ(want, got_t) << "row " << y;
+    ASSERT_EQ(ring_s, ring_t) << "row " << y;
+  }
+}
+
 TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
   const int nd = GetParam().nd;
   Pcg32 rng(100u + static_cast<uint64_t>(nd));

@@ -196,7 +196,7 @@ void ExpectSame(const Gray& l, const Gray& r, int nd, const std::string& what) {
     base.block_size = 9;
     base.cost = cost;
     const std::vector<int> volume = CostVolume(l, r, base);
-    for (int variant = 0; variant < 3; ++variant) {
+    for (int variant = 0; variant < (cost == CostKind::kCensus ? 4 : 3); ++variant) {
       MatcherParams mp;  // the engine's defaults: uniqueness 5, LR (winners), parabola subpixel
       mp.num_disparities = nd;
       mp.block_size = 9;
@@ -207,6 +207,7 @@ void ExpectSame(const Gray& l, const Gray& r, int nd, const std::string& what) {
         mp.uniqueness_ratio = 0;
         mp.subpixel = false;
       }
+      if (variant == 3) mp.census_cost_ring = false;  // the path for windows the ring cannot hold
       const std::vector<int16_t> ref = Reference(volume, l.w, l.h, mp), eng = Engine(l, r, mp);
       int valid = 0, differ = 0;
       for (size_t i = 0; i < ref.size(); ++i) {
@@ -222,7 +223,7 @@ void ExpectSame(const Gray& l, const Gray& r, int nd, const std::string& what) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 6);
+  EXPECT_EQ(compared, 7);
 }
 
 TEST(StereoOracle, EngineEqualsTheBruteForceReferenceOnASyntheticScene) {
