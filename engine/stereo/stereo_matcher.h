@@ -144,10 +144,11 @@ struct MatcherScratch {
   static constexpr int32_t kSmoothRing = 8;   // >= 7 smoothed rows (the census height), power of two
   static constexpr int32_t kRevLen = kMaxW + kMaxDisparities;
   // Census pixel costs of the block_size rows in the window, used when
-  // block_size x (columns summed) x num_disparities fits (block 9 at any
-  // disparity count and the full width); otherwise every cost is computed
-  // twice, once entering and once leaving the window (same results).
-  static constexpr size_t kCostRingBytes = size_t{9} * kMaxW * kMaxDisparities;
+  // block_size x (columns summed) x num_disparities fits (block 9 at up to
+  // 64 disparities over the full width, more in a region); otherwise every
+  // cost is computed twice, once entering and once leaving the window (same
+  // results). Sized so that the pipeline's arena does not grow.
+  static constexpr size_t kCostRingBytes = size_t{9} * kMaxW * 64;
   uint8_t pre_l[static_cast<size_t>(kMaxW) * kMaxH];
   uint8_t pre_r[static_cast<size_t>(kMaxW) * kMaxH];
   uint64_t census_l[kCensusRing][kMaxW];
