@@ -73,11 +73,19 @@ void FaceTracker::RefuseLastHead() {
   gate_from_seed_ = before_head_.gate_from_seed;
   last_head_ = before_head_.last_head;
   // What Process() does in a frame without a head.
-  if (model_.valid() && ++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
-  if (++frames_since_head_ >= params_.rebuild_after_frames) have_last_head_ = false;
+  if (model_.valid()) CountNoSkinHead();
+  CountNoHead();
   refused_blob_ = head_blob_;
   head_blob_ = -1;
   std::memset(mask_, 0, sizeof(mask_));
+}
+
+void FaceTracker::CountNoSkinHead() {
+  if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+}
+
+void FaceTracker::CountNoHead() {
+  if (++frames_since_head_ >= params_.rebuild_after_frames) have_last_head_ = false;  // lost: the next head may be anywhere
 }
 
 void FaceTracker::GrowHead(DisparityView disparity, NeckCut cut, GrayView mask, Blob* blob) const {
@@ -278,7 +286,7 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
       Blob grown = skin_[static_cast<size_t>(head.blob_index)];
       GrowHead(disparity_view, neck_[static_cast<size_t>(head.blob_index)].cut, View(mask_), &grown);
     } else if (sel == Status::kNoData) {
-      if (++frames_without_head_ >= params_.rebuild_after_frames) model_.Reset();
+      CountNoSkinHead();
     } else {
       return sel;
     }
@@ -324,8 +332,8 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
     have_last_head_ = true;
     gate_from_seed_ = false;
     refusable_ = true;
-  } else if (++frames_since_head_ >= params_.rebuild_after_frames) {
-    have_last_head_ = false;  // lost: the next head may be anywhere
+  } else {
+    CountNoHead();
   }
   r.frames_without_head = frames_without_head_;
   r.state = model_.valid() || r.head_found ? FaceState::kTracking : FaceState::kSearching;

@@ -206,6 +206,11 @@ class FaceTracker {
   BlobExtractor blobs_;
   DepthHeadFinder depth_;
   void GrowHead(DisparityView disparity, NeckCut cut, GrayView mask, Blob* blob) const;
+  // A frame whose skin blobs gave no head (the model is dropped after
+  // rebuild_after_frames of them), and a frame with no head at all (the last
+  // head forgotten after as many): Process() and RefuseLastHead() count both.
+  void CountNoSkinHead();
+  void CountNoHead();
   // Pixels of `box` whose probability map value is skin.
   int64_t SkinPixels(const Rect& box) const;
 

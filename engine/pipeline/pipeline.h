@@ -90,6 +90,11 @@ struct PipelineConfig {
   // frame (a face elsewhere). 0 = always the whole frame. 0..8; 1..1000.
   int32_t detect_roi_heads = 1;
   int32_t full_detect_every = 8;
+  // The scan around the tracked head runs every detect_roi_every-th frame
+  // (frame number a multiple of it); the frames between rely on the
+  // silhouette alone, and a face seen frontally seeds the skin model at most
+  // detect_roi_every - 1 frames later. 1 = every frame. 1..16.
+  int32_t detect_roi_every = 1;
   // Around the tracked head the detector scans only the scales of a face
   // this wide (mm) at the head's depth: the depth check's 100-250 mm, a
   // quarter wider each way (the raw windows that grouping averages scatter

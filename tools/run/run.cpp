@@ -447,6 +447,10 @@ int RunRun(int argc, char** argv) {
               "spread the seed detector's whole-frame scan over N frames (each scans 1/N of the windows, a span of "
               "scales); 1 = every scale in every frame",
               &cfg.scan_frames, 1, face::kMaxScanParts);
+  args.Option("--detect-roi-every", "N",
+              "while a head is tracked by its depth silhouette (no skin model yet), the seed detector's scan around "
+              "it runs every N-th frame",
+              &cfg.detect_roi_every, 1, 16);
   args.Choice("--search-stereo",
               "stereo while no head is tracked: half (the pair halved in size, an eighth of the work) or full",
               &cfg.coarse_search, {{"half", true}, {"full", false}});

@@ -25,6 +25,7 @@ options:
   --seed N           the robot-scenario sets' seed (default 7301)
   --work DIR         where rendered sets and raw counts are kept (default: \$XDG_CACHE_HOME/hpe/board-bench)
   --csv FILE         every frame's counts: set,frame,status,rectify,stereo,detect,face,pose,engine,loop
+  --run-arg ARG      an option for both hpe runs (repeatable), e.g. --run-arg --cost --run-arg census
   -h, --help         this text
 EOF
 }
@@ -36,6 +37,7 @@ frames=0
 seed=7301
 work="${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/hpe/board-bench"
 csv=""
+run_args=()
 die() { echo "hpe bench board: $*" >&2; exit 1; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -46,6 +48,7 @@ while [ $# -gt 0 ]; do
     --seed) [ $# -ge 2 ] || die "--seed needs a number"; seed=$2; shift 2 ;;
     --work) [ $# -ge 2 ] || die "--work needs a directory"; work=$2; shift 2 ;;
     --csv) [ $# -ge 2 ] || die "--csv needs a file"; csv=$2; shift 2 ;;
+    --run-arg) [ $# -ge 2 ] || die "--run-arg needs an argument"; run_args+=("$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; exit 2 ;;
   esac
@@ -147,8 +150,8 @@ for d in "${sets[@]}"; do
   key="$work/$name-$arch"
   echo "hpe bench board: $arch instructions on $d (under $qemu; a searching frame takes about a second)" >&2
   HPE_INSN_MARKS=1 "$qemu" -plugin "$plugin,out=$key.marks" -L "$sysroot" "$board_hpe" run --source "$d" \
-    "${frame_args[@]}" --quiet -o "$key.board.csv" 2>"$key.board.log" || { cat "$key.board.log" >&2; die "the board run failed"; }
-  "$host_hpe" run --source "$d" "${frame_args[@]}" --quiet -o "$key.host.csv" 2>"$key.host.log" ||
+    "${frame_args[@]}" "${run_args[@]}" --quiet -o "$key.board.csv" 2>"$key.board.log" || { cat "$key.board.log" >&2; die "the board run failed"; }
+  "$host_hpe" run --source "$d" "${frame_args[@]}" "${run_args[@]}" --quiet -o "$key.host.csv" 2>"$key.host.log" ||
     { cat "$key.host.log" >&2; die "the host run failed"; }
   # The same frames must give the same outputs on both (times aside: columns 22-26).
   if ! cmp -s <(cut -d, -f1-21,27- "$key.board.csv") <(cut -d, -f1-21,27- "$key.host.csv"); then
