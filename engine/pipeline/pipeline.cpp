@@ -75,7 +75,7 @@ Status PipelineConfig::Validate() const {
     return Status::kInvalidArgument;
   }
   HPE_RETURN_IF_ERROR(looking.Validate());
-  if (detect_roi_heads < 0 || detect_roi_heads > 8 || full_detect_every < 1 || full_detect_every > 1000 ||
+  if (detect_roi_margin_pct < 0 || detect_roi_margin_pct > 800 || full_detect_every < 1 || full_detect_every > 1000 ||
       detect_roi_every < 1 || detect_roi_every > 16 ||
       scan_frames < 1 || scan_frames > face::kMaxScanParts || detect_roi_min_face_mm < 10 ||
       detect_roi_max_face_mm > 2000 || detect_roi_min_face_mm >= detect_roi_max_face_mm) {
@@ -210,7 +210,7 @@ Rect Pipeline::StereoRegion() const {
 
 Rect Pipeline::DetectRegion() const {
   const Rect& h = last_head_;
-  const int32_t m = config_.detect_roi_heads * Max(h.w, h.h);
+  const int32_t m = config_.detect_roi_margin_pct * Max(h.w, h.h) / 100;
   return GrownInside(h, m, m, width_, height_);
 }
 
@@ -284,7 +284,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
   // A whole-frame detection needs the whole disparity map for its depth
   // checks; a detection around the tracked head only needs the head's region.
   const bool seek = config_.seed_detector && tracker_.NeedsDetections();
-  const bool detect_roi = seek && have_last_head_ && config_.detect_roi_heads > 0 &&
+  const bool detect_roi = seek && have_last_head_ && config_.detect_roi_margin_pct > 0 &&
                           r.frame % static_cast<uint32_t>(config_.full_detect_every) != 0;
   const bool detect = seek && (!detect_roi || r.frame % static_cast<uint32_t>(config_.detect_roi_every) == 0);
   const bool use_roi = have_last_head_ && config_.roi_margin_heads > 0 && (!detect || detect_roi);

@@ -85,10 +85,12 @@ struct PipelineConfig {
   // camera, or a board too slow for the detector's full-frame scans.
   bool seed_detector = true;
   // While a head is tracked without a skin model (from the depth
-  // silhouette), the detector scans only the head's box grown by this many
-  // head widths on each side, and the whole frame every full_detect_every-th
-  // frame (a face elsewhere). 0 = always the whole frame. 0..8; 1..1000.
-  int32_t detect_roi_heads = 1;
+  // silhouette), the detector scans only the head's box grown on each side
+  // by this percentage of its larger side, and the whole frame every
+  // full_detect_every-th frame (a face elsewhere). 0 = always the whole
+  // frame. 0..800; 1..1000. 50: measured against 100 on the demo and ten
+  // rendered sets, and on four held-out ones (README, "Speed on the board").
+  int32_t detect_roi_margin_pct = 50;
   int32_t full_detect_every = 8;
   // The scan around the tracked head runs every detect_roi_every-th frame
   // (frame number a multiple of it); the frames between rely on the

@@ -349,7 +349,7 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   variants.push_back({"census", c, with_model});
   c = base;
   c.roi_margin_heads = 0;
-  c.detect_roi_heads = 0;
+  c.detect_roi_margin_pct = 0;
   variants.push_back({"whole frames", c, with_model});
   c = base;
   c.near_fallback_mm = 0;

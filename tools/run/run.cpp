@@ -447,6 +447,10 @@ int RunRun(int argc, char** argv) {
               "spread the seed detector's whole-frame scan over N frames (each scans 1/N of the windows, a span of "
               "scales); 1 = every scale in every frame",
               &cfg.scan_frames, 1, face::kMaxScanParts);
+  args.Option("--detect-roi-margin", "PCT",
+              "while a head is tracked by its depth silhouette, the seed detector scans its box grown by PCT % of "
+              "its larger side on each side (and the whole frame every 8th frame); 0 = always the whole frame",
+              &cfg.detect_roi_margin_pct, 0, 800);
   args.Option("--detect-roi-every", "N",
               "while a head is tracked by its depth silhouette (no skin model yet), the seed detector's scan around "
               "it runs every N-th frame",
