@@ -1,5 +1,7 @@
 // hpe synth: synthetic stereo head sequences with exact ground truth.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -35,14 +37,14 @@ int RunSynth(int argc, char** argv) {
   args.Option("--frames", "N", "frames per person and lighting", &o.frames, 1, 1000000);
   args.Option("--empty", "N", "the room alone for N frames before and after each person's frames (person -1)",
               &o.empty_frames, 0, 100000);
-  args.Size("--size", "320x240 or 640x480", &o.width, &o.height, 1, 100000);
+  args.Size("--size", "320x240 or 640x480 (--preset demo: 640x480 unless given)", &o.width, &o.height, 1, 100000);
   args.Choice("--lighting", "daylight, the warm side lamp, or both (each frame under each)", &o.lightings,
               {{"daylight", {synth::LightingKind::kDaylight}},
                {"lamp", {synth::LightingKind::kLamp}},
                {"both", {synth::LightingKind::kDaylight, synth::LightingKind::kLamp}}});
   args.Choice("--scenario", "portrait (seated, near, angles peaked at 0) or robot (walking, uniform angles)",
               &o.scenario, {{"portrait", synth::Scenario::kPortrait}, {"robot", synth::Scenario::kRobot}});
-  args.Choice("--preset", "demo: 640x480, 8 frames of the room, 60 of one person turning left, right, up, down, "
+  args.Choice("--preset", "demo: 640x480 (or --size 320x240), 8 frames of the room, 60 of one person turning left, right, up, down, "
               "walking closer, 8 of the room", &preset, {"demo"});
   args.Choice("--people", "classic (the first datasets' people, unchanged) or real (also open V collars, "
               "turtlenecks, short sleeves, skin-coloured shirts, caps, beanies, long hair in front of the shoulders, "
@@ -122,16 +124,22 @@ int RunSynth(int argc, char** argv) {
   o.noise = !no_noise;
   o.progress = !quiet;
   if (o.mesh_path.empty() != o.texture_path.empty()) return args.UsageError("--mesh and --texture go together");
+  const bool size_given = std::any_of(argv + 1, argv + argc, [](const char* a) {
+    return std::strcmp(a, "--size") == 0 || std::strncmp(a, "--size=", 7) == 0;
+  });
+  if (!((o.width == 320 && o.height == 240) || (o.width == 640 && o.height == 480))) {
+    return args.UsageError("--size must be 320x240 or 640x480");
+  }
   if (preset == "demo") {
-    o.width = 640;
-    o.height = 480;
+    if (!size_given) {
+      o.width = 640;
+      o.height = 480;
+    }
     o.frames = 60;
     o.empty_frames = 8;
     o.persons = 1;
     o.scenario = synth::Scenario::kDemo;
     o.lightings = {synth::LightingKind::kDaylight};
-  } else if (!((o.width == 320 && o.height == 240) || (o.width == 640 && o.height == 480))) {
-    return args.UsageError("--size must be 320x240 or 640x480");
   }
   if (no_disparity && preview >= 0) return args.UsageError("--preview shows the disparity: not with --no-disparity");
   // Checked before the rendering: the preview's frame, and a directory that
