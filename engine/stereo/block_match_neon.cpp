@@ -180,35 +180,77 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
                             : AggregateArgMinImpl<128, false>(sums, add, sub, rb_cost, rb_k, min_value, second_value);
 }
 
+// The sliding window sums stay in registers along the row (no load and
+// store of sums per pixel), and the first minimum comes from one reduction
+// of 32-bit keys cost << 16 | index (costs are 0..32767, indices 0..127):
+// the least key is the least cost at its smallest index.
 template <int32_t N, bool kRightBest>
 void AggregateRowImpl(const int16_t* colsum, int32_t radius, int32_t x_begin, int32_t x_end, int32_t width,
-                      int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+                      int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+  constexpr int32_t kV = N / 8;
   static constexpr int16_t kZero[N] = {};
-  for (int32_t k = 0; k < N; ++k) sums[k] = 0;
-  int16_t unused = 0;
+  alignas(16) int16_t row[N];
+  int16x8_t s[kV];
+#pragma GCC unroll 16
+  for (int32_t v = 0; v < kV; ++v) s[v] = vdupq_n_s16(0);
   for (int32_t x = x_begin - radius; x < x_begin + radius; ++x) {
-    (void)AggregateArgMinImpl<N, false>(sums, colsum + x * N, kZero, nullptr, nullptr, &unused, &unused);
+#pragma GCC unroll 16
+    for (int32_t v = 0; v < kV; ++v) s[v] = vaddq_s16(s[v], vld1q_s16(colsum + x * N + 8 * v));
   }
+  const int16x8_t vmax = vdupq_n_s16(INT16_MAX);
+  const int16x8_t lanes = vld1q_s16(kLanes);
   for (int32_t x = x_begin; x < x_end; ++x) {
+    const int16_t* add = colsum + (x + radius) * N;
     const int16_t* drop = x > x_begin ? colsum + (x - radius - 1) * N : kZero;
     const int32_t j = width - 1 - x;
-    const int32_t best = AggregateArgMinImpl<N, kRightBest>(sums, colsum + (x + radius) * N, drop,
-                                                            kRightBest ? rb_cost + j : nullptr,
-                                                            kRightBest ? rb_k + j : nullptr, &out.c1[x], &out.c2[x]);
+    int16x8_t vmin = vmax;
+    int16x8_t vmin2 = vmax;
+    int16x8_t vidx = vdupq_n_s16(0);
+#pragma GCC unroll 16
+    for (int32_t v = 0; v < kV; ++v) {
+      s[v] = vaddq_s16(s[v], vsubq_s16(vld1q_s16(add + 8 * v), vld1q_s16(drop + 8 * v)));
+      const int16x8_t cur = vaddq_s16(lanes, vdupq_n_s16(static_cast<int16_t>(8 * v)));
+      const uint16x8_t lt = vcltq_s16(s[v], vmin);
+      vmin2 = vminq_s16(vmin2, vmaxq_s16(s[v], vmin));
+      vmin = vminq_s16(s[v], vmin);
+      vidx = vbslq_s16(lt, cur, vidx);
+      if constexpr (kRightBest) {
+        int16_t* pc = rb_cost + j + 8 * v;
+        int16_t* pk = rb_k + j + 8 * v;
+        const int16x8_t c = vld1q_s16(pc);
+        const uint16x8_t rl = vcltq_s16(s[v], c);
+        vst1q_s16(pc, vminq_s16(s[v], c));
+        vst1q_s16(pk, vbslq_s16(rl, cur, vld1q_s16(pk)));
+      }
+      vst1q_s16(row + 8 * v, s[v]);
+    }
+    const uint16x8_t um = vreinterpretq_u16_s16(vmin), ui = vreinterpretq_u16_s16(vidx);
+    const uint32x4_t k = vminq_u32(vorrq_u32(vshll_n_u16(vget_low_u16(um), 16), vmovl_u16(vget_low_u16(ui))),
+                                   vorrq_u32(vshll_n_u16(vget_high_u16(um), 16), vmovl_u16(vget_high_u16(ui))));
+    uint32x2_t k2 = vpmin_u32(vget_low_u32(k), vget_high_u32(k));
+    k2 = vpmin_u32(k2, k2);
+    uint32_t least;  // through memory, as HMin
+    vst1_lane_u32(&least, k2, 0);
+    const int32_t best = static_cast<int32_t>(least & 0xffffu);
+    const uint16x8_t excl = vandq_u16(vcgeq_s16(vidx, vdupq_n_s16(static_cast<int16_t>(best - 1))),
+                                      vcleq_s16(vidx, vdupq_n_s16(static_cast<int16_t>(best + 1))));
+    out.c1[x] = static_cast<int16_t>(least >> 16);
+    out.c2[x] = HMin(vbslq_s16(excl, vmin2, vmin));
     out.best[x] = static_cast<int16_t>(best);
-    out.cm[x] = best > 0 ? sums[best - 1] : 0;
-    out.cp[x] = best < N - 1 ? sums[best + 1] : 0;
+    out.cm[x] = best > 0 ? row[best - 1] : 0;
+    out.cp[x] = best < N - 1 ? row[best + 1] : 0;
   }
 }
 
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out) {
+  (void)sums;  // the window sums stay in registers
 #define HPE_ROW_CASE(N)                                                                                   \
   case N:                                                                                                 \
     if (rb_cost != nullptr) {                                                                             \
-      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);         \
+      AggregateRowImpl<N, true>(colsum, radius, x_begin, x_end, width, rb_cost, rb_k, out);               \
     } else {                                                                                              \
-      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, sums, rb_cost, rb_k, out);        \
+      AggregateRowImpl<N, false>(colsum, radius, x_begin, x_end, width, rb_cost, rb_k, out);              \
     }                                                                                                     \
     return;
   switch (num_disp) {
