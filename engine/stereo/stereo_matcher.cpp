@@ -1,5 +1,6 @@
 #include "engine/stereo/stereo_matcher.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "engine/core/rounding.h"
@@ -222,8 +223,7 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
 
   // Everything in the output rectangle starts invalid.
   for (int32_t y = o.y; y <= oy1; ++y) {
-    int16_t* d = Row16(disparity, y);
-    for (int32_t x = o.x; x <= ox1; ++x) d[x] = kInvalidDisparity;
+    std::fill_n(Row16(disparity, y) + o.x, o.w, kInvalidDisparity);
     if (want_conf) std::memset(confidence.Row(y) + o.x, 0, static_cast<size_t>(o.w));
   }
 
@@ -356,10 +356,9 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   for (int32_t y = cy0; y <= cy1; ++y) {
     if (y > cy0) column_update(y + r, y - r - 1);
     if (lr) {
-      for (int32_t j = w - 1 - cx1; j <= w - 1 - cx0 + nd - 1; ++j) {
-        ws_->rb_cost[j] = INT16_MAX;
-        ws_->rb_k[j] = 0;
-      }
+      const int32_t j0 = w - 1 - cx1, n = cx1 - cx0 + nd;
+      std::fill_n(ws_->rb_cost + j0, n, int16_t{INT16_MAX});
+      std::fill_n(ws_->rb_k + j0, n, int16_t{0});
     }
     kn.aggregate_row(ws_->colsum, nd, r, cx0, cx1 + 1, w, ws_->sums, lr_full ? ws_->rb_cost : nullptr,
                      lr_full ? ws_->rb_k : nullptr, wta);
@@ -390,15 +389,21 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     int16_t* drow = Row16(disparity, y);
     uint8_t* crow = want_conf ? confidence.Row(y) : nullptr;
     const int32_t lr_max_diff = params_.lr_max_diff;
-    for (int32_t x = px0; x <= px1; ++x) {
-      int16_t d = ws_->row_disp[x];
-      if (lr) {  // branch-free select, as above
+    if (lr) {
+      // |k - kr| > lr_max_diff as one unsigned compare, a select (branch-free:
+      // the outcome is data-dependent).
+      const uint32_t span = 2u * static_cast<uint32_t>(lr_max_diff);
+      for (int32_t x = px0; x <= px1; ++x) {
         const int32_t k = wta.best[x];
         const int32_t kr = ws_->rb_k[w - 1 - x + k];
-        d = k - kr > lr_max_diff || kr - k > lr_max_diff ? kInvalidDisparity : d;
+        const bool off = static_cast<uint32_t>(k - kr + lr_max_diff) > span;
+        drow[x] = off ? kInvalidDisparity : ws_->row_disp[x];
       }
-      drow[x] = d;
-      if (crow != nullptr) crow[x] = d == kInvalidDisparity ? 0 : ws_->row_conf[x];
+    } else {
+      std::copy_n(ws_->row_disp + px0, px1 - px0 + 1, drow + px0);
+    }
+    if (crow != nullptr) {
+      for (int32_t x = px0; x <= px1; ++x) crow[x] = drow[x] == kInvalidDisparity ? uint8_t{0} : ws_->row_conf[x];
     }
   }
 
