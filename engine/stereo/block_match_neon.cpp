@@ -95,27 +95,45 @@ void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const u
 
 void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
+#if defined(__aarch64__)
+  const uint8x16_t keep = vdupq_n_u8(subtract ? 0xff : 0);
+#else
   const uint8x8_t keep = vdup_n_u8(subtract ? 0xff : 0);
+#endif
   for (int32_t x = x_begin; x < x_end; ++x) {
     const uint64x2_t la = vdupq_n_u64(l_add[x]);
     const uint64_t* ra = rrev_add + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
-    for (int32_t k = 0; k < num_disp; k += 8) {
 #if defined(__aarch64__)
-      // Byte counts, then three pairwise adds across registers: each code's
-      // eight bytes summed (at most 64), codes 0..7 in order.
-      uint8x16_t n[4];
-      for (int i = 0; i < 4; ++i) n[i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, vld1q_u64(ra + k + 2 * i))));
-      const uint8x16_t e = vpaddq_u8(vpaddq_u8(n[0], n[1]), vpaddq_u8(n[2], n[3]));
-      const uint8x8_t h = vget_low_u8(vpaddq_u8(e, e));
+    for (int32_t k = 0; k < num_disp; k += 16) {
+      // Byte counts of 16 codes, then four levels of pairwise adds across
+      // registers: each code's eight bytes summed (at most 64), codes in order.
+      const uint64x2x4_t r0 = vld1q_u64_x4(ra + k), r1 = vld1q_u64_x4(ra + k + 8);
+      uint8x16_t n[8];
+      for (int i = 0; i < 4; ++i) {
+        n[i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, r0.val[i])));
+        n[4 + i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, r1.val[i])));
+      }
+      const uint8x16_t b0 = vpaddq_u8(vpaddq_u8(n[0], n[1]), vpaddq_u8(n[2], n[3]));
+      const uint8x16_t b1 = vpaddq_u8(vpaddq_u8(n[4], n[5]), vpaddq_u8(n[6], n[7]));
+      const uint8x16_t h = vpaddq_u8(b0, b1);
+      const uint8x16_t old = vandq_u8(vld1q_u8(q + k), keep);
+      const int16x8x2_t cs = vld1q_s16_x2(c + k);
+      int16x8x2_t out;
+      out.val[0] = vaddq_s16(cs.val[0], vreinterpretq_s16_u16(vsubl_u8(vget_low_u8(h), vget_low_u8(old))));
+      out.val[1] = vaddq_s16(cs.val[1], vreinterpretq_s16_u16(vsubl_high_u8(h, old)));
+      vst1q_s16_x2(c + k, out);
+      vst1q_u8(q + k, h);
+    }
 #else
+    for (int32_t k = 0; k < num_disp; k += 8) {
       const uint8x8_t h = vmovn_u16(vreinterpretq_u16_s16(Hamming8(la, ra + k)));
-#endif
       const uint8x8_t old = vand_u8(vld1_u8(q + k), keep);
       vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), vreinterpretq_s16_u16(vsubl_u8(h, old))));
       vst1_u8(q + k, h);
     }
+#endif
   }
 }
 
