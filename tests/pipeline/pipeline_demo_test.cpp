@@ -318,6 +318,32 @@ TEST(PipelineDemo, HeadBandSamplesAddThePixelsAtTheHeadsDepthBesideTheMask) {
 // 0..23 of the demo: the empty room, the first detection, tracking.
 Pipeline g_config_pipeline;
 
+// The ranges of the detector's scan around a silhouette-tracked head.
+TEST(PipelineConfig, DetectRegionSettingsAreChecked) {
+  PipelineConfig c;
+  EXPECT_EQ(c.Validate(), Status::kOk);
+  EXPECT_EQ(c.detect_roi_margin_pct, 50);
+  EXPECT_EQ(c.detect_roi_every, 1);
+  for (int32_t v : {-1, 801}) {
+    PipelineConfig b;
+    b.detect_roi_margin_pct = v;
+    EXPECT_EQ(b.Validate(), Status::kInvalidArgument) << v;
+  }
+  for (int32_t v : {0, 17}) {
+    PipelineConfig b;
+    b.detect_roi_every = v;
+    EXPECT_EQ(b.Validate(), Status::kInvalidArgument) << v;
+  }
+  for (int32_t v : {0, 800}) {
+    PipelineConfig b;
+    b.detect_roi_margin_pct = v;
+    EXPECT_EQ(b.Validate(), Status::kOk) << v;
+  }
+  PipelineConfig b;
+  b.detect_roi_every = 16;
+  EXPECT_EQ(b.Validate(), Status::kOk);
+}
+
 TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   dataset::Dataset ds;
   std::string err;
