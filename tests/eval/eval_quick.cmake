@@ -136,3 +136,7 @@ file(READ ${DIR}/a/figures.csv fa2)
 if(NOT rc EQUAL 0 OR NOT before STREQUAL after OR NOT blob_before STREQUAL blob_after OR NOT fa STREQUAL fa2)
   message(FATAL_ERROR "the resumed run redid a step or changed a figure (${rc}): ${err}")
 endif()
+# Passed: the two runs (about 0.9 GB) go; a failing run stays for a look. -DKEEP=1 keeps them.
+if(NOT KEEP)
+  file(REMOVE_RECURSE ${DIR})
+endif()

@@ -48,3 +48,7 @@ if(_lhs LESS _rhs OR NOT _false EQUAL 0 OR _with_person EQUAL 0)
 endif()
 message(STATUS "rendered set: head on the true head in ${_on_head} of ${_with_person} frames with a person, "
                "${_false} heads in frames without a person: ok")
+# A passing set is removed (hundreds of MB each); a failing one stays for a look. -DKEEP=1 keeps it.
+if(NOT KEEP)
+  file(REMOVE_RECURSE ${DIR})
+endif()
