@@ -399,14 +399,145 @@ ScaleSpan FaceDetector::SpanForWidths(int32_t min_width, int32_t max_width) cons
   return s;
 }
 
-Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales) {
+void FaceDetector::BuildGateCells(const DepthGate& gate, int32_t w, int32_t h) {
+  int32_t gw = (w + kGateCellPx - 1) / kGateCellPx, gh = (h + kGateCellPx - 1) / kGateCellPx;
+  int16_t v[(kGateCellPx / 2) * (kGateCellPx / 2)];
+  for (int32_t cy = 0; cy < gh; ++cy) {
+    const int32_t y0 = cy * kGateCellPx, y1 = Min(y0 + kGateCellPx, h);
+    for (int32_t cx = 0; cx < gw; ++cx) {
+      const int32_t x0 = cx * kGateCellPx, x1 = Min(x0 + kGateCellPx, w);
+      int32_t n = 0, samples = 0;
+      for (int32_t y = y0; y < y1; y += 2) {
+        const int16_t* row = gate.disparity.Row(gate.y0 + y) + gate.x0;
+        for (int32_t x = x0; x < x1; x += 2) {
+          ++samples;
+          const int16_t d = row[x];
+          if (d <= 0) continue;
+          int32_t i = n++;  // insertion sort: at most 16 values
+          for (; i > 0 && v[i - 1] > d; --i) v[i] = v[i - 1];
+          v[i] = d;
+        }
+      }
+      // A quarter of the samples valid, as the depth check wants of a face.
+      const bool known = 4 * n >= samples && n > 0;
+      ws_->gate_lo[cy * GateCols(0) + cx] = known ? v[(n - 1) / 2] : int16_t{INT16_MAX};
+      ws_->gate_hi[cy * GateCols(0) + cx] = known ? v[(n - 1) / 2] : int16_t{0};
+    }
+  }
+  // Level l + 1: the lowest and highest of 2 x 2 cells of level l.
+  for (int32_t l = 1; l < kGateLevels; ++l) {
+    const int32_t pw = gw, ph = gh;
+    gw = (gw + 1) / 2;
+    gh = (gh + 1) / 2;
+    const int16_t* plo = ws_->gate_lo + GateCellsBefore(l - 1);
+    const int16_t* phi = ws_->gate_hi + GateCellsBefore(l - 1);
+    int16_t* lo_l = ws_->gate_lo + GateCellsBefore(l);
+    int16_t* hi_l = ws_->gate_hi + GateCellsBefore(l);
+    for (int32_t cy = 0; cy < gh; ++cy) {
+      for (int32_t cx = 0; cx < gw; ++cx) {
+        int16_t lo = INT16_MAX, hi = 0;
+        for (int32_t yy = 2 * cy; yy < Min(2 * cy + 2, ph); ++yy) {
+          for (int32_t xx = 2 * cx; xx < Min(2 * cx + 2, pw); ++xx) {
+            lo = Min(lo, plo[yy * GateCols(l - 1) + xx]);
+            hi = Max(hi, phi[yy * GateCols(l - 1) + xx]);
+          }
+        }
+        lo_l[cy * GateCols(l) + cx] = lo;
+        hi_l[cy * GateCols(l) + cx] = hi;
+      }
+    }
+  }
+}
+
+bool FaceDetector::GateScale(const DepthGate& gate, int32_t img_w, int32_t img_h, uint64_t f, int32_t win_w,
+                             int32_t win_h, int32_t nx, int32_t ny, int32_t step) {
+  const int32_t cols = (nx + step - 1) / step, rows = (ny + step - 1) / step;
+  // The level whose cells are at most a quarter of the window wide.
+  int32_t l = 0;
+  while (l + 1 < kGateLevels && (kGateCellPx << (l + 1)) <= win_w / 4) ++l;
+  const int32_t cell = kGateCellPx << l;
+  const int32_t gw = (img_w + cell - 1) / cell, gh = (img_h + cell - 1) / cell;
+  const bool scan_unknown = win_w > gate.unknown_width_px;
+  const int64_t wb = int64_t{16} * win_w * gate.baseline_um;  // 16 W B, B in um
+  const int32_t d_lo = static_cast<int32_t>(wb / (int64_t{1000} * gate.max_face_mm));
+  const int64_t den_hi = int64_t{1000} * gate.min_face_mm;
+  const int32_t d_hi = static_cast<int32_t>((wb + den_hi - 1) / den_hi);
+  // An inner half W / 2 wide touches s + 1 or s + 2 cells from its first one
+  // cx0: window i's code is 2 cx0 + extra, the same in every row.
+  const int32_t s = (win_w / 2 - 1) / cell;
+  bool used[2 * kMaxGateCols] = {};
+  {
+    const uint64_t fstep = f * static_cast<uint64_t>(step);
+    uint64_t xf = 0;  // i * step * f in Q32
+    for (int32_t i = 0; i < cols; ++i, xf += fstep) {
+      const int32_t ix = RoundQ32(xf) + win_w / 4;
+      const int32_t cx0 = Min(ix / cell, gw - 1);
+      const int32_t extra = (ix + win_w / 2 - 1) / cell - cx0 - s > 0 ? 1 : 0;
+      ws_->gate_code[i] = static_cast<int16_t>(2 * cx0 + extra);
+      used[2 * cx0 + extra] = true;
+    }
+  }
+  int16_t* cmin = ws_->gate_col_min;
+  int16_t* cmax = ws_->gate_col_max;
+  bool any = false;
+  int32_t bands = 0, last_cy0 = -1, last_cy1 = -1;
+  for (int32_t j = 0; j < rows; ++j) {
+    const int32_t iy = RoundQ32(static_cast<uint64_t>(j * step) * f) + win_h / 4;
+    const int32_t cy0 = Min(iy / cell, gh - 1), cy1 = Min((iy + win_h / 2 - 1) / cell, gh - 1);
+    if (cy0 != last_cy0 || cy1 != last_cy1) {  // new cell rows: per column the range, per code the verdict
+      const int16_t* lo_l = ws_->gate_lo + GateCellsBefore(l);
+      const int16_t* hi_l = ws_->gate_hi + GateCellsBefore(l);
+      for (int32_t cx = 0; cx < gw; ++cx) {
+        int16_t lo = INT16_MAX, hi = 0;
+        for (int32_t cy = cy0; cy <= cy1; ++cy) {
+          lo = Min(lo, lo_l[cy * GateCols(l) + cx]);
+          hi = Max(hi, hi_l[cy * GateCols(l) + cx]);
+        }
+        cmin[cx] = lo;
+        cmax[cx] = hi;
+      }
+      uint8_t* ok_from = ws_->gate_band_ok[bands];
+      for (int32_t cx0 = 0; cx0 < gw; ++cx0) {
+        int32_t lo = INT16_MAX, hi = 0;
+        for (int32_t extra = 0; extra < 2; ++extra) {
+          const int32_t from = extra == 0 ? cx0 : Min(cx0 + s + 1, gw - 1);
+          const int32_t to = Min(cx0 + s + extra, gw - 1);
+          for (int32_t cx = from; cx <= to; ++cx) {
+            lo = cmin[cx] < lo ? cmin[cx] : lo;
+            hi = cmax[cx] > hi ? cmax[cx] : hi;
+          }
+          // The inner half's median lies between its cells' lowest and highest medians.
+          const bool ok = lo > hi ? scan_unknown : (lo <= d_hi && (hi >= d_lo || hi >= gate.saturated_q4));
+          ok_from[2 * cx0 + extra] = ok ? 1 : 0;
+          any = any || (ok && used[2 * cx0 + extra]);
+        }
+      }
+      ++bands;
+      last_cy0 = cy0;
+      last_cy1 = cy1;
+    }
+    ws_->gate_row_band[j] = static_cast<int16_t>(bands - 1);
+  }
+  return any;
+}
+
+Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales, const DepthGate* gate) {
   if (!ready_) return Status::kNotInitialised;
   if (out == nullptr || !image.IsValid() || scales.first < 0 || scales.end <= scales.first) {
     return Status::kInvalidArgument;
   }
   if (image.width() > kMaxImageWidth || image.height() > kMaxImageHeight) return Status::kCapacityExceeded;
+  if (gate != nullptr &&
+      (!gate->disparity.IsValid() || gate->x0 < 0 || gate->y0 < 0 ||
+       gate->x0 > gate->disparity.width() - image.width() || gate->y0 > gate->disparity.height() - image.height() ||
+       gate->baseline_um < 10'000 || gate->baseline_um > 1'000'000 || gate->min_face_mm < 10 ||
+       gate->max_face_mm > 2000 || gate->min_face_mm >= gate->max_face_mm || gate->saturated_q4 < 1 ||
+       gate->saturated_q4 > 32767 || gate->unknown_width_px < 0 || gate->unknown_width_px > kMaxImageWidth)) {
+    return Status::kInvalidArgument;
+  }
   const Cascade& c = *cascade_;
   const int32_t img_w = image.width(), img_h = image.height();
+  if (gate != nullptr) BuildGateCells(*gate, img_w, img_h);
   const int32_t max_w = params_.max_width > 0 ? params_.max_width : img_w;
   const int32_t max_h = params_.max_height > 0 ? params_.max_height : img_h;
   int32_t n = 0, scanned = 0;
@@ -422,20 +553,28 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan 
     const int32_t sw = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_w) << 32, static_cast<int64_t>(f_now)));
     const int32_t sh = static_cast<int32_t>(RoundedDiv(static_cast<int64_t>(img_h) << 32, static_cast<int64_t>(f_now)));
     if (sw < c.window_width || sh < c.window_height) continue;
+    const int32_t step = f_now >= 2 * kOneQ32 ? 1 : 2;
+    const int32_t nx = sw + 1 - c.window_width;
+    const int32_t ny = sh + 1 - c.window_height;
+    if (gate != nullptr && !GateScale(*gate, img_w, img_h, f_now, win_w, win_h, nx, ny, step)) continue;
     GrayView scaled(ws_->pyramid, sw, sh);
     HPE_RETURN_IF_ERROR(ResizeBilinearU8(image, scaled));
     integral_built_ = false;
     HPE_RETURN_IF_ERROR(ComputeIntegral(ConstGrayView(scaled), &ws_->integral));
     integral_built_ = true;
-    const int32_t step = f_now >= 2 * kOneQ32 ? 1 : 2;
-    const int32_t nx = sw + 1 - c.window_width;
-    const int32_t ny = sh + 1 - c.window_height;
     const int32_t lanes = lanes_ != nullptr ? lanes_->lanes : 0;
     int32_t lane_r[16];
     for (int32_t y = 0; y < ny; y += step) {
       const size_t row = static_cast<size_t>(y) * kIntegralStride;
+      // The gate's verdicts of this row's windows x = i * step: ok[code[i]].
+      const uint8_t* ok = gate != nullptr ? ws_->gate_band_ok[ws_->gate_row_band[y / step]] : nullptr;
+      const int16_t* code = ws_->gate_code;
       int32_t x = 0;
       while (x < nx) {
+        if (ok != nullptr && ok[code[x / step]] == 0) {
+          x += step;
+          continue;
+        }
         // Each window's verdict is its own: the lanes evaluate the windows
         // x, x + step, ... together, and the scan then walks them in order,
         // skipping as the scalar scan does (a skipped window's verdict is
@@ -450,8 +589,12 @@ Status FaceDetector::Detect(ConstGrayView image, FaceDetections* out, ScaleSpan 
         }
         int32_t i = 0;
         while (i < got) {
-          ++scanned;
           const int32_t xi = x + i * step;
+          if (ok != nullptr && ok[code[xi / step]] == 0) {  // not a window of this scan
+            ++i;
+            continue;
+          }
+          ++scanned;
           const int32_t r = lane_r[i];
           if (r > 0) {
             if (n < kMaxFaceCandidates) {

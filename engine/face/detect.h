@@ -103,12 +103,68 @@ struct GroupScratch {
 Status GroupFaceRects(const Rect* rects, int32_t n, int32_t min_neighbors, GroupScratch* scratch,
                       FaceDetections* out);
 
+// A depth gate for Detect: a window is scanned only where the frame's
+// disparity allows a face of its size. The scanned image is cut into cells of
+// kGateCellPx x kGateCellPx pixels; a cell's value is the median (the lower
+// one of an even count) of the valid disparities (> 0) of every other pixel
+// of every other row (the cell's rows and columns 0, 2, 4, ...) when at least
+// a quarter of those samples are valid, else none. A window W x H pixels at
+// (X, Y) in the scanned image is looked at on the grid of cells 8 x 2^l
+// pixels wide, l < kGateLevels the largest with 8 x 2^l <= W / 4 (each such
+// cell covering 2^l x 2^l cells): over the cells that its inner half
+// [X + W/4, X + W/4 + W/2) x [Y + H/4, Y + H/4 + H/2) touches (the part of a
+// face box whose median VerifyFaceByDepth measures; that median lies between
+// the lowest and the highest of its parts' medians). It is scanned when the
+// range [lowest, highest] of the values of the 8-pixel cells they cover meets
+// the window's band [floor(16 W B / max_face_mm), ceil(16 W B / min_face_mm)]
+// (1/16 px, B the baseline in mm: the disparities at which a face min..max
+// mm wide is W pixels wide), a highest value >= saturated_q4 counting as
+// reaching every larger disparity (the face may be nearer than the matcher
+// sees). When none of those cells has a value, the window is skipped too (the
+// depth check needs a quarter of the inner half valid), unless it is wider
+// than unknown_width_px: a face nearer than the matcher's range has no
+// measured disparity at all. Skipped windows are neither evaluated nor
+// counted in windows_scanned; a scale none of whose windows is allowed is not
+// resized.
+inline constexpr int32_t kGateCellPx = 8;
+inline constexpr int32_t kGateLevels = 4;
+inline constexpr int32_t kMaxGateCols = (kMaxImageWidth + kGateCellPx - 1) / kGateCellPx;
+inline constexpr int32_t kMaxGateRows = (kMaxImageHeight + kGateCellPx - 1) / kGateCellPx;
+// Level l of the gate's cells: at most GateCols(l) x GateRows(l) of them,
+// stored row by row from GateCellsBefore(l).
+constexpr int32_t GateCols(int32_t l) { return (kMaxGateCols + (1 << l) - 1) >> l; }
+constexpr int32_t GateRows(int32_t l) { return (kMaxGateRows + (1 << l) - 1) >> l; }
+constexpr int32_t GateCellsBefore(int32_t l) { return l == 0 ? 0 : GateCellsBefore(l - 1) + GateCols(l - 1) * GateRows(l - 1); }
+struct DepthGate {
+  // Disparity (1/16 px) whose pixel (x0 + x, y0 + y) lies under the scanned
+  // image's pixel (x, y); it must cover the whole scanned image. Values <= 0
+  // (e.g. stereo::kInvalidDisparity) are invalid.
+  ImageView<const int16_t> disparity;
+  int32_t x0 = 0, y0 = 0;
+  int32_t baseline_um = 0;                   // 10'000 .. 1'000'000
+  int32_t min_face_mm = 75, max_face_mm = 312;  // 10 .. 2000, min < max
+  int32_t saturated_q4 = 32767;              // 1 .. 32767
+  int32_t unknown_width_px = 0;              // 0 .. kMaxImageWidth (0: every window scans such cells)
+};
+
 // The detector's per-frame working memory at this build's capacity.
 struct DetectScratch {
   uint8_t pyramid[static_cast<size_t>(kMaxImageWidth) * kMaxImageHeight];
   IntegralImage integral;
   Rect candidates[kMaxFaceCandidates];
   GroupScratch group;
+  // The depth gate: per level and cell the lowest and highest median (lo >
+  // hi: none); per column the lowest
+  // and highest median of the cell rows under a window row; per scale each
+  // window column's code (2 x first cell of its inner half + 1 if it reaches
+  // one cell further), each row's band of cell rows and per band the
+  // verdict (1 scan, 0 skip) of each code.
+  int16_t gate_lo[GateCellsBefore(kGateLevels)];
+  int16_t gate_hi[GateCellsBefore(kGateLevels)];
+  int16_t gate_col_min[kMaxGateCols], gate_col_max[kMaxGateCols];
+  int16_t gate_code[kMaxImageWidth / 2 + 1];
+  int16_t gate_row_band[kMaxImageHeight / 2 + 1];
+  uint8_t gate_band_ok[2 * kMaxGateRows][2 * kMaxGateCols];  // (first, last) cell rows step up at most 2 x rows - 1 times
 };
 
 class FaceDetector {
@@ -124,7 +180,10 @@ class FaceDetector {
   // kMaxImageHeight. kNotInitialised before a successful Init.
   // scales: only the scales in the span are scanned (grouping sees only
   // their candidates); first < end, first >= 0.
-  Status Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales = ScaleSpan{});
+  // gate: nullptr or a depth gate (DepthGate) of the image; kInvalidArgument
+  // when its values are out of range or its map does not cover the image.
+  Status Detect(ConstGrayView image, FaceDetections* out, ScaleSpan scales = ScaleSpan{},
+                const DepthGate* gate = nullptr);
 
   // Splits the scan of a width x height image into `parts` (1..kMaxScanParts)
   // spans of consecutive scales with about equal work (windows scanned,
@@ -168,6 +227,11 @@ class FaceDetector {
   // past the last scale.
   bool ScaleWindows(int32_t w, int32_t h, uint64_t f, int64_t* windows) const;
   int32_t EvalAt(const uint32_t* ps, const uint64_t* pq) const;
+  void BuildGateCells(const DepthGate& gate, int32_t w, int32_t h);
+  // The gate's codes, bands and verdicts of one scale; false when it
+  // allows none of the scale's windows.
+  bool GateScale(const DepthGate& gate, int32_t img_w, int32_t img_h, uint64_t f, int32_t win_w, int32_t win_h,
+                    int32_t nx, int32_t ny, int32_t step);
   int32_t NodeGoesLeft(const CompiledNode& n, const uint32_t* ps, int64_t nfq) const;
   const Cascade* cascade_ = nullptr;
   DetectParams params_;

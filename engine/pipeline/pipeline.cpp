@@ -26,7 +26,7 @@ constexpr StageMemory kStages[Pipeline::kPlanRows - 1] = {
     {"stereo", stereo::StereoMatcher::PersistentBytes(), stereo::StereoMatcher::ScratchBytes(),
      "matcher state | prefiltered pair, census rings, column sums, census cost ring, speckle queue"},
     {"face.detect", face::FaceDetector::PersistentBytes(), face::FaceDetector::ScratchBytes(),
-     "compiled cascade | pyramid level, integral + squared integral, candidates, grouping"},
+     "compiled cascade | pyramid level, integral + squared integral, candidates, grouping, depth gate cells"},
     {"face.track", face::FaceTracker::PersistentBytes(), face::FaceTracker::ScratchBytes(),
      "skin model, head mask, silhouette cells, blob table, neck cuts | probability map, closing, blob labels, row profile"},
     {"pose", sizeof(pose::PoseEstimator) + sizeof(filter::PoseFilter) + sizeof(filter::LookingDetector), 0,
@@ -322,7 +322,26 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
       scales = detector_.SpanForWidths(PixelsOfMm(geometry_, config_.detect_roi_min_face_mm, last_head_z_mm_),
                                        PixelsOfMm(geometry_, config_.detect_roi_max_face_mm, last_head_z_mm_));
     }
-    HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_, scales));
+    // The whole frame's scan skips the windows where the depth allows no face
+    // of their size (the scan around a tracked head has only such scales).
+    face::DepthGate gate;
+    const bool gated = config_.detect_depth_gate && !detect_roi;
+    if (gated) {
+      gate.disparity = ImageView<const int16_t>(disparity_, width_, height_);
+      gate.x0 = region.x;
+      gate.y0 = region.y;
+      gate.baseline_um = geometry_.baseline_um;
+      gate.min_face_mm = config_.detect_roi_min_face_mm;
+      gate.max_face_mm = config_.detect_roi_max_face_mm;
+      // A pixel short of the nearest disparity the matcher can give, and the
+      // window widths that could be a face nearer than it (FaceCheckParams:
+      // such a face has no measured disparity).
+      const int32_t nearest_mm = wide_ ? near_nearest_mm_ : normal_nearest_mm_;
+      gate.saturated_q4 = Max(1, DisparityQ4(geometry_, nearest_mm) - stereo::kDisparityOne);
+      gate.unknown_width_px = Min(kMaxImageWidth, PixelsOfMm(geometry_, config_.face.face_check.typical_face_width_mm,
+                                                             nearest_mm));
+    }
+    HPE_RETURN_IF_ERROR(detector_.Detect(view, &detections_, scales, gated ? &gate : nullptr));
     for (int32_t i = 0; i < detections_.count; ++i) {  // back to whole-image coordinates
       detections_.faces[i].x += region.x;
       detections_.faces[i].y += region.y;

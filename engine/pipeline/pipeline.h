@@ -21,7 +21,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 8 587 320 bytes at 640x480, 3 504 600 at 320x240.
+// total (static_assert in pipeline.cpp): 8 633 496 bytes at 640x480, 3 516 536 at 320x240.
 #pragma once
 
 #include <cstddef>
@@ -102,6 +102,10 @@ struct PipelineConfig {
   // quarter wider each way (the raw windows that grouping averages scatter
   // around the face's box). 10..2000, min < max.
   int32_t detect_roi_min_face_mm = 75, detect_roi_max_face_mm = 312;
+  // A whole-frame scan of the detector skips the windows over which this
+  // frame's disparity allows no face of the window's size (of those same
+  // 75..312 mm; face::DepthGate): the depth check would refuse them.
+  bool detect_depth_gate = true;
   // A whole-frame scan is spread over this many whole-frame detections (the
   // consecutive frames of a search, or every full_detect_every-th frame while
   // tracking), each scanning a span of consecutive scales with about 1 /

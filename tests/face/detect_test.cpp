@@ -427,5 +427,151 @@ TEST(CascadeDetect, ScanSpreadOverScaleSpans) {
   EXPECT_EQ(g_faces.windows_scanned, 0);
 }
 
+// The depth gate (DepthGate): a plain reimplementation of its documented rule
+// (cell medians by std::sort, each window's inner half, its band) as the
+// oracle. On a textured scene under a disparity map with a region where
+// faces of 24..34 px fit, a far region where none does, a saturated region
+// (nearer than the matcher sees), an invalid one and a column of noise, the
+// gated scan's raw windows are all allowed by the oracle, every ungated raw
+// window the oracle allows is found gated too (a window the gate skips can
+// no longer make the scan skip its neighbour, so the gated scan may find
+// more), it scans fewer windows, and the scalar and lane paths agree.
+TEST(CascadeDetect, DepthGateScansOnlyWindowsWhereAFaceOfTheirSizeFits) {
+  const std::string missing = LoadFrontalFace();
+  if (!missing.empty()) GTEST_SKIP() << missing << ": skipped";
+  constexpr int32_t kW = 320, kH = 240;
+  const std::vector<uint8_t> img = TexturedScene(kW, kH, 4242);
+  const ConstGrayView view(img.data(), kW, kH);
+  // The map is larger than the image: the scanned image is its part at (16, 8).
+  constexpr int32_t kMapW = kW + 32, kMapH = kH + 16, kX0 = 16, kY0 = 8;
+  std::vector<int16_t> map(static_cast<size_t>(kMapW) * kMapH, -32768);
+  uint32_t rng = 99;
+  for (int32_t y = 0; y < kMapH; ++y) {
+    for (int32_t x = 0; x < kMapW; ++x) {
+      const int32_t ix = x - kX0;
+      int16_t v = -32768;
+      if (ix < 100) v = 160;              // 10 px: faces 8..35 px wide fit (B 90 mm)
+      else if (ix < 180) v = 32;          // 2 px: none
+      else if (ix < 240) v = 480;         // 30 px, saturated: open upward
+      else if (ix < 280) v = -32768;      // invalid
+      else {                              // noise: 1..40 px, a third invalid
+        rng = rng * 1664525u + 1013904223u;
+        const uint32_t r = rng >> 16;
+        v = r % 3 == 0 ? int16_t{-32768} : static_cast<int16_t>(16 + (r % 625));
+      }
+      map[static_cast<size_t>(y) * kMapW + x] = v;
+    }
+  }
+  DepthGate gate;
+  gate.disparity = ImageView<const int16_t>(map.data(), kMapW, kMapH);
+  gate.x0 = kX0;
+  gate.y0 = kY0;
+  gate.baseline_um = 90'000;
+  gate.saturated_q4 = 470;
+  gate.unknown_width_px = 60;
+
+  // The oracle.
+  const int32_t gw = (kW + kGateCellPx - 1) / kGateCellPx, gh = (kH + kGateCellPx - 1) / kGateCellPx;
+  std::vector<int32_t> median(static_cast<size_t>(gw) * gh, 0);
+  for (int32_t cy = 0; cy < gh; ++cy) {
+    for (int32_t cx = 0; cx < gw; ++cx) {
+      std::vector<int32_t> v;
+      int32_t samples = 0;
+      for (int32_t y = cy * kGateCellPx; y < std::min(kH, (cy + 1) * kGateCellPx); y += 2) {
+        for (int32_t x = cx * kGateCellPx; x < std::min(kW, (cx + 1) * kGateCellPx); x += 2) {
+          ++samples;
+          const int32_t d = map[static_cast<size_t>(y + kY0) * kMapW + x + kX0];
+          if (d > 0) v.push_back(d);
+        }
+      }
+      std::sort(v.begin(), v.end());
+      if (!v.empty() && 4 * static_cast<int32_t>(v.size()) >= samples) median[cy * gw + cx] = v[(v.size() - 1) / 2];
+    }
+  }
+  auto allowed = [&](const Rect& r) {
+    int32_t level = 0;
+    while (level + 1 < kGateLevels && (kGateCellPx << (level + 1)) <= r.w / 4) ++level;
+    const int32_t cell = kGateCellPx << level, k = 1 << level;
+    const int32_t lw = (kW + cell - 1) / cell, lh = (kH + cell - 1) / cell;
+    const int32_t x0 = r.x + r.w / 4, x1 = x0 + r.w / 2 - 1, y0 = r.y + r.h / 4, y1 = y0 + r.h / 2 - 1;
+    const int32_t cx0 = std::min(x0 / cell, lw - 1), cx1 = std::min(x1 / cell, lw - 1);
+    const int32_t cy0 = std::min(y0 / cell, lh - 1), cy1 = std::min(y1 / cell, lh - 1);
+    int32_t lo = 1 << 30, hi = -1;
+    for (int32_t cy = cy0 * k; cy < std::min((cy1 + 1) * k, gh); ++cy) {
+      for (int32_t cx = cx0 * k; cx < std::min((cx1 + 1) * k, gw); ++cx) {
+        const int32_t m = median[cy * gw + cx];
+        if (m == 0) continue;
+        lo = std::min(lo, m);
+        hi = std::max(hi, m);
+      }
+    }
+    if (hi < 0) return r.w > gate.unknown_width_px;
+    const double band_lo = std::floor(16.0 * r.w * 90.0 / gate.max_face_mm);
+    const double band_hi = std::ceil(16.0 * r.w * 90.0 / gate.min_face_mm);
+    return lo <= band_hi && (hi >= band_lo || hi >= gate.saturated_q4);
+  };
+  auto key = [](const Rect& r) { return std::to_string(r.x) + "," + std::to_string(r.y) + "," + std::to_string(r.w); };
+
+  DetectParams p;
+  p.min_neighbors = 0;
+  ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+  ASSERT_EQ(g_detector.Detect(view, &g_faces), Status::kOk);
+  std::set<std::string> ungated_allowed;
+  int32_t ungated_refused = 0;
+  for (int32_t i = 0; i < g_faces.count; ++i) {
+    if (allowed(g_faces.faces[i])) {
+      ungated_allowed.insert(key(g_faces.faces[i]));
+    } else {
+      ++ungated_refused;
+    }
+  }
+  const int32_t ungated_scanned = g_faces.windows_scanned;
+  std::printf("[ ungated: %zu raw windows allowed, %d refused ]\n", ungated_allowed.size(), ungated_refused);
+  ASSERT_GE(ungated_allowed.size(), 10u);
+  ASSERT_GE(ungated_refused, 5);
+  std::vector<std::string> gated[2];
+  int32_t scanned[2] = {0, 0};
+  for (int32_t reference = 0; reference < 2; ++reference) {
+    p.reference_kernels = reference == 1;
+    ASSERT_EQ(g_detector.Init(&g_cascade, p), Status::kOk);
+    ASSERT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{}, &gate), Status::kOk);
+    std::set<std::string> found;
+    for (int32_t i = 0; i < g_faces.count; ++i) {
+      EXPECT_TRUE(allowed(g_faces.faces[i])) << key(g_faces.faces[i]);
+      found.insert(key(g_faces.faces[i]));
+      gated[reference].push_back(key(g_faces.faces[i]));
+    }
+    for (const std::string& k : ungated_allowed) EXPECT_EQ(found.count(k), 1u) << k;
+    scanned[reference] = g_faces.windows_scanned;
+  }
+  EXPECT_EQ(gated[0], gated[1]);
+  EXPECT_EQ(scanned[0], scanned[1]);
+  EXPECT_LT(scanned[0], ungated_scanned * 3 / 4);
+  std::printf("[ gated: %d of %d windows scanned, %zu raw windows ]\n", scanned[0], ungated_scanned, gated[0].size());
+
+  // Nothing anywhere: nothing scanned (no scale is resized either).
+  std::vector<int16_t> far(map.size(), 16);
+  DepthGate none = gate;
+  none.disparity = ImageView<const int16_t>(far.data(), kMapW, kMapH);
+  ASSERT_EQ(g_detector.Detect(view, &g_faces, ScaleSpan{}, &none), Status::kOk);
+  EXPECT_EQ(g_faces.windows_scanned, 0);
+  EXPECT_EQ(g_faces.count, 0);
+
+  // Refused: a map that does not cover the image, values out of range.
+  auto refused = [&](auto change) {
+    DepthGate g = gate;
+    change(&g);
+    return g_detector.Detect(view, &g_faces, ScaleSpan{}, &g) == Status::kInvalidArgument;
+  };
+  EXPECT_TRUE(refused([](DepthGate* g) { g->x0 = 33; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->y0 = -1; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->disparity = ImageView<const int16_t>(); }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->baseline_um = 9'999; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->min_face_mm = 312; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->max_face_mm = 2001; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->saturated_q4 = 0; }));
+  EXPECT_TRUE(refused([](DepthGate* g) { g->unknown_width_px = kMaxImageWidth + 1; }));
+}
+
 }  // namespace
 }  // namespace hpe::face

@@ -599,6 +599,54 @@ TEST(PipelineDemo, DetectorLaneKernelsFindTheSameWindowsOnTheDemo) {
   EXPECT_GT(accepted, 20) << "the demo's faces leave windows accepted by every stage";
 }
 
+// The depth gate of the whole-frame scans (PipelineConfig::detect_depth_gate,
+// face::DepthGate) on the demo: with it and without it every frame's result
+// is the same (status, head box, distance, source), while the whole-frame
+// scans run fewer windows.
+TEST(PipelineDemo, DepthGateKeepsEveryHeadAndScansFewerWindows) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  std::vector<tools::FrameImages> frames(ds.frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) ASSERT_TRUE(tools::ReadFrameImages(ds.frames[i], &frames[i], &err)) << err;
+  std::vector<PoseResult> out[2];
+  int64_t windows[2] = {0, 0};
+  int32_t whole_scans = 0;
+  for (int32_t gated = 0; gated < 2; ++gated) {
+    PipelineConfig cfg = tools::RunPipelineConfig();
+    ASSERT_TRUE(cfg.detect_depth_gate) << "the gate is on by default";
+    cfg.detect_depth_gate = gated == 1;
+    ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      PoseResult r;
+      ASSERT_EQ(tools::ProcessFrame(&g_config_pipeline, frames[k], static_cast<int64_t>(k) * 66666, &r), Status::kOk);
+      if (r.detector_ran && !r.detector_roi) {
+        windows[gated] += g_config_pipeline.detections().windows_scanned;
+        whole_scans += gated;
+      }
+      out[gated].push_back(r);
+    }
+  }
+  ASSERT_GT(whole_scans, 5);
+  int32_t heads = 0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const PoseResult& a = out[0][k];
+    const PoseResult& b = out[1][k];
+    EXPECT_EQ(a.status, b.status) << "frame " << k;
+    EXPECT_EQ(a.head_found, b.head_found) << "frame " << k;
+    EXPECT_EQ(a.head_box, b.head_box) << "frame " << k;
+    EXPECT_EQ(a.head_z_mm, b.head_z_mm) << "frame " << k;
+    EXPECT_EQ(a.head_source, b.head_source) << "frame " << k;
+    EXPECT_EQ(a.faces_detected, b.faces_detected) << "frame " << k;
+    heads += b.head_found ? 1 : 0;
+  }
+  EXPECT_GE(heads, 55);
+  EXPECT_LT(windows[1] * 10, windows[0] * 9) << windows[1] << " of " << windows[0] << " windows";
+  RecordProperty("windows_ungated", std::to_string(windows[0]));
+  RecordProperty("windows_gated", std::to_string(windows[1]));
+}
+
 // The soak: the demo looped (HPE_SOAK_FRAMES frames, default 10^4 in the
 // host release build) through one pipeline that is never reset, timestamps
 // running on: no allocation in any frame, and every loop after the first

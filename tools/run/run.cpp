@@ -455,6 +455,10 @@ int RunRun(int argc, char** argv) {
               "while a head is tracked by its depth silhouette (no skin model yet), the seed detector's scan around "
               "it runs every N-th frame",
               &cfg.detect_roi_every, 1, 16);
+  args.Choice("--detect-gate",
+              "the seed detector's windows: depth (only where this frame's disparity allows a face of the window's "
+              "size) or all",
+              &cfg.detect_depth_gate, {{"depth", true}, {"all", false}});
   args.Choice("--search-stereo",
               "stereo while no head is tracked: half (the pair halved in size, an eighth of the work) or full",
               &cfg.coarse_search, {{"half", true}, {"full", false}});
