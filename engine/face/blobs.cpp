@@ -1,5 +1,7 @@
 #include "engine/face/blobs.h"
 
+#include <cstring>
+
 #include "engine/core/rounding.h"
 
 namespace hpe::face {
@@ -60,17 +62,26 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
   uint32_t next = 1;
   ws_->parent[0] = 0;
   const int32_t step = params.max_disparity_step_q4;
+  // The foreground's bounding rows and columns: outside them every label is 0.
+  int32_t fx0 = width_, fx1 = -1, fy0 = height_, fy1 = -1;
   for (int32_t y = 0; y < height_; ++y) {
     const uint8_t* m = mask.Row(y);
     uint32_t* row = ws_->labels + static_cast<size_t>(y) * w;
     const uint32_t* up = y > 0 ? row - w : nullptr;
     const int16_t* drow = disparity ? disparity->Row(y) : nullptr;
     const int16_t* dup = disparity && y > 0 ? disparity->Row(y - 1) : nullptr;
+    std::memset(row, 0, w * sizeof(uint32_t));
     for (int32_t x = 0; x < width_; ++x) {
       if (m[x] == 0) {
-        row[x] = 0;
+        // Background runs eight mask bytes at a time (their labels are the 0s above).
+        uint64_t eight;
+        while (x + 9 <= width_ && (std::memcpy(&eight, m + x + 1, 8), eight == 0)) x += 8;
         continue;
       }
+      fx0 = x < fx0 ? x : fx0;
+      fx1 = x > fx1 ? x : fx1;
+      fy0 = y < fy0 ? y : fy0;
+      fy1 = y;
       // Depth-aware: neighbours join when both disparities are valid and
       // close, or both invalid. (Invalid pixels gather at depth edges, where
       // the left-right check removes occlusions: letting them join anything
@@ -116,11 +127,13 @@ Status BlobExtractor::Label(ConstGrayView mask, const ImageView<const int16_t>* 
 
   // Area per root.
   for (uint32_t i = 0; i < next; ++i) ws_->area[i] = 0;
-  const size_t npix = w * static_cast<size_t>(height_);
-  for (size_t i = 0; i < npix; ++i) {
-    if (ws_->labels[i]) {
-      ws_->labels[i] = Find(ws_->labels[i]);
-      ++ws_->area[ws_->labels[i]];
+  for (int32_t y = fy0; y <= fy1; ++y) {
+    uint32_t* row = ws_->labels + static_cast<size_t>(y) * w;
+    for (int32_t x = fx0; x <= fx1; ++x) {
+      if (row[x]) {
+        row[x] = Find(row[x]);
+        ++ws_->area[row[x]];
+      }
     }
   }
 
