@@ -17,12 +17,12 @@ presets=("$@")
 [ ${#presets[@]} -gt 0 ] || presets=(host host-asan aarch64 armhf fuzz)
 jobs=${HPE_JOBS:-$(nproc)}
 
-# The whole run needs about 3 GB at its peak (builds, the demo, one rendered
+# The whole run needs about 1.7 GB at its peak (builds, the demo, one rendered
 # set at a time: the tests remove a set that passed). Say so before a full disk
 # turns into failing tests.
 free_kb=$(df -Pk . | awk 'NR == 2 { print $4 }')
 if [ -n "$free_kb" ] && [ "$free_kb" -lt 4000000 ]; then
-  echo "warning: only $((free_kb / 1024)) MB free under $PWD; the tests need about 3 GB" >&2
+  echo "warning: only $((free_kb / 1024)) MB free under $PWD; the tests need about 2 GB" >&2
 fi
 
 summary=()

@@ -67,7 +67,9 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(stereo::ValidateParams(stereo));
   HPE_RETURN_IF_ERROR(face::ValidateDetectParams(detect));
   HPE_RETURN_IF_ERROR(face.Validate());
-  if (roi_margin_heads < 0 || roi_margin_heads > 8) return Status::kInvalidArgument;
+  if (roi_margin_heads < 0 || roi_margin_heads > 8 || roi_above_pct < 0 || roi_above_pct > 100) {
+    return Status::kInvalidArgument;
+  }
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
   if (near_mm < 100 || near_mm > 20000 || far_mm <= near_mm || far_mm > 20000) return Status::kInvalidArgument;
   if (near_fallback_mm != 0 && (near_fallback_mm < 100 || near_fallback_mm >= near_mm)) return Status::kInvalidArgument;
@@ -205,7 +207,11 @@ Rect GrownInside(const Rect& box, int32_t mx, int32_t my, int32_t w, int32_t h) 
 
 Rect Pipeline::StereoRegion() const {
   const int32_t m = config_.roi_margin_heads;
-  return GrownInside(last_head_, m * last_head_.w, m * last_head_.h, width_, height_);
+  const Rect& h = last_head_;
+  const int32_t above = m * h.h * config_.roi_above_pct / 100;
+  const int32_t x0 = Max(h.x - m * h.w, 0), y0 = Max(h.y - above, 0);
+  const int32_t x1 = Min(h.x + h.w + m * h.w, width_), y1 = Min(h.y + h.h + m * h.h, height_);
+  return Rect{x0, y0, x1 - x0, y1 - y0};
 }
 
 Rect Pipeline::DetectRegion() const {

@@ -135,6 +135,11 @@ struct PipelineConfig {
   // head widths on each side (and as much below, for the body). 0 = always
   // the full frame. 0..8.
   int32_t roi_margin_heads = 1;
+  // Above the head the region reaches only this percentage of that margin:
+  // what the stages look at above a head (the silhouette's and the face
+  // check's background above it) lies within half a head height of its top.
+  // 100 = as far as the sides and below. 0..100.
+  int32_t roi_above_pct = 50;
   // Looking at the robot: the filtered face direction within this cone of
   // the line from the head to the camera (filter/looking.h).
   filter::LookingParams looking;

@@ -466,6 +466,10 @@ int RunRun(int argc, char** argv) {
               "a head found on the half-size search map: full (checked at full size in the same frame, reported only "
               "if its depth holds) or none",
               &cfg.confirm_coarse_heads, {{"full", true}, {"none", false}});
+  args.Option("--region-above", "PCT",
+              "while tracking, the stereo region reaches PCT % of a head height above the head (a whole one at the "
+              "sides and below)",
+              &cfg.roi_above_pct, 0, 100);
   args.Choice("--region-claimants",
               "the left-right check of the stereo region around a tracked head: inside (only the region's pixels "
               "claim right pixels, cheaper) or all (as the full frame)",
