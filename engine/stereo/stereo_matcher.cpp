@@ -178,7 +178,7 @@ void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0,
 // (a + 2b + c) vertically, then [1 2 1] horizontally, (sum + 8) >> 4: the
 // rounded 3x3 binomial mean (the sum is non-negative, so this is the core
 // rounding rule), 0..255.
-void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst) {
+void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst) {
   const int32_t w = src.width();
   const int32_t h = src.height();
   const uint8_t* a = src.Row(Max(y - 1, 0));
@@ -189,13 +189,13 @@ void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, uint8_t* dst) {
     dst[0] = static_cast<uint8_t>(RoundingShiftRight32(4 * v(0), 4));
     return;
   }
-  dst[0] = static_cast<uint8_t>(RoundingShiftRight32(3 * v(0) + v(1), 4));
-  for (int32_t x = 1; x < w - 1; ++x) {
+  if (x0 == 0) dst[0] = static_cast<uint8_t>(RoundingShiftRight32(3 * v(0) + v(1), 4));
+  for (int32_t x = Max(x0, 1); x <= Min(x1, w - 2); ++x) {
     const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
                       (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
     dst[x] = static_cast<uint8_t>(RoundingShiftRight32(s, 4));
   }
-  dst[w - 1] = static_cast<uint8_t>(RoundingShiftRight32(v(w - 2) + 3 * v(w - 1), 4));
+  if (x1 == w - 1) dst[w - 1] = static_cast<uint8_t>(RoundingShiftRight32(v(w - 2) + 3 * v(w - 1), 4));
 }
 
 Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView<int16_t> disparity,
@@ -287,8 +287,10 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     const uint8_t* rows_r[7];
     if (smooth) {
       for (; smooth_next <= Min(y + 3, h - 1); ++smooth_next) {
-        SmoothRow(left, smooth_next, ws_->smooth_l[smooth_next & (kSmoothRing - 1)]);
-        SmoothRow(right, smooth_next, ws_->smooth_r[smooth_next & (kSmoothRing - 1)]);
+        // Only the columns the census rows read: 4 either side of theirs, inside the image.
+        SmoothRow(left, smooth_next, Max(sx0 - 4, 0), Min(sx1 + 4, w - 1), ws_->smooth_l[smooth_next & (kSmoothRing - 1)]);
+        SmoothRow(right, smooth_next, Max(rx0 - 4, 0), Min(rx1 + 4, w - 1),
+                  ws_->smooth_r[smooth_next & (kSmoothRing - 1)]);
       }
     }
     for (int32_t i = 0; i < 7; ++i) {
