@@ -134,7 +134,9 @@ inline constexpr int32_t kMaxGateRows = (kMaxImageHeight + kGateCellPx - 1) / kG
 // stored row by row from GateCellsBefore(l).
 constexpr int32_t GateCols(int32_t l) { return (kMaxGateCols + (1 << l) - 1) >> l; }
 constexpr int32_t GateRows(int32_t l) { return (kMaxGateRows + (1 << l) - 1) >> l; }
-constexpr int32_t GateCellsBefore(int32_t l) { return l == 0 ? 0 : GateCellsBefore(l - 1) + GateCols(l - 1) * GateRows(l - 1); }
+constexpr int32_t GateCellsBefore(int32_t l) {
+  return l == 0 ? 0 : GateCellsBefore(l - 1) + GateCols(l - 1) * GateRows(l - 1);
+}
 struct DepthGate {
   // Disparity (1/16 px) whose pixel (x0 + x, y0 + y) lies under the scanned
   // image's pixel (x, y); it must cover the whole scanned image. Values <= 0
@@ -154,17 +156,17 @@ struct DetectScratch {
   Rect candidates[kMaxFaceCandidates];
   GroupScratch group;
   // The depth gate: per level and cell the lowest and highest median (lo >
-  // hi: none); per column the lowest
-  // and highest median of the cell rows under a window row; per scale each
-  // window column's code (2 x first cell of its inner half + 1 if it reaches
-  // one cell further), each row's band of cell rows and per band the
-  // verdict (1 scan, 0 skip) of each code.
+  // hi: none); per column the lowest and highest of the cell rows under a
+  // window row; per scale each window column's code (2 x the first cell of
+  // its inner half, + 1 if it reaches one cell further), each window row's
+  // band of cell rows, and per band the verdict (1 scan, 0 skip) of each
+  // code. (First and last cell rows only step up: at most 2 x rows - 1 bands.)
   int16_t gate_lo[GateCellsBefore(kGateLevels)];
   int16_t gate_hi[GateCellsBefore(kGateLevels)];
   int16_t gate_col_min[kMaxGateCols], gate_col_max[kMaxGateCols];
   int16_t gate_code[kMaxImageWidth / 2 + 1];
   int16_t gate_row_band[kMaxImageHeight / 2 + 1];
-  uint8_t gate_band_ok[2 * kMaxGateRows][2 * kMaxGateCols];  // (first, last) cell rows step up at most 2 x rows - 1 times
+  uint8_t gate_band_ok[2 * kMaxGateRows][2 * kMaxGateCols];
 };
 
 class FaceDetector {
@@ -231,7 +233,7 @@ class FaceDetector {
   // The gate's codes, bands and verdicts of one scale; false when it
   // allows none of the scale's windows.
   bool GateScale(const DepthGate& gate, int32_t img_w, int32_t img_h, uint64_t f, int32_t win_w, int32_t win_h,
-                    int32_t nx, int32_t ny, int32_t step);
+                 int32_t nx, int32_t ny, int32_t step);
   int32_t NodeGoesLeft(const CompiledNode& n, const uint32_t* ps, int64_t nfq) const;
   const Cascade* cascade_ = nullptr;
   DetectParams params_;
