@@ -484,7 +484,7 @@ bool FaceDetector::GateScale(const DepthGate& gate, int32_t img_w, int32_t img_h
   for (int32_t j = 0; j < rows; ++j) {
     const int32_t iy = RoundQ32(static_cast<uint64_t>(j * step) * f) + win_h / 4;
     const int32_t cy0 = Min(iy / cell, gh - 1), cy1 = Min((iy + win_h / 2 - 1) / cell, gh - 1);
-    if (cy0 != last_cy0 || cy1 != last_cy1) {  // new cell rows: per column the range, per code the verdict
+    if (cy0 != last_cy0 || cy1 != last_cy1) {  // other cell rows: per column the range, per code the verdict
       const int16_t* lo_l = ws_->gate_lo + GateCellsBefore(l);
       const int16_t* hi_l = ws_->gate_hi + GateCellsBefore(l);
       for (int32_t cx = 0; cx < gw; ++cx) {

@@ -195,11 +195,11 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
 
 namespace {
 
-// `box` grown by mx on the left and right and my above and below, clipped to
-// the w x h image.
-Rect GrownInside(const Rect& box, int32_t mx, int32_t my, int32_t w, int32_t h) {
-  const int32_t x0 = Max(box.x - mx, 0), y0 = Max(box.y - my, 0);
-  const int32_t x1 = Min(box.x + box.w + mx, w), y1 = Min(box.y + box.h + my, h);
+// `box` grown by mx on the left and right, `above` above and `below` below,
+// clipped to the w x h image.
+Rect GrownInside(const Rect& box, int32_t mx, int32_t above, int32_t below, int32_t w, int32_t h) {
+  const int32_t x0 = Max(box.x - mx, 0), y0 = Max(box.y - above, 0);
+  const int32_t x1 = Min(box.x + box.w + mx, w), y1 = Min(box.y + box.h + below, h);
   return Rect{x0, y0, x1 - x0, y1 - y0};
 }
 
@@ -208,16 +208,13 @@ Rect GrownInside(const Rect& box, int32_t mx, int32_t my, int32_t w, int32_t h) 
 Rect Pipeline::StereoRegion() const {
   const int32_t m = config_.roi_margin_heads;
   const Rect& h = last_head_;
-  const int32_t above = m * h.h * config_.roi_above_pct / 100;
-  const int32_t x0 = Max(h.x - m * h.w, 0), y0 = Max(h.y - above, 0);
-  const int32_t x1 = Min(h.x + h.w + m * h.w, width_), y1 = Min(h.y + h.h + m * h.h, height_);
-  return Rect{x0, y0, x1 - x0, y1 - y0};
+  return GrownInside(h, m * h.w, m * h.h * config_.roi_above_pct / 100, m * h.h, width_, height_);
 }
 
 Rect Pipeline::DetectRegion() const {
   const Rect& h = last_head_;
   const int32_t m = config_.detect_roi_margin_pct * Max(h.w, h.h) / 100;
-  return GrownInside(h, m, m, width_, height_);
+  return GrownInside(h, m, m, m, width_, height_);
 }
 
 void Pipeline::CollectHeadPoints(const Rect& head, int32_t area, const pose::PointMm& centre) {
@@ -483,7 +480,7 @@ int32_t Pipeline::MaskMedian(const Rect& box, int32_t* valid, int32_t* mask_pixe
 
 Status Pipeline::ConfirmAtFullSize(ConstGrayView left, ConstGrayView right, const Rect& box, bool* held) {
   *held = false;
-  const Rect b = GrownInside(box, 0, 0, width_, height_);
+  const Rect b = GrownInside(box, 0, 0, 0, width_, height_);
   if (b.w <= 0 || b.h <= 0) return Status::kOk;
   int32_t coarse_valid = 0, full_valid = 0, mask_pixels = 0;
   const int32_t coarse = MaskMedian(b, &coarse_valid, &mask_pixels);
