@@ -340,7 +340,8 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
       _mm_storeu_si128(hi + r, _mm256_extracti128_si256(codes[r], 1));
     }
   }
-  sse2::CensusRow(rows, x, x_end, dst);
+  // The rest: SSE2 (with its own overlapping last group), which is exact.
+  if (x < x_end) sse2::CensusRow(rows, x_end - x >= 16 || x_end - x_begin < 16 ? x : x_end - 16, x_end, dst);
 }
 
 }  // namespace avx2

@@ -286,37 +286,51 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 #undef HPE_ROW_CASE
 }
 
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) {
-    const uint8x16_t c = vld1q_u8(rows[3] + x);
-    uint8x16_t acc[8];
-    for (int g = 0; g < 8; ++g) acc[g] = vdupq_n_u8(0);
-    int n = 0;
-    for (int32_t i = 0; i < 7; ++i) {
-      for (int32_t j = 0; j < 9; ++j) {
-        if (i == 3 && j == 4) continue;
-        const uint8x16_t nb = vld1q_u8(rows[i] + x + j - 4);
-        const int b = 61 - n;
-        acc[b >> 3] = vorrq_u8(acc[b >> 3], vandq_u8(vcltq_u8(nb, c), vdupq_n_u8(static_cast<uint8_t>(1 << (b & 7)))));
-        ++n;
-      }
-    }
-    // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
-    const uint8x16x2_t t01 = vzipq_u8(acc[0], acc[1]), t23 = vzipq_u8(acc[2], acc[3]);
-    const uint8x16x2_t t45 = vzipq_u8(acc[4], acc[5]), t67 = vzipq_u8(acc[6], acc[7]);
-    for (int h = 0; h < 2; ++h) {
-      const uint16x8x2_t u = vzipq_u16(vreinterpretq_u16_u8(t01.val[h]), vreinterpretq_u16_u8(t23.val[h]));
-      const uint16x8x2_t v = vzipq_u16(vreinterpretq_u16_u8(t45.val[h]), vreinterpretq_u16_u8(t67.val[h]));
-      for (int q = 0; q < 2; ++q) {
-        const uint32x4x2_t w = vzipq_u32(vreinterpretq_u32_u16(u.val[q]), vreinterpretq_u32_u16(v.val[q]));
-        uint64_t* o = dst + x + 8 * h + 4 * q;
-        vst1q_u64(o, vreinterpretq_u64_u32(w.val[0]));
-        vst1q_u64(o + 2, vreinterpretq_u64_u32(w.val[1]));
-      }
+namespace {
+
+// The codes of pixels x .. x + 15. Bit b = 61 - n of a code lives in byte
+// b / 8; the neighbours n of one byte are consecutive and fill it from its
+// top bit down, so each comparison is shifted in at the bottom (one SLI).
+inline void Census16(const uint8_t* const* rows, int32_t x, uint64_t* dst) {
+  const uint8x16_t c = vld1q_u8(rows[3] + x);
+  uint8x16_t acc[8];
+  for (int g = 0; g < 8; ++g) acc[g] = vdupq_n_u8(0);
+  int n = 0;
+  for (int32_t i = 0; i < 7; ++i) {
+    for (int32_t j = 0; j < 9; ++j) {
+      if (i == 3 && j == 4) continue;
+      const uint8x16_t nb = vld1q_u8(rows[i] + x + j - 4);
+      const int g = (61 - n) >> 3;
+      acc[g] = vsliq_n_u8(vcltq_u8(nb, c), acc[g], 1);
+      ++n;
     }
   }
-  scalar::CensusRow(rows, x, x_end, dst);
+  // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
+  const uint8x16x2_t t01 = vzipq_u8(acc[0], acc[1]), t23 = vzipq_u8(acc[2], acc[3]);
+  const uint8x16x2_t t45 = vzipq_u8(acc[4], acc[5]), t67 = vzipq_u8(acc[6], acc[7]);
+  for (int h = 0; h < 2; ++h) {
+    const uint16x8x2_t u = vzipq_u16(vreinterpretq_u16_u8(t01.val[h]), vreinterpretq_u16_u8(t23.val[h]));
+    const uint16x8x2_t v = vzipq_u16(vreinterpretq_u16_u8(t45.val[h]), vreinterpretq_u16_u8(t67.val[h]));
+    for (int q = 0; q < 2; ++q) {
+      const uint32x4x2_t w = vzipq_u32(vreinterpretq_u32_u16(u.val[q]), vreinterpretq_u32_u16(v.val[q]));
+      uint64_t* o = dst + x + 8 * h + 4 * q;
+      vst1q_u64(o, vreinterpretq_u64_u32(w.val[0]));
+      vst1q_u64(o + 2, vreinterpretq_u64_u32(w.val[1]));
+    }
+  }
+}
+
+}  // namespace
+
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+  if (x_end - x_begin < 16) {
+    scalar::CensusRow(rows, x_begin, x_end, dst);
+    return;
+  }
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) Census16(rows, x, dst);
+  // The last group overlaps the one before: its codes are written again, the same.
+  if (x < x_end) Census16(rows, x_end - 16, dst);
 }
 
 namespace {

@@ -218,45 +218,57 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 #undef HPE_ROW_CASE
 }
 
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+namespace {
+
+// The codes of pixels x .. x + 15.
+inline void Census16(const uint8_t* const* rows, int32_t x, uint64_t* dst) {
   const __m128i bias = _mm_set1_epi8(static_cast<char>(0x80));
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) {
-    const __m128i c = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[3] + x)), bias);
-    __m128i acc[8];
-    for (int g = 0; g < 8; ++g) acc[g] = _mm_setzero_si128();
-    int n = 0;
-    for (int32_t i = 0; i < 7; ++i) {
-      for (int32_t j = 0; j < 9; ++j) {
-        if (i == 3 && j == 4) continue;
-        const __m128i nb =
-            _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[i] + x + j - 4)), bias);
-        const int b = 61 - n;
-        acc[b >> 3] = _mm_or_si128(acc[b >> 3],
-                                   _mm_and_si128(_mm_cmpgt_epi8(c, nb), _mm_set1_epi8(static_cast<char>(1 << (b & 7)))));
-        ++n;
-      }
+  const __m128i c = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[3] + x)), bias);
+  __m128i acc[8];
+  for (int g = 0; g < 8; ++g) acc[g] = _mm_setzero_si128();
+  int n = 0;
+  for (int32_t i = 0; i < 7; ++i) {
+    for (int32_t j = 0; j < 9; ++j) {
+      if (i == 3 && j == 4) continue;
+      const __m128i nb =
+          _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[i] + x + j - 4)), bias);
+      const int b = 61 - n;
+      acc[b >> 3] = _mm_or_si128(acc[b >> 3],
+                                 _mm_and_si128(_mm_cmpgt_epi8(c, nb), _mm_set1_epi8(static_cast<char>(1 << (b & 7)))));
+      ++n;
     }
-    // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
-    const __m128i t01l = _mm_unpacklo_epi8(acc[0], acc[1]), t01h = _mm_unpackhi_epi8(acc[0], acc[1]);
-    const __m128i t23l = _mm_unpacklo_epi8(acc[2], acc[3]), t23h = _mm_unpackhi_epi8(acc[2], acc[3]);
-    const __m128i t45l = _mm_unpacklo_epi8(acc[4], acc[5]), t45h = _mm_unpackhi_epi8(acc[4], acc[5]);
-    const __m128i t67l = _mm_unpacklo_epi8(acc[6], acc[7]), t67h = _mm_unpackhi_epi8(acc[6], acc[7]);
-    const __m128i u0 = _mm_unpacklo_epi16(t01l, t23l), u1 = _mm_unpackhi_epi16(t01l, t23l);
-    const __m128i u2 = _mm_unpacklo_epi16(t01h, t23h), u3 = _mm_unpackhi_epi16(t01h, t23h);
-    const __m128i v0 = _mm_unpacklo_epi16(t45l, t67l), v1 = _mm_unpackhi_epi16(t45l, t67l);
-    const __m128i v2 = _mm_unpacklo_epi16(t45h, t67h), v3 = _mm_unpackhi_epi16(t45h, t67h);
-    __m128i* out = reinterpret_cast<__m128i*>(dst + x);
-    _mm_storeu_si128(out + 0, _mm_unpacklo_epi32(u0, v0));
-    _mm_storeu_si128(out + 1, _mm_unpackhi_epi32(u0, v0));
-    _mm_storeu_si128(out + 2, _mm_unpacklo_epi32(u1, v1));
-    _mm_storeu_si128(out + 3, _mm_unpackhi_epi32(u1, v1));
-    _mm_storeu_si128(out + 4, _mm_unpacklo_epi32(u2, v2));
-    _mm_storeu_si128(out + 5, _mm_unpackhi_epi32(u2, v2));
-    _mm_storeu_si128(out + 6, _mm_unpacklo_epi32(u3, v3));
-    _mm_storeu_si128(out + 7, _mm_unpackhi_epi32(u3, v3));
   }
-  scalar::CensusRow(rows, x, x_end, dst);
+  // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
+  const __m128i t01l = _mm_unpacklo_epi8(acc[0], acc[1]), t01h = _mm_unpackhi_epi8(acc[0], acc[1]);
+  const __m128i t23l = _mm_unpacklo_epi8(acc[2], acc[3]), t23h = _mm_unpackhi_epi8(acc[2], acc[3]);
+  const __m128i t45l = _mm_unpacklo_epi8(acc[4], acc[5]), t45h = _mm_unpackhi_epi8(acc[4], acc[5]);
+  const __m128i t67l = _mm_unpacklo_epi8(acc[6], acc[7]), t67h = _mm_unpackhi_epi8(acc[6], acc[7]);
+  const __m128i u0 = _mm_unpacklo_epi16(t01l, t23l), u1 = _mm_unpackhi_epi16(t01l, t23l);
+  const __m128i u2 = _mm_unpacklo_epi16(t01h, t23h), u3 = _mm_unpackhi_epi16(t01h, t23h);
+  const __m128i v0 = _mm_unpacklo_epi16(t45l, t67l), v1 = _mm_unpackhi_epi16(t45l, t67l);
+  const __m128i v2 = _mm_unpacklo_epi16(t45h, t67h), v3 = _mm_unpackhi_epi16(t45h, t67h);
+  __m128i* out = reinterpret_cast<__m128i*>(dst + x);
+  _mm_storeu_si128(out + 0, _mm_unpacklo_epi32(u0, v0));
+  _mm_storeu_si128(out + 1, _mm_unpackhi_epi32(u0, v0));
+  _mm_storeu_si128(out + 2, _mm_unpacklo_epi32(u1, v1));
+  _mm_storeu_si128(out + 3, _mm_unpackhi_epi32(u1, v1));
+  _mm_storeu_si128(out + 4, _mm_unpacklo_epi32(u2, v2));
+  _mm_storeu_si128(out + 5, _mm_unpackhi_epi32(u2, v2));
+  _mm_storeu_si128(out + 6, _mm_unpacklo_epi32(u3, v3));
+  _mm_storeu_si128(out + 7, _mm_unpackhi_epi32(u3, v3));
+}
+
+}  // namespace
+
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+  if (x_end - x_begin < 16) {
+    scalar::CensusRow(rows, x_begin, x_end, dst);
+    return;
+  }
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) Census16(rows, x, dst);
+  // The last group overlaps the one before: its codes are written again, the same.
+  if (x < x_end) Census16(rows, x_end - 16, dst);
 }
 
 namespace {

@@ -267,12 +267,17 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   // rev[j] = src[clamp(w - 1 - min_d - j)]: the part inside the row is a
   // reversed copy, the ends replicate the border pixels.
   const int32_t j_in_lo = Max(j_lo, -min_d), j_in_hi = Min(j_hi, w - 1 - min_d);
+  // The bounds are copied to locals: byte stores may alias anything, so a
+  // bound read through the capture would be reloaded after every byte (and the
+  // reversed copy would not be vectorised).
   auto build_rev_u8 = [&](int32_t y, uint8_t* rev) {
     const uint8_t* src = ws_->pre_r + static_cast<ptrdiff_t>(y) * w;
-    for (int32_t j = j_lo; j < Min(j_in_lo, j_hi + 1); ++j) rev[j] = src[w - 1];
+    const int32_t lo = j_lo, hi = j_hi, in_lo = j_in_lo, in_hi = j_in_hi;
+    const uint8_t first = src[0], last = src[w - 1];
+    for (int32_t j = lo; j < Min(in_lo, hi + 1); ++j) rev[j] = last;
     const uint8_t* s = src + (w - 1 - min_d);
-    for (int32_t j = j_in_lo; j <= j_in_hi; ++j) rev[j] = s[-j];
-    for (int32_t j = Max(j_in_hi + 1, j_lo); j <= j_hi; ++j) rev[j] = src[0];
+    for (int32_t j = in_lo; j <= in_hi; ++j) rev[j] = s[-j];
+    for (int32_t j = Max(in_hi + 1, lo); j <= hi; ++j) rev[j] = first;
   };
   auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
     const uint64_t* src = ws_->census_r[y & (kCensusRing - 1)];
@@ -339,10 +344,11 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     if (use_tex) {
       const uint8_t* la = ws_->pre_l + static_cast<ptrdiff_t>(ya) * w;
       const uint8_t* ls = ys >= 0 ? ws_->pre_l + static_cast<ptrdiff_t>(ys) * w : nullptr;
-      for (int32_t x = sx0; x <= sx1; ++x) {
-        int32_t v = ws_->tex_col[x] + (la[x] > cap ? la[x] - cap : cap - la[x]);
+      int32_t* const tex_col = ws_->tex_col;
+      for (int32_t x = sx0, x_end = sx1; x <= x_end; ++x) {
+        int32_t v = tex_col[x] + (la[x] > cap ? la[x] - cap : cap - la[x]);
         if (ls != nullptr) v -= ls[x] > cap ? ls[x] - cap : cap - ls[x];
-        ws_->tex_col[x] = v;
+        tex_col[x] = v;
       }
     }
   };
@@ -380,12 +386,16 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     if (lr_winners) {
       // In increasing x, branch-free (whether a pixel passed is data-dependent):
       // the least cost claims, ties keep the earlier claimant.
-      for (int32_t x = cx0; x <= cx1; ++x) {
+      // Local pointers: an int16 store may alias the matcher's members.
+      int16_t* const rb_cost = ws_->rb_cost;
+      int16_t* const rb_k = ws_->rb_k;
+      const int16_t* const row_disp = ws_->row_disp;
+      for (int32_t x = cx0, x_end = cx1; x <= x_end; ++x) {
         const int32_t j = w - 1 - x + wta.best[x];
         const int32_t c1 = wta.c1[x];
-        const bool take = ws_->row_disp[x] != kInvalidDisparity && c1 < ws_->rb_cost[j];
-        ws_->rb_cost[j] = take ? static_cast<int16_t>(c1) : ws_->rb_cost[j];
-        ws_->rb_k[j] = take ? wta.best[x] : ws_->rb_k[j];
+        const bool take = row_disp[x] != kInvalidDisparity && c1 < rb_cost[j];
+        rb_cost[j] = take ? static_cast<int16_t>(c1) : rb_cost[j];
+        rb_k[j] = take ? wta.best[x] : rb_k[j];
       }
     }
     int16_t* drow = Row16(disparity, y);
@@ -395,17 +405,20 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       // |k - kr| > lr_max_diff as one unsigned compare, a select (branch-free:
       // the outcome is data-dependent).
       const uint32_t span = 2u * static_cast<uint32_t>(lr_max_diff);
-      for (int32_t x = px0; x <= px1; ++x) {
+      const int16_t* const rb_k = ws_->rb_k;
+      const int16_t* const row_disp = ws_->row_disp;
+      for (int32_t x = px0, x_end = px1; x <= x_end; ++x) {
         const int32_t k = wta.best[x];
-        const int32_t kr = ws_->rb_k[w - 1 - x + k];
+        const int32_t kr = rb_k[w - 1 - x + k];
         const bool off = static_cast<uint32_t>(k - kr + lr_max_diff) > span;
-        drow[x] = off ? kInvalidDisparity : ws_->row_disp[x];
+        drow[x] = off ? kInvalidDisparity : row_disp[x];
       }
     } else {
       std::copy_n(ws_->row_disp + px0, px1 - px0 + 1, drow + px0);
     }
     if (crow != nullptr) {
-      for (int32_t x = px0; x <= px1; ++x) crow[x] = drow[x] == kInvalidDisparity ? uint8_t{0} : ws_->row_conf[x];
+      const uint8_t* const row_conf = ws_->row_conf;
+      for (int32_t x = px0, x_end = px1; x <= x_end; ++x) crow[x] = drow[x] == kInvalidDisparity ? uint8_t{0} : row_conf[x];
     }
   }
 

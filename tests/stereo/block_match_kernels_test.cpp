@@ -213,6 +213,22 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
       ASSERT_EQ(a, b) << v->name;
     }
   }
+  // Every length from 1 to 80 pixels at three starts: the SIMD twins end with
+  // a group that overlaps the one before it; nothing outside [x0, x1) is written.
+  for (int x0 : {4, 5, 19}) {
+    for (int n = 1; n <= 80 && x0 + n <= w - 4; ++n) {
+      const uint8_t* rows[7];
+      for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
+      for (const KernelSet* v : Twins()) {
+        std::vector<uint64_t> a(w, 0xDEADBEEFull), b(w, 0xDEADBEEFull);
+        S().census_row(rows, x0, x0 + n, a.data());
+        v->census_row(rows, x0, x0 + n, b.data());
+        ASSERT_EQ(a, b) << v->name << " x0 " << x0 << " n " << n;
+        ASSERT_EQ(b[static_cast<size_t>(x0 - 1)], 0xDEADBEEFull);
+        ASSERT_EQ(b[static_cast<size_t>(x0 + n)], 0xDEADBEEFull);
+      }
+    }
+  }
   // Bit order: only the first neighbour (top-left) darker -> bit 61; only the last -> bit 0.
   std::vector<uint8_t> flat(9 * 7, 50);
   const uint8_t* rows[7];
