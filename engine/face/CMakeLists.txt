@@ -10,6 +10,8 @@ hpe_engine_library(hpe_face SOURCES
   detect_resize.cpp
   integral_image.cpp
   skin_model.cpp
+  pixel_kernels.cpp
+  pixel_kernels_neon.cpp
   morphology.cpp
   blobs.cpp
   head_model.cpp

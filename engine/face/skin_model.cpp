@@ -1,6 +1,7 @@
 #include "engine/face/skin_model.h"
 
 #include "engine/core/rounding.h"
+#include "engine/face/pixel_kernels.h"
 
 namespace hpe::face {
 namespace {
@@ -127,11 +128,8 @@ Status SkinModel::BuildFromHistograms() {
 Status SkinModel::ProbabilityMap(ConstRgbView image, GrayView out) const {
   if (!valid_) return Status::kNotInitialised;
   if (!image.IsValid() || !out.IsValid() || !SameSize(image, out)) return Status::kInvalidArgument;
-  for (int32_t y = 0; y < image.height(); ++y) {
-    const Rgb888* px = image.Row(y);
-    uint8_t* o = out.Row(y);
-    for (int32_t x = 0; x < image.width(); ++x) o[x] = lut_[static_cast<size_t>(SkinBin(px[x].r, px[x].g, px[x].b))];
-  }
+  const kernels::PixelKernels& k = kernels::SimdPixelKernels();
+  for (int32_t y = 0; y < image.height(); ++y) k.skin_lookup_row(image.Row(y), image.width(), lut_.data(), out.Row(y));
   return Status::kOk;
 }
 

@@ -1,4 +1,4 @@
-hpe_test(face_skin_test SOURCES skin_blob_test.cpp LIBS hpe_face)
+hpe_test(face_skin_test SOURCES skin_blob_test.cpp pixel_kernels_test.cpp LIBS hpe_face)
 hpe_test(face_depth_test SOURCES depth_head_test.cpp LIBS hpe_face)
 hpe_test(face_neck_test SOURCES neck_test.cpp LIBS hpe_face)
 hpe_test(face_test SOURCES
