@@ -349,7 +349,7 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
 const KernelSet& Avx2Kernels() {
   static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus,
                                      avx2::ColumnUpdateCensusRing, avx2::AggregateArgMin,
-                                     avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow};
+                                     avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow, scalar::SmoothRow};
   return kSet;
 }
 

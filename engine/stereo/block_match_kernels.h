@@ -81,6 +81,13 @@ using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t
 // when it is darker than the centre.
 using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
 
+// The census's 3x3 binomial smoothing inside a row: for x in [x_begin,
+// x_end), with v(i) = a[i] + 2 b[i] + c[i] (rows y - 1, y, y + 1),
+// dst[x] = (v(x - 1) + 2 v(x) + v(x + 1) + 8) >> 4 (0..255). Reads columns
+// x_begin - 1 .. x_end; dst must not overlap a, b or c.
+using SmoothRowFn = void (*)(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end,
+                             uint8_t* dst);
+
 // The per-pixel tests and outputs of one row (stereo_matcher.h has their
 // meaning), from a row's winner-take-all results.
 struct FinishParams {
@@ -110,6 +117,7 @@ struct KernelSet {
   AggregateRowFn aggregate_row;
   CensusRowFn census_row;
   FinishRowFn finish_row;
+  SmoothRowFn smooth_row;
 };
 
 namespace scalar {
@@ -126,6 +134,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
 // Population count of a 64-bit word (SWAR, no library call).
@@ -196,6 +205,7 @@ int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, i
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
 }  // namespace neon

@@ -335,6 +335,38 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint6
 
 namespace {
 
+// v(i) = a[i] + 2 b[i] + c[i] of 16 columns from p, as two u16 halves.
+inline uint16x8x2_t Vertical16(const uint8_t* a, const uint8_t* b, const uint8_t* c) {
+  const uint8x16_t va = vld1q_u8(a), vb = vld1q_u8(b), vc = vld1q_u8(c);
+  uint16x8x2_t v;
+  v.val[0] = vaddq_u16(vaddl_u8(vget_low_u8(va), vget_low_u8(vc)), vshll_n_u8(vget_low_u8(vb), 1));
+  v.val[1] = vaddq_u16(vaddl_u8(vget_high_u8(va), vget_high_u8(vc)), vshll_n_u8(vget_high_u8(vb), 1));
+  return v;
+}
+
+inline void Smooth16(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x, uint8_t* dst) {
+  const uint16x8x2_t l = Vertical16(a + x - 1, b + x - 1, c + x - 1);
+  const uint16x8x2_t m = Vertical16(a + x, b + x, c + x);
+  const uint16x8x2_t r = Vertical16(a + x + 1, b + x + 1, c + x + 1);
+  const uint16x8_t s0 = vaddq_u16(vaddq_u16(l.val[0], r.val[0]), vshlq_n_u16(m.val[0], 1));  // <= 4080
+  const uint16x8_t s1 = vaddq_u16(vaddq_u16(l.val[1], r.val[1]), vshlq_n_u16(m.val[1], 1));
+  vst1q_u8(dst + x, vcombine_u8(vrshrn_n_u16(s0, 4), vrshrn_n_u16(s1, 4)));  // (s + 8) >> 4
+}
+
+}  // namespace
+
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst) {
+  if (x_end - x_begin < 16) {
+    scalar::SmoothRow(a, b, c, x_begin, x_end, dst);
+    return;
+  }
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) Smooth16(a, b, c, x, dst);
+  if (x < x_end) Smooth16(a, b, c, x_end - 16, dst);  // overlaps the step before: the same values
+}
+
+namespace {
+
 // floor(t / d) per 32-bit lane for 0 <= t and d > 0 when the quotient is
 // below 2^kBits, by restoring division: top = d << (kBits - 1). Lanes with
 // d <= 0 give garbage that the caller masks.
@@ -433,7 +465,7 @@ const KernelSet& SimdKernels() {
   static constexpr KernelSet kSet = {"neon", neon::ColumnUpdateSad, neon::ColumnUpdateCensus,
                                      neon::ColumnUpdateCensusRing,
                                      neon::AggregateArgMin, neon::AggregateRow,
-                                     neon::CensusRow, neon::FinishRow};
+                                     neon::CensusRow, neon::FinishRow, neon::SmoothRow};
   return kSet;
 }
 

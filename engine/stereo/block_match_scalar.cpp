@@ -149,13 +149,21 @@ void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int
   }
 }
 
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst) {
+  for (int32_t x = x_begin; x < x_end; ++x) {
+    const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
+                      (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
+    dst[x] = static_cast<uint8_t>((s + 8) >> 4);
+  }
+}
+
 }  // namespace scalar
 
 const KernelSet& ScalarKernels() {
   static constexpr KernelSet kSet = {"scalar", scalar::ColumnUpdateSad, scalar::ColumnUpdateCensus,
                                      scalar::ColumnUpdateCensusRing,
                                      scalar::AggregateArgMin, scalar::AggregateRow,
-                                     scalar::CensusRow, scalar::FinishRow};
+                                     scalar::CensusRow, scalar::FinishRow, scalar::SmoothRow};
   return kSet;
 }
 

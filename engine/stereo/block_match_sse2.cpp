@@ -376,7 +376,7 @@ const KernelSet& Sse2Kernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
                                      sse2::ColumnUpdateCensusRing,
                                      sse2::AggregateArgMin, sse2::AggregateRow,
-                                     sse2::CensusRow, sse2::FinishRow};
+                                     sse2::CensusRow, sse2::FinishRow, scalar::SmoothRow};
   return kSet;
 }
 

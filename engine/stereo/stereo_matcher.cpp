@@ -178,7 +178,7 @@ void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0,
 // (a + 2b + c) vertically, then [1 2 1] horizontally, (sum + 8) >> 4: the
 // rounded 3x3 binomial mean (the sum is non-negative, so this is the core
 // rounding rule), 0..255.
-void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst) {
+void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst) const {
   const int32_t w = src.width();
   const int32_t h = src.height();
   const uint8_t* a = src.Row(Max(y - 1, 0));
@@ -190,11 +190,8 @@ void StereoMatcher::SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t 
     return;
   }
   if (x0 == 0) dst[0] = static_cast<uint8_t>(RoundingShiftRight32(3 * v(0) + v(1), 4));
-  for (int32_t x = Max(x0, 1); x <= Min(x1, w - 2); ++x) {
-    const int32_t s = (a[x - 1] + 2 * b[x - 1] + c[x - 1]) + 2 * (a[x] + 2 * b[x] + c[x]) +
-                      (a[x + 1] + 2 * b[x + 1] + c[x + 1]);
-    dst[x] = static_cast<uint8_t>(RoundingShiftRight32(s, 4));
-  }
+  const int32_t in0 = Max(x0, 1), in1 = Min(x1, w - 2) + 1;
+  if (in0 < in1) kernels_->smooth_row(a, b, c, in0, in1, dst);
   if (x1 == w - 1) dst[w - 1] = static_cast<uint8_t>(RoundingShiftRight32(v(w - 2) + 3 * v(w - 1), 4));
 }
 
@@ -281,7 +278,11 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
   };
   auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
     const uint64_t* src = ws_->census_r[y & (kCensusRing - 1)];
-    for (int32_t j = j_lo; j <= j_hi; ++j) rev[j] = src[Clamp(w - 1 - min_d - j, 0, w - 1)];
+    const int32_t lo = j_lo, hi = j_hi, in_lo = j_in_lo, in_hi = j_in_hi;
+    for (int32_t j = lo; j < Min(in_lo, hi + 1); ++j) rev[j] = src[w - 1];
+    const uint64_t* s = src + (w - 1 - min_d);
+    for (int32_t j = in_lo; j <= in_hi; ++j) rev[j] = s[-j];
+    for (int32_t j = Max(in_hi + 1, lo); j <= hi; ++j) rev[j] = src[0];
   };
   // Census rows: of the smoothed images (a ring of kSmoothRing rows each, made
   // in increasing y as the census rows need them) or of the raw images.

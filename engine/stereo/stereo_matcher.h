@@ -212,7 +212,7 @@ class StereoMatcher {
   void CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const;
   // Row y of src through the 3x3 binomial (replicated borders): columns
   // x0..x1 (inclusive, inside the image) of dst.
-  static void SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst);
+  void SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst) const;
   void SpeckleFilter(ImageView<int16_t> disp, GrayView conf, const Rect& r);
 
   MatcherParams params_{};

@@ -192,6 +192,35 @@ TEST_P(KernelTwins, AggregateArgMinSecondRightBest) {
   }
 }
 
+TEST(StereoKernels, SmoothRowTwinsAtEveryLength) {
+  Pcg32 rng(515);
+  const int w = 120;
+  std::vector<uint8_t> a(w), b(w), c(w);
+  for (int round = 0; round < 6; ++round) {
+    for (int i = 0; i < w; ++i) {
+      a[static_cast<size_t>(i)] = static_cast<uint8_t>(round == 0 ? 255 : rng.NextBelow(256));
+      b[static_cast<size_t>(i)] = static_cast<uint8_t>(round == 0 ? 255 : rng.NextBelow(256));
+      c[static_cast<size_t>(i)] = static_cast<uint8_t>(round == 0 ? 255 : rng.NextBelow(256));
+    }
+    for (int x0 : {1, 2, 17}) {
+      for (int n = 1; n <= 80 && x0 + n <= w - 1; ++n) {
+        std::vector<uint8_t> ref(w, 0xAB);
+        S().smooth_row(a.data(), b.data(), c.data(), x0, x0 + n, ref.data());
+        for (int x = 0; x < w; ++x) {
+          auto v = [&](int i) { return a[static_cast<size_t>(i)] + 2 * b[static_cast<size_t>(i)] + c[static_cast<size_t>(i)]; };
+          const int want = x >= x0 && x < x0 + n ? (v(x - 1) + 2 * v(x) + v(x + 1) + 8) / 16 : 0xAB;
+          ASSERT_EQ(ref[static_cast<size_t>(x)], want) << x;
+        }
+        for (const KernelSet* k : Twins()) {
+          std::vector<uint8_t> out(w, 0xAB);
+          k->smooth_row(a.data(), b.data(), c.data(), x0, x0 + n, out.data());
+          ASSERT_EQ(out, ref) << k->name << " x0 " << x0 << " n " << n;
+        }
+      }
+    }
+  }
+}
+
 TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
   Pcg32 rng(77);
   const int w = 151;
