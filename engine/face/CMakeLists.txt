@@ -9,6 +9,7 @@ hpe_engine_library(hpe_face SOURCES
   cascade_lanes_neon.cpp
   detect_resize.cpp
   integral_image.cpp
+  integral_image_neon.cpp
   skin_model.cpp
   pixel_kernels.cpp
   pixel_kernels_neon.cpp

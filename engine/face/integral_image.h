@@ -37,6 +37,27 @@ struct IntegralImage {
 // kInvalidArgument for an invalid view, kCapacityExceeded for a too-large one.
 Status ComputeIntegral(ConstGrayView img, IntegralImage* out);
 
+namespace kernels {
+// One row of both integrals: for x < w, row_sum[x + 1] = above_sum[x + 1] +
+// src[0] + ... + src[x], and row_sq[x + 1] the same with the squares
+// (row_sum[0] and row_sq[0] are not written). The scalar reference and a NEON
+// twin, bit for bit the same (tests/face/integral_test.cpp).
+using IntegralRowFn = void (*)(const uint8_t* src, int32_t w, const uint32_t* above_sum, const uint64_t* above_sq,
+                               uint32_t* row_sum, uint64_t* row_sq);
+namespace scalar {
+void IntegralRow(const uint8_t* src, int32_t w, const uint32_t* above_sum, const uint64_t* above_sq, uint32_t* row_sum,
+                 uint64_t* row_sq);
+}  // namespace scalar
+#if defined(__ARM_NEON) && !defined(__SSE2__)
+namespace neon {
+void IntegralRow(const uint8_t* src, int32_t w, const uint32_t* above_sum, const uint64_t* above_sq, uint32_t* row_sum,
+                 uint64_t* row_sq);
+}  // namespace neon
+#endif
+// The NEON twin where the build has NEON, else the scalar reference.
+IntegralRowFn SimdIntegralRow();
+}  // namespace kernels
+
 // Sum of the rectangle [x, x + w) x [y, y + h) from an integral (no checks:
 // the rectangle must lie inside the image).
 inline uint32_t RectSum(const IntegralImage& ii, int32_t x, int32_t y, int32_t w, int32_t h) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <vector>
+
+#include "engine/core/prng.h"
 
 #include "engine/face/detect_resize.h"
 #include "engine/face/integral_image.h"
@@ -11,6 +14,44 @@ namespace hpe::face {
 namespace {
 
 IntegralImage g_ii;
+
+// The SIMD row twin against the scalar reference: every length 1..70 and a
+// full row of 255s, above rows near the integrals' largest values.
+TEST(Integral, RowTwinMatchesTheReference) {
+  Pcg32 rng(2024);
+  for (int w : [] {
+         std::vector<int> v;
+         for (int i = 1; i <= 70; ++i) v.push_back(i);
+         v.push_back(kMaxImageWidth);
+         return v;
+       }()) {
+    for (int round = 0; round < 4; ++round) {
+      std::vector<uint8_t> src(static_cast<size_t>(w));
+      for (auto& v : src) v = static_cast<uint8_t>(round == 0 ? 255 : rng.NextBelow(256));
+      std::vector<uint32_t> above_sum(static_cast<size_t>(w) + 1);
+      std::vector<uint64_t> above_sq(static_cast<size_t>(w) + 1);
+      for (int x = 0; x <= w; ++x) {
+        above_sum[static_cast<size_t>(x)] = (1u << 27) - 1 - rng.NextBelow(1u << 20);
+        above_sq[static_cast<size_t>(x)] = (uint64_t{1} << 35) - 1 - rng.NextBelow(1u << 30);
+      }
+      std::vector<uint32_t> s0(static_cast<size_t>(w) + 2, 7), s1(static_cast<size_t>(w) + 2, 7);
+      std::vector<uint64_t> q0(static_cast<size_t>(w) + 2, 7), q1(static_cast<size_t>(w) + 2, 7);
+      kernels::scalar::IntegralRow(src.data(), w, above_sum.data(), above_sq.data(), s0.data(), q0.data());
+      kernels::SimdIntegralRow()(src.data(), w, above_sum.data(), above_sq.data(), s1.data(), q1.data());
+      ASSERT_EQ(s0, s1) << "w " << w;
+      ASSERT_EQ(q0, q1) << "w " << w;
+      uint64_t rs = 0, rq = 0;
+      for (int x = 0; x < w; ++x) {
+        rs += src[static_cast<size_t>(x)];
+        rq += uint64_t{src[static_cast<size_t>(x)]} * src[static_cast<size_t>(x)];
+        ASSERT_EQ(s0[static_cast<size_t>(x) + 1], above_sum[static_cast<size_t>(x) + 1] + rs);
+        ASSERT_EQ(q0[static_cast<size_t>(x) + 1], above_sq[static_cast<size_t>(x) + 1] + rq);
+      }
+      ASSERT_EQ(s0[0], 7u);
+      ASSERT_EQ(s0[static_cast<size_t>(w) + 1], 7u);
+    }
+  }
+}
 
 TEST(Integral, ExactValuesSmallImage) {
   const uint8_t px[6] = {1, 2, 3, 4, 5, 6};  // 3 x 2
