@@ -31,25 +31,17 @@ HPE_AVX2 inline __m256i PopcountBytes(__m256i v) {
 }
 
 // Hamming distances of c against r[0..16), as sixteen int16 lanes in the
-// order of r. Each group of four codes gives four 64-bit lane sums (at most
-// 64); group g shifted by 16 g bits packs lane j of every group into one
-// 64-bit lane, i.e. element 4 j + g holds r[4 g + j]: a 4x4 transpose puts
-// them in order (bytes within each 128-bit half, then 32-bit pairs across).
-HPE_AVX2 inline __m256i Hamming16Packed(__m256i c, const uint64_t* r) {
-  const __m256i zero = _mm256_setzero_si256();
-  __m256i packed = zero;
-  for (int g = 0; g < 4; ++g) {
-    const __m256i x = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + 4 * g)));
-    const __m256i sums = _mm256_sad_epu8(PopcountBytes(x), zero);
-    packed = _mm256_or_si256(packed, _mm256_sll_epi64(sums, _mm_cvtsi32_si128(16 * g)));
-  }
-  return packed;
-}
-
-HPE_AVX2 inline __m256i InOrder(__m256i packed) {
-  const __m256i bytes = _mm256_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15, 0, 1, 8, 9, 2, 3, 10,
-                                         11, 4, 5, 12, 13, 6, 7, 14, 15);
-  return _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(packed, bytes), _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+// order of r: the byte counts summed per 32-bit code (two multiply-adds by
+// ones), packed, and the 64-bit quarters put back in order (the pack
+// interleaves the two sources per 128-bit half).
+HPE_AVX2 inline __m256i Hamming16(__m256i c, const uint32_t* r) {
+  const __m256i ones8 = _mm256_set1_epi8(1);
+  const __m256i ones16 = _mm256_set1_epi16(1);
+  const __m256i x0 = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r)));
+  const __m256i x1 = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + 8)));
+  const __m256i h0 = _mm256_madd_epi16(_mm256_maddubs_epi16(PopcountBytes(x0), ones8), ones16);
+  const __m256i h1 = _mm256_madd_epi16(_mm256_maddubs_epi16(PopcountBytes(x1), ones8), ones16);
+  return _mm256_permute4x64_epi64(_mm256_packs_epi32(h0, h1), 0xD8);  // quarters 0, 2, 1, 3
 }
 
 HPE_AVX2 inline int16_t HMin(__m256i v) {
@@ -99,35 +91,34 @@ HPE_AVX2 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, con
   }
 }
 
-HPE_AVX2 void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                                 const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+HPE_AVX2 void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                                 const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                                  int32_t num_disp, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const __m256i la = _mm256_set1_epi64x(static_cast<long long>(l_add[x]));
-    const __m256i ls = _mm256_set1_epi64x(static_cast<long long>(l_sub[x]));
-    const uint64_t* ra = rrev_add + (width - 1 - x);
-    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    const __m256i la = _mm256_set1_epi32(static_cast<int>(l_add[x]));
+    const __m256i ls = _mm256_set1_epi32(static_cast<int>(l_sub[x]));
+    const uint32_t* ra = rrev_add + (width - 1 - x);
+    const uint32_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 16) {
-      // Both packed in the same order: subtract, then put in order once.
-      const __m256i d = InOrder(_mm256_sub_epi16(Hamming16Packed(la, ra + k), Hamming16Packed(ls, rs + k)));
+      const __m256i d = _mm256_sub_epi16(Hamming16(la, ra + k), Hamming16(ls, rs + k));
       __m256i* cp = reinterpret_cast<__m256i*>(c + k);
       _mm256_storeu_si256(cp, _mm256_add_epi16(_mm256_loadu_si256(cp), d));
     }
   }
 }
 
-HPE_AVX2 void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row,
+HPE_AVX2 void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row,
                                      bool subtract, int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp,
                                      int16_t* colsum) {
   const __m256i keep = subtract ? _mm256_set1_epi16(-1) : _mm256_setzero_si256();
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const __m256i la = _mm256_set1_epi64x(static_cast<long long>(l_add[x]));
-    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const __m256i la = _mm256_set1_epi32(static_cast<int>(l_add[x]));
+    const uint32_t* ra = rrev_add + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 16) {
-      const __m256i h = InOrder(Hamming16Packed(la, ra + k));
+      const __m256i h = Hamming16(la, ra + k);
       __m128i* qp = reinterpret_cast<__m128i*>(q + k);
       const __m256i old = _mm256_and_si256(_mm256_cvtepu8_epi16(_mm_loadu_si128(qp)), keep);
       __m256i* cp = reinterpret_cast<__m256i*>(c + k);
@@ -300,22 +291,20 @@ HPE_AVX2 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radi
 #undef HPE_ROW_CASE
 }
 
-HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst) {
   const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
   int32_t x = x_begin;
   for (; x + 32 <= x_end; x += 32) {
     const __m256i c = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[3] + x)), bias);
-    __m256i acc[8];
-    for (int g = 0; g < 8; ++g) acc[g] = _mm256_setzero_si256();
+    __m256i acc[4];
+    for (int g = 0; g < 4; ++g) acc[g] = _mm256_setzero_si256();
     int n = 0;
     for (int32_t i = 0; i < 7; ++i) {
-      for (int32_t j = 0; j < 9; ++j) {
-        if (i == 3 && j == 4) continue;
+      for (int32_t j = (i & 1); j < 9; j += 2) {
         const __m256i nb =
             _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[i] + x + j - 4)), bias);
-        const int b = 61 - n;
-        acc[b >> 3] = _mm256_or_si256(
-            acc[b >> 3], _mm256_and_si256(_mm256_cmpgt_epi8(c, nb), _mm256_set1_epi8(static_cast<char>(1 << (b & 7)))));
+        const int g = (31 - n) >> 3;
+        acc[g] = _mm256_sub_epi8(_mm256_add_epi8(acc[g], acc[g]), _mm256_cmpgt_epi8(c, nb));
         ++n;
       }
     }
@@ -323,19 +312,11 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
     // of pixels x .. x + 15, the high half those of x + 16 .. x + 31.
     const __m256i t01l = _mm256_unpacklo_epi8(acc[0], acc[1]), t01h = _mm256_unpackhi_epi8(acc[0], acc[1]);
     const __m256i t23l = _mm256_unpacklo_epi8(acc[2], acc[3]), t23h = _mm256_unpackhi_epi8(acc[2], acc[3]);
-    const __m256i t45l = _mm256_unpacklo_epi8(acc[4], acc[5]), t45h = _mm256_unpackhi_epi8(acc[4], acc[5]);
-    const __m256i t67l = _mm256_unpacklo_epi8(acc[6], acc[7]), t67h = _mm256_unpackhi_epi8(acc[6], acc[7]);
-    const __m256i u0 = _mm256_unpacklo_epi16(t01l, t23l), u1 = _mm256_unpackhi_epi16(t01l, t23l);
-    const __m256i u2 = _mm256_unpacklo_epi16(t01h, t23h), u3 = _mm256_unpackhi_epi16(t01h, t23h);
-    const __m256i v0 = _mm256_unpacklo_epi16(t45l, t67l), v1 = _mm256_unpackhi_epi16(t45l, t67l);
-    const __m256i v2 = _mm256_unpacklo_epi16(t45h, t67h), v3 = _mm256_unpackhi_epi16(t45h, t67h);
-    const __m256i codes[8] = {_mm256_unpacklo_epi32(u0, v0), _mm256_unpackhi_epi32(u0, v0),
-                              _mm256_unpacklo_epi32(u1, v1), _mm256_unpackhi_epi32(u1, v1),
-                              _mm256_unpacklo_epi32(u2, v2), _mm256_unpackhi_epi32(u2, v2),
-                              _mm256_unpacklo_epi32(u3, v3), _mm256_unpackhi_epi32(u3, v3)};
+    const __m256i codes[4] = {_mm256_unpacklo_epi16(t01l, t23l), _mm256_unpackhi_epi16(t01l, t23l),
+                              _mm256_unpacklo_epi16(t01h, t23h), _mm256_unpackhi_epi16(t01h, t23h)};
     __m128i* lo = reinterpret_cast<__m128i*>(dst + x);
     __m128i* hi = reinterpret_cast<__m128i*>(dst + x + 16);
-    for (int r = 0; r < 8; ++r) {
+    for (int r = 0; r < 4; ++r) {
       _mm_storeu_si128(lo + r, _mm256_castsi256_si128(codes[r]));
       _mm_storeu_si128(hi + r, _mm256_extracti128_si256(codes[r], 1));
     }

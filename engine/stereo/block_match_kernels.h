@@ -13,7 +13,7 @@
 //                             fixed x the candidates are contiguous, ascending
 //                             in k.
 // Value ranges (why int16 never overflows): a pixel cost is at most 62 (SAD of
-// prefiltered values 0..2*31, or the Hamming distance of 62-bit census codes);
+// prefiltered values 0..2*31; the Hamming distance of 32-bit census codes is at most 32);
 // a column sum at most 21 * 62 = 1302; a window sum at most 441 * 62 = 27342.
 // num_disp is a multiple of 16 in [16, 128].
 #pragma once
@@ -30,18 +30,18 @@ namespace hpe::stereo::kernels {
 using ColumnUpdateSadFn = void (*)(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
                                    const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end,
                                    int32_t width, int32_t num_disp, int16_t* colsum);
-// As above with popcount(l[x] ^ rrev[W-1-x+k]) of 64-bit census codes.
-using ColumnUpdateCensusFn = void (*)(const uint64_t* l_add, const uint64_t* rrev_add,
-                                      const uint64_t* l_sub, const uint64_t* rrev_sub,
+// As above with popcount(l[x] ^ rrev[W-1-x+k]) of 32-bit census codes.
+using ColumnUpdateCensusFn = void (*)(const uint32_t* l_add, const uint32_t* rrev_add,
+                                      const uint32_t* l_sub, const uint32_t* rrev_sub,
                                       int32_t x_begin, int32_t x_end, int32_t width,
                                       int32_t num_disp, int16_t* colsum);
 // The census update with the pixel costs of the rows in the window kept in a
 // ring (each Hamming distance computed once, not again when its row leaves):
 // h = popcount(l_add[x] ^ rrev_add[W-1-x+k]); q = ring_row + (x - x_begin) * D + k;
-// colsum[x*D + k] += h - (subtract ? *q : 0); then *q = h (0..64). ring_row
+// colsum[x*D + k] += h - (subtract ? *q : 0); then *q = h (0..32). ring_row
 // holds the costs of the row leaving the window (the one added block_size
 // rows before) and receives those of the row added.
-using ColumnUpdateCensusRingFn = void (*)(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row,
+using ColumnUpdateCensusRingFn = void (*)(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row,
                                           bool subtract, int32_t x_begin, int32_t x_end, int32_t width,
                                           int32_t num_disp, int16_t* colsum);
 // One pixel step of the window sums, fused: sums[k] += add[k] - sub[k] for k
@@ -74,12 +74,13 @@ using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t
                                 int32_t x_end, int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k,
                                 const RowWta& out);
 
-// 9x7 census codes of the pixels x in [x_begin, x_end) of one row:
+// Sparse 9x7 census codes of the pixels x in [x_begin, x_end) of one row:
 // rows[i] = image row y + i - 3; every rows[i][x - 4 .. x + 4] must be
-// readable (the caller handles the image borders). Neighbours are visited in
-// row-major order without the centre; the n-th (n = 0..61) sets bit 61 - n
-// when it is darker than the centre.
-using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+// readable (the caller handles the image borders). The 32 neighbours (i, j)
+// of the window (i = 0..6 rows, j = 0..8 columns) with i + j even, a
+// checkerboard that leaves out the centre (3, 4), are visited in row-major
+// order; the n-th (n = 0..31) sets bit 31 - n when it is darker than the centre.
+using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 
 // The census's 3x3 binomial smoothing inside a row: for x in [x_begin,
 // x_end), with v(i) = a[i] + 2 b[i] + c[i] (rows y - 1, y, y + 1),
@@ -124,25 +125,25 @@ namespace scalar {
 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
                      const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                      int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
-// Population count of a 64-bit word (SWAR, no library call).
-constexpr int32_t Popcount64(uint64_t v) {
-  v = v - ((v >> 1) & 0x5555555555555555ull);
-  v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
-  v = (v + (v >> 4)) & 0x0f0f0f0f0f0f0f0full;
-  return static_cast<int32_t>((v * 0x0101010101010101ull) >> 56);
+// Population count of a 32-bit word (SWAR, no library call).
+constexpr int32_t Popcount32(uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  v = (v + (v >> 4)) & 0x0f0f0f0fu;
+  return static_cast<int32_t>((v * 0x01010101u) >> 24);
 }
 }  // namespace scalar
 
@@ -151,16 +152,16 @@ namespace sse2 {
 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
                      const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                      int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
 }  // namespace sse2
@@ -174,16 +175,16 @@ namespace avx2 {
 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
                      const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                      int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
 }  // namespace avx2
@@ -195,16 +196,16 @@ namespace neon {
 void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_t* l_sub,
                      const uint8_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                      int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum);
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum);
 int32_t AggregateArgMin(int16_t* sums, const int16_t* add, const int16_t* sub, int32_t n, int16_t* rb_cost,
                         int16_t* rb_k, int16_t* min_value, int16_t* second_value);
 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32_t x_begin, int32_t x_end,
                   int32_t width, int16_t* sums, int16_t* rb_cost, int16_t* rb_k, const RowWta& out);
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst);
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);

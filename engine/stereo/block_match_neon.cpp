@@ -10,31 +10,22 @@ namespace neon {
 
 namespace {
 
-// Hamming distances of c against r[0..8), as eight int16 lanes.
-inline int16x8_t Hamming8(uint64x2_t c, const uint64_t* r) {
-  uint32x2_t part[4];
-  for (int i = 0; i < 4; ++i) {
-    const uint8x16_t x = vreinterpretq_u8_u64(veorq_u64(c, vld1q_u64(r + 2 * i)));
-    part[i] = vmovn_u64(vpaddlq_u32(vpaddlq_u16(vpaddlq_u8(vcntq_u8(x)))));
-  }
-  const uint16x4_t lo = vmovn_u32(vcombine_u32(part[0], part[1]));
-  const uint16x4_t hi = vmovn_u32(vcombine_u32(part[2], part[3]));
-  return vreinterpretq_s16_u16(vcombine_u16(lo, hi));
+// Hamming distances of c against r[0..8) of 32-bit codes, as eight u16 lanes.
+inline uint16x8_t Hamming8(uint32x4_t c, const uint32_t* r) {
+  const uint8x16_t x0 = vcntq_u8(vreinterpretq_u8_u32(veorq_u32(c, vld1q_u32(r))));
+  const uint8x16_t x1 = vcntq_u8(vreinterpretq_u8_u32(veorq_u32(c, vld1q_u32(r + 4))));
+  return vcombine_u16(vmovn_u32(vpaddlq_u16(vpaddlq_u8(x0))), vmovn_u32(vpaddlq_u16(vpaddlq_u8(x1))));
 }
 
 #if defined(__aarch64__)
-// Hamming(a, ra[i]) - Hamming(s, rs[i]) for i < 8, as eight int16 lanes: the
-// byte counts subtracted first (-8..8 a byte), then three pairwise adds
-// across registers sum each code's eight bytes (-64..64: int8 holds them).
-inline int16x8_t HammingDiff8(uint64x2_t a, const uint64_t* ra, uint64x2_t s, const uint64_t* rs) {
-  int8x16_t d[4];
-  for (int i = 0; i < 4; ++i) {
-    const uint8x16_t ca = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(a, vld1q_u64(ra + 2 * i))));
-    const uint8x16_t cs = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(s, vld1q_u64(rs + 2 * i))));
-    d[i] = vreinterpretq_s8_u8(vsubq_u8(ca, cs));
-  }
-  const int8x16_t e = vpaddq_s8(vpaddq_s8(d[0], d[1]), vpaddq_s8(d[2], d[3]));  // 2 sums a code
-  return vmovl_s8(vget_low_s8(vpaddq_s8(e, e)));                                  // codes 0..7 in order
+// The byte counts of 16 codes r[0..16) against c, then two levels of
+// pairwise adds across registers: each code's four bytes summed (at most
+// 32), in the order of r.
+inline uint8x16_t Hamming16(uint32x4_t c, const uint32_t* r) {
+  const uint32x4x4_t v = vld1q_u32_x4(r);
+  uint8x16_t n[4];
+  for (int i = 0; i < 4; ++i) n[i] = vcntq_u8(vreinterpretq_u8_u32(veorq_u32(c, v.val[i])));
+  return vpaddq_u8(vpaddq_u8(n[0], n[1]), vpaddq_u8(n[2], n[3]));
 }
 #endif
 
@@ -73,27 +64,23 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
   }
 }
 
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const uint64x2_t la = vdupq_n_u64(l_add[x]);
-    const uint64x2_t ls = vdupq_n_u64(l_sub[x]);
-    const uint64_t* ra = rrev_add + (width - 1 - x);
-    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    const uint32x4_t la = vdupq_n_u32(l_add[x]);
+    const uint32x4_t ls = vdupq_n_u32(l_sub[x]);
+    const uint32_t* ra = rrev_add + (width - 1 - x);
+    const uint32_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 8) {
-#if defined(__aarch64__)
-      const int16x8_t d = HammingDiff8(la, ra + k, ls, rs + k);
-#else
-      const int16x8_t d = vsubq_s16(Hamming8(la, ra + k), Hamming8(ls, rs + k));
-#endif
+      const int16x8_t d = vreinterpretq_s16_u16(vsubq_u16(Hamming8(la, ra + k), Hamming8(ls, rs + k)));
       vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), d));
     }
   }
 }
 
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
 #if defined(__aarch64__)
   const uint8x16_t keep = vdupq_n_u8(subtract ? 0xff : 0);
@@ -101,23 +88,13 @@ void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uin
   const uint8x8_t keep = vdup_n_u8(subtract ? 0xff : 0);
 #endif
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const uint64x2_t la = vdupq_n_u64(l_add[x]);
-    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint32x4_t la = vdupq_n_u32(l_add[x]);
+    const uint32_t* ra = rrev_add + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
 #if defined(__aarch64__)
     for (int32_t k = 0; k < num_disp; k += 16) {
-      // Byte counts of 16 codes, then four levels of pairwise adds across
-      // registers: each code's eight bytes summed (at most 64), codes in order.
-      const uint64x2x4_t r0 = vld1q_u64_x4(ra + k), r1 = vld1q_u64_x4(ra + k + 8);
-      uint8x16_t n[8];
-      for (int i = 0; i < 4; ++i) {
-        n[i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, r0.val[i])));
-        n[4 + i] = vcntq_u8(vreinterpretq_u8_u64(veorq_u64(la, r1.val[i])));
-      }
-      const uint8x16_t b0 = vpaddq_u8(vpaddq_u8(n[0], n[1]), vpaddq_u8(n[2], n[3]));
-      const uint8x16_t b1 = vpaddq_u8(vpaddq_u8(n[4], n[5]), vpaddq_u8(n[6], n[7]));
-      const uint8x16_t h = vpaddq_u8(b0, b1);
+      const uint8x16_t h = Hamming16(la, ra + k);
       const uint8x16_t old = vandq_u8(vld1q_u8(q + k), keep);
       const int16x8x2_t cs = vld1q_s16_x2(c + k);
       int16x8x2_t out;
@@ -128,7 +105,7 @@ void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uin
     }
 #else
     for (int32_t k = 0; k < num_disp; k += 8) {
-      const uint8x8_t h = vmovn_u16(vreinterpretq_u16_s16(Hamming8(la, ra + k)));
+      const uint8x8_t h = vmovn_u16(Hamming8(la, ra + k));
       const uint8x8_t old = vand_u8(vld1_u8(q + k), keep);
       vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), vreinterpretq_s16_u16(vsubl_u8(h, old))));
       vst1_u8(q + k, h);
@@ -288,41 +265,34 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 
 namespace {
 
-// The codes of pixels x .. x + 15. Bit b = 61 - n of a code lives in byte
-// b / 8; the neighbours n of one byte are consecutive and fill it from its
-// top bit down, so each comparison is shifted in at the bottom (one SLI).
-inline void Census16(const uint8_t* const* rows, int32_t x, uint64_t* dst) {
+// The codes of pixels x .. x + 15. Bit b = 31 - n of a code lives in byte
+// b / 8; the eight neighbours n of one byte are consecutive and fill it from
+// its top bit down, so each comparison is shifted in at the bottom (one SLI).
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
   const uint8x16_t c = vld1q_u8(rows[3] + x);
-  uint8x16_t acc[8];
-  for (int g = 0; g < 8; ++g) acc[g] = vdupq_n_u8(0);
+  uint8x16_t acc[4];
+  for (int g = 0; g < 4; ++g) acc[g] = vdupq_n_u8(0);
   int n = 0;
   for (int32_t i = 0; i < 7; ++i) {
-    for (int32_t j = 0; j < 9; ++j) {
-      if (i == 3 && j == 4) continue;
+    for (int32_t j = (i & 1); j < 9; j += 2) {
       const uint8x16_t nb = vld1q_u8(rows[i] + x + j - 4);
-      const int g = (61 - n) >> 3;
+      const int g = (31 - n) >> 3;
       acc[g] = vsliq_n_u8(vcltq_u8(nb, c), acc[g], 1);
       ++n;
     }
   }
-  // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
+  // Transpose 4 planes of 16 bytes into 16 little-endian 32-bit codes.
   const uint8x16x2_t t01 = vzipq_u8(acc[0], acc[1]), t23 = vzipq_u8(acc[2], acc[3]);
-  const uint8x16x2_t t45 = vzipq_u8(acc[4], acc[5]), t67 = vzipq_u8(acc[6], acc[7]);
   for (int h = 0; h < 2; ++h) {
     const uint16x8x2_t u = vzipq_u16(vreinterpretq_u16_u8(t01.val[h]), vreinterpretq_u16_u8(t23.val[h]));
-    const uint16x8x2_t v = vzipq_u16(vreinterpretq_u16_u8(t45.val[h]), vreinterpretq_u16_u8(t67.val[h]));
-    for (int q = 0; q < 2; ++q) {
-      const uint32x4x2_t w = vzipq_u32(vreinterpretq_u32_u16(u.val[q]), vreinterpretq_u32_u16(v.val[q]));
-      uint64_t* o = dst + x + 8 * h + 4 * q;
-      vst1q_u64(o, vreinterpretq_u64_u32(w.val[0]));
-      vst1q_u64(o + 2, vreinterpretq_u64_u32(w.val[1]));
-    }
+    vst1q_u32(dst + x + 8 * h, vreinterpretq_u32_u16(u.val[0]));
+    vst1q_u32(dst + x + 8 * h + 4, vreinterpretq_u32_u16(u.val[1]));
   }
 }
 
 }  // namespace
 
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst) {
   if (x_end - x_begin < 16) {
     scalar::CensusRow(rows, x_begin, x_end, dst);
     return;

@@ -40,30 +40,30 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
   }
 }
 
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const uint64_t la = l_add[x];
-    const uint64_t ls = l_sub[x];
-    const uint64_t* ra = rrev_add + (width - 1 - x);
-    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    const uint32_t la = l_add[x];
+    const uint32_t ls = l_sub[x];
+    const uint32_t* ra = rrev_add + (width - 1 - x);
+    const uint32_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; ++k) {
-      c[k] = static_cast<int16_t>(c[k] + Popcount64(la ^ ra[k]) - Popcount64(ls ^ rs[k]));
+      c[k] = static_cast<int16_t>(c[k] + Popcount32(la ^ ra[k]) - Popcount32(ls ^ rs[k]));
     }
   }
 }
 
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const uint64_t la = l_add[x];
-    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const uint32_t la = l_add[x];
+    const uint32_t* ra = rrev_add + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
     for (int32_t k = 0; k < num_disp; ++k) {
-      const int32_t h = Popcount64(la ^ ra[k]);
+      const int32_t h = Popcount32(la ^ ra[k]);
       c[k] = static_cast<int16_t>(c[k] + h - (subtract ? q[k] : 0));
       q[k] = static_cast<uint8_t>(h);
     }
@@ -115,14 +115,13 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
   }
 }
 
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst) {
   for (int32_t x = x_begin; x < x_end; ++x) {
     const uint8_t c = rows[3][x];
-    uint64_t code = 0;
+    uint32_t code = 0;
     for (int32_t i = 0; i < 7; ++i) {
       const uint8_t* r = rows[i] + x - 4;
-      for (int32_t j = 0; j < 9; ++j) {
-        if (i == 3 && j == 4) continue;
+      for (int32_t j = (i & 1); j < 9; j += 2) {  // i + j even
         code = (code << 1) | (r[j] < c ? 1u : 0u);
       }
     }

@@ -12,24 +12,24 @@ namespace {
 
 inline __m128i AbsDiffU8(__m128i a, __m128i b) { return _mm_or_si128(_mm_subs_epu8(a, b), _mm_subs_epu8(b, a)); }
 
-// Per 64-bit lane popcount, result in the low 16 bits of each 64-bit lane.
-inline __m128i Popcount64x2(__m128i v) {
+// Per 32-bit lane popcount (0..32 in each lane).
+inline __m128i Popcount32x4(__m128i v) {
   const __m128i m55 = _mm_set1_epi8(0x55);
   const __m128i m33 = _mm_set1_epi8(0x33);
   const __m128i m0f = _mm_set1_epi8(0x0f);
   v = _mm_sub_epi8(v, _mm_and_si128(_mm_srli_epi16(v, 1), m55));
   v = _mm_add_epi8(_mm_and_si128(v, m33), _mm_and_si128(_mm_srli_epi16(v, 2), m33));
-  v = _mm_and_si128(_mm_add_epi8(v, _mm_srli_epi16(v, 4)), m0f);
-  return _mm_sad_epu8(v, _mm_setzero_si128());
+  v = _mm_and_si128(_mm_add_epi8(v, _mm_srli_epi16(v, 4)), m0f);  // byte counts
+  v = _mm_add_epi8(v, _mm_srli_epi16(v, 8));                       // byte 0 of each 16 bits: two bytes
+  v = _mm_add_epi8(v, _mm_srli_epi32(v, 16));                      // byte 0 of each 32 bits: four
+  return _mm_and_si128(v, _mm_set1_epi32(0x3f));
 }
 
 // Hamming distances of c against r[0..8), as eight int16 lanes.
-inline __m128i Hamming8(__m128i c, const uint64_t* r) {
-  const __m128i h0 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r))));
-  const __m128i h1 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 2))));
-  const __m128i h2 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 4))));
-  const __m128i h3 = Popcount64x2(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 6))));
-  return _mm_packs_epi32(_mm_packs_epi32(h0, h1), _mm_packs_epi32(h2, h3));
+inline __m128i Hamming8(__m128i c, const uint32_t* r) {
+  const __m128i h0 = Popcount32x4(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r))));
+  const __m128i h1 = Popcount32x4(_mm_xor_si128(c, _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 4))));
+  return _mm_packs_epi32(h0, h1);
 }
 
 inline int16_t HMin(__m128i v) {
@@ -65,14 +65,14 @@ void ColumnUpdateSad(const uint8_t* l_add, const uint8_t* rrev_add, const uint8_
   }
 }
 
-void ColumnUpdateCensus(const uint64_t* l_add, const uint64_t* rrev_add, const uint64_t* l_sub,
-                        const uint64_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
+void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const uint32_t* l_sub,
+                        const uint32_t* rrev_sub, int32_t x_begin, int32_t x_end, int32_t width,
                         int32_t num_disp, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const __m128i la = _mm_set1_epi64x(static_cast<long long>(l_add[x]));
-    const __m128i ls = _mm_set1_epi64x(static_cast<long long>(l_sub[x]));
-    const uint64_t* ra = rrev_add + (width - 1 - x);
-    const uint64_t* rs = rrev_sub + (width - 1 - x);
+    const __m128i la = _mm_set1_epi32(static_cast<int>(l_add[x]));
+    const __m128i ls = _mm_set1_epi32(static_cast<int>(l_sub[x]));
+    const uint32_t* ra = rrev_add + (width - 1 - x);
+    const uint32_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 8) {
       __m128i* cp = reinterpret_cast<__m128i*>(c + k);
@@ -128,13 +128,13 @@ inline int32_t AggregateArgMinImpl(int16_t* sums, const int16_t* add, const int1
   return best;
 }
 
-void ColumnUpdateCensusRing(const uint64_t* l_add, const uint64_t* rrev_add, uint8_t* ring_row, bool subtract,
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
                             int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
   const __m128i zero = _mm_setzero_si128();
   const __m128i keep = subtract ? _mm_set1_epi16(-1) : zero;
   for (int32_t x = x_begin; x < x_end; ++x) {
-    const __m128i la = _mm_set1_epi64x(static_cast<long long>(l_add[x]));
-    const uint64_t* ra = rrev_add + (width - 1 - x);
+    const __m128i la = _mm_set1_epi32(static_cast<int>(l_add[x]));
+    const uint32_t* ra = rrev_add + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 8) {
@@ -220,47 +220,37 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 
 namespace {
 
-// The codes of pixels x .. x + 15.
-inline void Census16(const uint8_t* const* rows, int32_t x, uint64_t* dst) {
+// The codes of pixels x .. x + 15. Bit b = 31 - n lives in byte b / 8 of a
+// code; the eight neighbours of one byte are consecutive, so each comparison
+// is shifted in at the bottom (acc = 2 acc - mask: the mask is 0 or -1).
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
   const __m128i bias = _mm_set1_epi8(static_cast<char>(0x80));
   const __m128i c = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[3] + x)), bias);
-  __m128i acc[8];
-  for (int g = 0; g < 8; ++g) acc[g] = _mm_setzero_si128();
+  __m128i acc[4];
+  for (int g = 0; g < 4; ++g) acc[g] = _mm_setzero_si128();
   int n = 0;
   for (int32_t i = 0; i < 7; ++i) {
-    for (int32_t j = 0; j < 9; ++j) {
-      if (i == 3 && j == 4) continue;
+    for (int32_t j = (i & 1); j < 9; j += 2) {
       const __m128i nb =
           _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[i] + x + j - 4)), bias);
-      const int b = 61 - n;
-      acc[b >> 3] = _mm_or_si128(acc[b >> 3],
-                                 _mm_and_si128(_mm_cmpgt_epi8(c, nb), _mm_set1_epi8(static_cast<char>(1 << (b & 7)))));
+      const int g = (31 - n) >> 3;
+      acc[g] = _mm_sub_epi8(_mm_add_epi8(acc[g], acc[g]), _mm_cmpgt_epi8(c, nb));
       ++n;
     }
   }
-  // Transpose 8 planes of 16 bytes into 16 little-endian 64-bit codes.
+  // Transpose 4 planes of 16 bytes into 16 little-endian 32-bit codes.
   const __m128i t01l = _mm_unpacklo_epi8(acc[0], acc[1]), t01h = _mm_unpackhi_epi8(acc[0], acc[1]);
   const __m128i t23l = _mm_unpacklo_epi8(acc[2], acc[3]), t23h = _mm_unpackhi_epi8(acc[2], acc[3]);
-  const __m128i t45l = _mm_unpacklo_epi8(acc[4], acc[5]), t45h = _mm_unpackhi_epi8(acc[4], acc[5]);
-  const __m128i t67l = _mm_unpacklo_epi8(acc[6], acc[7]), t67h = _mm_unpackhi_epi8(acc[6], acc[7]);
-  const __m128i u0 = _mm_unpacklo_epi16(t01l, t23l), u1 = _mm_unpackhi_epi16(t01l, t23l);
-  const __m128i u2 = _mm_unpacklo_epi16(t01h, t23h), u3 = _mm_unpackhi_epi16(t01h, t23h);
-  const __m128i v0 = _mm_unpacklo_epi16(t45l, t67l), v1 = _mm_unpackhi_epi16(t45l, t67l);
-  const __m128i v2 = _mm_unpacklo_epi16(t45h, t67h), v3 = _mm_unpackhi_epi16(t45h, t67h);
   __m128i* out = reinterpret_cast<__m128i*>(dst + x);
-  _mm_storeu_si128(out + 0, _mm_unpacklo_epi32(u0, v0));
-  _mm_storeu_si128(out + 1, _mm_unpackhi_epi32(u0, v0));
-  _mm_storeu_si128(out + 2, _mm_unpacklo_epi32(u1, v1));
-  _mm_storeu_si128(out + 3, _mm_unpackhi_epi32(u1, v1));
-  _mm_storeu_si128(out + 4, _mm_unpacklo_epi32(u2, v2));
-  _mm_storeu_si128(out + 5, _mm_unpackhi_epi32(u2, v2));
-  _mm_storeu_si128(out + 6, _mm_unpacklo_epi32(u3, v3));
-  _mm_storeu_si128(out + 7, _mm_unpackhi_epi32(u3, v3));
+  _mm_storeu_si128(out + 0, _mm_unpacklo_epi16(t01l, t23l));
+  _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(t01l, t23l));
+  _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(t01h, t23h));
+  _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(t01h, t23h));
 }
 
 }  // namespace
 
-void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint64_t* dst) {
+void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst) {
   if (x_end - x_begin < 16) {
     scalar::CensusRow(rows, x_begin, x_end, dst);
     return;

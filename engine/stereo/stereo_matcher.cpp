@@ -18,7 +18,7 @@ inline int16_t* Row16(const ImageView<int16_t>& v, int32_t y) {
 
 // Zero rows for the "add only" column updates.
 constexpr uint8_t kZeroU8[StereoMatcher::kRevLen] = {};
-constexpr uint64_t kZeroU64[StereoMatcher::kRevLen] = {};
+constexpr uint32_t kZeroU32[StereoMatcher::kRevLen] = {};
 
 // Laplacian of the 5x5 binomial Gaussian (weights sum 256), negated so that a
 // bright spot on a dark ground is positive: a 7x7 integer kernel, sum 0.
@@ -152,9 +152,10 @@ void StereoMatcher::PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, int
   }
 }
 
-// 9x7 census (9 wide, 7 high) without the centre: bit i is set when the i-th
-// neighbour (row-major order) is darker than the centre. Replicated borders.
-void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const {
+// Sparse 9x7 census (block_match_kernels.h): the 32 neighbours with i + j
+// even, in row-major order, each bit set when the neighbour is darker than the
+// centre. Replicated borders.
+void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint32_t* dst) const {
   // Interior through the kernel, the four columns at each border with clamping.
   const int32_t in0 = Max(x0, 4), in1 = Min(x1, w - 4);
   if (in0 < in1) kernels_->census_row(rows, in0, in1, dst);
@@ -164,10 +165,9 @@ void StereoMatcher::CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0,
       continue;
     }
     const uint8_t c = rows[3][x];
-    uint64_t code = 0;
+    uint32_t code = 0;
     for (int32_t i = 0; i < 7; ++i) {
-      for (int32_t j = 0; j < 9; ++j) {
-        if (i == 3 && j == 4) continue;
+      for (int32_t j = (i & 1); j < 9; j += 2) {
         code = (code << 1) | (rows[i][Clamp(x + j - 4, 0, w - 1)] < c ? 1u : 0u);
       }
     }
@@ -276,11 +276,11 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
     for (int32_t j = in_lo; j <= in_hi; ++j) rev[j] = s[-j];
     for (int32_t j = Max(in_hi + 1, lo); j <= hi; ++j) rev[j] = first;
   };
-  auto build_rev_u64 = [&](int32_t y, uint64_t* rev) {
-    const uint64_t* src = ws_->census_r[y & (kCensusRing - 1)];
+  auto build_rev_u32 = [&](int32_t y, uint32_t* rev) {
+    const uint32_t* src = ws_->census_r[y & (kCensusRing - 1)];
     const int32_t lo = j_lo, hi = j_hi, in_lo = j_in_lo, in_hi = j_in_hi;
     for (int32_t j = lo; j < Min(in_lo, hi + 1); ++j) rev[j] = src[w - 1];
-    const uint64_t* s = src + (w - 1 - min_d);
+    const uint32_t* s = src + (w - 1 - min_d);
     for (int32_t j = in_lo; j <= in_hi; ++j) rev[j] = s[-j];
     for (int32_t j = Max(in_hi + 1, lo); j <= hi; ++j) rev[j] = src[0];
   };
@@ -325,21 +325,21 @@ Status StereoMatcher::Compute(ConstGrayView left, ConstGrayView right, ImageView
       kn.column_update_sad(la, ws_->rev_add, ls, rs, sx0, sx1 + 1, w, nd, ws_->colsum);
     } else if (ring) {
       census_rows(ya);
-      build_rev_u64(ya, ws_->rev64_add);
+      build_rev_u32(ya, ws_->rev32_add);
       uint8_t* slot = ws_->cost_ring + static_cast<size_t>((ya - ring_y0) % (2 * r + 1)) * ring_row_bytes;
-      kn.column_update_census_ring(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev64_add, slot, ys >= 0, sx0,
+      kn.column_update_census_ring(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev32_add, slot, ys >= 0, sx0,
                                    sx1 + 1, w, nd, ws_->colsum);
     } else {
       census_rows(ya);
-      build_rev_u64(ya, ws_->rev64_add);
-      const uint64_t* ls = kZeroU64;
-      const uint64_t* rs = kZeroU64;
+      build_rev_u32(ya, ws_->rev32_add);
+      const uint32_t* ls = kZeroU32;
+      const uint32_t* rs = kZeroU32;
       if (ys >= 0) {
-        build_rev_u64(ys, ws_->rev64_sub);
+        build_rev_u32(ys, ws_->rev32_sub);
         ls = ws_->census_l[ys & (kCensusRing - 1)];
-        rs = ws_->rev64_sub;
+        rs = ws_->rev32_sub;
       }
-      kn.column_update_census(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev64_add, ls, rs, sx0, sx1 + 1, w,
+      kn.column_update_census(ws_->census_l[ya & (kCensusRing - 1)], ws_->rev32_add, ls, rs, sx0, sx1 + 1, w,
                               nd, ws_->colsum);
     }
     if (use_tex) {

@@ -70,8 +70,9 @@ inline constexpr int32_t kMaxWindowCost = kMaxBlockSize * kMaxBlockSize * 2 * kM
 
 enum class CostKind : uint8_t {
   kSad = 0,     // SAD of prefiltered intensities
-  kCensus = 1,  // Hamming distance of 9x7 census codes (62 bits) of the images smoothed by a
-                // 3x3 binomial ([1 2 1]^T [1 2 1] / 16, rounded; census_smooth) or of the raw images
+  kCensus = 1,  // Hamming distance of sparse 9x7 census codes (32 bits: the checkerboard of the
+                // window without its centre) of the images smoothed by a 3x3 binomial
+                // ([1 2 1]^T [1 2 1] / 16, rounded; census_smooth) or of the raw images
 };
 
 enum class PrefilterKind : uint8_t {
@@ -151,14 +152,14 @@ struct MatcherScratch {
   static constexpr size_t kCostRingBytes = size_t{9} * kMaxW * 64;
   uint8_t pre_l[static_cast<size_t>(kMaxW) * kMaxH];
   uint8_t pre_r[static_cast<size_t>(kMaxW) * kMaxH];
-  uint64_t census_l[kCensusRing][kMaxW];
-  uint64_t census_r[kCensusRing][kMaxW];
+  uint32_t census_l[kCensusRing][kMaxW];
+  uint32_t census_r[kCensusRing][kMaxW];
   uint8_t smooth_l[kSmoothRing][kMaxW];
   uint8_t smooth_r[kSmoothRing][kMaxW];
   uint8_t rev_add[kRevLen];
   uint8_t rev_sub[kRevLen];
-  uint64_t rev64_add[kRevLen];
-  uint64_t rev64_sub[kRevLen];
+  uint32_t rev32_add[kRevLen];
+  uint32_t rev32_sub[kRevLen];
   int16_t colsum[static_cast<size_t>(kMaxW) * kMaxDisparities];
   uint8_t cost_ring[kCostRingBytes];
   int16_t sums[kMaxDisparities];
@@ -209,7 +210,7 @@ class StereoMatcher {
   // Rows [y0, y1), columns [x0, x1] (inclusive) of src into dst (stride = width).
   void PrefilterRows(ConstGrayView src, int32_t y0, int32_t y1, int32_t x0, int32_t x1, uint8_t* dst) const;
   // rows[i]: row y + i - 3 (clamped to the image) of the image the codes are made of.
-  void CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint64_t* dst) const;
+  void CensusRow(const uint8_t* const* rows, int32_t w, int32_t x0, int32_t x1, uint32_t* dst) const;
   // Row y of src through the 3x3 binomial (replicated borders): columns
   // x0..x1 (inclusive, inside the image) of dst.
   void SmoothRow(ConstGrayView src, int32_t y, int32_t x0, int32_t x1, uint8_t* dst) const;

@@ -60,12 +60,12 @@ TEST(StereoKernels, SimdPathIsNamed) {
 TEST(StereoKernels, PopcountMatchesBitLoop) {
   Pcg32 rng(9);
   for (int i = 0; i < 1000; ++i) {
-    const uint64_t v = (static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32();
+    const uint32_t v = rng.NextU32();
     int n = 0;
-    for (int b = 0; b < 64; ++b) n += static_cast<int>((v >> b) & 1u);
-    ASSERT_EQ(scalar::Popcount64(v), n);
+    for (int b = 0; b < 32; ++b) n += static_cast<int>((v >> b) & 1u);
+    ASSERT_EQ(scalar::Popcount32(v), n);
   }
-  EXPECT_EQ(scalar::Popcount64(~0ull), 64);
+  EXPECT_EQ(scalar::Popcount32(~0u), 32);
 }
 
 struct TwinCase {
@@ -83,10 +83,10 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   const int w = 97;
   Pcg32 rng(static_cast<uint64_t>(nd));
   std::vector<uint8_t> la(w), ls(w), ra(w + nd), rs(w + nd);
-  std::vector<uint64_t> la64(w), ls64(w), ra64(w + nd), rs64(w + nd);
+  std::vector<uint32_t> la64(w), ls64(w), ra64(w + nd), rs64(w + nd);
   for (auto* v : {&la, &ls, &ra, &rs}) for (auto& x : *v) x = static_cast<uint8_t>(rng.NextBelow(63));
   for (auto* v : {&la64, &ls64, &ra64, &rs64}) {
-    for (auto& x : *v) x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
+    for (auto& x : *v) x = rng.NextU32();
   }
   std::vector<int16_t> a(static_cast<size_t>(w) * nd), b;
   for (auto& x : a) x = static_cast<int16_t>(rng.NextBelow(1200) + 64);
@@ -98,14 +98,14 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   T().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
   // The largest costs the matcher can meet: prefiltered values 0 against 2 * 31
-  // (SAD 62 a pixel), census codes of 62 opposite bits, column sums at the
+  // (SAD 62 a pixel), census codes of 32 opposite bits, column sums at the
   // window's maximum (kMaxWindowCost) before the update.
   for (size_t i = 0; i < la.size(); ++i) la[i] = i % 2 ? 62 : 0;
   for (size_t i = 0; i < ra.size(); ++i) ra[i] = i % 2 ? 0 : 62;
   for (auto& x : ls) x = 31;
   for (auto& x : rs) x = 31;
-  for (size_t i = 0; i < la64.size(); ++i) la64[i] = i % 2 ? (uint64_t{1} << 62) - 1 : 0;
-  for (size_t i = 0; i < ra64.size(); ++i) ra64[i] = i % 2 ? 0 : (uint64_t{1} << 62) - 1;
+  for (size_t i = 0; i < la64.size(); ++i) la64[i] = i % 2 ? ~0u : 0;
+  for (size_t i = 0; i < ra64.size(); ++i) ra64[i] = i % 2 ? 0 : ~0u;
   for (auto& x : ls64) x = 0;
   for (auto& x : rs64) x = 0;
   for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
@@ -113,7 +113,7 @@ TEST_P(KernelTwins, ColumnUpdateSadAndCensus) {
   S().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, a.data());
   T().column_update_sad(la.data(), ra.data(), ls.data(), rs.data(), 0, w, w, nd, b.data());
   ASSERT_EQ(a, b);
-  for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 62);
+  for (auto& x : a) x = static_cast<int16_t>(kMaxWindowCost - 32);
   b = a;
   S().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, a.data());
   T().column_update_census(la64.data(), ra64.data(), ls64.data(), rs64.data(), 0, w, w, nd, b.data());
@@ -127,15 +127,15 @@ TEST_P(KernelTwins, ColumnUpdateCensusRing) {
   const int nd = GetParam().nd;
   const int w = 61, x0 = 3, x1 = w - 2, rows = 12, block = 5;
   Pcg32 rng(700u + static_cast<uint64_t>(nd));
-  std::vector<std::vector<uint64_t>> l(rows, std::vector<uint64_t>(w)), rr(rows, std::vector<uint64_t>(w + nd));
+  std::vector<std::vector<uint32_t>> l(rows, std::vector<uint32_t>(w)), rr(rows, std::vector<uint32_t>(w + nd));
   for (int y = 0; y < rows; ++y) {
-    for (auto& x : l[y]) x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
-    for (auto& x : rr[y]) x = y % 5 == 4 ? ~l[y][0] >> 2 : ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> 2;
+    for (auto& x : l[y]) x = rng.NextU32();
+    for (auto& x : rr[y]) x = y % 5 == 4 ? ~l[y][0] : rng.NextU32();  // some rows at the largest cost, 32
   }
   const size_t row_bytes = static_cast<size_t>(x1 - x0) * nd;
   std::vector<int16_t> want(static_cast<size_t>(w) * nd, 0), got_s = want, got_t = want;
   std::vector<uint8_t> ring_s(row_bytes * block, 0xee), ring_t = ring_s;
-  const std::vector<uint64_t> zero(w + nd, 0);
+  const std::vector<uint32_t> zero(w + nd, 0);
   for (int y = 0; y < rows; ++y) {
     const bool sub = y >= block;
     const int ys = y - block;
@@ -230,7 +230,7 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
     const uint8_t* rows[7];
     for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
     for (const KernelSet* v : Twins()) {
-      std::vector<uint64_t> a(w, 0), b(w, 0);
+      std::vector<uint32_t> a(w, 0), b(w, 0);
       S().census_row(rows, 4, w - 4, a.data());
       v->census_row(rows, 4, w - 4, b.data());
       ASSERT_EQ(a, b) << v->name;
@@ -249,27 +249,37 @@ TEST(StereoKernels, CensusRowTwinsAndBitOrder) {
       const uint8_t* rows[7];
       for (int i = 0; i < 7; ++i) rows[i] = img.data() + static_cast<size_t>(i) * w;
       for (const KernelSet* v : Twins()) {
-        std::vector<uint64_t> a(w, 0xDEADBEEFull), b(w, 0xDEADBEEFull);
+        std::vector<uint32_t> a(w, 0xDEADBEEFu), b(w, 0xDEADBEEFu);
         S().census_row(rows, x0, x0 + n, a.data());
         v->census_row(rows, x0, x0 + n, b.data());
         ASSERT_EQ(a, b) << v->name << " x0 " << x0 << " n " << n;
-        ASSERT_EQ(b[static_cast<size_t>(x0 - 1)], 0xDEADBEEFull);
-        ASSERT_EQ(b[static_cast<size_t>(x0 + n)], 0xDEADBEEFull);
+        ASSERT_EQ(b[static_cast<size_t>(x0 - 1)], 0xDEADBEEFu);
+        ASSERT_EQ(b[static_cast<size_t>(x0 + n)], 0xDEADBEEFu);
       }
     }
   }
-  // Bit order: only the first neighbour (top-left) darker -> bit 61; only the last -> bit 0.
+  // Bit order: only the first neighbour (top-left) darker -> bit 31; only the
+  // last (bottom-right) -> bit 0; (1, 3), the second of row 1 -> bit 31 - 6;
+  // a neighbour off the checkerboard (i + j odd) -> no bit.
   std::vector<uint8_t> flat(9 * 7, 50);
   const uint8_t* rows[7];
   for (int i = 0; i < 7; ++i) rows[i] = flat.data() + 9 * i;
-  uint64_t code[9] = {};
+  uint32_t code[9] = {};
   flat[0] = 10;
   S().census_row(rows, 4, 5, code);
-  EXPECT_EQ(code[4], uint64_t{1} << 61);
+  EXPECT_EQ(code[4], uint32_t{1} << 31);
   flat[0] = 50;
   flat[9 * 6 + 8] = 10;
   S().census_row(rows, 4, 5, code);
-  EXPECT_EQ(code[4], uint64_t{1});
+  EXPECT_EQ(code[4], uint32_t{1});
+  flat[9 * 6 + 8] = 50;
+  flat[9 * 1 + 3] = 10;  // (1, 3): row 0 has 5 (j = 0, 2, .., 8), row 1 starts at j = 1
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], uint32_t{1} << (31 - 6));
+  flat[9 * 1 + 3] = 50;
+  flat[9 * 1 + 2] = 10;  // (1, 2): off the checkerboard
+  S().census_row(rows, 4, 5, code);
+  EXPECT_EQ(code[4], 0u);
 }
 
 TEST_P(KernelTwins, AggregateRow) {

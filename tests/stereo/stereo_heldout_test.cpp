@@ -37,6 +37,8 @@ struct HeldOut {
 };
 
 // Measured 2026-12-23 (engine defaults, block 9), bad-1.0 known GT: sad / census / StereoBM at equal settings.
+// The census of then had 62-bit codes; the sparse 32-bit census (2026-12-24) measures sawtooth 0.1559,
+// barn1 0.1533, barn2 0.1595, bull 0.1313, poster 0.1717, map 0.2306, art 0.4745: the thresholds stay.
 constexpr HeldOut kSets[] = {
     {"sawtooth", 32, 0.1583, 0.1579},  // 0.1563 / 0.1559 / 0.1559
     {"barn1", 32, 0.1650, 0.1550},     // 0.1630 / 0.1530 / 0.1619

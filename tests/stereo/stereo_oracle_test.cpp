@@ -57,17 +57,19 @@ Gray Smooth(const Gray& g) {
   return o;
 }
 
-// 9 wide x 7 high census without the centre, neighbours in row-major order,
-// the first one the most significant of 62 bits: 1 = darker than the centre.
-std::vector<uint64_t> Census(const Gray& g) {
-  std::vector<uint64_t> out(g.p.size());
+// Sparse 9 wide x 7 high census: the neighbours whose row and column in the
+// window (0..6, 0..8) add up to an even number (a checkerboard without the
+// centre, 32 of them), in row-major order, the first one the most significant
+// bit: 1 = darker than the centre.
+std::vector<uint32_t> Census(const Gray& g) {
+  std::vector<uint32_t> out(g.p.size());
   for (int y = 0; y < g.h; ++y)
     for (int x = 0; x < g.w; ++x) {
       const int c = g.at(x, y);
-      uint64_t code = 0;
+      uint32_t code = 0;
       for (int i = -3; i <= 3; ++i)
         for (int j = -4; j <= 4; ++j) {
-          if (i == 0 && j == 0) continue;
+          if ((i + 3 + j + 4) % 2 != 0) continue;
           code = (code << 1) | (g.at(x + j, y + i) < c ? 1u : 0u);
         }
       out[static_cast<size_t>(y) * g.w + x] = code;
@@ -75,7 +77,7 @@ std::vector<uint64_t> Census(const Gray& g) {
   return out;
 }
 
-int Bits(uint64_t v) {
+int Bits(uint32_t v) {
   int n = 0;
   for (; v != 0; v &= v - 1) ++n;
   return n;
@@ -91,8 +93,8 @@ std::vector<int> CostVolume(const Gray& l, const Gray& r, const MatcherParams& m
   const bool sad = mp.cost == CostKind::kSad;
   const std::vector<int> pl = sad ? Sobel(l, mp.prefilter_cap) : std::vector<int>();
   const std::vector<int> pr = sad ? Sobel(r, mp.prefilter_cap) : std::vector<int>();
-  const std::vector<uint64_t> cl = sad ? std::vector<uint64_t>() : Census(mp.census_smooth ? Smooth(l) : l);
-  const std::vector<uint64_t> cr = sad ? std::vector<uint64_t>() : Census(mp.census_smooth ? Smooth(r) : r);
+  const std::vector<uint32_t> cl = sad ? std::vector<uint32_t>() : Census(mp.census_smooth ? Smooth(l) : l);
+  const std::vector<uint32_t> cr = sad ? std::vector<uint32_t>() : Census(mp.census_smooth ? Smooth(r) : r);
   // Right pixels left of the image (only the left-right check's border columns read them): column 0.
   auto pixel_cost = [&](int x, int y, int d) {
     const size_t a = static_cast<size_t>(y) * w + x, b = static_cast<size_t>(y) * w + std::max(x - d, 0);

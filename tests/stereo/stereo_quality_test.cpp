@@ -45,7 +45,9 @@ struct Case {
   LrMode lr_mode = MatcherParams{}.lr_mode;
 };
 
-// Engine defaults (MatcherParams{}), block 9; the measured value in the comment.
+// Engine defaults (MatcherParams{}), block 9; the measured value in the comment (census: of the
+// 62-bit code of 2026-12-23; the sparse 32-bit census measures 0.1052, 0.1063, 0.2279 and, with
+// LR full, 0.1136, 0.1096, 0.2309).
 constexpr Case kCases[] = {
     {"tsukuba", 16, CostKind::kSad, 0.1170, kStereoBmTsukuba},                    // 0.1149
     {"tsukuba", 16, CostKind::kCensus, 0.1070, kStereoBmTsukuba},                 // 0.1048
