@@ -122,6 +122,11 @@ stereo::MatcherParams HalfSizeParams(const stereo::MatcherParams& p) {
   h.num_disparities = Max(16, (hi - lo + 1 + 15) / 16 * 16);
   h.speckle_window = p.speckle_window / 4;
   h.block_size = Max(5, (p.block_size / 2) | 1);
+  // SAD whatever the region's cost: the census window does not shrink with
+  // the image (9x7 half-size pixels cover 18x14 of the frame), and with it the
+  // silhouette of a far person blurs away (robot set at 320x240, census: 120 of
+  // 160 heads and 3 in empty frames; with a SAD search 157 and none).
+  h.cost = stereo::CostKind::kSad;
   return h;
 }
 

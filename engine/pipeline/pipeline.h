@@ -117,7 +117,9 @@ struct PipelineConfig {
   // and the map is doubled back to full size (each value twice, on 2x2
   // pixels): the depth silhouette, the face depth check and the skin blobs
   // of a search see it. Once a head is found, the region around it is
-  // matched at full size. false: full-size stereo over the whole frame.
+  // matched at full size. The half-size search matches with SAD whatever
+  // stereo.cost is (the census window would not shrink with the image).
+  // false: full-size stereo over the whole frame.
   bool coarse_search = true;
   // A head found on the half-size map is checked in the same frame: stereo
   // at full size over its box, and the head is kept only when at least a

@@ -417,6 +417,20 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   }
 }
 
+// With census chosen, the half-size search still matches with SAD (census only
+// in the full-size regions around heads and in the check of search heads).
+TEST(PipelineDemo, HalfSizeSearchMatchesWithSadWhateverTheCost) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  PipelineConfig cfg = tools::RunPipelineConfig();
+  cfg.stereo.cost = stereo::CostKind::kCensus;
+  ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  EXPECT_EQ(g_config_pipeline.stereo_params().cost, stereo::CostKind::kCensus);
+  EXPECT_EQ(g_config_pipeline.search_stereo_params().cost, stereo::CostKind::kSad);
+}
+
 // While nobody is tracked the pipeline matches the pair halved in size: its
 // map must be, pixel for pixel, the halved pair's map (a matcher of its own
 // on 2x2 means computed here) with every value doubled on 2x2 pixels. Frame
@@ -446,6 +460,7 @@ TEST(PipelineDemo, HalfSizeSearchStereoIsTheHalvedPairsMapDoubled) {
   EXPECT_EQ(p.min_disparity, 0);
   EXPECT_EQ(p.num_disparities, 48);
   EXPECT_EQ(p.block_size, 5);
+  EXPECT_EQ(p.cost, stereo::CostKind::kSad);
   std::vector<uint8_t> l(static_cast<size_t>(hw) * hh), rr(l.size());
   const ConstGrayView L = g_config_pipeline.rectified_left(), R = g_config_pipeline.rectified_right();
   for (int32_t y = 0; y < hh; ++y)
