@@ -9,7 +9,10 @@
 #     with one (searching) do not;
 #   - the same total as the independent counting plugin of ../shared/tools
 #     (qemu_insn_count.c, built here), both loaded in one run, where that
-#     is present.
+#     is present;
+#   - attributed to functions (--functions, in the first run only) exactly:
+#     the functions' engine instructions add up to the frames' engine counts,
+#     which are the same as in the run without it.
 # Usage: board_bench_test.sh ARCH BOARD_BUILD_DIR SOURCE_DIR QEMU SYSROOT
 # Exit 77 (ctest: skipped) without the host build.
 set -euo pipefail
@@ -24,10 +27,13 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 run() {
+  local name=$1
+  shift
   "$host/bin/hpe" bench board --board-build "$board" --arch "$arch" --set "$host/demo" --frames 10 \
-    --work "$work/w$1" --csv "$work/$1.csv" >"$work/$1.out" 2>&1 || { cat "$work/$1.out"; fail "hpe bench board failed"; }
+    --work "$work/w$name" --csv "$work/$name.csv" "$@" >"$work/$name.out" 2>&1 ||
+    { cat "$work/$name.out"; fail "hpe bench board failed"; }
 }
-run one
+run one --functions 5
 run two
 cat "$work/one.out"
 cmp <(cut -d, -f1-9 "$work/one.csv") <(cut -d, -f1-9 "$work/two.csv") ||
@@ -41,6 +47,13 @@ awk -F, 'NR > 1 {
   if ($3 == "searching" && $6 != 0) { print "frame " $2 ": a skin model, yet the detector counted"; bad = 1 }
   if ($10 != "" && $10 < $9) { print "frame " $2 ": the loop counted less than its engine"; bad = 1 }
 } END { exit bad }' "$work/one.csv" || fail "inconsistent counts"
+funcs="$work/wone/demo-$arch.functions"
+[ -s "$funcs" ] || fail "no per-function counts in $funcs"
+grep -q "functions with the most engine instructions" "$work/one.out" || fail "no function table printed"
+by_function=$(awk '{ t += $1 } END { printf "%.0f", t }' "$funcs")
+by_frame=$(awk -F, 'NR > 1 { t += $9 } END { printf "%.0f", t }' "$work/one.csv")
+[ "$by_function" = "$by_frame" ] || fail "the functions add up to $by_function engine instructions, the frames to $by_frame"
+echo "functions: $by_function engine instructions, the same as the frames' sum"
 
 shared_plugin=$src/../shared/tools/qemu_insn_count.c
 if [ -f "$shared_plugin" ]; then

@@ -26,6 +26,9 @@ options:
   --work DIR         where rendered sets and raw counts are kept (default: \$XDG_CACHE_HOME/hpe/board-bench)
   --csv FILE         every frame's counts: set,frame,status,rectify,stereo,detect,face,pose,engine,loop
   --run-arg ARG      an option for both hpe runs (repeatable), e.g. --run-arg --cost --run-arg census
+  --functions N      also the N functions with the most engine instructions over each set, and
+                     their share (the plugin's functions= output: every translation block's
+                     executions inside Pipeline::Process, by the symbol of its first instruction)
   -h, --help         this text
 EOF
 }
@@ -38,6 +41,7 @@ seed=7301
 work="${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/hpe/board-bench"
 csv=""
 run_args=()
+functions=0
 die() { echo "hpe bench board: $*" >&2; exit 1; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -49,12 +53,14 @@ while [ $# -gt 0 ]; do
     --work) [ $# -ge 2 ] || die "--work needs a directory"; work=$2; shift 2 ;;
     --csv) [ $# -ge 2 ] || die "--csv needs a file"; csv=$2; shift 2 ;;
     --run-arg) [ $# -ge 2 ] || die "--run-arg needs an argument"; run_args+=("$2"); shift 2 ;;
+    --functions) [ $# -ge 2 ] || die "--functions needs a number"; functions=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; exit 2 ;;
   esac
 done
 [[ "$frames" =~ ^[0-9]+$ ]] || die "--frames takes a whole number, not '$frames'"
 [[ "$seed" =~ ^[0-9]+$ ]] || die "--seed takes a whole number, not '$seed'"
+[[ "$functions" =~ ^[0-9]+$ ]] || die "--functions takes a whole number, not '$functions'"
 case "$arch" in
   aarch64) qemu=qemu-aarch64; sysroot=/usr/aarch64-linux-gnu ;;
   armhf) qemu=qemu-arm; sysroot=/usr/arm-linux-gnueabihf ;;
@@ -149,7 +155,9 @@ for d in "${sets[@]}"; do
   name=$(basename "$(cd "$d" && pwd)")
   key="$work/$name-$arch"
   echo "hpe bench board: $arch instructions on $d (under $qemu; a searching frame takes about a second)" >&2
-  HPE_INSN_MARKS=1 "$qemu" -plugin "$plugin,out=$key.marks" -L "$sysroot" "$board_hpe" run --source "$d" \
+  plugin_args="$plugin,out=$key.marks"
+  [ "$functions" -eq 0 ] || plugin_args="$plugin_args,functions=$key.blocks"
+  HPE_INSN_MARKS=1 "$qemu" -plugin "$plugin_args" -L "$sysroot" "$board_hpe" run --source "$d" \
     "${frame_args[@]}" "${run_args[@]}" --quiet -o "$key.board.csv" 2>"$key.board.log" || { cat "$key.board.log" >&2; die "the board run failed"; }
   "$host_hpe" run --source "$d" "${frame_args[@]}" "${run_args[@]}" --quiet -o "$key.host.csv" 2>"$key.host.log" ||
     { cat "$key.host.log" >&2; die "the host run failed"; }
@@ -166,4 +174,17 @@ for d in "${sets[@]}"; do
   echo
   echo "$name ($w, $rows frames): $arch instructions per frame of the engine, millions; x86 ms median"
   paste -d, "$key.frames" <(tail -n +2 "$key.host.csv" | cut -d, -f26) | summarise
+  if [ "$functions" -gt 0 ]; then
+    # The blocks summed per symbol, demangled where c++filt is installed (binutils).
+    demangle=cat
+    command -v c++filt >/dev/null && demangle=c++filt
+    awk '{ n = $1; $1 = ""; c[substr($0, 2)] += n } END { for (s in c) printf "%.0f %s\n", c[s], s }' "$key.blocks" |
+      sort -k1,1nr >"$key.functions"
+    total=$(awk '{ t += $1 } END { printf "%.0f", t }' "$key.functions")
+    echo
+    echo "$name: the $functions functions with the most engine instructions (of $(awk -v t="$total" 'BEGIN { printf "%.1f", t / 1e6 }') M over $rows frames)"
+    head -n "$functions" "$key.functions" | $demangle |
+      awk -v t="$total" '{ n = $1; $1 = ""; s = substr($0, 2); if (s == "?") s = "(no symbol: shared libraries, e.g. libc, libgcc)"
+                           printf "  %9.2f M %5.1f %%  %s\n", n / 1e6, 100 * n / t, s }'
+  fi
 done
