@@ -6,12 +6,16 @@ namespace hpe::face {
 namespace {
 
 // Source index and Q8 weight of destination coordinate d (see header).
+// 32 bits suffice (sizes up to kMaxImageWidth: |num| < 2^21, rem * 512 + den
+// < 2^20), and on armv7 a 32-bit division is a much cheaper library call
+// than a 64-bit one.
 void Sample(int32_t src_n, int32_t dst_n, int32_t d, int32_t* idx, uint16_t* wt) {
-  const int64_t den = 2 * static_cast<int64_t>(dst_n);
-  const int64_t num = (2 * static_cast<int64_t>(d) + 1) * src_n - dst_n;  // sx = num / den
-  int64_t s = num >= 0 ? num / den : -((-num + den - 1) / den);           // floor
-  const int64_t rem = num - s * den;                                       // 0 <= rem < den
-  int64_t a = (rem * 512 + den) / (2 * den);                               // round(rem / den * 256)
+  static_assert(int64_t{2 * kMaxImageWidth + 1} * kMaxImageWidth < (int64_t{1} << 30));
+  const int32_t den = 2 * dst_n;
+  const int32_t num = (2 * d + 1) * src_n - dst_n;                  // sx = num / den
+  int32_t s = num >= 0 ? num / den : -((-num + den - 1) / den);     // floor
+  const int32_t rem = num - s * den;                                // 0 <= rem < den
+  int32_t a = (rem * 512 + den) / (2 * den);                        // round(rem / den * 256)
   if (a >= 256) {
     ++s;
     a = 0;
