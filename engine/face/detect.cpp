@@ -1,5 +1,7 @@
 #include "engine/face/detect.h"
 
+#include <bit>
+
 #include "engine/core/int_math.h"
 #include "engine/core/rounding.h"
 #include "engine/face/detect_resize.h"
@@ -56,12 +58,40 @@ constexpr SqrtTable kSqrtTable{};
 
 }  // namespace
 
-uint32_t IsqrtFast64(uint64_t x) {
-  if (x < (uint64_t{1} << 12) || x >= (uint64_t{1} << 62)) return Isqrt64(x);
+namespace {
+// sqrt(x) ~ sqrt(j) * 2^(e - 5) for 2^12 <= x < 2^62, relative error < 2^-10.
+inline uint64_t SqrtEstimate(uint64_t x) {
   const int e = (63 - std::countl_zero(x)) >> 1;  // 2^e <= sqrt(x) < 2^(e+1), 6 <= e <= 30
   const uint32_t j = static_cast<uint32_t>(x >> (2 * e - 10));  // [1024, 4096)
-  // sqrt(x) ~ sqrt(j) * 2^(e - 5), relative error < 2^-10.
-  uint64_t r = (static_cast<uint64_t>(kSqrtTable.v[j - 1024]) << e) >> 13;
+  return (static_cast<uint64_t>(kSqrtTable.v[j - 1024]) << e) >> 13;
+}
+}  // namespace
+
+uint32_t IsqrtFast64(uint64_t x) {
+#if defined(__arm__) && !defined(__ARM_FEATURE_IDIV)
+  return IsqrtFast64Search(x);
+#else
+  return IsqrtFast64Newton(x);
+#endif
+}
+
+uint32_t IsqrtFast64Search(uint64_t x) {
+  if (x < (uint64_t{1} << 12) || x >= (uint64_t{1} << 62)) return Isqrt64(x);
+  const uint64_t r0 = SqrtEstimate(x);
+  // floor(sqrt(x)) lies in [lo, lo + span] (the estimate's error, with room).
+  const uint64_t margin = (r0 >> 9) + 2;
+  uint64_t r = r0 > margin ? r0 - margin : 0;
+  while (r * r > x) --r;  // not reached: the bracket holds (tested)
+  for (uint64_t b = std::bit_floor(2 * margin); b != 0; b >>= 1) {
+    if ((r + b) * (r + b) <= x) r += b;  // r + b < 2^31 + 2^23: no overflow
+  }
+  while ((r + 1) * (r + 1) <= x) ++r;  // not reached either
+  return static_cast<uint32_t>(r);
+}
+
+uint32_t IsqrtFast64Newton(uint64_t x) {
+  if (x < (uint64_t{1} << 12) || x >= (uint64_t{1} << 62)) return Isqrt64(x);
+  uint64_t r = SqrtEstimate(x);
   r = (r + x / r) >> 1;  // error < 2^-20
   r = (r + x / r) >> 1;  // error < 2^-40: r is floor(sqrt(x)) or one above
   while (r * r > x) --r;

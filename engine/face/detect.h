@@ -83,8 +83,15 @@ struct FaceDetections {
 
 // floor(sqrt(x)) for every x < 2^62, exactly as Isqrt64 (core/int_math.h)
 // but in a few dozen cycles: an 11-bit table estimate (built at compile time
-// from Isqrt64), two Newton steps and an exact final correction.
+// from Isqrt64), then either two Newton steps and an exact final correction
+// (IsqrtFast64Newton: two 64-bit divisions) or a binary search of the
+// estimate's error bracket (IsqrtFast64Search: multiplies only). IsqrtFast64
+// is the search on 32-bit ARM without a divide instruction, where a 64-bit
+// division is a libgcc call of about a hundred instructions, and Newton
+// elsewhere; both give the same values everywhere.
 uint32_t IsqrtFast64(uint64_t x);
+uint32_t IsqrtFast64Newton(uint64_t x);
+uint32_t IsqrtFast64Search(uint64_t x);
 
 // Range checks of DetectParams (kInvalidArgument when out of range).
 Status ValidateDetectParams(const DetectParams& p);

@@ -126,21 +126,33 @@ TEST(Resize, ConstantStaysConstant) {
 namespace hpe::face {
 namespace {
 
+// Both ways of the fast square root (and the one this target uses) against
+// the bit-by-bit reference.
 TEST(CascadeIsqrt, FastSquareRootEqualsReference) {
-  for (uint64_t x = 0; x < 70000; ++x) ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
-  for (uint64_t r = 1; r < (uint64_t{1} << 31); r = r * 3 + 1) {
-    for (const uint64_t x : {r * r - 1, r * r, r * r + 1, r * r + 2 * r, r * r + 2 * r + 1}) {
-      if (x < (uint64_t{1} << 62)) {
-        ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
+  for (uint32_t (*f)(uint64_t) : {IsqrtFast64, IsqrtFast64Newton, IsqrtFast64Search}) {
+    for (uint64_t x = 0; x < 70000; ++x) ASSERT_EQ(f(x), Isqrt64(x)) << x;
+    for (uint64_t r = 1; r < (uint64_t{1} << 31); r = r * 3 + 1) {
+      for (const uint64_t x : {r * r - 1, r * r, r * r + 1, r * r + 2 * r, r * r + 2 * r + 1}) {
+        if (x < (uint64_t{1} << 62)) {
+          ASSERT_EQ(f(x), Isqrt64(x)) << x;
+        }
       }
     }
+    // Every square and its neighbours near each power of two (the table's ends).
+    for (int e = 6; e <= 30; ++e) {
+      for (uint64_t r = (uint64_t{1} << e) - 40; r <= (uint64_t{1} << e) + 40; ++r) {
+        for (const uint64_t x : {r * r - 1, r * r, r * r + 2 * r}) {
+          if (x < (uint64_t{1} << 62)) ASSERT_EQ(f(x), Isqrt64(x)) << x;
+        }
+      }
+    }
+    Pcg32 rng(7);
+    for (int i = 0; i < 200000; ++i) {
+      const uint64_t x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> rng.NextBelow(64);
+      ASSERT_EQ(f(x), Isqrt64(x)) << x;
+    }
+    EXPECT_EQ(f(UINT64_MAX), Isqrt64(UINT64_MAX));
   }
-  Pcg32 rng(7);
-  for (int i = 0; i < 200000; ++i) {
-    const uint64_t x = ((static_cast<uint64_t>(rng.NextU32()) << 32) | rng.NextU32()) >> rng.NextBelow(64);
-    ASSERT_EQ(IsqrtFast64(x), Isqrt64(x)) << x;
-  }
-  EXPECT_EQ(IsqrtFast64(UINT64_MAX), Isqrt64(UINT64_MAX));
 }
 
 }  // namespace
