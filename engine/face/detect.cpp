@@ -81,11 +81,11 @@ uint32_t IsqrtFast64Search(uint64_t x) {
   // floor(sqrt(x)) lies in [lo, lo + span] (the estimate's error, with room).
   const uint64_t margin = (r0 >> 9) + 2;
   uint64_t r = r0 > margin ? r0 - margin : 0;
-  while (r * r > x) --r;  // not reached: the bracket holds (tested)
+  while (r * r > x) --r;  // a safety net: by the estimate's error bound the bracket holds
   for (uint64_t b = std::bit_floor(2 * margin); b != 0; b >>= 1) {
     if ((r + b) * (r + b) <= x) r += b;  // r + b < 2^31 + 2^23: no overflow
   }
-  while ((r + 1) * (r + 1) <= x) ++r;  // not reached either
+  while ((r + 1) * (r + 1) <= x) ++r;  // the same on the other side
   return static_cast<uint32_t>(r);
 }
 
