@@ -656,6 +656,51 @@ TEST(Synth, MotionHistogramsAndSmoothness) {
   }
 }
 
+// --motion restless: a short sequence shows at least 1.5 times the distinct poses (a
+// frame counts when its pan, tilt or roll is 5 deg or more from the last
+// counted frame's) than the natural motion, which rests most of the time;
+// the angles keep their ranges and the head turns at most 40 deg between
+// frames at 15 Hz.
+TEST(Synth, RestlessMotionShowsManyMorePoses) {
+  const PersonParams person = RandomPerson(1, 0);
+  for (Scenario sc : {Scenario::kRobot, Scenario::kPortrait}) {
+    int poses[2] = {0, 0};
+    double max_step = 0;
+    for (int restless = 0; restless < 2; ++restless) {
+      MotionConfig mc;
+      mc.scenario = sc;
+      mc.frames = 40;
+      mc.fps = 15;
+      mc.camera_height = CameraHeight(sc);
+      mc.restless = restless == 1;
+      for (int run = 0; run < 50; ++run) {
+        const std::vector<MotionSample> m = MakeMotion(mc, person, 500 + run);
+        ASSERT_EQ(m.size(), 40u);
+        size_t last = 0;
+        ++poses[restless];
+        for (size_t i = 1; i < m.size(); ++i) {
+          ASSERT_GE(m[i].pan, -90.0f);
+          ASSERT_LE(m[i].pan, 90.0f);
+          auto diff = [&](size_t j) {
+            return std::max(std::fabs(m[i].pan - m[j].pan),
+                            std::max(std::fabs(m[i].tilt - m[j].tilt), std::fabs(m[i].roll - m[j].roll)));
+          };
+          if (diff(last) >= 5.0f) {
+            ++poses[restless];
+            last = i;
+          }
+          if (restless) max_step = std::max<double>(max_step, diff(i - 1));
+        }
+      }
+    }
+    EXPECT_GT(2 * poses[1], 3 * poses[0]);  // measured: robot 995 against 613, portrait 881 against 422
+    EXPECT_LT(max_step, 40.0);
+    std::printf("  %s: distinct poses in 50 sequences of 40 frames: natural %d, restless %d; restless max step %.1f "
+                "deg/frame\n",
+                sc == Scenario::kRobot ? "robot" : "portrait", poses[0], poses[1], max_step);
+  }
+}
+
 TEST(Synth, DistinctPersonsFromOneSeed) {
   std::map<std::string, int> seen;
   for (int i = 0; i < 20; ++i) {

@@ -67,3 +67,35 @@ if(NOT info MATCHES "pose model: +pattern gray\\+depth \\(1536 inputs\\), networ
   message(FATAL_ERROR "hpe blob info does not describe the model as trained: ${info}")
 endif()
 message(STATUS "hpe blob info:\n${info}")
+
+# --truth-heads (a diagnostic): `all` builds a pattern from the true head of
+# every frame with a person (60 here), whatever the pipeline found; `mask` and
+# `depth` mix the truth into the pipeline's heads, so they have at most as many
+# as the pipeline; without ground-truth disparities the option is refused by name.
+file(STRINGS ${DIR}/set/frames.csv rows REGEX ",[0-9]+,(daylight|lamp),")
+list(LENGTH rows with_person)
+foreach(mode all mask depth)
+  execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan
+                          --truth-heads ${mode} -o ${DIR}/truth_${mode}.blob
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT err MATCHES "hpe train: ([0-9]+) patterns \\(gray\\+depth\\)")
+    message(FATAL_ERROR "hpe train --truth-heads ${mode} failed (${rc}): ${out}${err}")
+  endif()
+  set(n_${mode} ${CMAKE_MATCH_1})
+endforeach()
+execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan
+                        -o ${DIR}/pipe.blob RESULT_VARIABLE rc ERROR_VARIABLE err)
+string(REGEX MATCH "hpe train: ([0-9]+) patterns \\(gray\\+depth\\)" m "${err}")
+set(n_pipe ${CMAKE_MATCH_1})
+if(NOT n_all EQUAL with_person OR n_mask GREATER n_pipe OR n_depth GREATER n_pipe OR n_pipe EQUAL 0)
+  message(FATAL_ERROR "--truth-heads: all ${n_all} patterns (want ${with_person}), mask ${n_mask}, depth ${n_depth}, "
+                      "pipeline ${n_pipe}")
+endif()
+message(STATUS "--truth-heads: all ${n_all} of ${with_person}, mask ${n_mask}, depth ${n_depth}, pipeline ${n_pipe}")
+execute_process(COMMAND ${HPE} synth -o ${DIR}/nodisp --frames 2 --persons 1 --size 320x240 --seed 2031 --no-disparity
+                        --quiet RESULT_VARIABLE rc)
+execute_process(COMMAND ${HPE} train ${DIR}/nodisp --hidden 4 --epochs 3 --quiet --angles pan --allow-empty-test
+                        --truth-heads all -o ${DIR}/nodisp.blob RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "no ground-truth mask or disparity \\(--truth-heads\\)")
+  message(FATAL_ERROR "--truth-heads on a set without disparities: (${rc}) ${err}")
+endif()

@@ -234,6 +234,7 @@ bool WriteDataset(const SynthOptions& o, std::string* error, int64_t* frames_don
       mc.half_fov_tan = calib.width * 0.5f / calib.f;
       mc.tilt_range = o.tilt_range;
       mc.gaze_targets = o.gaze_targets;
+      mc.restless = o.restless;
       mc.distance_min = o.distance_min;
       mc.distance_max = o.distance_max;
       if (o.distance_max <= 0 && o.people == PeopleKind::kReal && scen == Scenario::kPortrait) {

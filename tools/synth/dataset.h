@@ -38,6 +38,7 @@ struct SynthOptions {
   Scenario scenario = Scenario::kPortrait;
   float tilt_range = 60;
   bool gaze_targets = false;  // robot: look at targets around the room (MotionConfig::gaze_targets)
+  bool restless = false;      // MotionConfig::restless (hpe synth --motion restless)
   // classic: today's people (bytes unchanged); real: open collars, turtlenecks, short
   // sleeves, skin-coloured shirts, hats, hair in front of the shoulders, more beards.
   PeopleKind people = PeopleKind::kClassic;

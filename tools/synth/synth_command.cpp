@@ -63,6 +63,11 @@ int RunSynth(int argc, char** argv) {
               "around the room as in the thesis' robot scenario: pan +-90 uniform, tilt toward targets 0.4-2.4 m "
               "high, roll N(0, 6 deg))",
               &gaze);
+  std::string motion = "natural";
+  args.Option("--motion", "M",
+              "portrait and robot: natural (the head rests 0.25-1.6 s between gaze shifts) or restless (at most 0.05 s, "
+              "shifts 1.5 times as fast: many poses in few frames, for training sets)",
+              &motion);
   args.Flag("--no-mask", "do not write the head masks", &no_mask);
   bool no_disparity = false;
   args.Flag("--no-disparity", "do not write the ground-truth disparity maps (hpe train and hpe run do not read them)",
@@ -119,6 +124,8 @@ int RunSynth(int argc, char** argv) {
   o.tilt_range = static_cast<float>(tilt_range);
   if (gaze != "uniform" && gaze != "targets") return args.UsageError("--gaze must be uniform or targets");
   o.gaze_targets = gaze == "targets";
+  if (motion != "natural" && motion != "restless") return args.UsageError("--motion must be natural or restless");
+  o.restless = motion == "restless";
   o.mask = !no_mask;
   o.disparity = !no_disparity;
   o.noise = !no_noise;

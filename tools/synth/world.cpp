@@ -184,12 +184,13 @@ std::vector<MotionSample> MakeMotion(const MotionConfig& cfg, const PersonParams
       from = to;
       if (moving) {
         moving = false;
-        seg_len = r.Uniform(0.25f, 1.6f);  // fixation
+        seg_len = cfg.restless ? r.Uniform(0.0f, 0.05f) : r.Uniform(0.25f, 1.6f);  // fixation
       } else {
         moving = true;
         to = target(from.x());
         const float amp = std::max(std::fabs(to.x() - from.x()), std::fabs(to.y() - from.y()));
-        seg_len = 0.3f + amp / r.Uniform(80.0f, 160.0f);  // peak speed <= ~250 deg/s
+        // Peak speed <= ~250 deg/s (restless: ~400).
+        seg_len = cfg.restless ? 0.2f + amp / r.Uniform(120.0f, 240.0f) : 0.3f + amp / r.Uniform(80.0f, 160.0f);
       }
     }
     cur = moving ? Mix(from, to, MinJerk(seg_t / seg_len)) : to;

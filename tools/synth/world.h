@@ -44,6 +44,11 @@ struct MotionConfig {
   // pan uniform in +-90, tilt toward a target 0.4-2.4 m above the floor and
   // 1.2-4 m away from the eyes, roll N(0, 6 deg). tilt_range is then unused.
   bool gaze_targets = false;
+  // Portrait and robot: the head hardly rests (fixations of at most 0.05 s
+  // instead of 0.25-1.6 s, gaze shifts about 1.5 times as fast), so that a short
+  // sequence shows many poses: training data, where every frame should teach
+  // a pose the others do not.
+  bool restless = false;
   // Neck pivot distance from the camera (z, mm) for portrait and robot; 0, 0:
   // the scenario's own range (portrait 1300-2200, robot 1100-3000).
   float distance_min = 0, distance_max = 0;

@@ -2,7 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -42,6 +44,16 @@ uint32_t Crc(const std::string& s) {
   return Crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(s.data()), s.size()));
 }
 
+const char* TruthKey(ExtractOptions::Truth t) {
+  switch (t) {
+    case ExtractOptions::Truth::kNone: return "";
+    case ExtractOptions::Truth::kAll: return " truth heads";
+    case ExtractOptions::Truth::kMask: return " truth mask";
+    case ExtractOptions::Truth::kDepth: return " truth depth on mask";
+  }
+  return " truth ?";
+}
+
 // Everything that decides the patterns of this dataset.
 std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std::vector<uint8_t>& frames_csv,
                      const std::vector<uint8_t>& calib, const std::vector<uint8_t>& cascade) {
@@ -52,10 +64,93 @@ std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std:
     << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
     << (o.samples == pose::SampleRegion::kHeadBand ? " samples band" : "")
     << (o.cost == stereo::CostKind::kCensus ? " cost census" : "")
+    << TruthKey(o.truth)
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
     << Hex32(Crc32(frames_csv)) << "; calibration blob crc " << Hex32(Crc32(calib)) << "; cascade blob crc "
     << Hex32(Crc32(cascade)) << "; dir " << fs::absolute(dir).lexically_normal().string();
   return k.str();
+}
+
+// Ground truth of a frame for ExtractOptions::truth.
+struct TruthImages {
+  io::Image mask;
+  io::FloatImage disparity;
+};
+
+bool ReadTruth(const dataset::FrameRecord& f, int width, int height, TruthImages* t, std::string* error) {
+  if (f.mask.empty() || f.disparity.empty()) {
+    *error = "frame " + std::to_string(f.frame) + " has no ground-truth mask or disparity (--truth-heads)";
+    return false;
+  }
+  if (!io::ReadPnm(f.mask, &t->mask, error, 1) || !io::ReadPfm(f.disparity, &t->disparity, error)) return false;
+  if (t->mask.width != width || t->mask.height != height || t->disparity.width != width ||
+      t->disparity.height != height) {
+    *error = "frame " + std::to_string(f.frame) + ": mask or disparity size differs from the image's";
+    return false;
+  }
+  return true;
+}
+
+// The true disparity at (x, y) in the engine's 1/16 px, 0 when none.
+int32_t TrueDisparityQ4(const io::FloatImage& d, int x, int y) {
+  const float v = d.at(x, y);
+  return v > 0.0f && v < 4096.0f ? static_cast<int32_t>(v * 16.0f + 0.5f) : 0;
+}
+
+bool MakeSample(const CameraGeometry& g, int x, int y, int32_t disparity_q4, uint8_t gray, HeadSample* s) {
+  const int32_t z = disparity_q4 > 0 ? DepthMm(g, disparity_q4) : 0;
+  if (z <= 0) return false;
+  s->z_mm = z;
+  s->x_mm = CameraMm(g, 16 * x, g.cx_q4, z);
+  s->y_mm = CameraMm(g, 16 * y, g.cy_q4, z);
+  s->u = static_cast<int16_t>(x);
+  s->v = static_cast<int16_t>(y);
+  s->gray = gray;
+  return true;
+}
+
+// The true mask's pixels on a grid thinned as Pipeline::CollectHeadPoints
+// thins its box, each at the true disparity (pipeline_disparity empty) or at
+// the pipeline's.
+void MaskSamples(const TruthImages& t, const io::Image& left, const CameraGeometry& g,
+                 ImageView<const int16_t> pipeline_disparity, std::vector<HeadSample>* out) {
+  out->clear();
+  const io::Image& mask = t.mask;
+  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height; ++y) {
+    for (int x = 0; x < mask.width; ++x) {
+      if (mask.row(y)[x] < 128) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x1 < 0) return;
+  const int64_t area = static_cast<int64_t>(x1 - x0 + 1) * (y1 - y0 + 1);
+  int step = 1;
+  while (area / (step * step) > pipeline::Pipeline::kMaxHeadPoints) ++step;
+  for (int y = y0; y <= y1; y += step) {
+    for (int x = x0; x <= x1; x += step) {
+      if (mask.row(y)[x] < 128) continue;
+      const int32_t d = pipeline_disparity.data() != nullptr ? pipeline_disparity.Row(y)[x]
+                                                              : TrueDisparityQ4(t.disparity, x, y);
+      HeadSample s;
+      if (MakeSample(g, x, y, d, left.row(y)[x], &s)) out->push_back(s);
+    }
+  }
+}
+
+PatternLabel Label(const dataset::FrameRecord& f, const pose::PointMm& centre) {
+  PatternLabel l;
+  l.angle_deg[0] = *f.pan;
+  l.angle_deg[1] = *f.tilt;
+  l.angle_deg[2] = *f.roll;
+  l.person = static_cast<int32_t>(f.person);
+  l.lamp = f.lighting == "lamp" ? 1 : 0;
+  l.frame = f.frame;
+  l.time_us = f.time_us;
+  l.head_mm[0] = centre.x_mm;
+  l.head_mm[1] = centre.y_mm;
+  l.head_mm[2] = centre.z_mm;
+  return l;
 }
 
 }  // namespace
@@ -97,6 +192,7 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
     return false;
   }
 
+  const CameraGeometry geometry = stereo::GeometryOf(assets->calib);
   PatternSet set;
   set.inputs = o.inputs;
   ExtractStats s;
@@ -110,7 +206,7 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
     }
     const io::Image& left = im.left;
     pipeline::PoseResult r;
-    st = tools::ProcessFrame(pipe.get(), im, f.time_us, &r);
+    st = o.truth == ExtractOptions::Truth::kAll ? Status::kOk : tools::ProcessFrame(pipe.get(), im, f.time_us, &r);
     if (st != Status::kOk) {
       *error = dir + ": frame " + std::to_string(f.frame) + " refused: " + StatusName(st);
       return false;
@@ -118,6 +214,31 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
     ++s.frames;
     const bool person = f.person >= 0 && f.pan && f.tilt && f.roll;
     s.with_person += person;
+    using Truth = ExtractOptions::Truth;
+    if (o.truth == Truth::kAll) {
+      if (!person || !f.x_mm || !f.y_mm || !f.z_mm) {
+        if (progress) progress(static_cast<int64_t>(i + 1));
+        continue;
+      }
+      TruthImages t;
+      if (!ReadTruth(f, left.width, left.height, &t, error)) {
+        *error = dir + ": " + *error;
+        return false;
+      }
+      std::vector<HeadSample> truth;
+      MaskSamples(t, left, geometry, ImageView<const int16_t>(), &truth);
+      ++s.heads;
+      const pose::PointMm centre{static_cast<int32_t>(std::lround(*f.x_mm)), static_cast<int32_t>(std::lround(*f.y_mm)),
+                                 static_cast<int32_t>(std::lround(*f.z_mm))};
+      if (!pattern(truth, centre, std::span<uint8_t>(buf))) {
+        ++s.no_pattern;
+      } else {
+        set.Add(buf.data(), Label(f, centre));
+        ++s.patterns;
+      }
+      if (progress) progress(static_cast<int64_t>(i + 1));
+      continue;
+    }
     if (r.head_found && !person) ++s.heads_without_person;
     if (r.head_found && person) {
       ++s.heads;
@@ -128,23 +249,36 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
         ++s.unchecked;
       } else if (!on) {
         ++s.off_true_head;
-      } else if (!pattern(pipe->head_points(), pose::PointMm{r.head_x_mm, r.head_y_mm, r.head_z_mm},
-                         std::span<uint8_t>(buf))) {
-        ++s.no_pattern;
       } else {
-        PatternLabel l;
-        l.angle_deg[0] = *f.pan;
-        l.angle_deg[1] = *f.tilt;
-        l.angle_deg[2] = *f.roll;
-        l.person = static_cast<int32_t>(f.person);
-        l.lamp = f.lighting == "lamp" ? 1 : 0;
-        l.frame = f.frame;
-        l.time_us = f.time_us;
-        l.head_mm[0] = r.head_x_mm;
-        l.head_mm[1] = r.head_y_mm;
-        l.head_mm[2] = r.head_z_mm;
-        set.Add(buf.data(), l);
-        ++s.patterns;
+        const pose::PointMm centre{r.head_x_mm, r.head_y_mm, r.head_z_mm};
+        std::span<const HeadSample> head = pipe->head_points();
+        std::vector<HeadSample> mixed;
+        if (o.truth != Truth::kNone) {
+          TruthImages t;
+          if (!ReadTruth(f, left.width, left.height, &t, error)) {
+            *error = dir + ": " + *error;
+            return false;
+          }
+          if (o.truth == Truth::kMask) {
+            MaskSamples(t, left, geometry, pipe->disparity(), &mixed);
+          } else {
+            // Samples off the true head would take the background's depth.
+            for (const HeadSample& p : head) {
+              HeadSample q;
+              if (t.mask.row(p.v)[p.u] >= 128 &&
+                  MakeSample(geometry, p.u, p.v, TrueDisparityQ4(t.disparity, p.u, p.v), p.gray, &q)) {
+                mixed.push_back(q);
+              }
+            }
+          }
+          head = mixed;
+        }
+        if (!pattern(head, centre, std::span<uint8_t>(buf))) {
+          ++s.no_pattern;
+        } else {
+          set.Add(buf.data(), Label(f, centre));
+          ++s.patterns;
+        }
       }
     }
     if (progress) progress(static_cast<int64_t>(i + 1));

@@ -41,6 +41,19 @@ struct ExtractOptions {
   bool depth_only = false;        // hpe run --depth-only (otherwise hpe run's RunPipelineConfig)
   stereo::CostKind cost = stereo::CostKind::kSad;  // hpe run --cost
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pipeline's head samples (PipelineConfig::samples)
+  // Diagnostic, never for a shipped model (hpe train --truth-heads): samples
+  // from the dataset's ground truth instead of the pipeline's head.
+  //   kAll    the true mask's pixels (thinned to the pipeline's 2048 samples)
+  //           at their true disparity, on every frame with a person; labels'
+  //           head centre = the true one;
+  //   kMask   the true mask's pixels at the pipeline's disparity (invalid ones
+  //           left out), on the frames where the pipeline's head is on the
+  //           true head;
+  //   kDepth  the pipeline's own samples at their true disparity, those on
+  //           the true mask (the others would take the background's depth),
+  //           on the same frames.
+  // How far the networks get when head finding and stereo (or one of them) are perfect.
+  enum class Truth : uint8_t { kNone, kAll, kMask, kDepth } truth = Truth::kNone;
   std::string cache_dir;          // "" = DIR/.hpe-train-cache
   bool use_cache = true;
 };

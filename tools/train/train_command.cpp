@@ -177,6 +177,14 @@ int RunTrain(int argc, char** argv) {
   args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
+  train::ExtractOptions::Truth truth_heads = train::ExtractOptions::Truth::kNone;
+  args.Choice("--truth-heads",
+              "diagnostic, not for a shipped model: patterns from the datasets' ground truth: all (the true head mask "
+              "at the true disparity, every frame with a person), mask (the true mask at the pipeline's disparity) or "
+              "depth (the pipeline's samples at the true disparity), the last two on the frames where the pipeline's "
+              "head is on the true head: how far the networks get with perfect head finding and stereo",
+              &truth_heads, {{"all", train::ExtractOptions::Truth::kAll}, {"mask", train::ExtractOptions::Truth::kMask},
+                       {"depth", train::ExtractOptions::Truth::kDepth}});
   stereo::CostKind cost = stereo::CostKind::kSad;
   args.Choice("--cost", "stereo matching cost of the extraction, as hpe run --cost", &cost,
               {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
@@ -287,6 +295,7 @@ int RunTrain(int argc, char** argv) {
   xo.pattern_key = PatternKey(pattern_params, pose::PatternVariant::kGrayDepth);
   xo.cascade_path = cascade_path;
   xo.depth_only = depth_only;
+  xo.truth = truth_heads;
   xo.cost = cost;
   xo.cache_dir = cache_dir;
   xo.use_cache = !no_cache;
