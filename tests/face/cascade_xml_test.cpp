@@ -163,6 +163,16 @@ TEST(CascadeXml, RefusesUnsupportedAndMalformedCascades) {
                           "<maxWeakCount>2</maxWeakCount>\n      <stageThreshold>0."))
                 .find("maxWeakCount 2 but 1"),
             std::string::npos);
+  // Counts beyond any integer (the fuzzer's find: converting them for the message was undefined).
+  EXPECT_NE(Error(Replace(good, "<maxWeakCount>1</maxWeakCount>\n      <stageThreshold>0.",
+                          "<maxWeakCount>6e111</maxWeakCount>\n      <stageThreshold>0."))
+                .find("maxWeakCount 6e+111 but 1"),
+            std::string::npos);
+  EXPECT_NE(Error(Replace(good, "<stageNum>2</stageNum>", "<stageNum>-1e300</stageNum>"))
+                .find("stageNum -1e+300 but 2"),
+            std::string::npos);
+  EXPECT_NE(Error(Replace(good, "<stageNum>2</stageNum>", "<stageNum>2.5</stageNum>")).find("stageNum 2.5 but 2"),
+            std::string::npos);
   EXPECT_NE(Error(Replace(good, "</stages>", "")).find("Start-end tags mismatch"), std::string::npos);
   EXPECT_NE(Error(Replace(good, "<stageNum>2</stageNum>", "<stageNum>3</stageNum>")).find("stageNum 3 but 2 stages"),
             std::string::npos);

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -53,6 +54,14 @@ bool OneNumber(const Element* parent, const char* name, double* v, std::string* 
 }
 
 bool IsInt(double v) { return std::floor(v) == v && std::fabs(v) < 1e6; }
+
+// A count as the file wrote it, for a message: any double (a huge or
+// fractional value would not fit an integer conversion).
+std::string CountText(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
 
 bool ParseRects(const Element* feature_el, HaarModel::Feature* f, std::string* error) {
   const Element* rects = feature_el->Child("rects");
@@ -130,7 +139,7 @@ bool ParseNew(const Element* c, HaarModel* m, std::string* error) {
     if (s->Child("maxWeakCount")) {
       if (!OneNumber(s.get(), "maxWeakCount", &mwc, error)) return false;
       if (mwc != static_cast<double>(stage.trees.size())) {
-        return Fail(error, Where(s.get()) + ": maxWeakCount " + std::to_string(static_cast<long>(mwc)) +
+        return Fail(error, Where(s.get()) + ": maxWeakCount " + CountText(mwc) +
                                " but " + std::to_string(stage.trees.size()) + " weak classifiers");
       }
     }
@@ -140,7 +149,7 @@ bool ParseNew(const Element* c, HaarModel* m, std::string* error) {
     double n = 0;
     if (!OneNumber(c, "stageNum", &n, error)) return false;
     if (n != static_cast<double>(m->stages.size())) {
-      return Fail(error, Where(c) + ": stageNum " + std::to_string(static_cast<long>(n)) + " but " +
+      return Fail(error, Where(c) + ": stageNum " + CountText(n) + " but " +
                              std::to_string(m->stages.size()) + " stages");
     }
   }
