@@ -352,6 +352,33 @@ TEST(Files, OutputSetWritesEveryOutputOrNone) {
   fs::remove_all(dir);
 }
 
+// Two outputs naming one file (as given, through "./" or a link) are refused
+// when the second is added; the first stays staged and is written by Commit.
+TEST(Files, OutputSetRefusesOneFileTwice) {
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "/hpe_cli_twice";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_symlink("r.csv", dir + "/link.csv");
+  EXPECT_TRUE(SameOutputFile(dir + "/r.csv", dir + "/./r.csv"));
+  EXPECT_TRUE(SameOutputFile(dir + "/link.csv", dir + "/r.csv"));
+  EXPECT_FALSE(SameOutputFile(dir + "/r.csv", dir + "/s.csv"));
+  std::string err;
+  const std::vector<uint8_t> a{1, 2}, b{3};
+  OutputSet set;
+  ASSERT_TRUE(set.Add(dir + "/r.csv", a, &err)) << err;
+  for (const std::string& again : {dir + "/r.csv", dir + "/./r.csv", dir + "/link.csv"}) {
+    EXPECT_FALSE(set.Add(again, b, &err)) << again;
+    EXPECT_NE(err.find("named by two outputs"), std::string::npos) << err;
+  }
+  ASSERT_TRUE(set.Commit(&err)) << err;
+  std::vector<uint8_t> back;
+  ASSERT_TRUE(ReadFile(dir + "/r.csv", &back, &err)) << err;
+  EXPECT_EQ(back, a);
+  EXPECT_EQ(Entries(dir), 2);  // r.csv and the link: no temporary left
+  fs::remove_all(dir);
+}
+
 TEST(BlobToCpp, EmitsALinkableArray) {
   const std::string src = tools::BlobToCpp({0x48, 0x50, 0xff}, "my_blob", "x.blob");
   EXPECT_NE(src.find("alignas(8) extern const uint8_t my_blob[3] = {"), std::string::npos);

@@ -24,7 +24,10 @@ set(cases
   "train ${DIR} -o ${DIR}/m.blob --method magic"
   "train ${DIR} -o ${DIR}/m.blob --epochs 0"
   "train ${DIR} -o ${DIR}/m.blob --seed -1"
-  "train ${DIR} -o ${DIR}/m.blob --frobnicate")
+  "train ${DIR} -o ${DIR}/m.blob --frobnicate"
+  "train ${DIR} -o ${DIR}/m.blob --curve ${DIR}/c.png --report ${DIR}/c.csv"
+  "train ${DIR} -o ${DIR}/m.blob --predictions ${DIR}/./m.blob"
+  "train ${DIR} -o ${DIR}/m.blob --motion-from ${DIR},")
 foreach(c IN LISTS cases)
   separate_arguments(args UNIX_COMMAND "${c}")
   execute_process(COMMAND ${HPE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

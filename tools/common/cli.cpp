@@ -620,6 +620,18 @@ bool Stage(const std::string& path, const void* data, size_t size, bool sync, St
   return true;
 }
 
+// `file` with its directory resolved (realpath), so that "a.csv" and
+// "./a.csv" are one file; as given when the directory does not resolve.
+std::string CanonicalFile(const std::string& file) {
+  const size_t slash = file.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : file.substr(0, slash);
+  char* real = ::realpath(dir.c_str(), nullptr);
+  if (real == nullptr) return file;
+  std::string out = std::string(real) + "/" + (slash == std::string::npos ? file : file.substr(slash + 1));
+  std::free(real);
+  return out;
+}
+
 bool Finish(Staged* s, std::string* error) {
   if (s->device) {
     const int fd = ::open(s->target.c_str(), O_WRONLY | O_CLOEXEC);
@@ -677,6 +689,12 @@ bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std
   return Stage(path, data, size, sync, &s, error) && Finish(&s, error);
 }
 
+bool SameOutputFile(const std::string& a, const std::string& b) {
+  std::string ta, tb;
+  if (!FinalTarget(a, &ta) || !FinalTarget(b, &tb)) return a == b;
+  return CanonicalFile(ta) == CanonicalFile(tb);
+}
+
 struct OutputSet::Impl {
   std::vector<Staged> staged;
 };
@@ -690,6 +708,14 @@ OutputSet::~OutputSet() {
 }
 
 bool OutputSet::Add(const std::string& path, std::vector<uint8_t> bytes, std::string* error, bool sync) {
+  // The same file twice would share one temporary, and the second rename
+  // would fail after the first had replaced the file.
+  for (const Staged& other : impl_->staged) {
+    if (SameOutputFile(other.path, path)) {
+      if (error) *error = "'" + path + "' is named by two outputs ('" + other.path + "' and '" + path + "')";
+      return false;
+    }
+  }
   Staged s;
   if (!Stage(path, bytes.data(), bytes.size(), sync, &s, error)) return false;
   impl_->staged.push_back(std::move(s));

@@ -167,6 +167,10 @@ bool WriteFileAtomic(const std::string& path, const void* data, size_t size, std
 // not writable.
 bool CheckOutputPath(const std::string& path, std::string* error);
 
+// Whether two output paths name one file (links followed, the directory
+// resolved: "a.csv", "./a.csv" and a link to it are one file).
+bool SameOutputFile(const std::string& a, const std::string& b);
+
 // The outputs of one command, all or none: Add writes each to its temporary
 // (as WriteFileAtomic; a device is only checked to open) and fails at once
 // if it cannot; Commit renames them all (and writes the devices). A set

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <iterator>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -221,6 +222,11 @@ int RunTrain(int argc, char** argv) {
             "with --test-lighting: no test patterns under that light (the test person's head never found there) is "
             "not a failure; the model is written and the test figures are empty",
             &allow_empty_test);
+  std::string motion_from_s;
+  args.Option("--motion-from", "DIR[,DIR...]",
+              "fit the Kalman process noise to the ground-truth motion of every person in these datasets instead of "
+              "the training persons' (restless training sets: the filter should expect the motion it will see)",
+              &motion_from_s);
   args.Flag("--quiet", "no progress bars", &quiet);
   if (auto rc = args.Parse(argc, argv)) return *rc;
 
@@ -239,11 +245,57 @@ int RunTrain(int argc, char** argv) {
   // Every output is checked before the minutes of work, and written at the
   // end all together or not at all.
   cli::OutputSet outputs;
-  for (const std::string* path : {&output, &curve_path, &report_path, &predictions_path}) {
+  std::string curve_csv_path;  // the curve's numbers beside its picture: F.png -> F.csv
+  if (!curve_path.empty()) {
+    curve_csv_path = curve_path;
+    if (curve_csv_path.size() > 4 && curve_csv_path.substr(curve_csv_path.size() - 4) == ".png") {
+      curve_csv_path.resize(curve_csv_path.size() - 4);
+    }
+    curve_csv_path += ".csv";
+  }
+  const std::pair<const char*, const std::string*> named[] = {{"-o", &output},
+                                                              {"--curve", &curve_path},
+                                                              {"--curve's CSV", &curve_csv_path},
+                                                              {"--report", &report_path},
+                                                              {"--predictions", &predictions_path}};
+  for (size_t i = 0; i < std::size(named); ++i) {
+    const std::string& path = *named[i].second;
+    if (path.empty()) continue;
     std::string why;
-    if (!path->empty() && !cli::CheckOutputPath(*path, &why)) {
+    if (!cli::CheckOutputPath(path, &why)) {
       std::fprintf(stderr, "hpe train: %s\n", why.c_str());
       return cli::kExitFailure;
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (!named[j].second->empty() && cli::SameOutputFile(*named[j].second, path)) {
+        return args.UsageError(std::string(named[j].first) + " and " + named[i].first + " name the same file '" + path +
+                               "'");
+      }
+    }
+  }
+  std::vector<dataset::Dataset> motion_sets;
+  if (!motion_from_s.empty()) {
+    std::vector<std::string> motion_dirs;
+    std::stringstream list(motion_from_s + ",");
+    for (std::string dir; std::getline(list, dir, ',');) motion_dirs.push_back(dir);
+    for (const std::string& dir : motion_dirs) {
+      if (dir.empty()) return args.UsageError("--motion-from: an empty directory name in '" + motion_from_s + "'");
+    }
+    for (const std::string& dir : motion_dirs) {
+      dataset::Dataset ds;
+      std::string why;
+      if (!dataset::ReadDataset(dir, &ds, &why)) {
+        std::fprintf(stderr, "hpe train: --motion-from: %s\n", why.c_str());
+        return cli::kExitFailure;
+      }
+      const bool has_person = std::any_of(ds.frames.begin(), ds.frames.end(),
+                                          [](const dataset::FrameRecord& f) { return f.person >= 0; });
+      if (!has_person) {
+        std::fprintf(stderr, "hpe train: --motion-from: %s has no frame with a person (no motion to fit)\n",
+                     dir.c_str());
+        return cli::kExitFailure;
+      }
+      motion_sets.push_back(std::move(ds));
     }
   }
   pose::PatternVariant variant;
@@ -474,12 +526,9 @@ int RunTrain(int argc, char** argv) {
     const std::vector<uint8_t> png = train::CurvePng(
         curves, "hpe train " + variant_s + ", " + train::TrainMethodName(method) + ", " + std::to_string(hidden) +
                     " hidden, split " + split_s + ": mean |error| per epoch");
-    std::string csv_path = curve_path;
-    if (csv_path.size() > 4 && csv_path.substr(csv_path.size() - 4) == ".png") csv_path.resize(csv_path.size() - 4);
-    csv_path += ".csv";
     const std::string csv = train::CurveCsv(curves);
     if (png.empty() || !outputs.Add(curve_path, png, &err) ||
-        !outputs.Add(csv_path, std::vector<uint8_t>(csv.begin(), csv.end()), &err)) {
+        !outputs.Add(curve_csv_path, std::vector<uint8_t>(csv.begin(), csv.end()), &err)) {
       std::fprintf(stderr, "hpe train: cannot write the training curve: %s\n", err.empty() ? "cairo failed" : err.c_str());
       return cli::kExitFailure;
     }
@@ -500,8 +549,16 @@ int RunTrain(int argc, char** argv) {
     for (size_t i = 0; i < pred.size(); ++i) ex.residuals[static_cast<int>(angles[k])].push_back(pred[i] - truth[i]);
   }
   // Process noise: the ground-truth motion of the training persons'
-  // sequences (every frame of theirs, with or without a pattern).
-  {
+  // sequences (every frame of theirs, with or without a pattern), or of
+  // every person in the --motion-from datasets (read before the extraction).
+  const tools::AngleAxis axes[kNumAngles] = {tools::AngleAxis::kPan, tools::AngleAxis::kTilt, tools::AngleAxis::kRoll};
+  for (const dataset::Dataset& ds : motion_sets) {
+    for (int a = 0; a < kNumAngles; ++a) {
+      std::vector<std::vector<tools::TimedAngle>> seqs = tools::TruthSequences(ds.frames, axes[a]);
+      ex.motion[a].insert(ex.motion[a].end(), seqs.begin(), seqs.end());
+    }
+  }
+  if (motion_sets.empty()) {
     std::set<std::pair<int32_t, int64_t>> train_persons;  // (dataset, person id) of the training patterns
     for (size_t i : split.train) train_persons.insert({all.labels[i].dataset, all.labels[i].person});
     std::set<int32_t> train_datasets;
@@ -516,8 +573,6 @@ int RunTrain(int argc, char** argv) {
       for (dataset::FrameRecord& f : ds.frames) {
         if (!train_persons.count({d, f.person})) f.person = -1;
       }
-      const tools::AngleAxis axes[kNumAngles] = {tools::AngleAxis::kPan, tools::AngleAxis::kTilt,
-                                                 tools::AngleAxis::kRoll};
       for (int a = 0; a < kNumAngles; ++a) {
         std::vector<std::vector<tools::TimedAngle>> seqs = tools::TruthSequences(ds.frames, axes[a]);
         ex.motion[a].insert(ex.motion[a].end(), seqs.begin(), seqs.end());
