@@ -84,9 +84,26 @@ foreach(mode all mask depth)
   set(n_${mode} ${CMAKE_MATCH_1})
 endforeach()
 execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan
-                        -o ${DIR}/pipe.blob RESULT_VARIABLE rc ERROR_VARIABLE err)
+                        -o ${DIR}/pipe.blob RESULT_VARIABLE rc OUTPUT_VARIABLE pipe_out ERROR_VARIABLE err)
 string(REGEX MATCH "hpe train: ([0-9]+) patterns \\(gray\\+depth\\)" m "${err}")
 set(n_pipe ${CMAKE_MATCH_1})
+# --motion-from: the process noise from another set's motion (restless persons
+# turn faster: a larger q), the networks and r as without it.
+execute_process(COMMAND ${HPE} synth -o ${DIR}/restless --frames 20 --persons 2 --size 320x240 --seed 2032
+                        --motion restless --no-disparity --quiet RESULT_VARIABLE rc)
+execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan
+                        --motion-from ${DIR}/restless -o ${DIR}/motion.blob
+                RESULT_VARIABLE rc OUTPUT_VARIABLE motion_out ERROR_VARIABLE err)
+set(noise_re "kalman noise: pan r ([0-9.]+) deg\\^2, q ([0-9.]+) deg")
+string(REGEX MATCH "${noise_re}" m "${pipe_out}")
+set(r_own ${CMAKE_MATCH_1})
+set(q_own ${CMAKE_MATCH_2})
+string(REGEX MATCH "${noise_re}" m "${motion_out}")
+if(NOT rc EQUAL 0 OR r_own STREQUAL "" OR NOT CMAKE_MATCH_1 STREQUAL r_own OR NOT CMAKE_MATCH_2 GREATER q_own)
+  message(FATAL_ERROR "--motion-from: (${rc}) own r ${r_own} q ${q_own}, restless r ${CMAKE_MATCH_1} q ${CMAKE_MATCH_2}: "
+                      "${motion_out}${err}")
+endif()
+message(STATUS "--motion-from: pan q ${q_own} (the training persons) -> ${CMAKE_MATCH_2} (restless), r ${r_own} both")
 if(NOT n_all EQUAL with_person OR n_mask GREATER n_pipe OR n_depth GREATER n_pipe OR n_pipe EQUAL 0)
   message(FATAL_ERROR "--truth-heads: all ${n_all} patterns (want ${with_person}), mask ${n_mask}, depth ${n_depth}, "
                       "pipeline ${n_pipe}")
