@@ -336,6 +336,23 @@ TEST(Split, NamedTestPersonsAreTheTestSet) {
   for (size_t i : s.test) EXPECT_TRUE(labels[i].person_key == 1 || labels[i].person_key == 4);
   EXPECT_EQ(s.test.size(), 20u);
   EXPECT_EQ(s.cross_persons.size(), 1u);
+  // The note (in the model's provenance) writes runs of persons as ranges.
+  std::string train_list;
+  for (size_t k = 0; k < s.train_persons.size(); ++k) {
+    if (k) train_list += ' ';
+    train_list += std::to_string(s.train_persons[k]);
+  }
+  const std::string want_train = s.cross_persons[0] == 0   ? "2-3 5"
+                                 : s.cross_persons[0] == 2 ? "0 3 5"
+                                 : s.cross_persons[0] == 3 ? "0 2 5"
+                                                           : "0 2-3";
+  EXPECT_NE(s.note.find("persons train {" + want_train + "}, cross {" + std::to_string(s.cross_persons[0]) +
+                        "}, test {1 4}"),
+            std::string::npos)
+      << s.note << " (train " << train_list << ")";
+  Split many;
+  ASSERT_TRUE(MakeSplit(Labels(40, 2), SplitMode::kPersons, {10, 11, 12, 20}, 3, &many, &err)) << err;
+  EXPECT_NE(many.note.find("test {10-12 20}"), std::string::npos) << many.note;
   EXPECT_FALSE(MakeSplit(labels, SplitMode::kPersons, {9}, 3, &s, &err));
   EXPECT_FALSE(MakeSplit(labels, SplitMode::kPersons, {0, 1, 2, 3, 4, 5}, 3, &s, &err));
   EXPECT_FALSE(MakeSplit(Labels(1, 10), SplitMode::kUnknown, {}, 3, &s, &err));

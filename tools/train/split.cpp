@@ -100,9 +100,21 @@ bool MakeSplit(const std::vector<PatternLabel>& labels, SplitMode mode, const st
     } else {
       s.train = std::move(train_frames);
     }
+    // Runs of consecutive persons as "a-b", so that the note of hundreds of
+    // persons fits the model blob's provenance.
     auto list = [](const std::vector<int32_t>& v) {
       std::string t;
-      for (int32_t k : v) t += (t.empty() ? "" : " ") + std::to_string(k);
+      for (size_t i = 0; i < v.size();) {
+        size_t j = i;
+        while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
+        if (!t.empty()) t += ' ';
+        t += std::to_string(v[i]);
+        if (j > i) {
+          t += '-';
+          t += std::to_string(v[j]);
+        }
+        i = j + 1;
+      }
       return t;
     };
     s.note = std::string(mode == SplitMode::kUnknown ? "unknown users" : "named test persons") + ": persons train {" +

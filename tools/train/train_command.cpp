@@ -602,7 +602,19 @@ int RunTrain(int argc, char** argv) {
     std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", &tm);
     date = b;
   }
-  ex.provenance = cmdline + "\ndatasets: " + described + "\nsplit: " + split.note + "\ndate: " + date;
+  // The blob holds at most pose::kMaxProvenanceBytes: a longer text is cut
+  // before the date (at a UTF-8 character's start), with a mark.
+  std::string body = cmdline + "\ndatasets: " + described + "\nsplit: " + split.note;
+  const std::string tail = "\ndate: " + date;
+  const std::string cut_mark = " [cut to the model blob's " + std::to_string(pose::kMaxProvenanceBytes) + " bytes]";
+  if (body.size() + tail.size() > static_cast<size_t>(pose::kMaxProvenanceBytes)) {
+    body.resize(static_cast<size_t>(pose::kMaxProvenanceBytes) - tail.size() - cut_mark.size());
+    while (!body.empty() && (static_cast<uint8_t>(body.back()) & 0xC0) == 0x80) body.pop_back();
+    if (!body.empty() && static_cast<uint8_t>(body.back()) >= 0xC0) body.pop_back();
+    body += cut_mark;
+    std::fprintf(stderr, "hpe train: the provenance is cut to the model blob's %d bytes\n", pose::kMaxProvenanceBytes);
+  }
+  ex.provenance = body + tail;
   train::ExportOutput eo;
   if (!train::ExportModel(ex, &eo, &err)) {
     std::fprintf(stderr, "hpe train: export failed: %s\n", err.c_str());
