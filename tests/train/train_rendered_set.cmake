@@ -104,6 +104,20 @@ if(NOT rc EQUAL 0 OR r_own STREQUAL "" OR NOT CMAKE_MATCH_1 STREQUAL r_own OR NO
                       "${motion_out}${err}")
 endif()
 message(STATUS "--motion-from: pan q ${q_own} (the training persons) -> ${CMAKE_MATCH_2} (restless), r ${r_own} both")
+# A provenance longer than the blob holds (here a command line of 3 kB) is cut
+# with a mark and keeps its date; the model is written and parses.
+set(many ${DIR}/restless)
+foreach(i RANGE 60)
+  string(APPEND many ",${DIR}/restless")
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env SOURCE_DATE_EPOCH=1700000000 ${HPE} train ${DIR}/set --hidden 4 --epochs 3
+                        --seed 4 --quiet --angles pan --motion-from ${many} -o ${DIR}/long.blob
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${HPE} blob info ${DIR}/long.blob RESULT_VARIABLE rc2 OUTPUT_VARIABLE info ERROR_VARIABLE err2)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "provenance is cut" OR NOT rc2 EQUAL 0 OR
+   NOT info MATCHES "\[cut to the model blob's 2048 bytes\]" OR NOT info MATCHES "date: 2023-11-14 22:13:20 UTC")
+  message(FATAL_ERROR "a long provenance: train (${rc}) ${err}; blob info (${rc2}) ${info}${err2}")
+endif()
 if(NOT n_all EQUAL with_person OR n_mask GREATER n_pipe OR n_depth GREATER n_pipe OR n_pipe EQUAL 0)
   message(FATAL_ERROR "--truth-heads: all ${n_all} patterns (want ${with_person}), mask ${n_mask}, depth ${n_depth}, "
                       "pipeline ${n_pipe}")
