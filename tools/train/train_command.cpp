@@ -523,9 +523,12 @@ int RunTrain(int argc, char** argv) {
     curves.push_back(train::CurveSeries{train::AngleName(angles[k]), r.curve, r.best_epoch});
   }
   if (!curve_path.empty()) {
+    // A long list of test persons would run off the picture's title.
+    const std::string split_title =
+        split_s.size() <= 32 ? split_s : std::to_string(test_persons.size()) + " named test persons";
     const std::vector<uint8_t> png = train::CurvePng(
         curves, "hpe train " + variant_s + ", " + train::TrainMethodName(method) + ", " + std::to_string(hidden) +
-                    " hidden, split " + split_s + ": mean |error| per epoch");
+                    " hidden, split " + split_title + ": mean |error| per epoch");
     const std::string csv = train::CurveCsv(curves);
     if (png.empty() || !outputs.Add(curve_path, png, &err) ||
         !outputs.Add(curve_csv_path, std::vector<uint8_t>(csv.begin(), csv.end()), &err)) {
