@@ -513,6 +513,38 @@ TEST(PatternSet, ShiftedCopiesMoveEachBlockAndFillWithZero) {
   EXPECT_EQ(0, std::memcmp(set.pattern(0), p.data(), 1536));
 }
 
+// Bins of |pan| with 6, 3 and 1 patterns (0-10, 30-40 and 80-90 degrees,
+// either sign): at most 3 copies give 6, 6 and 3; each copy equals its
+// original, pattern and label, and follows the originals.
+TEST(PatternSet, PanBalancedRepeatsTheRarerPanRanges) {
+  PatternSet set;
+  set.inputs = 4;
+  const double pans[] = {0, 5, -9.5, 2, -1, 8, 31, -35, 39, 85};
+  for (int i = 0; i < 10; ++i) {
+    PatternLabel l;
+    l.angle_deg[0] = pans[i];
+    l.frame = i;
+    const uint8_t p[4] = {static_cast<uint8_t>(i), 1, 2, 3};
+    set.Add(p, l);
+  }
+  AddPanBalanced(&set, 3);
+  ASSERT_EQ(set.size(), 15u);  // 6 + 2 * 3 + 3 * 1
+  int per_frame[10] = {};
+  for (size_t i = 0; i < set.size(); ++i) {
+    const int f = static_cast<int>(set.labels[i].frame);
+    ++per_frame[f];
+    EXPECT_EQ(set.pattern(i)[0], f);
+    EXPECT_EQ(set.labels[i].angle_deg[0], pans[f]);
+    if (i < 10) {
+      EXPECT_EQ(f, static_cast<int>(i));
+    }
+  }
+  for (int f = 0; f < 10; ++f) EXPECT_EQ(per_frame[f], f < 6 ? 1 : f < 9 ? 2 : 3) << f;
+  PatternSet once = set;
+  AddPanBalanced(&once, 1);  // 1 = no copies
+  EXPECT_EQ(once.size(), set.size());
+}
+
 // The pattern cache keeps only gray+depth patterns and cuts the gray and
 // depth variants out of them: the builder's own variants must be those halves.
 TEST(PatternSet, GrayAndDepthVariantsAreTheHalvesOfGrayDepth) {

@@ -1,6 +1,7 @@
 #include "tools/train/pattern_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "engine/core/crc32.h"
@@ -112,6 +113,29 @@ void AddMirrored(PatternSet* set) {
     l.angle_deg[static_cast<int>(Angle::kRoll)] = -l.angle_deg[static_cast<int>(Angle::kRoll)];
     l.head_mm[0] = -l.head_mm[0];
     set->Add(m.data(), l);
+  }
+}
+
+void AddPanBalanced(PatternSet* set, int max_copies) {
+  constexpr int kBins = 9;  // |pan| in 10-degree bins, 90 and beyond in the last
+  auto bin_of = [](const PatternLabel& l) {
+    const double a = std::fabs(l.angle_deg[static_cast<int>(Angle::kPan)]);
+    return std::min(kBins - 1, static_cast<int>(a / 10.0));
+  };
+  size_t count[kBins] = {};
+  for (const PatternLabel& l : set->labels) ++count[bin_of(l)];
+  const size_t fullest = *std::max_element(count, count + kBins);
+  int copies[kBins];
+  for (int b = 0; b < kBins; ++b) {
+    const long want = count[b] == 0 ? 1 : std::lround(static_cast<double>(fullest) / static_cast<double>(count[b]));
+    copies[b] = static_cast<int>(std::clamp<long>(want, 1, std::max(1, max_copies)));
+  }
+  const size_t n = set->size();
+  std::vector<uint8_t> p(static_cast<size_t>(set->inputs));
+  for (size_t i = 0; i < n; ++i) {
+    const PatternLabel l = set->labels[i];
+    std::copy(set->pattern(i), set->pattern(i) + set->inputs, p.begin());
+    for (int k = 1; k < copies[bin_of(l)]; ++k) set->Add(p.data(), l);
   }
 }
 

@@ -56,6 +56,13 @@ PatternSet SliceInputs(const PatternSet& set, int32_t first, int32_t count);
 // must be a multiple of 768.
 void AddMirrored(PatternSet* set);
 
+// Appends copies of the patterns of the rarer pan ranges (|pan| in 10-degree
+// bins): a bin with c patterns, the fullest with C, ends with
+// min(max_copies, round(C / c)) times its c (at least once). Against the
+// networks' pull toward the frequent near-frontal poses. Deterministic: the
+// copies follow the originals in their order.
+void AddPanBalanced(PatternSet* set, int max_copies);
+
 // Appends four shifted copies of every pattern (augmentation against a box
 // that is a little off): each 32 x 24 block moved by `cells` columns left,
 // right and rows up, down; the cells moved in are 0 (the empty value of the
