@@ -118,6 +118,13 @@ if(NOT rc EQUAL 0 OR NOT err MATCHES "provenance is cut" OR NOT rc2 EQUAL 0 OR
    NOT info MATCHES "\[cut to the model blob's 2048 bytes\]" OR NOT info MATCHES "date: 2023-11-14 22:13:20 UTC")
   message(FATAL_ERROR "a long provenance: train (${rc}) ${err}; blob info (${rc2}) ${info}${err2}")
 endif()
+# --depth-span: the pattern parameter travels in the blob.
+execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan --depth-span 250
+                        -o ${DIR}/span.blob RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+execute_process(COMMAND ${HPE} blob info ${DIR}/span.blob RESULT_VARIABLE rc2 OUTPUT_VARIABLE info ERROR_VARIABLE err2)
+if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT info MATCHES "depth span 250 mm")
+  message(FATAL_ERROR "--depth-span 250: train (${rc}) ${err}; blob info (${rc2}) ${info}${err2}")
+endif()
 if(NOT n_all EQUAL with_person OR n_mask GREATER n_pipe OR n_depth GREATER n_pipe OR n_pipe EQUAL 0)
   message(FATAL_ERROR "--truth-heads: all ${n_all} patterns (want ${with_person}), mask ${n_mask}, depth ${n_depth}, "
                       "pipeline ${n_pipe}")

@@ -131,7 +131,7 @@ int RunTrain(int argc, char** argv) {
        fill_spans = false, centred_window = false;
   // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
   std::string grid_s = "mm", cell_rule_s = "mean";
-  int64_t box_trim = 0, depth_trim = 20, shift_augment = 0, balance_pan = 1;
+  int64_t box_trim = 0, depth_trim = 20, depth_span = 0, shift_augment = 0, balance_pan = 1;
   cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
                  "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
                  "every frame of each DATASET (hpe synth's format) runs through the engine pipeline as\n"
@@ -210,6 +210,9 @@ int RunTrain(int argc, char** argv) {
               0, 100);
   args.Option("--depth-trim", "N", "per mille of the filled cells outside the depth range at each end", &depth_trim, 0,
               200);
+  args.Option("--depth-span", "MM",
+              "depth scaled over a fixed MM from the head's nearest cells instead of its own range (0 = its own)",
+              &depth_span, 0, 2000);
   args.Option("--shift-augment", "N",
               "add copies of the training patterns shifted by N cells left, right, up and down (0 = none)",
               &shift_augment, 0, 3);
@@ -331,6 +334,7 @@ int RunTrain(int argc, char** argv) {
   else return args.UsageError("--cell-rule must be mean or nearest");
   pattern_params.box_trim_per_mille = static_cast<int32_t>(box_trim);
   pattern_params.depth_trim_per_mille = static_cast<int32_t>(depth_trim);
+  pattern_params.depth_span_mm = static_cast<int32_t>(depth_span);
   pattern_params.fill_spans = fill_spans;
   pattern_params.centred_window = centred_window;
   if (centred_window && pattern_params.grid != pose::PatternGrid::kMillimetres) {
