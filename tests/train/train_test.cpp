@@ -513,6 +513,50 @@ TEST(PatternSet, ShiftedCopiesMoveEachBlockAndFillWithZero) {
   EXPECT_EQ(0, std::memcmp(set.pattern(0), p.data(), 1536));
 }
 
+// Stretch augmentation by 10 %: four copies (wider, narrower, taller,
+// shorter) of the first pattern only; expected cells worked out by hand from
+// the rule x' = 12 + (x - 12) * s on cell centres (24 columns, 32 rows).
+TEST(PatternSet, StretchedCopiesResampleAboutTheCentre) {
+  PatternSet set;
+  set.inputs = 1536;
+  std::vector<uint8_t> p(1536), q(1536, 9);
+  for (size_t i = 0; i < p.size(); ++i) p[i] = static_cast<uint8_t>(1 + (i * 7) % 250);
+  PatternLabel l;
+  l.angle_deg[0] = -40;
+  set.Add(p.data(), l);
+  set.Add(q.data(), l);
+  AddStretched(&set, 10, 1);
+  ASSERT_EQ(set.size(), 6u);
+  auto at = [&](size_t k, int half, int r, int c) { return set.pattern(k)[half * 768 + r * 24 + c]; };
+  auto src = [&](int half, int r, int c) { return p[static_cast<size_t>(half * 768 + r * 24 + c)]; };
+  for (int half = 0; half < 2; ++half) {
+    // Wider: column 0 <- 1 ((0.5 - 12) / 1.1 + 12 = 1.55), 23 <- 22, 12 <- 12; rows kept.
+    EXPECT_EQ(at(2, half, 5, 0), src(half, 5, 1));
+    EXPECT_EQ(at(2, half, 5, 23), src(half, 5, 22));
+    EXPECT_EQ(at(2, half, 31, 12), src(half, 31, 12));
+    // Narrower: column 0 and 23 fall outside (-0.78, 24.78) and are empty; 1 <- 0, 22 <- 23.
+    EXPECT_EQ(at(3, half, 7, 0), 0);
+    EXPECT_EQ(at(3, half, 7, 23), 0);
+    EXPECT_EQ(at(3, half, 7, 1), src(half, 7, 0));
+    EXPECT_EQ(at(3, half, 7, 22), src(half, 7, 23));
+    // Taller: row 0 <- 1 ((0.5 - 16) / 1.1 + 16 = 1.91), 31 <- 30; columns kept.
+    EXPECT_EQ(at(4, half, 0, 3), src(half, 1, 3));
+    EXPECT_EQ(at(4, half, 31, 3), src(half, 30, 3));
+    // Shorter: rows 0, 1, 30 and 31 empty (-1.22, -0.11, 32.11, 33.22), row 3 <- 2 (2.11), 28 <- 29 (29.89).
+    for (int r : {0, 1, 30, 31}) EXPECT_EQ(at(5, half, r, 3), 0) << r;
+    EXPECT_EQ(at(5, half, 3, 3), src(half, 2, 3));
+    EXPECT_EQ(at(5, half, 28, 3), src(half, 29, 3));
+  }
+  for (size_t k = 2; k < 6; ++k) EXPECT_EQ(set.labels[k].angle_deg[0], -40);
+  EXPECT_EQ(0, std::memcmp(set.pattern(1), q.data(), 1536));  // the second pattern is not copied
+  // 0 % copies the pattern unchanged.
+  PatternSet same;
+  same.inputs = 1536;
+  same.Add(p.data(), l);
+  AddStretched(&same, 0, 1);
+  for (size_t k = 1; k < 5; ++k) EXPECT_EQ(0, std::memcmp(same.pattern(k), p.data(), 1536)) << k;
+}
+
 // Bins of |pan| with 6, 3 and 1 patterns (0-10, 30-40 and 80-90 degrees,
 // either sign): at most 3 copies give 6, 6 and 3; each copy equals its
 // original, pattern and label, and follows the originals.

@@ -170,6 +170,36 @@ void AddShifted(PatternSet* set, int cells) {
   }
 }
 
+void AddStretched(PatternSet* set, int percent, size_t count) {
+  constexpr int kCols = 24, kRows = 32, kCells = kCols * kRows;
+  const double up = 1.0 + percent / 100.0, down = 1.0 - percent / 100.0;
+  const double scales[4][2] = {{up, 1.0}, {down, 1.0}, {1.0, up}, {1.0, down}};  // (x, y) content scale
+  // Source cell of destination cell d along an axis of n cells: the cell whose
+  // centre, scaled by s about the axis centre, is nearest d's centre.
+  auto source = [](int d, int n, double s) {
+    const double x = (d + 0.5 - n / 2.0) / s + n / 2.0;
+    return x < 0 ? -1 : static_cast<int>(std::floor(x));
+  };
+  std::vector<uint8_t> m(static_cast<size_t>(set->inputs));
+  for (size_t i = 0; i < count; ++i) {
+    for (const auto& s : scales) {
+      const uint8_t* p = set->pattern(i);
+      for (int b = 0; b + kCells <= set->inputs; b += kCells) {
+        for (int r = 0; r < kRows; ++r) {
+          const int sr = source(r, kRows, s[1]);
+          for (int c = 0; c < kCols; ++c) {
+            const int sc = source(c, kCols, s[0]);
+            m[static_cast<size_t>(b + r * kCols + c)] =
+                sr >= 0 && sr < kRows && sc >= 0 && sc < kCols ? p[b + sr * kCols + sc] : uint8_t{0};
+          }
+        }
+      }
+      const PatternLabel l = set->labels[i];
+      set->Add(m.data(), l);
+    }
+  }
+}
+
 void ExtractStats::Add(const ExtractStats& o) {
   frames += o.frames;
   with_person += o.with_person;

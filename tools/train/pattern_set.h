@@ -69,6 +69,15 @@ void AddPanBalanced(PatternSet* set, int max_copies);
 // default PatternParams). Labels kept. set.inputs must be a multiple of 768.
 void AddShifted(PatternSet* set, int cells);
 
+// Appends four stretched copies of each of the first `count` patterns
+// (augmentation against a head box that is a little too wide or narrow, too
+// tall or short: the box's size jitters with the mask's edge): each 32 x 24
+// block resampled about its centre with the content widened, narrowed, made
+// taller and shorter by `percent` % (cell centre x' = 12 + (x - 12) * s,
+// nearest cell; cells that fall outside are 0, the empty value). Labels kept.
+// count <= set->size(); set->inputs must be a multiple of 768.
+void AddStretched(PatternSet* set, int percent, size_t count);
+
 // What extraction did with a dataset's frames.
 struct ExtractStats {
   int64_t frames = 0;              // frames read

@@ -131,7 +131,7 @@ int RunTrain(int argc, char** argv) {
        fill_spans = false, centred_window = false;
   // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
   std::string grid_s = "mm", cell_rule_s = "mean";
-  int64_t box_trim = 0, depth_trim = 20, depth_span = 0, shift_augment = 0, balance_pan = 1;
+  int64_t box_trim = 0, depth_trim = 20, depth_span = 0, shift_augment = 0, stretch_augment = 0, balance_pan = 1;
   cli::Args args("hpe train", "DATASET... -o MODEL.blob [options]",
                  "Trains the head-pose networks (thesis 2.5) on patterns the engine itself extracts:\n"
                  "every frame of each DATASET (hpe synth's format) runs through the engine pipeline as\n"
@@ -216,6 +216,9 @@ int RunTrain(int argc, char** argv) {
   args.Option("--shift-augment", "N",
               "add copies of the training patterns shifted by N cells left, right, up and down (0 = none)",
               &shift_augment, 0, 3);
+  args.Option("--stretch-augment", "P",
+              "add copies of the training patterns widened, narrowed, made taller and shorter by P % (0 = none)",
+              &stretch_augment, 0, 25);
   args.Option("--balance-pan", "N",
               "repeat the training patterns of the rarer |pan| ranges (10-degree bins) up to N times each, toward "
               "as many as the fullest range (1 = off)",
@@ -454,7 +457,9 @@ int RunTrain(int argc, char** argv) {
   for (size_t i : split.train) train_set.Add(all.pattern(i), all.labels[i]);
   if (!no_mirror) train::AddMirrored(&train_set);
   if (balance_pan > 1) train::AddPanBalanced(&train_set, static_cast<int>(balance_pan));
+  const size_t unshifted = train_set.size();
   if (shift_augment > 0) train::AddShifted(&train_set, static_cast<int>(shift_augment));
+  if (stretch_augment > 0) train::AddStretched(&train_set, static_cast<int>(stretch_augment), unshifted);
   std::vector<size_t> train_rows(train_set.size());
   for (size_t i = 0; i < train_rows.size(); ++i) train_rows[i] = i;
   const Eigen::MatrixXf train_x = train::PatternMatrix(train_set.bytes.data(), train_set.inputs, train_rows);
