@@ -43,6 +43,9 @@ Status KalmanParams::Validate() const {
   if (init_angle_var_q8 > kMaxRQ8) return Status::kInvalidArgument;
   if (init_velocity_var_q8 < 1u || init_velocity_var_q8 > kMaxInitVelocityVarQ8) return Status::kInvalidArgument;
   if (max_gap_us < kMinGapUs || max_gap_us > kMaxGapUs) return Status::kInvalidArgument;
+  if (fade_gate_q8 != 0 && (fade_gate_q8 < kMinFadeGateQ8 || fade_gate_q8 > kMaxFadeGateQ8)) {
+    return Status::kInvalidArgument;
+  }
   return Status::kOk;
 }
 
@@ -108,12 +111,13 @@ Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
   t_meas_us_ = t_us;
 
   const int64_t r = static_cast<int64_t>(params_.r_q8) << (kCovFrac - 8);
+  const int64_t z = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
+  const int64_t innovation = SatSub64(z, x0_);
+  if (params_.fade_gate_q8 != 0) Fade(innovation, r);
   const int64_t s = SatAdd64(p00_, r);  // > 0: p00_ >= 0, r >= 2^24
   int64_t k0 = 0, k1 = 0;
   GainsQ30(p00_, p01_, s, &k0, &k1);
   const int64_t g = (int64_t{1} << kGainFrac) - k0;  // r / S = 1 - K0
-  const int64_t z = static_cast<int64_t>(measured.raw()) * (int64_t{1} << (kStateFrac - 8));
-  const int64_t innovation = SatSub64(z, x0_);
   x0_ = Clamp(SatAdd64(x0_, Mul(k0, innovation, kGainFrac)), kStateLimit);
   x1_ = Clamp(SatAdd64(x1_, Mul(k1, innovation, kGainFrac)), kStateLimit);
 
@@ -123,6 +127,31 @@ Status AngleKalman::Update(int64_t t_us, AngleQ8 measured) {
   p01_ = Mul(g, p01_, kGainFrac);
   p00_ = Mul(g, p00_, kGainFrac);
   return Status::kOk;
+}
+
+// The fading step of the header comment. innovation Q32 deg, r Q32 deg^2.
+void AngleKalman::Fade(int64_t innovation, int64_t r) {
+  constexpr int64_t kNuLimit = int64_t{1} << (15 + kStateFrac);  // 2^15 deg
+  const int64_t nu = innovation < 0 ? -Clamp(innovation, kNuLimit) : Clamp(innovation, kNuLimit);
+  const int64_t nu16 = RoundingShiftRight(nu, kStateFrac - 16);  // Q16 deg, <= 2^31
+  const int64_t nu2 = nu16 * nu16;                               // Q32 deg^2, <= 2^62
+  const int64_t s8 = RoundingShiftRight(SatAdd64(p00_, r), 8);   // S in Q24, < 2^56
+  const int64_t gate = static_cast<int64_t>(params_.fade_gate_q8);
+  if (s8 > INT64_MAX / gate) return;                             // g S beyond any innovation
+  const int64_t gs = s8 * gate;                                  // g S, Q32 deg^2 (g in Q8)
+  if (nu2 <= gs) return;
+  // lambda in Q8 = 256 nu2 / (g S): nu2 / (g S / 256), g S / 256 >= 2^16.
+  int64_t lam = nu2 / RoundingShiftRight(gs, 8);
+  if (lam > static_cast<int64_t>(kMaxFadeQ8)) lam = kMaxFadeQ8;
+  if (p11_ > 0) {
+    const int64_t vmax = static_cast<int64_t>(kMaxInitVelocityVarQ8) << (kCovFrac - 8 + 8);  // Q32, times 2^8
+    const int64_t cap = vmax / p11_;                                                         // V / P11 in Q8
+    if (lam > cap) lam = cap;
+  }
+  if (lam <= 256) return;
+  p00_ = Mul(p00_, lam, 8);
+  p01_ = Mul(p01_, lam, 8);
+  p11_ = Mul(p11_, lam, 8);
 }
 
 Status AngleKalman::Predict(int64_t t_us) {

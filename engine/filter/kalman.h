@@ -37,6 +37,17 @@
 // A restart takes the measurement as the angle (variance init_angle_var or
 // r), zero velocity (variance init_velocity_var).
 //
+// Fast turns (fade_gate g > 0, off by default): a constant-velocity filter
+// tuned for a steady head lags a quick turn and overshoots when it stops.
+// When the normalised innovation e = (z - x0)^2 / S of a measurement (after
+// the prediction, S = P00 + r) exceeds g, the predicted P is multiplied by
+//   lambda = min(e / g, 256, V / P11)   (V = (1000 deg/s)^2, the largest
+//                                       first velocity variance)
+// before the correction, so that the filter follows the measurement (a
+// fading-memory step). One factor for all of P keeps it positive definite;
+// P00 lambda <= (z - x0)^2 / g. In fixed point e is compared as
+// (|z - x0| in Q16, at most 2^15 deg)^2 against g S, lambda is Q8.
+//
 // Memory: a few int64 inside the object; no buffers.
 #pragma once
 
@@ -53,6 +64,8 @@ inline constexpr uint32_t kMaxRQ8 = 8'294'400u;              // 180^2 deg^2
 inline constexpr uint32_t kMaxResetFrames = 10000u;
 inline constexpr uint32_t kMaxInitVelocityVarQ8 = 256'000'000u;  // (1000 deg/s)^2
 inline constexpr int64_t kMinGapUs = 1000, kMaxGapUs = 10'000'000;
+inline constexpr uint32_t kMinFadeGateQ8 = 256u, kMaxFadeGateQ8 = 16384u;
+inline constexpr uint32_t kMaxFadeQ8 = 256u * 256u;  // lambda <= 256
 
 struct KalmanParams {
   // Spectral density of the white angular acceleration, deg^2/s^3 in Q24.8.
@@ -76,6 +89,9 @@ struct KalmanParams {
   // Longest time without a measurement the filter predicts through, us.
   // 1000 .. 10'000'000. Default 2 s.
   int64_t max_gap_us = 2'000'000;
+  // Normalised innovation above which P is inflated (see the header
+  // comment), Q24.8; 0 = off, else 256 .. 16384 (1 .. 64). Default off.
+  uint32_t fade_gate_q8 = 0;
 
   Status Validate() const;
 };
@@ -119,6 +135,7 @@ class AngleKalman {
  private:
   void Start(int64_t t_us, AngleQ8 measured);
   void PropagateTo(int64_t t_us);
+  void Fade(int64_t innovation, int64_t r);
 
   KalmanParams params_;
   bool initialised_ = false;

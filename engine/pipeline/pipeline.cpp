@@ -77,6 +77,7 @@ Status PipelineConfig::Validate() const {
     return Status::kInvalidArgument;
   }
   HPE_RETURN_IF_ERROR(looking.Validate());
+  if (turn_gate < 0 || turn_gate > 64) return Status::kInvalidArgument;
   if (detect_roi_margin_pct < 0 || detect_roi_margin_pct > 800 || full_detect_every < 1 || full_detect_every > 1000 ||
       detect_roi_every < 1 || detect_roi_every > 16 ||
       scan_frames < 1 || scan_frames > face::kMaxScanParts || detect_roi_min_face_mm < 10 ||
@@ -90,8 +91,9 @@ namespace {
 
 // The model's noise per angle (hpe train measured it); the filter's defaults
 // for an angle the model has no network for.
-filter::KalmanParams NoiseOf(const pose::PoseModel& m, pose::PoseAngle a) {
+filter::KalmanParams NoiseOf(const pose::PoseModel& m, pose::PoseAngle a, int32_t turn_gate) {
   filter::KalmanParams k;
+  k.fade_gate_q8 = static_cast<uint32_t>(turn_gate) * 256u;
   if (m.has(a)) {
     k.q_q8 = m.noise(a).q_q8;
     k.r_q8 = m.noise(a).r_q8;
@@ -176,9 +178,9 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (model != nullptr) {
     HPE_RETURN_IF_ERROR(estimator_.Init(model));
     filter::PoseFilterParams fp;
-    fp.pan = NoiseOf(*model, pose::PoseAngle::kPan);
-    fp.tilt = NoiseOf(*model, pose::PoseAngle::kTilt);
-    fp.roll = NoiseOf(*model, pose::PoseAngle::kRoll);
+    fp.pan = NoiseOf(*model, pose::PoseAngle::kPan, cfg.turn_gate);
+    fp.tilt = NoiseOf(*model, pose::PoseAngle::kTilt, cfg.turn_gate);
+    fp.roll = NoiseOf(*model, pose::PoseAngle::kRoll, cfg.turn_gate);
     HPE_RETURN_IF_ERROR(filter_.Init(fp));  // a model whose noise is out of range is refused
     if (!model->has(pose::PoseAngle::kPan) || !model->has(pose::PoseAngle::kTilt)) return Status::kUnsupported;
   }

@@ -4,6 +4,8 @@
 // gaps and restarts. The oracle the fixed-point filter is tested against.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "engine/filter/kalman.h"
@@ -18,7 +20,8 @@ class RefKalman {
         var0_((p.init_angle_var_q8 != 0 ? p.init_angle_var_q8 : p.r_q8) / 256.0),
         vvar0_(p.init_velocity_var_q8 / 256.0),
         reset_after_(p.reset_after_frames),
-        max_gap_(p.max_gap_us) {}
+        max_gap_(p.max_gap_us),
+        gate_(p.fade_gate_q8 / 256.0) {}
 
   void Update(int64_t t_us, double z) {
     if (valid_ && (t_us < t_ || t_us - t_meas_ > max_gap_)) valid_ = false;
@@ -36,10 +39,27 @@ class RefKalman {
     Propagate(t_us);
     missed_ = 0;
     t_meas_ = t_us;
+    const double y = z - x0_;
+    // Fast turns: P times lambda = min(e / g, 256, V / P11) when the
+    // normalised innovation e = y^2 / S exceeds the gate g; lambda rounded
+    // down to 1/256 as the engine's Q8 factor.
+    if (gate_ > 0) {
+      const double e = y * y / (p00_ + r_);
+      if (e > gate_) {
+        double lam = std::floor(256.0 * e / gate_);
+        lam = std::min(lam, 65536.0);
+        if (p11_ > 0) lam = std::min(lam, std::floor(256.0 * kMaxInitVelocityVarQ8 / 256.0 / p11_));
+        if (lam > 256) {
+          ++fades_;
+          p00_ *= lam / 256;
+          p01_ *= lam / 256;
+          p11_ *= lam / 256;
+        }
+      }
+    }
     // K = P H^T (H P H^T + R)^-1, x += K (z - H x), P = (I - K H) P.
     const double s = p00_ + r_;
     const double k0 = p00_ / s, k1 = p01_ / s;
-    const double y = z - x0_;
     x0_ += k0 * y;
     x1_ += k1 * y;
     const double n00 = (1 - k0) * p00_, n01 = (1 - k0) * p01_, n11 = p11_ - k1 * p01_;
@@ -59,6 +79,7 @@ class RefKalman {
   }
 
   bool valid() const { return valid_; }
+  int fades() const { return fades_; }  // fading steps taken
   double angle() const { return x0_; }
   double velocity() const { return x1_; }
   double p00() const { return p00_; }
@@ -81,6 +102,8 @@ class RefKalman {
   double q_, r_, var0_, vvar0_;
   uint32_t reset_after_;
   int64_t max_gap_;
+  double gate_;
+  int fades_ = 0;
   bool valid_ = false;
   int64_t t_ = 0, t_meas_ = 0;
   uint32_t missed_ = 0;

@@ -170,6 +170,10 @@ TEST(KalmanParams, DefaultsAreValidAndBadValuesRefused) {
   EXPECT_EQ(bad([](KalmanParams& p) { p.init_velocity_var_q8 = 256'000'001u; }), Status::kInvalidArgument);
   EXPECT_EQ(bad([](KalmanParams& p) { p.max_gap_us = 999; }), Status::kInvalidArgument);
   EXPECT_EQ(bad([](KalmanParams& p) { p.max_gap_us = 10'000'001; }), Status::kInvalidArgument);
+  EXPECT_EQ(bad([](KalmanParams& p) { p.fade_gate_q8 = 255; }), Status::kInvalidArgument);
+  EXPECT_EQ(bad([](KalmanParams& p) { p.fade_gate_q8 = 256; }), Status::kOk);
+  EXPECT_EQ(bad([](KalmanParams& p) { p.fade_gate_q8 = 16384; }), Status::kOk);
+  EXPECT_EQ(bad([](KalmanParams& p) { p.fade_gate_q8 = 16385; }), Status::kInvalidArgument);
 
   PoseFilterParams pp;
   PoseFilter pf;
@@ -218,6 +222,81 @@ TEST(Kalman, FixedPointMatchesTheDoubleReferenceOver10000Frames) {
   std::printf("10k frames: max |fixed - double| %.6f deg (state %.3g deg, velocity %.3g deg/s); mean abs error raw %.3f, "
               "filtered %.3f deg\n",
               e.max_out, e.max_state, e.max_vel, e.raw_abs / e.scored, e.filtered_abs / e.scored);
+}
+
+// The fading step for fast turns (fade_gate_q8): fixed point against the
+// reference within 0.05 degrees over 10 000 frames where it acts often, and
+// over the parameter corners.
+TEST(Kalman, FadingMatchesTheDoubleReference) {
+  KalmanParams p = TestParams();
+  p.fade_gate_q8 = 4u * 256u;
+  const std::vector<Frame> seq = MakeSequence(10'000, 8.0, 11);
+  const Errors e = RunAgainstReference(p, seq);
+  EXPECT_EQ(e.valid_mismatch, 0);
+  EXPECT_LE(e.max_out, 0.05);
+  EXPECT_LE(e.max_state, 1e-3);
+  RefKalman ref(p);
+  for (const Frame& f : seq) f.measured ? ref.Update(f.t_us, f.z_raw / 256.0) : ref.Predict(f.t_us);
+  EXPECT_GT(ref.fades(), 100);  // the step is exercised
+  std::printf("fading, 10k frames: %d fades, max |fixed - double| %.6f deg (state %.3g deg); mean abs error raw %.3f, "
+              "filtered %.3f deg\n",
+              ref.fades(), e.max_out, e.max_state, e.raw_abs / e.scored, e.filtered_abs / e.scored);
+  for (uint32_t gate : {256u, 9u * 256u, 16384u}) {
+    for (uint32_t r : {1u, 256u, 400u * 256u, 8'294'400u}) {
+      KalmanParams c = TestParams();
+      c.fade_gate_q8 = gate;
+      c.r_q8 = r;
+      const Errors ce = RunAgainstReference(c, MakeSequence(3'000, 5.0, gate ^ r));
+      EXPECT_EQ(ce.valid_mismatch, 0) << gate << " " << r;
+      EXPECT_LE(ce.max_out, 0.05) << "gate " << gate << " r_q8 " << r;
+    }
+  }
+}
+
+// What the step is for: quick turns as the demo's person makes them (0 ->
+// +60 -> -60 -> 0 degrees in 6, 9 and 7 frames at 15 frames/s: up to 375
+// deg/s)
+// measured with about 6 degrees of noise by a filter that expects a steady
+// head (the default model's r = 293 deg^2, q = 3738 deg^2/s^3). Without
+// fading it lags behind each turn (mean error twice the raw one); with it,
+// the error is clearly smaller; on a head that holds still it smooths as
+// before.
+TEST(Kalman, FadingFollowsAFastTurn) {
+  KalmanParams p;
+  p.q_q8 = 3738u * 256u;
+  p.r_q8 = 293u * 256u;
+  KalmanParams f = p;
+  f.fade_gate_q8 = 4u * 256u;
+  struct Run {
+    double err = 0, raw = 0, overshoot = 0;
+  };
+  auto run = [&](const KalmanParams& kp, bool turning) {
+    AngleKalman k;
+    EXPECT_EQ(k.Init(kp), Status::kOk);
+    Run out;
+    Pcg32 noise(5);
+    const int n = 70;
+    for (int i = 0; i < n; ++i) {
+      auto shift = [&](int start, int frames) { return MinJerk(std::clamp((i - start) / double(frames), 0.0, 1.0)); };
+      const double truth = turning ? 60 * shift(10, 6) - 120 * shift(18, 9) + 60 * shift(29, 7) : 20.0;
+      double z = truth;
+      for (int j = 0; j < 3; ++j) z += (static_cast<int32_t>(noise.NextBelow(2049)) - 1024) / 256.0 * 1.44;
+      EXPECT_EQ(k.Update(int64_t{i} * kFrameUs, Q8(z)), Status::kOk);
+      const double a = k.angle().raw() / 256.0;
+      out.err += std::fabs(a - truth) / n;
+      out.raw += std::fabs(z - truth) / n;
+      out.overshoot = std::max(out.overshoot, std::fabs(a) - 60.0);
+    }
+    return out;
+  };
+  const Run plain = run(p, true), fading = run(f, true);
+  const Run plain_still = run(p, false), fading_still = run(f, false);
+  std::printf("fast turns: raw %.2f, filtered %.2f (overshoot %.1f), with fading %.2f (overshoot %.1f) deg; still head: "
+              "raw %.2f, filtered %.2f, with fading %.2f deg\n",
+              plain.raw, plain.err, plain.overshoot, fading.err, fading.overshoot, plain_still.raw, plain_still.err,
+              fading_still.err);
+  EXPECT_LT(fading.err, 0.9 * plain.err);
+  EXPECT_LT(fading_still.err, 1.2 * plain_still.err + 0.2);
 }
 
 // Other parameter corners: tiny and huge q and r, long resets.
@@ -285,6 +364,34 @@ TEST(Kalman, AMillionFramesWithoutDriftOrOverflow) {
   EXPECT_EQ(c.angle(), z);
   EXPECT_EQ(c.angle_q32(), int64_t{z.raw()} << 24);
   EXPECT_EQ(c.velocity_q32(), 0);
+}
+
+// 10^6 frames with the fading step on: no overflow (UBSan in host-asan), the
+// same outputs as the reference, P00 after a measurement still below r.
+TEST(Kalman, AMillionFramesWithFadingWithoutDriftOrOverflow) {
+  KalmanParams p = TestParams();
+  p.fade_gate_q8 = 4u * 256u;
+  AngleKalman k;
+  ASSERT_EQ(k.Init(p), Status::kOk);
+  RefKalman ref(p);
+  Pcg32 rng(2027);
+  double max_err = 0, max_p00 = 0;
+  int64_t t = 0;
+  for (int i = 0; i < 1'000'000; ++i) {
+    t += kFrameUs + rng.NextInRange(-3000, 3000);
+    // A sine of +-70 degrees, a jump of 90 degrees every 5003 frames, noise of +-12 degrees.
+    const double truth = 70.0 * std::sin(i * 0.0021) + ((i / 5003) % 2 == 0 ? 0.0 : 90.0);
+    const double z = truth + (static_cast<int32_t>(rng.NextBelow(6145)) - 3072) / 256.0;
+    const AngleQ8 zq = Q8(z);
+    ASSERT_EQ(k.Update(t, zq), Status::kOk);
+    ref.Update(t, zq.raw() / 256.0);
+    max_err = std::max(max_err, std::fabs(k.angle().raw() / 256.0 - Saturated(ref.angle())));
+    max_p00 = std::max(max_p00, std::ldexp(static_cast<double>(k.p00_q32()), -32));
+  }
+  EXPECT_LE(max_err, 0.05);
+  EXPECT_LE(max_p00, 64.0);
+  EXPECT_GT(ref.fades(), 1000);
+  std::printf("10^6 frames with fading: %d fades, max |fixed - double| %.6f deg\n", ref.fades(), max_err);
 }
 
 // The largest covariance the parameter ranges allow: q, the first velocity
@@ -416,9 +523,13 @@ TEST(Kalman, TimestampRules) {
 // rule is odd-symmetric).
 TEST(Kalman, MirroredInputGivesMirroredOutput) {
   const std::vector<Frame> seq = MakeSequence(10'000, 10.0, 5);
+  for (uint32_t gate : {0u, 4u * 256u}) {
+  SCOPED_TRACE(gate);
+  KalmanParams p = TestParams();
+  p.fade_gate_q8 = gate;
   AngleKalman a, b;
-  ASSERT_EQ(a.Init(TestParams()), Status::kOk);
-  ASSERT_EQ(b.Init(TestParams()), Status::kOk);
+  ASSERT_EQ(a.Init(p), Status::kOk);
+  ASSERT_EQ(b.Init(p), Status::kOk);
   int checked = 0;
   for (const Frame& f : seq) {
     const int16_t z = f.z_raw == INT16_MIN ? INT16_MIN + 1 : f.z_raw;
@@ -437,6 +548,7 @@ TEST(Kalman, MirroredInputGivesMirroredOutput) {
     checked += a.valid() ? 1 : 0;
   }
   EXPECT_GT(checked, 9'000);
+  }
 }
 
 TEST(Kalman, NoHeapAllocations) {

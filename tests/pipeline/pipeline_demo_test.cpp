@@ -344,6 +344,21 @@ TEST(PipelineConfig, DetectRegionSettingsAreChecked) {
   EXPECT_EQ(b.Validate(), Status::kOk);
 }
 
+// The angle filters' turn gate (filter/kalman.h fade_gate): 0 (off) .. 64, default 4.
+TEST(PipelineConfig, TurnGateIsChecked) {
+  EXPECT_EQ(PipelineConfig{}.turn_gate, 4);
+  for (int32_t v : {-1, 65}) {
+    PipelineConfig b;
+    b.turn_gate = v;
+    EXPECT_EQ(b.Validate(), Status::kInvalidArgument) << v;
+  }
+  for (int32_t v : {0, 1, 64}) {
+    PipelineConfig b;
+    b.turn_gate = v;
+    EXPECT_EQ(b.Validate(), Status::kOk) << v;
+  }
+}
+
 TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   dataset::Dataset ds;
   std::string err;

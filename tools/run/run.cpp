@@ -474,6 +474,10 @@ int RunRun(int argc, char** argv) {
               "the left-right check of the stereo region around a tracked head: inside (only the region's pixels "
               "claim right pixels, cheaper) or all (as the full frame)",
               &cfg.region_claimants_inside, {{"inside", true}, {"all", false}});
+  args.Option("--turn-gate", "N",
+              "the angle filter follows a fast turn when a pose's squared distance from its prediction exceeds N "
+              "times its expected variance (0 = a plain Kalman filter)",
+              &cfg.turn_gate, 0, 64);
   args.Flag("--quiet", "no per-frame lines on stdout (the CSV and the summary only)", &quiet);
   std::string pictures;
   args.Option("--pictures", "DIR", "write per-frame pictures: left with detections and head, disparity, skin map",
