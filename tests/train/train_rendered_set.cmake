@@ -125,6 +125,17 @@ execute_process(COMMAND ${HPE} blob info ${DIR}/span.blob RESULT_VARIABLE rc2 OU
 if(NOT rc EQUAL 0 OR NOT rc2 EQUAL 0 OR NOT info MATCHES "depth span 250 mm")
   message(FATAL_ERROR "--depth-span 250: train (${rc}) ${err}; blob info (${rc2}) ${info}${err2}")
 endif()
+# --mirror-test: the plain float figure it prints is the report's; the
+# mirror-averaged figures for the test and cross-evaluation persons follow.
+# --stretch-augment: trains and exports.
+execute_process(COMMAND ${HPE} train ${DIR}/set --hidden 4 --epochs 3 --seed 4 --quiet --angles pan --mirror-test
+                        --stretch-augment 5 -o ${DIR}/mirror.blob RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX MATCH "\npan +[0-9]+ \\| +([0-9.]+) deg" m "\n${out}")
+set(plain ${CMAKE_MATCH_1})
+if(NOT rc EQUAL 0 OR plain STREQUAL "" OR NOT out MATCHES "pan   test, float: ${plain} deg, mirror-averaged [0-9.]+ deg"
+   OR NOT out MATCHES "pan   cross-evaluation, float: [0-9.]+ deg, mirror-averaged [0-9.]+ deg")
+  message(FATAL_ERROR "--mirror-test --stretch-augment 5 (${rc}): ${out}${err}")
+endif()
 if(NOT n_all EQUAL with_person OR n_mask GREATER n_pipe OR n_depth GREATER n_pipe OR n_pipe EQUAL 0)
   message(FATAL_ERROR "--truth-heads: all ${n_all} patterns (want ${with_person}), mask ${n_mask}, depth ${n_depth}, "
                       "pipeline ${n_pipe}")

@@ -190,6 +190,11 @@ int RunTrain(int argc, char** argv) {
   args.Choice("--cost", "stereo matching cost of the extraction, as hpe run --cost", &cost,
               {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
+  bool mirror_test = false;
+  args.Flag("--mirror-test",
+            "diagnostic: also report the float networks' test error with each output averaged with the output on the "
+            "mirrored pattern (pan and roll negated)",
+            &mirror_test);
   args.Flag("--camera-frame",
             "train pan and tilt in the camera frame, not relative to the line of sight to the head (the default)",
             &camera_frame);
@@ -671,6 +676,31 @@ int RunTrain(int argc, char** argv) {
                   truth.size(), sf.mae, sf.within10, sf.within20, sq.mae, sq.within10, sq.within20, diff, eo.r_deg2[a],
                   eo.q_deg2_s3[a]);
     report += line;
+    if (mirror_test) {
+      // On the test and the cross-evaluation persons (the latter to choose by).
+      for (const std::vector<size_t>* idx : {&split.test, &split.cross}) {
+        train::PatternSet m;
+        m.inputs = all.inputs;
+        for (size_t i : *idx) m.Add(all.pattern(i), all.labels[i]);
+        train::AddMirrored(&m);
+        std::vector<size_t> plain_rows, mirror_rows;
+        for (size_t i = 0; i < idx->size(); ++i) plain_rows.push_back(i);
+        for (size_t i = idx->size(); i < m.size(); ++i) mirror_rows.push_back(i);
+        const std::vector<double> fp = train::PredictDegrees(results[k].net, train::PatternMatrix(m.bytes.data(), m.inputs, plain_rows));
+        const std::vector<double> fm = train::PredictDegrees(results[k].net, train::PatternMatrix(m.bytes.data(), m.inputs, mirror_rows));
+        const double sign = angles[k] == Angle::kTilt ? 1.0 : -1.0;  // the mirror negates pan and roll
+        const std::vector<double> t = degrees(*idx, angles[k]);
+        std::vector<double> alone(fp.size()), avg(fp.size());
+        for (size_t i = 0; i < fp.size(); ++i) {
+          alone[i] = sign * fm[i];
+          avg[i] = 0.5 * (fp[i] + alone[i]);
+        }
+        const Scores sp = Score(fp, t), sm = Score(avg, t);
+        std::printf("%-5s %s, float: %.2f deg, mirror-averaged %.2f deg %.1f%% %.1f%% (the mirrored pattern alone %.2f)\n",
+                    train::AngleName(angles[k]), idx == &split.test ? "test" : "cross-evaluation", sp.mae, sm.mae,
+                    100 * sm.within10, 100 * sm.within20, Score(alone, t).mae);
+      }
+    }
   }
   // Per dataset (a dataset is one scenario): the test persons' frames with a
   // person, how many gave a pattern (a pose on the true head), and the errors.
