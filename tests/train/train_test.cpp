@@ -56,9 +56,10 @@ struct Trained {
   double test_mae;
 };
 Trained TrainSynthetic(TrainMethod m, int epochs, uint64_t seed = 7, double input_dropout = 0,
-                       double hidden_dropout = 0) {
+                       double hidden_dropout = 0, double weight_average = 0) {
   const Synthetic tr = MakeSynthetic(2000, 1), cr = MakeSynthetic(300, 2), te = MakeSynthetic(300, 3);
   TrainOptions o;
+  o.weight_average = weight_average;
   o.input_dropout = input_dropout;
   o.hidden_dropout = hidden_dropout;
   o.hidden = 8;
@@ -111,6 +112,30 @@ TEST(TrainMlp, DropoutStillLearnsAndStaysDeterministic) {
   EXPECT_NE(b.r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7).r.net.w1);
   EXPECT_NE(b.r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7, 0.1, 0).r.net.w1);
   EXPECT_NE(TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0.2).r.net.w1, TrainSynthetic(TrainMethod::kAdam, 3, 7).r.net.w1);
+}
+
+// Polyak averaging: the averaged weights still learn the function (oracle
+// forward pass on new patterns), runs stay deterministic and differ from the
+// plain run; with D = 0.999999 the averaged weights hardly leave their start
+// (375 steps move them by about 0.04 %), so the curve's cross-evaluation error
+// stays at epoch 0's while the plain weights' falls.
+TEST(TrainMlp, WeightAveragingLearnsAndUsesTheAverage) {
+  const Trained a = TrainSynthetic(TrainMethod::kAdam, 60, 7, 0, 0, 0.99);
+  std::printf("adam with weight averaging 0.99: test mean |error| %.3f deg\n", a.test_mae);
+  EXPECT_LT(a.test_mae, 2.0);
+  const Trained b = TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0, 0.9), c = TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0, 0.9);
+  EXPECT_EQ(b.r.net.w1, c.r.net.w1);
+  const Trained plain = TrainSynthetic(TrainMethod::kAdam, 3, 7);
+  EXPECT_NE(b.r.net.w1, plain.r.net.w1);
+  const Trained still = TrainSynthetic(TrainMethod::kAdam, 3, 7, 0, 0, 0.999999);
+  ASSERT_EQ(still.r.curve.size(), 4u);
+  ASSERT_EQ(plain.r.curve.size(), 4u);
+  EXPECT_EQ(still.r.curve[0].cross_mae_deg, plain.r.curve[0].cross_mae_deg);  // the same start
+  EXPECT_NEAR(still.r.curve[3].cross_mae_deg, still.r.curve[0].cross_mae_deg, 0.5);
+  EXPECT_LT(plain.r.curve[3].cross_mae_deg, plain.r.curve[0].cross_mae_deg - 3.0);
+  std::printf("cross-evaluation error after 0 and 3 epochs: plain %.2f -> %.2f, averaged with 0.999999 %.2f -> %.2f deg\n",
+              plain.r.curve[0].cross_mae_deg, plain.r.curve[3].cross_mae_deg, still.r.curve[0].cross_mae_deg,
+              still.r.curve[3].cross_mae_deg);
 }
 
 // The loss of the contract in double, from a flat parameter vector in

@@ -225,18 +225,27 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
   }
 
   TrainResult res;
+  // The weights the curve, early stopping and the result see: the weights
+  // themselves, or with weight_average their running (Polyak) average.
+  const bool averaging = o.weight_average > 0;
+  const float keep_avg = static_cast<float>(o.weight_average);
+  Net avg{l, net.theta};
+  auto seen = [&]() -> const Net& { return averaging ? avg : net; };
+  auto average = [&] {
+    if (averaging) avg.theta = keep_avg * avg.theta + (1.0f - keep_avg) * net.theta;
+  };
   auto record = [&](int epoch) {
     EpochError e;
     e.epoch = epoch;
-    Evaluate(net, train_probe, t_probe, &e.train_mse, &e.train_mae_deg);
-    Evaluate(net, cross_x, t_cross, &e.cross_mse, &e.cross_mae_deg);
+    Evaluate(seen(), train_probe, t_probe, &e.train_mse, &e.train_mae_deg);
+    Evaluate(seen(), cross_x, t_cross, &e.cross_mse, &e.cross_mae_deg);
     res.curve.push_back(e);
     if (on_epoch) on_epoch(e);
     return e;
   };
   EpochError e0 = record(0);
   double best = e0.cross_mse;
-  res.net = ToFloatMlp(net);
+  res.net = ToFloatMlp(seen());
   res.best_epoch = 0;
   res.best_cross_mae_deg = e0.cross_mae_deg;
 
@@ -282,6 +291,7 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
         net.theta[i] -= (g[i] > 0 ? step[i] : g[i] < 0 ? -step[i] : 0.0f);
         s1[i] = g[i];
       }
+      average();
     } else {
       const std::vector<size_t> order =
           Shuffled(static_cast<size_t>(n), o.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(epoch));
@@ -318,12 +328,13 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
           const float c2 = 1.0f - std::pow(b2, static_cast<float>(adam_t));
           net.theta.array() -= static_cast<float>(lr) * (s1.array() / c1) / ((s2.array() / c2).sqrt() + eps);
         }
+        average();
       }
     }
     const EpochError e = record(epoch);
     if (e.cross_mse < best) {
       best = e.cross_mse;
-      res.net = ToFloatMlp(net);
+      res.net = ToFloatMlp(seen());
       res.best_epoch = epoch;
       res.best_cross_mae_deg = e.cross_mae_deg;
     } else if (epoch - res.best_epoch >= o.patience) {

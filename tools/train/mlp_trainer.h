@@ -44,6 +44,10 @@ struct TrainOptions {
   double weight_decay = 0;  // L2: adds weight_decay * w to the gradient of every weight (not the biases)
   double input_dropout = 0;   // [0, 0.9) adam and backprop: share of inputs set to 0 per pattern and step
   double hidden_dropout = 0;  // [0, 0.9) adam and backprop: share of hidden units silenced per pattern and step
+  // [0, 1) Polyak averaging: after every step the averaged weights move
+  // toward the weights by (1 - weight_average); the curve, early stopping and
+  // the result use the averaged weights. 0 = off.
+  double weight_average = 0;
 };
 
 struct EpochError {

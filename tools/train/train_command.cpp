@@ -126,7 +126,7 @@ int RunTrain(int argc, char** argv) {
   std::string curve_path, method_s = "adam", cache_dir, cascade_path, report_path;
   std::vector<std::string> more;
   int64_t hidden = 70, seed = 1, epochs = 200, jobs = 1, batch = 32, patience = 25;
-  double learning_rate = 0, weight_decay = 0, input_dropout = 0, hidden_dropout = 0;
+  double learning_rate = 0, weight_decay = 0, input_dropout = 0, hidden_dropout = 0, weight_average = 0;
   bool quiet = false, no_cache = false, depth_only = false, no_mirror = false, camera_frame = false,
        fill_spans = false, centred_window = false;
   // Pattern parameters (engine/pose/pattern.h); they travel in the model blob.
@@ -168,6 +168,10 @@ int RunTrain(int argc, char** argv) {
               0.0, 0.9);
   args.Option("--hidden-dropout", "X", "adam, backprop: share of the hidden units silenced at random in each step",
               &hidden_dropout, 0.0, 0.9);
+  args.Option("--weight-average", "D",
+              "Polyak averaging: after every step the averaged weights move toward the weights by 1 - D; early "
+              "stopping and the model use the averaged weights (0 = off; e.g. 0.9999)",
+              &weight_average, 0.0, 0.999999);
   args.Option("--curve", "PNG", "training curve (train and cross-evaluation error per epoch); CSV beside it", &curve_path);
   std::string predictions_path;
   args.Option("--predictions", "CSV", "every test pattern: dataset, frame, person, truth, float and int8 angles",
@@ -491,6 +495,7 @@ int RunTrain(int argc, char** argv) {
   to.weight_decay = weight_decay;
   to.input_dropout = input_dropout;
   to.hidden_dropout = hidden_dropout;
+  to.weight_average = weight_average;
   std::vector<train::TrainResult> results(angles.size());
   std::vector<train::EpochError> latest(angles.size());
   std::vector<int> best_epoch(angles.size(), 0);
