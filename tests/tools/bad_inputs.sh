@@ -82,6 +82,7 @@ expect 2 "C identifier" -- "$HPE" cascade /usr/share/opencv4/haarcascades/haarca
   --cpp "$W/out/s.cpp" --symbol int
 check "calib wrote outputs on a usage error" test ! -e "$W/out/s.blob"
 expect 2 "--source" -- "$HPE" run --source ""
+expect 2 "--turn-gate: must be in 0..64, not 65" -- "$HPE" run --turn-gate 65 --quiet
 
 # hpe synth: an old dataset is not mixed into, a preview past the end is
 # refused before rendering.
