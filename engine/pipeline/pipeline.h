@@ -147,7 +147,7 @@ struct PipelineConfig {
   // the filter's covariance so that it follows the turn. 0 = off, 1..64.
   // Default 4 (two standard deviations): on the demo's quick turns the
   // filtered pan error falls from 11.2 to 8.4 degrees, on the rendered test
-  // persons it moves by at most 0.2 (filter/README.md).
+  // persons it moves by at most 0.1 (filter/README.md).
   int32_t turn_gate = 4;
   // Looking at the robot: the filtered face direction within this cone of
   // the line from the head to the camera (filter/looking.h).
