@@ -8,6 +8,8 @@
 #if defined(HPE_STEREO_HAVE_AVX2_KERNELS)
 #include <immintrin.h>
 
+#include <utility>
+
 #define HPE_AVX2 __attribute__((target("avx2")))
 
 namespace hpe::stereo::kernels {
@@ -291,23 +293,35 @@ HPE_AVX2 void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radi
 #undef HPE_ROW_CASE
 }
 
+namespace {
+
+// As the SSE2 twin's CensusBit, 32 pixels a step.
+template <int32_t N>
+HPE_AVX2 inline void CensusBit32(const uint8_t* const* rows, int32_t x, __m256i c, __m256i bias, __m256i* acc) {
+  constexpr CensusNeighbour kNb = NthCensusNeighbour(N);
+  constexpr int32_t kPlane = (31 - N) >> 3;
+  const __m256i nb =
+      _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[kNb.i] + x + kNb.j - 4)), bias);
+  acc[kPlane] = _mm256_sub_epi8(_mm256_add_epi8(acc[kPlane], acc[kPlane]), _mm256_cmpgt_epi8(c, nb));
+}
+
+template <int32_t... N>
+HPE_AVX2 inline void CensusPlanes32(const uint8_t* const* rows, int32_t x, __m256i c, __m256i bias, __m256i* acc,
+                                    std::integer_sequence<int32_t, N...> /*neighbours*/) {
+  (CensusBit32<N>(rows, x, c, bias, acc), ...);
+}
+
+}  // namespace
+
 HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst) {
   const __m256i bias = _mm256_set1_epi8(static_cast<char>(0x80));
   int32_t x = x_begin;
   for (; x + 32 <= x_end; x += 32) {
     const __m256i c = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[3] + x)), bias);
-    __m256i acc[4];
-    for (int g = 0; g < 4; ++g) acc[g] = _mm256_setzero_si256();
-    int n = 0;
-    for (int32_t i = 0; i < 7; ++i) {
-      for (int32_t j = (i & 1); j < 9; j += 2) {
-        const __m256i nb =
-            _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(rows[i] + x + j - 4)), bias);
-        const int g = (31 - n) >> 3;
-        acc[g] = _mm256_sub_epi8(_mm256_add_epi8(acc[g], acc[g]), _mm256_cmpgt_epi8(c, nb));
-        ++n;
-      }
-    }
+    // The 32 comparisons unrolled at compile time: the byte planes stay in registers.
+    __m256i acc[4] = {_mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256(),
+                      _mm256_setzero_si256()};
+    CensusPlanes32(rows, x, c, bias, acc, std::make_integer_sequence<int32_t, 32>{});
     // The SSE2 transpose in each 128-bit half: the low half gives the codes
     // of pixels x .. x + 15, the high half those of x + 16 .. x + 31.
     const __m256i t01l = _mm256_unpacklo_epi8(acc[0], acc[1]), t01h = _mm256_unpackhi_epi8(acc[0], acc[1]);
@@ -330,7 +344,7 @@ HPE_AVX2 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_e
 const KernelSet& Avx2Kernels() {
   static constexpr KernelSet kSet = {"avx2", avx2::ColumnUpdateSad, avx2::ColumnUpdateCensus,
                                      avx2::ColumnUpdateCensusRing, avx2::AggregateArgMin,
-                                     avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow, scalar::SmoothRow};
+                                     avx2::AggregateRow, avx2::CensusRow, sse2::FinishRow, sse2::SmoothRow};
   return kSet;
 }
 

@@ -81,6 +81,19 @@ using AggregateRowFn = void (*)(const int16_t* colsum, int32_t num_disp, int32_t
 // checkerboard that leaves out the centre (3, 4), are visited in row-major
 // order; the n-th (n = 0..31) sets bit 31 - n when it is darker than the centre.
 using CensusRowFn = void (*)(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
+// The n-th neighbour (n = 0..31) of that order: its row i and column j. The
+// SIMD twins unroll the 32 comparisons with it at compile time.
+struct CensusNeighbour {
+  int32_t i, j;
+};
+constexpr CensusNeighbour NthCensusNeighbour(int32_t n) {
+  for (int32_t i = 0; i < 7; ++i) {
+    for (int32_t j = (i & 1); j < 9; j += 2) {
+      if (n-- == 0) return {i, j};
+    }
+  }
+  return {0, 0};
+}
 
 // The census's 3x3 binomial smoothing inside a row: for x in [x_begin,
 // x_end), with v(i) = a[i] + 2 b[i] + c[i] (rows y - 1, y, y + 1),
@@ -164,6 +177,7 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint32_t* dst);
 void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin, int32_t x_end,
                int16_t* disp, uint8_t* conf);
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst);
 }  // namespace sse2
 const KernelSet& Sse2Kernels();
 #endif

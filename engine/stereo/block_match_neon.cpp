@@ -5,16 +5,20 @@
 #if defined(__ARM_NEON) && !defined(__SSE2__)
 #include <arm_neon.h>
 
+#include <utility>
+
 namespace hpe::stereo::kernels {
 namespace neon {
 
 namespace {
 
-// Hamming distances of c against r[0..8) of 32-bit codes, as eight u16 lanes.
-inline uint16x8_t Hamming8(uint32x4_t c, const uint32_t* r) {
+// Hamming distances of c against r[0..8) of 32-bit codes, as eight bytes in
+// the order of r: the byte counts, then three 64-bit pairwise adds (each
+// code's four bytes summed, at most 32).
+inline uint8x8_t Hamming8Bytes(uint32x4_t c, const uint32_t* r) {
   const uint8x16_t x0 = vcntq_u8(vreinterpretq_u8_u32(veorq_u32(c, vld1q_u32(r))));
   const uint8x16_t x1 = vcntq_u8(vreinterpretq_u8_u32(veorq_u32(c, vld1q_u32(r + 4))));
-  return vcombine_u16(vmovn_u32(vpaddlq_u16(vpaddlq_u8(x0))), vmovn_u32(vpaddlq_u16(vpaddlq_u8(x1))));
+  return vpadd_u8(vpadd_u8(vget_low_u8(x0), vget_high_u8(x0)), vpadd_u8(vget_low_u8(x1), vget_high_u8(x1)));
 }
 
 #if defined(__aarch64__)
@@ -74,44 +78,76 @@ void ColumnUpdateCensus(const uint32_t* l_add, const uint32_t* rrev_add, const u
     const uint32_t* rs = rrev_sub + (width - 1 - x);
     int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
     for (int32_t k = 0; k < num_disp; k += 8) {
-      const int16x8_t d = vreinterpretq_s16_u16(vsubq_u16(Hamming8(la, ra + k), Hamming8(ls, rs + k)));
-      vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), d));
+      // The difference of two counts (0..32) is exact as int8.
+      const int8x8_t d = vreinterpret_s8_u8(vsub_u8(Hamming8Bytes(la, ra + k), Hamming8Bytes(ls, rs + k)));
+      vst1q_s16(c + k, vaddw_s8(vld1q_s16(c + k), d));
     }
   }
 }
 
-void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
-                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
-#if defined(__aarch64__)
-  const uint8x16_t keep = vdupq_n_u8(subtract ? 0xff : 0);
-#else
-  const uint8x8_t keep = vdup_n_u8(subtract ? 0xff : 0);
-#endif
+namespace {
+
+// h - old lies in [-32, 32]: the byte difference, read as int8, is exact and
+// is widened once, in the add to the column sum.
+template <bool kSubtract, int32_t N>
+inline void CensusRingImpl(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, int32_t x_begin,
+                           int32_t x_end, int32_t width, int16_t* colsum) {
   for (int32_t x = x_begin; x < x_end; ++x) {
     const uint32x4_t la = vdupq_n_u32(l_add[x]);
     const uint32_t* ra = rrev_add + (width - 1 - x);
-    int16_t* c = colsum + static_cast<int32_t>(x) * num_disp;
-    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * num_disp;
+    int16_t* c = colsum + static_cast<int32_t>(x) * N;
+    uint8_t* q = ring_row + static_cast<ptrdiff_t>(x - x_begin) * N;
 #if defined(__aarch64__)
-    for (int32_t k = 0; k < num_disp; k += 16) {
+    #pragma GCC unroll 8
+    for (int32_t k = 0; k < N; k += 16) {
       const uint8x16_t h = Hamming16(la, ra + k);
-      const uint8x16_t old = vandq_u8(vld1q_u8(q + k), keep);
+      const int8x16_t d = vreinterpretq_s8_u8(kSubtract ? vsubq_u8(h, vld1q_u8(q + k)) : h);
       const int16x8x2_t cs = vld1q_s16_x2(c + k);
       int16x8x2_t out;
-      out.val[0] = vaddq_s16(cs.val[0], vreinterpretq_s16_u16(vsubl_u8(vget_low_u8(h), vget_low_u8(old))));
-      out.val[1] = vaddq_s16(cs.val[1], vreinterpretq_s16_u16(vsubl_high_u8(h, old)));
+      out.val[0] = vaddw_s8(cs.val[0], vget_low_s8(d));
+      out.val[1] = vaddw_high_s8(cs.val[1], d);
       vst1q_s16_x2(c + k, out);
       vst1q_u8(q + k, h);
     }
 #else
-    for (int32_t k = 0; k < num_disp; k += 8) {
-      const uint8x8_t h = vmovn_u16(Hamming8(la, ra + k));
-      const uint8x8_t old = vand_u8(vld1_u8(q + k), keep);
-      vst1q_s16(c + k, vaddq_s16(vld1q_s16(c + k), vreinterpretq_s16_u16(vsubl_u8(h, old))));
-      vst1_u8(q + k, h);
+    #pragma GCC unroll 8
+    for (int32_t k = 0; k < N; k += 16) {
+      const uint8x16_t h = vcombine_u8(Hamming8Bytes(la, ra + k), Hamming8Bytes(la, ra + k + 8));
+      const int8x16_t d = vreinterpretq_s8_u8(kSubtract ? vsubq_u8(h, vld1q_u8(q + k)) : h);
+      vst1q_s16(c + k, vaddw_s8(vld1q_s16(c + k), vget_low_s8(d)));
+      vst1q_s16(c + k + 8, vaddw_s8(vld1q_s16(c + k + 8), vget_high_s8(d)));
+      vst1q_u8(q + k, h);
     }
 #endif
   }
+}
+
+}  // namespace
+
+void ColumnUpdateCensusRing(const uint32_t* l_add, const uint32_t* rrev_add, uint8_t* ring_row, bool subtract,
+                            int32_t x_begin, int32_t x_end, int32_t width, int32_t num_disp, int16_t* colsum) {
+  // Unrolled per disparity count (a multiple of 16 in [16, 128]) and per subtract.
+#define HPE_RING_CASE(N)                                                                        \
+  case N:                                                                                       \
+    if (subtract) {                                                                             \
+      CensusRingImpl<true, N>(l_add, rrev_add, ring_row, x_begin, x_end, width, colsum);        \
+    } else {                                                                                    \
+      CensusRingImpl<false, N>(l_add, rrev_add, ring_row, x_begin, x_end, width, colsum);       \
+    }                                                                                           \
+    return;
+  switch (num_disp) {
+    HPE_RING_CASE(16)
+    HPE_RING_CASE(32)
+    HPE_RING_CASE(48)
+    HPE_RING_CASE(64)
+    HPE_RING_CASE(80)
+    HPE_RING_CASE(96)
+    HPE_RING_CASE(112)
+    HPE_RING_CASE(128)
+    default:
+      return;  // not a multiple of 16 in [16, 128]: refused by ValidateParams
+  }
+#undef HPE_RING_CASE
 }
 
 // Per lane (k mod 8) the least and the second least value (duplicates
@@ -265,29 +301,37 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 
 namespace {
 
-// The codes of pixels x .. x + 15. Bit b = 31 - n of a code lives in byte
-// b / 8; the eight neighbours n of one byte are consecutive and fill it from
-// its top bit down, so each comparison is shifted in at the bottom (one SLI).
-inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
+// One comparison shifted in at the bottom of its byte plane: bit b = 31 - n of
+// a code lives in byte b / 8, and the eight neighbours of a byte are
+// consecutive and fill it from its top bit down.
+template <int32_t N>
+inline void CensusBit(const uint8_t* const* rows, int32_t x, uint8x16_t c, uint8x16_t* acc) {
+  constexpr CensusNeighbour kNb = NthCensusNeighbour(N);
+  constexpr int32_t kPlane = (31 - N) >> 3;
+  const uint8x16_t nb = vld1q_u8(rows[kNb.i] + x + kNb.j - 4);
+  acc[kPlane] = vsliq_n_u8(vcltq_u8(nb, c), acc[kPlane], 1);
+}
+
+// The codes of pixels x .. x + 15, the 32 comparisons unrolled at compile
+// time so the four byte planes stay in registers (a loop over the
+// checkerboard indexed them through the stack), then stored interleaved: byte
+// g of code p is plane g's byte p (ST4), the codes little-endian.
+template <int32_t... N>
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst,
+                     std::integer_sequence<int32_t, N...> /*neighbours*/) {
   const uint8x16_t c = vld1q_u8(rows[3] + x);
-  uint8x16_t acc[4];
-  for (int g = 0; g < 4; ++g) acc[g] = vdupq_n_u8(0);
-  int n = 0;
-  for (int32_t i = 0; i < 7; ++i) {
-    for (int32_t j = (i & 1); j < 9; j += 2) {
-      const uint8x16_t nb = vld1q_u8(rows[i] + x + j - 4);
-      const int g = (31 - n) >> 3;
-      acc[g] = vsliq_n_u8(vcltq_u8(nb, c), acc[g], 1);
-      ++n;
-    }
-  }
-  // Transpose 4 planes of 16 bytes into 16 little-endian 32-bit codes.
-  const uint8x16x2_t t01 = vzipq_u8(acc[0], acc[1]), t23 = vzipq_u8(acc[2], acc[3]);
-  for (int h = 0; h < 2; ++h) {
-    const uint16x8x2_t u = vzipq_u16(vreinterpretq_u16_u8(t01.val[h]), vreinterpretq_u16_u8(t23.val[h]));
-    vst1q_u32(dst + x + 8 * h, vreinterpretq_u32_u16(u.val[0]));
-    vst1q_u32(dst + x + 8 * h + 4, vreinterpretq_u32_u16(u.val[1]));
-  }
+  uint8x16_t acc[4] = {vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0)};
+  (CensusBit<N>(rows, x, c, acc), ...);
+  uint8x16x4_t planes;
+  planes.val[0] = acc[0];
+  planes.val[1] = acc[1];
+  planes.val[2] = acc[2];
+  planes.val[3] = acc[3];
+  vst4q_u8(reinterpret_cast<uint8_t*>(dst + x), planes);
+}
+
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
+  Census16(rows, x, dst, std::make_integer_sequence<int32_t, 32>{});
 }
 
 }  // namespace
@@ -297,10 +341,13 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint3
     scalar::CensusRow(rows, x_begin, x_end, dst);
     return;
   }
+  // The row pointers in locals: the byte stores of the codes may alias
+  // anything, so pointers read through rows would be reloaded every step.
+  const uint8_t* const r[7] = {rows[0], rows[1], rows[2], rows[3], rows[4], rows[5], rows[6]};
   int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) Census16(rows, x, dst);
+  for (; x + 16 <= x_end; x += 16) Census16(r, x, dst);
   // The last group overlaps the one before: its codes are written again, the same.
-  if (x < x_end) Census16(rows, x_end - 16, dst);
+  if (x < x_end) Census16(r, x_end - 16, dst);
 }
 
 namespace {

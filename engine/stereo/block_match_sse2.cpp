@@ -5,6 +5,8 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 
+#include <utility>
+
 namespace hpe::stereo::kernels {
 namespace sse2 {
 
@@ -220,24 +222,28 @@ void AggregateRow(const int16_t* colsum, int32_t num_disp, int32_t radius, int32
 
 namespace {
 
-// The codes of pixels x .. x + 15. Bit b = 31 - n lives in byte b / 8 of a
-// code; the eight neighbours of one byte are consecutive, so each comparison
-// is shifted in at the bottom (acc = 2 acc - mask: the mask is 0 or -1).
-inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
+// One comparison shifted in at the bottom of its byte plane: bit b = 31 - n
+// lives in byte b / 8 of a code, and the eight neighbours of one byte are
+// consecutive (acc = 2 acc - mask: the mask is 0 or -1). Signed compares of
+// the biased bytes.
+template <int32_t N>
+inline void CensusBit(const uint8_t* const* rows, int32_t x, __m128i c, __m128i bias, __m128i* acc) {
+  constexpr CensusNeighbour kNb = NthCensusNeighbour(N);
+  constexpr int32_t kPlane = (31 - N) >> 3;
+  const __m128i nb =
+      _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[kNb.i] + x + kNb.j - 4)), bias);
+  acc[kPlane] = _mm_sub_epi8(_mm_add_epi8(acc[kPlane], acc[kPlane]), _mm_cmpgt_epi8(c, nb));
+}
+
+// The codes of pixels x .. x + 15, the 32 comparisons unrolled at compile
+// time so the four byte planes stay in registers.
+template <int32_t... N>
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst,
+                     std::integer_sequence<int32_t, N...> /*neighbours*/) {
   const __m128i bias = _mm_set1_epi8(static_cast<char>(0x80));
   const __m128i c = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[3] + x)), bias);
-  __m128i acc[4];
-  for (int g = 0; g < 4; ++g) acc[g] = _mm_setzero_si128();
-  int n = 0;
-  for (int32_t i = 0; i < 7; ++i) {
-    for (int32_t j = (i & 1); j < 9; j += 2) {
-      const __m128i nb =
-          _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[i] + x + j - 4)), bias);
-      const int g = (31 - n) >> 3;
-      acc[g] = _mm_sub_epi8(_mm_add_epi8(acc[g], acc[g]), _mm_cmpgt_epi8(c, nb));
-      ++n;
-    }
-  }
+  __m128i acc[4] = {_mm_setzero_si128(), _mm_setzero_si128(), _mm_setzero_si128(), _mm_setzero_si128()};
+  (CensusBit<N>(rows, x, c, bias, acc), ...);
   // Transpose 4 planes of 16 bytes into 16 little-endian 32-bit codes.
   const __m128i t01l = _mm_unpacklo_epi8(acc[0], acc[1]), t01h = _mm_unpackhi_epi8(acc[0], acc[1]);
   const __m128i t23l = _mm_unpacklo_epi8(acc[2], acc[3]), t23h = _mm_unpackhi_epi8(acc[2], acc[3]);
@@ -246,6 +252,10 @@ inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
   _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(t01l, t23l));
   _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(t01h, t23h));
   _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(t01h, t23h));
+}
+
+inline void Census16(const uint8_t* const* rows, int32_t x, uint32_t* dst) {
+  Census16(rows, x, dst, std::make_integer_sequence<int32_t, 32>{});
 }
 
 }  // namespace
@@ -360,13 +370,50 @@ void FinishRow(const RowWta& wta, const int16_t* tex, const FinishParams& p, int
   scalar::FinishRow(wta, tex, p, x, x_end, disp, conf);
 }
 
+namespace {
+
+// v(i) = a[i] + 2 b[i] + c[i] of the 16 columns from offset o, as two u16 halves.
+inline void Vertical16(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t o, __m128i* lo, __m128i* hi) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i va = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + o));
+  const __m128i vb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + o));
+  const __m128i vc = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + o));
+  const __m128i bl = _mm_unpacklo_epi8(vb, zero), bh = _mm_unpackhi_epi8(vb, zero);
+  *lo = _mm_add_epi16(_mm_add_epi16(_mm_unpacklo_epi8(va, zero), _mm_unpacklo_epi8(vc, zero)), _mm_add_epi16(bl, bl));
+  *hi = _mm_add_epi16(_mm_add_epi16(_mm_unpackhi_epi8(va, zero), _mm_unpackhi_epi8(vc, zero)), _mm_add_epi16(bh, bh));
+}
+
+inline void Smooth16(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x, uint8_t* dst) {
+  __m128i l0, l1, m0, m1, r0, r1;
+  Vertical16(a, b, c, x - 1, &l0, &l1);
+  Vertical16(a, b, c, x, &m0, &m1);
+  Vertical16(a, b, c, x + 1, &r0, &r1);
+  const __m128i eight = _mm_set1_epi16(8);
+  // At most 4080 + 8: the unsigned shift is exact.
+  const __m128i s0 = _mm_srli_epi16(_mm_add_epi16(_mm_add_epi16(_mm_add_epi16(l0, r0), _mm_add_epi16(m0, m0)), eight), 4);
+  const __m128i s1 = _mm_srli_epi16(_mm_add_epi16(_mm_add_epi16(_mm_add_epi16(l1, r1), _mm_add_epi16(m1, m1)), eight), 4);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x), _mm_packus_epi16(s0, s1));
+}
+
+}  // namespace
+
+void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_begin, int32_t x_end, uint8_t* dst) {
+  if (x_end - x_begin < 16) {
+    scalar::SmoothRow(a, b, c, x_begin, x_end, dst);
+    return;
+  }
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) Smooth16(a, b, c, x, dst);
+  if (x < x_end) Smooth16(a, b, c, x_end - 16, dst);  // overlaps the step before: the same values
+}
+
 }  // namespace sse2
 
 const KernelSet& Sse2Kernels() {
   static constexpr KernelSet kSet = {"sse2", sse2::ColumnUpdateSad, sse2::ColumnUpdateCensus,
                                      sse2::ColumnUpdateCensusRing,
                                      sse2::AggregateArgMin, sse2::AggregateRow,
-                                     sse2::CensusRow, sse2::FinishRow, scalar::SmoothRow};
+                                     sse2::CensusRow, sse2::FinishRow, sse2::SmoothRow};
   return kSet;
 }
 
