@@ -122,6 +122,17 @@ struct FinishParams {
 using FinishRowFn = void (*)(const RowWta& wta, const int16_t* tex, const FinishParams& p, int32_t x_begin,
                              int32_t x_end, int16_t* disp, uint8_t* conf);
 
+// For the SIMD twins' row kernels: step(x) at x = x_begin, x_begin + 16, ...
+// and, when the length is not a multiple of 16, once more at x_end - 16. That
+// last step overlaps the one before and writes its values again, the same.
+// Needs x_end - x_begin >= 16 (shorter rows go to the scalar kernel).
+template <typename Step>
+inline void Steps16Overlapping(int32_t x_begin, int32_t x_end, Step step) {
+  int32_t x = x_begin;
+  for (; x + 16 <= x_end; x += 16) step(x);
+  if (x < x_end) step(x_end - 16);
+}
+
 struct KernelSet {
   const char* name;
   ColumnUpdateSadFn column_update_sad;

@@ -344,10 +344,7 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint3
   // The row pointers in locals: the byte stores of the codes may alias
   // anything, so pointers read through rows would be reloaded every step.
   const uint8_t* const r[7] = {rows[0], rows[1], rows[2], rows[3], rows[4], rows[5], rows[6]};
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) Census16(r, x, dst);
-  // The last group overlaps the one before: its codes are written again, the same.
-  if (x < x_end) Census16(r, x_end - 16, dst);
+  Steps16Overlapping(x_begin, x_end, [&](int32_t x) { Census16(r, x, dst); });
 }
 
 namespace {
@@ -377,9 +374,7 @@ void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_b
     scalar::SmoothRow(a, b, c, x_begin, x_end, dst);
     return;
   }
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) Smooth16(a, b, c, x, dst);
-  if (x < x_end) Smooth16(a, b, c, x_end - 16, dst);  // overlaps the step before: the same values
+  Steps16Overlapping(x_begin, x_end, [&](int32_t x) { Smooth16(a, b, c, x, dst); });
 }
 
 namespace {

@@ -265,10 +265,7 @@ void CensusRow(const uint8_t* const* rows, int32_t x_begin, int32_t x_end, uint3
     scalar::CensusRow(rows, x_begin, x_end, dst);
     return;
   }
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) Census16(rows, x, dst);
-  // The last group overlaps the one before: its codes are written again, the same.
-  if (x < x_end) Census16(rows, x_end - 16, dst);
+  Steps16Overlapping(x_begin, x_end, [&](int32_t x) { Census16(rows, x, dst); });
 }
 
 namespace {
@@ -402,9 +399,7 @@ void SmoothRow(const uint8_t* a, const uint8_t* b, const uint8_t* c, int32_t x_b
     scalar::SmoothRow(a, b, c, x_begin, x_end, dst);
     return;
   }
-  int32_t x = x_begin;
-  for (; x + 16 <= x_end; x += 16) Smooth16(a, b, c, x, dst);
-  if (x < x_end) Smooth16(a, b, c, x_end - 16, dst);  // overlaps the step before: the same values
+  Steps16Overlapping(x_begin, x_end, [&](int32_t x) { Smooth16(a, b, c, x, dst); });
 }
 
 }  // namespace sse2
