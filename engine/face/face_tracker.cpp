@@ -17,7 +17,8 @@ Status FaceTrackerParams::Validate() const {
       seed_box_share_q8 < 64 || seed_box_share_q8 > 256 || head_step_mm < 0 || head_step_mm > 2000 ||
       max_gate_mm < 1 || max_gate_mm > 20000 || seed_face_width_mm < 50 || seed_face_width_mm > 500 ||
       seed_same_face_mm < 0 || seed_same_face_mm > 2000 || seed_min_inside_q8 < 0 || seed_min_inside_q8 > 256 ||
-      seed_max_outside_q8 < 0 || seed_max_outside_q8 > 256) {
+      seed_max_outside_q8 < 0 || seed_max_outside_q8 > 256 || silhouette_cut_radius_mm < 1 ||
+      silhouette_cut_radius_mm > 1000) {
     return Status::kInvalidArgument;
   }
   return Status::kOk;
@@ -285,6 +286,22 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
       HPE_RETURN_IF_ERROR(blobs_.BlobMask(head.blob_index, mask_a));
       Blob grown = skin_[static_cast<size_t>(head.blob_index)];
       GrowHead(disparity_view, neck_[static_cast<size_t>(head.blob_index)].cut, View(mask_), &grown);
+      if (params_.silhouette_cut) {
+        // The silhouette's head into tmp (free once the closing is done),
+        // copied over the skin head's mask only if there is one.
+        const HeadPrior near{head.center_x_mm, head.center_y_mm, head.distance_mm, params_.silhouette_cut_radius_mm};
+        HeadCandidate cut;
+        Blob cut_blob;
+        const Status s = depth_.Find(disparity_view, &near, View(ws_->tmp), &cut_blob, &cut);
+        if (s == Status::kOk) {
+          std::memcpy(mask_, ws_->tmp, static_cast<size_t>(width_) * static_cast<size_t>(height_));
+          r.head = cut;
+          r.blob = cut_blob;
+          r.silhouette_cut = true;
+        } else if (s != Status::kNoData) {
+          return s;
+        }
+      }
     } else if (sel == Status::kNoData) {
       CountNoSkinHead();
     } else {
@@ -321,8 +338,9 @@ Status FaceTracker::Process(ConstRgbView rgb, DisparityView disparity_view,
   if (r.head_found) {
     // The head's centre: middle of its box and columns, behind its surface.
     const Blob& b = r.blob;
-    r.head.centre_z_mm = r.head.distance_mm + (r.source == HeadSource::kSkin ? params_.head.centre_behind_skin_mm
-                                                                             : params_.head.centre_behind_depth_mm);
+    r.head.centre_z_mm = r.head.distance_mm + (r.source == HeadSource::kSkin && !r.silhouette_cut
+                                                   ? params_.head.centre_behind_skin_mm
+                                                   : params_.head.centre_behind_depth_mm);
     r.head.centre_x_mm = CameraMm(geometry_, 8 * (2 * b.x + b.w - 1), geometry_.cx_q4, r.head.centre_z_mm);
     r.head.centre_y_mm = CameraMm(geometry_, 8 * (2 * b.y + b.h - 1), geometry_.cy_q4, r.head.centre_z_mm);
     frames_since_head_ = 0;

@@ -6,6 +6,7 @@
 //   searching --(detection verified by depth: model built)--> tracking
 //   tracking  --(no head for N frames: model dropped)------> searching
 //
+// With silhouette_cut colour finds the head and the silhouette cuts it.
 // Whenever colour finds no head (no model yet, a head turned to profile, a
 // model learnt under other light) the head-and-shoulders silhouette in the
 // disparity map stands in (depth_head.h), inside the tracking gate while
@@ -41,6 +42,13 @@ struct FaceTrackerParams {
   DepthHeadParams depth_head;
   NeckParams neck;                    // skin blobs cut at the neck (neck.h)
   bool depth_fallback = true;         // the silhouette when colour finds no head
+  // When colour finds the head, take the depth silhouette's head whose centre
+  // lies within silhouette_cut_radius_mm of the skin head's as the head's
+  // mask, box and distance (colour still finds and tracks it); the skin head
+  // stays where the silhouette has none there. A pose model trained so
+  // (pose_model.h flag bit 5) needs it. radius 1..1000.
+  bool silhouette_cut = false;
+  int32_t silhouette_cut_radius_mm = 150;
   uint8_t skin_threshold = 128;       // p(skin|x) in Q0.8; 128 = the thesis' ratio > 1. 1..255
   int32_t rebuild_after_frames = 15;  // 1..10000
   // The skin box is the centre of the detection: this share (Q8) of its width
@@ -94,6 +102,9 @@ struct FaceResult {
   HeadSource source = HeadSource::kNone;
   bool model_built = false;   // this frame built a fresh skin model
   HeadCandidate head;         // valid when head_found (blob_index -1 from depth)
+  // source kSkin, and the head (mask, box, distance) is the depth
+  // silhouette's next to the skin head (FaceTrackerParams::silhouette_cut).
+  bool silhouette_cut = false;
   Blob blob;                  // the head's blob (box, area, centroid, median disparity)
   int32_t frames_without_head = 0;  // frames since colour last found the head
   // A detection of this frame is nearer than the disparity range sees, or

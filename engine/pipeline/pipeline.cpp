@@ -171,6 +171,8 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   use_confirm_ = use_coarse_ && cfg.confirm_coarse_heads;
   if (use_confirm_) HPE_RETURN_IF_ERROR(confirm_matcher_.Init(RegionParams(cfg.stereo, cfg), &arena_.confirm.stereo));
   HPE_RETURN_IF_ERROR(detector_.Init(cascade, cfg.detect, &arena_.detect));
+  // A model cuts its heads as its training heads were cut.
+  if (model != nullptr) cfg.face.silhouette_cut = model->silhouette_cut();
   HPE_RETURN_IF_ERROR(tracker_.Init(cfg.face, geometry_, &arena_.track));
   HPE_RETURN_IF_ERROR(detector_.SplitScales(calibration->width, calibration->height, cfg.scan_frames, scan_spans_,
                                             &scan_parts_));
@@ -386,6 +388,7 @@ Status Pipeline::Process(ConstGrayView first, ConstGrayView second, ConstRgbView
     r.status = TrackStatus::kTracking;
     r.head_found = true;
     r.head_source = fr.source;
+    r.silhouette_cut = fr.silhouette_cut;
     r.head_box = Rect{fr.blob.x, fr.blob.y, fr.blob.w, fr.blob.h};  // the blob's box
     r.mask_pixels = fr.blob.area;
     r.head_x_mm = fr.head.centre_x_mm;

@@ -79,6 +79,8 @@ struct PipelineConfig {
     d.min_neighbors = 2;
     return d;
   }();
+  // face.silhouette_cut is set from the pose model when there is one
+  // (pose::PoseModel::silhouette_cut()).
   face::FaceTrackerParams face;
   // false: no Viola-Jones seed, hence no skin model: the head comes from the
   // depth silhouette alone (face.depth_fallback must be on). For a gray-only
@@ -173,6 +175,7 @@ struct PoseResult {
   TrackStatus status = TrackStatus::kNoPerson;
   bool head_found = false;
   face::HeadSource head_source = face::HeadSource::kNone;  // skin blob or depth silhouette
+  bool silhouette_cut = false;  // found by colour, cut by the silhouette (face::FaceResult)
   Rect head_box;     // pixels, rectified left image
   int32_t mask_pixels = 0;    // area of the head mask
   int32_t head_points = 0;    // 3D points of the head this frame (Pipeline::head_points())

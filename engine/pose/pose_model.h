@@ -18,8 +18,8 @@
 //    16    2 provenance_bytes    <= kMaxProvenanceBytes
 //    18    2 flags               bit 0 fill_holes; bit 1 line of sight; bit 2 the
 //                                head band (SampleRegion, below); bit 3
-//                                fill_spans; bit 4 centred_window; bits
-//                                5..15 zero
+//                                fill_spans; bit 4 centred_window; bit 5
+//                                silhouette cut (below); bits 6..15 zero
 //    20      then per network present, in the order pan, tilt, roll:
 //          2 hidden              [1, kMaxHidden]
 //          2 reserved            0
@@ -52,6 +52,11 @@
 //
 // Samples (flag bit 2, SampleRegion): which of the head's pixels the pipeline
 // gives the pattern builder (engine/pipeline's head_points()).
+//
+// Silhouette cut (flag bit 5): the networks were trained on heads cut out by
+// the depth silhouette (face/depth_head.h) wherever it has one, also where
+// colour found the head (face::FaceTrackerParams::silhouette_cut): a pipeline
+// running the model cuts its heads so too.
 //
 // Parse refuses, leaving the model as it was: container errors as ParseBlob
 // reports them (kind must be kMlp, payload version 1); kCapacityExceeded for
@@ -136,6 +141,8 @@ class PoseModel {
   bool line_of_sight() const { return line_of_sight_; }
   // The pixels the networks' patterns were built from (flag bit 2).
   SampleRegion sample_region() const { return region_; }
+  // Trained on heads cut by the depth silhouette (flag bit 5).
+  bool silhouette_cut() const { return silhouette_cut_; }
   std::span<const uint8_t> provenance() const { return provenance_; }
 
  private:
@@ -144,6 +151,7 @@ class PoseModel {
   PatternParams pattern_;
   bool line_of_sight_ = false;
   SampleRegion region_ = SampleRegion::kHeadMask;
+  bool silhouette_cut_ = false;
   bool has_[kPoseAngles] = {};
   QuantisedMlp nets_[kPoseAngles];
   FilterNoise noise_[kPoseAngles];

@@ -503,5 +503,58 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   }
 }
 
+// silhouette_cut: colour finds and tracks the head; its mask, box and distance
+// are those the silhouette finder alone gives next to the skin head (the
+// oracle: the finder run by itself with that prior); where the silhouette
+// has no head (the wall without matches) the skin head stays.
+TEST(FaceTracker, TheSilhouetteCutsTheHeadColourFound) {
+  test::Scene s = MakeScene(test::SceneOptions{});
+  FaceResult skin;
+  ASSERT_EQ(g_tracker.Init(FaceTrackerParams{}, test::Scene::Geometry()), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &skin), Status::kOk);
+  ASSERT_TRUE(skin.head_found);
+  ASSERT_EQ(skin.source, HeadSource::kSkin);
+  EXPECT_FALSE(skin.silhouette_cut);
+  const std::vector<uint8_t> skin_mask(g_tracker.head_mask().Row(0), g_tracker.head_mask().Row(0) + s.kW * s.kH);
+
+  FaceTrackerParams p;
+  p.silhouette_cut = true;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  FaceResult r;
+  ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), std::span<const Rect>(&s.head, 1), &r), Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kSkin);
+  EXPECT_TRUE(r.silhouette_cut);
+  EXPECT_EQ(g_tracker.head_blob(), skin.head.blob_index);
+  const HeadPrior near{skin.head.center_x_mm, skin.head.center_y_mm, skin.head.distance_mm, 150};
+  const Found f = FindIn(s, &near);
+  ASSERT_EQ(f.status, Status::kOk);
+  EXPECT_EQ(r.blob.x, f.blob.x);
+  EXPECT_EQ(r.blob.y, f.blob.y);
+  EXPECT_EQ(r.blob.w, f.blob.w);
+  EXPECT_EQ(r.blob.h, f.blob.h);
+  EXPECT_EQ(r.head.distance_mm, f.head.distance_mm);
+  EXPECT_EQ(r.head.centre_z_mm, f.head.distance_mm + HeadParams{}.centre_behind_depth_mm);
+  const std::vector<uint8_t> cut(g_tracker.head_mask().Row(0), g_tracker.head_mask().Row(0) + s.kW * s.kH);
+  EXPECT_EQ(cut, g_mask);
+  EXPECT_NE(cut, skin_mask);  // the two rules cut the head differently
+
+  // No silhouette (the wall without matches): the skin head.
+  test::Scene bare = MakeScene(test::SceneOptions{});
+  const int16_t wall = test::DispQ4(4000);
+  for (int16_t& d : bare.disp) d = d == wall ? -1 : d;
+  ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
+  ASSERT_EQ(g_tracker.Process(bare.rgb_view(), bare.disparity(), std::span<const Rect>(&bare.head, 1), &r),
+            Status::kOk);
+  ASSERT_TRUE(r.head_found);
+  EXPECT_EQ(r.source, HeadSource::kSkin);
+  EXPECT_FALSE(r.silhouette_cut);
+  EXPECT_EQ(g_tracker.head_mask().At(160, 80), 255);
+
+  FaceTrackerParams bad = p;
+  bad.silhouette_cut_radius_mm = 0;
+  EXPECT_EQ(g_tracker.Init(bad, test::Scene::Geometry()), Status::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace hpe::face

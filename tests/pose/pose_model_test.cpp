@@ -185,7 +185,9 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(10, {0xd1, 0x07}), Status::kMalformed);  // depth span 2001
   EXPECT_EQ(with(12, {0, 0}), Status::kMalformed);      // min samples 0
   EXPECT_EQ(with(16, {0x01, 0x08}), Status::kCapacityExceeded);  // provenance 2049 bytes
-  EXPECT_EQ(with(18, {32}), Status::kMalformed);        // an unknown flag
+  EXPECT_EQ(with(18, {64}), Status::kMalformed);        // an unknown flag
+  EXPECT_EQ(with(18, {0, 1}), Status::kMalformed);      // bit 8
+  EXPECT_EQ(with(18, {32}), Status::kOk);               // the silhouette cut
   EXPECT_EQ(with(18, {15}), Status::kOk);               // every flag but the centred window
   EXPECT_EQ(with(4, {1}), Status::kOk);                 // the pixel grid
   {
@@ -396,6 +398,15 @@ TEST(PoseModelBlob, DescribesAModelInWords) {
   EXPECT_NE(d.find("depth span 180 mm"), std::string::npos);
   EXPECT_NE(d.find("one-cell holes filled"), std::string::npos);
   EXPECT_NE(d.find("hpe train sets/robot"), std::string::npos);
+  EXPECT_NE(d.find("heads:            cut by the cue that found them"), std::string::npos);
+  tools::PoseModelSpec cut = Spec(PatternVariant::kGrayDepth, 8, 3);
+  cut.silhouette_cut = true;
+  PoseModel m;
+  ASSERT_EQ(m.Parse(Blob(cut)), Status::kOk);
+  EXPECT_TRUE(m.silhouette_cut());
+  ASSERT_EQ(m.Parse(Blob(Spec(PatternVariant::kGrayDepth, 8, 3))), Status::kOk);
+  EXPECT_FALSE(m.silhouette_cut());
+  EXPECT_NE(tools::DescribePoseModel(Blob(cut)).find("heads:            cut by the depth silhouette"), std::string::npos);
   std::vector<uint8_t> bad = Blob(Spec(PatternVariant::kGray, 2, 1));
   bad[kBlobHeaderBytes + 1] = 0;  // no network (and a wrong CRC)
   EXPECT_NE(tools::DescribePoseModel(bad).find("refused by the engine: blob_bad_crc"), std::string::npos);

@@ -173,7 +173,8 @@ bool MakePoseModelBlob(const PoseModelSpec& spec, std::vector<uint8_t>* blob, st
   w.U16(static_cast<uint16_t>(spec.provenance.size()));
   w.U16(static_cast<uint16_t>((pp.fill_holes ? 1u : 0u) | (spec.line_of_sight ? 2u : 0u) |
                               (spec.samples == pose::SampleRegion::kHeadBand ? 4u : 0u) |
-                              (pp.fill_spans ? 8u : 0u) | (pp.centred_window ? 16u : 0u)));
+                              (pp.fill_spans ? 8u : 0u) | (pp.centred_window ? 16u : 0u) |
+                              (spec.silhouette_cut ? 32u : 0u)));
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     if (!spec.networks[a]) continue;
     const pose::QuantisedMlp& n = q[a].net;
@@ -233,6 +234,8 @@ std::string DescribePoseModel(std::span<const uint8_t> blob) {
   s += m.sample_region() == pose::SampleRegion::kHeadBand
            ? "samples:          the head mask and the pixels at the head's depth beside it (hair, back of the head)\n"
            : "samples:          the head mask\n";
+  s += m.silhouette_cut() ? "heads:            cut by the depth silhouette, whichever cue found them\n"
+                          : "heads:            cut by the cue that found them (skin blob or depth silhouette)\n";
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     const pose::PoseAngle angle = static_cast<pose::PoseAngle>(a);
     if (!m.has(angle)) continue;

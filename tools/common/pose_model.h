@@ -73,6 +73,7 @@ struct PoseModelSpec {
   std::vector<double> mean_pattern;  // see QuantiseMlp
   bool line_of_sight = false;        // pan and tilt trained relative to the line of sight (pose_model.h flag bit 1)
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // flag bit 2
+  bool silhouette_cut = false;       // heads cut by the depth silhouette (flag bit 5)
 };
 
 // The whole blob (header + payload v1). False with *error on a bad spec

@@ -848,7 +848,7 @@ int RunRun(int argc, char** argv) {
                                                                   : ds.frames.size());
   cli::Progress progress("hpe run", total);
   int tracked = 0, with_person = 0, tracked_with_person = 0, false_heads = 0, checked = 0, on_head = 0;
-  int by_depth = 0, nearer_frames = 0, wide_frames = 0, coarse_frames = 0, scan_part_frames = 0;
+  int by_depth = 0, cut_by_depth = 0, nearer_frames = 0, wide_frames = 0, coarse_frames = 0, scan_part_frames = 0;
   int coarse_checked = 0, coarse_refused = 0;
   double err_x = 0, err_y = 0, err_z = 0;
   FrameTimes frame_ms;
@@ -944,6 +944,7 @@ int RunRun(int argc, char** argv) {
     if (r.head_found) {
       ++tracked;
       by_depth += r.head_source == face::HeadSource::kDepth;
+      cut_by_depth += r.silhouette_cut;
       if (person) {
         ++tracked_with_person;
         bool on = false;
@@ -1066,8 +1067,11 @@ int RunRun(int argc, char** argv) {
   if (reloads + reloads_refused > 0) {
     std::fprintf(stderr, "hpe run: %d reloads (SIGHUP), %d refused\n", reloads, reloads_refused);
   }
-  std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model, %d from the depth silhouette alone\n",
-               tracked, tracked - by_depth, by_depth);
+  std::fprintf(stderr, "hpe run: of the %d heads, %d from the skin colour model%s, %d from the depth silhouette alone\n",
+               tracked, tracked - by_depth,
+               cut_by_depth > 0 ? (" (" + std::to_string(cut_by_depth) + " of them cut out by the depth silhouette)").c_str()
+                                : "",
+               by_depth);
   std::fprintf(stderr, "hpe run: disparities %d..%d px: people seen from %d mm%s\n", used.min_disparity,
                used.min_disparity + used.num_disparities - 1, nearest_mm,
                cfg.range_from_calibration ? "" : " (--disparities)");

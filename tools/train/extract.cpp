@@ -63,6 +63,7 @@ std::string CacheKey(const std::string& dir, const ExtractOptions& o, const std:
     << " " << d.near_mm << ".." << d.far_mm
     << " block " << d.stereo.block_size << " min_neighbors " << d.detect.min_neighbors << " seed_detector " << !o.depth_only
     << (o.samples == pose::SampleRegion::kHeadBand ? " samples band" : "")
+    << (o.silhouette_cut ? " silhouette cut" : "")
     << (o.cost == stereo::CostKind::kCensus ? " cost census" : "")
     << TruthKey(o.truth)
     << "; pattern " << o.pattern_key << " inputs " << o.inputs << "; frames.csv " << frames_csv.size() << " crc "
@@ -184,6 +185,7 @@ bool ExtractDataset(const std::string& dir, const ExtractOptions& o, const Patte
   pipeline::PipelineConfig cfg = tools::RunPipelineConfig();
   cfg.seed_detector = !o.depth_only;
   cfg.samples = o.samples;
+  cfg.face.silhouette_cut = o.silhouette_cut;
   cfg.stereo.cost = o.cost;
   auto pipe = std::make_unique<pipeline::Pipeline>();
   Status st = pipe->Init(cfg, &assets->calib, &assets->cascade, nullptr);

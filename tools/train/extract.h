@@ -41,6 +41,7 @@ struct ExtractOptions {
   bool depth_only = false;        // hpe run --depth-only (otherwise hpe run's RunPipelineConfig)
   stereo::CostKind cost = stereo::CostKind::kSad;  // hpe run --cost
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pipeline's head samples (PipelineConfig::samples)
+  bool silhouette_cut = false;    // heads found by colour cut by the silhouette (FaceTrackerParams::silhouette_cut)
   // Diagnostic, never for a shipped model (hpe train --truth-heads): samples
   // from the dataset's ground truth instead of the pipeline's head.
   //   kAll    the true mask's pixels (thinned to the pipeline's 2048 samples)

@@ -40,6 +40,7 @@ struct ExportInput {
   std::string provenance;                     // command line, datasets, date
   bool line_of_sight = false;                 // the labels were relative to the line of sight (ToLineOfSight)
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pixels the patterns were built from
+  bool silhouette_cut = false;                // the heads were cut by the depth silhouette (blob flag bit 5)
 };
 
 struct ExportOutput {

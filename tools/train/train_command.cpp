@@ -182,6 +182,11 @@ int RunTrain(int argc, char** argv) {
   args.Flag("--no-cache", "extract afresh and write no cache", &no_cache);
   args.Option("--cascade", "FILE", "face cascade as for hpe run [OpenCV's frontalface_default]", &cascade_path);
   args.Flag("--depth-only", "extract as hpe run --depth-only (no detector, no skin model)", &depth_only);
+  bool silhouette_cut = false;
+  args.Flag("--silhouette-cut",
+            "heads found by colour are cut out by the depth silhouette (FaceTrackerParams::silhouette_cut); the "
+            "model tells the pipeline to cut its heads so (as --depth-only's models do)",
+            &silhouette_cut);
   train::ExtractOptions::Truth truth_heads = train::ExtractOptions::Truth::kNone;
   args.Choice("--truth-heads",
               "diagnostic, not for a shipped model: patterns from the datasets' ground truth: all (the true head mask "
@@ -367,6 +372,7 @@ int RunTrain(int argc, char** argv) {
   xo.pattern_key = PatternKey(pattern_params, pose::PatternVariant::kGrayDepth);
   xo.cascade_path = cascade_path;
   xo.depth_only = depth_only;
+  xo.silhouette_cut = silhouette_cut;
   xo.truth = truth_heads;
   xo.cost = cost;
   xo.cache_dir = cache_dir;
@@ -567,6 +573,7 @@ int RunTrain(int argc, char** argv) {
   ex.pattern_params = pattern_params;
   ex.line_of_sight = !camera_frame;
   ex.samples = xo.samples;
+  ex.silhouette_cut = silhouette_cut || depth_only;  // every training head was the silhouette's
   for (size_t k = 0; k < angles.size(); ++k) {
     ex.nets[static_cast<int>(angles[k])] = results[k].net;
     ex.has[static_cast<int>(angles[k])] = true;
