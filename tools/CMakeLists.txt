@@ -84,6 +84,8 @@ set(HPE_DEFAULT_MODEL_BYTES 0)
 if(EXISTS ${HPE_DEFAULT_MODEL})
   set(HPE_HAVE_DEFAULT_MODEL 1)
   file(SIZE ${HPE_DEFAULT_MODEL} HPE_DEFAULT_MODEL_BYTES)
+  # A new model re-runs the configuration, so that hpe info's size follows it.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HPE_DEFAULT_MODEL})
 endif()
 
 # Shared code first (libraries), then the subcommands.
