@@ -142,7 +142,7 @@ TEST(TrainMlp, WeightAveragingLearnsAndUsesTheAverage) {
 // FloatMlp order (w1 row-major, b1, w2, b2): h_j = keep_j s(a_j) (keep = 1
 // without dropout), y = s(w2 . h + b2), loss = mean (y - t)^2 / 2.
 double OracleLoss(const std::vector<double>& th, int inputs, int hidden, const Eigen::MatrixXf& x,
-                  const Eigen::RowVectorXf& t, const Eigen::MatrixXf* keep) {
+                  const Eigen::RowVectorXf& t, const Eigen::MatrixXf* keep, double huber = 0) {
   auto sig = [](double a) { return 1.0 / (1.0 + std::exp(-a)); };
   const size_t b1 = static_cast<size_t>(inputs) * static_cast<size_t>(hidden), w2 = b1 + hidden, b2 = w2 + hidden;
   double loss = 0;
@@ -154,7 +154,7 @@ double OracleLoss(const std::vector<double>& th, int inputs, int hidden, const E
       z += th[w2 + j] * (keep ? (*keep)(j, c) : 1.0) * sig(a);
     }
     const double e = sig(z) - t[c];
-    loss += 0.5 * e * e;
+    loss += huber > 0 && std::fabs(e) > huber ? huber * (std::fabs(e) - 0.5 * huber) : 0.5 * e * e;
   }
   return loss / static_cast<double>(x.cols());
 }
@@ -185,27 +185,36 @@ TEST(TrainMlp, GradientMatchesFiniteDifferencesWithAndWithoutHiddenDropout) {
   for (float v : net.w2) th.push_back(v);
   th.push_back(net.b2);
   const Eigen::MatrixXf* const masks[] = {nullptr, &keep};
-  for (const Eigen::MatrixXf* k : masks) {
-    tools::FloatMlp g;
-    const double loss = LossAndGradient(net, x, t, k, &g);
-    EXPECT_NEAR(loss, OracleLoss(th, kIn, kHidden, x, t, k), 1e-6);
-    std::vector<double> analytic;
-    for (float v : g.w1) analytic.push_back(v);
-    for (float v : g.b1) analytic.push_back(v);
-    for (float v : g.w2) analytic.push_back(v);
-    analytic.push_back(g.b2);
-    ASSERT_EQ(analytic.size(), th.size());
-    double largest = 0;
-    for (size_t p = 0; p < th.size(); ++p) {
-      constexpr double kEps = 1e-5;
-      std::vector<double> up = th, down = th;
-      up[p] += kEps;
-      down[p] -= kEps;
-      const double fd = (OracleLoss(up, kIn, kHidden, x, t, k) - OracleLoss(down, kIn, kHidden, x, t, k)) / (2 * kEps);
-      EXPECT_NEAR(analytic[p], fd, 1e-5 + 1e-3 * std::fabs(fd)) << "parameter " << p << (k ? " with dropout" : "");
-      largest = std::max(largest, std::fabs(fd));
+  // Squared error, and the Huber loss 0.1 wide (about half the errors here
+  // are wider: both of its pieces are checked).
+  for (const double huber : {0.0, 0.1}) {
+    for (const Eigen::MatrixXf* k : masks) {
+      tools::FloatMlp g;
+      const double loss = LossAndGradient(net, x, t, k, &g, huber);
+      EXPECT_NEAR(loss, OracleLoss(th, kIn, kHidden, x, t, k, huber), 1e-6);
+      if (huber > 0) {
+        EXPECT_LT(loss, OracleLoss(th, kIn, kHidden, x, t, k)) << "no error beyond the quadratic piece";
+      }
+      std::vector<double> analytic;
+      for (float v : g.w1) analytic.push_back(v);
+      for (float v : g.b1) analytic.push_back(v);
+      for (float v : g.w2) analytic.push_back(v);
+      analytic.push_back(g.b2);
+      ASSERT_EQ(analytic.size(), th.size());
+      double largest = 0;
+      for (size_t p = 0; p < th.size(); ++p) {
+        constexpr double kEps = 1e-5;
+        std::vector<double> up = th, down = th;
+        up[p] += kEps;
+        down[p] -= kEps;
+        const double fd =
+            (OracleLoss(up, kIn, kHidden, x, t, k, huber) - OracleLoss(down, kIn, kHidden, x, t, k, huber)) / (2 * kEps);
+        EXPECT_NEAR(analytic[p], fd, 1e-5 + 1e-3 * std::fabs(fd))
+            << "parameter " << p << (k ? " with dropout" : "") << " huber " << huber;
+        largest = std::max(largest, std::fabs(fd));
+      }
+      EXPECT_GT(largest, 1e-3) << "the check must see gradients, not zeros";
     }
-    EXPECT_GT(largest, 1e-3) << "the check must see gradients, not zeros";
   }
 }
 

@@ -48,8 +48,16 @@ void Forward(const Net& net, const Eigen::Ref<const MatrixXf>& x, MatrixXf* h, R
 // Loss and gradient over the columns of x (targets t), mean over them. With
 // `keep` (hidden x columns, each 0 or 1 / (1 - p)), the hidden activations are
 // multiplied by it (inverted dropout: the network is used without it).
+// huber (> 0, on the 0..1 output): the Huber loss, quadratic within
+// +-huber of the target and linear beyond (the gradient's error clamped);
+// 0: (y - t)^2 / 2.
+double PointLoss(double e, double huber) {
+  const double a = std::fabs(e);
+  return huber <= 0 || a <= huber ? 0.5 * e * e : huber * (a - 0.5 * huber);
+}
+
 double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen::Ref<const RowVectorXf>& t,
-                VectorXf* g, const MatrixXf* keep = nullptr) {
+                VectorXf* g, const MatrixXf* keep = nullptr, double huber = 0) {
   MatrixXf h;
   RowVectorXf y;
   Forward(net, x, &h, &y);
@@ -60,8 +68,16 @@ double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen
     y = Sigmoid(z.array()).matrix();
   }
   const float m = static_cast<float>(x.cols());
-  const RowVectorXf e = y - t;
-  const double loss = 0.5 * static_cast<double>(e.squaredNorm()) / static_cast<double>(m);
+  RowVectorXf e = y - t;
+  double loss = 0;
+  if (huber > 0) {
+    for (Eigen::Index i = 0; i < e.size(); ++i) loss += PointLoss(e[i], huber);
+    loss /= static_cast<double>(m);
+    const float d = static_cast<float>(huber);
+    e = e.array().min(d).max(-d).matrix();
+  } else {
+    loss = 0.5 * static_cast<double>(e.squaredNorm()) / static_cast<double>(m);
+  }
   const RowVectorXf dz = (e.array() * y.array() * (1.0f - y.array())).matrix() / m;
   const Layout& l = net.l;
   g->resize(l.size());
@@ -82,7 +98,7 @@ double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen
 }
 
 // Mean loss and mean |angle error| of the columns of x, in blocks.
-void Evaluate(const Net& net, const MatrixXf& x, const RowVectorXf& t, double* mse, double* mae_deg) {
+void Evaluate(const Net& net, const MatrixXf& x, const RowVectorXf& t, double* mse, double* mae_deg, double huber = 0) {
   constexpr Eigen::Index kBlock = 2048;
   double se = 0, ae = 0;
   MatrixXf h;
@@ -92,12 +108,12 @@ void Evaluate(const Net& net, const MatrixXf& x, const RowVectorXf& t, double* m
     Forward(net, x.middleCols(b, n), &h, &y);
     for (Eigen::Index i = 0; i < n; ++i) {
       const double e = static_cast<double>(y[i]) - static_cast<double>(t[b + i]);
-      se += e * e;
+      se += PointLoss(e, huber);
       ae += std::fabs(e);
     }
   }
   const double n = std::max<double>(1.0, static_cast<double>(x.cols()));
-  *mse = 0.5 * se / n;
+  *mse = se / n;
   *mae_deg = tools::kAngleSpanDeg * ae / n;
 }
 
@@ -175,10 +191,10 @@ MatrixXf PatternMatrix(const uint8_t* bytes, int inputs, const std::vector<size_
 }
 
 double LossAndGradient(const tools::FloatMlp& net, const Eigen::MatrixXf& x, const Eigen::RowVectorXf& t,
-                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient) {
+                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient, double huber) {
   const Net n = FromFloatMlp(net);
   Net g{n.l, VectorXf()};
-  const double loss = Gradient(n, x, t, &g.theta, keep);
+  const double loss = Gradient(n, x, t, &g.theta, keep, huber);
   *gradient = ToFloatMlp(g);
   return loss;
 }
@@ -202,6 +218,7 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
                      const std::vector<double>& cross_deg, const TrainOptions& o,
                      const std::function<void(const EpochError&)>& on_epoch) {
   const int inputs = static_cast<int>(train_x.rows());
+  const double huber = o.huber_deg / tools::kAngleSpanDeg;
   Net net{{inputs, o.hidden}, VectorXf()};
   const Layout& l = net.l;
   net.theta.resize(l.size());
@@ -237,8 +254,8 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
   auto record = [&](int epoch) {
     EpochError e;
     e.epoch = epoch;
-    Evaluate(seen(), train_probe, t_probe, &e.train_mse, &e.train_mae_deg);
-    Evaluate(seen(), cross_x, t_cross, &e.cross_mse, &e.cross_mae_deg);
+    Evaluate(seen(), train_probe, t_probe, &e.train_mse, &e.train_mae_deg, huber);
+    Evaluate(seen(), cross_x, t_cross, &e.cross_mse, &e.cross_mae_deg, huber);
     res.curve.push_back(e);
     if (on_epoch) on_epoch(e);
     return e;
@@ -278,7 +295,7 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
     if (o.method == TrainMethod::kRprop) {
       // iRprop-: step sizes grow by 1.2 while the gradient keeps its sign,
       // shrink by 0.5 when it flips (and that weight then rests one epoch).
-      Gradient(net, train_x, t_train, &g);
+      Gradient(net, train_x, t_train, &g, nullptr, huber);
       decay(&g);
       for (Eigen::Index i = 0; i < P; ++i) {
         const float prod = g[i] * s1[i];
@@ -314,7 +331,7 @@ TrainResult TrainMlp(const MatrixXf& train_x, const std::vector<double>& train_d
             for (Eigen::Index j = 0; j < o.hidden; ++j) keep(j, k) = drop_rng.NextU32() < hid_cut ? 0.0f : scale;
           }
         }
-        Gradient(net, xb.leftCols(m), tb.leftCols(m), &g, phid > 0 ? &keep : nullptr);
+        Gradient(net, xb.leftCols(m), tb.leftCols(m), &g, phid > 0 ? &keep : nullptr, huber);
         decay(&g);
         if (o.method == TrainMethod::kBackprop) {
           s1 = static_cast<float>(o.momentum) * s1 - static_cast<float>(lr) * g;

@@ -48,11 +48,15 @@ struct TrainOptions {
   // toward the weights by (1 - weight_average); the curve, early stopping and
   // the result use the averaged weights. 0 = off.
   double weight_average = 0;
+  // > 0: the Huber loss (quadratic within this many degrees of the target,
+  // linear beyond: the big errors of near profiles pull less) instead of
+  // (y - t)^2 / 2; the curve and early stopping use the same loss. 0 = off.
+  double huber_deg = 0;
 };
 
 struct EpochError {
   int epoch = 0;            // 1-based; epoch 0 = before training
-  double train_mse = 0, cross_mse = 0;          // loss on the 0..1 output
+  double train_mse = 0, cross_mse = 0;          // loss on the 0..1 output (TrainOptions::huber_deg's when set)
   double train_mae_deg = 0, cross_mae_deg = 0;  // mean |angle error|, degrees
 };
 
@@ -79,12 +83,13 @@ TrainResult TrainMlp(const Eigen::MatrixXf& train_x, const std::vector<double>& 
                      const std::function<void(const EpochError&)>& on_epoch);
 
 // The trainer's loss (mean (y - t)^2 / 2 over the columns of x, targets t in
-// 0..1) and its gradient by every parameter, returned in `net`'s shape. With
-// `keep` (hidden x columns, each 0 or 1 / (1 - p)) the hidden activations are
-// multiplied by it, as hidden dropout does in training. For the tests'
-// finite-difference check.
+// 0..1; with huber > 0 the Huber loss of that width on the output, as
+// TrainOptions::huber_deg / 180) and its gradient by every parameter,
+// returned in `net`'s shape. With `keep` (hidden x columns, each 0 or
+// 1 / (1 - p)) the hidden activations are multiplied by it, as hidden dropout
+// does in training. For the tests' finite-difference check.
 double LossAndGradient(const tools::FloatMlp& net, const Eigen::MatrixXf& x, const Eigen::RowVectorXf& t,
-                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient);
+                       const Eigen::MatrixXf* keep, tools::FloatMlp* gradient, double huber = 0);
 
 // Output angles (degrees) of `net` for every column, in float through Eigen
 // (the trainer's own forward pass).

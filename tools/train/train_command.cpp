@@ -168,6 +168,10 @@ int RunTrain(int argc, char** argv) {
               0.0, 0.9);
   args.Option("--hidden-dropout", "X", "adam, backprop: share of the hidden units silenced at random in each step",
               &hidden_dropout, 0.0, 0.9);
+  double huber = 0;
+  args.Option("--huber", "DEG",
+              "Huber loss: quadratic within DEG degrees of the target, linear beyond (0 = squared error)", &huber, 0.0,
+              90.0);
   args.Option("--weight-average", "D",
               "Polyak averaging: after every step the averaged weights move toward the weights by 1 - D; early "
               "stopping and the model use the averaged weights (0 = off; e.g. 0.9999)",
@@ -502,6 +506,7 @@ int RunTrain(int argc, char** argv) {
   to.input_dropout = input_dropout;
   to.hidden_dropout = hidden_dropout;
   to.weight_average = weight_average;
+  to.huber_deg = huber;
   std::vector<train::TrainResult> results(angles.size());
   std::vector<train::EpochError> latest(angles.size());
   std::vector<int> best_epoch(angles.size(), 0);
