@@ -42,6 +42,20 @@ Found FindIn(const test::Scene& s, const HeadPrior* prior = nullptr, const Depth
 
 uint8_t MaskAt(const test::Scene& s, int x, int y) { return g_mask[static_cast<size_t>(y) * s.kW + x]; }
 
+// The wall behind the person without texture: no matches on it.
+void BlankWall(test::Scene* s) {
+  const int16_t wall = test::DispQ4(4000);
+  for (int16_t& d : s->disp) d = d == wall ? -1 : d;
+}
+
+// The same blob box (every field that places it).
+void ExpectSameBox(const Blob& got, const Blob& want) {
+  EXPECT_EQ(got.x, want.x);
+  EXPECT_EQ(got.y, want.y);
+  EXPECT_EQ(got.w, want.w);
+  EXPECT_EQ(got.h, want.h);
+}
+
 TEST(DepthHead, FindsTheHeadOfAPersonInFrontOfAWall) {
   const test::Scene s = MakeScene(test::SceneOptions{});  // head centre (160, 80) at 1.5 m, 53x69 px
   Found f = FindIn(s);  // sizes the test's mask
@@ -129,8 +143,7 @@ TEST(DepthHead, ASilhouetteNeedsSeenBackground) {
   // The person in front of a wall without texture (no matches): nothing
   // shows that the head stands out, so no head.
   test::Scene s = MakeScene(test::SceneOptions{});
-  const int16_t wall = test::DispQ4(4000);
-  for (int16_t& d : s.disp) d = d == wall ? -1 : d;
+  BlankWall(&s);
   EXPECT_EQ(FindIn(s).status, Status::kNoData);
 }
 
@@ -477,10 +490,7 @@ TEST(FaceTracker, ColourOnTheStereoRegionAloneFindsTheSameHead) {
   ASSERT_EQ(g_tracker.Process(s.rgb_view(), s.disparity(), {}, &part, &region), Status::kOk);
   ASSERT_TRUE(part.head_found);
   EXPECT_EQ(part.source, HeadSource::kSkin);
-  EXPECT_EQ(part.blob.x, whole.blob.x);
-  EXPECT_EQ(part.blob.y, whole.blob.y);
-  EXPECT_EQ(part.blob.w, whole.blob.w);
-  EXPECT_EQ(part.blob.h, whole.blob.h);
+  ExpectSameBox(part.blob, whole.blob);
   EXPECT_EQ(part.blob.area, whole.blob.area);
   EXPECT_EQ(part.blob.cx_q4, whole.blob.cx_q4);
   EXPECT_EQ(part.blob.cy_q4, whole.blob.cy_q4);
@@ -529,10 +539,7 @@ TEST(FaceTracker, TheSilhouetteCutsTheHeadColourFound) {
   const HeadPrior near{skin.head.center_x_mm, skin.head.center_y_mm, skin.head.distance_mm, 150};
   const Found f = FindIn(s, &near);
   ASSERT_EQ(f.status, Status::kOk);
-  EXPECT_EQ(r.blob.x, f.blob.x);
-  EXPECT_EQ(r.blob.y, f.blob.y);
-  EXPECT_EQ(r.blob.w, f.blob.w);
-  EXPECT_EQ(r.blob.h, f.blob.h);
+  ExpectSameBox(r.blob, f.blob);
   EXPECT_EQ(r.head.distance_mm, f.head.distance_mm);
   EXPECT_EQ(r.head.centre_z_mm, f.head.distance_mm + HeadParams{}.centre_behind_depth_mm);
   const std::vector<uint8_t> cut(g_tracker.head_mask().Row(0), g_tracker.head_mask().Row(0) + s.kW * s.kH);
@@ -541,8 +548,7 @@ TEST(FaceTracker, TheSilhouetteCutsTheHeadColourFound) {
 
   // No silhouette (the wall without matches): the skin head.
   test::Scene bare = MakeScene(test::SceneOptions{});
-  const int16_t wall = test::DispQ4(4000);
-  for (int16_t& d : bare.disp) d = d == wall ? -1 : d;
+  BlankWall(&bare);
   ASSERT_EQ(g_tracker.Init(p, test::Scene::Geometry()), Status::kOk);
   ASSERT_EQ(g_tracker.Process(bare.rgb_view(), bare.disparity(), std::span<const Rect>(&bare.head, 1), &r),
             Status::kOk);

@@ -70,13 +70,11 @@ double Gradient(const Net& net, const Eigen::Ref<const MatrixXf>& x, const Eigen
   const float m = static_cast<float>(x.cols());
   RowVectorXf e = y - t;
   double loss = 0;
+  for (Eigen::Index i = 0; i < e.size(); ++i) loss += PointLoss(e[i], huber);
+  loss /= static_cast<double>(m);
   if (huber > 0) {
-    for (Eigen::Index i = 0; i < e.size(); ++i) loss += PointLoss(e[i], huber);
-    loss /= static_cast<double>(m);
     const float d = static_cast<float>(huber);
     e = e.array().min(d).max(-d).matrix();
-  } else {
-    loss = 0.5 * static_cast<double>(e.squaredNorm()) / static_cast<double>(m);
   }
   const RowVectorXf dz = (e.array() * y.array() * (1.0f - y.array())).matrix() / m;
   const Layout& l = net.l;
