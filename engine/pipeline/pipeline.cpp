@@ -140,6 +140,9 @@ Status Pipeline::Init(const PipelineConfig& config, const stereo::Calibration* c
   if (calibration == nullptr || cascade == nullptr) return Status::kInvalidArgument;
   HPE_RETURN_IF_ERROR(config.Validate());
   PipelineConfig cfg = config;
+  if (model != nullptr && cfg.stereo_cost_from_model) {
+    cfg.stereo.cost = model->census_stereo() ? stereo::CostKind::kCensus : stereo::CostKind::kSad;
+  }
   if (calibration->width > kMaxImageWidth || calibration->height > kMaxImageHeight) {
     return Status::kCapacityExceeded;
   }

@@ -47,6 +47,10 @@ namespace hpe::pipeline {
 
 struct PipelineConfig {
   stereo::MatcherParams stereo;
+  // With a pose model, stereo.cost is the model's (pose::PoseModel::
+  // census_stereo(): the cost its training patterns were matched with);
+  // false: stereo.cost as given.
+  bool stereo_cost_from_model = true;
   // The working distance: with range_from_calibration, Init replaces the
   // matcher's min_disparity and num_disparities by the range that sees
   // near_mm .. far_mm with the calibration's camera (stereo::RangeForDepths:

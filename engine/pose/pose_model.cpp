@@ -82,13 +82,14 @@ Status PoseModel::Parse(std::span<const uint8_t> blob, Refusal* why) {
   const uint16_t provenance_bytes = r.U16();
   const uint16_t flags = r.U16();
   if (!r.ok()) return Refuse(why, Status::kMalformed, "model header (truncated)");
-  if ((flags & ~63u) != 0) return Refuse(why, Status::kMalformed, "flags (unknown bits)", flags, 0, 63);
+  if ((flags & ~127u) != 0) return Refuse(why, Status::kMalformed, "flags (unknown bits)", flags, 0, 127);
   pp.fill_holes = (flags & 1u) != 0;
   pp.fill_spans = (flags & 8u) != 0;
   pp.centred_window = (flags & 16u) != 0;
   m.line_of_sight_ = (flags & 2u) != 0;
   m.region_ = (flags & 4u) != 0 ? SampleRegion::kHeadBand : SampleRegion::kHeadMask;
   m.silhouette_cut_ = (flags & 32u) != 0;
+  m.census_stereo_ = (flags & 64u) != 0;
   if (variant > static_cast<uint8_t>(PatternVariant::kDepth)) {
     return Refuse(why, Status::kMalformed, "pattern variant", variant, 0, static_cast<int64_t>(PatternVariant::kDepth));
   }

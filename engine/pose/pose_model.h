@@ -19,7 +19,8 @@
 //    18    2 flags               bit 0 fill_holes; bit 1 line of sight; bit 2 the
 //                                head band (SampleRegion, below); bit 3
 //                                fill_spans; bit 4 centred_window; bit 5
-//                                silhouette cut (below); bits 6..15 zero
+//                                silhouette cut (below); bit 6 census
+//                                stereo (below); bits 7..15 zero
 //    20      then per network present, in the order pan, tilt, roll:
 //          2 hidden              [1, kMaxHidden]
 //          2 reserved            0
@@ -57,6 +58,11 @@
 // the depth silhouette (face/depth_head.h) wherever it has one, also where
 // colour found the head (face::FaceTrackerParams::silhouette_cut): a pipeline
 // running the model cuts its heads so too.
+//
+// Census stereo (flag bit 6): the patterns' depths (and the heads cut from
+// them) came from census disparities (stereo::CostKind::kCensus), without
+// the bit from SAD: a pipeline running the model matches with the same cost
+// (PipelineConfig::stereo_cost_from_model).
 //
 // Parse refuses, leaving the model as it was: container errors as ParseBlob
 // reports them (kind must be kMlp, payload version 1); kCapacityExceeded for
@@ -143,6 +149,8 @@ class PoseModel {
   SampleRegion sample_region() const { return region_; }
   // Trained on heads cut by the depth silhouette (flag bit 5).
   bool silhouette_cut() const { return silhouette_cut_; }
+  // Trained on patterns from census disparities, not SAD's (flag bit 6).
+  bool census_stereo() const { return census_stereo_; }
   std::span<const uint8_t> provenance() const { return provenance_; }
 
  private:
@@ -152,6 +160,7 @@ class PoseModel {
   bool line_of_sight_ = false;
   SampleRegion region_ = SampleRegion::kHeadMask;
   bool silhouette_cut_ = false;
+  bool census_stereo_ = false;
   bool has_[kPoseAngles] = {};
   QuantisedMlp nets_[kPoseAngles];
   FilterNoise noise_[kPoseAngles];

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/core/arena.h"
+#include "engine/core/blob.h"
 #include "engine/core/crc32.h"
 #include "engine/face/cascade.h"
 #include "engine/pipeline/pipeline.h"
@@ -387,6 +388,7 @@ TEST(PipelineDemo, EveryConfigurationInitsAndRunsWithoutTheHeap) {
   variants.push_back({"no pose model", base, nullptr});
   c = base;
   c.stereo.cost = stereo::CostKind::kCensus;
+  c.stereo_cost_from_model = false;
   variants.push_back({"census", c, with_model});
   c = base;
   c.roi_margin_heads = 0;
@@ -444,6 +446,45 @@ TEST(PipelineDemo, HalfSizeSearchMatchesWithSadWhateverTheCost) {
   ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
   EXPECT_EQ(g_config_pipeline.stereo_params().cost, stereo::CostKind::kCensus);
   EXPECT_EQ(g_config_pipeline.search_stereo_params().cost, stereo::CostKind::kSad);
+}
+
+// The pose model chooses the stereo cost (its flag bit 6: the cost its
+// training patterns were matched with) unless the config says otherwise.
+TEST(PipelineDemo, ThePoseModelChoosesTheStereoCost) {
+  dataset::Dataset ds;
+  std::string err;
+  if (!DemoAndCascade(&ds, &err)) GTEST_SKIP() << err;
+  bool refused = false;
+  const pose::PoseModel* model = DefaultModel(&refused);
+  ASSERT_FALSE(refused);
+  if (model == nullptr) GTEST_SKIP() << "no default model";
+  ASSERT_TRUE(tools::LoadEngineAssets(ds.calib_ini, "", &g_assets, &err)) << err;
+  // The default model with the census flag set (offset 18 of the payload) and its CRC made again.
+  std::vector<uint8_t> blob;
+  ASSERT_TRUE(cli::ReadFile(DefaultModelPath(), &blob, &err)) << err;
+  std::vector<uint8_t> flipped = blob;
+  flipped[kBlobHeaderBytes + 18] ^= 64;
+  const uint32_t crc = Crc32(std::span<const uint8_t>(flipped).subspan(kBlobHeaderBytes));
+  for (int i = 0; i < 4; ++i) flipped[16 + i] = static_cast<uint8_t>(crc >> (8 * i));
+  static pose::PoseModel other;
+  ASSERT_EQ(other.Parse(flipped), Status::kOk);
+  ASSERT_NE(other.census_stereo(), model->census_stereo());
+  for (const pose::PoseModel* m : {model, static_cast<const pose::PoseModel*>(&other)}) {
+    const stereo::CostKind own = m->census_stereo() ? stereo::CostKind::kCensus : stereo::CostKind::kSad;
+    const stereo::CostKind not_own = m->census_stereo() ? stereo::CostKind::kSad : stereo::CostKind::kCensus;
+    PipelineConfig cfg = tools::RunPipelineConfig();
+    cfg.stereo.cost = not_own;
+    ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, m), Status::kOk);
+    EXPECT_EQ(g_config_pipeline.stereo_params().cost, own);
+    cfg.stereo_cost_from_model = false;
+    ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, m), Status::kOk);
+    EXPECT_EQ(g_config_pipeline.stereo_params().cost, not_own);
+  }
+  // Without a model the cost is the config's.
+  PipelineConfig cfg = tools::RunPipelineConfig();
+  cfg.stereo.cost = stereo::CostKind::kCensus;
+  ASSERT_EQ(g_config_pipeline.Init(cfg, &g_assets.calib, &g_assets.cascade, nullptr), Status::kOk);
+  EXPECT_EQ(g_config_pipeline.stereo_params().cost, stereo::CostKind::kCensus);
 }
 
 // While nobody is tracked the pipeline matches the pair halved in size: its

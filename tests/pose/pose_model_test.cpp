@@ -185,9 +185,10 @@ TEST(PoseModelBlob, ParserRefusesEveryBadField) {
   EXPECT_EQ(with(10, {0xd1, 0x07}), Status::kMalformed);  // depth span 2001
   EXPECT_EQ(with(12, {0, 0}), Status::kMalformed);      // min samples 0
   EXPECT_EQ(with(16, {0x01, 0x08}), Status::kCapacityExceeded);  // provenance 2049 bytes
-  EXPECT_EQ(with(18, {64}), Status::kMalformed);        // an unknown flag
+  EXPECT_EQ(with(18, {128}), Status::kMalformed);       // an unknown flag (bit 7)
   EXPECT_EQ(with(18, {0, 1}), Status::kMalformed);      // bit 8
   EXPECT_EQ(with(18, {32}), Status::kOk);               // the silhouette cut
+  EXPECT_EQ(with(18, {64}), Status::kOk);               // census stereo
   EXPECT_EQ(with(18, {15}), Status::kOk);               // every flag but the centred window
   EXPECT_EQ(with(4, {1}), Status::kOk);                 // the pixel grid
   {
@@ -407,6 +408,14 @@ TEST(PoseModelBlob, DescribesAModelInWords) {
   ASSERT_EQ(m.Parse(Blob(Spec(PatternVariant::kGrayDepth, 8, 3))), Status::kOk);
   EXPECT_FALSE(m.silhouette_cut());
   EXPECT_NE(tools::DescribePoseModel(Blob(cut)).find("heads:            cut by the depth silhouette"), std::string::npos);
+  EXPECT_FALSE(m.census_stereo());
+  EXPECT_NE(d.find("stereo:           SAD"), std::string::npos);
+  tools::PoseModelSpec census = Spec(PatternVariant::kGrayDepth, 8, 3);
+  census.census_stereo = true;
+  ASSERT_EQ(m.Parse(Blob(census)), Status::kOk);
+  EXPECT_TRUE(m.census_stereo());
+  EXPECT_FALSE(m.silhouette_cut());
+  EXPECT_NE(tools::DescribePoseModel(Blob(census)).find("stereo:           census"), std::string::npos);
   std::vector<uint8_t> bad = Blob(Spec(PatternVariant::kGray, 2, 1));
   bad[kBlobHeaderBytes + 1] = 0;  // no network (and a wrong CRC)
   EXPECT_NE(tools::DescribePoseModel(bad).find("refused by the engine: blob_bad_crc"), std::string::npos);

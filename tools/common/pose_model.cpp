@@ -174,7 +174,7 @@ bool MakePoseModelBlob(const PoseModelSpec& spec, std::vector<uint8_t>* blob, st
   w.U16(static_cast<uint16_t>((pp.fill_holes ? 1u : 0u) | (spec.line_of_sight ? 2u : 0u) |
                               (spec.samples == pose::SampleRegion::kHeadBand ? 4u : 0u) |
                               (pp.fill_spans ? 8u : 0u) | (pp.centred_window ? 16u : 0u) |
-                              (spec.silhouette_cut ? 32u : 0u)));
+                              (spec.silhouette_cut ? 32u : 0u) | (spec.census_stereo ? 64u : 0u)));
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     if (!spec.networks[a]) continue;
     const pose::QuantisedMlp& n = q[a].net;
@@ -236,6 +236,8 @@ std::string DescribePoseModel(std::span<const uint8_t> blob) {
            : "samples:          the head mask\n";
   s += m.silhouette_cut() ? "heads:            cut by the depth silhouette, whichever cue found them\n"
                           : "heads:            cut by the cue that found them (skin blob or depth silhouette)\n";
+  s += m.census_stereo() ? "stereo:           census (the patterns' depths from census disparities)\n"
+                         : "stereo:           SAD (the patterns' depths from SAD disparities)\n";
   for (int a = 0; a < pose::kPoseAngles; ++a) {
     const pose::PoseAngle angle = static_cast<pose::PoseAngle>(a);
     if (!m.has(angle)) continue;

@@ -74,6 +74,7 @@ struct PoseModelSpec {
   bool line_of_sight = false;        // pan and tilt trained relative to the line of sight (pose_model.h flag bit 1)
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // flag bit 2
   bool silhouette_cut = false;       // heads cut by the depth silhouette (flag bit 5)
+  bool census_stereo = false;        // patterns from census disparities (flag bit 6)
 };
 
 // The whole blob (header + payload v1). False with *error on a bad spec

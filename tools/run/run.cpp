@@ -439,7 +439,10 @@ int RunRun(int argc, char** argv) {
               "a face nearer than --near-mm widens the search to people from MM until they step back (0 = never)",
               &cfg.near_fallback_mm, 0, 20000);
   args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
-  args.Choice("--cost", "stereo matching cost: sad (prefiltered intensities) or census (Hamming)", &cfg.stereo.cost,
+  args.Choice("--cost",
+              "stereo matching cost: sad (prefiltered intensities) or census (Hamming); without it, the cost the "
+              "pose model's patterns were matched with (hpe blob info: stereo)",
+              &cfg.stereo.cost,
               {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
@@ -568,6 +571,7 @@ int RunRun(int argc, char** argv) {
   if (no_pose && !model_path.empty() && args.Given("--model")) {
     return args.UsageError("--no-pose and --model contradict each other");
   }
+  cfg.stereo_cost_from_model = !args.Given("--cost");
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (disparities > 0) {
     cfg.range_from_calibration = false;
@@ -742,6 +746,14 @@ int RunRun(int argc, char** argv) {
   const pose::PoseModel* model_ptr = loaded[active].has_model ? &loaded[active].model : nullptr;
   if (!no_pose && model_ptr == nullptr) {
     std::fprintf(stderr, "hpe run: this build has no built-in pose model: heads only (--model FILE for angles)\n");
+  }
+  if (model_ptr != nullptr && !cfg.stereo_cost_from_model &&
+      (cfg.stereo.cost == stereo::CostKind::kCensus) != model_ptr->census_stereo()) {
+    std::fprintf(stderr,
+                 "hpe run: warning: the pose model was trained on %s disparities; --cost %s gives its networks "
+                 "depths unlike those it learned\n",
+                 model_ptr->census_stereo() ? "census" : "SAD",
+                 cfg.stereo.cost == stereo::CostKind::kCensus ? "census" : "sad");
   }
   cfg.seed_detector = !depth_only;
   const bool marks = InsnMarksWanted();

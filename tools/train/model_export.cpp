@@ -16,6 +16,7 @@ bool ExportModel(const ExportInput& in, ExportOutput* out, std::string* error) {
   spec.line_of_sight = in.line_of_sight;
   spec.samples = in.samples;
   spec.silhouette_cut = in.silhouette_cut;
+  spec.census_stereo = in.census_stereo;
   // frames.csv writes angles with three decimals: that rounding is noise on the truth.
   tools::ProcessFitOptions po;
   po.truth_noise_var_deg2 = 0.001 * 0.001 / 12.0;

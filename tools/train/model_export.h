@@ -41,6 +41,7 @@ struct ExportInput {
   bool line_of_sight = false;                 // the labels were relative to the line of sight (ToLineOfSight)
   pose::SampleRegion samples = pose::SampleRegion::kHeadMask;  // the pixels the patterns were built from
   bool silhouette_cut = false;                // the heads were cut by the depth silhouette (blob flag bit 5)
+  bool census_stereo = false;                 // the patterns came from census disparities (blob flag bit 6)
 };
 
 struct ExportOutput {

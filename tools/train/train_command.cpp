@@ -579,6 +579,7 @@ int RunTrain(int argc, char** argv) {
   ex.line_of_sight = !camera_frame;
   ex.samples = xo.samples;
   ex.silhouette_cut = silhouette_cut || depth_only;  // every training head was the silhouette's
+  ex.census_stereo = cost == stereo::CostKind::kCensus;
   for (size_t k = 0; k < angles.size(); ++k) {
     ex.nets[static_cast<int>(angles[k])] = results[k].net;
     ex.has[static_cast<int>(angles[k])] = true;
