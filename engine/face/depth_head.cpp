@@ -52,17 +52,17 @@ struct Counts {
 
 }  // namespace
 
-void DepthHeadFinder::ReduceToCells(DisparityView disparity_view, const DepthHeadParams& p) {
+void DepthHeadFinder::ReduceToCells(DisparityView disparity_view, const DepthHeadParams& p, int32_t cx0,
+                                    int32_t cx1, int32_t cy0, int32_t cy1) {
   const ImageView<const int16_t> disparity = disparity_view.map;
   const int16_t invalid = disparity_view.invalid;
-  cw_ = (disparity.width() + kDepthCellPx - 1) / kDepthCellPx;
-  ch_ = (disparity.height() + kDepthCellPx - 1) / kDepthCellPx;
+  for (int32_t i = 0; i < cw_ * ch_; ++i) cells_[i] = 0;
   uint8_t hist[kWholeBins] = {};  // all zero between cells: each cell takes back what it counted
   int16_t values[(kDepthCellPx / 2) * (kDepthCellPx / 2)];
-  for (int32_t cy = 0; cy < ch_; ++cy) {
+  for (int32_t cy = cy0; cy <= cy1; ++cy) {
     const int32_t y0 = cy * kDepthCellPx;
     const int32_t y1 = y0 + kDepthCellPx < disparity.height() ? y0 + kDepthCellPx : disparity.height();
-    for (int32_t cx = 0; cx < cw_; ++cx) {
+    for (int32_t cx = cx0; cx <= cx1; ++cx) {
       const int32_t x0 = cx * kDepthCellPx;
       const int32_t x1 = x0 + kDepthCellPx < disparity.width() ? x0 + kDepthCellPx : disparity.width();
       // Every other pixel of every other row: a quarter of the pixels give
@@ -139,7 +139,34 @@ Status DepthHeadFinder::Find(DisparityView disparity_view, const HeadPrior* prio
     uint8_t* row = mask.Row(y);
     for (int32_t x = 0; x < mask.width(); ++x) row[x] = 0;
   }
-  ReduceToCells(disparity_view, p);
+  cw_ = (disparity.width() + kDepthCellPx - 1) / kDepthCellPx;
+  ch_ = (disparity.height() + kDepthCellPx - 1) / kDepthCellPx;
+  int32_t cx0 = 0, cx1 = cw_ - 1, cy0 = 0, cy1 = ch_ - 1;
+  if (prior != nullptr && p.cells_near_prior_only) {
+    // A candidate inside the gate lies within radius of the prior on each
+    // axis (InsideGate), at a depth in [z_near, z_far]; the template reads
+    // cells up to 260 mm beside it, 230 above and 450 below (Find's
+    // windows), and the nearest depth spans the most pixels. Two cells more
+    // for the rounding of the projections.
+    const int32_t r = prior->radius_mm;
+    const int32_t z_near = Max(prior->z_mm - r, Max(p.min_z_mm, 1)), z_far = Min(prior->z_mm + r, p.max_z_mm);
+    if (z_far < z_near) {
+      ReduceToCells(disparity_view, p, 0, -1, 0, -1);  // no depth can pass: nothing to reduce
+    } else {
+      auto extent = [&](int32_t lo_mm, int32_t hi_mm, int32_t principal_q4, int32_t n, int32_t* c0, int32_t* c1) {
+        const int32_t centre = principal_q4 / 16;
+        const int32_t lo = centre + Min(PixelsOfMm(g, lo_mm, z_near), PixelsOfMm(g, lo_mm, z_far));
+        const int32_t hi = centre + Max(PixelsOfMm(g, hi_mm, z_near), PixelsOfMm(g, hi_mm, z_far));
+        *c0 = Max(0, FloorDiv(lo, kDepthCellPx) - 2);
+        *c1 = Min(n - 1, FloorDiv(hi, kDepthCellPx) + 2);
+      };
+      extent(prior->x_mm - r - 260, prior->x_mm + r + 260, g.cx_q4, cw_, &cx0, &cx1);
+      extent(prior->y_mm - r - 230, prior->y_mm + r + 450, g.cy_q4, ch_, &cy0, &cy1);
+      ReduceToCells(disparity_view, p, cx0, cx1, cy0, cy1);
+    }
+  } else {
+    ReduceToCells(disparity_view, p, cx0, cx1, cy0, cy1);
+  }
 
   // Cells whose centres lie in [centre + a_mm, centre + b_mm] on one axis.
   auto cell_range = [&](int32_t centre_px, int32_t a_mm, int32_t b_mm, int32_t z, int32_t n, int32_t* c0, int32_t* c1) {

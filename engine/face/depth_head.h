@@ -68,6 +68,11 @@ struct DepthHeadParams {
   // neither evidence for nor against a silhouette, and a side that lies
   // wholly there is judged by the other side. Set by the pipeline. 0..max width.
   int32_t unseen_left_px = 0;
+  // With a prior, only the cells a head inside its gate can look at are
+  // reduced (the gate grown by the template's widest windows, at the gate's
+  // nearest depth); the rest are left empty. The same heads as the whole
+  // map's cells (tested): false reduces the whole map (the reference).
+  bool cells_near_prior_only = true;
   Status Validate() const;
 };
 
@@ -102,7 +107,9 @@ class DepthHeadFinder {
   static constexpr size_t kStaticBytes = sizeof(int16_t) * kMaxDepthCellsX * kMaxDepthCellsY;
 
  private:
-  void ReduceToCells(DisparityView disparity, const DepthHeadParams& p);
+  // The cells cx0..cx1 x cy0..cy1 (inclusive) from the map; the others 0.
+  void ReduceToCells(DisparityView disparity, const DepthHeadParams& p, int32_t cx0, int32_t cx1, int32_t cy0,
+                     int32_t cy1);
 
   DepthHeadParams p_;
   HeadParams head_;

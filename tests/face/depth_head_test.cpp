@@ -215,6 +215,76 @@ TEST(DepthHead, TheGateRestrictsTheSearch) {
   EXPECT_EQ(FindIn(s, &away).status, Status::kNoData);
 }
 
+// With a prior only the cells near its gate are reduced
+// (cells_near_prior_only): the same result as the whole map's cells, on
+// scenes with the person anywhere, at 0.8-3.8 m, at both sizes, with holes
+// and wild values, a second person beside, and priors near and far.
+TEST(DepthHead, CellsNearThePriorFindWhatTheWholeMapFinds) {
+  Pcg32 rng(1225);
+  DepthHeadFinder whole_finder;
+  std::vector<uint8_t> whole_mask;
+  int found = 0, compared = 0;
+  for (int iter = 0; iter < 160; ++iter) {
+    test::SceneOptions o;
+    o.scale = rng.NextBelow(3) == 0 ? 2 : 1;
+    o.head_cx = rng.NextInRange(30, 290);
+    o.head_cy = rng.NextInRange(40, 120);
+    o.z_mm = rng.NextInRange(800, 3800);
+    test::Scene s = MakeScene(o);
+    if (rng.NextBelow(3) == 0) {
+      test::SceneOptions b = o;
+      b.head_cx = o.head_cx > 160 ? o.head_cx - 110 : o.head_cx + 110;
+      b.z_mm = rng.NextInRange(900, 3500);
+      const test::Scene other = MakeScene(b);
+      const int16_t wall = test::DispQ4(4000, o.scale);
+      for (size_t i = 0; i < s.disp.size(); ++i) {
+        if (s.disp[i] == wall && other.disp[i] != wall) s.disp[i] = other.disp[i];
+      }
+    }
+    const uint32_t holes = rng.NextBelow(4);
+    for (int16_t& d : s.disp) {
+      const uint32_t k = rng.NextBelow(64);
+      if (k < holes * 6) d = -1;
+      if (k == 63) d = static_cast<int16_t>(rng.NextInRange(-100, 3000));
+    }
+    const Found free = FindIn(s);
+    for (int k = 0; k < 4; ++k) {
+      HeadPrior prior{rng.NextInRange(-900, 900), rng.NextInRange(-600, 300), rng.NextInRange(500, 4200),
+                      rng.NextInRange(30, 700)};
+      if (free.status == Status::kOk && k < 3) {
+        prior.x_mm = free.head.center_x_mm + rng.NextInRange(-200, 200);
+        prior.y_mm = free.head.center_y_mm + rng.NextInRange(-100, 100);
+        prior.z_mm = free.head.distance_mm + rng.NextInRange(-300, 300);
+      }
+      const Found near = FindIn(s, &prior);
+      DepthHeadParams p;
+      p.cells_near_prior_only = false;
+      whole_mask.assign(static_cast<size_t>(s.kW) * s.kH, 7);
+      Blob wb;
+      HeadCandidate wh;
+      const Status ws = FindWith(whole_finder, s.disparity(), s.geometry(), p, HeadParams{}, &prior,
+                                 GrayView(whole_mask.data(), s.kW, s.kH), &wb, &wh);
+      SCOPED_TRACE(testing::Message() << "scene " << iter << " prior " << k);
+      ++compared;
+      ASSERT_EQ(near.status, ws);
+      EXPECT_EQ(near.check, whole_finder.last_check());
+      EXPECT_EQ(g_finder.last_score_q8(), whole_finder.last_score_q8());
+      EXPECT_EQ(g_mask, whole_mask);
+      if (ws != Status::kOk) continue;
+      ++found;
+      ExpectSameBox(near.blob, wb);
+      EXPECT_EQ(near.blob.area, wb.area);
+      EXPECT_EQ(near.blob.cx_q4, wb.cx_q4);
+      EXPECT_EQ(near.blob.cy_q4, wb.cy_q4);
+      EXPECT_EQ(near.blob.median_disparity_q4, wb.median_disparity_q4);
+      EXPECT_EQ(near.head.distance_mm, wh.distance_mm);
+      EXPECT_EQ(near.head.cost_q16, wh.cost_q16);
+    }
+  }
+  EXPECT_GT(found, compared / 4) << "too few heads found to compare";
+  RecordProperty("heads_compared", found);
+}
+
 TEST(DepthHead, TheNearerOfTwoPeople) {
   // Two people, at 1.5 m and at 2.5 m beside: the better silhouette wins,
   // and each alone is found where it stands.
