@@ -439,11 +439,11 @@ int RunRun(int argc, char** argv) {
               "a face nearer than --near-mm widens the search to people from MM until they step back (0 = never)",
               &cfg.near_fallback_mm, 0, 20000);
   args.Option("--block", "N", "stereo block size (odd)", &cfg.stereo.block_size, 5, 21);
+  std::string cost = "model";
   args.Choice("--cost",
-              "stereo matching cost: sad (prefiltered intensities) or census (Hamming); without it, the cost the "
-              "pose model's patterns were matched with (hpe blob info: stereo)",
-              &cfg.stereo.cost,
-              {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
+              "stereo matching cost: sad (prefiltered intensities), census (Hamming) or model (the cost the pose "
+              "model's patterns were matched with, hpe blob info: stereo; sad with --no-pose)",
+              &cost, {"model", "sad", "census"});
   args.Option("--min-neighbors", "N", "seed detector: detections a face needs (each must pass the depth check too)",
               &cfg.detect.min_neighbors, 1, 100);
   args.Option("--scan-frames", "N",
@@ -571,7 +571,8 @@ int RunRun(int argc, char** argv) {
   if (no_pose && !model_path.empty() && args.Given("--model")) {
     return args.UsageError("--no-pose and --model contradict each other");
   }
-  cfg.stereo_cost_from_model = !args.Given("--cost");
+  cfg.stereo_cost_from_model = cost == "model";
+  if (cost != "model") cfg.stereo.cost = cost == "census" ? stereo::CostKind::kCensus : stereo::CostKind::kSad;
   if (disparities % 16 != 0) return args.UsageError("--disparities must be a multiple of 16");
   if (disparities > 0) {
     cfg.range_from_calibration = false;
