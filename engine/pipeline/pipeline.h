@@ -21,7 +21,7 @@
 // scratch (the matcher's workspace, the detector's pyramid and integral
 // images, the tracker's colour images and blob labels) is one arena that
 // they use one after the other in a frame. sizeof(Pipeline) is the plan's
-// total (static_assert in pipeline.cpp): 8 633 544 bytes at 640x480, 3 516 584 at 320x240.
+// total (static_assert in pipeline.cpp): 8 633 552 bytes at 640x480, 3 516 592 at 320x240.
 #pragma once
 
 #include <cstddef>
