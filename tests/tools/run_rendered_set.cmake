@@ -3,7 +3,10 @@
 # percent of the frames with a person and no head is reported without one.
 #   cmake -DHPE=path/to/hpe -DDIR=out/dir -DSYNTH="--scenario robot ..." -DMIN_PCT=95 -P run_rendered_set.cmake
 # Optional: -DRUN="--near-mm 500" (options of hpe run), -DEXPECT_NEARER=1 (the
-# summary must report faces nearer than the disparity range).
+# summary must report faces nearer than the disparity range), -DMIN_RATIO_PCT=N
+# and -DMAX_CENTRE_MM=M (of the heads on the true head, at least N percent with
+# a box height/width inside the body model's range, and their centres at most
+# M mm from the true ones on average).
 foreach(v HPE DIR SYNTH MIN_PCT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "run_rendered_set.cmake: -D${v}=... is required")
@@ -48,6 +51,29 @@ if(_lhs LESS _rhs OR NOT _false EQUAL 0 OR _with_person EQUAL 0)
 endif()
 message(STATUS "rendered set: head on the true head in ${_on_head} of ${_with_person} frames with a person, "
                "${_false} heads in frames without a person: ok")
+if(DEFINED MIN_RATIO_PCT OR DEFINED MAX_CENTRE_MM)
+  if(NOT summary MATCHES "of the ([0-9]+) heads on the true head, ([0-9]+) \\(([0-9.]+) %\\) have a box height/width within the body model's [0-9.]+\\.\\.[0-9.]+; their centres lie ([0-9]+)\\.([0-9]) mm")
+    message(FATAL_ERROR "no head-box ratio and centre line in the summary")
+  endif()
+  set(_heads ${CMAKE_MATCH_1})
+  set(_in ${CMAKE_MATCH_2})
+  set(_centre "${CMAKE_MATCH_4}.${CMAKE_MATCH_5}")
+  set(_centre_tenths "${CMAKE_MATCH_4}${CMAKE_MATCH_5}")
+  if(DEFINED MIN_RATIO_PCT)
+    math(EXPR _lhs "${_in} * 100")
+    math(EXPR _rhs "${MIN_RATIO_PCT} * ${_heads}")
+    if(_lhs LESS _rhs)
+      message(FATAL_ERROR "head box height/width in the body model's range for ${_in} of ${_heads} heads (need ${MIN_RATIO_PCT} %)")
+    endif()
+  endif()
+  if(DEFINED MAX_CENTRE_MM)
+    math(EXPR _max_tenths "${MAX_CENTRE_MM} * 10")
+    if(_centre_tenths GREATER _max_tenths)
+      message(FATAL_ERROR "head centres ${_centre} mm from the true ones on average (need at most ${MAX_CENTRE_MM})")
+    endif()
+  endif()
+  message(STATUS "head boxes: ${_in} of ${_heads} in the body model's ratio range, centres ${_centre} mm off: ok")
+endif()
 # A passing set is removed (hundreds of MB each); a failing one stays for a look. -DKEEP=1 keeps it.
 if(NOT KEEP)
   file(REMOVE_RECURSE ${DIR})

@@ -864,6 +864,12 @@ int RunRun(int argc, char** argv) {
   int by_depth = 0, cut_by_depth = 0, nearer_frames = 0, wide_frames = 0, coarse_frames = 0, scan_part_frames = 0;
   int coarse_checked = 0, coarse_refused = 0;
   double err_x = 0, err_y = 0, err_z = 0;
+  // On the heads on the true head: the box's height/width inside the body
+  // model's mean +- one sigma (issue 16's measure), the head centre's 3D error.
+  const face::Gaussian& ratio_model = cfg.face.head.model.ratio_q8;
+  const int32_t ratio_lo_q8 = ratio_model.mean - ratio_model.sigma, ratio_hi_q8 = ratio_model.mean + ratio_model.sigma;
+  int ratio_in = 0;
+  double centre_err_on_head = 0;
   FrameTimes frame_ms;
   const int64_t status_us = static_cast<int64_t>(status_every) * 1000000;
   int64_t status_at = g_clock.NowMicros() + status_us;
@@ -967,6 +973,12 @@ int RunRun(int argc, char** argv) {
           ++checked;
           truth = on ? "1" : "0";
           on_head += on;
+          if (on && r.head_box.w > 0) {
+            const int64_t ratio_q8 = (static_cast<int64_t>(r.head_box.h) * 256) / r.head_box.w;
+            ratio_in += ratio_q8 >= ratio_lo_q8 && ratio_q8 <= ratio_hi_q8;
+            const double dx = r.head_x_mm - *f->x_mm, dy = r.head_y_mm - *f->y_mm, dz = r.head_z_mm - *f->z_mm;
+            centre_err_on_head += std::sqrt(dx * dx + dy * dy + dz * dz);
+          }
         }
         err_x += std::fabs(r.head_x_mm - *f->x_mm);
         err_y += std::fabs(r.head_y_mm - *f->y_mm);
@@ -1067,6 +1079,13 @@ int RunRun(int argc, char** argv) {
     std::fprintf(stderr, "; %d heads in frames without a person", false_heads);
   }
   std::fprintf(stderr, "; engine %.2f ms/frame median\n", frame_ms.Median());
+  if (!usb && on_head > 0) {
+    std::fprintf(stderr,
+                 "hpe run: of the %d heads on the true head, %d (%.1f %%) have a box height/width within the body "
+                 "model's %.2f..%.2f; their centres lie %.1f mm from the true ones on average\n",
+                 on_head, ratio_in, 100.0 * ratio_in / on_head, ratio_lo_q8 / 256.0, ratio_hi_q8 / 256.0,
+                 centre_err_on_head / on_head);
+  }
   if (usb) {
     std::fprintf(stderr,
                  "hpe run: camera: %llu frames dropped (incomplete or corrupt), %lld timeouts, %lld unplugged, %u "
