@@ -200,7 +200,10 @@ int RunTrain(int argc, char** argv) {
               &truth_heads, {{"all", train::ExtractOptions::Truth::kAll}, {"mask", train::ExtractOptions::Truth::kMask},
                        {"depth", train::ExtractOptions::Truth::kDepth}});
   stereo::CostKind cost = stereo::CostKind::kSad;
-  args.Choice("--cost", "stereo matching cost of the extraction, as hpe run --cost", &cost,
+  args.Choice("--cost",
+              "stereo matching cost of the extraction, as hpe run --cost; the model records it (hpe blob info: stereo) "
+              "and hpe run then matches with it",
+              &cost,
               {{"sad", stereo::CostKind::kSad}, {"census", stereo::CostKind::kCensus}});
   args.Flag("--no-mirror", "do not add the mirror images of the training patterns (pan, roll negated)", &no_mirror);
   bool mirror_test = false;
