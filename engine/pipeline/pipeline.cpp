@@ -67,7 +67,8 @@ Status PipelineConfig::Validate() const {
   HPE_RETURN_IF_ERROR(stereo::ValidateParams(stereo));
   HPE_RETURN_IF_ERROR(face::ValidateDetectParams(detect));
   HPE_RETURN_IF_ERROR(face.Validate());
-  if (roi_margin_heads < 0 || roi_margin_heads > 8 || roi_above_pct < 0 || roi_above_pct > 100) {
+  if (roi_margin_heads < 0 || roi_margin_heads > 8 || roi_above_pct < 0 || roi_above_pct > 100 || roi_side_pct < 0 ||
+      roi_side_pct > 100) {
     return Status::kInvalidArgument;
   }
   if (!seed_detector && !face.depth_fallback) return Status::kInvalidArgument;  // nothing would find a head
@@ -220,7 +221,8 @@ Rect GrownInside(const Rect& box, int32_t mx, int32_t above, int32_t below, int3
 Rect Pipeline::StereoRegion() const {
   const int32_t m = config_.roi_margin_heads;
   const Rect& h = last_head_;
-  return GrownInside(h, m * h.w, m * h.h * config_.roi_above_pct / 100, m * h.h, width_, height_);
+  return GrownInside(h, m * h.w * config_.roi_side_pct / 100, m * h.h * config_.roi_above_pct / 100, m * h.h, width_,
+                     height_);
 }
 
 Rect Pipeline::DetectRegion() const {

@@ -140,14 +140,20 @@ struct PipelineConfig {
   // lr_claimants_inside_roi): num_disparities - 1 fewer columns on each side.
   bool region_claimants_inside = true;
   // While tracking, stereo runs only on the last head box grown by this many
-  // head widths on each side (and as much below, for the body). 0 = always
-  // the full frame. 0..8.
+  // head widths on each side (roi_side_pct of them) and head heights below
+  // (for the body). 0 = always the full frame. 0..8.
   int32_t roi_margin_heads = 1;
   // Above the head the region reaches only this percentage of that margin:
   // what the stages look at above a head (the silhouette's and the face
   // check's background above it) lies within half a head height of its top.
-  // 100 = as far as the sides and below. 0..100.
+  // 100 = a whole margin. 0..100.
   int32_t roi_above_pct = 50;
+  // Beside the head the region reaches this percentage of that margin: 75
+  // ends it 1.25 head widths from the head's centre, about 190-250 mm, where
+  // the silhouette's side windows (150-260 mm beside the centre) end. Demo
+  // tracking 16.6 -> 14.5 M aarch64 instructions a frame at 640x480, 5.3 ->
+  // 4.9 at 320x240 (README, Board cost). 100 = a whole margin. 0..100.
+  int32_t roi_side_pct = 75;
   // The angle filters' fading step for fast turns (filter/kalman.h
   // fade_gate): a pose whose normalised innovation exceeds this gate widens
   // the filter's covariance so that it follows the turn. 0 = off, 1..64.

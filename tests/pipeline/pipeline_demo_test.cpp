@@ -343,6 +343,22 @@ TEST(PipelineConfig, DetectRegionSettingsAreChecked) {
   PipelineConfig b;
   b.detect_roi_every = 16;
   EXPECT_EQ(b.Validate(), Status::kOk);
+  // The stereo region's reach above and beside the head, in percent of the margin.
+  EXPECT_EQ(c.roi_above_pct, 50);
+  EXPECT_EQ(c.roi_side_pct, 75);
+  for (int32_t v : {-1, 101}) {
+    PipelineConfig a;
+    a.roi_above_pct = v;
+    EXPECT_EQ(a.Validate(), Status::kInvalidArgument) << v;
+    PipelineConfig s;
+    s.roi_side_pct = v;
+    EXPECT_EQ(s.Validate(), Status::kInvalidArgument) << v;
+  }
+  for (int32_t v : {0, 100}) {
+    PipelineConfig s;
+    s.roi_side_pct = v;
+    EXPECT_EQ(s.Validate(), Status::kOk) << v;
+  }
 }
 
 // The angle filters' turn gate (filter/kalman.h fade_gate): 0 (off) .. 64, default 4.

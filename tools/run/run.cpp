@@ -470,9 +470,11 @@ int RunRun(int argc, char** argv) {
               "if its depth holds) or none",
               &cfg.confirm_coarse_heads, {{"full", true}, {"none", false}});
   args.Option("--region-above", "PCT",
-              "while tracking, the stereo region reaches PCT % of a head height above the head (a head width at "
-              "the sides, a head height below)",
+              "while tracking, the stereo region reaches PCT % of a head height above the head (a head height "
+              "below)",
               &cfg.roi_above_pct, 0, 100);
+  args.Option("--region-sides", "PCT", "while tracking, the stereo region reaches PCT % of a head width beside the head",
+              &cfg.roi_side_pct, 0, 100);
   args.Choice("--region-claimants",
               "the left-right check of the stereo region around a tracked head: inside (only the region's pixels "
               "claim right pixels, cheaper) or all (as the full frame)",
